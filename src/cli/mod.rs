@@ -1,0 +1,47 @@
+//! The subcommands of the `raytracer` binary. Each lives in its own file and returns an exit code;
+//! errors reach the user through `report`, never as a panic.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+pub mod check;
+pub mod info;
+pub mod parse;
+pub mod render;
+
+/// A GPU path tracer for libconfig scene files.
+#[derive(Debug, Parser)]
+#[command(name = "raytracer", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene file to an image (.png, .ppm or .exr by the output's extension).
+    Render(render::RenderArgs),
+    /// Load and validate a scene file, print a summary and its warnings.
+    Check(check::CheckArgs),
+    /// Parse a libconfig file and print its value tree.
+    Parse(parse::ParseArgs),
+    /// Name the GPU adapters found, the one that would be used, and its limits.
+    Info(info::InfoArgs),
+}
+
+/// Runs one subcommand; any error is printed to stderr and turns into exit code 1.
+pub fn main(cli: Cli) -> ExitCode {
+    let result = match &cli.command {
+        Command::Render(args) => render::run(args),
+        Command::Check(args) => check::run(args),
+        Command::Parse(args) => parse::run(args),
+        Command::Info(args) => info::run(args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! The `cpu` stage (see ARCHITECTURE.md).

@@ -1,0 +1,1 @@
+//! The `film` stage (see ARCHITECTURE.md).

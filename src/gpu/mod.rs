@@ -1,0 +1,1 @@
+//! The `gpu` stage (see ARCHITECTURE.md).

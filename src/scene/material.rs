@@ -1,0 +1,20 @@
+//! Materials, after "Ray Tracing in One Weekend": diffuse, metal, glass and emitters.
+
+use super::Texture;
+
+/// Index into `Scene::materials`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct MaterialId(pub u32);
+
+/// How a surface scatters or emits light. Colours are linear RGB.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Material {
+    /// Ideal diffuse reflection with the given albedo (each channel in [0, 1]).
+    Lambertian { albedo: Texture },
+    /// Mirror reflection perturbed by a sphere of radius `fuzz` in [0, 1]; 0 is a perfect mirror.
+    Metal { albedo: Texture, fuzz: f32 },
+    /// Clear glass with refractive index `ref_idx` > 0 (relative to the air around it).
+    Dielectric { ref_idx: f32 },
+    /// An emitter of the given radiance (channels ≥ 0, may exceed 1), from its front side only.
+    DiffuseLight { emit: Texture },
+}

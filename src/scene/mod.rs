@@ -1,0 +1,30 @@
+//! The typed scene: camera, objects (shape + material + transform), materials, textures, lights.
+//!
+//! This is the checked description a scene file becomes, with every default applied and every
+//! alias resolved. It knows nothing of libconfig syntax (that is `config`) nor of GPUs or buffers
+//! (that is `layout`). Positions and lengths are in scene units, angles are stated per field.
+
+mod camera;
+mod light;
+mod material;
+mod shape;
+mod texture;
+mod transform;
+
+pub use camera::Camera;
+pub use light::{DirectionalLight, Lights, PointLight};
+pub use material::{Material, MaterialId};
+pub use shape::{Axis, Object, Shape};
+pub use texture::Texture;
+pub use transform::Transform;
+
+/// A complete, validated scene, ready to be flattened by `layout`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub camera: Camera,
+    /// Every primitive of the scene, in file order (section by section, entry by entry).
+    pub objects: Vec<Object>,
+    /// Materials referenced by `Object::material`. Identical materials may or may not be shared.
+    pub materials: Vec<Material>,
+    pub lights: Lights,
+}

@@ -1,0 +1,76 @@
+//! Shapes, in their own object space, and the objects that place them in the world.
+
+use super::MaterialId;
+use glam::{Affine3A, Vec3};
+
+/// A coordinate axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Axis {
+    X,
+    Y,
+    Z,
+}
+
+/// A surface in object space. Cylinders and cones have their axis parallel to Y.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A sphere (`spheres`): centre and radius > 0.
+    Sphere { center: Vec3, radius: f32 },
+    /// An infinite plane (`planes`): the points whose `axis` coordinate is `position`. Its front
+    /// side faces +axis.
+    Plane { axis: Axis, position: f32 },
+    /// An infinite cylinder (`cylinders`) of radius > 0 around the vertical line through
+    /// `center` (its y is irrelevant).
+    Cylinder { center: Vec3, radius: f32 },
+    /// A closed cylinder (`limitedCylinders`): base disc centred on `center`, radius > 0,
+    /// extending `height` > 0 upward (+Y), with both caps.
+    LimitedCylinder {
+        center: Vec3,
+        radius: f32,
+        height: f32,
+    },
+    /// An infinite double cone (`cones`): the cone whose circle of radius `radius` > 0 is
+    /// centred on `center` and whose apex lies `height` > 0 above it (+Y), continued without end
+    /// on both sides of the apex.
+    Cone {
+        center: Vec3,
+        radius: f32,
+        height: f32,
+    },
+    /// A closed cone (`limitedCones`): base disc at `center` of radius `radius` > 0, apex
+    /// `height` > 0 above it (+Y), with the base cap.
+    LimitedCone {
+        center: Vec3,
+        radius: f32,
+        height: f32,
+    },
+    /// An axis-aligned box (`cubes`) between corners `min` < `max` (componentwise), six faces
+    /// whose front sides face outward.
+    Cuboid { min: Vec3, max: Vec3 },
+    /// An axis-aligned rectangle (`XYrectangles`, `XZrectangles`, `YZrectangles`): the points
+    /// whose `normal` coordinate is `k` and whose other two coordinates lie in `[u0, u1]` and
+    /// `[v0, v1]` (for XY: u = x, v = y; XZ: u = x, v = z; YZ: u = y, v = z). Front faces +normal.
+    Rect {
+        normal: Axis,
+        u0: f32,
+        u1: f32,
+        v0: f32,
+        v1: f32,
+        k: f32,
+    },
+    /// A triangle (`triangles`) with vertices `a`, `b`, `c`; its front side is the one
+    /// `(b - a) × (c - a)` points to.
+    Triangle { a: Vec3, b: Vec3, c: Vec3 },
+}
+
+/// A shape placed in the world with a material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    pub shape: Shape,
+    pub material: MaterialId,
+    /// The composed transform of the entry's `transform` group (identity when absent): maps
+    /// object-space points to world space. Always invertible.
+    pub world_from_object: Affine3A,
+    /// `FlipFace` was given: the front side (that a `diffuseLight` emits from) is reversed.
+    pub flip_face: bool,
+}
