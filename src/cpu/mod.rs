@@ -1,1 +1,2 @@
-//! The `cpu` stage (see ARCHITECTURE.md).
+//! The CPU reference renderer over `layout`'s buffers, parallel over tiles. It never links
+//! wgpu: everything here is plain Rust over the same records the shaders read.

@@ -1,1 +1,26 @@
-//! The `layout` stage (see ARCHITECTURE.md).
+//! The flattened scene: structure-of-arrays buffers of `bytemuck::Pod` records (`records`), the
+//! `obvhs` CWBVH over the world-space bounds of every bounded primitive, and the light table for
+//! next-event estimation. Both renderers read exactly these buffers; `layout` knows nothing of
+//! where they will run, nor of scene-file syntax.
+
+pub mod records;
+
+pub use records::*;
+
+/// The whole flattened scene. Buffers are never empty when uploaded: the GPU side pads an empty
+/// one with a single zeroed record, and counts come from `header`.
+#[derive(Debug, Clone, Default)]
+pub struct SceneBuffers {
+    pub header: SceneHeader,
+    pub camera: CameraRecord,
+    /// Bounded primitives first, in the BVH's `primitive_indices` order (so a leaf's index is an
+    /// index here), then the unbounded ones (planes, infinite cylinders and cones).
+    pub primitives: Vec<PrimitiveRecord>,
+    pub transforms: Vec<TransformRecord>,
+    pub materials: Vec<MaterialRecord>,
+    pub textures: Vec<TextureRecord>,
+    pub lights: Vec<LightRecord>,
+    pub bvh_nodes: Vec<CwBvhNode>,
+    /// How long building the BVH took.
+    pub bvh_build_time: std::time::Duration,
+}

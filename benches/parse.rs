@@ -1,0 +1,2 @@
+//! Benchmark placeholder (replaced by the stage that owns it).
+fn main() {}

@@ -1,0 +1,11 @@
+// Every binding of the render pipeline, in one place. Group 0 is the scene (the `layout`
+// buffers, read-only); group 1 is the frame (per-dispatch parameters and the accumulation).
+
+@group(0) @binding(0) var<uniform> header: SceneHeader;
+@group(0) @binding(1) var<uniform> camera: CameraRecord;
+@group(0) @binding(2) var<storage, read> primitives: array<PrimitiveRecord>;
+@group(0) @binding(3) var<storage, read> transforms: array<TransformRecord>;
+@group(0) @binding(4) var<storage, read> materials: array<MaterialRecord>;
+@group(0) @binding(5) var<storage, read> textures: array<TextureRecord>;
+@group(0) @binding(6) var<storage, read> lights: array<LightRecord>;
+@group(0) @binding(7) var<storage, read> bvh_nodes: array<CwBvhNode>;

@@ -1,0 +1,193 @@
+//! The `#[repr(C)]` records of the flattened scene: exactly the bytes the GPU renderer uploads and
+//! the CPU renderer reads. Every record has a WGSL twin of the same name in `shaders/types.wgsl`,
+//! with the same size and field offsets (checked by a test through naga's layouter), and every
+//! constant here has a WGSL twin of the same name and value.
+//!
+//! WGSL layout rules drive the shapes: a `vec3<f32>` has alignment 16 and size 12, so each
+//! `[f32; 3]` here is followed by one 4-byte field, which mirrors WGSL's `vec3<f32>, f32` pair.
+//! Records hold no `bool` (not host-shareable) and no `u64`.
+
+use bytemuck::{Pod, Zeroable};
+
+/// An index field that points nowhere (no transform, no light, no texture).
+pub const NONE: u32 = 0xffff_ffff;
+
+// Shape kinds, in `PrimitiveRecord::kind` bits 0..8.
+pub const SHAPE_SPHERE: u32 = 0;
+pub const SHAPE_PLANE: u32 = 1;
+pub const SHAPE_CYLINDER: u32 = 2;
+pub const SHAPE_LIMITED_CYLINDER: u32 = 3;
+pub const SHAPE_CONE: u32 = 4;
+pub const SHAPE_LIMITED_CONE: u32 = 5;
+pub const SHAPE_CUBOID: u32 = 6;
+pub const SHAPE_RECT: u32 = 7;
+pub const SHAPE_TRIANGLE: u32 = 8;
+/// Mask of the shape kind in `PrimitiveRecord::kind`.
+pub const SHAPE_KIND_MASK: u32 = 0xff;
+/// `PrimitiveRecord::kind` flag: the front side is reversed (`FlipFace`).
+pub const FLAG_FLIP_FACE: u32 = 0x100;
+
+// Material kinds, in `MaterialRecord::kind`.
+pub const MATERIAL_LAMBERTIAN: u32 = 0;
+pub const MATERIAL_METAL: u32 = 1;
+pub const MATERIAL_DIELECTRIC: u32 = 2;
+pub const MATERIAL_DIFFUSE_LIGHT: u32 = 3;
+
+// Texture kinds, in `TextureRecord::kind`.
+pub const TEXTURE_SOLID: u32 = 0;
+pub const TEXTURE_CHECKER: u32 = 1;
+
+// Light kinds, in `LightRecord::kind`.
+/// A parallelogram `p + s·e1 + t·e2`, s, t in [0, 1]: a rectangle or a cuboid face.
+pub const LIGHT_PARALLELOGRAM: u32 = 0;
+/// A triangle `p + s·e1 + t·e2`, s, t ≥ 0, s + t ≤ 1.
+pub const LIGHT_TRIANGLE: u32 = 1;
+/// A sphere of centre `p` and radius `radius`, sampled by the solid angle it subtends.
+pub const LIGHT_SPHERE: u32 = 2;
+/// A point light at `p` of radiant intensity `emission` (W/sr).
+pub const LIGHT_POINT: u32 = 3;
+/// A directional light travelling along `e1` (unit) with irradiance `emission`.
+pub const LIGHT_DIRECTIONAL: u32 = 4;
+
+/// Scene-wide values: image size, sample settings, counts, background. A WGSL uniform.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct SceneHeader {
+    /// Radiance of a ray that escapes the scene (`lights.ambient`), linear RGB.
+    pub ambient: [f32; 3],
+    /// Number of `primitives`; the first `bounded_count` are the BVH's leaves, in BVH order.
+    pub primitive_count: u32,
+    pub bounded_count: u32,
+    /// Number of `lights`; 0 means no next-event estimation.
+    pub light_count: u32,
+    /// Number of `bvh_nodes`; 0 when no primitive is bounded.
+    pub node_count: u32,
+    /// Image size in pixels.
+    pub width: u32,
+    pub height: u32,
+    /// Samples per pixel requested for the whole render.
+    pub samples: u32,
+    /// Longest path in bounces.
+    pub max_depth: u32,
+    /// Seed of the random numbers.
+    pub seed: u32,
+}
+
+/// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend": a primary ray for
+/// film coordinates (s, t) in [0, 1]² (s rightward, t upward) starts at `origin + lens_radius·
+/// (u·dx + v·dy)` for a point (dx, dy) on the unit disc and aims at
+/// `lower_left + s·horizontal + t·vertical`. A WGSL uniform.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct CameraRecord {
+    pub origin: [f32; 3],
+    /// Half the aperture.
+    pub lens_radius: f32,
+    pub lower_left: [f32; 3],
+    pub _pad0: f32,
+    pub horizontal: [f32; 3],
+    pub _pad1: f32,
+    pub vertical: [f32; 3],
+    pub _pad2: f32,
+    /// Unit camera right.
+    pub u: [f32; 3],
+    pub _pad3: f32,
+    /// Unit camera up.
+    pub v: [f32; 3],
+    pub _pad4: f32,
+}
+
+/// One primitive. Its shape parameters, in object space unless said otherwise, are packed in
+/// `data` by kind:
+/// - SPHERE: `data[0]` = (centre.xyz, radius)
+/// - PLANE: `data[0]` = (axis index 0/1/2 for X/Y/Z, position, 0, 0)
+/// - CYLINDER: `data[0]` = (centre.xyz, radius)
+/// - LIMITED_CYLINDER, CONE, LIMITED_CONE: `data[0]` = (centre.xyz, radius), `data[1].x` = height
+/// - CUBOID: `data[0].xyz` = min corner, `data[1].xyz` = max corner
+/// - RECT: `data[0]` = (u0, u1, v0, v1), `data[1]` = (k, normal axis index 0/1/2, 0, 0)
+/// - TRIANGLE: `data[0..3].xyz` = vertices a, b, c in world space (`transform` is NONE)
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct PrimitiveRecord {
+    /// Shape kind in bits 0..8 (`SHAPE_*`), `FLAG_FLIP_FACE` in bit 8.
+    pub kind: u32,
+    /// Index into `materials`.
+    pub material: u32,
+    /// Index into `transforms`, or NONE when object space is world space.
+    pub transform: u32,
+    /// Index into `lights` of this primitive's emitter (a cuboid's first face; faces follow in
+    /// the order -X, +X, -Y, +Y, -Z, +Z), or NONE when it is not in the light table.
+    pub light: u32,
+    pub data: [[f32; 4]; 3],
+}
+
+/// An affine transform and its inverse, as the top three rows of 4×4 matrices (row-major):
+/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`. Normals go to world space by the transpose
+/// of `object_from_world`'s 3×3 part.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct TransformRecord {
+    pub object_from_world: [[f32; 4]; 3],
+    pub world_from_object: [[f32; 4]; 3],
+}
+
+/// One material.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct MaterialRecord {
+    /// `MATERIAL_*`.
+    pub kind: u32,
+    /// Index into `textures` (albedo, or emitted radiance for DIFFUSE_LIGHT); NONE for
+    /// DIELECTRIC.
+    pub texture: u32,
+    /// METAL: fuzz; DIELECTRIC: refractive index; otherwise 0.
+    pub param: f32,
+    pub _pad: u32,
+}
+
+/// One texture. SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
+/// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct TextureRecord {
+    pub even: [f32; 3],
+    /// `TEXTURE_*`.
+    pub kind: u32,
+    pub odd: [f32; 3],
+    pub scale: f32,
+}
+
+/// One entry of the light table, chosen for next-event estimation with probability `pmf`
+/// through the alias method: draw i uniformly, keep it when a second uniform number is below
+/// `alias_prob`, else take `alias`. World space throughout.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
+pub struct LightRecord {
+    /// `LIGHT_*`.
+    pub kind: u32,
+    /// The emitting primitive (index into `primitives`) for area lights, NONE for delta lights.
+    /// Its material gives the emitted radiance.
+    pub primitive: u32,
+    pub alias: u32,
+    pub alias_prob: f32,
+    /// Corner, triangle vertex a, sphere centre or point position.
+    pub p: [f32; 3],
+    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; otherwise 0.
+    pub radius_or_area: f32,
+    /// First edge, or the unit travel direction of a DIRECTIONAL light. For area lights
+    /// `e1 × e2` points to the emitting (front) side.
+    pub e1: [f32; 3],
+    /// Probability of choosing this light.
+    pub pmf: f32,
+    /// Second edge.
+    pub e2: [f32; 3],
+    pub _pad0: f32,
+    /// POINT: intensity (W/sr); DIRECTIONAL: irradiance (W/m²); both already scaled by
+    /// `lights.diffuse`. Zero for area lights.
+    pub emission: [f32; 3],
+    pub _pad1: f32,
+}
+
+/// A node of `obvhs`'s compressed wide BVH (CWBVH, Ylitie et al. 2017): 80 bytes, uploaded as is.
+/// Its WGSL twin reads the byte fields as packed `u32`s.
+pub use obvhs::cwbvh::node::CwBvhNode;
