@@ -1,0 +1,352 @@
+//! The grammar: tokens to the value tree, as libconfig's bison grammar reads them.
+//!
+//! ```text
+//! document  = setting*                              (the top level is a group)
+//! setting   = NAME ("=" | ":") value (";" | ",")?
+//! value     = scalar | "{" setting* "}" | "[" scalars? "]" | "(" values? ")"
+//! values    = value ("," value?)*                   (so trailing and repeated commas pass)
+//! scalar    = BOOL | INT | INT64 | FLOAT | STRING+  (adjacent strings are joined)
+//! ```
+//! Beyond the grammar, as libconfig checks while building: names are unique within a group and
+//! all elements of an array have one type. Nesting is limited to `MAX_DEPTH` levels, so that no
+//! input can exhaust the stack. It knows nothing of files; spans are resolved by `Sources`.
+
+use super::diagnostic::Diagnostic;
+use super::include::Spliced;
+use super::lexer::Lexer;
+use super::sources::Sources;
+use super::span::Span;
+use super::token::{Token, TokenKind};
+use super::value::{Setting, Value, ValueKind};
+use super::ParseOptions;
+use std::collections::HashMap;
+
+/// How deep groups, arrays and lists may nest inside the top level.
+pub const MAX_DEPTH: usize = 256;
+
+/// Parses a spliced document into its top-level settings.
+pub(crate) fn parse_document(
+    spliced: &Spliced,
+    opts: ParseOptions,
+) -> Result<Vec<Setting>, Diagnostic> {
+    let mut parser = Parser {
+        lexer: Lexer::new(spliced),
+        peeked: None,
+        last_end: 0,
+        opts,
+        sources: &spliced.sources,
+    };
+    parser.settings(None, 0)
+}
+
+struct Parser<'a> {
+    lexer: Lexer<'a>,
+    peeked: Option<Token>,
+    /// Where the last token taken ends.
+    last_end: u32,
+    opts: ParseOptions,
+    sources: &'a Sources,
+}
+
+/// What closes the list being parsed, for messages.
+#[derive(Clone, Copy)]
+enum Closer {
+    Array,
+    List,
+}
+
+impl Closer {
+    fn token(self) -> TokenKind {
+        match self {
+            Closer::Array => TokenKind::ArrayEnd,
+            Closer::List => TokenKind::ListEnd,
+        }
+    }
+
+    fn text(self) -> &'static str {
+        match self {
+            Closer::Array => "`]`",
+            Closer::List => "`)`",
+        }
+    }
+}
+
+impl Parser<'_> {
+    fn peek(&mut self) -> Result<&Token, Diagnostic> {
+        if self.peeked.is_none() {
+            self.peeked = Some(self.lexer.next_token()?);
+        }
+        Ok(self.peeked.as_ref().expect("just filled"))
+    }
+
+    fn bump(&mut self) -> Result<Token, Diagnostic> {
+        self.peek()?;
+        let token = self.peeked.take().expect("peek filled it");
+        self.last_end = token.span.end;
+        Ok(token)
+    }
+
+    /// How a token is named in "found ..." messages.
+    fn describe(&self, token: &Token) -> String {
+        match token.kind {
+            TokenKind::Eof => "end of file".to_owned(),
+            TokenKind::Str(_) => "a string".to_owned(),
+            _ => {
+                let text = self.lexer.slice(token.span);
+                let short: String = text.chars().take(24).collect();
+                let ellipsis = if short.len() < text.len() { "…" } else { "" };
+                format!("`{short}{ellipsis}`")
+            }
+        }
+    }
+
+    fn unexpected(&self, token: &Token, expected: &str) -> Diagnostic {
+        Diagnostic::error(
+            token.span,
+            format!("expected {expected}, found {}", self.describe(token)),
+        )
+        .with_label(format!("expected {expected}"))
+    }
+
+    fn at(&self, span: Span) -> String {
+        self.sources.location(span).to_string()
+    }
+
+    /// The settings of a group opened at `open` (`None` for the top level), up to and including
+    /// its closing `}` (or the end of the input at the top level).
+    fn settings(&mut self, open: Option<Span>, depth: usize) -> Result<Vec<Setting>, Diagnostic> {
+        let mut settings = Vec::new();
+        let mut seen: HashMap<String, Span> = HashMap::new();
+        loop {
+            let token = self.bump()?;
+            match (&token.kind, open) {
+                (TokenKind::Eof, None) | (TokenKind::GroupEnd, Some(_)) => return Ok(settings),
+                (TokenKind::Name, _) => {
+                    let name = self.lexer.slice(token.span).to_owned();
+                    if let Some(&first) = seen.get(&name) {
+                        return Err(Diagnostic::error(
+                            token.span,
+                            format!("duplicate setting name `{name}`"),
+                        )
+                        .with_label("set a second time here")
+                        .with_note(format!("`{name}` was first set at {}", self.at(first))));
+                    }
+                    seen.insert(name.clone(), token.span);
+                    let equals = self.bump()?;
+                    if equals.kind != TokenKind::Equals {
+                        return Err(self
+                            .unexpected(&equals, &format!("`=` or `:` after `{name}`"))
+                            .with_label("expected `=` or `:`"));
+                    }
+                    let value = self.value(depth)?;
+                    if matches!(self.peek()?.kind, TokenKind::Semicolon | TokenKind::Comma) {
+                        self.bump()?;
+                    }
+                    settings.push(Setting {
+                        name,
+                        name_span: token.span,
+                        value,
+                    });
+                }
+                (_, None) => {
+                    let error = self.unexpected(&token, "a setting name");
+                    return Err(match token.kind {
+                        TokenKind::GroupEnd => error.with_note("this `}` closes no group"),
+                        _ if token.kind.starts_value() => {
+                            error.with_note("each value needs a name: `name = value;`")
+                        }
+                        _ => error,
+                    });
+                }
+                (_, Some(open)) => {
+                    let error = self.unexpected(&token, "a setting name or `}`");
+                    return Err(if token.kind == TokenKind::Eof {
+                        error.with_note(format!(
+                            "the group opened at {} is never closed",
+                            self.at(open)
+                        ))
+                    } else {
+                        error
+                    });
+                }
+            }
+        }
+    }
+
+    /// Checks that opening one more aggregate at `open` stays within `MAX_DEPTH`.
+    fn deeper(&self, open: Span, depth: usize) -> Result<usize, Diagnostic> {
+        if depth >= MAX_DEPTH {
+            return Err(Diagnostic::error(open, "nesting too deep")
+                .with_label(format!("this opens level {}", depth + 1))
+                .with_note(format!(
+                    "groups, arrays and lists nest at most {MAX_DEPTH} levels deep"
+                )));
+        }
+        Ok(depth + 1)
+    }
+
+    /// One value (the next token must start one).
+    fn value(&mut self, depth: usize) -> Result<Value, Diagnostic> {
+        let token = self.bump()?;
+        let span = token.span;
+        let kind = match token.kind {
+            TokenKind::GroupStart => {
+                let settings = self.settings(Some(span), self.deeper(span, depth)?)?;
+                return Ok(self.close(ValueKind::Group(settings), span));
+            }
+            TokenKind::ArrayStart => {
+                let elements = self.elements(Closer::Array, span, self.deeper(span, depth)?)?;
+                return Ok(self.close(ValueKind::Array(elements), span));
+            }
+            TokenKind::ListStart => {
+                let elements = self.elements(Closer::List, span, self.deeper(span, depth)?)?;
+                return Ok(self.close(ValueKind::List(elements), span));
+            }
+            TokenKind::Bool(b) => ValueKind::Bool(b),
+            TokenKind::Int(i) => ValueKind::Int(i),
+            TokenKind::Int64(i) => ValueKind::Int64(i),
+            TokenKind::Float(f) => ValueKind::Float(f),
+            TokenKind::Str(bytes) => return self.string(bytes, span),
+            TokenKind::Name if self.opts.bare_words => {
+                ValueKind::BareWord(self.lexer.slice(span).to_owned())
+            }
+            TokenKind::Name => {
+                let word = self.lexer.slice(span);
+                return Err(self
+                    .unexpected(&token, "a value")
+                    .with_note(format!("strings must be quoted: \"{word}\"")));
+            }
+            _ => return Err(self.unexpected(&token, "a value")),
+        };
+        Ok(Value { kind, span })
+    }
+
+    /// An aggregate value that opened at `open` and just closed with the previous token.
+    fn close(&self, kind: ValueKind, open: Span) -> Value {
+        let end = self.last_end;
+        Value {
+            kind,
+            span: Span::new(open.start, end),
+        }
+    }
+
+    /// A string value: this literal and every literal right after it, joined.
+    fn string(&mut self, mut bytes: Vec<u8>, first: Span) -> Result<Value, Diagnostic> {
+        let mut span = first;
+        while let TokenKind::Str(_) = self.peek()?.kind {
+            let token = self.bump()?;
+            let TokenKind::Str(more) = token.kind else {
+                unreachable!("peeked a string")
+            };
+            bytes.extend_from_slice(&more);
+            span = span.to(token.span);
+        }
+        match String::from_utf8(bytes) {
+            Ok(text) => Ok(Value {
+                kind: ValueKind::String(text),
+                span,
+            }),
+            Err(_) => Err(Diagnostic::error(span, "string is not valid UTF-8")
+                .with_label("its `\\x` escapes do not form UTF-8 characters")),
+        }
+    }
+
+    /// The elements of an array or list opened at `open`, through the closing bracket.
+    fn elements(
+        &mut self,
+        closer: Closer,
+        open: Span,
+        depth: usize,
+    ) -> Result<Vec<Value>, Diagnostic> {
+        let close = closer.token();
+        let mut elements: Vec<Value> = Vec::new();
+        // After `[` or `,` a value may come; right after a value only `,` or the closer.
+        let mut after_value = false;
+        loop {
+            let token = self.peek()?.clone();
+            if token.kind == close {
+                self.bump()?;
+                return Ok(elements);
+            }
+            if token.kind == TokenKind::Comma && !elements.is_empty() {
+                self.bump()?;
+                after_value = false;
+                continue;
+            }
+            let starts_value = token.kind.starts_value()
+                || (token.kind == TokenKind::Name && self.opts.bare_words);
+            if after_value || !starts_value {
+                let expected = if after_value {
+                    format!("`,` or {}", closer.text())
+                } else {
+                    format!("a value or {}", closer.text())
+                };
+                let mut error = self.unexpected(&token, &expected);
+                if token.kind == TokenKind::Eof {
+                    error = error.with_note(format!(
+                        "the {} opened at {} is never closed",
+                        match closer {
+                            Closer::Array => "array",
+                            Closer::List => "list",
+                        },
+                        self.at(open)
+                    ));
+                } else if after_value && starts_value {
+                    error = error.with_note("elements are separated by commas");
+                } else if token.kind == TokenKind::Name {
+                    let word = self.lexer.slice(token.span);
+                    error = error.with_note(format!("strings must be quoted: \"{word}\""));
+                }
+                return Err(error);
+            }
+            let value = self.value(depth)?;
+            if let Closer::Array = closer {
+                self.check_array_element(&elements, &value)?;
+            }
+            elements.push(value);
+            after_value = true;
+        }
+    }
+
+    /// An array holds scalars of one type, as libconfig's `config_setting_set_*_elem` insists.
+    fn check_array_element(&self, elements: &[Value], value: &Value) -> Result<(), Diagnostic> {
+        if !value.kind.is_scalar() {
+            return Err(Diagnostic::error(
+                value.span,
+                format!("an array cannot hold {}", with_article(value.type_name())),
+            )
+            .with_label("not a scalar")
+            .with_note("arrays hold scalars of one type; use a list `( ... )` for groups, arrays and lists"));
+        }
+        if let Some(first) = elements.first() {
+            if std::mem::discriminant(&first.kind) != std::mem::discriminant(&value.kind) {
+                return Err(Diagnostic::error(
+                    value.span,
+                    format!(
+                        "mismatched element type in array: {} after {}",
+                        value.type_name(),
+                        first.type_name()
+                    ),
+                )
+                .with_label(format!("this is {}", with_article(value.type_name())))
+                .with_note(format!(
+                    "the first element, at {}, is {}; all elements of an array have its type \
+                     (use a list `( ... )` to mix types)",
+                    self.at(first.span),
+                    with_article(first.type_name())
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// "an int", "a float": a type name with its indefinite article.
+fn with_article(type_name: &str) -> String {
+    let article = if type_name.starts_with(['a', 'i']) {
+        "an"
+    } else {
+        "a"
+    };
+    format!("{article} {type_name}")
+}

@@ -1,0 +1,237 @@
+//! `@include` splicing: the top-level file and every file it includes, joined into one text.
+//!
+//! libconfig's scanner switches input buffers when it meets `@include "file"` at the start of a
+//! line, so the included text is spliced in place of the directive, and the scanner's state (in
+//! a string, in a comment) carries from one file into the next. This module reproduces that by
+//! scanning each file with the same three states, only to find the directives; tokens are the
+//! lexer's business. Each directive stays in the text, marked to be skipped, so that errors about
+//! it can point at it. A relative path resolves against the directory of the including file.
+
+use super::diagnostic::Diagnostic;
+use super::resolver::Resolver;
+use super::sources::Sources;
+use super::span::Span;
+
+/// How many files deep `@include` may nest below the top-level file (libconfig's limit).
+pub const MAX_INCLUDE_DEPTH: usize = 10;
+
+/// The spliced text of a document.
+#[derive(Debug)]
+pub(crate) struct Spliced {
+    pub text: String,
+    pub sources: Sources,
+    /// The `@include` directives, in order: the lexer skips them.
+    pub directives: Vec<Span>,
+    /// Where each segment starts, ascending: no token other than a string or a block comment
+    /// runs across one, as libconfig's scanner never matches across two input buffers.
+    pub boundaries: Vec<u32>,
+}
+
+/// The scanner state that carries across a file boundary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ScanState {
+    Normal,
+    InString,
+    InBlockComment,
+}
+
+/// Splices `text` (named `name`) and everything it includes. On error, the sources read so far
+/// come back with the diagnostic, so that it can be rendered.
+pub(crate) fn splice(
+    name: &str,
+    text: &str,
+    resolver: &dyn Resolver,
+) -> Result<Spliced, (Diagnostic, Sources)> {
+    let mut splicer = Splicer {
+        resolver,
+        out: Spliced {
+            text: String::with_capacity(text.len()),
+            sources: Sources::default(),
+            directives: Vec::new(),
+            boundaries: Vec::new(),
+        },
+        stack: vec![name.to_owned()],
+    };
+    let file = splicer
+        .out
+        .sources
+        .add_file(name.to_owned(), text.to_owned());
+    match splicer.splice_file(file, text) {
+        Ok(_) => Ok(splicer.out),
+        Err(diagnostic) => Err((diagnostic, splicer.out.sources)),
+    }
+}
+
+struct Splicer<'r> {
+    resolver: &'r dyn Resolver,
+    out: Spliced,
+    /// The names of the files being spliced, outermost first.
+    stack: Vec<String>,
+}
+
+impl Splicer<'_> {
+    /// Copies `file`'s text into the output, splicing its includes; returns the scanner state at
+    /// its end. Every file starts in the normal state, as libconfig resets it after a directive.
+    fn splice_file(&mut self, file: u32, text: &str) -> Result<ScanState, Diagnostic> {
+        let bytes = text.as_bytes();
+        let mut state = ScanState::Normal;
+        let mut pos = 0;
+        let mut copied = 0;
+        while pos < bytes.len() {
+            let at_line_start = pos == 0 || bytes[pos - 1] == b'\n';
+            match state {
+                ScanState::Normal => {
+                    if at_line_start {
+                        if let Some(directive) = match_directive(text, pos) {
+                            self.copy(file, text, copied, pos);
+                            let directive = directive.map_err(|end| {
+                                let span = self.copy(file, text, pos, end);
+                                self.out.directives.push(span);
+                                Diagnostic::error(span, "unterminated file name in `@include`")
+                                    .with_label("the closing `\"` is missing")
+                            })?;
+                            let span = self.copy(file, text, pos, directive.end);
+                            self.out.directives.push(span);
+                            // The state at the end of the included file carries on into the
+                            // rest of this one, as in libconfig: an unterminated comment or
+                            // string continues after the directive.
+                            state = self.include(span, &directive.path)?;
+                            pos = directive.end;
+                            copied = pos;
+                            continue;
+                        }
+                    }
+                    match bytes[pos] {
+                        b'"' => {
+                            state = ScanState::InString;
+                            pos += 1;
+                        }
+                        b'/' if bytes.get(pos + 1) == Some(&b'*') => {
+                            state = ScanState::InBlockComment;
+                            pos += 2;
+                        }
+                        b'#' => pos = line_end(bytes, pos),
+                        b'/' if bytes.get(pos + 1) == Some(&b'/') => pos = line_end(bytes, pos),
+                        _ => pos += 1,
+                    }
+                }
+                ScanState::InString => match bytes[pos] {
+                    // An escape is two bytes, so an escaped quote does not end the string.
+                    b'\\' => pos += 2,
+                    b'"' => {
+                        state = ScanState::Normal;
+                        pos += 1;
+                    }
+                    _ => pos += 1,
+                },
+                ScanState::InBlockComment => {
+                    if bytes[pos] == b'*' && bytes.get(pos + 1) == Some(&b'/') {
+                        state = ScanState::Normal;
+                        pos += 2;
+                    } else {
+                        pos += 1;
+                    }
+                }
+            }
+        }
+        self.copy(file, text, copied, bytes.len());
+        Ok(state)
+    }
+
+    /// Appends `text[from..to]` as a segment of `file` and returns its span in the document.
+    fn copy(&mut self, file: u32, text: &str, from: usize, to: usize) -> Span {
+        let start = self.out.text.len() as u32;
+        self.out.text.push_str(&text[from..to]);
+        let len = (to - from) as u32;
+        self.out.boundaries.push(start);
+        self.out.sources.add_segment(start, file, from as u32, len);
+        Span::new(start, start + len)
+    }
+
+    /// Splices the file `path`, included by the directive at `span`; returns the scanner state
+    /// at its end.
+    fn include(&mut self, span: Span, path: &str) -> Result<ScanState, Diagnostic> {
+        let including = self.stack.last().cloned();
+        if self.stack.len() > MAX_INCLUDE_DEPTH {
+            return Err(Diagnostic::error(span, "`@include` nested too deep")
+                .with_label(format!("this would be include number {}", self.stack.len()))
+                .with_note(format!(
+                    "includes nest at most {MAX_INCLUDE_DEPTH} files deep: {}",
+                    self.stack.join(" → ")
+                )));
+        }
+        let (name, child) = self
+            .resolver
+            .load(path, including.as_deref())
+            .map_err(|reason| {
+                Diagnostic::error(span, format!("cannot include `{path}`"))
+                    .with_label("included here")
+                    .with_note(reason)
+            })?;
+        if let Some(first) = self.stack.iter().position(|open| *open == name) {
+            let mut chain: Vec<&str> = self.stack[first..].iter().map(String::as_str).collect();
+            chain.push(&name);
+            return Err(Diagnostic::error(span, "`@include` cycle")
+                .with_label(format!("`{name}` is already being included"))
+                .with_note(format!("the cycle: {}", chain.join(" → "))));
+        }
+        if self.out.text.len() + child.len() > u32::MAX as usize {
+            return Err(Diagnostic::error(span, "document too large")
+                .with_label("this include makes the document larger than 4 GiB"));
+        }
+        let file = self.out.sources.add_file(name.clone(), child.clone());
+        self.stack.push(name);
+        let state = self.splice_file(file, &child)?;
+        self.stack.pop();
+        Ok(state)
+    }
+}
+
+/// A recognised `@include "path"` directive: its end (just past the closing quote) and path.
+struct Directive {
+    end: usize,
+    path: String,
+}
+
+/// Matches libconfig's `^[ \t]*@include[ \t]+"` and the quoted path after it at `pos`, a line
+/// start. `None` when there is no directive; `Err(end)` when the path is never closed.
+fn match_directive(text: &str, pos: usize) -> Option<Result<Directive, usize>> {
+    use nom::bytes::complete::{tag, take_while, take_while1};
+    use nom::Parser;
+    let blank = |c: char| c == ' ' || c == '\t';
+    let rest = &text[pos..];
+    let opening: nom::IResult<&str, _> = (
+        take_while(blank),
+        tag("@include"),
+        take_while1(blank),
+        tag("\""),
+    )
+        .parse(rest);
+    let (after, _) = opening.ok()?;
+    let mut path = String::new();
+    let mut chars = after.char_indices();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '"' => {
+                return Some(Ok(Directive {
+                    end: pos + (rest.len() - after.len()) + i + 1,
+                    path,
+                }))
+            }
+            '\\' if after[i + 1..].starts_with(['\\', '"']) => {
+                let (_, escaped) = chars.next().expect("checked by starts_with");
+                path.push(escaped);
+            }
+            _ => path.push(c),
+        }
+    }
+    Some(Err(text.len()))
+}
+
+/// The index of the newline that ends the line containing `pos` (or the end of the text).
+fn line_end(bytes: &[u8], pos: usize) -> usize {
+    bytes[pos..]
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(bytes.len(), |i| pos + i)
+}

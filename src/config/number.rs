@@ -1,0 +1,205 @@
+//! Numeric literals: which of libconfig's number patterns matches longest, and its value.
+//!
+//! libconfig's scanner (flex) takes the longest match among its rules, so `0x1F` is one hex
+//! literal, `1e5` a float, and `1e` the integer `1` followed by the name `e`. The patterns here
+//! are those rules, written with `nom`; the conversions follow the C functions libconfig calls
+//! (`atof`, `strtoll`, `strtoul`), with errors instead of silent wrap-around beyond 64 bits.
+
+use super::token::TokenKind;
+use nom::bytes::complete::take_while1;
+use nom::character::complete::{char, digit0, digit1, one_of};
+use nom::combinator::{opt, recognize};
+use nom::{IResult, Parser};
+
+/// The literal kinds, in libconfig's rule order (which breaks ties between equal lengths).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pattern {
+    Float,
+    Integer,
+    Integer64,
+    Radix { radix: u32, long: bool },
+}
+
+/// Why a number could not be converted.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum NumberError {
+    /// The literal needs more than 64 bits.
+    TooLarge,
+}
+
+type Res<'a> = IResult<&'a str, &'a str>;
+
+fn sign(i: &str) -> Res<'_> {
+    recognize(opt(one_of("+-"))).parse(i)
+}
+
+fn exponent(i: &str) -> Res<'_> {
+    recognize((one_of("eE"), opt(one_of("+-")), digit1)).parse(i)
+}
+
+/// `[-+]?[0-9]*\.[0-9]*([eE][-+]?[0-9]+)?` or `[-+]?[0-9]+(\.[0-9]*)?[eE][-+]?[0-9]+`.
+fn float(i: &str) -> Res<'_> {
+    let with_point = recognize((sign, digit0, char('.'), digit0, opt(exponent))).parse(i);
+    let with_exponent = recognize((sign, digit1, opt((char('.'), digit0)), exponent)).parse(i);
+    match (with_point, with_exponent) {
+        (Ok(a), Ok(b)) => Ok(if a.1.len() >= b.1.len() { a } else { b }),
+        (Ok(a), Err(_)) => Ok(a),
+        (Err(_), b) => b,
+    }
+}
+
+/// `[-+]?[0-9]+`.
+fn integer(i: &str) -> Res<'_> {
+    recognize((sign, digit1)).parse(i)
+}
+
+/// `[-+]?[0-9]+L(L)?`.
+fn integer64(i: &str) -> Res<'_> {
+    recognize((sign, digit1, char('L'), opt(char('L')))).parse(i)
+}
+
+/// `0` + one of `prefixes` + digits of `radix`, optionally followed by `L` or `LL` when `long`.
+fn radix<'a>(i: &'a str, prefixes: &'static str, radix: u32, long: bool) -> Res<'a> {
+    let digits = take_while1(move |c: char| c.is_digit(radix));
+    if long {
+        recognize((
+            char('0'),
+            one_of(prefixes),
+            digits,
+            char('L'),
+            opt(char('L')),
+        ))
+        .parse(i)
+    } else {
+        recognize((char('0'), one_of(prefixes), digits)).parse(i)
+    }
+}
+
+/// The longest numeric literal at the start of `i`: its length and value; `None` when no
+/// number pattern matches there.
+pub(crate) fn lex_number(i: &str) -> Option<(usize, Result<TokenKind, NumberError>)> {
+    let radixes = [("xX", 16), ("bB", 2), ("oOqQ", 8)];
+    let mut best: Option<(usize, Pattern)> = None;
+    let mut consider = |result: Res<'_>, pattern: Pattern| {
+        if let Ok((_, matched)) = result {
+            // Strictly longer wins; on a tie the earlier rule stays, as in flex.
+            if best.is_none_or(|(len, _)| matched.len() > len) {
+                best = Some((matched.len(), pattern));
+            }
+        }
+    };
+    consider(float(i), Pattern::Float);
+    consider(integer(i), Pattern::Integer);
+    consider(integer64(i), Pattern::Integer64);
+    for (prefixes, r) in radixes {
+        for long in [false, true] {
+            consider(
+                radix(i, prefixes, r, long),
+                Pattern::Radix { radix: r, long },
+            );
+        }
+    }
+    let (len, pattern) = best?;
+    let text = &i[..len];
+    Some((len, convert(text, pattern)))
+}
+
+fn convert(text: &str, pattern: Pattern) -> Result<TokenKind, NumberError> {
+    match pattern {
+        Pattern::Float => Ok(TokenKind::Float(float_value(text))),
+        Pattern::Integer => {
+            let value: i64 = text.parse().map_err(|_| NumberError::TooLarge)?;
+            Ok(match i32::try_from(value) {
+                Ok(small) => TokenKind::Int(small),
+                Err(_) => TokenKind::Int64(value),
+            })
+        }
+        Pattern::Integer64 => {
+            let digits = text.trim_end_matches('L');
+            let value: i64 = digits.parse().map_err(|_| NumberError::TooLarge)?;
+            Ok(TokenKind::Int64(value))
+        }
+        Pattern::Radix { radix, long } => {
+            let digits = text[2..].trim_end_matches('L');
+            let value = u64::from_str_radix(digits, radix).map_err(|_| NumberError::TooLarge)?;
+            // libconfig stores these bit patterns: up to 32 bits they are an int (so 0xFFFFFFFF
+            // is -1), beyond that, or with `L`, an int64 (so 0xFFFFFFFFFFFFFFFF is -1 too).
+            Ok(match u32::try_from(value) {
+                Ok(bits) if !long => TokenKind::Int(bits as i32),
+                _ => TokenKind::Int64(value as i64),
+            })
+        }
+    }
+}
+
+/// The value C's `atof` gives a text matched by `float`: with no digit before or after the
+/// point (`.`, `-.`, `.e5`) nothing converts and the result is 0.0.
+fn float_value(text: &str) -> f64 {
+    let (negative, unsigned) = match text.as_bytes()[0] {
+        b'-' => (true, &text[1..]),
+        b'+' => (false, &text[1..]),
+        _ => (false, text),
+    };
+    let (mantissa, exponent) = match unsigned.find(['e', 'E']) {
+        Some(at) => (&unsigned[..at], &unsigned[at + 1..]),
+        None => (unsigned, ""),
+    };
+    let (whole, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    if whole.is_empty() && fraction.is_empty() {
+        return 0.0;
+    }
+    // Rebuilt in a form Rust's parser always accepts; it rounds correctly, as glibc's does.
+    let normal = format!(
+        "{}{}.{}e{}",
+        if negative { "-" } else { "" },
+        if whole.is_empty() { "0" } else { whole },
+        if fraction.is_empty() { "0" } else { fraction },
+        if exponent.is_empty() { "0" } else { exponent }
+    );
+    normal
+        .parse()
+        .unwrap_or_else(|err| unreachable!("`{normal}` is a well-formed float: {err}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lex(i: &str) -> (usize, TokenKind) {
+        let (len, value) = lex_number(i).expect("a number");
+        (len, value.expect("in range"))
+    }
+
+    #[test]
+    fn longest_match_decides_the_kind() {
+        assert_eq!(lex("0x1F;"), (4, TokenKind::Int(31)));
+        assert_eq!(lex("1e5,"), (3, TokenKind::Float(1e5)));
+        assert_eq!(lex("1e;"), (1, TokenKind::Int(1)));
+        assert_eq!(lex("1.5L"), (3, TokenKind::Float(1.5)));
+        assert_eq!(lex("5LL"), (3, TokenKind::Int64(5)));
+        assert_eq!(lex("0b101"), (5, TokenKind::Int(5)));
+        assert_eq!(lex("0q17"), (4, TokenKind::Int(15)));
+        assert_eq!(lex("-0x10"), (2, TokenKind::Int(0)));
+    }
+
+    #[test]
+    fn odd_floats_read_as_atof_does() {
+        assert_eq!(lex("."), (1, TokenKind::Float(0.0)));
+        assert_eq!(lex("-."), (2, TokenKind::Float(0.0)));
+        assert_eq!(lex(".e5"), (3, TokenKind::Float(0.0)));
+        assert_eq!(lex("1."), (2, TokenKind::Float(1.0)));
+        assert_eq!(lex("-.5e-1"), (6, TokenKind::Float(-0.05)));
+    }
+
+    #[test]
+    fn integers_promote_and_overflow() {
+        assert_eq!(lex("2147483647"), (10, TokenKind::Int(i32::MAX)));
+        assert_eq!(lex("2147483648"), (10, TokenKind::Int64(1 << 31)));
+        assert_eq!(lex("0xFFFFFFFF"), (10, TokenKind::Int(-1)));
+        assert_eq!(lex("0x100000000"), (11, TokenKind::Int64(1 << 32)));
+        assert_eq!(
+            lex_number("9223372036854775808").map(|(_, v)| v),
+            Some(Err(NumberError::TooLarge))
+        );
+    }
+}

@@ -1,0 +1,96 @@
+//! `Resolver`: how `@include "file"` finds the text of a file, and `FsResolver`, which reads the
+//! filesystem, and `MemoryResolver`, which serves a fixed set of texts (tests, fuzzing, the web).
+//!
+//! The parser never touches the filesystem itself; it only asks a resolver.
+
+use std::collections::HashMap;
+use std::path::{Component, Path, PathBuf};
+
+/// Finds included files.
+pub trait Resolver {
+    /// The display name and text of the file `path` named by an `@include` in the file
+    /// `including_file` (a display name this resolver returned earlier, or the name given to
+    /// `parse`); `None` for the top-level file. `Err` holds the reason, e.g. the OS error.
+    /// Two loads that name the same file must return the same display name: include cycles are
+    /// detected by it.
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String>;
+}
+
+/// Reads files from disk. A relative path is taken relative to the directory of the file that
+/// includes it (libconfig itself uses the working directory; this is a deliberate difference).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FsResolver;
+
+impl FsResolver {
+    /// The path an include of `path` from `including_file` names, with `.` components removed
+    /// so that one file keeps one name.
+    pub fn resolve_path(path: &str, including_file: Option<&str>) -> PathBuf {
+        let path = Path::new(path);
+        let joined = match including_file {
+            Some(parent) if path.is_relative() => Path::new(parent)
+                .parent()
+                .map(|dir| dir.join(path))
+                .unwrap_or_else(|| path.to_path_buf()),
+            _ => path.to_path_buf(),
+        };
+        let mut clean = PathBuf::new();
+        for component in joined.components() {
+            if component != Component::CurDir {
+                clean.push(component);
+            }
+        }
+        if clean.as_os_str().is_empty() {
+            clean.push(".");
+        }
+        clean
+    }
+}
+
+impl Resolver for FsResolver {
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String> {
+        let resolved = Self::resolve_path(path, including_file);
+        let name = resolved.to_string_lossy().into_owned();
+        match std::fs::read(&resolved) {
+            Ok(bytes) => match String::from_utf8(bytes) {
+                Ok(text) => Ok((name, text)),
+                Err(err) => Err(format!(
+                    "`{name}` is not valid UTF-8 (at byte {})",
+                    err.utf8_error().valid_up_to()
+                )),
+            },
+            Err(err) => Err(format!("cannot read `{name}`: {err}")),
+        }
+    }
+}
+
+/// Serves files from memory by name. Relative names are resolved as `FsResolver` does, so that
+/// tests of relative includes mean the same thing on disk and in memory.
+#[derive(Debug, Clone, Default)]
+pub struct MemoryResolver {
+    files: HashMap<String, String>,
+}
+
+impl MemoryResolver {
+    /// An empty set of files: every include fails.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds (or replaces) the file `name`.
+    pub fn with_file(mut self, name: impl Into<String>, text: impl Into<String>) -> Self {
+        self.files.insert(name.into(), text.into());
+        self
+    }
+}
+
+impl Resolver for MemoryResolver {
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String> {
+        let name = FsResolver::resolve_path(path, including_file)
+            .to_string_lossy()
+            .into_owned();
+        match self.files.get(&name) {
+            Some(text) => Ok((name, text.clone())),
+            None => Err(format!("cannot read `{name}`: no such file")),
+        }
+    }
+}
