@@ -118,6 +118,7 @@ impl Parser<'_> {
         let mut settings = Vec::new();
         let mut seen: HashMap<String, Span> = HashMap::new();
         loop {
+            let previous_end = self.last_end;
             let token = self.bump()?;
             match (&token.kind, open) {
                 (TokenKind::Eof, None) | (TokenKind::GroupEnd, Some(_)) => return Ok(settings),
@@ -134,9 +135,23 @@ impl Parser<'_> {
                     seen.insert(name.clone(), token.span);
                     let equals = self.bump()?;
                     if equals.kind != TokenKind::Equals {
-                        return Err(self
+                        let mut error = self
                             .unexpected(&equals, &format!("`=` or `:` after `{name}`"))
-                            .with_label("expected `=` or `:`"));
+                            .with_label("expected `=` or `:`");
+                        if !settings.is_empty() && token.span.start == previous_end {
+                            // `5l` or `-0x10` lex as a value followed by a name: say so.
+                            error = error.with_note(format!(
+                                "`{name}` is glued to the value before it, so it reads as the \
+                                 name of a new setting"
+                            ));
+                            if name.eq_ignore_ascii_case("l") || name.eq_ignore_ascii_case("ll") {
+                                error = error.with_note(
+                                    "a 64-bit integer is marked with an upper-case `L` or `LL`; \
+                                     floats take no suffix",
+                                );
+                            }
+                        }
+                        return Err(error);
                     }
                     let value = self.value(depth)?;
                     if matches!(self.peek()?.kind, TokenKind::Semicolon | TokenKind::Comma) {

@@ -87,8 +87,18 @@ impl Splicer<'_> {
                             let directive = directive.map_err(|end| {
                                 let span = self.copy(file, text, pos, end);
                                 self.out.directives.push(span);
-                                Diagnostic::error(span, "unterminated file name in `@include`")
-                                    .with_label("the closing `\"` is missing")
+                                // Point at the directive's own line, not everything after it.
+                                let line = line_end(bytes, pos) - pos;
+                                let first_line = Span::new(span.start, span.start + line as u32);
+                                Diagnostic::error(
+                                    first_line,
+                                    "unterminated file name in `@include`",
+                                )
+                                .with_label("the closing `\"` is missing")
+                                .with_note(
+                                    "libconfig would silently ignore the rest of the file; \
+                                         close the name with `\"`",
+                                )
                             })?;
                             let span = self.copy(file, text, pos, directive.end);
                             self.out.directives.push(span);

@@ -67,7 +67,7 @@ impl<'a> Lexer<'a> {
     }
 
     /// Skips whitespace, comments and `@include` directives.
-    fn skip_trivia(&mut self) {
+    fn skip_trivia(&mut self) -> Result<(), Diagnostic> {
         let bytes = self.text.as_bytes();
         loop {
             if let Some(directive) = self.directives.get(self.next_directive) {
@@ -83,18 +83,35 @@ impl<'a> Lexer<'a> {
             }
             match bytes.get(self.pos) {
                 Some(b' ' | b'\t' | b'\n' | b'\r' | b'\x0c') => self.pos += 1,
-                Some(b'#') => self.skip_line_comment(),
-                Some(b'/') if bytes.get(self.pos + 1) == Some(&b'/') => self.skip_line_comment(),
+                Some(b'#') => self.skip_line_comment()?,
+                Some(b'/') if bytes.get(self.pos + 1) == Some(&b'/') => self.skip_line_comment()?,
                 Some(b'/') if bytes.get(self.pos + 1) == Some(&b'*') => self.skip_block_comment(),
-                _ => return,
+                _ => return Ok(()),
             }
         }
     }
 
-    fn skip_line_comment(&mut self) {
+    /// Skips a `#` or `//` comment up to its newline. libconfig's rule for these is
+    /// `(#|\/\/).*$`, and flex's `$` needs a newline: a comment that ends its file without one
+    /// is not a comment to libconfig but a stray `#` or `/`, so it is an error here too.
+    fn skip_line_comment(&mut self) -> Result<(), Diagnostic> {
         let end = self.segment_end(self.pos);
         let line = &self.text.as_bytes()[self.pos..end];
-        self.pos += line.iter().position(|&b| b == b'\n').unwrap_or(line.len());
+        match line.iter().position(|&b| b == b'\n') {
+            Some(len) => {
+                self.pos += len;
+                Ok(())
+            }
+            None => Err(Diagnostic::error(
+                Self::span(self.pos, self.pos + 1),
+                "comment not ended by a newline",
+            )
+            .with_label("this comment ends its file without a newline")
+            .with_note(
+                "libconfig reads `#` and `//` comments only up to a newline: add one at the end \
+                 of the file",
+            )),
+        }
     }
 
     /// Skips `/* ... */`. The closing `*/` must lie within one segment, as a flex rule cannot
@@ -121,7 +138,7 @@ impl<'a> Lexer<'a> {
 
     /// The next token; `Eof` at the end, again and again.
     pub fn next_token(&mut self) -> Result<Token, Diagnostic> {
-        self.skip_trivia();
+        self.skip_trivia()?;
         let start = self.pos;
         let end = self.segment_end(start);
         let rest = &self.text[start..end];

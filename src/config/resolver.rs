@@ -22,8 +22,8 @@ pub trait Resolver {
 pub struct FsResolver;
 
 impl FsResolver {
-    /// The path an include of `path` from `including_file` names, with `.` components removed
-    /// so that one file keeps one name.
+    /// The path an include of `path` from `including_file` names, cleaned lexically (`.`
+    /// dropped, `dir/..` folded) so that one file keeps one name and include cycles show.
     pub fn resolve_path(path: &str, including_file: Option<&str>) -> PathBuf {
         let path = Path::new(path);
         let joined = match including_file {
@@ -35,8 +35,14 @@ impl FsResolver {
         };
         let mut clean = PathBuf::new();
         for component in joined.components() {
-            if component != Component::CurDir {
-                clean.push(component);
+            match component {
+                Component::CurDir => {}
+                Component::ParentDir
+                    if matches!(clean.components().next_back(), Some(Component::Normal(_))) =>
+                {
+                    clean.pop();
+                }
+                _ => clean.push(component),
             }
         }
         if clean.as_os_str().is_empty() {
