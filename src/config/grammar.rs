@@ -71,7 +71,7 @@ impl Closer {
     }
 }
 
-impl Parser<'_> {
+impl<'a> Parser<'a> {
     fn peek(&mut self) -> Result<&Token, Diagnostic> {
         if self.peeked.is_none() {
             self.peeked = Some(self.lexer.next_token()?);
@@ -116,15 +116,16 @@ impl Parser<'_> {
     /// its closing `}` (or the end of the input at the top level).
     fn settings(&mut self, open: Option<Span>, depth: usize) -> Result<Vec<Setting>, Diagnostic> {
         let mut settings = Vec::new();
-        let mut seen: HashMap<String, Span> = HashMap::new();
+        let mut seen: HashMap<&str, Span> = HashMap::new();
         loop {
             let previous_end = self.last_end;
             let token = self.bump()?;
             match (&token.kind, open) {
                 (TokenKind::Eof, None) | (TokenKind::GroupEnd, Some(_)) => return Ok(settings),
                 (TokenKind::Name, _) => {
-                    let name = self.lexer.slice(token.span).to_owned();
-                    if let Some(&first) = seen.get(&name) {
+                    let word = self.lexer.slice(token.span);
+                    let name = word.to_owned();
+                    if let Some(&first) = seen.get(word) {
                         return Err(Diagnostic::error(
                             token.span,
                             format!("duplicate setting name `{name}`"),
@@ -132,7 +133,7 @@ impl Parser<'_> {
                         .with_label("set a second time here")
                         .with_note(format!("`{name}` was first set at {}", self.at(first))));
                     }
-                    seen.insert(name.clone(), token.span);
+                    seen.insert(word, token.span);
                     let equals = self.bump()?;
                     if equals.kind != TokenKind::Equals {
                         let mut error = self
@@ -278,7 +279,8 @@ impl Parser<'_> {
         // After `[` or `,` a value may come; right after a value only `,` or the closer.
         let mut after_value = false;
         loop {
-            let token = self.peek()?.clone();
+            let bare_words = self.opts.bare_words;
+            let token = self.peek()?;
             if token.kind == close {
                 self.bump()?;
                 return Ok(elements);
@@ -288,9 +290,10 @@ impl Parser<'_> {
                 after_value = false;
                 continue;
             }
-            let starts_value = token.kind.starts_value()
-                || (token.kind == TokenKind::Name && self.opts.bare_words);
+            let starts_value =
+                token.kind.starts_value() || (token.kind == TokenKind::Name && bare_words);
             if after_value || !starts_value {
+                let token = token.clone();
                 let expected = if after_value {
                     format!("`,` or {}", closer.text())
                 } else {

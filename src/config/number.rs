@@ -133,32 +133,16 @@ fn convert(text: &str, pattern: Pattern) -> Result<TokenKind, NumberError> {
 }
 
 /// The value C's `atof` gives a text matched by `float`: with no digit before or after the
-/// point (`.`, `-.`, `.e5`) nothing converts and the result is 0.0.
+/// point (`.`, `-.`, `.e5`) nothing converts and the result is 0.0. Otherwise Rust's parser
+/// accepts every form the pattern matches (`1.`, `.5`, `1.e5`, a leading `+`) and rounds
+/// correctly, as glibc's does.
 fn float_value(text: &str) -> f64 {
-    let (negative, unsigned) = match text.as_bytes()[0] {
-        b'-' => (true, &text[1..]),
-        b'+' => (false, &text[1..]),
-        _ => (false, text),
-    };
-    let (mantissa, exponent) = match unsigned.find(['e', 'E']) {
-        Some(at) => (&unsigned[..at], &unsigned[at + 1..]),
-        None => (unsigned, ""),
-    };
-    let (whole, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    if whole.is_empty() && fraction.is_empty() {
+    let mantissa = text.split(['e', 'E']).next().unwrap_or(text);
+    if !mantissa.bytes().any(|b| b.is_ascii_digit()) {
         return 0.0;
     }
-    // Rebuilt in a form Rust's parser always accepts; it rounds correctly, as glibc's does.
-    let normal = format!(
-        "{}{}.{}e{}",
-        if negative { "-" } else { "" },
-        if whole.is_empty() { "0" } else { whole },
-        if fraction.is_empty() { "0" } else { fraction },
-        if exponent.is_empty() { "0" } else { exponent }
-    );
-    normal
-        .parse()
-        .unwrap_or_else(|err| unreachable!("`{normal}` is a well-formed float: {err}"))
+    text.parse()
+        .unwrap_or_else(|err| unreachable!("`{text}` is a well-formed float: {err}"))
 }
 
 #[cfg(test)]
