@@ -437,3 +437,21 @@ fn differential_against_libconfig() {
     assert!(compared > 50, "only {compared} files compared");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn comment_openers_do_not_run_across_an_include_seam() {
+    // The included file ends in `/`, the including line goes on with `* c = 2; */`: libconfig
+    // sees a stray `/` (its rules never match across two files), not a comment.
+    let err = parse_in_memory(
+        "@include \"slash.cfg\"* c = 2; */\n",
+        &[("slash.cfg", "a = 1; /")],
+        false,
+    )
+    .expect_err("a stray slash");
+    assert_eq!(err.diagnostic.message, "unexpected character `/`");
+    let loc = err.sources.location(err.diagnostic.span.expect("a span"));
+    assert_eq!(
+        (loc.file.as_str(), loc.line, loc.column),
+        ("slash.cfg", 1, 8)
+    );
+}

@@ -84,8 +84,14 @@ impl<'a> Lexer<'a> {
             match bytes.get(self.pos) {
                 Some(b' ' | b'\t' | b'\n' | b'\r' | b'\x0c') => self.pos += 1,
                 Some(b'#') => self.skip_line_comment()?,
-                Some(b'/') if bytes.get(self.pos + 1) == Some(&b'/') => self.skip_line_comment()?,
-                Some(b'/') if bytes.get(self.pos + 1) == Some(&b'*') => self.skip_block_comment(),
+                // `//` and `/*` open comments only when both characters lie in one segment.
+                Some(b'/') if self.segment_end(self.pos) > self.pos + 1 => {
+                    match bytes[self.pos + 1] {
+                        b'/' => self.skip_line_comment()?,
+                        b'*' => self.skip_block_comment(),
+                        _ => return Ok(()),
+                    }
+                }
                 _ => return Ok(()),
             }
         }
