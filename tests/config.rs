@@ -455,3 +455,18 @@ fn comment_openers_do_not_run_across_an_include_seam() {
         ("slash.cfg", 1, 8)
     );
 }
+
+#[test]
+fn duplicates_are_found_in_large_groups_too() {
+    // Groups past 16 settings check names through a hash map instead of a scan.
+    for count in [3, 16, 17, 40] {
+        let mut text: String = (0..count).map(|i| format!("s{i} = {i};\n")).collect();
+        text.push_str("s2 = 0;\n");
+        let err = parse_in_memory(&text, &[], false).expect_err("a duplicate");
+        assert_eq!(
+            err.diagnostic.message, "duplicate setting name `s2`",
+            "{count} settings"
+        );
+        assert_eq!(err.diagnostic.notes, ["`s2` was first set at main.cfg:3:1"]);
+    }
+}

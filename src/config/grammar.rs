@@ -21,6 +21,9 @@ use super::value::{Setting, Value, ValueKind};
 use super::ParseOptions;
 use std::collections::HashMap;
 
+/// Up to this many settings, a group checks for duplicate names by scanning.
+const SCAN_LIMIT: usize = 16;
+
 /// How deep groups, arrays and lists may nest inside the top level.
 pub const MAX_DEPTH: usize = 256;
 
@@ -115,7 +118,9 @@ impl<'a> Parser<'a> {
     /// The settings of a group opened at `open` (`None` for the top level), up to and including
     /// its closing `}` (or the end of the input at the top level).
     fn settings(&mut self, open: Option<Span>, depth: usize) -> Result<Vec<Setting>, Diagnostic> {
-        let mut settings = Vec::new();
+        let mut settings: Vec<Setting> = Vec::new();
+        // Names seen so far, hashed only once a group grows large: most groups hold a handful
+        // of settings, where a scan is cheaper than hashing.
         let mut seen: HashMap<&str, Span> = HashMap::new();
         loop {
             let previous_end = self.last_end;
@@ -125,7 +130,22 @@ impl<'a> Parser<'a> {
                 (TokenKind::Name, _) => {
                     let word = self.lexer.slice(token.span);
                     let name = word.to_owned();
-                    if let Some(&first) = seen.get(word) {
+                    if settings.len() == SCAN_LIMIT {
+                        seen.extend(
+                            settings
+                                .iter()
+                                .map(|s| (self.lexer.slice(s.name_span), s.name_span)),
+                        );
+                    }
+                    let first = if settings.len() < SCAN_LIMIT {
+                        settings
+                            .iter()
+                            .find(|s| s.name == word)
+                            .map(|s| s.name_span)
+                    } else {
+                        seen.get(word).copied()
+                    };
+                    if let Some(first) = first {
                         return Err(Diagnostic::error(
                             token.span,
                             format!("duplicate setting name `{name}`"),
@@ -133,7 +153,9 @@ impl<'a> Parser<'a> {
                         .with_label("set a second time here")
                         .with_note(format!("`{name}` was first set at {}", self.at(first))));
                     }
-                    seen.insert(word, token.span);
+                    if settings.len() >= SCAN_LIMIT {
+                        seen.insert(word, token.span);
+                    }
                     let equals = self.bump()?;
                     if equals.kind != TokenKind::Equals {
                         let mut error = self
