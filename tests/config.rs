@@ -470,3 +470,16 @@ fn duplicates_are_found_in_large_groups_too() {
         assert_eq!(err.diagnostic.notes, ["`s2` was first set at main.cfg:3:1"]);
     }
 }
+
+#[test]
+fn a_huge_single_line_parses_and_converts_in_linear_time() {
+    // 200 000 elements on one line: anything that counted columns per element would take
+    // quadratic time here and never finish.
+    let count = 200_000;
+    let text = format!("a = ({});\n", vec!["1"; count].join(","));
+    let doc = parse_in_memory(&text, &[], false).expect("parses");
+    let json = config::to_json(&doc);
+    let elements = json["children"][0]["children"].as_array().expect("a list");
+    assert_eq!(elements.len(), count);
+    assert_eq!(elements[count - 1]["line"], 1);
+}

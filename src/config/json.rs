@@ -20,7 +20,7 @@ pub fn to_json(doc: &Document) -> Json {
 fn setting(s: &Setting, sources: &Sources) -> Json {
     node(
         Json::String(s.name.clone()),
-        sources.location(s.name_span).line,
+        sources.line(s.name_span),
         &s.value,
         sources,
     )
@@ -31,7 +31,7 @@ fn node(name: Json, line: u32, value: &Value, sources: &Sources) -> Json {
     object.insert("name".into(), name);
     object.insert("type".into(), value.type_name().into());
     object.insert("line".into(), line.into());
-    let element = |v: &Value| node(Json::Null, sources.location(v.span).line, v, sources);
+    let element = |v: &Value| node(Json::Null, sources.line(v.span), v, sources);
     let (key, content) = match &value.kind {
         ValueKind::Group(settings) => (
             "children",

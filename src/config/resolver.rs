@@ -100,3 +100,38 @@ impl Resolver for MemoryResolver {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_paths_resolve_against_the_including_file() {
+        let resolve = |p, from| {
+            FsResolver::resolve_path(p, from)
+                .to_string_lossy()
+                .into_owned()
+        };
+        assert_eq!(resolve("b.cfg", Some("dir/a.cfg")), "dir/b.cfg");
+        assert_eq!(resolve("./b.cfg", Some("dir/./a.cfg")), "dir/b.cfg");
+        assert_eq!(resolve("../x/b.cfg", Some("dir/a.cfg")), "x/b.cfg");
+        assert_eq!(resolve("b.cfg", Some("a.cfg")), "b.cfg");
+        assert_eq!(resolve("/abs/b.cfg", Some("dir/a.cfg")), "/abs/b.cfg");
+        assert_eq!(resolve("b.cfg", None), "b.cfg");
+        // A `..` that climbs out of a relative path stays, as nothing is known above it.
+        assert_eq!(resolve("../b.cfg", Some("a.cfg")), "../b.cfg");
+    }
+
+    #[test]
+    fn memory_resolver_serves_only_its_files() {
+        let r = MemoryResolver::new().with_file("dir/b.cfg", "x = 1;\n");
+        assert_eq!(
+            r.load("b.cfg", Some("dir/a.cfg")),
+            Ok(("dir/b.cfg".to_owned(), "x = 1;\n".to_owned()))
+        );
+        assert_eq!(
+            r.load("c.cfg", Some("dir/a.cfg")),
+            Err("cannot read `dir/c.cfg`: no such file".to_owned())
+        );
+    }
+}

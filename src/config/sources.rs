@@ -106,6 +106,16 @@ impl Sources {
         Some((seg.file, file_start..file_end))
     }
 
+    /// The 1-based line where `span` starts, in its file. Unlike `location`, this never
+    /// counts characters, so it stays cheap on very long lines.
+    pub fn line(&self, span: Span) -> u32 {
+        let Some((file, range)) = self.resolve(span) else {
+            return 1;
+        };
+        let source = &self.files[file as usize];
+        source.line_starts.partition_point(|&s| s <= range.start) as u32
+    }
+
     /// The file, line and column where `span` starts.
     pub fn location(&self, span: Span) -> Location {
         let Some((file, range)) = self.resolve(span) else {
