@@ -1,12 +1,176 @@
-//! `raytracer check`.
+//! `raytracer check SCENE`: loads a scene file, prints its warnings (stderr) and a summary
+//! (stdout), and exits 0 when it is valid, 1 with its errors (stderr) when not.
+//!
+//! It only reports on the typed scene; it knows nothing of rendering.
 
+use crate::scene::{self, Axis, Material, Scene, Shape};
+use glam::Vec3;
+use std::fmt::Write as _;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `raytracer check`.
 #[derive(Debug, clap::Args)]
-pub struct CheckArgs {}
+pub struct CheckArgs {
+    /// The scene file to load and validate.
+    pub scene: PathBuf,
+}
 
 /// Runs `raytracer check`.
-pub fn run(_args: &CheckArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("check: not implemented yet")
+pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
+    match scene::load_file(&args.scene) {
+        Ok(loaded) => {
+            eprint!("{}", loaded.rendered_warnings());
+            print!(
+                "{}",
+                summary(&args.scene.display().to_string(), &loaded.scene)
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(err) => {
+            eprint!("{err}");
+            let errors = err
+                .diagnostics
+                .iter()
+                .filter(|d| d.severity == crate::config::Severity::Error)
+                .count();
+            eprintln!(
+                "{}: invalid scene ({errors} error{})",
+                args.scene.display(),
+                if errors == 1 { "" } else { "s" }
+            );
+            Ok(ExitCode::from(1))
+        }
+    }
+}
+
+/// The primitive kinds in the order the summary lists them, with their list names.
+const SHAPE_KINDS: [&str; 11] = [
+    "spheres",
+    "planes",
+    "cylinders",
+    "cones",
+    "cubes",
+    "limitedCylinders",
+    "limitedCones",
+    "XYrectangles",
+    "XZrectangles",
+    "YZrectangles",
+    "triangles",
+];
+
+/// The list name a shape is written under.
+fn shape_kind(shape: &Shape) -> &'static str {
+    match shape {
+        Shape::Sphere { .. } => "spheres",
+        Shape::Plane { .. } => "planes",
+        Shape::Cylinder { .. } => "cylinders",
+        Shape::Cone { .. } => "cones",
+        Shape::Cuboid { .. } => "cubes",
+        Shape::LimitedCylinder { .. } => "limitedCylinders",
+        Shape::LimitedCone { .. } => "limitedCones",
+        Shape::Rect {
+            normal: Axis::Z, ..
+        } => "XYrectangles",
+        Shape::Rect {
+            normal: Axis::Y, ..
+        } => "XZrectangles",
+        Shape::Rect {
+            normal: Axis::X, ..
+        } => "YZrectangles",
+        Shape::Triangle { .. } => "triangles",
+    }
+}
+
+/// The material kinds in the order the summary lists them.
+const MATERIAL_KINDS: [&str; 4] = ["Lambertian", "Metal", "Dielectric", "diffuseLight"];
+
+fn material_kind(material: &Material) -> &'static str {
+    match material {
+        Material::Lambertian { .. } => "Lambertian",
+        Material::Metal { .. } => "Metal",
+        Material::Dielectric { .. } => "Dielectric",
+        Material::DiffuseLight { .. } => "diffuseLight",
+    }
+}
+
+/// `(x, y, z)` with the shortest exact decimals.
+fn vec(v: Vec3) -> String {
+    format!("({}, {}, {})", v.x, v.y, v.z)
+}
+
+/// The summary printed for a valid scene: camera, counts per primitive kind, materials by
+/// kind, lights by kind. Kinds with no entries are left out.
+pub fn summary(name: &str, scene: &Scene) -> String {
+    let c = &scene.camera;
+    let mut out = String::new();
+    // Writing to a String cannot fail, so the results of `writeln!` are discarded.
+    let _ = writeln!(out, "scene: {name}");
+    let _ = writeln!(
+        out,
+        "camera: {}x{}, {} samples per pixel, max depth {}, field of view {}°, aspect ratio {}, \
+         aperture {}, focus distance {}, seed {}",
+        c.width,
+        c.height,
+        c.samples,
+        c.max_depth,
+        c.vfov_degrees,
+        c.aspect_ratio,
+        c.aperture,
+        c.focus_distance,
+        c.seed
+    );
+    let _ = writeln!(
+        out,
+        "  look_from {}, look_at {}, up {}",
+        vec(c.look_from),
+        vec(c.look_at),
+        vec(c.up)
+    );
+    let _ = writeln!(out, "primitives: {}", scene.objects.len());
+    for kind in SHAPE_KINDS {
+        let n = scene
+            .objects
+            .iter()
+            .filter(|o| shape_kind(&o.shape) == kind)
+            .count();
+        if n > 0 {
+            let _ = writeln!(out, "  {kind}: {n}");
+        }
+    }
+    let _ = writeln!(out, "materials: {}", scene.materials.len());
+    for kind in MATERIAL_KINDS {
+        let n = scene
+            .materials
+            .iter()
+            .filter(|m| material_kind(m) == kind)
+            .count();
+        if n > 0 {
+            let _ = writeln!(out, "  {kind}: {n}");
+        }
+    }
+    let l = &scene.lights;
+    let _ = writeln!(
+        out,
+        "lights: ambient {}, diffuse {}",
+        vec(l.ambient),
+        l.diffuse
+    );
+    let emitting = l
+        .points
+        .iter()
+        .filter(|p| p.intensity.max_element() > 0.0)
+        .count();
+    let _ = writeln!(out, "  point: {} ({emitting} emitting)", l.points.len());
+    let emitting = l
+        .directionals
+        .iter()
+        .filter(|p| p.irradiance.max_element() > 0.0)
+        .count();
+    let _ = writeln!(
+        out,
+        "  directional: {} ({emitting} emitting)",
+        l.directionals.len()
+    );
+    out
 }

@@ -6,6 +6,7 @@
 
 mod camera;
 mod light;
+mod load;
 mod material;
 mod shape;
 mod texture;
@@ -13,6 +14,7 @@ mod transform;
 
 pub use camera::Camera;
 pub use light::{DirectionalLight, Lights, PointLight};
+pub use load::{load, load_file, load_str, LoadedScene, SceneError, MAX_RESOLUTION, SCENE_PARSE};
 pub use material::{Material, MaterialId};
 pub use shape::{Axis, Object, Shape};
 pub use texture::Texture;

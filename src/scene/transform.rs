@@ -34,8 +34,9 @@ impl Transform {
 
     /// Composes operations applied in order: the first written is applied first.
     pub fn compose(ops: &[Transform]) -> (Affine3A, bool) {
-        ops.iter().fold((Affine3A::IDENTITY, false), |(m, flip), op| {
-            (op.matrix() * m, flip ^ matches!(op, Transform::FlipFace))
-        })
+        ops.iter()
+            .fold((Affine3A::IDENTITY, false), |(m, flip), op| {
+                (op.matrix() * m, flip ^ matches!(op, Transform::FlipFace))
+            })
     }
 }

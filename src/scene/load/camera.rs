@@ -1,0 +1,162 @@
+//! The `camera` section: resolution, samples, the view, the lens, and the render extensions
+//! `maxDepth` and `seed`, with the defaults of the format.
+
+use super::diags::Diags;
+use super::group::Group;
+use super::values::{self, Bound};
+use crate::config::{Value, ValueKind};
+use crate::scene::Camera;
+
+/// The largest accepted image side, in pixels: beyond it a render could not be held in memory
+/// nor in a GPU buffer, and the number is far more likely a typing mistake.
+pub const MAX_RESOLUTION: u32 = 16384;
+
+/// The relative difference between `aspectRatio` and `width / height` above which they are
+/// said to disagree (pixels then are not square).
+const ASPECT_TOLERANCE: f32 = 1e-3;
+
+/// Reads the `camera` section.
+pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
+    let errors_before = d.error_count();
+    let mut g = Group::of(v, "`camera`", d)?;
+
+    let (width, height) = g.opt("resolution", d, resolution).unwrap_or((1920, 1080));
+    let samples = g
+        .opt("samples", d, |v, d| {
+            values::int_in(v, d, "samples", 1, u32::MAX)
+        })
+        .unwrap_or(10);
+    let look_from = g.req("look_from", d, |v, d| {
+        values::vec3(v, d, "`look_from`", None)
+    });
+    let look_at = g.req("look_at", d, |v, d| values::vec3(v, d, "`look_at`", None));
+    let up_value = g.require("up", d);
+    let up = up_value.and_then(|v| values::vec3(v, d, "`up`", None));
+    let vfov_degrees = g
+        .opt("fieldOfView", d, |v, d| {
+            values::bounded(v, d, "fieldOfView", Bound::Open(0.0, 180.0))
+        })
+        .unwrap_or(72.0);
+    let aspect_value = g.get("aspectRatio");
+    let aspect_ratio = aspect_value.and_then(|v| aspect(v, d));
+    let aperture = g
+        .opt("aperture", d, |v, d| {
+            values::bounded(v, d, "aperture", Bound::NonNegative)
+        })
+        .unwrap_or(0.0);
+    let focus_distance = g
+        .opt("diskToFocus", d, |v, d| {
+            values::bounded(v, d, "diskToFocus", Bound::Positive)
+        })
+        .unwrap_or(10.0);
+    let max_depth = g
+        .opt("maxDepth", d, |v, d| {
+            values::int_in(v, d, "maxDepth", 1, u32::MAX)
+        })
+        .unwrap_or(50);
+    let seed = g
+        .opt("seed", d, |v, d| values::int_in(v, d, "seed", 0, u32::MAX))
+        .unwrap_or(0);
+    g.finish(d);
+
+    // When `aspectRatio` is absent the viewport takes the image's shape, so pixels are square;
+    // with the default resolution that is the format's stated default of 16/9.
+    let image_aspect = width as f32 / height as f32;
+    if let (Some(ratio), Some(value)) = (aspect_ratio, aspect_value) {
+        if ((ratio - image_aspect) / image_aspect).abs() > ASPECT_TOLERANCE {
+            d.warn(
+                value.span,
+                format!(
+                    "aspectRatio {ratio} disagrees with the resolution {width}x{height} \
+                     ({image_aspect})"
+                ),
+                "not width / height of the resolution",
+                "the image will be stretched: its pixels will not be square",
+            );
+        }
+    }
+
+    let (look_from, look_at, up) = (look_from?, look_at?, up?);
+    let view = look_at - look_from;
+    if !view.is_finite() || !up.length_squared().is_finite() {
+        d.error(
+            v.span,
+            "the camera's vectors are too large to work with in 32-bit floats",
+            "out of range",
+        );
+    } else if view.length_squared() == 0.0 {
+        d.error(
+            v.span,
+            "the camera looks at its own position: `look_from` equals `look_at`",
+            "no viewing direction",
+        );
+    } else if let Some(up_value) = up_value {
+        // Parallel within rounding: the cross product is tiny against the lengths it comes from.
+        // It is computed in f64 so that large but finite vectors cannot overflow.
+        let (up64, view64) = (up.as_dvec3(), view.as_dvec3());
+        let cross = up64.cross(view64).length_squared();
+        if cross <= 1e-12 * up64.length_squared() * view64.length_squared() {
+            d.error(
+                up_value.span,
+                "`up` is zero or parallel to the viewing direction",
+                "cannot orient the image",
+            );
+        }
+    }
+    if d.error_count() > errors_before {
+        return None;
+    }
+    Some(Camera {
+        width,
+        height,
+        samples,
+        look_from,
+        look_at,
+        up,
+        vfov_degrees,
+        aspect_ratio: aspect_ratio.unwrap_or(image_aspect),
+        aperture,
+        focus_distance,
+        max_depth,
+        seed,
+    })
+}
+
+/// `resolution = { width; height; }`, both integers in [1, MAX_RESOLUTION].
+fn resolution(v: &Value, d: &mut Diags) -> Option<(u32, u32)> {
+    let mut g = Group::of(v, "`resolution`", d)?;
+    let width = g.req("width", d, |v, d| {
+        values::int_in(v, d, "width", 1, MAX_RESOLUTION)
+    });
+    let height = g.req("height", d, |v, d| {
+        values::int_in(v, d, "height", 1, MAX_RESOLUTION)
+    });
+    g.finish(d);
+    Some((width?, height?))
+}
+
+/// `aspectRatio = { width; height; }` (numbers > 0), or a single number > 0.
+fn aspect(v: &Value, d: &mut Diags) -> Option<f32> {
+    if !matches!(v.kind, ValueKind::Group(_)) {
+        return values::bounded(v, d, "aspectRatio", Bound::Positive);
+    }
+    let mut g = Group::of(v, "`aspectRatio`", d)?;
+    let width = g.req("width", d, |v, d| {
+        values::bounded(v, d, "width", Bound::Positive)
+    });
+    let height = g.req("height", d, |v, d| {
+        values::bounded(v, d, "height", Bound::Positive)
+    });
+    g.finish(d);
+    let ratio = width? / height?;
+    // Two finite positive numbers can still divide to infinity or zero in f32.
+    if !(ratio.is_finite() && ratio > 0.0) {
+        d.error(
+            v.span,
+            "`aspectRatio` is out of range",
+            "width / height is not finite",
+        );
+        return None;
+    }
+    Some(ratio)
+}

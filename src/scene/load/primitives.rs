@@ -1,0 +1,418 @@
+//! The `primitives` section: its lists (plural or singular names), and each entry's shape,
+//! material and transform, turned into objects in file order.
+
+use super::diags::Diags;
+use super::group::{self, Group};
+use super::material;
+use super::transform;
+use super::values::{self, Bound};
+use crate::config::{Diagnostic, Setting, Value, ValueKind};
+use crate::scene::{Axis, Material, MaterialId, Object, Shape, Texture, Transform};
+use glam::Vec3;
+use std::collections::HashMap;
+
+/// The kinds of primitive list, each with its plural and singular spelling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Kind {
+    Sphere,
+    Plane,
+    Cylinder,
+    Cone,
+    Cube,
+    LimitedCylinder,
+    LimitedCone,
+    Rect(Axis),
+    Triangle,
+}
+
+/// Every list name the section accepts: (plural, singular, kind).
+const LISTS: [(&str, &str, Kind); 11] = [
+    ("spheres", "sphere", Kind::Sphere),
+    ("planes", "plane", Kind::Plane),
+    ("cylinders", "cylinder", Kind::Cylinder),
+    ("cones", "cone", Kind::Cone),
+    ("cubes", "cube", Kind::Cube),
+    ("limitedCylinders", "limitedCylinder", Kind::LimitedCylinder),
+    ("limitedCones", "limitedCone", Kind::LimitedCone),
+    ("XYrectangles", "XYrectangle", Kind::Rect(Axis::Z)),
+    ("XZrectangles", "XZrectangle", Kind::Rect(Axis::Y)),
+    ("YZrectangles", "YZrectangle", Kind::Rect(Axis::X)),
+    ("triangles", "triangle", Kind::Triangle),
+];
+
+/// Every accepted list name, plural then singular, for suggestions.
+const LIST_NAMES: [&str; 22] = [
+    "spheres",
+    "planes",
+    "cylinders",
+    "cones",
+    "cubes",
+    "limitedCylinders",
+    "limitedCones",
+    "XYrectangles",
+    "XZrectangles",
+    "YZrectangles",
+    "triangles",
+    "sphere",
+    "plane",
+    "cylinder",
+    "cone",
+    "cube",
+    "limitedCylinder",
+    "limitedCone",
+    "XYrectangle",
+    "XZrectangle",
+    "YZrectangle",
+    "triangle",
+];
+
+/// The objects of the scene and the materials they index.
+#[derive(Default)]
+pub struct Primitives {
+    pub objects: Vec<Object>,
+    pub materials: Vec<Material>,
+    /// Identical materials share one slot: the key is the material's bit pattern.
+    index: HashMap<Vec<u32>, MaterialId>,
+}
+
+impl Primitives {
+    /// The id of `material`, adding it unless an identical one is already there.
+    fn intern(&mut self, material: Material) -> MaterialId {
+        let key = material_key(&material);
+        if let Some(&id) = self.index.get(&key) {
+            return id;
+        }
+        let id = MaterialId(self.materials.len() as u32);
+        self.materials.push(material);
+        self.index.insert(key, id);
+        id
+    }
+}
+
+/// Reads the `primitives` section.
+pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
+    let mut out = Primitives::default();
+    let ValueKind::Group(settings) = &v.kind else {
+        Group::of(v, "`primitives`", d);
+        return out;
+    };
+    let mut first_of: HashMap<Kind, &Setting> = HashMap::new();
+    for setting in settings {
+        let Some(&(plural, singular, kind)) = LISTS
+            .iter()
+            .find(|(p, s, _)| setting.name == *p || setting.name == *s)
+        else {
+            group::unknown_key(setting, "`primitives`", &LIST_NAMES, d);
+            continue;
+        };
+        if let Some(first) = first_of.get(&kind) {
+            d.push_error(
+                Diagnostic::error(
+                    setting.name_span,
+                    format!("`{plural}` is given twice (`{singular}` is the same list)"),
+                )
+                .with_label("a second list of the same kind".to_string())
+                .with_note(format!(
+                    "`{}` was first given at {}; put all entries in one list",
+                    first.name,
+                    d.place(first.name_span)
+                )),
+            );
+        } else {
+            first_of.insert(kind, setting);
+        }
+        for entry_value in entries(&setting.value, plural, d) {
+            if let Some(object) = entry(entry_value, kind, singular, d, &mut out) {
+                out.objects.push(object);
+            }
+        }
+    }
+    out
+}
+
+/// The entries of a list: a list of groups, a single group, or an empty array.
+fn entries<'a>(v: &'a Value, plural: &str, d: &mut Diags) -> Vec<&'a Value> {
+    match &v.kind {
+        ValueKind::List(items) => items.iter().collect(),
+        ValueKind::Group(_) => vec![v],
+        ValueKind::Array(items) if items.is_empty() => Vec::new(),
+        _ => {
+            d.push_error(
+                Diagnostic::error(
+                    v.span,
+                    format!(
+                        "`{plural}` must be a list ( {{ ... }}, ... ), found {}",
+                        values::a(v)
+                    ),
+                )
+                .with_label("expected a list of groups".to_string())
+                .with_note(
+                    "write each entry as a group in parentheses: ( { ... }, { ... } )".to_string(),
+                ),
+            );
+            Vec::new()
+        }
+    }
+}
+
+/// Reads one entry into an object; `None` when it has an error (recorded) or is skipped (a
+/// degenerate triangle, with a warning).
+fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives) -> Option<Object> {
+    let errors_before = d.error_count();
+    let mut g = Group::of(v, format!("`{what}`"), d)?;
+    let shape = shape(&mut g, kind, d);
+    let material = material::entry_material(&mut g, d);
+    let transform_value = g.get("transform");
+    let ops = g.opt("transform", d, transform::transform);
+    g.finish(d);
+    let (world_from_object, flip_face) = Transform::compose(ops.as_deref().unwrap_or(&[]));
+    if let Some(tv) = transform_value {
+        let det = world_from_object.matrix3.determinant();
+        if ops.is_some()
+            && !(det.is_finite() && det != 0.0 && world_from_object.translation.is_finite())
+        {
+            d.error(
+                tv.span,
+                "the transform is not invertible or out of range",
+                "its matrix has a zero or non-finite determinant",
+            );
+        }
+    }
+    if d.error_count() > errors_before {
+        return None;
+    }
+    let (shape, material) = (shape?, material?);
+    Some(Object {
+        shape,
+        material: out.intern(material),
+        world_from_object,
+        flip_face,
+    })
+}
+
+/// A required coordinate or length.
+fn num(g: &mut Group, key: &'static str, d: &mut Diags) -> Option<f32> {
+    g.req(key, d, values::float)
+}
+
+/// A required length > 0.
+fn positive(g: &mut Group, key: &'static str, d: &mut Diags) -> Option<f32> {
+    g.req(key, d, |v, d| values::bounded(v, d, key, Bound::Positive))
+}
+
+/// The position `x`, `y`, `z` written at the top of an entry.
+fn position(g: &mut Group, d: &mut Diags) -> Option<Vec3> {
+    let x = num(g, "x", d);
+    let y = num(g, "y", d);
+    let z = num(g, "z", d);
+    Some(Vec3::new(x?, y?, z?))
+}
+
+/// A required point `{ x; y; z; }`.
+fn point(g: &mut Group, key: &'static str, d: &mut Diags) -> Option<Vec3> {
+    g.req(key, d, |v, d| values::vec3(v, d, &format!("`{key}`"), None))
+}
+
+/// Reads the shape keys of an entry of `kind`.
+fn shape(g: &mut Group, kind: Kind, d: &mut Diags) -> Option<Shape> {
+    match kind {
+        Kind::Sphere => {
+            let center = position(g, d);
+            let radius = positive(g, "r", d);
+            Some(Shape::Sphere {
+                center: center?,
+                radius: radius?,
+            })
+        }
+        Kind::Plane => {
+            let axis = g.req("axis", d, axis);
+            let position = num(g, "position", d);
+            Some(Shape::Plane {
+                axis: axis?,
+                position: position?,
+            })
+        }
+        Kind::Cylinder => {
+            let center = position(g, d);
+            let radius = positive(g, "r", d);
+            Some(Shape::Cylinder {
+                center: center?,
+                radius: radius?,
+            })
+        }
+        Kind::LimitedCylinder => {
+            let center = position(g, d);
+            let radius = positive(g, "r", d);
+            let height = positive(g, "height", d);
+            Some(Shape::LimitedCylinder {
+                center: center?,
+                radius: radius?,
+                height: height?,
+            })
+        }
+        Kind::Cone => {
+            let center = position(g, d);
+            let radius = positive(g, "r", d);
+            // Without `height` the apex is `r` above the centre: a half-angle of 45 degrees.
+            let height = g.opt("height", d, |v, d| {
+                values::bounded(v, d, "height", Bound::Positive)
+            });
+            let height_bad = g.get("height").is_some() && height.is_none();
+            let radius = radius?;
+            if height_bad {
+                return None;
+            }
+            Some(Shape::Cone {
+                center: center?,
+                radius,
+                height: height.unwrap_or(radius),
+            })
+        }
+        Kind::LimitedCone => {
+            let center = position(g, d);
+            let radius = positive(g, "r", d);
+            let height = positive(g, "height", d);
+            Some(Shape::LimitedCone {
+                center: center?,
+                radius: radius?,
+                height: height?,
+            })
+        }
+        Kind::Cube => {
+            let min = point(g, "p0", d);
+            let max = point(g, "p1", d);
+            let (min, max) = (min?, max?);
+            if !min.cmplt(max).all() {
+                let p1 = g.get("p1").map_or(g.span(), |v| v.span);
+                d.push_error(
+                    Diagnostic::error(
+                        p1,
+                        format!(
+                            "`p1` must be greater than `p0` in every component: p0 = ({}, {}, {}), p1 = ({}, {}, {})",
+                            min.x, min.y, min.z, max.x, max.y, max.z
+                        ),
+                    )
+                    .with_label("not above p0 in every component".to_string())
+                    .with_note("`p0` is the lowest corner of the cube and `p1` the highest".to_string()),
+                );
+                return None;
+            }
+            Some(Shape::Cuboid { min, max })
+        }
+        Kind::Rect(normal) => {
+            let (u, v) = match normal {
+                Axis::Z => (["x0", "x1"], ["y0", "y1"]),
+                Axis::Y => (["x0", "x1"], ["z0", "z1"]),
+                Axis::X => (["y0", "y1"], ["z0", "z1"]),
+            };
+            let u0 = num(g, u[0], d);
+            let u1 = num(g, u[1], d);
+            let v0 = num(g, v[0], d);
+            let v1 = num(g, v[1], d);
+            let k = num(g, "k", d);
+            let (u0, u1, v0, v1, k) = (u0?, u1?, v0?, v1?, k?);
+            let u_ok = ordered(g, u, u0, u1, d);
+            let v_ok = ordered(g, v, v0, v1, d);
+            (u_ok && v_ok).then_some(Shape::Rect {
+                normal,
+                u0,
+                u1,
+                v0,
+                v1,
+                k,
+            })
+        }
+        Kind::Triangle => {
+            let a = point(g, "pa", d);
+            let b = point(g, "pb", d);
+            let c = point(g, "pc", d);
+            let (a, b, c) = (a?, b?, c?);
+            if is_degenerate(a, b, c) {
+                d.warn(
+                    g.span(),
+                    "degenerate triangle: its three points are on one line",
+                    "zero area",
+                    "it can never be hit, so it is left out of the scene",
+                );
+                return None;
+            }
+            Some(Shape::Triangle { a, b, c })
+        }
+    }
+}
+
+/// Checks `lo < hi` for the bounds named `keys`, recording an error at the upper one.
+fn ordered(g: &mut Group, keys: [&'static str; 2], lo: f32, hi: f32, d: &mut Diags) -> bool {
+    if lo < hi {
+        return true;
+    }
+    let span = g.get(keys[1]).map_or(g.span(), |v| v.span);
+    d.error(
+        span,
+        format!(
+            "`{}` must be greater than `{}`, found {hi} ≤ {lo}",
+            keys[1], keys[0]
+        ),
+        format!("not above `{}`", keys[0]),
+    );
+    false
+}
+
+/// Whether a triangle has no area (in f64, relative to its edge lengths, so that a tiny but
+/// proper triangle is kept).
+fn is_degenerate(a: Vec3, b: Vec3, c: Vec3) -> bool {
+    let (ab, ac) = ((b - a).as_dvec3(), (c - a).as_dvec3());
+    let cross = ab.cross(ac).length();
+    !(cross > 1e-7 * ab.length() * ac.length())
+}
+
+/// `axis = "X" | "Y" | "Z"`, in either case, quoted or bare.
+fn axis(v: &Value, d: &mut Diags) -> Option<Axis> {
+    let name = values::name(v, d, "axis")?;
+    match name.to_ascii_uppercase().as_str() {
+        "X" => Some(Axis::X),
+        "Y" => Some(Axis::Y),
+        "Z" => Some(Axis::Z),
+        _ => {
+            d.error(
+                v.span,
+                format!("`axis` must be \"X\", \"Y\" or \"Z\", found \"{name}\""),
+                "not an axis",
+            );
+            None
+        }
+    }
+}
+
+/// The bit pattern of a material, equal exactly when the materials are identical (so that
+/// -0 and 0 stay apart, which is harmless: they are merely not shared).
+fn material_key(m: &Material) -> Vec<u32> {
+    fn texture(t: &Texture, out: &mut Vec<u32>) {
+        match t {
+            Texture::Solid(c) => out.extend([0, c.x.to_bits(), c.y.to_bits(), c.z.to_bits()]),
+            Texture::Checker { even, odd, scale } => {
+                out.push(1);
+                out.extend(even.to_array().map(f32::to_bits));
+                out.extend(odd.to_array().map(f32::to_bits));
+                out.push(scale.to_bits());
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(10);
+    match m {
+        Material::Lambertian { albedo } => {
+            out.push(0);
+            texture(albedo, &mut out);
+        }
+        Material::Metal { albedo, fuzz } => {
+            out.extend([1, fuzz.to_bits()]);
+            texture(albedo, &mut out);
+        }
+        Material::Dielectric { ref_idx } => out.extend([2, ref_idx.to_bits()]),
+        Material::DiffuseLight { emit } => {
+            out.push(3);
+            texture(emit, &mut out);
+        }
+    }
+    out
+}
