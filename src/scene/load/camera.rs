@@ -29,7 +29,8 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     let look_from = g.req("look_from", d, |v, d| {
         values::vec3(v, d, "`look_from`", None)
     });
-    let look_at = g.req("look_at", d, |v, d| values::vec3(v, d, "`look_at`", None));
+    let look_at_value = g.require("look_at", d);
+    let look_at = look_at_value.and_then(|v| values::vec3(v, d, "`look_at`", None));
     let up_value = g.require("up", d);
     let up = up_value.and_then(|v| values::vec3(v, d, "`up`", None));
     let vfov_degrees = g
@@ -57,6 +58,7 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     let seed = g
         .opt("seed", d, |v, d| values::int_in(v, d, "seed", 0, u32::MAX))
         .unwrap_or(0);
+    let brace = g.brace();
     g.finish(d);
 
     // When `aspectRatio` is absent the viewport takes the image's shape, so pixels are square;
@@ -80,13 +82,13 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     let view = look_at - look_from;
     if !view.is_finite() || !up.length_squared().is_finite() {
         d.error(
-            v.span,
+            brace,
             "the camera's vectors are too large to work with in 32-bit floats",
             "out of range",
         );
     } else if view.length_squared() == 0.0 {
         d.error(
-            v.span,
+            look_at_value.map_or(brace, |v| v.span),
             "the camera looks at its own position: `look_from` equals `look_at`",
             "no viewing direction",
         );

@@ -50,9 +50,24 @@ impl<'a> Group<'a> {
         &self.what
     }
 
+    /// Renames what the group describes, once its reader knows more (a material, once its
+    /// name is read).
+    pub fn rename(&mut self, what: impl Into<String>) {
+        self.what = what.into();
+    }
+
     /// The span of the group's braces.
     pub fn span(&self) -> Span {
         self.span
+    }
+
+    /// The span of the group's opening brace alone, where diagnostics about the group as a
+    /// whole point: a group can span many lines.
+    pub fn brace(&self) -> Span {
+        Span::new(
+            self.span.start,
+            self.span.start.saturating_add(1).min(self.span.end),
+        )
     }
 
     /// The setting named `key`, if present; either way `key` becomes a known key.

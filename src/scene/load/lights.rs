@@ -135,7 +135,7 @@ fn directional(v: &Value, d: &mut Diags) -> Option<DirectionalLight> {
         );
     }
     let irradiance = energy(&mut g, d);
-    let span = g.span();
+    let span = g.brace();
     g.finish(d);
     let toward_light = Vec3::new(x?, y?, z?).as_dvec3();
     let length = toward_light.length();

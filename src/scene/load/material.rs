@@ -54,6 +54,7 @@ pub fn material(v: &Value, d: &mut Diags, shape: Option<ShapeColor>) -> Option<M
         unknown_name(name_value.span, "material", &name, &MATERIALS, d);
         return None;
     };
+    g.rename(format!("the {kind} material"));
     let errors_before = d.error_count();
     let material = match *kind {
         "Lambertian" => {
@@ -130,7 +131,7 @@ fn surface_color(
         (None, Some(shape)) => shape.color.map(Texture::Solid),
         (None, None) => {
             d.push_error(
-                Diagnostic::error(g.span(), format!("the {kind} material has no colour"))
+                Diagnostic::error(g.brace(), format!("the {kind} material has no colour"))
                     .with_label("no `color`, `albedo` or `texture`".to_string())
                     .with_note(
                         "give `color`, `albedo` or `texture` in the material, \
@@ -162,6 +163,7 @@ fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
         unknown_name(name_value.span, "texture", &name, &TEXTURES, d);
         return None;
     };
+    g.rename(format!("the {kind} texture"));
     let texture = match *kind {
         "solidColor" => {
             let c = g.req("color", d, |v, d| surface_solid(v, d, "color", emitter));

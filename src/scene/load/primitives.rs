@@ -329,7 +329,7 @@ fn shape(g: &mut Group, kind: Kind, d: &mut Diags) -> Option<Shape> {
             let (a, b, c) = (a?, b?, c?);
             if is_degenerate(a, b, c) {
                 d.warn(
-                    g.span(),
+                    g.brace(),
                     "degenerate triangle: its three points are on one line",
                     "zero area",
                     "it can never be hit, so it is left out of the scene",
@@ -359,11 +359,11 @@ fn ordered(g: &mut Group, keys: [&'static str; 2], lo: f32, hi: f32, d: &mut Dia
 }
 
 /// Whether a triangle has no area (in f64, relative to its edge lengths, so that a tiny but
-/// proper triangle is kept).
+/// proper triangle is kept). The points are finite f32, so nothing here overflows in f64.
 fn is_degenerate(a: Vec3, b: Vec3, c: Vec3) -> bool {
     let (ab, ac) = ((b - a).as_dvec3(), (c - a).as_dvec3());
     let cross = ab.cross(ac).length();
-    !(cross > 1e-7 * ab.length() * ac.length())
+    cross <= 1e-7 * ab.length() * ac.length()
 }
 
 /// `axis = "X" | "Y" | "Z"`, in either case, quoted or bare.
