@@ -80,10 +80,22 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
 
     let (look_from, look_at, up) = (look_from?, look_at?, up?);
     let view = look_at - look_from;
-    if !view.is_finite() || !up.length_squared().is_finite() {
+    // The viewport's half-height at the focus distance, as the renderers will compute it.
+    let half_height = (vfov_degrees.to_radians() / 2.0).tan() * focus_distance;
+    let half_width = half_height * aspect_ratio.unwrap_or(image_aspect);
+    let reach = [half_height, half_width, aperture, focus_distance];
+    if ![look_from, look_at, up]
+        .into_iter()
+        .all(values::within_world)
+        || !reach.iter().all(|x| x.abs() <= values::MAX_COORDINATE)
+    {
         d.error(
             brace,
-            "the camera's vectors are too large to work with in 32-bit floats",
+            format!(
+                "the camera reaches too far: its positions, lens and viewport must stay within \
+                 {:e} scene units",
+                values::MAX_COORDINATE
+            ),
             "out of range",
         );
     } else if view.length_squared() == 0.0 {

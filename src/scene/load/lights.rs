@@ -109,8 +109,34 @@ fn point(v: &Value, d: &mut Diags) -> Option<PointLight> {
         })
         .unwrap_or(0.0);
     let intensity = energy(&mut g, d);
+    let brace = g.brace();
     g.finish(d);
     let position = Vec3::new(x?, y?, z?);
+    // A spherical emitter's surface radiance is intensity / (π r²): it must stay finite.
+    let radiance_finite = intensity.is_none_or(|i| {
+        radius == 0.0 || (i / (std::f32::consts::PI * radius * radius)).is_finite()
+    });
+    if !values::within_world(position) || radius > values::MAX_COORDINATE {
+        d.error(
+            brace,
+            format!(
+                "this point light is out of range: it must lie within {:e} scene units of the \
+                 origin",
+                values::MAX_COORDINATE
+            ),
+            "too far away or too large",
+        );
+        return None;
+    }
+    if !radiance_finite {
+        d.error(
+            brace,
+            "this spherical light is too small for its intensity: its surface radiance, \
+             intensity / (π r²), overflows a 32-bit float",
+            "radius too small",
+        );
+        return None;
+    }
     (d.error_count() == errors_before).then_some(PointLight {
         position,
         radius,
@@ -168,7 +194,18 @@ fn energy(g: &mut Group, d: &mut Diags) -> Option<Vec3> {
         return None;
     }
     match (intensity, color_value) {
-        (Some(i), _) => Some(i * tint.unwrap_or(Vec3::ONE)),
+        (Some(i), _) => {
+            let energy = i * tint.unwrap_or(Vec3::ONE);
+            if !energy.is_finite() {
+                d.error(
+                    intensity_value.map_or(g.brace(), |v| v.span),
+                    "`intensity` times `color` does not fit in a 32-bit float",
+                    "too large",
+                );
+                return None;
+            }
+            Some(energy)
+        }
         (None, Some(c)) => {
             d.warn(
                 c.span,

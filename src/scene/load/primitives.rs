@@ -164,6 +164,7 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
     let material = material::entry_material(&mut g, d);
     let transform_value = g.get("transform");
     let ops = g.opt("transform", d, transform::transform);
+    let brace = g.brace();
     g.finish(d);
     let (world_from_object, flip_face) = Transform::compose(ops.as_deref().unwrap_or(&[]));
     if let Some(tv) = transform_value {
@@ -182,6 +183,23 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
         return None;
     }
     let (shape, material) = (shape?, material?);
+    if !reference_points(&shape)
+        .iter()
+        .all(|&p| values::within_world(world_from_object.transform_point3(p)))
+    {
+        d.push_error(
+            Diagnostic::error(
+                brace,
+                format!("this {what} reaches too far from the origin"),
+            )
+            .with_label("too large or too far away".to_string())
+            .with_note(format!(
+                "every shape must lie within {:e} scene units of the origin, after its transform",
+                values::MAX_COORDINATE
+            )),
+        );
+        return None;
+    }
     Some(Object {
         shape,
         material: out.intern(material),
@@ -338,6 +356,79 @@ fn shape(g: &mut Group, kind: Kind, d: &mut Diags) -> Option<Shape> {
             }
             Some(Shape::Triangle { a, b, c })
         }
+    }
+}
+
+/// Points that bound a shape in object space (the corners of its box, for a bounded shape) or
+/// that define it (for an unbounded one): where they land in the world says how far it reaches.
+fn reference_points(shape: &Shape) -> Vec<Vec3> {
+    let corners = |lo: Vec3, hi: Vec3| -> Vec<Vec3> {
+        (0..8)
+            .map(|i| {
+                Vec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                )
+            })
+            .collect()
+    };
+    match *shape {
+        Shape::Sphere { center, radius } | Shape::Cylinder { center, radius } => {
+            corners(center - radius, center + radius)
+        }
+        Shape::Plane { axis, position } => {
+            let mut p = Vec3::ZERO;
+            p[axis_index(axis)] = position;
+            vec![p]
+        }
+        Shape::LimitedCylinder {
+            center,
+            radius,
+            height,
+        }
+        | Shape::Cone {
+            center,
+            radius,
+            height,
+        }
+        | Shape::LimitedCone {
+            center,
+            radius,
+            height,
+        } => corners(
+            center - Vec3::new(radius, 0.0, radius),
+            center + Vec3::new(radius, height, radius),
+        ),
+        Shape::Cuboid { min, max } => corners(min, max),
+        Shape::Rect {
+            normal,
+            u0,
+            u1,
+            v0,
+            v1,
+            k,
+        } => {
+            let (u, v, n) = match normal {
+                Axis::Z => (0, 1, 2),
+                Axis::Y => (0, 2, 1),
+                Axis::X => (1, 2, 0),
+            };
+            let mut lo = Vec3::ZERO;
+            let mut hi = Vec3::ZERO;
+            (lo[u], hi[u], lo[v], hi[v], lo[n], hi[n]) = (u0, u1, v0, v1, k, k);
+            corners(lo, hi)
+        }
+        Shape::Triangle { a, b, c } => vec![a, b, c],
+    }
+}
+
+/// The index of an axis in a vector.
+fn axis_index(axis: Axis) -> usize {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
     }
 }
 

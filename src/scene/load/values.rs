@@ -9,6 +9,16 @@ use super::group::Group;
 use crate::config::{Value, ValueKind};
 use glam::Vec3;
 
+/// The farthest from the origin, in scene units, that any point of a shape, light or camera
+/// may lie. Beyond it, the squares and sums later stages compute (bounding boxes, their
+/// surface areas, ray distances) would overflow 32-bit floats; no real scene comes near it.
+pub const MAX_COORDINATE: f32 = 1e18;
+
+/// Whether every component of `v` is finite and within `MAX_COORDINATE` of 0.
+pub fn within_world(v: Vec3) -> bool {
+    v.is_finite() && v.abs().max_element() <= MAX_COORDINATE
+}
+
 /// A condition a number must meet, with the words that explain it.
 #[derive(Debug, Clone, Copy)]
 pub enum Bound {
