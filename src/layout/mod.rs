@@ -2,9 +2,22 @@
 //! `obvhs` CWBVH over the world-space bounds of every bounded primitive, and the light table for
 //! next-event estimation. Both renderers read exactly these buffers; `layout` knows nothing of
 //! where they will run, nor of scene-file syntax.
+//!
+//! `flatten` is the entry point; the other modules each hold one step of it.
 
+pub mod alias;
+pub mod bvh;
+pub mod camera;
+mod error;
+mod flatten;
+pub mod light_table;
+pub mod material;
+pub mod primitive;
 pub mod records;
+pub mod transform;
 
+pub use error::LayoutError;
+pub use flatten::flatten;
 pub use records::*;
 
 /// The whole flattened scene. Buffers are never empty when uploaded: the GPU side pads an empty

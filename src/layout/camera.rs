@@ -1,0 +1,109 @@
+//! The camera record: the scene's thin-lens camera precomputed as in "Ray Tracing in One
+//! Weekend" (v3). It knows nothing of pixels beyond the viewport's aspect ratio.
+
+use super::{CameraRecord, LayoutError};
+use crate::scene::Camera;
+use glam::Vec3;
+
+/// Precomputes the primary-ray frame of `camera`.
+///
+/// The viewport's shape comes from `aspect_ratio` (the scene format's `aspectRatio`, viewport
+/// width / height), not from `width / height`: the scene warns when the two disagree, and the
+/// image is then stretched, as in the books. With vertical field of view θ, `h = tan(θ/2)`, the
+/// viewport is `2h` high and `aspect_ratio · 2h` wide at distance 1; the image plane sits at the
+/// focus distance, so that the lens (radius `aperture / 2`) keeps that plane sharp.
+pub fn camera_record(camera: &Camera) -> Result<CameraRecord, LayoutError> {
+    let theta = camera.vfov_degrees.to_radians();
+    let h = (theta / 2.0).tan();
+    let viewport_height = 2.0 * h;
+    let viewport_width = camera.aspect_ratio * viewport_height;
+
+    let w = (camera.look_from - camera.look_at).normalize_or_zero();
+    let u = camera.up.cross(w).normalize_or_zero();
+    if w == Vec3::ZERO || u == Vec3::ZERO {
+        return Err(LayoutError::DegenerateCamera);
+    }
+    let v = w.cross(u);
+
+    let origin = camera.look_from;
+    let focus = camera.focus_distance;
+    let horizontal = focus * viewport_width * u;
+    let vertical = focus * viewport_height * v;
+    let lower_left = origin - horizontal / 2.0 - vertical / 2.0 - focus * w;
+
+    Ok(CameraRecord {
+        origin: origin.to_array(),
+        lens_radius: camera.aperture / 2.0,
+        lower_left: lower_left.to_array(),
+        horizontal: horizontal.to_array(),
+        vertical: vertical.to_array(),
+        u: u.to_array(),
+        v: v.to_array(),
+        ..Default::default()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> Camera {
+        Camera {
+            width: 200,
+            height: 100,
+            samples: 1,
+            look_from: Vec3::new(0.0, 0.0, 5.0),
+            look_at: Vec3::ZERO,
+            up: Vec3::Y,
+            vfov_degrees: 90.0,
+            aspect_ratio: 2.0,
+            aperture: 0.5,
+            focus_distance: 5.0,
+            max_depth: 10,
+            seed: 0,
+        }
+    }
+
+    #[test]
+    fn looking_down_minus_z_with_a_90_degree_fov() {
+        // tan(45°) = 1: the viewport is 2 high and 4 wide at distance 1, scaled by the focus
+        // distance 5 to 10 × 20, centred on the look-at point 5 units ahead.
+        let c = camera_record(&camera()).unwrap();
+        let close = |a: [f32; 3], b: [f32; 3]| (Vec3::from(a) - Vec3::from(b)).length() < 1e-5;
+        assert!(close(c.origin, [0.0, 0.0, 5.0]));
+        assert!(close(c.horizontal, [20.0, 0.0, 0.0]), "{:?}", c.horizontal);
+        assert!(close(c.vertical, [0.0, 10.0, 0.0]), "{:?}", c.vertical);
+        assert!(
+            close(c.lower_left, [-10.0, -5.0, 0.0]),
+            "{:?}",
+            c.lower_left
+        );
+        assert!(close(c.u, [1.0, 0.0, 0.0]));
+        assert!(close(c.v, [0.0, 1.0, 0.0]));
+        assert_eq!(c.lens_radius, 0.25);
+    }
+
+    #[test]
+    fn the_centre_of_the_film_looks_at_look_at() {
+        let mut cam = camera();
+        cam.look_from = Vec3::new(3.0, 4.0, -2.0);
+        cam.look_at = Vec3::new(-1.0, 0.5, 2.0);
+        cam.up = Vec3::new(0.1, 1.0, 0.0);
+        cam.focus_distance = (cam.look_from - cam.look_at).length();
+        let c = camera_record(&cam).unwrap();
+        let centre = Vec3::from(c.lower_left)
+            + 0.5 * Vec3::from(c.horizontal)
+            + 0.5 * Vec3::from(c.vertical);
+        assert!((centre - cam.look_at).length() < 1e-4, "{centre}");
+    }
+
+    #[test]
+    fn a_camera_without_a_view_direction_is_an_error() {
+        let mut cam = camera();
+        cam.look_at = cam.look_from;
+        assert_eq!(camera_record(&cam), Err(LayoutError::DegenerateCamera));
+        let mut cam = camera();
+        cam.up = Vec3::Z;
+        assert_eq!(camera_record(&cam), Err(LayoutError::DegenerateCamera));
+    }
+}

@@ -1,0 +1,38 @@
+//! `LayoutError`: the ways a checked scene can still fail to become buffers. It knows nothing of
+//! scene-file syntax: a scene that reaches `flatten` has been validated, so these are limits of
+//! the buffer format, or scenes built by hand that break the scene model's promises.
+
+use thiserror::Error;
+
+/// Why a scene could not be flattened.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LayoutError {
+    /// More records of one kind than a `u32` index can address (`NONE`, `u32::MAX`, is
+    /// reserved for "no index").
+    #[error(
+        "layout: the scene has {count} {what}, more than the {max} a 32-bit index can address"
+    )]
+    TooLarge {
+        /// Which buffer overflowed ("primitives", "lights", ...).
+        what: &'static str,
+        count: usize,
+        max: u32,
+    },
+    /// An object names a material the scene does not have.
+    #[error(
+        "layout: object {object} uses material {material}, but the scene has {count} materials"
+    )]
+    MissingMaterial {
+        object: usize,
+        material: u32,
+        count: usize,
+    },
+    /// An object's transform has no inverse (a zero or non-finite scale), so its rays cannot be
+    /// taken to object space.
+    #[error("layout: the transform of object {object} is not invertible")]
+    SingularTransform { object: usize },
+    /// The camera has no view direction (`look_from` equals `look_at`), or `up` is parallel to
+    /// it, so no image plane can be set up.
+    #[error("layout: the camera is degenerate (look_from = look_at, or up parallel to the view direction)")]
+    DegenerateCamera,
+}

@@ -1,0 +1,300 @@
+//! Shape packing: a scene shape as a `PrimitiveRecord`'s kind and `data` lanes (the packing
+//! `records` documents), and its object-space bounds. It knows nothing of BVHs or lights.
+
+use super::*;
+use crate::scene::{Axis, Shape};
+use glam::{Affine3A, Vec3};
+use obvhs::aabb::Aabb;
+
+/// The index of `axis` in the records' axis lanes: 0, 1, 2 for X, Y, Z.
+pub fn axis_index(axis: Axis) -> u32 {
+    match axis {
+        Axis::X => 0,
+        Axis::Y => 1,
+        Axis::Z => 2,
+    }
+}
+
+/// The `SHAPE_*` kind and the packed `data` lanes of `shape`, in its own space (a triangle's
+/// vertices are packed as given: the caller passes them already in world space).
+pub fn pack_shape(shape: &Shape) -> (u32, [[f32; 4]; 3]) {
+    let mut d = [[0.0f32; 4]; 3];
+    let kind = match *shape {
+        Shape::Sphere { center, radius } => {
+            d[0] = center.extend(radius).to_array();
+            SHAPE_SPHERE
+        }
+        Shape::Plane { axis, position } => {
+            d[0] = [axis_index(axis) as f32, position, 0.0, 0.0];
+            SHAPE_PLANE
+        }
+        Shape::Cylinder { center, radius } => {
+            d[0] = center.extend(radius).to_array();
+            SHAPE_CYLINDER
+        }
+        Shape::LimitedCylinder {
+            center,
+            radius,
+            height,
+        } => {
+            d[0] = center.extend(radius).to_array();
+            d[1][0] = height;
+            SHAPE_LIMITED_CYLINDER
+        }
+        Shape::Cone {
+            center,
+            radius,
+            height,
+        } => {
+            d[0] = center.extend(radius).to_array();
+            d[1][0] = height;
+            SHAPE_CONE
+        }
+        Shape::LimitedCone {
+            center,
+            radius,
+            height,
+        } => {
+            d[0] = center.extend(radius).to_array();
+            d[1][0] = height;
+            SHAPE_LIMITED_CONE
+        }
+        Shape::Cuboid { min, max } => {
+            d[0] = min.extend(0.0).to_array();
+            d[1] = max.extend(0.0).to_array();
+            SHAPE_CUBOID
+        }
+        Shape::Rect {
+            normal,
+            u0,
+            u1,
+            v0,
+            v1,
+            k,
+        } => {
+            d[0] = [u0, u1, v0, v1];
+            d[1] = [k, axis_index(normal) as f32, 0.0, 0.0];
+            SHAPE_RECT
+        }
+        Shape::Triangle { a, b, c } => {
+            d[0] = a.extend(0.0).to_array();
+            d[1] = b.extend(0.0).to_array();
+            d[2] = c.extend(0.0).to_array();
+            SHAPE_TRIANGLE
+        }
+    };
+    (kind, d)
+}
+
+/// The object-space bounding box of `shape` as (min, max), or None for the unbounded shapes
+/// (planes, infinite cylinders and cones).
+pub fn object_bounds(shape: &Shape) -> Option<(Vec3, Vec3)> {
+    match *shape {
+        Shape::Plane { .. } | Shape::Cylinder { .. } | Shape::Cone { .. } => None,
+        Shape::Sphere { center, radius } => {
+            Some((center - Vec3::splat(radius), center + Vec3::splat(radius)))
+        }
+        // Both closed shapes stand on their base disc and rise `height` along +Y.
+        Shape::LimitedCylinder {
+            center,
+            radius,
+            height,
+        }
+        | Shape::LimitedCone {
+            center,
+            radius,
+            height,
+        } => Some((
+            center - Vec3::new(radius, 0.0, radius),
+            center + Vec3::new(radius, height, radius),
+        )),
+        Shape::Cuboid { min, max } => Some((min, max)),
+        Shape::Rect {
+            normal,
+            u0,
+            u1,
+            v0,
+            v1,
+            k,
+        } => {
+            let (a, b) = (rect_point(normal, u0, v0, k), rect_point(normal, u1, v1, k));
+            Some((a.min(b), a.max(b)))
+        }
+        Shape::Triangle { a, b, c } => Some((a.min(b).min(c), a.max(b).max(c))),
+    }
+}
+
+/// The point of a rectangle with normal axis `normal` at plane coordinate `k` and in-plane
+/// coordinates (u, v) (XY: u = x, v = y; XZ: u = x, v = z; YZ: u = y, v = z).
+pub fn rect_point(normal: Axis, u: f32, v: f32, k: f32) -> Vec3 {
+    match normal {
+        Axis::Z => Vec3::new(u, v, k),
+        Axis::Y => Vec3::new(u, k, v),
+        Axis::X => Vec3::new(k, u, v),
+    }
+}
+
+/// The world-space box around an object-space box under `world_from_object`: the bounds of
+/// its eight transformed corners.
+pub fn world_bounds(bounds: (Vec3, Vec3), world_from_object: &Affine3A) -> Aabb {
+    let (lo, hi) = bounds;
+    let mut aabb = Aabb::empty();
+    for i in 0..8 {
+        let corner = Vec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        );
+        aabb.extend(world_from_object.transform_point3(corner).into());
+    }
+    aabb
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shape_kind_packs_as_records_documents() {
+        let c = Vec3::new(1.0, 2.0, 3.0);
+        let cases: Vec<(Shape, u32, [[f32; 4]; 3])> = vec![
+            (
+                Shape::Sphere {
+                    center: c,
+                    radius: 0.5,
+                },
+                SHAPE_SPHERE,
+                [[1.0, 2.0, 3.0, 0.5], [0.0; 4], [0.0; 4]],
+            ),
+            (
+                Shape::Plane {
+                    axis: Axis::Y,
+                    position: -1.5,
+                },
+                SHAPE_PLANE,
+                [[1.0, -1.5, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+            ),
+            (
+                Shape::Cylinder {
+                    center: c,
+                    radius: 2.0,
+                },
+                SHAPE_CYLINDER,
+                [[1.0, 2.0, 3.0, 2.0], [0.0; 4], [0.0; 4]],
+            ),
+            (
+                Shape::LimitedCylinder {
+                    center: c,
+                    radius: 2.0,
+                    height: 4.0,
+                },
+                SHAPE_LIMITED_CYLINDER,
+                [[1.0, 2.0, 3.0, 2.0], [4.0, 0.0, 0.0, 0.0], [0.0; 4]],
+            ),
+            (
+                Shape::Cone {
+                    center: c,
+                    radius: 2.0,
+                    height: 5.0,
+                },
+                SHAPE_CONE,
+                [[1.0, 2.0, 3.0, 2.0], [5.0, 0.0, 0.0, 0.0], [0.0; 4]],
+            ),
+            (
+                Shape::LimitedCone {
+                    center: c,
+                    radius: 2.0,
+                    height: 6.0,
+                },
+                SHAPE_LIMITED_CONE,
+                [[1.0, 2.0, 3.0, 2.0], [6.0, 0.0, 0.0, 0.0], [0.0; 4]],
+            ),
+            (
+                Shape::Cuboid { min: -c, max: c },
+                SHAPE_CUBOID,
+                [[-1.0, -2.0, -3.0, 0.0], [1.0, 2.0, 3.0, 0.0], [0.0; 4]],
+            ),
+            (
+                Shape::Rect {
+                    normal: Axis::X,
+                    u0: 1.0,
+                    u1: 2.0,
+                    v0: 3.0,
+                    v1: 4.0,
+                    k: 5.0,
+                },
+                SHAPE_RECT,
+                [[1.0, 2.0, 3.0, 4.0], [5.0, 0.0, 0.0, 0.0], [0.0; 4]],
+            ),
+            (
+                Shape::Triangle {
+                    a: Vec3::X,
+                    b: Vec3::Y,
+                    c: Vec3::Z,
+                },
+                SHAPE_TRIANGLE,
+                [
+                    [1.0, 0.0, 0.0, 0.0],
+                    [0.0, 1.0, 0.0, 0.0],
+                    [0.0, 0.0, 1.0, 0.0],
+                ],
+            ),
+        ];
+        for (shape, kind, data) in cases {
+            assert_eq!(pack_shape(&shape), (kind, data), "{shape:?}");
+        }
+    }
+
+    #[test]
+    fn bounds_of_closed_shapes_rise_along_y_and_unbounded_shapes_have_none() {
+        let s = Shape::LimitedCone {
+            center: Vec3::new(1.0, 2.0, 3.0),
+            radius: 0.5,
+            height: 2.0,
+        };
+        assert_eq!(
+            object_bounds(&s),
+            Some((Vec3::new(0.5, 2.0, 2.5), Vec3::new(1.5, 4.0, 3.5)))
+        );
+        let r = Shape::Rect {
+            normal: Axis::Y,
+            u0: 0.0,
+            u1: 1.0,
+            v0: 2.0,
+            v1: 3.0,
+            k: 7.0,
+        };
+        assert_eq!(
+            object_bounds(&r),
+            Some((Vec3::new(0.0, 7.0, 2.0), Vec3::new(1.0, 7.0, 3.0)))
+        );
+        assert_eq!(
+            object_bounds(&Shape::Plane {
+                axis: Axis::Z,
+                position: 0.0
+            }),
+            None
+        );
+        assert_eq!(
+            object_bounds(&Shape::Cylinder {
+                center: Vec3::ZERO,
+                radius: 1.0
+            }),
+            None
+        );
+    }
+
+    #[test]
+    fn world_bounds_enclose_a_rotated_box() {
+        // A unit cube rotated 45° about Y spans ±√2/2·... in x and z: its corner (1, ·, 1)
+        // lands at x = √2.
+        let m = Affine3A::from_rotation_y(std::f32::consts::FRAC_PI_4);
+        let b = world_bounds((Vec3::splat(-1.0), Vec3::splat(1.0)), &m);
+        let r2 = std::f32::consts::SQRT_2;
+        assert!(
+            (b.max.x - r2).abs() < 1e-5 && (b.min.z + r2).abs() < 1e-5,
+            "{b:?}"
+        );
+        assert!((b.max.y - 1.0).abs() < 1e-6);
+    }
+}
