@@ -253,3 +253,341 @@ const IDENTITY_ROWS: [[f32; 4]; 3] = [
     [0.0, 1.0, 0.0, 0.0],
     [0.0, 0.0, 1.0, 0.0],
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::flatten;
+    use crate::scene::{
+        Axis, Camera, DirectionalLight, Material, MaterialId, Object, PointLight, Scene, Shape,
+        Texture, Transform,
+    };
+
+    fn object(shape: Shape, material: u32, ops: &[Transform]) -> Object {
+        let (world_from_object, flip_face) = Transform::compose(ops);
+        Object {
+            shape,
+            material: MaterialId(material),
+            world_from_object,
+            flip_face,
+        }
+    }
+
+    /// A scene whose material 0 is grey, 1 emits radiance (1, 2, 3), 2 emits black.
+    fn scene(objects: Vec<Object>, lights: Lights) -> Scene {
+        Scene {
+            camera: Camera {
+                width: 8,
+                height: 8,
+                samples: 1,
+                look_from: Vec3::new(0.0, 0.0, 10.0),
+                look_at: Vec3::ZERO,
+                up: Vec3::Y,
+                vfov_degrees: 40.0,
+                aspect_ratio: 1.0,
+                aperture: 0.0,
+                focus_distance: 10.0,
+                max_depth: 4,
+                seed: 0,
+            },
+            objects,
+            materials: vec![
+                Material::Lambertian {
+                    albedo: Texture::Solid(Vec3::splat(0.5)),
+                },
+                Material::DiffuseLight {
+                    emit: Texture::Solid(Vec3::new(1.0, 2.0, 3.0)),
+                },
+                Material::DiffuseLight {
+                    emit: Texture::Solid(Vec3::ZERO),
+                },
+            ],
+            lights,
+        }
+    }
+
+    fn v(a: [f32; 3]) -> Vec3 {
+        Vec3::from(a)
+    }
+
+    fn front(l: &LightRecord) -> Vec3 {
+        v(l.e1).cross(v(l.e2)).normalize()
+    }
+
+    const CEILING: Shape = Shape::Rect {
+        normal: Axis::Y,
+        u0: -1.0,
+        u1: 2.0,
+        v0: 0.0,
+        v1: 0.5,
+        k: 5.0,
+    };
+
+    #[test]
+    fn a_flipped_ceiling_rectangle_shines_down() {
+        let b = flatten(&scene(
+            vec![
+                object(
+                    Shape::Sphere {
+                        center: Vec3::ZERO,
+                        radius: 1.0,
+                    },
+                    0,
+                    &[],
+                ),
+                object(CEILING, 1, &[Transform::FlipFace]),
+            ],
+            Lights::default(),
+        ))
+        .unwrap();
+        assert_eq!(b.lights.len(), 1);
+        let l = b.lights[0];
+        assert_eq!(l.kind, LIGHT_PARALLELOGRAM);
+        assert!((front(&l) - Vec3::NEG_Y).length() < 1e-6, "{:?}", front(&l));
+        assert_eq!(l.radius_or_area, 1.5);
+        assert_eq!(l.pmf, 1.0);
+        let rect = b.primitives[l.primitive as usize];
+        assert_eq!(rect.kind & SHAPE_KIND_MASK, SHAPE_RECT);
+        assert_eq!(rect.light, 0);
+        // The parallelogram covers the rectangle: its corners are the rectangle's.
+        let far = v(l.p) + v(l.e1) + v(l.e2);
+        let (lo, hi) = (v(l.p).min(far), v(l.p).max(far));
+        assert_eq!(
+            (lo, hi),
+            (Vec3::new(-1.0, 5.0, 0.0), Vec3::new(2.0, 5.0, 0.5))
+        );
+        let sphere = b
+            .primitives
+            .iter()
+            .find(|p| p.kind == SHAPE_SPHERE)
+            .unwrap();
+        assert_eq!(sphere.light, NONE);
+    }
+
+    #[test]
+    fn a_mirrored_rectangle_faces_where_its_normal_goes() {
+        // Scaling y by -1 maps the XZ rectangle's +Y front normal to -Y (the inverse transpose
+        // of diag(1, -1, 1) is itself).
+        let b = flatten(&scene(
+            vec![object(
+                CEILING,
+                1,
+                &[Transform::Scale(Vec3::new(1.0, -1.0, 1.0))],
+            )],
+            Lights::default(),
+        ))
+        .unwrap();
+        let l = b.lights[0];
+        assert!((front(&l) - Vec3::NEG_Y).length() < 1e-6);
+        assert_eq!(l.p[1], -5.0);
+    }
+
+    #[test]
+    fn cuboid_faces_come_in_order_and_face_outward_under_a_transform() {
+        let ops = [
+            Transform::Scale(Vec3::new(1.0, 2.0, 0.5)),
+            Transform::Rotate(Vec3::new(10.0, 30.0, 50.0)),
+            Transform::Translate(Vec3::new(1.0, 2.0, 3.0)),
+        ];
+        let (m, _) = Transform::compose(&ops);
+        let cube = Shape::Cuboid {
+            min: Vec3::splat(-1.0),
+            max: Vec3::new(1.0, 2.0, 3.0),
+        };
+        let b = flatten(&scene(vec![object(cube, 1, &ops)], Lights::default())).unwrap();
+        assert_eq!(b.lights.len(), 6);
+        assert_eq!(b.primitives[0].light, 0);
+        let centre = m.transform_point3(Vec3::new(0.0, 0.5, 1.0));
+        let object_normals = [
+            Vec3::NEG_X,
+            Vec3::X,
+            Vec3::NEG_Y,
+            Vec3::Y,
+            Vec3::NEG_Z,
+            Vec3::Z,
+        ];
+        let normal_matrix = m.matrix3.inverse().transpose();
+        let mut total_pmf = 0.0;
+        for (l, n) in b.lights.iter().zip(object_normals) {
+            assert_eq!((l.kind, l.primitive), (LIGHT_PARALLELOGRAM, 0));
+            let face_centre = v(l.p) + 0.5 * v(l.e1) + 0.5 * v(l.e2);
+            assert!(
+                (face_centre - centre).dot(front(l)) > 0.0,
+                "face {n} faces inward"
+            );
+            let world_n = (normal_matrix * n).normalize();
+            assert!(
+                (front(l) - world_n).length() < 1e-5,
+                "face {n}: {} vs {world_n}",
+                front(l)
+            );
+            total_pmf += l.pmf;
+        }
+        assert!((total_pmf - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn spheres_enter_under_similarities_only() {
+        let sphere = Shape::Sphere {
+            center: Vec3::new(1.0, 0.0, 0.0),
+            radius: 0.5,
+        };
+        let b = flatten(&scene(
+            vec![
+                object(
+                    sphere.clone(),
+                    1,
+                    &[
+                        Transform::Scale(Vec3::splat(2.0)),
+                        Transform::Rotate(Vec3::new(0.0, 90.0, 0.0)),
+                    ],
+                ),
+                object(
+                    sphere.clone(),
+                    1,
+                    &[Transform::Scale(Vec3::new(1.0, 3.0, 1.0))],
+                ),
+                object(sphere, 1, &[Transform::FlipFace]),
+            ],
+            Lights::default(),
+        ))
+        .unwrap();
+        assert_eq!(b.lights.len(), 1);
+        let l = b.lights[0];
+        assert_eq!(l.kind, LIGHT_SPHERE);
+        // (1, 0, 0) scaled to (2, 0, 0), then rotated 90° about Y to (0, 0, -2).
+        assert!(
+            (v(l.p) - Vec3::new(0.0, 0.0, -2.0)).length() < 1e-5,
+            "{:?}",
+            l.p
+        );
+        assert!((l.radius_or_area - 1.0).abs() < 1e-6);
+        let in_table = b.primitives.iter().filter(|p| p.light != NONE).count();
+        assert_eq!(in_table, 1);
+    }
+
+    #[test]
+    fn pmfs_sum_to_one_and_follow_power() {
+        let tri = Shape::Triangle {
+            a: Vec3::ZERO,
+            b: Vec3::new(2.0, 0.0, 0.0),
+            c: Vec3::new(0.0, 3.0, 0.0),
+        };
+        let lights = Lights {
+            ambient: Vec3::ZERO,
+            diffuse: 0.5,
+            points: vec![
+                PointLight {
+                    position: Vec3::new(0.0, 3.0, 0.0),
+                    radius: 0.0,
+                    intensity: Vec3::splat(10.0),
+                },
+                // No energy: a sampling target only in the seed's scenes, left out here.
+                PointLight {
+                    position: Vec3::ZERO,
+                    radius: 0.0,
+                    intensity: Vec3::ZERO,
+                },
+            ],
+            directionals: vec![DirectionalLight {
+                direction: Vec3::new(0.0, -2.0, 0.0),
+                irradiance: Vec3::splat(2.0),
+            }],
+        };
+        let b = flatten(&scene(
+            vec![
+                object(CEILING, 1, &[]),
+                object(tri, 1, &[]),
+                object(CEILING, 2, &[]),
+                object(
+                    Shape::Plane {
+                        axis: Axis::Y,
+                        position: -1.0,
+                    },
+                    1,
+                    &[],
+                ),
+            ],
+            lights,
+        ))
+        .unwrap();
+        let kinds: Vec<u32> = b.lights.iter().map(|l| l.kind).collect();
+        assert_eq!(kinds.len(), 4, "{kinds:?}");
+        for k in [
+            LIGHT_PARALLELOGRAM,
+            LIGHT_TRIANGLE,
+            LIGHT_POINT,
+            LIGHT_DIRECTIONAL,
+        ] {
+            assert!(kinds.contains(&k));
+        }
+        let sum: f32 = b.lights.iter().map(|l| l.pmf).sum();
+        assert!((sum - 1.0).abs() < 1e-6);
+
+        // Powers by hand: luminance of (1, 2, 3) is 0.2126 + 1.4304 + 0.2166 = 1.8596.
+        let lum = 1.8596f32;
+        let by_kind = |k| *b.lights.iter().find(|l| l.kind == k).unwrap();
+        let rect = by_kind(LIGHT_PARALLELOGRAM);
+        let tri = by_kind(LIGHT_TRIANGLE);
+        let point = by_kind(LIGHT_POINT);
+        let dir = by_kind(LIGHT_DIRECTIONAL);
+        assert_eq!(tri.radius_or_area, 3.0);
+        // rect: L·A·π = 1.8596·1.5·π; point: 4π·(0.5·10); their ratio has π cancelled.
+        let expected = (lum * 1.5 * PI) / (4.0 * PI * 5.0);
+        assert!(
+            (rect.pmf / point.pmf - expected).abs() < 1e-4,
+            "{}",
+            rect.pmf / point.pmf
+        );
+        assert!((rect.pmf / tri.pmf - 1.5 / 3.0).abs() < 1e-5);
+        // The point light's intensity and the directional's irradiance carry lights.diffuse.
+        assert_eq!(point.emission, [5.0; 3]);
+        assert_eq!((dir.emission, dir.e1), ([1.0; 3], [0.0, -1.0, 0.0]));
+        assert_eq!(point.primitive, NONE);
+    }
+
+    #[test]
+    fn the_records_alias_table_implies_the_pmf() {
+        let objects = (0..7)
+            .map(|i| {
+                let s = 0.5 + i as f32;
+                object(
+                    Shape::Rect {
+                        normal: Axis::Z,
+                        u0: 0.0,
+                        u1: s,
+                        v0: 0.0,
+                        v1: 1.0,
+                        k: i as f32,
+                    },
+                    1,
+                    &[],
+                )
+            })
+            .collect();
+        let b = flatten(&scene(objects, Lights::default())).unwrap();
+        let n = b.lights.len() as f32;
+        let mut implied = vec![0.0f32; b.lights.len()];
+        for (i, l) in b.lights.iter().enumerate() {
+            implied[i] += l.alias_prob / n;
+            implied[l.alias as usize] += (1.0 - l.alias_prob) / n;
+        }
+        for (l, p) in b.lights.iter().zip(implied) {
+            assert!((l.pmf - p).abs() < 1e-6, "{} vs {p}", l.pmf);
+            // The rectangles differ only in width, so each pmf is its area over the total.
+            assert!((l.pmf - l.radius_or_area / 24.5).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn a_scene_without_emitters_has_an_empty_table() {
+        let b = flatten(&scene(
+            vec![object(CEILING, 2, &[]), object(CEILING, 0, &[])],
+            Lights::default(),
+        ))
+        .unwrap();
+        assert!(b.lights.is_empty());
+        assert_eq!(b.header.light_count, 0);
+        assert!(b.primitives.iter().all(|p| p.light == NONE));
+    }
+}
