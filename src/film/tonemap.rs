@@ -15,8 +15,12 @@ pub fn srgb_encode(linear: f32) -> f32 {
 
 /// One linear radiance channel as an 8-bit sRGB level.
 pub fn to_srgb8(linear: f32) -> u8 {
-    // `f32::clamp` keeps NaN; `max` first turns it into 0.
-    let clamped = linear.max(0.0).min(1.0);
+    // `f32::clamp` keeps NaN: a NaN becomes 0 first.
+    let clamped = if linear.is_nan() {
+        0.0
+    } else {
+        linear.clamp(0.0, 1.0)
+    };
     (srgb_encode(clamped) * 255.0).round() as u8
 }
 
