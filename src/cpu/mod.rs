@@ -1,2 +1,21 @@
-//! The CPU reference renderer over `layout`'s buffers, parallel over tiles. It never links
-//! wgpu: everything here is plain Rust over the same records the shaders read.
+//! The CPU reference renderer over `layout`'s buffers: the path tracer, one pixel sample at a
+//! time, written as the twin of the WGSL shaders (`shaders/{rng,camera,bvh,shapes,materials,
+//! lights,integrator}.wgsl`): the same buffers, random numbers and formulas in the same order.
+//! It never links wgpu.
+
+pub mod bvh;
+pub mod camera;
+pub mod integrator;
+pub mod intersect;
+pub mod lights;
+pub mod material;
+pub mod ray;
+pub mod rng;
+pub mod sample;
+pub mod sampling;
+pub mod shapes;
+pub mod texture;
+pub mod transform;
+
+pub use integrator::trace_sample;
+pub use sample::Sample;

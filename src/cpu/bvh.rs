@@ -1,0 +1,155 @@
+//! Traversal of `obvhs`'s compressed wide BVH (CWBVH, Ylitie et al. 2017: 8 children per node,
+//! child boxes quantised to 8 bits on a per-node grid), the twin of `shaders/bvh.wgsl`. It
+//! yields candidate primitive indices in near-to-far order of the node groups; what a
+//! primitive is, and what a hit means, is the caller's business.
+
+use super::ray::{safe_inverse, Ray};
+use crate::layout::CwBvhNode;
+use glam::{UVec2, Vec3};
+
+/// Entries of the traversal stack. `obvhs` validates that a tree is shallower than this.
+pub const STACK_SIZE: usize = 32;
+
+/// The ray octant as `obvhs` encodes it: for each axis whose direction is not negative, a bit
+/// (X 4, Y 2, Z 1), repeated in every byte. Child slots are visited in the order this XOR
+/// gives, which is near to far.
+pub fn octant_inv4(d: Vec3) -> u32 {
+    (if d.x < 0.0 { 0 } else { 0x0404_0404 })
+        | (if d.y < 0.0 { 0 } else { 0x0202_0202 })
+        | (if d.z < 0.0 { 0 } else { 0x0101_0101 })
+}
+
+/// The ray's terms for the slab test against a node's quantised child boxes.
+pub struct NodeRay {
+    pub origin: Vec3,
+    pub inv_direction: Vec3,
+    pub negative: [bool; 3],
+    pub oct_inv4: u32,
+}
+
+impl NodeRay {
+    pub fn new(ray: &Ray) -> NodeRay {
+        let d = ray.direction;
+        NodeRay {
+            origin: ray.origin,
+            inv_direction: Vec3::new(safe_inverse(d.x), safe_inverse(d.y), safe_inverse(d.z)),
+            negative: [d.x < 0.0, d.y < 0.0, d.z < 0.0],
+            oct_inv4: octant_inv4(d),
+        }
+    }
+}
+
+/// The hit mask of a node: for each child box the ray meets within (0, t_max), its bits. An
+/// inner child sets bit 24 + (slot ^ octant) (so the highest bit is the nearest child); a leaf
+/// sets its primitives' bits, in unary, at its primitive offset in bits 0..24.
+pub fn intersect_node(node: &CwBvhNode, ray: &NodeRay, t_max: f32) -> u32 {
+    let extent = Vec3::new(
+        f32::from_bits((node.e[0] as u32) << 23),
+        f32::from_bits((node.e[1] as u32) << 23),
+        f32::from_bits((node.e[2] as u32) << 23),
+    );
+    let adjusted_inv = extent * ray.inv_direction;
+    let adjusted_origin = (node.p - ray.origin) * ray.inv_direction;
+    let oct = ray.oct_inv4 & 0xff;
+    let mut hit_mask = 0u32;
+    for child in 0..8 {
+        let meta = node.child_meta[child] as u32;
+        // Inner children have meta 24..32, the only values with both bits 3 and 4 set.
+        let is_inner = (meta & (meta << 1)) & 0x10 != 0;
+        let bit_index = (meta ^ if is_inner { oct } else { 0 }) & 0x1f;
+        let child_bits = (meta >> 5) & 0x7;
+        let (lo_x, hi_x) = ordered(
+            node.child_min_x[child],
+            node.child_max_x[child],
+            ray.negative[0],
+        );
+        let (lo_y, hi_y) = ordered(
+            node.child_min_y[child],
+            node.child_max_y[child],
+            ray.negative[1],
+        );
+        let (lo_z, hi_z) = ordered(
+            node.child_min_z[child],
+            node.child_max_z[child],
+            ray.negative[2],
+        );
+        let t_lo = Vec3::new(lo_x, lo_y, lo_z) * adjusted_inv + adjusted_origin;
+        let t_hi = Vec3::new(hi_x, hi_y, hi_z) * adjusted_inv + adjusted_origin;
+        let t_enter = t_lo.x.max(t_lo.y).max(t_lo.z).max(0.0);
+        let t_exit = t_hi.x.min(t_hi.y).min(t_hi.z).min(t_max);
+        if t_enter <= t_exit {
+            hit_mask |= child_bits << bit_index;
+        }
+    }
+    hit_mask
+}
+
+/// A child's quantised slab bounds along one axis, swapped for a negative direction so the
+/// first is where the ray enters.
+fn ordered(q_min: u8, q_max: u8, negative: bool) -> (f32, f32) {
+    if negative {
+        (q_max as f32, q_min as f32)
+    } else {
+        (q_min as f32, q_max as f32)
+    }
+}
+
+/// Walks the tree for `ray`, calling `visit(primitive, t_max)` for every primitive of every
+/// leaf the ray's box test reaches, with the current `t_max`; `visit` returns the new `t_max`
+/// (a closest-hit search shrinks it) or None to stop the walk (an any-hit search).
+pub fn traverse(
+    nodes: &[CwBvhNode],
+    ray: &Ray,
+    t_max: f32,
+    mut visit: impl FnMut(u32, f32) -> Option<f32>,
+) {
+    if nodes.is_empty() {
+        return;
+    }
+    let node_ray = NodeRay::new(ray);
+    let mut t_max = t_max;
+    let mut stack = [UVec2::ZERO; STACK_SIZE];
+    let mut stack_len = 0usize;
+    // A node group is (first child node index, hit bits in 24..32 | imask in 0..8); a primitive
+    // group is (first primitive index, unvisited primitive bits in 0..24).
+    let mut current = UVec2::new(0, 0x8000_0000);
+    let mut primitives = UVec2::ZERO;
+    loop {
+        while primitives.y != 0 {
+            let offset = 31 - primitives.y.leading_zeros();
+            primitives.y &= !(1u32 << offset);
+            match visit(primitives.x + offset, t_max) {
+                Some(t) => t_max = t,
+                None => return,
+            }
+        }
+        if current.y & 0xff00_0000 != 0 {
+            let hits_imask = current.y;
+            let child_offset = 31 - hits_imask.leading_zeros();
+            current.y &= !(1u32 << child_offset);
+            if current.y & 0xff00_0000 != 0 {
+                assert!(stack_len < STACK_SIZE, "the BVH is deeper than its stack");
+                stack[stack_len] = current;
+                stack_len += 1;
+            }
+            let slot = (child_offset - 24) ^ (node_ray.oct_inv4 & 0xff);
+            let relative = (hits_imask & !(0xffff_ffffu32 << slot)).count_ones();
+            let node = &nodes[(current.x + relative) as usize];
+            let hit_mask = intersect_node(node, &node_ray, t_max);
+            current = UVec2::new(
+                node.child_base_idx,
+                (hit_mask & 0xff00_0000) | node.imask as u32,
+            );
+            primitives = UVec2::new(node.primitive_base_idx, hit_mask & 0x00ff_ffff);
+        } else {
+            current = UVec2::ZERO;
+        }
+        if primitives.y == 0 && current.y & 0xff00_0000 == 0 {
+            if stack_len == 0 {
+                return;
+            }
+            stack_len -= 1;
+            current = stack[stack_len];
+        }
+    }
+}

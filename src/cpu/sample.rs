@@ -1,0 +1,28 @@
+//! One pixel sample's result, and the rule that keeps invalid values off the film.
+
+use glam::Vec3;
+
+/// The radiance a path carried to the camera, and how many rays it cast (camera, bounce and
+/// shadow rays).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub radiance: Vec3,
+    pub rays: u32,
+}
+
+/// Whether an f32 is NaN or ±∞: its exponent bits are all set. Tested on the bits, as the
+/// shader does, because a compiler may assume `x != x` is false.
+pub fn is_not_finite(x: f32) -> bool {
+    x.to_bits() & 0x7f80_0000 == 0x7f80_0000
+}
+
+/// The radiance itself when every channel is finite and not negative, otherwise zero: such a
+/// sample's contribution is dropped whole.
+pub fn valid_radiance(l: Vec3) -> Vec3 {
+    let bad = |x: f32| is_not_finite(x) || x < 0.0;
+    if bad(l.x) || bad(l.y) || bad(l.z) {
+        Vec3::ZERO
+    } else {
+        l
+    }
+}

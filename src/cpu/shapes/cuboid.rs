@@ -1,0 +1,66 @@
+//! The axis-aligned box.
+
+use super::{axis_vector, in_range, ShapeHit};
+use crate::cpu::ray::Ray;
+use glam::Vec3;
+
+/// The box between `min` and `max`, by slabs: the entry face from outside, the exit face from
+/// inside. Faces are numbered -X, +X, -Y, +Y, -Z, +Z (0..6) and face outward. A ray parallel
+/// to a slab misses unless its origin lies within that slab (no 0·∞ is ever formed).
+pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, t_max: f32) -> Option<ShapeHit> {
+    let mut t_near = f32::NEG_INFINITY;
+    let mut t_far = f32::INFINITY;
+    let mut face_near = 0u32;
+    let mut face_far = 0u32;
+    for axis in 0..3usize {
+        let o = ray.origin[axis];
+        let d = ray.direction[axis];
+        if d == 0.0 {
+            if o < min[axis] || o > max[axis] {
+                return None;
+            }
+            continue;
+        }
+        let inv = 1.0 / d;
+        let mut t0 = (min[axis] - o) * inv;
+        let mut t1 = (max[axis] - o) * inv;
+        let mut f0 = 2 * axis as u32;
+        let mut f1 = 2 * axis as u32 + 1;
+        if t0 > t1 {
+            std::mem::swap(&mut t0, &mut t1);
+            std::mem::swap(&mut f0, &mut f1);
+        }
+        if t0 > t_near {
+            t_near = t0;
+            face_near = f0;
+        }
+        if t1 < t_far {
+            t_far = t1;
+            face_far = f1;
+        }
+    }
+    if t_near > t_far {
+        return None;
+    }
+    let (t, face) = if in_range(t_near, t_max) {
+        (t_near, face_near)
+    } else if in_range(t_far, t_max) {
+        (t_far, face_far)
+    } else {
+        return None;
+    };
+    let axis = face / 2;
+    let is_max = face % 2 == 1;
+    let mut p = ray.at(t);
+    p[axis as usize] = if is_max {
+        max[axis as usize]
+    } else {
+        min[axis as usize]
+    };
+    Some(ShapeHit {
+        t,
+        p,
+        n: axis_vector(axis, if is_max { 1.0 } else { -1.0 }),
+        face,
+    })
+}
