@@ -50,6 +50,23 @@ pub struct Rendered {
     pub cancelled: bool,
 }
 
+/// Renders the samples `samples` (absolute sample indices) of every pixel with the path tracer.
+pub fn render(buffers: &SceneBuffers, samples: Range<u32>, opts: &RenderOptions) -> Film {
+    render_counted(buffers, samples, opts).film
+}
+
+/// `render`, with the ray count, the time taken and whether it was cancelled.
+pub fn render_counted(
+    buffers: &SceneBuffers,
+    samples: Range<u32>,
+    opts: &RenderOptions,
+) -> Rendered {
+    render_with(buffers, samples, opts, &|b, x, y, s| {
+        let sample = crate::cpu::trace_sample(b, x, y, s);
+        (sample.radiance, sample.rays)
+    })
+}
+
 /// The driver over any per-sample function `trace(buffers, x, y, sample) -> (radiance, rays)`,
 /// (x, y) counted from the top-left pixel.
 pub fn render_with(

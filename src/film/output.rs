@@ -81,11 +81,14 @@ pub fn write_image(film: &Film, path: &Path) -> Result<(), FilmError> {
         _ => Path::new("."),
     };
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
-    let temp = tempfile::Builder::new()
-        .prefix(&format!(".{}.", name.as_deref().unwrap_or("image")))
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(io)?;
+    let prefix = format!(".{}.", name.as_deref().unwrap_or("image"));
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp");
+    // A temporary file is private (0600) by default; the image should get the permissions of
+    // any file the user creates (0666 less the umask).
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let temp = builder.tempfile_in(dir).map_err(io)?;
     {
         let mut writer = BufWriter::new(temp.as_file());
         encode(film, format, &mut writer).map_err(|source| FilmError::Encode {
