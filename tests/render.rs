@@ -289,3 +289,57 @@ fn an_unwritable_output_names_the_path_and_leaves_nothing() {
     );
     assert!(files_in(dir.path()).is_empty());
 }
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_saves_the_samples_so_far() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = example();
+    // 100,000 samples of 16×9 pixels take minutes: the interrupt comes long before the end.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_raytracer"))
+        .current_dir(dir.path())
+        .args([
+            "render",
+            scene.to_str().unwrap(),
+            "--backend",
+            "cpu",
+            "--width",
+            "16",
+        ])
+        .args(["--spp", "100000", "-v", "-o", "o.exr"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The handler is installed before the scene loads, and `-v` prints once it is flattened:
+    // from that line on, an interrupt is caught.
+    let mut err = BufReader::new(child.stderr.take().unwrap());
+    let mut line = String::new();
+    while !line.starts_with("flattened:") {
+        line.clear();
+        assert!(
+            err.read_line(&mut line).unwrap() > 0,
+            "no `flattened:` line on stderr"
+        );
+    }
+    // Long enough for the first passes (65,536 pixel-samples each) to finish.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(130), "{stdout}");
+    assert!(stdout.contains("of 100000 samples)"), "{stdout}");
+    let img = image::open(dir.path().join("o.exr")).unwrap().to_rgb32f();
+    assert_eq!(img.dimensions(), (16, 9));
+    assert!(
+        img.pixels().any(|p| p.0.iter().any(|&c| c > 0.0)),
+        "the saved image is black"
+    );
+    assert_eq!(files_in(dir.path()), ["o.exr"]);
+}

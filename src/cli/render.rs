@@ -65,6 +65,15 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         .unwrap_or_else(|| default_output(&args.scene));
     OutputFormat::from_path(&output)?;
 
+    // Installed before any work, so that an early Ctrl-C ends the run cleanly too.
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
+    // A second handler cannot be installed in one process; the render then simply cannot be
+    // interrupted gracefully, which is no reason to refuse it.
+    if let Err(err) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
+        eprintln!("note: Ctrl-C will not save a partial image: {err}");
+    }
+
     let loaded = match scene::load_file(&args.scene) {
         Ok(loaded) => loaded,
         Err(err) => {
@@ -80,14 +89,6 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let buffers = flatten(&scene).with_context(|| format!("{}", args.scene.display()))?;
     if args.verbose {
         eprintln!("{}", describe(&buffers));
-    }
-
-    let cancel = Arc::new(AtomicBool::new(false));
-    let flag = cancel.clone();
-    // A second handler cannot be installed in one process; the render then simply cannot be
-    // interrupted gracefully, which is no reason to refuse it.
-    if let Err(err) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
-        eprintln!("note: Ctrl-C will not save a partial image: {err}");
     }
 
     let (backend, note) = choose_backend(args.backend);

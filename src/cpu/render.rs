@@ -10,7 +10,7 @@
 use crate::film::Film;
 use crate::layout::SceneBuffers;
 use glam::Vec3;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::ops::Range;
@@ -212,13 +212,19 @@ fn render_tile(
 /// A progress bar over `len` pixel-samples, hidden until `render_with` decides to show it.
 fn progress_bar(len: u64) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{percent:>3}% [{bar:40}] {elapsed_precise} elapsed, ETA {eta}, {per_sec} samples",
-        )
-        .expect("the progress template is valid")
-        .progress_chars("=> "),
-    );
+    let style = ProgressStyle::with_template(
+        "{percent:>3}% [{bar:40}] {elapsed_precise} elapsed, ETA {eta}, {rate}",
+    )
+    .expect("the progress template is valid")
+    .with_key(
+        "rate",
+        |state: &ProgressState, w: &mut dyn std::fmt::Write| {
+            // The bar counts pixel-samples; shown in millions, as the closing summary does.
+            let _ = write!(w, "{:.3} M samples/s", state.per_sec() / 1e6);
+        },
+    )
+    .progress_chars("=> ");
+    bar.set_style(style);
     bar
 }
 
