@@ -51,6 +51,12 @@ pub fn build_bvh(boxes: &[Aabb]) -> Bvh {
 /// reference, each as often as it is referenced, in traversal order from the root. Used by
 /// tests to check that every primitive is reachable exactly once.
 pub fn leaf_primitives(nodes: &[CwBvhNode]) -> Vec<u32> {
+    leaves(nodes).into_iter().map(|(i, _)| i).collect()
+}
+
+/// `leaf_primitives` with the (dequantised, so slightly enlarged) box of the leaf that holds
+/// each primitive.
+pub fn leaves(nodes: &[CwBvhNode]) -> Vec<(u32, Aabb)> {
     let mut found = Vec::new();
     if nodes.is_empty() {
         return found;
@@ -74,7 +80,8 @@ pub fn leaf_primitives(nodes: &[CwBvhNode]) -> Vec<u32> {
                 // its primitive count in unary.
                 let first = node.primitive_base_idx + (meta & 0b1_1111) as u32;
                 let count = (meta >> 5).count_ones();
-                found.extend(first..first + count);
+                let leaf_box = node.child_aabb(slot);
+                found.extend((first..first + count).map(|i| (i, leaf_box)));
             }
         }
     }
@@ -109,17 +116,22 @@ mod tests {
     }
 
     #[test]
-    fn a_reordered_leaf_box_contains_its_primitive() {
-        // After reordering, the primitive at position i is box order[i]: the root box, which
-        // bounds every leaf, must contain each of them.
-        let boxes: Vec<Aabb> = (0..40)
-            .map(|i| unit_box(i as f32, 0.0, -(i as f32)))
+    fn each_leaf_box_contains_the_primitive_stored_at_its_index() {
+        // The leaf referencing position i must bound box order[i]: that is the reordering
+        // `flatten` relies on (primitives[i] is the primitive of primitive_indices[i]).
+        let boxes: Vec<Aabb> = (0..300)
+            .map(|i| {
+                let t = i as f32 * 0.37;
+                unit_box(7.0 * t.sin(), 3.0 * (2.0 * t).cos(), t)
+            })
             .collect();
         let bvh = build_bvh(&boxes);
-        let root = &bvh.nodes[0];
-        for &i in &bvh.order {
-            let b = boxes[i as usize];
-            assert!(b.min.x >= root.p.x && b.min.z >= root.p.z - 1e-5, "{b:?}");
+        let found = leaves(&bvh.nodes);
+        assert_eq!(found.len(), 300);
+        for (i, leaf) in found {
+            let b = boxes[bvh.order[i as usize] as usize];
+            let inside = b.min.cmpge(leaf.min - 1e-4).all() && b.max.cmple(leaf.max + 1e-4).all();
+            assert!(inside, "position {i}: {b:?} is outside its leaf {leaf:?}");
         }
     }
 
