@@ -7,7 +7,7 @@ use super::camera::camera_ray;
 use super::intersect::{closest_hit, occluded};
 use super::lights::{light_pdf, pick_light, sample_light};
 use super::material::{lambertian_f, scatter};
-use super::ray::{offset_point, Ray};
+use super::ray::{offset_point, Ray, T_FAR};
 use super::rng::*;
 use super::sample::{valid_radiance, Sample};
 use super::sampling::power_heuristic;
@@ -34,7 +34,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let mut prev_point = ray.origin;
     let mut prev_pdf = 0.0f32;
     for depth in 0..header.max_depth {
-        let Some(hit) = closest_hit(buffers, &ray, f32::INFINITY) else {
+        let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
             radiance += throughput * Vec3::from(header.ambient);
             break;
         };
@@ -97,7 +97,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                                 origin,
                                 direction: ls.wi,
                             },
-                            f32::INFINITY,
+                            T_FAR,
                         )
                     } else {
                         occluded(

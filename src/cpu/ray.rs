@@ -16,6 +16,10 @@ impl Ray {
     }
 }
 
+/// The ray parameter that stands for "no bound": the largest f32, because WGSL constants
+/// cannot be infinite and the twins must compare against the same number.
+pub const T_FAR: f32 = f32::MAX;
+
 /// Moves a surface point off its surface toward the side `n` (unit) points to, so a ray
 /// spawned there cannot hit the surface it leaves. After Wächter and Binder, "A Fast and Robust
 /// Method for Avoiding Self-Intersection" (Ray Tracing Gems, ch. 6): each coordinate moves by a

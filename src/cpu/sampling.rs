@@ -37,12 +37,12 @@ pub fn cosine_hemisphere(n: Vec3, u: f32, v: f32) -> Vec3 {
     to_world(n, Vec3::new(x, y, z))
 }
 
-/// A point uniform in the unit ball: a uniform direction, at radius ∛w.
+/// A point uniform in the unit ball: a uniform direction, at radius ∛w (as a power, which WGSL has).
 pub fn unit_ball(u: f32, v: f32, w: f32) -> Vec3 {
     let z = 1.0 - 2.0 * u;
     let r = (1.0 - z * z).max(0.0).sqrt();
     let phi = 2.0 * PI * v;
-    Vec3::new(r * phi.cos(), r * phi.sin(), z) * w.cbrt()
+    Vec3::new(r * phi.cos(), r * phi.sin(), z) * w.powf(1.0 / 3.0)
 }
 
 /// The power heuristic (β = 2) weight of a strategy of density `a` against one of density `b`.

@@ -3,7 +3,7 @@
 
 use super::cylinder::{intersect_cap, nearer};
 use super::{in_range, solve_quadratic, ShapeHit};
-use crate::cpu::ray::Ray;
+use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
 /// The side of the double cone whose circle of `radius` at `center` has its apex `height`
@@ -80,8 +80,8 @@ pub fn intersect_cone(
         height,
         ray,
         t_max,
-        f32::NEG_INFINITY,
-        f32::INFINITY,
+        -T_FAR,
+        T_FAR,
     )
 }
 

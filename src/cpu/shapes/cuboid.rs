@@ -1,15 +1,15 @@
 //! The axis-aligned box.
 
 use super::{axis_vector, in_range, ShapeHit};
-use crate::cpu::ray::Ray;
+use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
 /// The box between `min` and `max`, by slabs: the entry face from outside, the exit face from
 /// inside. Faces are numbered -X, +X, -Y, +Y, -Z, +Z (0..6) and face outward. A ray parallel
 /// to a slab misses unless its origin lies within that slab (no 0·∞ is ever formed).
 pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, t_max: f32) -> Option<ShapeHit> {
-    let mut t_near = f32::NEG_INFINITY;
-    let mut t_far = f32::INFINITY;
+    let mut t_near = -T_FAR;
+    let mut t_far = T_FAR;
     let mut face_near = 0u32;
     let mut face_far = 0u32;
     for axis in 0..3usize {

@@ -1,7 +1,7 @@
 //! Cylinders about a vertical (Y) axis: infinite, and limited (closed by two caps).
 
 use super::{in_range, solve_quadratic, ShapeHit};
-use crate::cpu::ray::Ray;
+use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
 /// The side of the infinite cylinder of `radius` about the vertical line through `center`,
@@ -86,7 +86,7 @@ pub fn nearer(a: Option<ShapeHit>, b: Option<ShapeHit>) -> Option<ShapeHit> {
 /// The infinite cylinder of `radius` about the vertical line through `center` (its y is
 /// irrelevant); the front side is outward.
 pub fn intersect_cylinder(center: Vec3, radius: f32, ray: &Ray, t_max: f32) -> Option<ShapeHit> {
-    intersect_side(center, radius, ray, t_max, f32::NEG_INFINITY, f32::INFINITY)
+    intersect_side(center, radius, ray, t_max, -T_FAR, T_FAR)
 }
 
 /// The closed cylinder: base disc at `center`, top disc `height` above; front side outward.

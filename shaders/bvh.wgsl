@@ -1,0 +1,204 @@
+// Traversal of obvhs's compressed wide BVH (CWBVH, Ylitie et al. 2017) with a short fixed
+// stack, and the scene queries built on it (closest hit, any hit): the twin of
+// src/cpu/bvh.rs and src/cpu/intersect.rs.
+
+// Entries of the traversal stack; obvhs validates that a tree is shallower than this.
+const BVH_STACK_SIZE: u32 = 32u;
+
+// Byte `i` (0..8) of a vec2<u32> holding 8 bytes little-endian.
+fn node_byte(v: vec2<u32>, i: u32) -> u32 {
+    return (v[i >> 2u] >> ((i & 3u) * 8u)) & 0xffu;
+}
+
+fn octant_inv4(d: vec3<f32>) -> u32 {
+    var oct = 0u;
+    if !(d.x < 0.0) {
+        oct |= 0x04040404u;
+    }
+    if !(d.y < 0.0) {
+        oct |= 0x02020202u;
+    }
+    if !(d.z < 0.0) {
+        oct |= 0x01010101u;
+    }
+    return oct;
+}
+
+// The ray's terms for the slab test against a node's quantised child boxes.
+struct NodeRay {
+    origin: vec3<f32>,
+    inv_direction: vec3<f32>,
+    negative: vec3<bool>,
+    oct_inv4: u32,
+}
+
+fn make_node_ray(ray: Ray) -> NodeRay {
+    let d = ray.direction;
+    return NodeRay(
+        ray.origin,
+        vec3<f32>(safe_inverse(d.x), safe_inverse(d.y), safe_inverse(d.z)),
+        vec3<bool>(d.x < 0.0, d.y < 0.0, d.z < 0.0),
+        octant_inv4(d),
+    );
+}
+
+// A child's quantised slab bounds along one axis, swapped for a negative direction.
+fn ordered_slab(q_min: u32, q_max: u32, negative: bool) -> vec2<f32> {
+    if negative {
+        return vec2<f32>(f32(q_max), f32(q_min));
+    }
+    return vec2<f32>(f32(q_min), f32(q_max));
+}
+
+// The node's hit mask: inner children at bit 24 + (slot ^ octant), leaf primitives in unary
+// at their offsets in bits 0..24.
+fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
+    let extent = vec3<f32>(
+        bitcast<f32>((node.e_imask & 0xffu) << 23u),
+        bitcast<f32>(((node.e_imask >> 8u) & 0xffu) << 23u),
+        bitcast<f32>(((node.e_imask >> 16u) & 0xffu) << 23u),
+    );
+    let adjusted_inv = extent * ray.inv_direction;
+    let adjusted_origin = (node.p - ray.origin) * ray.inv_direction;
+    let oct = ray.oct_inv4 & 0xffu;
+    var hit_mask = 0u;
+    for (var child = 0u; child < 8u; child++) {
+        let child_meta = node_byte(node.child_meta, child);
+        // Inner children have meta 24..32, the only values with both bits 3 and 4 set.
+        let is_inner = ((child_meta & (child_meta << 1u)) & 0x10u) != 0u;
+        var flip = 0u;
+        if is_inner {
+            flip = oct;
+        }
+        let bit_index = (child_meta ^ flip) & 0x1fu;
+        let child_bits = (child_meta >> 5u) & 0x7u;
+        let x = ordered_slab(node_byte(node.child_min_x, child), node_byte(node.child_max_x, child), ray.negative.x);
+        let y = ordered_slab(node_byte(node.child_min_y, child), node_byte(node.child_max_y, child), ray.negative.y);
+        let z = ordered_slab(node_byte(node.child_min_z, child), node_byte(node.child_max_z, child), ray.negative.z);
+        let t_lo = vec3<f32>(x.x, y.x, z.x) * adjusted_inv + adjusted_origin;
+        let t_hi = vec3<f32>(x.y, y.y, z.y) * adjusted_inv + adjusted_origin;
+        let t_enter = max(max(max(t_lo.x, t_lo.y), t_lo.z), 0.0);
+        let t_exit = min(min(min(t_hi.x, t_hi.y), t_hi.z), t_max);
+        if t_enter <= t_exit {
+            hit_mask |= child_bits << bit_index;
+        }
+    }
+    return hit_mask;
+}
+
+// One primitive against a world ray, in its object space.
+fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
+    let prim = primitives[index];
+    if prim.transform == NONE {
+        return intersect_shape(prim, ray, t_max);
+    }
+    let m = transforms[prim.transform].object_from_world;
+    let object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
+    return intersect_shape(prim, object_ray, t_max);
+}
+
+// The result of a walk: the nearest (or, for an any-hit walk, the first) hit and its primitive.
+struct SceneQuery {
+    hit: ShapeHit,
+    primitive: u32,
+}
+
+// Walks the tree, then the unbounded primitives. With `any_hit`, stops at the first hit.
+fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
+    var best = SceneQuery(no_hit(), NONE);
+    var t_max = t_max_in;
+    if header.node_count > 0u {
+        let node_ray = make_node_ray(ray);
+        var stack: array<vec2<u32>, BVH_STACK_SIZE>;
+        var stack_len = 0u;
+        // Node group: (first child node, hit bits 24..32 | imask 0..8); primitive group:
+        // (first primitive, unvisited primitive bits 0..24).
+        var current = vec2<u32>(0u, 0x80000000u);
+        var prims = vec2<u32>(0u, 0u);
+        loop {
+            while prims.y != 0u {
+                let offset = firstLeadingBit(prims.y);
+                prims.y &= ~(1u << offset);
+                let index = prims.x + offset;
+                let h = intersect_primitive(index, ray, t_max);
+                if h.valid {
+                    best = SceneQuery(h, index);
+                    t_max = h.t;
+                    if any_hit {
+                        return best;
+                    }
+                }
+            }
+            if (current.y & 0xff000000u) != 0u {
+                let hits_imask = current.y;
+                let child_offset = firstLeadingBit(hits_imask);
+                current.y &= ~(1u << child_offset);
+                if (current.y & 0xff000000u) != 0u {
+                    // The tree's depth is validated below the stack size when it is built.
+                    stack[min(stack_len, BVH_STACK_SIZE - 1u)] = current;
+                    stack_len += 1u;
+                }
+                let slot = (child_offset - 24u) ^ (node_ray.oct_inv4 & 0xffu);
+                let relative = countOneBits(hits_imask & ~(0xffffffffu << slot));
+                let node = bvh_nodes[current.x + relative];
+                let hit_mask = intersect_node(node, node_ray, t_max);
+                current = vec2<u32>(node.child_base_idx, (hit_mask & 0xff000000u) | (node.e_imask >> 24u));
+                prims = vec2<u32>(node.primitive_base_idx, hit_mask & 0x00ffffffu);
+            } else {
+                current = vec2<u32>(0u, 0u);
+            }
+            if prims.y == 0u && (current.y & 0xff000000u) == 0u {
+                if stack_len == 0u {
+                    break;
+                }
+                stack_len -= 1u;
+                current = stack[min(stack_len, BVH_STACK_SIZE - 1u)];
+            }
+        }
+    }
+    for (var index = header.bounded_count; index < header.primitive_count; index++) {
+        let h = intersect_primitive(index, ray, t_max);
+        if h.valid {
+            best = SceneQuery(h, index);
+            t_max = h.t;
+            if any_hit {
+                return best;
+            }
+        }
+    }
+    return best;
+}
+
+// The closest hit of a world ray, in world space.
+struct Hit {
+    valid: bool,
+    primitive: u32,
+    t: f32,
+    p: vec3<f32>,
+    normal: vec3<f32>,  // unit, on the front side (FLAG_FLIP_FACE applied)
+    face: u32,
+}
+
+fn closest_hit(ray: Ray, t_max: f32) -> Hit {
+    let q = query_scene(ray, t_max, false);
+    if !q.hit.valid {
+        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0u);
+    }
+    let prim = primitives[q.primitive];
+    var p = q.hit.p;
+    var n = q.hit.n;
+    if prim.transform != NONE {
+        let transform = transforms[prim.transform];
+        p = transform_point(transform.world_from_object, q.hit.p);
+        n = normal_to_world(transform.object_from_world, q.hit.n);
+    }
+    n = n / vec_length(n);
+    if (prim.kind & FLAG_FLIP_FACE) != 0u {
+        n = -n;
+    }
+    return Hit(true, q.primitive, q.hit.t, p, n, q.hit.face);
+}
+
+fn occluded(ray: Ray, t_max: f32) -> bool {
+    return query_scene(ray, t_max, true).hit.valid;
+}

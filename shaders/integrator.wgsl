@@ -1,0 +1,112 @@
+// The path tracer: one pixel sample's path, with next-event estimation at every Lambertian
+// vertex, MIS by the power heuristic for area lights, Russian roulette after three bounces and
+// a cut at header.max_depth: the twin of src/cpu/integrator.rs and src/cpu/sample.rs.
+
+const ROULETTE_DEPTH: u32 = 3u;
+
+// NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
+fn is_not_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
+
+fn is_bad(x: f32) -> bool {
+    return is_not_finite(x) || x < 0.0;
+}
+
+// The radiance when every channel is finite and not negative, otherwise zero (the sample's
+// contribution is dropped whole).
+fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
+    if is_bad(l.x) || is_bad(l.y) || is_bad(l.z) {
+        return vec3<f32>(0.0);
+    }
+    return l;
+}
+
+// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index.
+fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
+    let key = path_key(header.seed, px, py, sample_index);
+    var ray = camera_ray(px, py, key);
+    var radiance = vec3<f32>(0.0);
+    var throughput = vec3<f32>(1.0);
+    var specular = true;
+    var prev_point = ray.origin;
+    var prev_pdf = 0.0;
+    for (var depth = 0u; depth < header.max_depth; depth++) {
+        let hit = closest_hit(ray, T_FAR);
+        if !hit.valid {
+            radiance += throughput * header.ambient;
+            break;
+        }
+        let prim = primitives[hit.primitive];
+        let material = materials[prim.material];
+        if material.kind == MATERIAL_DIFFUSE_LIGHT {
+            // Emitters emit from the front side only, and do not scatter.
+            if dot(ray.direction, hit.normal) < 0.0 {
+                let emitted = texture_value(material.texture, hit.p);
+                var weight = 1.0;
+                if !specular && prim.light != NONE {
+                    let pdf = light_pdf(prim.light + hit.face, prev_point, hit.p);
+                    weight = power_heuristic(prev_pdf, pdf);
+                }
+                radiance += throughput * emitted * weight;
+            }
+            break;
+        }
+        var albedo = vec3<f32>(1.0);
+        if material.texture != NONE {
+            albedo = texture_value(material.texture, hit.p);
+        }
+        let bounce = depth + 1u;
+        // Light sampling, only where the path may still continue.
+        if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
+            var facing = -hit.normal;
+            if dot(ray.direction, hit.normal) < 0.0 {
+                facing = hit.normal;
+            }
+            let index = pick_light(header.light_count, uniform(key, bounce, DIM_LIGHT_PICK), uniform(key, bounce, DIM_LIGHT_ALIAS));
+            let ls = sample_light(index, hit.p, uniform(key, bounce, DIM_LIGHT_U), uniform(key, bounce, DIM_LIGHT_V));
+            if ls.valid {
+                let cos_wi = dot(ls.wi, facing);
+                let energetic = max_component(ls.radiance) > 0.0;
+                if cos_wi > 0.0 && ls.pdf > 0.0 && energetic {
+                    let origin = offset_point(hit.p, facing);
+                    var blocked: bool;
+                    if ls.infinite {
+                        blocked = occluded(Ray(origin, ls.wi), T_FAR);
+                    } else {
+                        blocked = occluded(Ray(origin, ls.target_point - origin), 1.0);
+                    }
+                    if !blocked {
+                        var weight = 1.0;
+                        if !ls.is_delta {
+                            weight = power_heuristic(ls.pdf, cos_wi * FRAC_1_PI);
+                        }
+                        radiance += throughput * (albedo * FRAC_1_PI) * ls.radiance * (cos_wi * weight / ls.pdf);
+                    }
+                }
+            }
+        }
+        let s = scatter(material, albedo, ray.direction, hit.normal, key, bounce);
+        if !s.valid {
+            break;
+        }
+        throughput *= s.attenuation;
+        specular = s.specular;
+        prev_point = hit.p;
+        prev_pdf = s.pdf;
+        if depth >= ROULETTE_DEPTH {
+            let survival = min(max_component(throughput), 1.0);
+            if uniform(key, bounce, DIM_ROULETTE) >= survival {
+                break;
+            }
+            throughput /= survival;
+        }
+        // Leave on the side the new direction goes to.
+        var side = -hit.normal;
+        if dot(s.direction, hit.normal) > 0.0 {
+            side = hit.normal;
+        }
+        ray = Ray(offset_point(hit.p, side), s.direction);
+    }
+    return valid_radiance(radiance);
+}

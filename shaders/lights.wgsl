@@ -1,0 +1,135 @@
+// Next-event estimation: the alias-table choice of a light, sampling it, and its solid-angle
+// density for MIS: the twin of src/cpu/lights.rs.
+
+struct LightSample {
+    valid: bool,
+    wi: vec3<f32>,
+    radiance: vec3<f32>,
+    pdf: f32,          // light choice included; solid angle for area lights
+    is_delta: bool,
+    target_point: vec3<f32>,
+    infinite: bool,
+}
+
+fn no_light_sample() -> LightSample {
+    return LightSample(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false, vec3<f32>(0.0), false);
+}
+
+fn pick_light(count: u32, u: f32, v: f32) -> u32 {
+    let i = min(u32(u * f32(count)), count - 1u);
+    let light = lights[i];
+    if v < light.alias_prob {
+        return i;
+    }
+    return light.alias;
+}
+
+fn area_emission(light: LightRecord, p: vec3<f32>) -> vec3<f32> {
+    let prim = primitives[light.primitive];
+    return texture_value(materials[prim.material].texture, p);
+}
+
+// Solid-angle density at x of the point y chosen uniformly by area; zero on the back side.
+fn planar_pdf(light: LightRecord, x: vec3<f32>, y: vec3<f32>) -> f32 {
+    let nn = cross(light.e1, light.e2);
+    let n = nn / vec_length(nn);
+    let to = y - x;
+    let dist2 = dot(to, to);
+    let cos_light = -dot(to / sqrt(dist2), n);
+    if cos_light > 0.0 {
+        return dist2 / (cos_light * light.radius_or_area);
+    }
+    return 0.0;
+}
+
+// The cone a sphere light subtends at x: (axis, distance to the centre, 1 - cos theta_max);
+// `valid` false when x is inside.
+struct SphereCone {
+    valid: bool,
+    axis: vec3<f32>,
+    dist: f32,
+    one_minus_cos_max: f32,
+}
+
+fn sphere_cone(light: LightRecord, x: vec3<f32>) -> SphereCone {
+    let to = light.p - x;
+    let dist = vec_length(to);
+    let r = light.radius_or_area;
+    if dist <= r {
+        return SphereCone(false, vec3<f32>(0.0), 0.0, 0.0);
+    }
+    let sin2_max = (r * r) / (dist * dist);
+    let cos_max = sqrt(max(1.0 - sin2_max, 0.0));
+    return SphereCone(true, to / dist, dist, sin2_max / (1.0 + cos_max));
+}
+
+fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
+    let light = lights[index];
+    let p = light.p;
+    switch light.kind {
+        case LIGHT_PARALLELOGRAM, LIGHT_TRIANGLE: {
+            var s = u;
+            var t = v;
+            if light.kind == LIGHT_TRIANGLE {
+                let su = sqrt(u);
+                s = su * (1.0 - v);
+                t = su * v;
+            }
+            let y = p + light.e1 * s + light.e2 * t;
+            let pdf = planar_pdf(light, x, y);
+            if pdf <= 0.0 {
+                return no_light_sample();
+            }
+            let n = cross(light.e1, light.e2);
+            let to = y - x;
+            return LightSample(true, to / vec_length(to), area_emission(light, y), light.pmf * pdf, false, offset_point(y, n / vec_length(n)), false);
+        }
+        case LIGHT_SPHERE: {
+            if (primitives[light.primitive].kind & FLAG_FLIP_FACE) != 0u {
+                return no_light_sample();
+            }
+            let cone = sphere_cone(light, x);
+            if !cone.valid {
+                return no_light_sample();
+            }
+            let one_minus_cos = u * cone.one_minus_cos_max;
+            let cos_t = 1.0 - one_minus_cos;
+            let sin_t = sqrt(max(one_minus_cos * (2.0 - one_minus_cos), 0.0));
+            let phi = 2.0 * PI * v;
+            let wl = to_world(cone.axis, vec3<f32>(sin_t * cos(phi), sin_t * sin(phi), cos_t));
+            let wi = wl / vec_length(wl);
+            let r = light.radius_or_area;
+            let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
+            let y = x + wi * t;
+            let n = (y - p) / r;
+            return LightSample(true, wi, area_emission(light, y), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, offset_point(y, n / vec_length(n)), false);
+        }
+        case LIGHT_POINT: {
+            let to = p - x;
+            let dist2 = dot(to, to);
+            return LightSample(true, to / sqrt(dist2), light.emission / dist2, light.pmf, true, p, false);
+        }
+        case LIGHT_DIRECTIONAL: {
+            return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), true);
+        }
+        default: {
+            return no_light_sample();
+        }
+    }
+}
+
+// The density with which sample_light would have produced the point y of light `index` from
+// x (choice included, solid angle).
+fn light_pdf(index: u32, x: vec3<f32>, y: vec3<f32>) -> f32 {
+    let light = lights[index];
+    if light.kind == LIGHT_PARALLELOGRAM || light.kind == LIGHT_TRIANGLE {
+        return light.pmf * planar_pdf(light, x, y);
+    }
+    if light.kind == LIGHT_SPHERE {
+        let cone = sphere_cone(light, x);
+        if cone.valid {
+            return light.pmf / (2.0 * PI * cone.one_minus_cos_max);
+        }
+    }
+    return 0.0;
+}

@@ -1,0 +1,90 @@
+// Textures and scattering (Lambertian, metal with fuzz, dielectric with Schlick's Fresnel and
+// total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
+
+fn texture_value(index: u32, p: vec3<f32>) -> vec3<f32> {
+    let texture = textures[index];
+    if texture.kind == TEXTURE_CHECKER {
+        let cells = floor(p.x / texture.scale) + floor(p.y / texture.scale) + floor(p.z / texture.scale);
+        let half_cells = cells * 0.5;
+        if half_cells == floor(half_cells) {
+            return texture.even;
+        }
+        return texture.odd;
+    }
+    return texture.even;
+}
+
+// A sampled continuation; `valid` false is an absorbed path.
+struct Scatter {
+    valid: bool,
+    direction: vec3<f32>,
+    attenuation: vec3<f32>,
+    pdf: f32,        // solid angle for Lambertian, 0 for specular
+    specular: bool,
+}
+
+fn absorbed() -> Scatter {
+    return Scatter(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false);
+}
+
+fn reflect_about(d: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    return d - n * (2.0 * dot(d, n));
+}
+
+fn schlick(cosine: f32, ratio: f32) -> f32 {
+    var r0 = (1.0 - ratio) / (1.0 + ratio);
+    r0 = r0 * r0;
+    let m = 1.0 - cosine;
+    return r0 + (1.0 - r0) * (m * m * m * m * m);
+}
+
+fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: vec3<f32>, key: u32, bounce: u32) -> Scatter {
+    // Two-sided: the normal on the side the ray came from.
+    let front = dot(d, normal) < 0.0;
+    var n = -normal;
+    if front {
+        n = normal;
+    }
+    let u = uniform(key, bounce, DIM_BSDF_U);
+    let v = uniform(key, bounce, DIM_BSDF_V);
+    let w = uniform(key, bounce, DIM_BSDF_W);
+    switch material.kind {
+        case MATERIAL_LAMBERTIAN: {
+            let wi = cosine_hemisphere(n, u, v);
+            let cos_wi = dot(wi, n);
+            if cos_wi <= 0.0 {
+                return absorbed();
+            }
+            return Scatter(true, wi, albedo, cos_wi * FRAC_1_PI, false);
+        }
+        case MATERIAL_METAL: {
+            let r = reflect_about(d, n);
+            let s = r / vec_length(r) + unit_ball(u, v, w) * material.param;
+            if dot(s, n) <= 0.0 {
+                return absorbed();
+            }
+            return Scatter(true, s / vec_length(s), albedo, 0.0, true);
+        }
+        case MATERIAL_DIELECTRIC: {
+            // Entering through the front side goes from air (1) into the medium.
+            var ratio = material.param;
+            if front {
+                ratio = 1.0 / material.param;
+            }
+            let cos_i = min(dot(-d, n), 1.0);
+            let sin_i = sqrt(max(1.0 - cos_i * cos_i, 0.0));
+            var direction: vec3<f32>;
+            if ratio * sin_i > 1.0 || schlick(cos_i, ratio) > w {
+                direction = reflect_about(d, n);
+            } else {
+                let perp = (d + n * cos_i) * ratio;
+                let parallel = n * -sqrt(abs(1.0 - dot(perp, perp)));
+                direction = perp + parallel;
+            }
+            return Scatter(true, direction / vec_length(direction), vec3<f32>(1.0), 0.0, true);
+        }
+        default: {
+            return absorbed();
+        }
+    }
+}
