@@ -21,7 +21,7 @@ fn pick_light(count: u32, u: f32, v: f32) -> u32 {
     if v < light.alias_prob {
         return i;
     }
-    return light.alias;
+    return light.alias_index;
 }
 
 fn area_emission(light: LightRecord, p: vec3<f32>) -> vec3<f32> {
