@@ -87,7 +87,7 @@ struct TextureRecord {
 struct LightRecord {
     kind: u32,
     primitive: u32,
-    alias: u32,
+    alias_index: u32,   // `alias` in records.rs: WGSL reserves the word `alias`
     alias_prob: f32,
     p: vec3<f32>,
     radius_or_area: f32,

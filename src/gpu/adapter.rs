@@ -1,0 +1,103 @@
+//! Finding a GPU: the wgpu instance (its backends from `WGPU_BACKEND`), the adapters it sees,
+//! and the choice among them (a name from `--adapter` or `WGPU_ADAPTER_NAME`, else the best
+//! kind of device). It knows nothing of scenes or of what will run on the device.
+
+use super::GpuError;
+
+/// A wgpu instance without a display, its backends and flags taken from the usual environment
+/// variables (`WGPU_BACKEND`, `WGPU_DEBUG`, ...).
+pub fn instance() -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+}
+
+/// Every adapter the instance can see, in the instance's order.
+pub async fn adapters(instance: &wgpu::Instance) -> Vec<wgpu::Adapter> {
+    instance.enumerate_adapters(wgpu::Backends::all()).await
+}
+
+/// True for a software rasteriser (lavapipe, llvmpipe, WARP, SwiftShader).
+pub fn is_software(info: &wgpu::AdapterInfo) -> bool {
+    info.device_type == wgpu::DeviceType::Cpu
+}
+
+/// How much `auto` wants an adapter: any hardware device over a software one, a discrete GPU
+/// over an integrated one, and Vulkan, Metal or DX12 over GL (whose compute is weakest, and
+/// which sees llvmpipe a second time beside lavapipe). Higher is better.
+pub fn preference(info: &wgpu::AdapterInfo) -> (u8, u8) {
+    let device = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 4,
+        wgpu::DeviceType::IntegratedGpu => 3,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Other => 1,
+        wgpu::DeviceType::Cpu => 0,
+    };
+    let backend = match info.backend {
+        wgpu::Backend::Vulkan | wgpu::Backend::Metal | wgpu::Backend::Dx12 => 2,
+        wgpu::Backend::BrowserWebGpu => 1,
+        wgpu::Backend::Gl | wgpu::Backend::Noop => 0,
+    };
+    (device, backend)
+}
+
+/// The name asked for: `--adapter NAME` first, else `WGPU_ADAPTER_NAME`. (wgpu's own
+/// `initialize_adapter_from_env` panics when no adapter matches, so the variable is read here
+/// with the same meaning: a case-insensitive part of the adapter's name.)
+pub fn requested_name(flag: Option<&str>) -> Option<String> {
+    flag.map(str::to_string)
+        .or_else(|| std::env::var("WGPU_ADAPTER_NAME").ok())
+        .filter(|name| !name.is_empty())
+}
+
+/// Index into `infos` of the adapter to use: among those whose name contains `name` (all of
+/// them when `name` is None), the most preferred, the first on ties. None when none qualifies.
+pub fn choose_index(infos: &[wgpu::AdapterInfo], name: Option<&str>) -> Option<usize> {
+    let name = name.map(str::to_lowercase);
+    infos
+        .iter()
+        .enumerate()
+        .filter(|(_, info)| {
+            name.as_deref()
+                .is_none_or(|name| info.name.to_lowercase().contains(name))
+        })
+        // `max_by_key` keeps the last maximum; reversing keeps the first.
+        .rev()
+        .max_by_key(|(_, info)| preference(info))
+        .map(|(index, _)| index)
+}
+
+/// The adapter to render on: see `requested_name` and `choose_index`.
+pub async fn choose(
+    instance: &wgpu::Instance,
+    flag: Option<&str>,
+) -> Result<wgpu::Adapter, GpuError> {
+    let mut adapters = adapters(instance).await;
+    let infos: Vec<wgpu::AdapterInfo> = adapters.iter().map(wgpu::Adapter::get_info).collect();
+    let requested = requested_name(flag);
+    match choose_index(&infos, requested.as_deref()) {
+        Some(index) => Ok(adapters.swap_remove(index)),
+        None => Err(GpuError::NoAdapter {
+            requested,
+            found: infos.iter().map(describe).collect(),
+        }),
+    }
+}
+
+/// One line naming an adapter: `name (backend, device type, driver)`.
+pub fn describe(info: &wgpu::AdapterInfo) -> String {
+    let driver = [info.driver.as_str(), info.driver_info.as_str()]
+        .into_iter()
+        .filter(|s| !s.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
+    format!(
+        "{} ({:?}, {:?}, driver {})",
+        info.name,
+        info.backend,
+        info.device_type,
+        if driver.is_empty() {
+            "unknown"
+        } else {
+            &driver
+        }
+    )
+}

@@ -1,0 +1,136 @@
+//! Opening a device on an adapter: the limits the scene needs (within the adapter's), and the
+//! watchers that turn a lost device or an uncaptured error into a `GpuError` instead of a panic.
+//! It knows nothing of the scene's contents, only of its buffer sizes.
+
+use super::GpuError;
+use std::sync::{Arc, Mutex};
+
+/// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
+/// raised to what the largest buffer needs. Fails with `TooLarge` when the adapter cannot hold
+/// `largest_storage` bytes in one storage binding or one buffer.
+pub fn required_limits(
+    adapter: &wgpu::Limits,
+    largest: (&'static str, u64),
+) -> Result<wgpu::Limits, GpuError> {
+    let (buffer, size) = largest;
+    if size > adapter.max_storage_buffer_binding_size {
+        return Err(GpuError::TooLarge {
+            buffer,
+            size,
+            limit: adapter.max_storage_buffer_binding_size,
+            limit_name: "max_storage_buffer_binding_size",
+        });
+    }
+    if size > adapter.max_buffer_size {
+        return Err(GpuError::TooLarge {
+            buffer,
+            size,
+            limit: adapter.max_buffer_size,
+            limit_name: "max_buffer_size",
+        });
+    }
+    let mut limits = wgpu::Limits::default();
+    if !limits.check_limits(adapter) {
+        limits = wgpu::Limits::downlevel_defaults();
+    }
+    limits.max_storage_buffer_binding_size = limits.max_storage_buffer_binding_size.max(size);
+    limits.max_buffer_size = limits.max_buffer_size.max(size);
+    Ok(limits)
+}
+
+/// What has gone wrong on a device outside any error scope: its loss, or an uncaptured error.
+/// Cloned into wgpu's callbacks; read between dispatches.
+#[derive(Debug, Clone, Default)]
+pub struct Health {
+    failure: Arc<Mutex<Option<String>>>,
+    lost: Arc<Mutex<Option<String>>>,
+}
+
+impl Health {
+    /// Installs the device-lost callback and the uncaptured-error handler on `device`.
+    pub fn watch(device: &wgpu::Device) -> Health {
+        let health = Health::default();
+        let lost = health.lost.clone();
+        device.set_device_lost_callback(move |reason, message| {
+            let mut lost = lost.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+            lost.get_or_insert(format!("{reason:?}: {message}"));
+        });
+        let failure = health.failure.clone();
+        device.on_uncaptured_error(Arc::new(move |err: wgpu::Error| {
+            let mut failure = failure
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
+            failure.get_or_insert(err.to_string());
+        }));
+        health
+    }
+
+    /// The first failure seen so far, as a `GpuError`.
+    pub fn check(&self) -> Result<(), GpuError> {
+        let lost = self.lost.lock().unwrap_or_else(|p| p.into_inner()).clone();
+        if let Some(message) = lost {
+            return Err(GpuError::DeviceLost(message));
+        }
+        let failure = self
+            .failure
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone();
+        match failure {
+            Some(message) => Err(GpuError::Validation(message)),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A device and its queue on a chosen adapter, with its health watchers.
+#[derive(Debug)]
+pub struct Gpu {
+    pub info: wgpu::AdapterInfo,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub health: Health,
+}
+
+/// Opens a device on `adapter` able to hold a storage buffer of `largest.1` bytes.
+pub async fn open(adapter: &wgpu::Adapter, largest: (&'static str, u64)) -> Result<Gpu, GpuError> {
+    let info = adapter.get_info();
+    let required_limits = required_limits(&adapter.limits(), largest)?;
+    let (device, queue) = adapter
+        .request_device(&wgpu::DeviceDescriptor {
+            label: Some("raytracer"),
+            required_features: wgpu::Features::empty(),
+            required_limits,
+            ..Default::default()
+        })
+        .await
+        .map_err(|err| GpuError::RequestDevice {
+            adapter: info.name.clone(),
+            message: err.to_string(),
+        })?;
+    let health = Health::watch(&device);
+    Ok(Gpu {
+        info,
+        device,
+        queue,
+        health,
+    })
+}
+
+/// Runs `work` inside out-of-memory and validation error scopes and turns what they caught
+/// into a `GpuError`. The scopes are thread-local in wgpu, so `work` must not await.
+pub async fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> T) -> Result<T, GpuError> {
+    let out_of_memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+    let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+    let value = work();
+    let internal = internal.pop();
+    let validation = validation.pop();
+    let out_of_memory = out_of_memory.pop();
+    for caught in [internal.await, validation.await, out_of_memory.await] {
+        if let Some(err) = caught {
+            return Err(err.into());
+        }
+    }
+    Ok(value)
+}

@@ -1,0 +1,321 @@
+//! Bounded, progressive rendering on the device: the plan that splits an image into bands of
+//! rows (what one accumulation buffer holds) and each band's work into dispatches of at most a
+//! budget of paths (a few samples over a strip of rows), the loop that submits them one at a time
+//! with a poll and a cancellation check between them, and the readback into a `Film`. It knows
+//! nothing of the scene beyond its image size.
+
+use super::{device::scoped, pipeline::RenderPipeline, GpuError};
+use crate::film::Film;
+use bytemuck::{Pod, Zeroable};
+use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::task::{Poll, Waker};
+
+/// The per-dispatch parameters, twin of `FrameParams` in `shaders/render.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct FrameParams {
+    /// Absolute index of the dispatch's first sample.
+    pub first_sample: u32,
+    /// Samples per pixel in the dispatch.
+    pub sample_count: u32,
+    /// Image coordinates of the rectangle's top-left pixel.
+    pub rect_x: u32,
+    pub rect_y: u32,
+    /// Size of the rectangle in pixels.
+    pub rect_width: u32,
+    pub rect_height: u32,
+    /// First image row held by the accumulation buffer.
+    pub band_y: u32,
+    pub _pad: u32,
+}
+
+/// Invocations per workgroup along x and y (`@workgroup_size` in `shaders/render.wgsl`).
+pub const WORKGROUP_SIZE: (u32, u32) = (8, 8);
+
+/// Paths (pixel samples) per dispatch by default. A path costs a few rays (up to `max_depth`
+/// bounces, each with a shadow ray); at the hundreds of millions of rays per second of a current
+/// desktop GPU, 2^18 paths take a few milliseconds, far below the ~2 s watchdog, and even a
+/// slow integrated GPU stays under 100 ms. On lavapipe it is about a second, which bounds how
+/// long cancellation waits.
+pub const DEFAULT_PATHS_PER_DISPATCH: u64 = 1 << 18;
+
+/// At most this many samples per pixel in one dispatch, so that small images still progress
+/// in several passes.
+pub const MAX_SAMPLES_PER_DISPATCH: u32 = 16;
+
+/// Bytes of accumulation per pixel: a `vec4<f32>`.
+pub const ACCUMULATION_BYTES_PER_PIXEL: u64 = 16;
+
+/// How an image is cut into work: bands of `band_rows` rows (one accumulation buffer each),
+/// each rendered as strips of `strip_rows` rows, `samples_per_dispatch` samples at a time.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Plan {
+    pub width: u32,
+    pub height: u32,
+    pub samples: Range<u32>,
+    pub band_rows: u32,
+    pub strip_rows: u32,
+    pub samples_per_dispatch: u32,
+}
+
+impl Plan {
+    /// Plans `samples` of a `width` x `height` image with at most `paths_per_dispatch` paths per
+    /// dispatch and an accumulation buffer of at most `max_accumulation_bytes`.
+    pub fn new(
+        width: u32,
+        height: u32,
+        samples: Range<u32>,
+        paths_per_dispatch: u64,
+        max_accumulation_bytes: u64,
+    ) -> Result<Plan, GpuError> {
+        assert!(width > 0 && height > 0, "an image has at least one pixel");
+        assert!(
+            paths_per_dispatch > 0,
+            "a dispatch traces at least one path"
+        );
+        let row_bytes = u64::from(width) * ACCUMULATION_BYTES_PER_PIXEL;
+        if row_bytes > max_accumulation_bytes {
+            return Err(GpuError::TooLarge {
+                buffer: "accumulation",
+                size: row_bytes,
+                limit: max_accumulation_bytes,
+                limit_name: "max_storage_buffer_binding_size",
+            });
+        }
+        let band_rows = (max_accumulation_bytes / row_bytes).min(u64::from(height)) as u32;
+        let band_pixels = u64::from(width) * u64::from(band_rows);
+        let (strip_rows, samples_per_dispatch) = if band_pixels <= paths_per_dispatch {
+            let per_dispatch =
+                (paths_per_dispatch / band_pixels).min(MAX_SAMPLES_PER_DISPATCH as u64);
+            (band_rows, per_dispatch as u32)
+        } else {
+            // An image wider than the budget still gets one row per dispatch: rows are the unit.
+            let rows = (paths_per_dispatch / u64::from(width)).max(1);
+            (rows as u32, 1)
+        };
+        Ok(Plan {
+            width,
+            height,
+            samples,
+            band_rows,
+            strip_rows,
+            samples_per_dispatch: samples_per_dispatch.max(1),
+        })
+    }
+
+    /// The bands, top to bottom, as (first row, rows).
+    pub fn bands(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        (0..self.height)
+            .step_by(self.band_rows as usize)
+            .map(|y| (y, self.band_rows.min(self.height - y)))
+    }
+
+    /// The dispatches of one band, in order: every strip of the band for the first samples,
+    /// then every strip for the next ones, so each pixel receives its samples in order.
+    pub fn dispatches(&self, band: (u32, u32)) -> impl Iterator<Item = FrameParams> + '_ {
+        let (band_y, band_rows) = band;
+        let samples = self.samples.clone();
+        let per = self.samples_per_dispatch as usize;
+        samples.step_by(per).flat_map(move |first_sample| {
+            let sample_count = self
+                .samples_per_dispatch
+                .min(self.samples.end - first_sample);
+            (band_y..band_y + band_rows)
+                .step_by(self.strip_rows as usize)
+                .map(move |rect_y| FrameParams {
+                    first_sample,
+                    sample_count,
+                    rect_x: 0,
+                    rect_y,
+                    rect_width: self.width,
+                    rect_height: self.strip_rows.min(band_y + band_rows - rect_y),
+                    band_y,
+                    _pad: 0,
+                })
+        })
+    }
+}
+
+/// What to render and how to bound it.
+#[derive(Debug, Clone)]
+pub struct RenderOptions<'a> {
+    /// The absolute sample indices to trace (`0..samples` for a whole render).
+    pub samples: Range<u32>,
+    /// The most paths one dispatch may trace.
+    pub paths_per_dispatch: u64,
+    /// Checked between dispatches; when set, the render stops with `GpuError::Cancelled`.
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+/// Renders the image of `header` (already bound as `scene` through group 0) into a film.
+pub async fn render(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    pipeline: &RenderPipeline,
+    scene: &wgpu::BindGroup,
+    header: &crate::layout::SceneHeader,
+    options: &RenderOptions<'_>,
+) -> Result<Film, GpuError> {
+    let limits = device.limits();
+    // An accumulation buffer larger than 64 MiB gains nothing but memory pressure: big images
+    // are cut into bands instead.
+    let max_accumulation = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size)
+        .min(64 << 20);
+    let plan = Plan::new(
+        header.width,
+        header.height,
+        options.samples.clone(),
+        options.paths_per_dispatch,
+        max_accumulation,
+    )?;
+    let band_bytes =
+        u64::from(plan.width) * u64::from(plan.band_rows) * ACCUMULATION_BYTES_PER_PIXEL;
+    let (accumulation, staging, params, frame) = scoped(device, || {
+        let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("accumulation"),
+            size: band_bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let staging = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: band_bytes,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("frame parameters"),
+            size: std::mem::size_of::<FrameParams>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let frame = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("frame"),
+            layout: &pipeline.frame_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: params.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: accumulation.as_entire_binding(),
+                },
+            ],
+        });
+        (accumulation, staging, params, frame)
+    })
+    .await?;
+
+    let mut film = Film {
+        width: plan.width,
+        height: plan.height,
+        sum: vec![[0.0; 3]; plan.width as usize * plan.height as usize],
+        samples: plan.samples.len() as u32,
+    };
+    for band in plan.bands() {
+        let mut encoder = device.create_command_encoder(&Default::default());
+        encoder.clear_buffer(&accumulation, 0, None);
+        queue.submit([encoder.finish()]);
+        for dispatch in plan.dispatches(band) {
+            if options
+                .cancel
+                .is_some_and(|cancel| cancel.load(Ordering::Relaxed))
+            {
+                return Err(GpuError::Cancelled);
+            }
+            scoped(device, || {
+                queue.write_buffer(&params, 0, bytemuck::bytes_of(&dispatch));
+                let mut encoder = device.create_command_encoder(&Default::default());
+                {
+                    let mut pass = encoder.begin_compute_pass(&Default::default());
+                    pass.set_pipeline(&pipeline.pipeline);
+                    pass.set_bind_group(0, scene, &[]);
+                    pass.set_bind_group(1, &frame, &[]);
+                    pass.dispatch_workgroups(
+                        dispatch.rect_width.div_ceil(WORKGROUP_SIZE.0),
+                        dispatch.rect_height.div_ceil(WORKGROUP_SIZE.1),
+                        1,
+                    );
+                }
+                queue.submit([encoder.finish()]);
+            })
+            .await?;
+            // Waiting here keeps one dispatch in flight: the cancellation check above is then
+            // at most one dispatch late, and the queue never holds a long backlog of work.
+            wait(device)?;
+        }
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let band_pixels = u64::from(plan.width) * u64::from(band.1);
+        let bytes = band_pixels * ACCUMULATION_BYTES_PER_PIXEL;
+        encoder.copy_buffer_to_buffer(&accumulation, 0, &staging, 0, bytes);
+        queue.submit([encoder.finish()]);
+        map_read(device, &staging, bytes).await?;
+        {
+            let view = staging
+                .slice(..bytes)
+                .get_mapped_range()
+                .map_err(|err| GpuError::Readback(err.to_string()))?;
+            let texels: &[[f32; 4]] = bytemuck::cast_slice(&view);
+            let start = band.0 as usize * plan.width as usize;
+            for (pixel, texel) in film.sum[start..].iter_mut().zip(texels) {
+                assert_eq!(
+                    texel[3], film.samples as f32,
+                    "every pixel of a band receives every sample once"
+                );
+                *pixel = [texel[0], texel[1], texel[2]];
+            }
+        }
+        staging.unmap();
+    }
+    Ok(film)
+}
+
+/// Blocks (on native backends) until the submitted work is done; a failure is a lost device.
+fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map(|_| ())
+        .map_err(|err| GpuError::DeviceLost(err.to_string()))
+}
+
+/// The result of `map_async`, delivered to whoever awaits it.
+#[derive(Default)]
+struct MapSlot {
+    result: Option<Result<(), wgpu::BufferAsyncError>>,
+    waker: Option<Waker>,
+}
+
+/// Maps the first `bytes` of `buffer` for reading. On native backends the poll inside runs the
+/// callback at once; in a browser the future completes when the page's event loop does.
+async fn map_read(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    bytes: u64,
+) -> Result<(), GpuError> {
+    let slot = Arc::new(Mutex::new(MapSlot::default()));
+    let callback_slot = slot.clone();
+    buffer.map_async(wgpu::MapMode::Read, ..bytes, move |result| {
+        let mut slot = callback_slot.lock().unwrap_or_else(|p| p.into_inner());
+        slot.result = Some(result);
+        if let Some(waker) = slot.waker.take() {
+            waker.wake();
+        }
+    });
+    wait(device)?;
+    std::future::poll_fn(|cx| {
+        let mut slot = slot.lock().unwrap_or_else(|p| p.into_inner());
+        match slot.result.take() {
+            Some(result) => Poll::Ready(result.map_err(|err| GpuError::Readback(err.to_string()))),
+            None => {
+                slot.waker = Some(cx.waker().clone());
+                Poll::Pending
+            }
+        }
+    })
+    .await
+}

@@ -1,0 +1,77 @@
+//! `GpuError`, every way the GPU renderer can fail, each variant a message for the user. It
+//! knows nothing of how the failures are detected.
+
+/// A failure of the GPU renderer. Messages are lowercase and start with `gpu:`.
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    /// No adapter was found, or none whose name contains the one asked for.
+    #[error("{}", no_adapter_message(.requested.as_deref(), .found))]
+    NoAdapter {
+        /// The name asked for (`--adapter` or `WGPU_ADAPTER_NAME`), if any.
+        requested: Option<String>,
+        /// The names of the adapters that were found.
+        found: Vec<String>,
+    },
+    /// The adapter would not open a device with the features and limits asked for.
+    #[error("gpu: cannot open a device on {adapter}: {message}")]
+    RequestDevice { adapter: String, message: String },
+    /// The device was lost (driver reset, watchdog, or destroyed) while rendering.
+    #[error("gpu: device lost: {0}")]
+    DeviceLost(String),
+    /// The device ran out of memory.
+    #[error("gpu: out of memory: {0}")]
+    OutOfMemory(String),
+    /// wgpu rejected a call: a bug in the renderer or a shader the device cannot compile.
+    #[error("gpu: validation error: {0}")]
+    Validation(String),
+    /// wgpu failed internally (for example, the backend's shader compiler crashed).
+    #[error("gpu: internal error: {0}")]
+    Internal(String),
+    /// One buffer of the scene, or the accumulation buffer, exceeds an adapter limit.
+    #[error(
+        "gpu: the {buffer} buffer needs {size} bytes, over this adapter's {limit_name} of {limit} \
+         bytes; simplify the scene, lower the resolution, or pass --backend cpu"
+    )]
+    TooLarge {
+        /// Which buffer: `primitives`, `bvh_nodes`, `accumulation`, ...
+        buffer: &'static str,
+        size: u64,
+        limit: u64,
+        /// The `wgpu::Limits` field that bounds it.
+        limit_name: &'static str,
+    },
+    /// Mapping the result buffer for reading failed.
+    #[error("gpu: cannot read the image back: {0}")]
+    Readback(String),
+    /// The render was cancelled before all its samples were traced.
+    #[error("gpu: render cancelled")]
+    Cancelled,
+}
+
+impl From<wgpu::Error> for GpuError {
+    fn from(err: wgpu::Error) -> Self {
+        match err {
+            wgpu::Error::OutOfMemory { .. } => GpuError::OutOfMemory(err.to_string()),
+            wgpu::Error::Validation { .. } => GpuError::Validation(err.to_string()),
+            wgpu::Error::Internal { .. } => GpuError::Internal(err.to_string()),
+        }
+    }
+}
+
+/// The message of `GpuError::NoAdapter`: what was looked for, what was found, and how to get a
+/// software adapter where there is no GPU.
+pub fn no_adapter_message(requested: Option<&str>, found: &[String]) -> String {
+    let what = match requested {
+        Some(name) => format!("gpu: no adapter whose name contains {name:?}"),
+        None => "gpu: no GPU adapter found".to_string(),
+    };
+    let found = if found.is_empty() {
+        "none found".to_string()
+    } else {
+        format!("found: {}", found.join(", "))
+    };
+    format!(
+        "{what} ({found}); for software Vulkan install lavapipe with \
+         `apt-get install mesa-vulkan-drivers`, or pass --backend cpu"
+    )
+}

@@ -1,0 +1,131 @@
+//! The scene's `layout` buffers on the device: two uniforms (header, camera) and six read-only
+//! storage buffers, uploaded as their bytes through `bytemuck`. An empty buffer is padded with one
+//! zeroed record (WGSL arrays cannot be empty; counts come from the header), and every buffer is
+//! checked against the adapter's limits first. It knows nothing of what the records mean.
+
+use super::GpuError;
+use crate::layout::SceneBuffers;
+use bytemuck::Pod;
+use wgpu::util::DeviceExt;
+
+/// The storage buffers of group 0, in binding order (bindings 2 to 7).
+pub const STORAGE_NAMES: [&str; 6] = [
+    "primitives",
+    "transforms",
+    "materials",
+    "textures",
+    "lights",
+    "bvh_nodes",
+];
+
+/// The scene on the device, ready to bind as group 0.
+#[derive(Debug)]
+pub struct SceneOnDevice {
+    pub header: wgpu::Buffer,
+    pub camera: wgpu::Buffer,
+    /// In `STORAGE_NAMES` order.
+    pub storage: Vec<wgpu::Buffer>,
+}
+
+/// The bytes of `records`, or one zeroed record's bytes when there are none.
+fn padded<T: Pod>(records: &[T]) -> Vec<u8> {
+    if records.is_empty() {
+        vec![0; std::mem::size_of::<T>()]
+    } else {
+        bytemuck::cast_slice(records).to_vec()
+    }
+}
+
+/// The bytes of every storage buffer, in `STORAGE_NAMES` order, padded.
+pub fn storage_bytes(scene: &SceneBuffers) -> [Vec<u8>; 6] {
+    [
+        padded(&scene.primitives),
+        padded(&scene.transforms),
+        padded(&scene.materials),
+        padded(&scene.textures),
+        padded(&scene.lights),
+        padded(&scene.bvh_nodes),
+    ]
+}
+
+/// The largest storage buffer of the scene, by name and padded size in bytes.
+pub fn largest_storage(scene: &SceneBuffers) -> (&'static str, u64) {
+    let sizes = [
+        padded_size(&scene.primitives),
+        padded_size(&scene.transforms),
+        padded_size(&scene.materials),
+        padded_size(&scene.textures),
+        padded_size(&scene.lights),
+        padded_size(&scene.bvh_nodes),
+    ];
+    let (index, size) = sizes
+        .into_iter()
+        .enumerate()
+        .max_by_key(|&(_, size)| size)
+        .expect("there are six storage buffers");
+    (STORAGE_NAMES[index], size)
+}
+
+fn padded_size<T>(records: &[T]) -> u64 {
+    (records.len().max(1) * std::mem::size_of::<T>()) as u64
+}
+
+/// Checks that a storage buffer of `size` bytes fits the limits, naming it in the error.
+pub fn check_storage(
+    buffer: &'static str,
+    size: u64,
+    limits: &wgpu::Limits,
+) -> Result<(), GpuError> {
+    let bounds = [
+        (
+            limits.max_storage_buffer_binding_size,
+            "max_storage_buffer_binding_size",
+        ),
+        (limits.max_buffer_size, "max_buffer_size"),
+    ];
+    for (limit, limit_name) in bounds {
+        if size > limit {
+            return Err(GpuError::TooLarge {
+                buffer,
+                size,
+                limit,
+                limit_name,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Uploads `scene` to `device`, after checking every buffer against the device's limits.
+pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevice, GpuError> {
+    let limits = device.limits();
+    let bytes = storage_bytes(scene);
+    for (name, data) in STORAGE_NAMES.iter().zip(&bytes) {
+        check_storage(name, data.len() as u64, &limits)?;
+    }
+    let uniform = |label: &str, contents: &[u8]| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(label),
+            contents,
+            usage: wgpu::BufferUsages::UNIFORM,
+        })
+    };
+    let header = uniform("header", bytemuck::bytes_of(&scene.header));
+    let camera = uniform("camera", bytemuck::bytes_of(&scene.camera));
+    let storage = STORAGE_NAMES
+        .iter()
+        .zip(&bytes)
+        .map(|(name, contents)| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(name),
+                contents,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        })
+        .collect();
+    Ok(SceneOnDevice {
+        header,
+        camera,
+        storage,
+    })
+}
