@@ -1,12 +1,66 @@
-//! `raytracer info`.
+//! `raytracer info`: every GPU adapter wgpu finds, the one a render would use, and the limits of
+//! that one that bound a scene. Only glue over `gpu::adapter`.
 
+use crate::gpu::adapter;
 use std::process::ExitCode;
 
 /// Arguments of `raytracer info`.
 #[derive(Debug, clap::Args)]
-pub struct InfoArgs {}
+pub struct InfoArgs {
+    /// Show the adapter whose name contains NAME (case-insensitive) as the one in use.
+    #[arg(long, value_name = "NAME")]
+    pub adapter: Option<String>,
+}
 
 /// Runs `raytracer info`.
-pub fn run(_args: &InfoArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("info: not implemented yet")
+pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
+    let instance = adapter::instance();
+    let adapters = pollster::block_on(adapter::adapters(&instance));
+    let infos: Vec<wgpu::AdapterInfo> = adapters.iter().map(wgpu::Adapter::get_info).collect();
+    let requested = adapter::requested_name(args.adapter.as_deref());
+    let chosen = adapter::choose_index(&infos, requested.as_deref());
+    println!("adapters:");
+    for (index, info) in infos.iter().enumerate() {
+        let mark = if Some(index) == chosen { "*" } else { " " };
+        let kind = if adapter::is_software(info) {
+            "software"
+        } else {
+            "hardware"
+        };
+        println!("  {mark} {} [{kind}]", adapter::describe(info));
+    }
+    let Some(index) = chosen else {
+        let found: Vec<String> = infos.iter().map(adapter::describe).collect();
+        anyhow::bail!(crate::gpu::no_adapter_message(requested.as_deref(), &found));
+    };
+    let info = &infos[index];
+    println!("in use: {}", info.name);
+    println!(
+        "--backend auto renders on: {}",
+        if adapter::auto_uses_gpu(info) {
+            "gpu"
+        } else {
+            "cpu (only a software adapter, and the CPU renderer is faster on it)"
+        }
+    );
+    let limits = adapters[index].limits();
+    println!("limits:");
+    println!(
+        "  max_storage_buffer_binding_size: {}",
+        limits.max_storage_buffer_binding_size
+    );
+    println!("  max_buffer_size: {}", limits.max_buffer_size);
+    println!(
+        "  max_storage_buffers_per_shader_stage: {}",
+        limits.max_storage_buffers_per_shader_stage
+    );
+    println!(
+        "  max_compute_workgroups_per_dimension: {}",
+        limits.max_compute_workgroups_per_dimension
+    );
+    println!(
+        "  max_compute_invocations_per_workgroup: {}",
+        limits.max_compute_invocations_per_workgroup
+    );
+    Ok(ExitCode::SUCCESS)
 }

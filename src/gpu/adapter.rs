@@ -101,3 +101,14 @@ pub fn describe(info: &wgpu::AdapterInfo) -> String {
         }
     )
 }
+
+/// Whether `--backend auto` renders on the GPU given the adapter it would use: always on a
+/// hardware adapter; on a software one only if it beat the CPU renderer in the benchmark.
+pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
+    !is_software(info) || SOFTWARE_GPU_BEATS_CPU
+}
+
+/// Whether the GPU path on a software adapter (lavapipe) out-ran the CPU renderer in
+/// `cargo bench --bench render`. Not yet measured: until it is, the CPU renderer is assumed
+/// faster, as the reference has no shader compilation to pay for.
+pub const SOFTWARE_GPU_BEATS_CPU: bool = false;

@@ -1,0 +1,213 @@
+//! The record contract between Rust and WGSL: every `#[repr(C)]` record of `layout::records`
+//! (and the frame parameters of `gpu::dispatch`) has the size and field offsets of its WGSL twin
+//! as naga's layouter computes them, and every constant has a WGSL twin of the same name and
+//! value. No GPU is needed: the assembled shader is parsed with naga.
+
+use naga::proc::Layouter;
+use raytracer::gpu::dispatch::{FrameParams, WORKGROUP_SIZE};
+use raytracer::gpu::shader;
+use raytracer::layout::*;
+use std::collections::HashMap;
+use std::mem::{offset_of, size_of};
+
+/// The assembled shader, parsed, with the layout of every type.
+struct Wgsl {
+    module: naga::Module,
+    layouter: Layouter,
+}
+
+impl Wgsl {
+    fn parse() -> Wgsl {
+        let module = naga::front::wgsl::parse_str(shader::SOURCE)
+            .unwrap_or_else(|err| panic!("{}", err.emit_to_string(shader::SOURCE)));
+        let mut layouter = Layouter::default();
+        layouter
+            .update(module.to_ctx())
+            .expect("every type of a parsed module has a layout");
+        Wgsl { module, layouter }
+    }
+
+    /// The size and (member name, offset) list of WGSL struct `name`.
+    fn record(&self, name: &str) -> (u32, Vec<(String, u32)>) {
+        let (handle, ty) = self
+            .module
+            .types
+            .iter()
+            .find(|(_, ty)| ty.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no WGSL struct {name}"));
+        let naga::TypeInner::Struct { members, .. } = &ty.inner else {
+            panic!("WGSL {name} is not a struct");
+        };
+        let fields = members
+            .iter()
+            .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+            .collect();
+        (self.layouter[handle].size, fields)
+    }
+
+    /// Every named WGSL constant with an integer value.
+    fn constants(&self) -> HashMap<String, i64> {
+        self.module
+            .constants
+            .iter()
+            .filter_map(|(_, c)| {
+                let value = match self.module.global_expressions[c.init] {
+                    naga::Expression::Literal(naga::Literal::U32(v)) => i64::from(v),
+                    naga::Expression::Literal(naga::Literal::I32(v)) => i64::from(v),
+                    naga::Expression::Literal(naga::Literal::AbstractInt(v)) => v,
+                    _ => return None,
+                };
+                Some((c.name.clone()?, value))
+            })
+            .collect()
+    }
+}
+
+/// `(field name, byte offset)` of each listed field of a Rust record, in order.
+macro_rules! fields {
+    ($ty:ty; $($field:ident),+ $(,)?) => {
+        vec![$((stringify!($field), offset_of!($ty, $field))),+]
+    };
+}
+
+/// Asserts that Rust record `name` (of `size` bytes, with `fields`) and its WGSL twin agree.
+/// `renames` maps a Rust field name to its WGSL name where the two must differ.
+fn check(
+    wgsl: &Wgsl,
+    name: &str,
+    size: usize,
+    fields: Vec<(&str, usize)>,
+    renames: &[(&str, &str)],
+) {
+    let (wgsl_size, wgsl_fields) = wgsl.record(name);
+    let rust_fields: Vec<(String, u32)> = fields
+        .into_iter()
+        .map(|(field, offset)| {
+            let field = renames
+                .iter()
+                .find(|(rust, _)| *rust == field)
+                .map_or(field, |(_, wgsl)| wgsl);
+            (field.to_string(), offset as u32)
+        })
+        .collect();
+    assert_eq!(
+        (size as u32, &rust_fields),
+        (wgsl_size, &wgsl_fields),
+        "{name}: (size, [(field, offset)]) in Rust (left) and WGSL (right)"
+    );
+}
+
+#[test]
+fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
+    let wgsl = Wgsl::parse();
+    check(
+        &wgsl,
+        "SceneHeader",
+        size_of::<SceneHeader>(),
+        fields!(SceneHeader; ambient, primitive_count, bounded_count, light_count, node_count,
+            width, height, samples, max_depth, seed),
+        &[],
+    );
+    check(
+        &wgsl,
+        "CameraRecord",
+        size_of::<CameraRecord>(),
+        fields!(CameraRecord; origin, lens_radius, lower_left, _pad0, horizontal, _pad1,
+            vertical, _pad2, u, _pad3, v, _pad4),
+        &[],
+    );
+    check(
+        &wgsl,
+        "PrimitiveRecord",
+        size_of::<PrimitiveRecord>(),
+        fields!(PrimitiveRecord; kind, material, transform, light, data),
+        &[],
+    );
+    check(
+        &wgsl,
+        "TransformRecord",
+        size_of::<TransformRecord>(),
+        fields!(TransformRecord; object_from_world, world_from_object),
+        &[],
+    );
+    check(
+        &wgsl,
+        "MaterialRecord",
+        size_of::<MaterialRecord>(),
+        fields!(MaterialRecord; kind, texture, param, _pad),
+        &[],
+    );
+    check(
+        &wgsl,
+        "TextureRecord",
+        size_of::<TextureRecord>(),
+        fields!(TextureRecord; even, kind, odd, scale),
+        &[],
+    );
+    // `alias` is a reserved word in WGSL, so the twin's field is `alias_index`.
+    check(
+        &wgsl,
+        "LightRecord",
+        size_of::<LightRecord>(),
+        fields!(LightRecord; kind, primitive, alias, alias_prob, p, radius_or_area, e1, pmf, e2,
+            _pad0, emission, _pad1),
+        &[("alias", "alias_index")],
+    );
+    // The WGSL twin of obvhs's node reads its byte arrays as u32 lanes: `e` ([u8; 3]) and
+    // `imask` (u8) share the lane `e_imask`, so `imask` is checked apart, as its byte 3.
+    check(
+        &wgsl,
+        "CwBvhNode",
+        size_of::<CwBvhNode>(),
+        fields!(CwBvhNode; p, e, child_base_idx, primitive_base_idx, child_meta, child_min_x,
+            child_max_x, child_min_y, child_max_y, child_min_z, child_max_z),
+        &[("e", "e_imask")],
+    );
+    assert_eq!(offset_of!(CwBvhNode, imask), offset_of!(CwBvhNode, e) + 3);
+    check(
+        &wgsl,
+        "FrameParams",
+        size_of::<FrameParams>(),
+        fields!(FrameParams; first_sample, sample_count, rect_x, rect_y, rect_width,
+            rect_height, band_y, _pad),
+        &[],
+    );
+}
+
+#[test]
+fn every_constant_has_a_wgsl_twin_of_the_same_value() {
+    let rust: &[(&str, u32)] = &[
+        ("NONE", NONE),
+        ("SHAPE_SPHERE", SHAPE_SPHERE),
+        ("SHAPE_PLANE", SHAPE_PLANE),
+        ("SHAPE_CYLINDER", SHAPE_CYLINDER),
+        ("SHAPE_LIMITED_CYLINDER", SHAPE_LIMITED_CYLINDER),
+        ("SHAPE_CONE", SHAPE_CONE),
+        ("SHAPE_LIMITED_CONE", SHAPE_LIMITED_CONE),
+        ("SHAPE_CUBOID", SHAPE_CUBOID),
+        ("SHAPE_RECT", SHAPE_RECT),
+        ("SHAPE_TRIANGLE", SHAPE_TRIANGLE),
+        ("SHAPE_KIND_MASK", SHAPE_KIND_MASK),
+        ("FLAG_FLIP_FACE", FLAG_FLIP_FACE),
+        ("MATERIAL_LAMBERTIAN", MATERIAL_LAMBERTIAN),
+        ("MATERIAL_METAL", MATERIAL_METAL),
+        ("MATERIAL_DIELECTRIC", MATERIAL_DIELECTRIC),
+        ("MATERIAL_DIFFUSE_LIGHT", MATERIAL_DIFFUSE_LIGHT),
+        ("TEXTURE_SOLID", TEXTURE_SOLID),
+        ("TEXTURE_CHECKER", TEXTURE_CHECKER),
+        ("LIGHT_PARALLELOGRAM", LIGHT_PARALLELOGRAM),
+        ("LIGHT_TRIANGLE", LIGHT_TRIANGLE),
+        ("LIGHT_SPHERE", LIGHT_SPHERE),
+        ("LIGHT_POINT", LIGHT_POINT),
+        ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        ("WORKGROUP_SIZE_X", WORKGROUP_SIZE.0),
+        ("WORKGROUP_SIZE_Y", WORKGROUP_SIZE.1),
+    ];
+    let wgsl = Wgsl::parse().constants();
+    let mismatches: Vec<String> = rust
+        .iter()
+        .filter(|(name, value)| wgsl.get(*name) != Some(&i64::from(*value)))
+        .map(|(name, value)| format!("{name}: Rust {value}, WGSL {:?}", wgsl.get(*name)))
+        .collect();
+    assert!(mismatches.is_empty(), "constants disagree: {mismatches:#?}");
+}
