@@ -1,0 +1,471 @@
+//! The GPU renderer against its CPU twin, on whatever adapter wgpu finds (lavapipe in CI): the
+//! same buffers and seed give near-identical images; different seeds give statistically equal
+//! ones; dispatches stay bounded; and failures carry clear messages. A test that finds no
+//! adapter fails with a message saying how to install lavapipe; none is skipped.
+
+use raytracer::film::Film;
+use raytracer::gpu::dispatch::{self, Plan, RenderOptions};
+use raytracer::gpu::{adapter, device, pipeline, upload, GpuError};
+use raytracer::layout::*;
+use std::ops::Range;
+use std::sync::OnceLock;
+
+/// One device and pipeline shared by every test: the megakernel takes seconds to compile on
+/// lavapipe, and wgpu devices may be used from several threads.
+struct Context {
+    info: wgpu::AdapterInfo,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipeline: pipeline::RenderPipeline,
+}
+
+fn context() -> &'static Context {
+    static CONTEXT: OnceLock<Context> = OnceLock::new();
+    CONTEXT.get_or_init(|| {
+        pollster::block_on(async {
+            let instance = adapter::instance();
+            // A missing adapter is a failure whose message says how to install lavapipe.
+            let adapter = adapter::choose(&instance, None)
+                .await
+                .unwrap_or_else(|err| panic!("{err}"));
+            let gpu = device::open(&adapter, ("test scenes", 1 << 20))
+                .await
+                .unwrap_or_else(|err| panic!("{err}"));
+            let pipeline = pipeline::create(&gpu.device)
+                .await
+                .unwrap_or_else(|err| panic!("{err}"));
+            Context {
+                info: gpu.info,
+                device: gpu.device,
+                queue: gpu.queue,
+                pipeline,
+            }
+        })
+    })
+}
+
+/// The GPU film of `samples` of `buffers`, at most `paths_per_dispatch` paths per dispatch.
+fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>, paths_per_dispatch: u64) -> Film {
+    let cx = context();
+    let uploaded = upload::upload(&cx.device, buffers).unwrap_or_else(|err| panic!("{err}"));
+    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
+    let options = RenderOptions {
+        samples,
+        paths_per_dispatch,
+        cancel: None,
+    };
+    pollster::block_on(dispatch::render(
+        &cx.device,
+        &cx.queue,
+        &cx.pipeline,
+        &group,
+        &buffers.header,
+        &options,
+    ))
+    .unwrap_or_else(|err| panic!("{err} (adapter {})", cx.info.name))
+}
+
+/// The CPU film of the same samples, each pixel's samples added in order as the kernel does.
+fn cpu_film(buffers: &SceneBuffers, samples: Range<u32>) -> Film {
+    let (width, height) = (buffers.header.width, buffers.header.height);
+    let mut film = Film::new(width, height);
+    film.samples = samples.len() as u32;
+    for py in 0..height {
+        for px in 0..width {
+            let mut sum = glam::Vec3::ZERO;
+            for sample in samples.clone() {
+                sum += raytracer::cpu::trace_sample(buffers, px, py, sample).radiance;
+            }
+            film.sum[(py * width + px) as usize] = sum.to_array();
+        }
+    }
+    film
+}
+
+/// A small scene built by hand: an infinite Lambertian floor of albedo 0.5 (the plane y = 0)
+/// under a uniform sky of radiance 0.8, seen from one unit above it looking along -z, so the
+/// lower half of the image is floor and the upper half sky; with `wall`, also a wall of albedo
+/// 0.7 (the plane z = -3) across the view. No BVH (planes are unbounded) and no light table.
+fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> SceneBuffers {
+    let plane = |axis: f32, position: f32, material: u32| PrimitiveRecord {
+        kind: SHAPE_PLANE,
+        material,
+        transform: NONE,
+        light: NONE,
+        data: [[axis, position, 0.0, 0.0], [0.0; 4], [0.0; 4]],
+    };
+    let lambertian = |texture: u32| MaterialRecord {
+        kind: MATERIAL_LAMBERTIAN,
+        texture,
+        param: 0.0,
+        _pad: 0,
+    };
+    let solid = |albedo: f32| TextureRecord {
+        even: [albedo; 3],
+        kind: TEXTURE_SOLID,
+        odd: [albedo; 3],
+        scale: 1.0,
+    };
+    let mut primitives = vec![plane(1.0, 0.0, 0)];
+    if wall {
+        primitives.push(plane(2.0, -3.0, 1));
+    }
+    SceneBuffers {
+        header: SceneHeader {
+            ambient: [0.8; 3],
+            primitive_count: primitives.len() as u32,
+            bounded_count: 0,
+            light_count: 0,
+            node_count: 0,
+            width,
+            height,
+            samples,
+            max_depth: 8,
+            seed,
+        },
+        camera: CameraRecord {
+            origin: [0.0, 1.0, 0.0],
+            lens_radius: 0.0,
+            lower_left: [-1.0, 0.0, -1.0],
+            horizontal: [2.0, 0.0, 0.0],
+            vertical: [0.0, 2.0, 0.0],
+            u: [1.0, 0.0, 0.0],
+            v: [0.0, 1.0, 0.0],
+            ..Default::default()
+        },
+        primitives,
+        materials: vec![lambertian(0), lambertian(1)],
+        textures: vec![solid(0.5), solid(0.7)],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
+    // Every path from the floor bounces up into the sky, so the floor's radiance is exactly
+    // albedo x sky = 0.5 x 0.8 = 0.4 whatever the sample, and the sky's is 0.8. The camera's
+    // horizon is the middle row: rows 0..8 see sky, rows 8..16 floor.
+    let film = gpu_film(&plane_scene(8, 16, 4, 1, false), 0..4, 1 << 18);
+    let mean = film.mean();
+    for y in 0..16 {
+        let expected = if y < 8 { 0.8 } else { 0.4 };
+        for x in 0..8 {
+            let p = mean[film.index(x, y)];
+            assert!(
+                p.iter().all(|&c| (c - expected).abs() <= 1e-5),
+                "pixel ({x}, {y}) is {p:?}, want {expected} (adapter {})",
+                context().info.name
+            );
+        }
+    }
+}
+
+/// Per-pixel comparison of two films of the same samples.
+struct Diff {
+    /// Mean over pixels and channels of |gpu − cpu| of the pixel means.
+    mean_abs: f64,
+    /// Fraction of pixels whose every channel is within the tolerance.
+    within: f64,
+    /// Mean over pixels and channels of the CPU image, for scale.
+    cpu_mean: f64,
+}
+
+/// See `cpu_and_gpu_agree_with_the_same_seed` for why this tolerance.
+fn diff(cpu: &Film, gpu: &Film) -> Diff {
+    let (cpu, gpu) = (cpu.mean(), gpu.mean());
+    let mut abs = 0.0;
+    let mut within = 0;
+    let mut total = 0.0;
+    for (c, g) in cpu.iter().zip(&gpu) {
+        let mut ok = true;
+        for k in 0..3 {
+            let d = (f64::from(g[k]) - f64::from(c[k])).abs();
+            abs += d;
+            total += f64::from(c[k]);
+            ok &= d <= 1e-3 + 1e-3 * f64::from(c[k]).abs();
+        }
+        within += usize::from(ok);
+    }
+    let n = cpu.len() as f64;
+    Diff {
+        mean_abs: abs / (3.0 * n),
+        within: within as f64 / n,
+        cpu_mean: total / (3.0 * n),
+    }
+}
+
+/// Asserts near-identity of the two films of `name`, stating the measures and the adapter.
+fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
+    let d = diff(cpu, gpu);
+    let adapter = &context().info.name;
+    // Identical paths differ only by rounding: the GPU compiler may fuse a·b + c or reorder a
+    // sum where Rust does not, about 1e-7 relative per operation, grown over a path's bounces to
+    // well under 1e-3 (hence the per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an
+    // edge may be sent another way by such a rounding and change its pixel by a whole sample's
+    // worth: 2% of the pixels may differ for that reason, and the mean absolute difference may
+    // be at most 1% of the image's mean.
+    assert!(
+        d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3),
+        "{name}: GPU on {adapter} vs CPU: {:.2}% of pixels within 1e-3 + 1e-3·|cpu| (want \
+         ≥ 98%), mean absolute difference {:.3e} (want ≤ 1% of the mean {:.3e})",
+        100.0 * d.within,
+        d.mean_abs,
+        d.cpu_mean
+    );
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_the_plane_scene_with_the_same_seed() {
+    let buffers = plane_scene(16, 16, 8, 7, true);
+    let cpu = cpu_film(&buffers, 0..8);
+    let gpu = gpu_film(&buffers, 0..8, dispatch::DEFAULT_PATHS_PER_DISPATCH);
+    assert_twins("planes", &cpu, &gpu);
+}
+
+/// Means and standard errors of the image split in `blocks` x `blocks` blocks, over films of
+/// independent seeds: each film gives one estimate of each block's mean, and their spread gives
+/// its standard error.
+fn block_stats(films: &[Film], blocks: u32) -> Vec<(f64, f64)> {
+    let (w, h) = (films[0].width, films[0].height);
+    let mut out = Vec::new();
+    for by in 0..blocks {
+        for bx in 0..blocks {
+            let estimates: Vec<f64> = films
+                .iter()
+                .map(|film| {
+                    let mean = film.mean();
+                    let mut sum = 0.0;
+                    let mut n = 0.0;
+                    for y in by * h / blocks..(by + 1) * h / blocks {
+                        for x in bx * w / blocks..(bx + 1) * w / blocks {
+                            let p = mean[film.index(x, y)];
+                            sum += f64::from(p[0] + p[1] + p[2]) / 3.0;
+                            n += 1.0;
+                        }
+                    }
+                    sum / n
+                })
+                .collect();
+            let k = estimates.len() as f64;
+            let m = estimates.iter().sum::<f64>() / k;
+            let var = estimates.iter().map(|e| (e - m).powi(2)).sum::<f64>() / (k - 1.0);
+            out.push((m, (var / k).sqrt()));
+        }
+    }
+    out
+}
+
+/// The largest |z| over blocks of the difference of two renderers' block means, the second
+/// scaled by `scale`.
+fn max_z(a: &[(f64, f64)], b: &[(f64, f64)], scale: f64) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(&(ma, sa), &(mb, sb))| {
+            (ma - scale * mb).abs() / (sa * sa + scale * scale * sb * sb).sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn cpu_and_gpu_are_statistically_equal_with_different_seeds_and_a_1_percent_bias_shows() {
+    // Eight seeds per renderer, disjoint between them, over the floor-and-wall scene in 2 x 2
+    // blocks: each seed's block mean is one estimate, and their spread its standard error.
+    const SEEDS: u32 = 8;
+    let (w, h, spp) = (32, 32, 128);
+    let scene = |seed| plane_scene(w, h, spp, seed, true);
+    let cpu: Vec<Film> = (0..SEEDS)
+        .map(|s| cpu_film(&scene(1000 + s), 0..spp))
+        .collect();
+    let gpu: Vec<Film> = (0..SEEDS)
+        .map(|s| {
+            gpu_film(
+                &scene(2000 + s),
+                0..spp,
+                dispatch::DEFAULT_PATHS_PER_DISPATCH,
+            )
+        })
+        .collect();
+    let (c, g) = (block_stats(&cpu, 2), block_stats(&gpu, 2));
+    let adapter = &context().info.name;
+    // Four blocks compared at |z| < 4: a false alarm has probability about 3e-4.
+    let z = max_z(&c, &g, 1.0);
+    assert!(
+        z < 4.0,
+        "GPU on {adapter} vs CPU: block |z| up to {z:.2}; blocks (mean, se) CPU {c:?} GPU {g:?}"
+    );
+    // The same data must reject a 1% bias in either renderer, or the test has no power.
+    for scale in [1.01, 0.99] {
+        let biased = max_z(&c, &g, scale);
+        assert!(
+            biased > 4.0,
+            "a bias of {scale} gives only |z| = {biased:.2}: CPU {c:?} GPU {g:?}"
+        );
+    }
+}
+
+#[test]
+fn splitting_work_into_small_dispatches_changes_no_pixel() {
+    // 13 x 11 pixels with a budget of 20 paths per dispatch: strips of one row, one sample at a
+    // time, versus one dispatch of many samples. Each pixel adds the same samples in the same
+    // order either way, so the films are bit-identical.
+    let buffers = plane_scene(13, 11, 6, 3, true);
+    let small = gpu_film(&buffers, 0..6, 20);
+    let large = gpu_film(&buffers, 0..6, 1 << 20);
+    assert_eq!(small, large);
+    // Disjoint sample ranges merge into the whole: the random numbers are keyed by the absolute
+    // sample index.
+    let mut merged = gpu_film(&buffers, 0..2, 1 << 20);
+    merged.merge(&gpu_film(&buffers, 2..6, 1 << 20));
+    let whole = large.mean();
+    for (m, w) in merged.mean().iter().zip(&whole) {
+        for k in 0..3 {
+            assert!(
+                (m[k] - w[k]).abs() <= 1e-6 * w[k].abs().max(1.0),
+                "{m:?} vs {w:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn every_dispatch_of_a_plan_stays_within_budget_and_covers_each_sample_once() {
+    // 1000 x 700 pixels, 37 samples, 50 000 paths per dispatch, and an accumulation limit of
+    // 300 rows (so three bands): every pixel must see samples 0..37 exactly once, in order.
+    let budget = 50_000;
+    let plan = Plan::new(1000, 700, 0..37, budget, 300 * 1000 * 16).unwrap();
+    assert_eq!(
+        plan.bands().collect::<Vec<_>>(),
+        [(0, 300), (300, 300), (600, 100)]
+    );
+    let mut next_sample = vec![0u32; 700];
+    for band in plan.bands() {
+        for d in plan.dispatches(band) {
+            let paths =
+                u64::from(d.rect_width) * u64::from(d.rect_height) * u64::from(d.sample_count);
+            assert!(paths <= budget, "{d:?} traces {paths} paths");
+            assert_eq!((d.rect_x, d.rect_width), (0, 1000));
+            assert!(d.rect_y >= band.0 && d.rect_y + d.rect_height <= band.0 + band.1);
+            for row in d.rect_y..d.rect_y + d.rect_height {
+                assert_eq!(
+                    next_sample[row as usize], d.first_sample,
+                    "row {row} out of order"
+                );
+                next_sample[row as usize] += d.sample_count;
+            }
+        }
+    }
+    assert!(next_sample.iter().all(|&n| n == 37));
+    // A small image gets several samples per dispatch, up to the cap.
+    let small = Plan::new(16, 16, 0..100, 1 << 18, 1 << 30).unwrap();
+    assert_eq!(
+        small.samples_per_dispatch,
+        dispatch::MAX_SAMPLES_PER_DISPATCH
+    );
+}
+
+#[test]
+fn a_row_too_wide_for_the_accumulation_limit_is_a_clear_error() {
+    let err = Plan::new(1 << 20, 4, 0..1, 1 << 18, 1 << 20).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "gpu: the accumulation buffer needs 16777216 bytes, over this adapter's \
+         max_storage_buffer_binding_size of 1048576 bytes; simplify the scene, lower the \
+         resolution, or pass --backend cpu"
+    );
+}
+
+#[test]
+fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
+    let limits = wgpu::Limits {
+        max_storage_buffer_binding_size: 128 << 20,
+        ..wgpu::Limits::default()
+    };
+    let err = upload::check_storage("bvh_nodes", 200 << 20, &limits).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "gpu: the bvh_nodes buffer needs 209715200 bytes, over this adapter's \
+         max_storage_buffer_binding_size of 134217728 bytes; simplify the scene, lower the \
+         resolution, or pass --backend cpu"
+    );
+    assert!(upload::check_storage("bvh_nodes", 128 << 20, &limits).is_ok());
+    // The device is never asked for more than the adapter has.
+    let err = device::required_limits(&limits, ("primitives", 129 << 20)).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            GpuError::TooLarge {
+                buffer: "primitives",
+                ..
+            }
+        ),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_scene_buffer_over_the_device_limit_fails_upload_with_its_name() {
+    // 2^21 records of 64 bytes exceed the 128 MiB a device opened with default limits may bind.
+    let cx = context();
+    let limit = cx.device.limits().max_storage_buffer_binding_size;
+    let count = (limit / 64 + 1) as usize;
+    let mut buffers = plane_scene(4, 4, 1, 0, false);
+    buffers.primitives = vec![PrimitiveRecord::default(); count];
+    let err = upload::upload(&cx.device, &buffers).unwrap_err();
+    assert!(
+        matches!(err, GpuError::TooLarge { buffer: "primitives", size, limit: l, .. }
+            if size == count as u64 * 64 && l == limit),
+        "{err}"
+    );
+}
+
+#[test]
+fn no_adapter_says_how_to_install_lavapipe() {
+    let message = raytracer::gpu::no_adapter_message(None, &[]);
+    assert_eq!(
+        message,
+        "gpu: no GPU adapter found (none found); for software Vulkan install lavapipe with \
+         `apt-get install mesa-vulkan-drivers`, or pass --backend cpu"
+    );
+    let err = GpuError::NoAdapter {
+        requested: Some("radeon".into()),
+        found: vec!["llvmpipe (Vulkan)".into()],
+    };
+    assert_eq!(
+        err.to_string(),
+        "gpu: no adapter whose name contains \"radeon\" (found: llvmpipe (Vulkan)); for \
+         software Vulkan install lavapipe with `apt-get install mesa-vulkan-drivers`, or pass \
+         --backend cpu"
+    );
+}
+
+#[test]
+fn auto_prefers_hardware_then_vulkan_and_a_name_selects() {
+    let base = context().info.clone();
+    let with = |name: &str, device_type, backend| wgpu::AdapterInfo {
+        name: name.into(),
+        device_type,
+        backend,
+        ..base.clone()
+    };
+    let gl = with("llvmpipe", wgpu::DeviceType::Cpu, wgpu::Backend::Gl);
+    let lavapipe = with("llvmpipe", wgpu::DeviceType::Cpu, wgpu::Backend::Vulkan);
+    let igpu = with(
+        "Intel UHD",
+        wgpu::DeviceType::IntegratedGpu,
+        wgpu::Backend::Vulkan,
+    );
+    let dgpu = with(
+        "NVIDIA H100",
+        wgpu::DeviceType::DiscreteGpu,
+        wgpu::Backend::Vulkan,
+    );
+    let infos = [gl.clone(), lavapipe.clone(), igpu.clone(), dgpu.clone()];
+    assert_eq!(adapter::choose_index(&infos, None), Some(3));
+    assert_eq!(adapter::choose_index(&infos[..3], None), Some(2));
+    assert_eq!(adapter::choose_index(&[gl, lavapipe], None), Some(1));
+    assert_eq!(adapter::choose_index(&infos, Some("intel")), Some(2));
+    assert_eq!(adapter::choose_index(&infos, Some("LLVMPIPE")), Some(1));
+    assert_eq!(adapter::choose_index(&infos, Some("radeon")), None);
+    assert!(!adapter::auto_uses_gpu(&infos[1]) || adapter::SOFTWARE_GPU_BEATS_CPU);
+    assert!(adapter::auto_uses_gpu(&infos[3]));
+}
