@@ -10,6 +10,7 @@ pub mod intersect;
 pub mod lights;
 pub mod material;
 pub mod ray;
+pub mod render;
 pub mod rng;
 pub mod sample;
 pub mod sampling;
