@@ -8,12 +8,12 @@ struct Ray {
 
 // The camera ray of pixel (px, py), row 0 at the top.
 fn camera_ray(px: u32, py: u32, key: u32) -> Ray {
-    let jx = uniform(key, 0u, DIM_PIXEL_X);
-    let jy = uniform(key, 0u, DIM_PIXEL_Y);
+    let jx = random_f32(key, 0u, DIM_PIXEL_X);
+    let jy = random_f32(key, 0u, DIM_PIXEL_Y);
     let s = (f32(px) + jx) / f32(header.width);
     // Film t runs upward, rows run downward.
     let t = 1.0 - (f32(py) + jy) / f32(header.height);
-    let lens = disc(uniform(key, 0u, DIM_LENS_U), uniform(key, 0u, DIM_LENS_V));
+    let lens = disc(random_f32(key, 0u, DIM_LENS_U), random_f32(key, 0u, DIM_LENS_V));
     let offset = camera.u * (camera.lens_radius * lens.x) + camera.v * (camera.lens_radius * lens.y);
     let origin = camera.origin + offset;
     let target_point = camera.lower_left + camera.horizontal * s + camera.vertical * t;

@@ -63,8 +63,8 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             if dot(ray.direction, hit.normal) < 0.0 {
                 facing = hit.normal;
             }
-            let index = pick_light(header.light_count, uniform(key, bounce, DIM_LIGHT_PICK), uniform(key, bounce, DIM_LIGHT_ALIAS));
-            let ls = sample_light(index, hit.p, uniform(key, bounce, DIM_LIGHT_U), uniform(key, bounce, DIM_LIGHT_V));
+            let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
+            let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
             if ls.valid {
                 let cos_wi = dot(ls.wi, facing);
                 let energetic = max_component(ls.radiance) > 0.0;
@@ -96,7 +96,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
             let survival = min(max_component(throughput), 1.0);
-            if uniform(key, bounce, DIM_ROULETTE) >= survival {
+            if random_f32(key, bounce, DIM_ROULETTE) >= survival {
                 break;
             }
             throughput /= survival;

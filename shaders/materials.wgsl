@@ -45,9 +45,9 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
     if front {
         n = normal;
     }
-    let u = uniform(key, bounce, DIM_BSDF_U);
-    let v = uniform(key, bounce, DIM_BSDF_V);
-    let w = uniform(key, bounce, DIM_BSDF_W);
+    let u = random_f32(key, bounce, DIM_BSDF_U);
+    let v = random_f32(key, bounce, DIM_BSDF_V);
+    let w = random_f32(key, bounce, DIM_BSDF_W);
     switch material.kind {
         case MATERIAL_LAMBERTIAN: {
             let wi = cosine_hemisphere(n, u, v);

@@ -44,7 +44,7 @@ fn unit_float(x: u32) -> f32 {
     return bitcast<f32>(0x3f800000u | (x >> 9u)) - 1.0;
 }
 
-fn uniform(key: u32, bounce: u32, dim: u32) -> f32 {
+fn random_f32(key: u32, bounce: u32, dim: u32) -> f32 {
     return unit_float(random_u32(key, bounce, dim));
 }
 

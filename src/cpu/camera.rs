@@ -2,19 +2,19 @@
 //! uniform point on the lens. Knows nothing of the scene beyond the camera and image size.
 
 use super::ray::Ray;
-use super::rng::{uniform, DIM_LENS_U, DIM_LENS_V, DIM_PIXEL_X, DIM_PIXEL_Y};
+use super::rng::{random_f32, DIM_LENS_U, DIM_LENS_V, DIM_PIXEL_X, DIM_PIXEL_Y};
 use super::sampling::disc;
 use crate::layout::{CameraRecord, SceneHeader};
 use glam::Vec3;
 
 /// The camera ray of pixel (px, py), row py = 0 at the top, for the path of `key`.
 pub fn camera_ray(camera: &CameraRecord, header: &SceneHeader, px: u32, py: u32, key: u32) -> Ray {
-    let jx = uniform(key, 0, DIM_PIXEL_X);
-    let jy = uniform(key, 0, DIM_PIXEL_Y);
+    let jx = random_f32(key, 0, DIM_PIXEL_X);
+    let jy = random_f32(key, 0, DIM_PIXEL_Y);
     let s = (px as f32 + jx) / header.width as f32;
     // Film t runs upward, rows run downward.
     let t = 1.0 - (py as f32 + jy) / header.height as f32;
-    let (dx, dy) = disc(uniform(key, 0, DIM_LENS_U), uniform(key, 0, DIM_LENS_V));
+    let (dx, dy) = disc(random_f32(key, 0, DIM_LENS_U), random_f32(key, 0, DIM_LENS_V));
     let offset = Vec3::from(camera.u) * (camera.lens_radius * dx)
         + Vec3::from(camera.v) * (camera.lens_radius * dy);
     let origin = Vec3::from(camera.origin) + offset;

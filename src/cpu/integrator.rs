@@ -74,15 +74,15 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             let index = pick_light(
                 &buffers.lights,
                 header.light_count,
-                uniform(key, bounce, DIM_LIGHT_PICK),
-                uniform(key, bounce, DIM_LIGHT_ALIAS),
+                random_f32(key, bounce, DIM_LIGHT_PICK),
+                random_f32(key, bounce, DIM_LIGHT_ALIAS),
             );
             let sampled = sample_light(
                 buffers,
                 index,
                 hit.p,
-                uniform(key, bounce, DIM_LIGHT_U),
-                uniform(key, bounce, DIM_LIGHT_V),
+                random_f32(key, bounce, DIM_LIGHT_U),
+                random_f32(key, bounce, DIM_LIGHT_V),
             );
             if let Some(ls) = sampled {
                 let cos = ls.wi.dot(facing);
@@ -132,7 +132,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
             let survival = throughput.max_element().min(1.0);
-            if uniform(key, bounce, DIM_ROULETTE) >= survival {
+            if random_f32(key, bounce, DIM_ROULETTE) >= survival {
                 break;
             }
             throughput /= survival;

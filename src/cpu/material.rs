@@ -2,7 +2,7 @@
 //! law, Schlick's Fresnel approximation, total internal reflection). Emitters do not scatter.
 //! Every material here is two-sided; knows nothing of lights or the BVH.
 
-use super::rng::{uniform, DIM_BSDF_U, DIM_BSDF_V, DIM_BSDF_W};
+use super::rng::{random_f32, DIM_BSDF_U, DIM_BSDF_V, DIM_BSDF_W};
 use super::sampling::{cosine_hemisphere, unit_ball};
 use crate::layout::{MaterialRecord, MATERIAL_DIELECTRIC, MATERIAL_LAMBERTIAN, MATERIAL_METAL};
 use glam::Vec3;
@@ -55,9 +55,9 @@ pub fn scatter(
     // Two-sided: the normal on the side the ray came from.
     let front = d.dot(normal) < 0.0;
     let n = if front { normal } else { -normal };
-    let u = uniform(key, bounce, DIM_BSDF_U);
-    let v = uniform(key, bounce, DIM_BSDF_V);
-    let w = uniform(key, bounce, DIM_BSDF_W);
+    let u = random_f32(key, bounce, DIM_BSDF_U);
+    let v = random_f32(key, bounce, DIM_BSDF_V);
+    let w = random_f32(key, bounce, DIM_BSDF_W);
     match material.kind {
         MATERIAL_LAMBERTIAN => {
             let wi = cosine_hemisphere(n, u, v);

@@ -50,7 +50,7 @@ pub fn unit_float(x: u32) -> f32 {
 }
 
 /// The uniform number in [0, 1) of one dimension of one bounce of a path.
-pub fn uniform(key: u32, bounce: u32, dim: u32) -> f32 {
+pub fn random_f32(key: u32, bounce: u32, dim: u32) -> f32 {
     unit_float(random_u32(key, bounce, dim))
 }
 
@@ -60,16 +60,16 @@ mod tests {
 
     #[test]
     fn numbers_are_a_pure_function_of_their_counters() {
-        let a = uniform(path_key(7, 3, 4, 5), 2, DIM_BSDF_U);
-        let b = uniform(path_key(7, 3, 4, 5), 2, DIM_BSDF_U);
+        let a = random_f32(path_key(7, 3, 4, 5), 2, DIM_BSDF_U);
+        let b = random_f32(path_key(7, 3, 4, 5), 2, DIM_BSDF_U);
         assert_eq!(a.to_bits(), b.to_bits());
         // Changing any one counter changes the number (these particular ones, checked here).
-        assert_ne!(a, uniform(path_key(8, 3, 4, 5), 2, DIM_BSDF_U));
-        assert_ne!(a, uniform(path_key(7, 4, 4, 5), 2, DIM_BSDF_U));
-        assert_ne!(a, uniform(path_key(7, 3, 5, 5), 2, DIM_BSDF_U));
-        assert_ne!(a, uniform(path_key(7, 3, 4, 6), 2, DIM_BSDF_U));
-        assert_ne!(a, uniform(path_key(7, 3, 4, 5), 3, DIM_BSDF_U));
-        assert_ne!(a, uniform(path_key(7, 3, 4, 5), 2, DIM_BSDF_V));
+        assert_ne!(a, random_f32(path_key(8, 3, 4, 5), 2, DIM_BSDF_U));
+        assert_ne!(a, random_f32(path_key(7, 4, 4, 5), 2, DIM_BSDF_U));
+        assert_ne!(a, random_f32(path_key(7, 3, 5, 5), 2, DIM_BSDF_U));
+        assert_ne!(a, random_f32(path_key(7, 3, 4, 6), 2, DIM_BSDF_U));
+        assert_ne!(a, random_f32(path_key(7, 3, 4, 5), 3, DIM_BSDF_U));
+        assert_ne!(a, random_f32(path_key(7, 3, 4, 5), 2, DIM_BSDF_V));
     }
 
     #[test]
@@ -84,7 +84,7 @@ mod tests {
         // sqrt(1/12/n) ≈ 0.0009, so 0.005 is more than five standard errors.
         let n = 100_000u32;
         let key = path_key(1, 2, 3, 4);
-        let xs: Vec<f64> = (0..n).map(|i| uniform(key, i / 8, i % 8) as f64).collect();
+        let xs: Vec<f64> = (0..n).map(|i| random_f32(key, i / 8, i % 8) as f64).collect();
         let mean = xs.iter().sum::<f64>() / n as f64;
         let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
         assert!((mean - 0.5).abs() < 0.005, "mean {mean}");
