@@ -14,7 +14,10 @@ pub fn camera_ray(camera: &CameraRecord, header: &SceneHeader, px: u32, py: u32,
     let s = (px as f32 + jx) / header.width as f32;
     // Film t runs upward, rows run downward.
     let t = 1.0 - (py as f32 + jy) / header.height as f32;
-    let (dx, dy) = disc(random_f32(key, 0, DIM_LENS_U), random_f32(key, 0, DIM_LENS_V));
+    let (dx, dy) = disc(
+        random_f32(key, 0, DIM_LENS_U),
+        random_f32(key, 0, DIM_LENS_V),
+    );
     let offset = Vec3::from(camera.u) * (camera.lens_radius * dx)
         + Vec3::from(camera.v) * (camera.lens_radius * dy);
     let origin = Vec3::from(camera.origin) + offset;

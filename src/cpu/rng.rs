@@ -84,7 +84,9 @@ mod tests {
         // sqrt(1/12/n) ≈ 0.0009, so 0.005 is more than five standard errors.
         let n = 100_000u32;
         let key = path_key(1, 2, 3, 4);
-        let xs: Vec<f64> = (0..n).map(|i| random_f32(key, i / 8, i % 8) as f64).collect();
+        let xs: Vec<f64> = (0..n)
+            .map(|i| random_f32(key, i / 8, i % 8) as f64)
+            .collect();
         let mean = xs.iter().sum::<f64>() / n as f64;
         let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
         assert!((mean - 0.5).abs() < 0.005, "mean {mean}");

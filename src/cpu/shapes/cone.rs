@@ -74,15 +74,7 @@ pub fn intersect_cone(
     ray: &Ray,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    intersect_side(
-        center,
-        radius,
-        height,
-        ray,
-        t_max,
-        -T_FAR,
-        T_FAR,
-    )
+    intersect_side(center, radius, height, ray, t_max, -T_FAR, T_FAR)
 }
 
 /// The closed cone: base disc of `radius` at `center`, apex `height` above. Front side outward.
