@@ -977,3 +977,150 @@ fn triangles_are_hit_inside_and_degenerate_ones_never() {
         Vec3::Z,
     );
 }
+
+#[test]
+fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
+    // Hundreds of spheres, boxes and triangles (some transformed) plus an unbounded plane; on
+    // random rays, the BVH walk and a test of every primitive must agree on the primitive and
+    // the distance (whose object-space computation is the same, so exactly).
+    use raytracer::cpu::rng::{path_key, random_f32};
+    let key = path_key(42, 0, 0, 0);
+    let mut counter = 0u32;
+    let mut next = || {
+        counter += 1;
+        random_f32(key, counter / 32, counter % 32)
+    };
+    let mut objects = Vec::new();
+    for i in 0..600 {
+        let c = Vec3::new(
+            next() * 40.0 - 20.0,
+            next() * 40.0 - 20.0,
+            next() * 40.0 - 20.0,
+        );
+        let shape = match i % 3 {
+            0 => Shape::Sphere {
+                center: c,
+                radius: 0.2 + next(),
+            },
+            1 => Shape::Cuboid {
+                min: c,
+                max: c + Vec3::new(0.1 + next(), 0.1 + next(), 0.1 + next()),
+            },
+            _ => Shape::Triangle {
+                a: c,
+                b: c + Vec3::new(next() * 3.0, next() * 3.0, next()),
+                c: c + Vec3::new(next(), next() * 3.0, next() * 3.0),
+            },
+        };
+        let ops = if i % 5 == 0 {
+            vec![
+                Transform::Rotate(Vec3::new(next() * 90.0, next() * 90.0, 0.0)),
+                Transform::Scale(Vec3::new(1.0 + next(), 1.0, 0.5 + next())),
+            ]
+        } else {
+            vec![]
+        };
+        objects.push(placed(shape, 0, &ops));
+    }
+    objects.push(object(
+        Shape::Plane {
+            axis: Axis::Y,
+            position: -25.0,
+        },
+        0,
+    ));
+    let cam = camera(Vec3::new(0.0, 0.0, -50.0), Vec3::ZERO, Vec3::Y, 40.0, 1, 1);
+    let buffers = flatten(&scene(cam, objects, vec![lambertian(0.5)], no_lights(0.0))).unwrap();
+    assert!(buffers.header.node_count > 8, "a real tree");
+    let mut hits = 0;
+    for _ in 0..3000 {
+        let origin = Vec3::new(
+            next() * 60.0 - 30.0,
+            next() * 60.0 - 30.0,
+            next() * 60.0 - 30.0,
+        );
+        let d = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize();
+        let ray = Ray {
+            origin,
+            direction: d,
+        };
+        let mut brute: Option<(u32, f32)> = None;
+        for i in 0..buffers.header.primitive_count {
+            let t_max = brute.map_or(T_FAR, |b| b.1);
+            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
+                brute = Some((i, h.t));
+            }
+        }
+        let walked = closest_hit(&buffers, &ray, T_FAR).map(|h| (h.primitive, h.t));
+        assert_eq!(walked, brute, "ray {ray:?}");
+        hits += walked.is_some() as u32;
+    }
+    // Most random rays hit something (the plane below catches half of them).
+    assert!(hits > 1500, "{hits} hits");
+}
+
+#[test]
+fn a_sample_is_a_pure_function_of_seed_pixel_and_sample_index() {
+    // Looking down at the floor, so that every camera ray hits something.
+    let cam = camera(
+        Vec3::new(0.0, 3.0, -3.0),
+        Vec3::new(0.0, -1.0, 0.0),
+        Vec3::Y,
+        40.0,
+        8,
+        4,
+    );
+    let lights = Lights {
+        points: vec![PointLight {
+            position: Vec3::new(1.0, 3.0, -1.0),
+            radius: 0.0,
+            intensity: Vec3::splat(5.0),
+        }],
+        ambient: Vec3::splat(0.2),
+        ..Lights::default()
+    };
+    let objects = vec![
+        object(
+            Shape::Sphere {
+                center: Vec3::ZERO,
+                radius: 1.0,
+            },
+            0,
+        ),
+        object(
+            Shape::Plane {
+                axis: Axis::Y,
+                position: -1.0,
+            },
+            1,
+        ),
+    ];
+    let materials = vec![Material::Dielectric { ref_idx: 1.5 }, lambertian(0.5)];
+    let mut s = scene(cam, objects, materials, lights);
+    let one = flatten(&s).unwrap();
+    let again = flatten(&s).unwrap();
+    s.camera.seed = 2;
+    let other = flatten(&s).unwrap();
+    let mut differ = 0;
+    for py in 0..8 {
+        for px in 0..8 {
+            for i in 0..4 {
+                let a = trace_sample(&one, px, py, i);
+                let b = trace_sample(&again, px, py, i);
+                assert_eq!(
+                    a.radiance.to_array().map(f32::to_bits),
+                    b.radiance.to_array().map(f32::to_bits)
+                );
+                assert_eq!(a.rays, b.rays);
+                differ += (trace_sample(&other, px, py, i).radiance != a.radiance) as u32;
+            }
+        }
+    }
+    // Another seed jitters every camera ray elsewhere, so most samples differ; not all, as a
+    // floor point in the sphere's shadow whose bounce escapes returns exactly albedo·ambient
+    // whatever the seed.
+    assert!(
+        differ > 160,
+        "only {differ} of 256 samples differ between seeds"
+    );
+}
