@@ -196,6 +196,13 @@ fn diff(cpu: &Film, gpu: &Film) -> Diff {
 
 /// Asserts near-identity of the two films of `name`, stating the measures and the adapter.
 fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
+    if let Err(message) = twins(name, cpu, gpu) {
+        panic!("{message}");
+    }
+}
+
+/// Near-identity of the two films of `name`, or a message stating the measures and the adapter.
+fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
     let d = diff(cpu, gpu);
     let adapter = &context().info.name;
     // Identical paths differ only by rounding: the GPU compiler may fuse a·b + c or reorder a
@@ -204,14 +211,16 @@ fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
     // edge may be sent another way by such a rounding and change its pixel by a whole sample's
     // worth: 2% of the pixels may differ for that reason, and the mean absolute difference may
     // be at most 1% of the image's mean.
-    assert!(
-        d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3),
+    if d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3) {
+        return Ok(());
+    }
+    Err(format!(
         "{name}: GPU on {adapter} vs CPU: {:.2}% of pixels within 1e-3 + 1e-3·|cpu| (want \
          ≥ 98%), mean absolute difference {:.3e} (want ≤ 1% of the mean {:.3e})",
         100.0 * d.within,
         d.mean_abs,
         d.cpu_mean
-    );
+    ))
 }
 
 #[test]
@@ -220,6 +229,33 @@ fn cpu_and_gpu_agree_on_the_plane_scene_with_the_same_seed() {
     let cpu = cpu_film(&buffers, 0..8);
     let gpu = gpu_film(&buffers, 0..8, dispatch::DEFAULT_PATHS_PER_DISPATCH);
     assert_twins("planes", &cpu, &gpu);
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
+    let mut paths: Vec<_> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes"))
+        .expect("scenes/ is part of the package")
+        .map(|entry| entry.expect("scenes/ is readable").path())
+        .filter(|path| path.extension().is_some_and(|ext| ext == "cfg"))
+        .collect();
+    paths.sort();
+    assert!(!paths.is_empty(), "scenes/ holds the canonical scenes");
+    let mut failures = Vec::new();
+    for path in &paths {
+        let name = path.file_name().unwrap().to_string_lossy();
+        let loaded = raytracer::scene::load_file(path).unwrap_or_else(|err| panic!("{err}"));
+        let mut buffers =
+            raytracer::layout::flatten(&loaded.scene).unwrap_or_else(|err| panic!("{name}: {err}"));
+        // A small image of the scene's own aspect; the camera record is resolution-free.
+        let (w, h) = (buffers.header.width, buffers.header.height);
+        buffers.header.width = 16;
+        buffers.header.height = (16 * h / w).clamp(4, 32);
+        buffers.header.samples = 4;
+        let cpu = cpu_film(&buffers, 0..4);
+        let gpu = gpu_film(&buffers, 0..4, dispatch::DEFAULT_PATHS_PER_DISPATCH);
+        failures.extend(twins(&name, &cpu, &gpu).err());
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// Means and standard errors of the image split in `blocks` x `blocks` blocks, over films of
