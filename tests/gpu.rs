@@ -211,6 +211,14 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
     // edge may be sent another way by such a rounding and change its pixel by a whole sample's
     // worth: 2% of the pixels may differ for that reason, and the mean absolute difference may
     // be at most 1% of the image's mean.
+    // Printed on success too (shown with --nocapture): the measures are the report.
+    eprintln!(
+        "{name}: {:.2}% of pixels within tolerance, mean absolute difference {:.3e}, image mean \
+         {:.3e}, adapter {adapter}",
+        100.0 * d.within,
+        d.mean_abs,
+        d.cpu_mean
+    );
     if d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3) {
         return Ok(());
     }
@@ -325,6 +333,8 @@ fn cpu_and_gpu_are_statistically_equal_with_different_seeds_and_a_1_percent_bias
     let adapter = &context().info.name;
     // Four blocks compared at |z| < 4: a false alarm has probability about 3e-4.
     let z = max_z(&c, &g, 1.0);
+    let biased = [1.01, 0.99].map(|scale| max_z(&c, &g, scale));
+    eprintln!("seeds: block |z| up to {z:.2}; with a 1% bias {biased:.2?}; adapter {adapter}");
     assert!(
         z < 4.0,
         "GPU on {adapter} vs CPU: block |z| up to {z:.2}; blocks (mean, se) CPU {c:?} GPU {g:?}"
