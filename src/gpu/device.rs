@@ -127,10 +127,12 @@ pub async fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> T) -> Resul
     let internal = internal.pop();
     let validation = validation.pop();
     let out_of_memory = out_of_memory.pop();
-    for caught in [internal.await, validation.await, out_of_memory.await] {
-        if let Some(err) = caught {
-            return Err(err.into());
-        }
+    match [internal.await, validation.await, out_of_memory.await]
+        .into_iter()
+        .flatten()
+        .next()
+    {
+        Some(err) => Err(err.into()),
+        None => Ok(value),
     }
-    Ok(value)
 }

@@ -76,3 +76,41 @@ fn rewrite_gutter(files: &[FileStart<'_>], text: &str) -> String {
         None => text.to_string(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two files: `a.wgsl` on assembled lines 1..=9, `b.wgsl` from line 10 on.
+    const FILES: &[FileStart<'static>] = &[
+        FileStart {
+            name: "shaders/a.wgsl",
+            first_line: 1,
+        },
+        FileStart {
+            name: "shaders/b.wgsl",
+            first_line: 10,
+        },
+    ];
+
+    #[test]
+    fn an_assembled_line_maps_to_its_file_and_local_line() {
+        assert_eq!(locate(FILES, 1), Some(("shaders/a.wgsl", 1)));
+        assert_eq!(locate(FILES, 9), Some(("shaders/a.wgsl", 9)));
+        assert_eq!(locate(FILES, 10), Some(("shaders/b.wgsl", 1)));
+        assert_eq!(locate(FILES, 112), Some(("shaders/b.wgsl", 103)));
+        assert_eq!(locate(FILES, 0), None);
+        assert_eq!(locate(&[], 3), None);
+    }
+
+    #[test]
+    fn a_rendered_diagnostic_names_the_original_file_and_lines() {
+        // The shape codespan gives naga's diagnostics: a location line and numbered excerpts.
+        let rendered = "error: no definition in scope for identifier: `x`\n   \
+                        ┌─ wgsl:112:5\n    │\n112 │     x = 1;\n    │     ^ unknown identifier\n";
+        let expected = "error: no definition in scope for identifier: `x`\n   \
+                        ┌─ shaders/b.wgsl:103:5\n    │\n103 │     x = 1;\n    │     ^ unknown \
+                        identifier\n";
+        assert_eq!(rewrite(FILES, "wgsl", rendered), expected);
+    }
+}
