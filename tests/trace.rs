@@ -220,6 +220,8 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
         },
         Material::Dielectric { ref_idx: 1.5 },
     ];
+    // Each shape with its transform, the point the camera looks at and the camera's distance:
+    // the last two test the offset at large and small magnitudes.
     let shapes = [
         (
             Shape::Sphere {
@@ -227,6 +229,8 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
                 radius: 1.0,
             },
             vec![],
+            Vec3::ZERO,
+            1.0,
         ),
         (
             Shape::Cuboid {
@@ -234,6 +238,8 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
                 max: Vec3::splat(1.0),
             },
             vec![Transform::Rotate(Vec3::new(20.0, 30.0, 0.0))],
+            Vec3::ZERO,
+            1.0,
         ),
         (
             Shape::Sphere {
@@ -244,16 +250,32 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
                 Transform::Scale(Vec3::new(1.5, 1.0, 0.7)),
                 Transform::Translate(Vec3::new(100.0, 0.0, 0.0)),
             ],
+            Vec3::new(100.0, 0.0, 0.0),
+            1.0,
+        ),
+        (
+            Shape::Sphere {
+                center: Vec3::new(1e4, -3e3, 5e3),
+                radius: 1000.0,
+            },
+            vec![],
+            Vec3::new(1e4, -3e3, 5e3),
+            1000.0,
+        ),
+        (
+            Shape::Sphere {
+                center: Vec3::new(0.5, 0.5, 0.5),
+                radius: 1e-3,
+            },
+            vec![],
+            Vec3::new(0.5, 0.5, 0.5),
+            1e-3,
         ),
     ];
     for (mi, material) in materials.iter().enumerate() {
-        for (si, (shape, ops)) in shapes.iter().enumerate() {
-            let at = if si == 2 {
-                Vec3::new(100.0, 0.0, 0.0)
-            } else {
-                Vec3::ZERO
-            };
-            let cam = camera(at + Vec3::new(0.0, 0.5, -4.0), at, Vec3::Y, 40.0, 12, 4);
+        for (si, (shape, ops, at, size)) in shapes.iter().enumerate() {
+            let eye = *at + Vec3::new(0.0, 0.5, -4.0) * *size;
+            let cam = camera(eye, *at, Vec3::Y, 40.0, 12, 4);
             let objects = vec![placed(shape.clone(), 0, ops)];
             let s = scene(cam, objects, vec![material.clone()], no_lights(ambient));
             let buffers = flatten(&s).unwrap();
@@ -355,14 +377,14 @@ fn floor_under_a_point_light_has_radiance_albedo_over_pi_times_irradiance() {
         ..Lights::default()
     };
     let s = lit_floor(vec![], vec![], lights, 4);
+    let buffers = flatten(&s).unwrap();
     let expected = 0.5 / std::f64::consts::PI * (i / (h * h)) as f64;
-    assert_close(
-        "point light",
-        red_stats(&flatten(&s).unwrap()),
-        expected,
-        4.0,
-        1e-3,
-    );
+    assert_close("point light", red_stats(&buffers), expected, 4.0, 1e-3);
+    // Every path casts three rays: the camera ray, the shadow ray, and the bounce that
+    // escapes.
+    for i in 0..4 {
+        assert_eq!(trace_sample(&buffers, 1, 2, i).rays, 3);
+    }
 }
 
 #[test]

@@ -26,3 +26,23 @@ pub fn valid_radiance(l: Vec3) -> Vec3 {
         l
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sample_with_any_invalid_channel_is_dropped_whole() {
+        let ok = Vec3::new(0.0, 1.5, 1e30);
+        assert_eq!(valid_radiance(ok), ok);
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -1e-30] {
+            assert_eq!(
+                valid_radiance(Vec3::new(1.0, bad, 2.0)),
+                Vec3::ZERO,
+                "{bad}"
+            );
+        }
+        // The largest finite value is kept: only an all-ones exponent is not finite.
+        assert!(!is_not_finite(f32::MAX) && is_not_finite(f32::NAN));
+    }
+}
