@@ -1005,6 +1005,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
     // Hundreds of spheres, boxes and triangles (some transformed) plus an unbounded plane; on
     // random rays, the BVH walk and a test of every primitive must agree on the primitive and
     // the distance (whose object-space computation is the same, so exactly).
+    use raytracer::cpu::bvh::traverse;
     use raytracer::cpu::rng::{path_key, random_f32};
     let key = path_key(42, 0, 0, 0);
     let mut counter = 0u32;
@@ -1054,6 +1055,15 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
     let cam = camera(Vec3::new(0.0, 0.0, -50.0), Vec3::ZERO, Vec3::Y, 40.0, 1, 1);
     let buffers = flatten(&scene(cam, objects, vec![lambertian(0.5)], no_lights(0.0))).unwrap();
     assert!(buffers.header.node_count > 8, "a real tree");
+    // The same nodes as an obvhs tree whose primitive indices are the identity (the buffers
+    // are already in leaf order).
+    let obvhs_tree = obvhs::cwbvh::CwBvh {
+        nodes: buffers.bvh_nodes.clone(),
+        primitive_indices: (0..buffers.header.bounded_count).collect(),
+        total_aabb: obvhs::aabb::Aabb::empty(),
+        exact_node_aabbs: None,
+        uses_spatial_splits: false,
+    };
     let mut hits = 0;
     for _ in 0..3000 {
         let origin = Vec3::new(
@@ -1076,6 +1086,26 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
         let walked = closest_hit(&buffers, &ray, T_FAR).map(|h| (h.primitive, h.t));
         assert_eq!(walked, brute, "ray {ray:?}");
         hits += walked.is_some() as u32;
+        // The tree alone, walked by this traversal and by obvhs's own, finds the same
+        // nearest bounded primitive.
+        let mut ours: Option<(u32, f32)> = None;
+        traverse(&buffers.bvh_nodes, &ray, T_FAR, |i, t_max| {
+            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
+                ours = Some((i, h.t));
+                return Some(h.t);
+            }
+            Some(t_max)
+        });
+        let mut hit = obvhs::ray::RayHit::none();
+        let theirs = obvhs_tree.ray_traverse(
+            obvhs::ray::Ray::new_inf(origin.into(), d.into()),
+            &mut hit,
+            |r, i| {
+                intersect_primitive(&buffers, i as u32, &ray, r.tmax).map_or(f32::INFINITY, |h| h.t)
+            },
+        );
+        let theirs = theirs.then_some((hit.primitive_id, hit.t));
+        assert_eq!(ours, theirs, "ray {ray:?}");
     }
     // Most random rays hit something (the plane below catches half of them).
     assert!(hits > 1500, "{hits} hits");

@@ -25,7 +25,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
     let mut ray = camera_ray(&buffers.camera, header, px, py, key);
-    let mut rays = 1u32;
+    let mut rays = 0u32;
     let mut radiance = Vec3::ZERO;
     let mut throughput = Vec3::ONE;
     // The previous vertex: whether it was specular (or the camera), its point and the
@@ -34,6 +34,8 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let mut prev_point = ray.origin;
     let mut prev_pdf = 0.0f32;
     for depth in 0..header.max_depth {
+        // Counted here, when traced: the ray spawned at the last bounce never is.
+        rays += 1;
         let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
             radiance += throughput * Vec3::from(header.ambient);
             break;
@@ -147,7 +149,6 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             origin: offset_point(hit.p, side),
             direction: s.direction,
         };
-        rays += 1;
     }
     Sample {
         radiance: valid_radiance(radiance),
