@@ -1,7 +1,7 @@
 //! The CPU reference renderer over `layout`'s buffers: the path tracer, one pixel sample at a
-//! time, written as the twin of the WGSL shaders (`shaders/{rng,camera,bvh,shapes,materials,
-//! lights,integrator}.wgsl`): the same buffers, random numbers and formulas in the same order.
-//! It never links wgpu.
+//! time (`trace_sample`), written as the twin of the WGSL shaders (`shaders/{rng,camera,bvh,
+//! shapes,materials,lights,integrator}.wgsl`): the same buffers, random numbers and formulas in
+//! the same order, in f32. `render` drives it over tiles on every core. It never links wgpu.
 
 pub mod bvh;
 pub mod camera;
