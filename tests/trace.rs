@@ -1176,3 +1176,40 @@ fn a_sample_is_a_pure_function_of_seed_pixel_and_sample_index() {
         "only {differ} of 256 samples differ between seeds"
     );
 }
+
+#[test]
+fn an_emitter_shines_from_its_front_side_only() {
+    // An XY rectangle emitting Le faces +Z. Seen from +Z the camera sees Le; from -Z (its
+    // back) it sees nothing, ambient being 0; FlipFace swaps the two.
+    let le = 3.0f32;
+    for (flip, from_front) in [(false, 1.0f32), (true, -1.0)] {
+        for (side, expected) in [(1.0f32, le), (-1.0, 0.0)] {
+            let rect = placed(
+                Shape::Rect {
+                    normal: Axis::Z,
+                    u0: -1.0,
+                    u1: 1.0,
+                    v0: -1.0,
+                    v1: 1.0,
+                    k: 0.0,
+                },
+                0,
+                if flip {
+                    &[Transform::FlipFace][..]
+                } else {
+                    &[]
+                },
+            );
+            let eye = Vec3::new(0.0, 0.0, 3.0 * side * from_front);
+            let cam = camera(eye, Vec3::ZERO, Vec3::Y, 10.0, 4, 2);
+            let s = scene(
+                cam,
+                vec![rect],
+                vec![Material::DiffuseLight { emit: grey(le) }],
+                no_lights(0.0),
+            );
+            let (mean, _) = red_stats(&flatten(&s).unwrap());
+            assert_eq!(mean, expected as f64, "flip {flip}, side {side}");
+        }
+    }
+}

@@ -111,3 +111,110 @@ pub fn scatter(
         _ => unreachable!("emitters end the path before scattering"),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cpu::rng::path_key;
+    use crate::layout::NONE;
+
+    fn glass(ior: f32) -> MaterialRecord {
+        MaterialRecord {
+            kind: MATERIAL_DIELECTRIC,
+            texture: NONE,
+            param: ior,
+            _pad: 0,
+        }
+    }
+
+    /// Scatters with the numbers of many paths, returning every outcome.
+    fn outcomes(m: &MaterialRecord, d: Vec3, n: Vec3) -> Vec<Option<Scatter>> {
+        (0..256)
+            .map(|i| scatter(m, Vec3::ONE, d, n, path_key(3, i, 0, 0), 1))
+            .collect()
+    }
+
+    #[test]
+    fn glass_refracts_by_snells_law_and_reflects_with_schlicks_share() {
+        // Entering glass of index 1.5 at 30° from the normal: sin θt = sin 30° / 1.5 = 1/3.
+        // Schlick's reflectance there is R0 + (1 - R0)(1 - cos 30°)^5 ≈ 0.0400, R0 = 0.04.
+        let n = Vec3::Y;
+        let d = Vec3::new(0.5, -(0.75f32).sqrt(), 0.0);
+        let all = outcomes(&glass(1.5), d, n);
+        let mut reflected = 0;
+        for s in all.into_iter().map(|s| s.expect("glass never absorbs")) {
+            assert!(s.specular && s.attenuation == Vec3::ONE);
+            if s.direction.y > 0.0 {
+                reflected += 1;
+                assert!((s.direction - reflect(d, n)).length() < 1e-6);
+            } else {
+                assert!((s.direction.x - 1.0 / 3.0).abs() < 1e-6, "{}", s.direction);
+            }
+        }
+        // About 4% of 256 (10); 0 or 40 would mean a wrong Fresnel term.
+        assert!((2..=25).contains(&reflected), "{reflected} reflections");
+    }
+
+    #[test]
+    fn glass_reflects_totally_beyond_the_critical_angle() {
+        // Leaving glass of index 1.5 (hitting the front side from behind) at 60° from the
+        // normal: 1.5 · sin 60° = 1.3 > 1, so every sample reflects.
+        let n = Vec3::Y;
+        let d = Vec3::new((0.75f32).sqrt(), 0.5, 0.0);
+        for s in outcomes(&glass(1.5), d, n) {
+            let s = s.expect("glass never absorbs");
+            assert!(
+                (s.direction - reflect(d, -n)).length() < 1e-6,
+                "{}",
+                s.direction
+            );
+        }
+    }
+
+    #[test]
+    fn lambertian_directions_follow_the_cosine_on_the_side_of_the_ray() {
+        // Two-sided: a ray from below scatters below. For density cos θ / π the mean of cos θ
+        // is 2/3; over 256 samples its standard error is about 0.015.
+        let m = MaterialRecord {
+            kind: MATERIAL_LAMBERTIAN,
+            texture: 0,
+            param: 0.0,
+            _pad: 0,
+        };
+        let cosines: Vec<f32> = outcomes(&m, Vec3::new(0.3, 1.0, 0.0).normalize(), Vec3::Y)
+            .into_iter()
+            .map(|s| {
+                let s = s.expect("Lambertian scattering is not absorbed here");
+                assert!((s.pdf - -s.direction.y / std::f32::consts::PI).abs() < 1e-6);
+                -s.direction.y
+            })
+            .collect();
+        assert!(cosines.iter().all(|&c| c > 0.0));
+        let mean = cosines.iter().sum::<f32>() / cosines.len() as f32;
+        assert!((mean - 2.0 / 3.0).abs() < 0.06, "mean cosine {mean}");
+    }
+
+    #[test]
+    fn fuzzed_metal_scatters_near_the_mirror_direction_or_is_absorbed() {
+        let m = MaterialRecord {
+            kind: MATERIAL_METAL,
+            texture: 0,
+            param: 0.3,
+            _pad: 0,
+        };
+        let d = Vec3::new(1.0, -1.0, 0.0).normalize();
+        let mirror = reflect(d, Vec3::Y);
+        for s in outcomes(&m, d, Vec3::Y).into_iter().flatten() {
+            // |mirror + fuzz·b| with |b| ≤ 1 deviates by at most asin(fuzz).
+            assert!(s.direction.dot(mirror) >= (1.0f32 - 0.09).sqrt() - 1e-5);
+            assert!(s.direction.y > 0.0);
+        }
+        // A grazing ray loses the samples pushed below the surface.
+        let grazing = Vec3::new(1.0, -0.01, 0.0).normalize();
+        let absorbed = outcomes(&m, grazing, Vec3::Y)
+            .iter()
+            .filter(|s| s.is_none())
+            .count();
+        assert!(absorbed > 50, "{absorbed} absorbed");
+    }
+}
