@@ -208,9 +208,11 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
     // (white Lambertian, white perfect mirror, clear glass) sends back exactly L whatever
     // direction the ray leaves in: each path escapes with throughput 1. So every sample, not
     // just the mean, is L; a path that re-hit its own surface through a poor offset, or lost
-    // energy, would show. Glass paths are cut at depth 64: a ray inside a sphere meets the
-    // surface at its entry angle every time, reflecting with Fresnel's R < 0.2, so R^64 is
-    // nothing.
+    // energy, would show. Glass paths are cut at depth 64, which none reaches: a ray inside a
+    // sphere meets the surface at its entry angle every time (reflecting with Schlick's R, and
+    // R^64 is nothing), and one inside a box reflects totally off the faces beside its entry
+    // face and leaves through the opposite one, or back through its entry face, at its entry
+    // angle.
     let ambient = 0.7f32;
     let materials = [
         lambertian(1.0),
@@ -284,11 +286,6 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
                 for px in 0..h.width {
                     for i in 0..h.samples {
                         let r = trace_sample(&buffers, px, py, i).radiance;
-                        // A glass cuboid may keep a ray by total internal reflection past the
-                        // depth cut; spheres and the others may not.
-                        if mi == 2 && si == 1 && r.x == 0.0 {
-                            continue;
-                        }
                         assert!(
                             (r - Vec3::splat(ambient)).abs().max_element() < 1e-4,
                             "material {mi}, shape {si}, pixel ({px}, {py}) sample {i}: {r}"
