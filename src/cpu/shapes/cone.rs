@@ -1,5 +1,6 @@
 //! Cones about a vertical (Y) axis: the infinite double cone, and the limited cone closed by
 //! its base disc.
+//! In object space; knows nothing of transforms, materials or the BVH.
 
 use super::cylinder::{intersect_cap, nearer};
 use super::{in_range, solve_quadratic, ShapeHit};

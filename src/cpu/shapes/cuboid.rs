@@ -1,4 +1,5 @@
-//! The axis-aligned box.
+//! The axis-aligned box, in its object space; knows nothing of transforms, materials or the
+//! BVH.
 
 use super::{axis_vector, in_range, ShapeHit};
 use crate::cpu::ray::{Ray, T_FAR};

@@ -1,11 +1,13 @@
 //! Cylinders about a vertical (Y) axis: infinite, and limited (closed by two caps).
+//! In object space; knows nothing of transforms, materials or the BVH.
 
 use super::{in_range, solve_quadratic, ShapeHit};
 use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
 /// The side of the infinite cylinder of `radius` about the vertical line through `center`,
-/// nearest root first, each root kept only when `keep` accepts its y. The front side is outward.
+/// nearest root first, each root kept only when its y lies in [y_min, y_max]. The front side is
+/// outward.
 fn intersect_side(
     center: Vec3,
     radius: f32,

@@ -1,4 +1,5 @@
-//! The sphere.
+//! The sphere, intersected in its object space. Like every shape file it knows nothing of
+//! transforms, materials or the BVH (see `shapes`).
 
 use super::{in_range, solve_quadratic, ShapeHit};
 use crate::cpu::ray::Ray;

@@ -1,4 +1,5 @@
-//! The triangle, in world space.
+//! The triangle, in world space (`layout` bakes its transform into the vertices); knows
+//! nothing of materials or the BVH.
 
 use super::{in_range, ShapeHit};
 use crate::cpu::ray::Ray;
