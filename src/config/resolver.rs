@@ -22,8 +22,8 @@ pub trait Resolver {
 pub struct FsResolver;
 
 impl FsResolver {
-    /// The path an include of `path` from `including_file` names, with `.` components removed
-    /// so that one file keeps one name.
+    /// The path an include of `path` from `including_file` names, cleaned lexically (`.`
+    /// dropped, `dir/..` folded) so that one file keeps one name and include cycles show.
     pub fn resolve_path(path: &str, including_file: Option<&str>) -> PathBuf {
         let path = Path::new(path);
         let joined = match including_file {
@@ -35,8 +35,14 @@ impl FsResolver {
         };
         let mut clean = PathBuf::new();
         for component in joined.components() {
-            if component != Component::CurDir {
-                clean.push(component);
+            match component {
+                Component::CurDir => {}
+                Component::ParentDir
+                    if matches!(clean.components().next_back(), Some(Component::Normal(_))) =>
+                {
+                    clean.pop();
+                }
+                _ => clean.push(component),
             }
         }
         if clean.as_os_str().is_empty() {
@@ -92,5 +98,40 @@ impl Resolver for MemoryResolver {
             Some(text) => Ok((name, text.clone())),
             None => Err(format!("cannot read `{name}`: no such file")),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_paths_resolve_against_the_including_file() {
+        let resolve = |p, from| {
+            FsResolver::resolve_path(p, from)
+                .to_string_lossy()
+                .into_owned()
+        };
+        assert_eq!(resolve("b.cfg", Some("dir/a.cfg")), "dir/b.cfg");
+        assert_eq!(resolve("./b.cfg", Some("dir/./a.cfg")), "dir/b.cfg");
+        assert_eq!(resolve("../x/b.cfg", Some("dir/a.cfg")), "x/b.cfg");
+        assert_eq!(resolve("b.cfg", Some("a.cfg")), "b.cfg");
+        assert_eq!(resolve("/abs/b.cfg", Some("dir/a.cfg")), "/abs/b.cfg");
+        assert_eq!(resolve("b.cfg", None), "b.cfg");
+        // A `..` that climbs out of a relative path stays, as nothing is known above it.
+        assert_eq!(resolve("../b.cfg", Some("a.cfg")), "../b.cfg");
+    }
+
+    #[test]
+    fn memory_resolver_serves_only_its_files() {
+        let r = MemoryResolver::new().with_file("dir/b.cfg", "x = 1;\n");
+        assert_eq!(
+            r.load("b.cfg", Some("dir/a.cfg")),
+            Ok(("dir/b.cfg".to_owned(), "x = 1;\n".to_owned()))
+        );
+        assert_eq!(
+            r.load("c.cfg", Some("dir/a.cfg")),
+            Err("cannot read `dir/c.cfg`: no such file".to_owned())
+        );
     }
 }

@@ -7,7 +7,7 @@ use super::camera::camera_ray;
 use super::intersect::{closest_hit, occluded};
 use super::lights::{light_pdf, pick_light, sample_light};
 use super::material::{lambertian_f, scatter};
-use super::ray::{offset_point, Ray};
+use super::ray::{offset_point, Ray, T_FAR};
 use super::rng::*;
 use super::sample::{valid_radiance, Sample};
 use super::sampling::power_heuristic;
@@ -25,7 +25,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
     let mut ray = camera_ray(&buffers.camera, header, px, py, key);
-    let mut rays = 1u32;
+    let mut rays = 0u32;
     let mut radiance = Vec3::ZERO;
     let mut throughput = Vec3::ONE;
     // The previous vertex: whether it was specular (or the camera), its point and the
@@ -34,7 +34,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let mut prev_point = ray.origin;
     let mut prev_pdf = 0.0f32;
     for depth in 0..header.max_depth {
-        let Some(hit) = closest_hit(buffers, &ray, f32::INFINITY) else {
+        // Counted here, when traced: the ray spawned at the last bounce never is.
+        rays += 1;
+        let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
             radiance += throughput * Vec3::from(header.ambient);
             break;
         };
@@ -74,15 +76,15 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             let index = pick_light(
                 &buffers.lights,
                 header.light_count,
-                uniform(key, bounce, DIM_LIGHT_PICK),
-                uniform(key, bounce, DIM_LIGHT_ALIAS),
+                random_f32(key, bounce, DIM_LIGHT_PICK),
+                random_f32(key, bounce, DIM_LIGHT_ALIAS),
             );
             let sampled = sample_light(
                 buffers,
                 index,
                 hit.p,
-                uniform(key, bounce, DIM_LIGHT_U),
-                uniform(key, bounce, DIM_LIGHT_V),
+                random_f32(key, bounce, DIM_LIGHT_U),
+                random_f32(key, bounce, DIM_LIGHT_V),
             );
             if let Some(ls) = sampled {
                 let cos = ls.wi.dot(facing);
@@ -97,7 +99,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                                 origin,
                                 direction: ls.wi,
                             },
-                            f32::INFINITY,
+                            T_FAR,
                         )
                     } else {
                         occluded(
@@ -132,7 +134,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
             let survival = throughput.max_element().min(1.0);
-            if uniform(key, bounce, DIM_ROULETTE) >= survival {
+            if random_f32(key, bounce, DIM_ROULETTE) >= survival {
                 break;
             }
             throughput /= survival;
@@ -147,7 +149,6 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             origin: offset_point(hit.p, side),
             direction: s.direction,
         };
-        rays += 1;
     }
     Sample {
         radiance: valid_radiance(radiance),

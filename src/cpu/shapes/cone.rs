@@ -1,9 +1,10 @@
 //! Cones about a vertical (Y) axis: the infinite double cone, and the limited cone closed by
 //! its base disc.
+//! In object space; knows nothing of transforms, materials or the BVH.
 
 use super::cylinder::{intersect_cap, nearer};
 use super::{in_range, solve_quadratic, ShapeHit};
-use crate::cpu::ray::Ray;
+use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
 /// The side of the double cone whose circle of `radius` at `center` has its apex `height`
@@ -74,15 +75,7 @@ pub fn intersect_cone(
     ray: &Ray,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    intersect_side(
-        center,
-        radius,
-        height,
-        ray,
-        t_max,
-        f32::NEG_INFINITY,
-        f32::INFINITY,
-    )
+    intersect_side(center, radius, height, ray, t_max, -T_FAR, T_FAR)
 }
 
 /// The closed cone: base disc of `radius` at `center`, apex `height` above. Front side outward.
