@@ -16,6 +16,7 @@ struct Context {
     info: wgpu::AdapterInfo,
     device: wgpu::Device,
     queue: wgpu::Queue,
+    health: device::Health,
     pipeline: pipeline::RenderPipeline,
 }
 
@@ -38,6 +39,7 @@ fn context() -> &'static Context {
                 info: gpu.info,
                 device: gpu.device,
                 queue: gpu.queue,
+                health: gpu.health,
                 pipeline,
             }
         })
@@ -46,23 +48,39 @@ fn context() -> &'static Context {
 
 /// The GPU film of `samples` of `buffers`, at most `paths_per_dispatch` paths per dispatch.
 fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>, paths_per_dispatch: u64) -> Film {
-    let cx = context();
-    let uploaded = upload::upload(&cx.device, buffers).unwrap_or_else(|err| panic!("{err}"));
-    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
     let options = RenderOptions {
         samples,
         paths_per_dispatch,
+        accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
     };
-    pollster::block_on(dispatch::render(
+    let rendered = gpu_render(buffers, &options).unwrap_or_else(|err| panic!("{err}"));
+    assert!(!rendered.cancelled);
+    rendered.film
+}
+
+/// A GPU render with `options`; errors name the adapter.
+fn gpu_render(
+    buffers: &SceneBuffers,
+    options: &RenderOptions<'_>,
+) -> Result<dispatch::Rendered, String> {
+    let cx = context();
+    let uploaded = upload::upload(&cx.device, buffers).unwrap_or_else(|err| panic!("{err}"));
+    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
+    let rendered = pollster::block_on(dispatch::render(
         &cx.device,
         &cx.queue,
         &cx.pipeline,
         &group,
         &buffers.header,
-        &options,
+        options,
     ))
-    .unwrap_or_else(|err| panic!("{err} (adapter {})", cx.info.name))
+    .map_err(|err| format!("{err} (adapter {})", cx.info.name))?;
+    // Errors outside the render's error scopes reach the device's handler: none may occur.
+    cx.health
+        .check()
+        .map_err(|err| format!("{err} (adapter {})", cx.info.name))?;
+    Ok(rendered)
 }
 
 /// The CPU film of the same samples, each pixel's samples added in order as the kernel does.
@@ -371,6 +389,37 @@ fn splitting_work_into_small_dispatches_changes_no_pixel() {
             );
         }
     }
+}
+
+#[test]
+fn bands_of_rows_give_the_film_of_one_band() {
+    // An accumulation buffer of 4 rows of 13 pixels cuts 11 rows into bands of 4, 4 and 3; each
+    // pixel still adds the same samples in the same order, so the films are bit-identical.
+    let buffers = plane_scene(13, 11, 5, 21, true);
+    let banded = gpu_render(
+        &buffers,
+        &RenderOptions {
+            samples: 0..5,
+            paths_per_dispatch: 1 << 18,
+            accumulation_bytes: 4 * 13 * 16,
+            cancel: None,
+        },
+    )
+    .unwrap();
+    assert_eq!(banded.film, gpu_film(&buffers, 0..5, 1 << 18));
+}
+
+#[test]
+fn a_render_cancelled_before_its_first_pass_is_an_error() {
+    let cancel = std::sync::atomic::AtomicBool::new(true);
+    let options = RenderOptions {
+        samples: 0..4,
+        paths_per_dispatch: 1 << 18,
+        accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
+        cancel: Some(&cancel),
+    };
+    let err = gpu_render(&plane_scene(8, 8, 4, 0, false), &options).unwrap_err();
+    assert!(err.starts_with("gpu: render cancelled"), "{err}");
 }
 
 #[test]

@@ -4,6 +4,7 @@
 
 use crate::cpu::render::{render_counted, RenderOptions, Rendered};
 use crate::film::{write_image, OutputFormat};
+use crate::gpu::{self, adapter, device, upload, GpuError};
 use crate::layout::{flatten, SceneBuffers};
 use crate::scene::{self, Camera, MAX_RESOLUTION};
 use anyhow::Context;
@@ -11,6 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::time::Instant;
 
 /// Exit code of a render stopped by Ctrl-C (its image holds the samples completed), as a shell
 /// reports a process ended by SIGINT.
@@ -25,9 +27,14 @@ pub struct RenderArgs {
     /// the scene file's name with .png, in the current directory.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Where to render: `cpu`, `gpu`, or `auto` (the GPU when one is usable).
+    /// Where to render: `cpu`, `gpu`, or `auto` (a hardware GPU when there is one; with only a
+    /// software adapter such as lavapipe, whichever renderer the benchmark found faster there).
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
+    /// Render on the GPU adapter whose name contains NAME (case-insensitive; overrides
+    /// WGPU_ADAPTER_NAME). With `--backend auto`, asking for an adapter means the GPU.
+    #[arg(long, value_name = "NAME")]
+    pub adapter: Option<String>,
     /// Samples per pixel, instead of the scene's `samples`.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub spp: Option<u32>,
@@ -43,7 +50,8 @@ pub struct RenderArgs {
     /// CPU worker threads (default: every core).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub threads: Option<u32>,
-    /// Print what was flattened (primitives, lights, BVH) before rendering.
+    /// Print what was flattened (primitives, lights, BVH) and, on the GPU, the adapter, its
+    /// backend and limits, before rendering.
     #[arg(short, long)]
     pub verbose: bool,
 }
@@ -90,13 +98,26 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         eprintln!("note: Ctrl-C will not save a partial image: {err}");
     }
 
-    let (backend, note) = choose_backend(args.backend);
+    let (choice, note) = choose_backend(args.backend, args.adapter.as_deref())?;
     if let Some(note) = note {
         eprintln!("note: {note}");
     }
     let samples = scene.camera.samples;
-    let rendered = match backend {
-        Backend::Cpu => render_counted(
+    let backend = match choice {
+        Choice::Cpu => Backend::Cpu,
+        Choice::Gpu(_) => Backend::Gpu,
+    };
+    let rendered = match choice {
+        Choice::Gpu(adapter) => {
+            match render_gpu(&adapter, &buffers, samples, &cancel, args.verbose) {
+                Ok(rendered) => rendered,
+                Err(GpuError::Cancelled) => {
+                    anyhow::bail!("interrupted before the first pass finished; nothing written")
+                }
+                Err(err) => return Err(err.into()),
+            }
+        }
+        Choice::Cpu => render_counted(
             &buffers,
             0..samples,
             &RenderOptions {
@@ -105,9 +126,6 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
                 cancel: Some(cancel),
             },
         ),
-        Backend::Auto | Backend::Gpu => {
-            unreachable!("choose_backend resolves to a concrete backend")
-        }
     };
 
     if rendered.film.samples == 0 {
@@ -128,17 +146,79 @@ fn default_output(scene: &Path) -> PathBuf {
     PathBuf::from(stem).with_extension("png")
 }
 
-/// The backend that will run, and a note when it is not the one asked for.
-///
-/// Only the CPU renderer is wired here so far: `gpu` and `auto` fall back to it with a note.
-fn choose_backend(requested: Backend) -> (Backend, Option<String>) {
-    match requested {
-        Backend::Cpu => (Backend::Cpu, None),
-        Backend::Auto | Backend::Gpu => (
-            Backend::Cpu,
-            Some("the GPU backend is not available in this build; rendering on the CPU".into()),
-        ),
+/// A concrete renderer: the CPU, or the GPU on a chosen adapter.
+enum Choice {
+    Cpu,
+    Gpu(wgpu::Adapter),
+}
+
+/// The renderer that will run, and a note when `auto` settled on the CPU. `gpu` (or `auto` with
+/// `--adapter`) without a usable adapter is an error whose message says how to get lavapipe.
+fn choose_backend(
+    requested: Backend,
+    adapter_name: Option<&str>,
+) -> anyhow::Result<(Choice, Option<String>)> {
+    if requested == Backend::Cpu {
+        return Ok((Choice::Cpu, None));
     }
+    let instance = adapter::instance();
+    let found = pollster::block_on(adapter::choose(&instance, adapter_name));
+    if requested == Backend::Gpu || adapter_name.is_some() {
+        return Ok((Choice::Gpu(found?), None));
+    }
+    Ok(match found {
+        Ok(chosen) if adapter::auto_uses_gpu(&chosen.get_info()) => (Choice::Gpu(chosen), None),
+        Ok(chosen) => (
+            Choice::Cpu,
+            Some(format!(
+                "{} is a software adapter, slower than the CPU renderer here; rendering on the \
+                 CPU (--backend gpu renders on it anyway)",
+                chosen.get_info().name
+            )),
+        ),
+        Err(err) => (Choice::Cpu, Some(format!("rendering on the CPU: {err}"))),
+    })
+}
+
+/// Renders `0..samples` on `adapter`; the film is complete, or holds the passes finished when
+/// `cancel` was set.
+fn render_gpu(
+    adapter: &wgpu::Adapter,
+    buffers: &SceneBuffers,
+    samples: u32,
+    cancel: &AtomicBool,
+    verbose: bool,
+) -> Result<Rendered, GpuError> {
+    pollster::block_on(async {
+        let gpu = device::open(adapter, upload::largest_storage(buffers)).await?;
+        if verbose {
+            let limits = gpu.device.limits();
+            eprintln!(
+                "gpu: {}; limits: max_storage_buffer_binding_size {}, max_buffer_size {}, \
+                 max_compute_workgroups_per_dimension {}",
+                adapter::describe(&gpu.info),
+                limits.max_storage_buffer_binding_size,
+                limits.max_buffer_size,
+                limits.max_compute_workgroups_per_dimension
+            );
+        }
+        let start = Instant::now();
+        let options = gpu::RenderOptions {
+            samples: 0..samples,
+            paths_per_dispatch: gpu::DEFAULT_PATHS_PER_DISPATCH,
+            accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
+            cancel: Some(cancel),
+        };
+        let rendered = gpu::render(&gpu.device, &gpu.queue, buffers, &options).await?;
+        gpu.health.check()?;
+        Ok(Rendered {
+            film: rendered.film,
+            // The kernel does not count its rays (see `summary`).
+            rays: 0,
+            elapsed: start.elapsed(),
+            cancelled: rendered.cancelled,
+        })
+    })
 }
 
 /// Applies `--spp`, `--width`, `--height` and `--seed` to the camera; returns a note when the
@@ -193,8 +273,14 @@ fn summary(output: &Path, r: &Rendered, requested: u32, backend: Backend) -> Str
     } else {
         String::new()
     };
+    // The GPU kernel does not count rays, and its time includes compiling the pipeline, so
+    // only samples per second are stated for it.
+    let rays = match backend {
+        Backend::Gpu => String::new(),
+        _ => format!(", {:.3} M rays/s", r.rays as f64 / secs / 1e6),
+    };
     format!(
-        "wrote {}: {}x{}, {} spp{interrupted} on the {} in {secs:.2} s: {:.3} M samples/s, {:.3} M rays/s",
+        "wrote {}: {}x{}, {} spp{interrupted} on the {} in {secs:.2} s: {:.3} M samples/s{rays}",
         output.display(),
         f.width,
         f.height,
@@ -204,7 +290,6 @@ fn summary(output: &Path, r: &Rendered, requested: u32, backend: Backend) -> Str
             _ => "CPU",
         },
         pixel_samples / secs / 1e6,
-        r.rays as f64 / secs / 1e6,
     )
 }
 

@@ -45,6 +45,10 @@ pub const DEFAULT_PATHS_PER_DISPATCH: u64 = 1 << 18;
 /// in several passes.
 pub const MAX_SAMPLES_PER_DISPATCH: u32 = 16;
 
+/// The accumulation buffer's size by default: larger gains nothing but memory pressure, as big
+/// images are cut into bands of rows instead. 64 MiB hold 4 Mpixels.
+pub const DEFAULT_ACCUMULATION_BYTES: u64 = 64 << 20;
+
 /// Bytes of accumulation per pixel: a `vec4<f32>`.
 pub const ACCUMULATION_BYTES_PER_PIXEL: u64 = 16;
 
@@ -145,8 +149,23 @@ pub struct RenderOptions<'a> {
     pub samples: Range<u32>,
     /// The most paths one dispatch may trace.
     pub paths_per_dispatch: u64,
-    /// Checked between dispatches; when set, the render stops with `GpuError::Cancelled`.
+    /// The most bytes of the accumulation buffer (further bounded by the device's limits);
+    /// images that need more are rendered in bands of rows.
+    pub accumulation_bytes: u64,
+    /// Checked before each pass (one group of samples over a band); when set, the render stops
+    /// there. See `Rendered::cancelled`.
     pub cancel: Option<&'a AtomicBool>,
+}
+
+/// A finished or cancelled GPU render.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rendered {
+    /// The samples traced: all of them, or on cancellation those of the passes completed.
+    pub film: Film,
+    /// The render stopped on the cancel flag. Only an image of one band (up to 4 Mpixels) can
+    /// stop with a partial film; a larger one, or one cancelled before its first pass ended,
+    /// fails with `GpuError::Cancelled` instead, since its bands would hold unequal samples.
+    pub cancelled: bool,
 }
 
 /// Renders the image of `header` (already bound as `scene` through group 0) into a film.
@@ -157,14 +176,12 @@ pub async fn render(
     scene: &wgpu::BindGroup,
     header: &crate::layout::SceneHeader,
     options: &RenderOptions<'_>,
-) -> Result<Film, GpuError> {
+) -> Result<Rendered, GpuError> {
     let limits = device.limits();
-    // An accumulation buffer larger than 64 MiB gains nothing but memory pressure: big images
-    // are cut into bands instead.
     let max_accumulation = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
-        .min(64 << 20);
+        .min(options.accumulation_bytes);
     let plan = Plan::new(
         header.width,
         header.height,
@@ -178,7 +195,9 @@ pub async fn render(
         let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("accumulation"),
             size: band_bytes,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let staging = device.create_buffer(&wgpu::BufferDescriptor {
@@ -217,16 +236,31 @@ pub async fn render(
         sum: vec![[0.0; 3]; plan.width as usize * plan.height as usize],
         samples: plan.samples.len() as u32,
     };
+    let single_band = plan.band_rows == plan.height;
+    let mut cancelled = false;
     for band in plan.bands() {
-        let mut encoder = device.create_command_encoder(&Default::default());
-        encoder.clear_buffer(&accumulation, 0, None);
-        queue.submit([encoder.finish()]);
+        scoped(device, || {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            encoder.clear_buffer(&accumulation, 0, None);
+            queue.submit([encoder.finish()]);
+        })
+        .await?;
         for dispatch in plan.dispatches(band) {
-            if options
-                .cancel
-                .is_some_and(|cancel| cancel.load(Ordering::Relaxed))
+            // A pass begins where a group of samples starts over the band's first strip: only
+            // there do all the band's pixels hold the same samples.
+            let pass_start = dispatch.rect_y == band.0;
+            if pass_start
+                && options
+                    .cancel
+                    .is_some_and(|cancel| cancel.load(Ordering::Relaxed))
             {
-                return Err(GpuError::Cancelled);
+                let done = dispatch.first_sample - plan.samples.start;
+                if !single_band || done == 0 {
+                    return Err(GpuError::Cancelled);
+                }
+                film.samples = done;
+                cancelled = true;
+                break;
             }
             scoped(device, || {
                 queue.write_buffer(&params, 0, bytemuck::bytes_of(&dispatch));
@@ -249,11 +283,14 @@ pub async fn render(
             // at most one dispatch late, and the queue never holds a long backlog of work.
             wait(device)?;
         }
-        let mut encoder = device.create_command_encoder(&Default::default());
         let band_pixels = u64::from(plan.width) * u64::from(band.1);
         let bytes = band_pixels * ACCUMULATION_BYTES_PER_PIXEL;
-        encoder.copy_buffer_to_buffer(&accumulation, 0, &staging, 0, bytes);
-        queue.submit([encoder.finish()]);
+        scoped(device, || {
+            let mut encoder = device.create_command_encoder(&Default::default());
+            encoder.copy_buffer_to_buffer(&accumulation, 0, &staging, 0, bytes);
+            queue.submit([encoder.finish()]);
+        })
+        .await?;
         map_read(device, &staging, bytes).await?;
         {
             let view = staging
@@ -272,7 +309,7 @@ pub async fn render(
         }
         staging.unmap();
     }
-    Ok(film)
+    Ok(Rendered { film, cancelled })
 }
 
 /// Blocks (on native backends) until the submitted work is done; a failure is a lost device.

@@ -20,10 +20,11 @@ pub mod shader;
 pub mod source_map;
 pub mod upload;
 
-pub use dispatch::{RenderOptions, DEFAULT_PATHS_PER_DISPATCH};
+pub use dispatch::{
+    RenderOptions, Rendered, DEFAULT_ACCUMULATION_BYTES, DEFAULT_PATHS_PER_DISPATCH,
+};
 pub use error::{no_adapter_message, GpuError};
 
-use crate::film::Film;
 use crate::layout::SceneBuffers;
 
 /// Uploads `scene`, builds the pipeline and renders `options.samples` of it on `device`. (The
@@ -33,7 +34,7 @@ pub async fn render(
     queue: &wgpu::Queue,
     scene: &SceneBuffers,
     options: &RenderOptions<'_>,
-) -> Result<Film, GpuError> {
+) -> Result<Rendered, GpuError> {
     let uploaded = upload::upload(device, scene)?;
     let pipeline = pipeline::create(device).await?;
     let scene_group = pipeline::scene_bind_group(device, &pipeline, &uploaded);
