@@ -564,3 +564,41 @@ fn auto_prefers_hardware_then_vulkan_and_a_name_selects() {
     assert!(!adapter::auto_uses_gpu(&infos[1]) || adapter::SOFTWARE_GPU_BEATS_CPU);
     assert!(adapter::auto_uses_gpu(&infos[3]));
 }
+
+/// Runs the `raytracer` binary in `dir`.
+fn raytracer(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_raytracer"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the raytracer binary runs")
+}
+
+#[test]
+fn the_cli_renders_on_the_gpu_and_a_gpu_error_exits_1_without_an_image() {
+    // Make the device exist first, so a missing adapter fails here with the lavapipe message.
+    let adapter = &context().info.name;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sphere.cfg");
+    let tiny = ["--width", "8", "--height", "8", "--spp", "2"];
+    let mut args = vec!["render", scene, "--backend", "gpu", "-v", "-o", "gpu.png"];
+    args.extend(tiny);
+    let out = raytracer(dir.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains(&format!("gpu: {adapter}")), "-v names the adapter: {stderr}");
+    assert!(dir.path().join("gpu.png").is_file());
+
+    let mut args = vec!["render", scene, "--backend", "gpu", "--adapter", "no-such-gpu"];
+    args.extend(["-o", "none.png"]);
+    args.extend(tiny);
+    let out = raytracer(dir.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("no adapter whose name contains \"no-such-gpu\"")
+            && stderr.contains("apt-get install mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("none.png").exists());
+}
