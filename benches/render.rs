@@ -8,16 +8,24 @@
 //! build against sorting as many random `u64` keys (`sort_unstable`), the core of a PLOC build. Each render is sized to last about a second, and
 //! each build is the best of a few, so the whole run takes a minute or two.
 //!
-//! Backends are columns: `cpu_backend` is one function; a GPU column is a second function of
-//! the same shape added to `backends()`.
+//! Backends are columns: `cpu_backend` and `gpu_backend` are functions of the same shape. The
+//! GPU kernel does not count rays: its rays/s are its samples/s times the rays per sample the
+//! all-core CPU column measured on the same scene and seed. The twins trace the same paths for
+//! the same sample indices, so this is exact per sample; the two runs cover different numbers
+//! of samples, so the per-sample mean may differ by its sampling noise (well under 1% here).
+//! A second table gives the GPU's setup costs: the upload of the scene's buffers, the pipeline
+//! creation (the backend's shader compilation), and the first-frame latency (upload, pipeline
+//! and one sample per pixel read back), each also against the reference scene's.
 
 use glam::{Affine3A, Vec3};
 use raytracer::cpu::render::{render_counted, RenderOptions};
+use raytracer::gpu::{self, adapter, device, dispatch, pipeline, upload};
 use raytracer::layout::{flatten, SceneBuffers};
 use raytracer::scene::{
     self, Axis, Camera, Lights, Material, MaterialId, Object, Scene, Shape, Texture,
 };
 use std::path::Path;
+use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 /// Image size of every timed render (the scenes' own sizes would take minutes).
@@ -40,6 +48,8 @@ struct Rate {
 struct Backend {
     name: String,
     run: Box<RunFn>,
+    /// The backend counts no rays: derive them from the all-core CPU column's rays per sample.
+    derived_rays: bool,
 }
 
 /// `run(buffers, spp) -> Some((elapsed, rays))`, None when the backend is unavailable.
@@ -61,13 +71,129 @@ fn cpu_backend(threads: Option<usize>) -> Backend {
             let r = render_counted(b, 0..spp, &opts);
             Some((r.elapsed, r.rays))
         }),
+        derived_rays: false,
     }
 }
 
-/// The columns of the table: one thread first (the baseline of the all-core column).
-fn backends() -> Vec<Backend> {
-    vec![cpu_backend(Some(1)), cpu_backend(None)]
+/// A device, its queue and the render pipeline, on the adapter `auto` would choose.
+struct GpuContext {
+    info: wgpu::AdapterInfo,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipeline: pipeline::RenderPipeline,
 }
+
+/// Opens the GPU the benchmark runs on, or None (with a note on stderr) when there is none.
+fn gpu_context() -> Option<Rc<GpuContext>> {
+    let opened = pollster::block_on(async {
+        let instance = adapter::instance();
+        let chosen = adapter::choose(&instance, None).await?;
+        // Large enough for the grid scene's buffers.
+        let gpu = device::open(&chosen, ("benchmark scenes", 64 << 20)).await?;
+        let pipeline = pipeline::create(&gpu.device).await?;
+        Ok::<_, gpu::GpuError>(GpuContext {
+            info: gpu.info,
+            device: gpu.device,
+            queue: gpu.queue,
+            pipeline,
+        })
+    });
+    match opened {
+        Ok(cx) => Some(Rc::new(cx)),
+        Err(err) => {
+            eprintln!("note: no GPU column: {err}");
+            None
+        }
+    }
+}
+
+/// Renders `samples` of `b` on the GPU; the time of the dispatches and the readback.
+fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) -> Duration {
+    let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
+    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
+    let options = gpu::RenderOptions {
+        samples,
+        paths_per_dispatch: gpu::DEFAULT_PATHS_PER_DISPATCH,
+        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
+        cancel: None,
+    };
+    let start = Instant::now();
+    let rendered = pollster::block_on(dispatch::render(
+        &cx.device,
+        &cx.queue,
+        &cx.pipeline,
+        &group,
+        &b.header,
+        &options,
+    ))
+    .expect("the GPU renders the benchmark scenes");
+    std::hint::black_box(&rendered.film);
+    start.elapsed()
+}
+
+/// The GPU renderer on `cx`'s adapter; unavailable without one.
+fn gpu_backend(cx: Option<Rc<GpuContext>>) -> Backend {
+    let name = match &cx {
+        Some(cx) if adapter::is_software(&cx.info) => "gpu(sw)".to_string(),
+        _ => "gpu".to_string(),
+    };
+    Backend {
+        name,
+        run: Box::new(move |b, spp| {
+            let cx = cx.as_ref()?;
+            Some((gpu_render(cx, b, 0..spp), 0))
+        }),
+        derived_rays: true,
+    }
+}
+
+/// The GPU's setup costs for one scene.
+struct Setup {
+    upload: Duration,
+    pipeline: Duration,
+    first_frame: Duration,
+}
+
+/// Upload, pipeline creation and first-frame latency (a fresh pipeline, one sample per pixel,
+/// read back) of `b` on `cx`'s device.
+fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
+    let start = Instant::now();
+    let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
+    // Uploads are queued: wait for them to land, so that the time is the transfer's.
+    cx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the device stays alive");
+    let upload = start.elapsed();
+    let pipeline_start = Instant::now();
+    let fresh = pollster::block_on(pipeline::create(&cx.device)).expect("the shader compiles");
+    let pipeline = pipeline_start.elapsed();
+    let group = pipeline::scene_bind_group(&cx.device, &fresh, &uploaded);
+    let options = gpu::RenderOptions {
+        samples: 0..1,
+        paths_per_dispatch: gpu::DEFAULT_PATHS_PER_DISPATCH,
+        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
+        cancel: None,
+    };
+    let rendered = pollster::block_on(dispatch::render(
+        &cx.device, &cx.queue, &fresh, &group, &b.header, &options,
+    ))
+    .expect("the GPU renders the benchmark scenes");
+    std::hint::black_box(&rendered.film);
+    Setup {
+        upload,
+        pipeline,
+        first_frame: start.elapsed(),
+    }
+}
+
+/// The columns of the table: one thread first (the baseline of the others), all cores second
+/// (whose rays per sample the GPU column borrows), then the GPU.
+fn backends(gpu: Option<Rc<GpuContext>>) -> Vec<Backend> {
+    vec![cpu_backend(Some(1)), cpu_backend(None), gpu_backend(gpu)]
+}
+
+/// Index in `backends()` of the all-core CPU column.
+const ALL_CORES: usize = 1;
 
 /// Renders with `backend`, first one sample per pixel to size the run, then enough samples to
 /// last about `TARGET`.
@@ -270,7 +396,8 @@ fn main() {
             grid_scene(224),
         ),
     ];
-    let backends = backends();
+    let gpu = gpu_context();
+    let backends = backends(gpu.clone());
     println!(
         "render benchmark: {WIDTH}x{HEIGHT} images, {} rayon threads, {} build",
         rayon::current_num_threads(),
@@ -280,6 +407,10 @@ fn main() {
             "release"
         }
     );
+    match &gpu {
+        Some(cx) => println!("GPU adapter: {}", adapter::describe(&cx.info)),
+        None => println!("GPU adapter: none"),
+    }
     println!();
 
     // Builds first: absolute, and against the example scene's build.
@@ -319,10 +450,16 @@ fn main() {
     }
     for (si, (name, _, _)) in built.iter().enumerate() {
         for (bi, be) in backends.iter().enumerate() {
-            let Some(r) = rates[si][bi] else {
+            let Some(mut r) = rates[si][bi] else {
                 println!("{name:<42} {:>8} {:>14}", be.name, "unavailable");
                 continue;
             };
+            if be.derived_rays {
+                let Some(cpu) = rates[si][ALL_CORES] else {
+                    continue;
+                };
+                r.rays_per_s = r.samples_per_s * cpu.rays_per_s / cpu.samples_per_s;
+            }
             let vs_ref = rates[0][bi].map(|x| r.samples_per_s / x.samples_per_s);
             let vs_one = rates[si][0].map(|x| r.samples_per_s / x.samples_per_s);
             println!(
@@ -335,5 +472,27 @@ fn main() {
                 vs_one.map_or("-".into(), |v| format!("{v:.2}")),
             );
         }
+    }
+
+    // GPU setup costs, against the reference scene's.
+    let Some(cx) = &gpu else {
+        return;
+    };
+    println!();
+    println!(
+        "{:<42} {:>12} {:>12} {:>12} {:>14}",
+        "GPU setup", "upload", "pipeline", "first frame", "× reference"
+    );
+    let setups: Vec<Setup> = built.iter().map(|(_, b, _)| gpu_setup(cx, b)).collect();
+    let ms = |d: Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
+    for ((name, _, _), s) in built.iter().zip(&setups) {
+        println!(
+            "{:<42} {:>12} {:>12} {:>12} {:>14.2}",
+            name,
+            ms(s.upload),
+            ms(s.pipeline),
+            ms(s.first_frame),
+            s.first_frame.as_secs_f64() / setups[0].first_frame.as_secs_f64()
+        );
     }
 }
