@@ -16,6 +16,7 @@ struct Context {
     info: wgpu::AdapterInfo,
     device: wgpu::Device,
     queue: wgpu::Queue,
+    health: device::Health,
     pipeline: pipeline::RenderPipeline,
 }
 
@@ -38,6 +39,7 @@ fn context() -> &'static Context {
                 info: gpu.info,
                 device: gpu.device,
                 queue: gpu.queue,
+                health: gpu.health,
                 pipeline,
             }
         })
@@ -46,23 +48,39 @@ fn context() -> &'static Context {
 
 /// The GPU film of `samples` of `buffers`, at most `paths_per_dispatch` paths per dispatch.
 fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>, paths_per_dispatch: u64) -> Film {
-    let cx = context();
-    let uploaded = upload::upload(&cx.device, buffers).unwrap_or_else(|err| panic!("{err}"));
-    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
     let options = RenderOptions {
         samples,
         paths_per_dispatch,
+        accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
     };
-    pollster::block_on(dispatch::render(
+    let rendered = gpu_render(buffers, &options).unwrap_or_else(|err| panic!("{err}"));
+    assert!(!rendered.cancelled);
+    rendered.film
+}
+
+/// A GPU render with `options`; errors name the adapter.
+fn gpu_render(
+    buffers: &SceneBuffers,
+    options: &RenderOptions<'_>,
+) -> Result<dispatch::Rendered, String> {
+    let cx = context();
+    let uploaded = upload::upload(&cx.device, buffers).unwrap_or_else(|err| panic!("{err}"));
+    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
+    let rendered = pollster::block_on(dispatch::render(
         &cx.device,
         &cx.queue,
         &cx.pipeline,
         &group,
         &buffers.header,
-        &options,
+        options,
     ))
-    .unwrap_or_else(|err| panic!("{err} (adapter {})", cx.info.name))
+    .map_err(|err| format!("{err} (adapter {})", cx.info.name))?;
+    // Errors outside the render's error scopes reach the device's handler: none may occur.
+    cx.health
+        .check()
+        .map_err(|err| format!("{err} (adapter {})", cx.info.name))?;
+    Ok(rendered)
 }
 
 /// The CPU film of the same samples, each pixel's samples added in order as the kernel does.
@@ -374,6 +392,37 @@ fn splitting_work_into_small_dispatches_changes_no_pixel() {
 }
 
 #[test]
+fn bands_of_rows_give_the_film_of_one_band() {
+    // An accumulation buffer of 4 rows of 13 pixels cuts 11 rows into bands of 4, 4 and 3; each
+    // pixel still adds the same samples in the same order, so the films are bit-identical.
+    let buffers = plane_scene(13, 11, 5, 21, true);
+    let banded = gpu_render(
+        &buffers,
+        &RenderOptions {
+            samples: 0..5,
+            paths_per_dispatch: 1 << 18,
+            accumulation_bytes: 4 * 13 * 16,
+            cancel: None,
+        },
+    )
+    .unwrap();
+    assert_eq!(banded.film, gpu_film(&buffers, 0..5, 1 << 18));
+}
+
+#[test]
+fn a_render_cancelled_before_its_first_pass_is_an_error() {
+    let cancel = std::sync::atomic::AtomicBool::new(true);
+    let options = RenderOptions {
+        samples: 0..4,
+        paths_per_dispatch: 1 << 18,
+        accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
+        cancel: Some(&cancel),
+    };
+    let err = gpu_render(&plane_scene(8, 8, 4, 0, false), &options).unwrap_err();
+    assert!(err.starts_with("gpu: render cancelled"), "{err}");
+}
+
+#[test]
 fn every_dispatch_of_a_plan_stays_within_budget_and_covers_each_sample_once() {
     // 1000 x 700 pixels, 37 samples, 50 000 paths per dispatch, and an accumulation limit of
     // 300 rows (so three bands): every pixel must see samples 0..37 exactly once, in order.
@@ -514,4 +563,42 @@ fn auto_prefers_hardware_then_vulkan_and_a_name_selects() {
     assert_eq!(adapter::choose_index(&infos, Some("radeon")), None);
     assert!(!adapter::auto_uses_gpu(&infos[1]) || adapter::SOFTWARE_GPU_BEATS_CPU);
     assert!(adapter::auto_uses_gpu(&infos[3]));
+}
+
+/// Runs the `raytracer` binary in `dir`.
+fn raytracer(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_raytracer"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the raytracer binary runs")
+}
+
+#[test]
+fn the_cli_renders_on_the_gpu_and_a_gpu_error_exits_1_without_an_image() {
+    // Make the device exist first, so a missing adapter fails here with the lavapipe message.
+    let adapter = &context().info.name;
+    let dir = tempfile::tempdir().unwrap();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sphere.cfg");
+    let tiny = ["--width", "8", "--height", "8", "--spp", "2"];
+    let mut args = vec!["render", scene, "--backend", "gpu", "-v", "-o", "gpu.png"];
+    args.extend(tiny);
+    let out = raytracer(dir.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains(&format!("gpu: {adapter}")), "-v names the adapter: {stderr}");
+    assert!(dir.path().join("gpu.png").is_file());
+
+    let mut args = vec!["render", scene, "--backend", "gpu", "--adapter", "no-such-gpu"];
+    args.extend(["-o", "none.png"]);
+    args.extend(tiny);
+    let out = raytracer(dir.path(), &args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("no adapter whose name contains \"no-such-gpu\"")
+            && stderr.contains("apt-get install mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("none.png").exists());
 }
