@@ -91,9 +91,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     };
     eprint!("{}", loaded.rendered_warnings());
     let mut scene = loaded.scene;
-    if let Some(note) = apply_overrides(&mut scene.camera, args) {
-        eprintln!("note: {note}");
-    }
+    apply_overrides(&mut scene.camera, args);
     let buffers = flatten(&scene).with_context(|| format!("{}", args.scene.display()))?;
     if args.verbose {
         eprintln!("{}", describe(&buffers));
@@ -222,10 +220,13 @@ fn render_gpu(
     })
 }
 
-/// Applies `--spp`, `--width`, `--height` and `--seed` to the camera; returns a note when the
-/// resulting image shape disagrees with the viewport's `aspectRatio` (the image is then
-/// stretched, as when the file itself disagrees).
-fn apply_overrides(camera: &mut Camera, args: &RenderArgs) -> Option<String> {
+/// Applies `--spp`, `--width`, `--height` and `--seed` to the camera.
+///
+/// A new size keeps the shape of the file's pixels: the viewport's `aspect_ratio` is scaled by
+/// the change of the image's width/height, so square pixels stay square (and a file whose
+/// `aspectRatio` stretches its image stretches the new one alike). Given alone, `--width` or
+/// `--height` keeps the file's width/height ratio, rounded to whole pixels.
+fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
     if let Some(spp) = args.spp {
         camera.samples = spp;
     }
@@ -234,21 +235,15 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) -> Option<String> {
     }
     let (w, h) = (camera.width as f64, camera.height as f64);
     let keep = |x: f64| (x.round() as u32).clamp(1, MAX_RESOLUTION);
-    match (args.width, args.height) {
-        (None, None) => return None,
-        (Some(width), Some(height)) => (camera.width, camera.height) = (width, height),
-        (Some(width), None) => (camera.width, camera.height) = (width, keep(width as f64 * h / w)),
-        (None, Some(height)) => {
-            (camera.width, camera.height) = (keep(height as f64 * w / h), height)
-        }
-    }
-    let shape = camera.width as f32 / camera.height as f32;
-    ((shape / camera.aspect_ratio - 1.0).abs() > 0.01).then(|| {
-        format!(
-            "the image is {}x{} (ratio {shape:.3}) but the scene's aspectRatio is {:.3}: the picture is stretched",
-            camera.width, camera.height, camera.aspect_ratio
-        )
-    })
+    let (width, height) = match (args.width, args.height) {
+        (None, None) => return,
+        (Some(width), Some(height)) => (width, height),
+        (Some(width), None) => (width, keep(width as f64 * h / w)),
+        (None, Some(height)) => (keep(height as f64 * w / h), height),
+    };
+    let pixel_aspect = camera.aspect_ratio as f64 / (w / h);
+    camera.aspect_ratio = (pixel_aspect * width as f64 / height as f64) as f32;
+    (camera.width, camera.height) = (width, height);
 }
 
 /// A line on what was flattened.
@@ -329,25 +324,46 @@ mod tests {
     #[test]
     fn width_alone_keeps_the_ratio_and_overrides_win() {
         let mut c = camera();
-        let note = apply_overrides(
-            &mut c,
-            &args(&["s.cfg", "--width", "100", "--spp", "3", "--seed", "9"]),
-        );
-        // 100 · 720 / 1280 = 56.25 → 56.
+        let line = ["s.cfg", "--width", "100", "--spp", "3", "--seed", "9"];
+        apply_overrides(&mut c, &args(&line));
+        // 100 · 720 / 1280 = 56.25 → 56; the viewport follows, so pixels stay square.
         assert_eq!((c.width, c.height, c.samples, c.seed), (100, 56, 3, 9));
-        assert_eq!(note, None);
+        assert!(
+            (c.aspect_ratio - 100.0 / 56.0).abs() < 1e-6,
+            "{}",
+            c.aspect_ratio
+        );
         let mut c = camera();
         apply_overrides(&mut c, &args(&["s.cfg", "--height", "90"]));
         assert_eq!((c.width, c.height), (160, 90));
+        assert!((c.aspect_ratio - 16.0 / 9.0).abs() < 1e-6);
     }
 
     #[test]
-    fn both_sizes_win_and_a_stretch_is_noted() {
+    fn both_sizes_win_and_keep_the_pixel_shape() {
         let mut c = camera();
-        let note =
-            apply_overrides(&mut c, &args(&["s.cfg", "--width", "64", "--height", "64"])).unwrap();
+        apply_overrides(&mut c, &args(&["s.cfg", "--width", "64", "--height", "64"]));
         assert_eq!((c.width, c.height), (64, 64));
-        assert!(note.contains("stretched"), "{note}");
+        assert!(
+            (c.aspect_ratio - 1.0).abs() < 1e-6,
+            "square pixels stay square"
+        );
+        // A file whose aspectRatio is twice its image's ratio keeps pixels twice as wide.
+        let mut c = camera();
+        c.aspect_ratio = 2.0 * 1280.0 / 720.0;
+        apply_overrides(&mut c, &args(&["s.cfg", "--width", "30", "--height", "10"]));
+        assert!((c.aspect_ratio - 6.0).abs() < 1e-5, "{}", c.aspect_ratio);
+    }
+
+    #[test]
+    fn no_size_override_leaves_the_viewport_alone() {
+        let mut c = camera();
+        c.aspect_ratio = 1.5;
+        apply_overrides(&mut c, &args(&["s.cfg", "--spp", "2"]));
+        assert_eq!(
+            (c.width, c.height, c.aspect_ratio, c.samples),
+            (1280, 720, 1.5, 2)
+        );
     }
 
     #[test]
