@@ -343,3 +343,34 @@ fn ctrl_c_saves_the_samples_so_far() {
     );
     assert_eq!(files_in(dir.path()), ["o.exr"]);
 }
+
+#[test]
+fn scene_warnings_are_printed_with_their_location_and_the_render_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    // An 8×8 image under a 16:9 viewport: the scene warns that the image is stretched.
+    let cfg = "camera = {\n  resolution = { width = 8; height = 8; };\n  \
+               aspectRatio = { width = 16.0; height = 9.0; };\n  samples = 1;\n  \
+               look_from = { x = 0.0; y = 0.0; z = 0.0; };\n  \
+               look_at = { x = 0.0; y = 0.0; z = -1.0; };\n  \
+               up = { x = 0.0; y = 1.0; z = 0.0; };\n};\nlights = { ambient = 0.5; };\n";
+    std::fs::write(dir.path().join("wide.cfg"), cfg).unwrap();
+    let out = raytracer(
+        dir.path(),
+        &["render", "wide.cfg", "--backend", "cpu", "-o", "w.exr"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let err = stderr(&out);
+    assert!(err.contains("warning: aspectRatio"), "{err}");
+    assert!(
+        err.contains("wide.cfg:3:"),
+        "the warning points at the aspectRatio line: {err}"
+    );
+    // Nothing to hit: every pixel sees the ambient radiance, exactly.
+    let img = image::open(dir.path().join("w.exr")).unwrap().to_rgb32f();
+    assert_eq!(img.dimensions(), (8, 8));
+    assert!(
+        img.pixels().all(|p| p.0 == [0.5; 3]),
+        "{:?}",
+        img.get_pixel(0, 0)
+    );
+}
