@@ -100,9 +100,11 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             let wi = wl / vec_length(wl);
             let r = light.radius_or_area;
             let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
-            let y = x + wi * t;
-            let n = (y - p) / r;
-            return LightSample(true, wi, area_emission(light, y), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, offset_point(y, n / vec_length(n)), false);
+            // Projected back onto the sphere, so that a small, far light cannot shadow itself.
+            let toward = x + wi * t - p;
+            let n = toward / vec_length(toward);
+            let y = p + n * r;
+            return LightSample(true, wi, area_emission(light, y), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, offset_point(y, n), false);
         }
         case LIGHT_POINT: {
             let to = p - x;

@@ -82,7 +82,11 @@ fn axis_vector(axis: u32, s: f32) -> vec3<f32> {
 // The roots of a t^2 + 2 half_b t + c = 0, smaller first, without cancellation; .z is 1 when
 // there are real roots.
 fn solve_quadratic(a: f32, half_b: f32, c: f32) -> vec3<f32> {
-    let disc = half_b * half_b - a * c;
+    return quadratic_roots(a, half_b, c, half_b * half_b - a * c);
+}
+
+// The same given the quarter discriminant disc = half_b^2 - a c, computed by the caller.
+fn quadratic_roots(a: f32, half_b: f32, c: f32, disc: f32) -> vec3<f32> {
     if disc < 0.0 || a == 0.0 {
         return vec3<f32>(0.0, 0.0, 0.0);
     }
@@ -107,7 +111,9 @@ fn intersect_sphere(center: vec3<f32>, radius: f32, ray: Ray, t_max: f32) -> Sha
     let a = dot(ray.direction, ray.direction);
     let half_b = dot(oc, ray.direction);
     let c = dot(oc, oc) - radius * radius;
-    let roots = solve_quadratic(a, half_b, c);
+    // The discriminant a (r^2 - |l|^2) from the closest approach l (Ray Tracing Gems ch. 7).
+    let l = oc - ray.direction * (half_b / a);
+    let roots = quadratic_roots(a, half_b, c, a * (radius * radius - dot(l, l)));
     if roots.z == 0.0 {
         return no_hit();
     }
@@ -171,7 +177,12 @@ fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, t_max: f32,
     let a = ray.direction.x * ray.direction.x + ray.direction.z * ray.direction.z;
     let half_b = ox * ray.direction.x + oz * ray.direction.z;
     let c = ox * ox + oz * oz - radius * radius;
-    let roots = solve_quadratic(a, half_b, c);
+    if a == 0.0 {
+        return no_hit();
+    }
+    let lx = ox - ray.direction.x * (half_b / a);
+    let lz = oz - ray.direction.z * (half_b / a);
+    let roots = quadratic_roots(a, half_b, c, a * (radius * radius - (lx * lx + lz * lz)));
     if roots.z == 0.0 {
         return no_hit();
     }

@@ -1210,3 +1210,32 @@ fn an_emitter_shines_from_its_front_side_only() {
         }
     }
 }
+
+#[test]
+fn a_small_far_sphere_light_is_not_shadowed_by_itself() {
+    // The sphere emitter of the floor test shrunk and raised (r = 0.05 at h = 200, and
+    // r/h = 2.5e-4): E = π·Le·(r/h)², so L = a·Le·(r/h)². A sampled point left a little inside
+    // the sphere by rounding would block its own shadow ray and darken the floor.
+    let (r, h) = (0.05f32, 200.0f32);
+    let le = 1.0 / ((r / h) * (r / h));
+    let sphere = object(
+        Shape::Sphere {
+            center: Vec3::new(0.0, h, 0.0),
+            radius: r,
+        },
+        1,
+    );
+    let s = lit_floor(
+        vec![sphere],
+        vec![Material::DiffuseLight { emit: grey(le) }],
+        no_energy(),
+        64,
+    );
+    assert_close(
+        "small far sphere",
+        red_stats(&flatten(&s).unwrap()),
+        0.5,
+        4.0,
+        2e-3,
+    );
+}

@@ -129,14 +129,17 @@ pub fn sample_light(
             // The nearer intersection of the sampled direction with the sphere.
             let r = light.radius_or_area;
             let t = dist * cos - (r * r - dist * dist * sin * sin).max(0.0).sqrt();
-            let y = x + wi * t;
-            let n = (y - p) / r;
+            // Projected back onto the sphere, as its intersection is: for a small, far sphere
+            // the distance above cancels, and a point left inside would shadow itself.
+            let toward = x + wi * t - p;
+            let n = toward / toward.length();
+            let y = p + n * r;
             Some(LightSample {
                 wi,
                 radiance: area_emission(buffers, light, y),
                 pdf: light.pmf / (2.0 * PI * one_minus_cos_max),
                 delta: false,
-                target: offset_point(y, n / n.length()),
+                target: offset_point(y, n),
                 infinite: false,
             })
         }

@@ -1,7 +1,7 @@
 //! Cylinders about a vertical (Y) axis: infinite, and limited (closed by two caps).
 //! In object space; knows nothing of transforms, materials or the BVH.
 
-use super::{in_range, solve_quadratic, ShapeHit};
+use super::{in_range, quadratic_roots, ShapeHit};
 use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
@@ -21,8 +21,15 @@ fn intersect_side(
     let a = ray.direction.x * ray.direction.x + ray.direction.z * ray.direction.z;
     let half_b = ox * ray.direction.x + oz * ray.direction.z;
     let c = ox * ox + oz * oz - radius * radius;
-    // A ray parallel to the axis (a = 0) has no root: solve_quadratic returns None.
-    let (t0, t1) = solve_quadratic(a, half_b, c)?;
+    // A ray parallel to the axis (a = 0) has no root. The discriminant comes from the closest
+    // approach (lx, lz) of the ray's projection to the axis, as for the sphere.
+    if a == 0.0 {
+        return None;
+    }
+    let lx = ox - ray.direction.x * (half_b / a);
+    let lz = oz - ray.direction.z * (half_b / a);
+    let disc = a * (radius * radius - (lx * lx + lz * lz));
+    let (t0, t1) = quadratic_roots(a, half_b, c, disc)?;
     for t in [t0, t1] {
         if !in_range(t, t_max) {
             continue;

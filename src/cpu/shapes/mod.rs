@@ -57,11 +57,17 @@ pub fn intersect_shape(prim: &PrimitiveRecord, ray: &Ray, t_max: f32) -> Option<
     }
 }
 
-/// The roots of `a·t² + 2·half_b·t + c = 0`, smaller first, computed without cancellation
-/// (the larger-magnitude root first, the other from the product of the roots). None when there
-/// is no real root or the equation is degenerate.
+/// The roots of `a·t² + 2·half_b·t + c = 0`, smaller first. None when there is no real root
+/// or the equation is degenerate.
 pub fn solve_quadratic(a: f32, half_b: f32, c: f32) -> Option<(f32, f32)> {
-    let disc = half_b * half_b - a * c;
+    quadratic_roots(a, half_b, c, half_b * half_b - a * c)
+}
+
+/// The roots of `a·t² + 2·half_b·t + c = 0` given its quarter discriminant
+/// `disc = half_b² - a·c` (which the caller may compute more accurately), smaller first,
+/// without cancellation: the larger-magnitude root first, the other from the product of the
+/// roots.
+pub fn quadratic_roots(a: f32, half_b: f32, c: f32, disc: f32) -> Option<(f32, f32)> {
     if disc < 0.0 || a == 0.0 {
         return None;
     }
