@@ -640,6 +640,26 @@ fn spheres_are_hit_at_known_points_under_transforms() {
         8.0,
         -Vec3::X,
     );
+    // A sphere of radius 0.01 at distance 1000: the textbook discriminant half_b² - a·c
+    // loses every digit here (its terms are 10⁶ times r²), the closest-approach form keeps
+    // them. Rays passing 0.009 from the centre hit it, at 0.011 they miss.
+    let tiny = object(
+        Shape::Sphere {
+            center: Vec3::new(0.0, 0.0, 1000.0),
+            radius: 0.01,
+        },
+        0,
+    );
+    check_hit(
+        "tiny far",
+        hit_one(tiny.clone(), Vec3::ZERO, Vec3::Z),
+        999.99,
+        -Vec3::Z,
+    );
+    for (offset, hits) in [(0.009f32, true), (0.011, false)] {
+        let h = hit_one(tiny.clone(), Vec3::new(offset, 0.0, 0.0), Vec3::Z);
+        assert_eq!(h.is_some(), hits, "passing {offset} from the centre: {h:?}");
+    }
     // FlipFace reverses the front normal, not the hit.
     let mut flipped = object(unit, 0);
     flipped.flip_face = true;
