@@ -22,8 +22,13 @@ fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
     return l;
 }
 
+// The rays the last call of trace_sample cast (camera, bounce and shadow rays), as the CPU's
+// Sample::rays: an invocation's own counter, for a caller that reports rays per second.
+var<private> rays_traced: u32;
+
 // Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index.
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
+    rays_traced = 0u;
     let key = path_key(header.seed, px, py, sample_index);
     var ray = camera_ray(px, py, key);
     var radiance = vec3<f32>(0.0);
@@ -32,6 +37,8 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     var prev_point = ray.origin;
     var prev_pdf = 0.0;
     for (var depth = 0u; depth < header.max_depth; depth++) {
+        // Counted here, when traced: the ray spawned at the last bounce never is.
+        rays_traced += 1u;
         let hit = closest_hit(ray, T_FAR);
         if !hit.valid {
             radiance += throughput * header.ambient;
@@ -70,6 +77,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 let energetic = max_component(ls.radiance) > 0.0;
                 if cos_wi > 0.0 && ls.pdf > 0.0 && energetic {
                     let origin = offset_point(hit.p, facing);
+                    rays_traced += 1u;
                     var blocked: bool;
                     if ls.infinite {
                         blocked = occluded(Ray(origin, ls.wi), T_FAR);
