@@ -103,7 +103,8 @@ fn cpu_film(buffers: &SceneBuffers, samples: Range<u32>) -> Film {
 /// A small scene built by hand: an infinite Lambertian floor of albedo 0.5 (the plane y = 0)
 /// under a uniform sky of radiance 0.8, seen from one unit above it looking along -z, so the
 /// lower half of the image is floor and the upper half sky; with `wall`, also a wall of albedo
-/// 0.7 (the plane z = -3) across the view. No BVH (planes are unbounded) and no light table.
+/// 0.7 (the plane z = -3) across the view and a point light of intensity 2 at (0.5, 2, -2),
+/// sampled through the light table. No BVH: planes are unbounded.
 fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> SceneBuffers {
     let plane = |axis: f32, position: f32, material: u32| PrimitiveRecord {
         kind: SHAPE_PLANE,
@@ -125,15 +126,26 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         scale: 1.0,
     };
     let mut primitives = vec![plane(1.0, 0.0, 0)];
+    let mut lights = Vec::new();
     if wall {
         primitives.push(plane(2.0, -3.0, 1));
+        lights.push(LightRecord {
+            kind: LIGHT_POINT,
+            primitive: NONE,
+            alias: 0,
+            alias_prob: 1.0,
+            p: [0.5, 2.0, -2.0],
+            pmf: 1.0,
+            emission: [2.0; 3],
+            ..Default::default()
+        });
     }
     SceneBuffers {
         header: SceneHeader {
             ambient: [0.8; 3],
             primitive_count: primitives.len() as u32,
             bounded_count: 0,
-            light_count: 0,
+            light_count: lights.len() as u32,
             node_count: 0,
             width,
             height,
@@ -152,6 +164,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
             ..Default::default()
         },
         primitives,
+        lights,
         materials: vec![lambertian(0), lambertian(1)],
         textures: vec![solid(0.5), solid(0.7)],
         ..Default::default()
@@ -330,10 +343,11 @@ fn max_z(a: &[(f64, f64)], b: &[(f64, f64)], scale: f64) -> f64 {
 
 #[test]
 fn cpu_and_gpu_are_statistically_equal_with_different_seeds_and_a_1_percent_bias_shows() {
-    // Eight seeds per renderer, disjoint between them, over the floor-and-wall scene in 2 x 2
+    // Eight seeds per renderer, disjoint between them, over the floor, wall and point light
+    // (BSDF sampling and next-event estimation through the light table) in 2 x 2
     // blocks: each seed's block mean is one estimate, and their spread its standard error.
     const SEEDS: u32 = 8;
-    let (w, h, spp) = (32, 32, 128);
+    let (w, h, spp) = (32, 32, 64);
     let scene = |seed| plane_scene(w, h, spp, seed, true);
     let cpu: Vec<Film> = (0..SEEDS)
         .map(|s| cpu_film(&scene(1000 + s), 0..spp))
@@ -586,10 +600,20 @@ fn the_cli_renders_on_the_gpu_and_a_gpu_error_exits_1_without_an_image() {
     let out = raytracer(dir.path(), &args);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{stderr}");
-    assert!(stderr.contains(&format!("gpu: {adapter}")), "-v names the adapter: {stderr}");
+    assert!(
+        stderr.contains(&format!("gpu: {adapter}")),
+        "-v names the adapter: {stderr}"
+    );
     assert!(dir.path().join("gpu.png").is_file());
 
-    let mut args = vec!["render", scene, "--backend", "gpu", "--adapter", "no-such-gpu"];
+    let mut args = vec![
+        "render",
+        scene,
+        "--backend",
+        "gpu",
+        "--adapter",
+        "no-such-gpu",
+    ];
     args.extend(["-o", "none.png"]);
     args.extend(tiny);
     let out = raytracer(dir.path(), &args);
