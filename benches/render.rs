@@ -113,7 +113,7 @@ fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) 
     let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
     let options = gpu::RenderOptions {
         samples,
-        paths_per_dispatch: gpu::DEFAULT_PATHS_PER_DISPATCH,
+        paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
     };
@@ -170,7 +170,7 @@ fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
     let group = pipeline::scene_bind_group(&cx.device, &fresh, &uploaded);
     let options = gpu::RenderOptions {
         samples: 0..1,
-        paths_per_dispatch: gpu::DEFAULT_PATHS_PER_DISPATCH,
+        paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
     };

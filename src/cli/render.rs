@@ -205,7 +205,7 @@ fn render_gpu(
         let start = Instant::now();
         let options = gpu::RenderOptions {
             samples: 0..samples,
-            paths_per_dispatch: gpu::DEFAULT_PATHS_PER_DISPATCH,
+            paths_per_dispatch: gpu::dispatch::paths_per_dispatch(&gpu.info),
             accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
             cancel: Some(cancel),
         };

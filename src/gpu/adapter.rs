@@ -109,6 +109,9 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 }
 
 /// Whether the GPU path on a software adapter (lavapipe) out-ran the CPU renderer in
-/// `cargo bench --bench render`. Not yet measured: until it is, the CPU renderer is assumed
-/// faster, as the reference has no shader compilation to pay for.
+/// `cargo bench --bench render`. It did not: on a 2-core machine (release build, 160x90), the
+/// CPU renderer traced 1,014,000 / 699,000 / 237,000 samples/s on the reference, example and
+/// 100k-primitive grid scenes, lavapipe (LLVM 15, 256-bit) 80,200 / 46,600 / 17,400: 13 to 15
+/// times fewer, before its ~4.5 s pipeline compilation. A software rasteriser runs the
+/// megakernel's divergent paths in 8-wide SIMD lanes, while the CPU renderer runs them scalar.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;

@@ -34,12 +34,25 @@ pub struct FrameParams {
 /// Invocations per workgroup along x and y (`@workgroup_size` in `shaders/render.wgsl`).
 pub const WORKGROUP_SIZE: (u32, u32) = (8, 8);
 
-/// Paths (pixel samples) per dispatch by default. A path costs a few rays (up to `max_depth`
-/// bounces, each with a shadow ray); at the hundreds of millions of rays per second of a current
-/// desktop GPU, 2^18 paths take a few milliseconds, far below the ~2 s watchdog, and even a
-/// slow integrated GPU stays under 100 ms. On lavapipe it is about a second, which bounds how
-/// long cancellation waits.
+/// Paths (pixel samples) per dispatch on a hardware GPU. A path costs a few rays (up to
+/// `max_depth` bounces, each with a shadow ray); at the hundreds of millions of rays per second
+/// of a current desktop GPU, 2^18 paths take a few milliseconds, far below the ~2 s watchdog,
+/// and even a slow integrated GPU stays under 100 ms.
 pub const DEFAULT_PATHS_PER_DISPATCH: u64 = 1 << 18;
+
+/// Paths per dispatch on a software adapter: lavapipe traces about 50,000-80,000 paths/s on
+/// two cores (see `adapter::SOFTWARE_GPU_BEATS_CPU`), so 2^14 paths keep a dispatch, and thus
+/// the wait for Ctrl-C, to a fraction of a second.
+pub const SOFTWARE_PATHS_PER_DISPATCH: u64 = 1 << 14;
+
+/// The paths per dispatch for an adapter.
+pub fn paths_per_dispatch(info: &wgpu::AdapterInfo) -> u64 {
+    if super::adapter::is_software(info) {
+        SOFTWARE_PATHS_PER_DISPATCH
+    } else {
+        DEFAULT_PATHS_PER_DISPATCH
+    }
+}
 
 /// At most this many samples per pixel in one dispatch, so that small images still progress
 /// in several passes.
