@@ -21,6 +21,9 @@ use super::value::{Setting, Value, ValueKind};
 use super::ParseOptions;
 use std::collections::HashMap;
 
+/// Up to this many settings, a group checks for duplicate names by scanning.
+const SCAN_LIMIT: usize = 16;
+
 /// How deep groups, arrays and lists may nest inside the top level.
 pub const MAX_DEPTH: usize = 256;
 
@@ -71,7 +74,7 @@ impl Closer {
     }
 }
 
-impl Parser<'_> {
+impl<'a> Parser<'a> {
     fn peek(&mut self) -> Result<&Token, Diagnostic> {
         if self.peeked.is_none() {
             self.peeked = Some(self.lexer.next_token()?);
@@ -115,15 +118,34 @@ impl Parser<'_> {
     /// The settings of a group opened at `open` (`None` for the top level), up to and including
     /// its closing `}` (or the end of the input at the top level).
     fn settings(&mut self, open: Option<Span>, depth: usize) -> Result<Vec<Setting>, Diagnostic> {
-        let mut settings = Vec::new();
-        let mut seen: HashMap<String, Span> = HashMap::new();
+        let mut settings: Vec<Setting> = Vec::new();
+        // Names seen so far, hashed only once a group grows large: most groups hold a handful
+        // of settings, where a scan is cheaper than hashing.
+        let mut seen: HashMap<&str, Span> = HashMap::new();
         loop {
+            let previous_end = self.last_end;
             let token = self.bump()?;
             match (&token.kind, open) {
                 (TokenKind::Eof, None) | (TokenKind::GroupEnd, Some(_)) => return Ok(settings),
                 (TokenKind::Name, _) => {
-                    let name = self.lexer.slice(token.span).to_owned();
-                    if let Some(&first) = seen.get(&name) {
+                    let word = self.lexer.slice(token.span);
+                    let name = word.to_owned();
+                    if settings.len() == SCAN_LIMIT {
+                        seen.extend(
+                            settings
+                                .iter()
+                                .map(|s| (self.lexer.slice(s.name_span), s.name_span)),
+                        );
+                    }
+                    let first = if settings.len() < SCAN_LIMIT {
+                        settings
+                            .iter()
+                            .find(|s| s.name == word)
+                            .map(|s| s.name_span)
+                    } else {
+                        seen.get(word).copied()
+                    };
+                    if let Some(first) = first {
                         return Err(Diagnostic::error(
                             token.span,
                             format!("duplicate setting name `{name}`"),
@@ -131,12 +153,28 @@ impl Parser<'_> {
                         .with_label("set a second time here")
                         .with_note(format!("`{name}` was first set at {}", self.at(first))));
                     }
-                    seen.insert(name.clone(), token.span);
+                    if settings.len() >= SCAN_LIMIT {
+                        seen.insert(word, token.span);
+                    }
                     let equals = self.bump()?;
                     if equals.kind != TokenKind::Equals {
-                        return Err(self
+                        let mut error = self
                             .unexpected(&equals, &format!("`=` or `:` after `{name}`"))
-                            .with_label("expected `=` or `:`"));
+                            .with_label("expected `=` or `:`");
+                        if !settings.is_empty() && token.span.start == previous_end {
+                            // `5l` or `-0x10` lex as a value followed by a name: say so.
+                            error = error.with_note(format!(
+                                "`{name}` is glued to the value before it, so it reads as the \
+                                 name of a new setting"
+                            ));
+                            if name.eq_ignore_ascii_case("l") || name.eq_ignore_ascii_case("ll") {
+                                error = error.with_note(
+                                    "a 64-bit integer is marked with an upper-case `L` or `LL`; \
+                                     floats take no suffix",
+                                );
+                            }
+                        }
+                        return Err(error);
                     }
                     let value = self.value(depth)?;
                     if matches!(self.peek()?.kind, TokenKind::Semicolon | TokenKind::Comma) {
@@ -263,7 +301,8 @@ impl Parser<'_> {
         // After `[` or `,` a value may come; right after a value only `,` or the closer.
         let mut after_value = false;
         loop {
-            let token = self.peek()?.clone();
+            let bare_words = self.opts.bare_words;
+            let token = self.peek()?;
             if token.kind == close {
                 self.bump()?;
                 return Ok(elements);
@@ -273,9 +312,10 @@ impl Parser<'_> {
                 after_value = false;
                 continue;
             }
-            let starts_value = token.kind.starts_value()
-                || (token.kind == TokenKind::Name && self.opts.bare_words);
+            let starts_value =
+                token.kind.starts_value() || (token.kind == TokenKind::Name && bare_words);
             if after_value || !starts_value {
+                let token = token.clone();
                 let expected = if after_value {
                     format!("`,` or {}", closer.text())
                 } else {
