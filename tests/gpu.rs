@@ -626,3 +626,43 @@ fn the_cli_renders_on_the_gpu_and_a_gpu_error_exits_1_without_an_image() {
     );
     assert!(!dir.path().join("none.png").exists());
 }
+
+#[test]
+fn info_lists_the_adapters_marks_the_one_in_use_and_gives_its_limits() {
+    let adapter = &context().info.name;
+    let dir = tempfile::tempdir().unwrap();
+    let out = raytracer(dir.path(), &["info"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}");
+    assert!(stdout.contains(&format!("  * {adapter} (")), "{stdout}");
+    assert!(stdout.contains(&format!("in use: {adapter}\n")), "{stdout}");
+    assert!(
+        stdout.contains("max_storage_buffer_binding_size: "),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn wgpu_adapter_name_selects_the_adapter_and_an_unknown_one_is_an_error() {
+    let adapter = &context().info.name;
+    let dir = tempfile::tempdir().unwrap();
+    let run = |name: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_raytracer"))
+            .current_dir(dir.path())
+            .env("WGPU_ADAPTER_NAME", name)
+            .arg("info")
+            .output()
+            .expect("the raytracer binary runs")
+    };
+    // The variable is a case-insensitive part of the name, as in wgpu's own helper.
+    let out = run(&adapter.to_uppercase());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains(&format!("in use: {adapter}\n")), "{stdout}");
+    let out = run("no-such-gpu");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("apt-get install mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+}
