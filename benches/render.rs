@@ -1,2 +1,498 @@
-//! Benchmark placeholder (replaced by the stage that owns it).
-fn main() {}
+//! Render speed: BVH build time, samples per second and rays per second of the CPU renderer on
+//! the seed's example scene and on a generated scene of over 100,000 primitives.
+//!
+//! Run with `cargo bench --bench render`. Every figure is also printed as a ratio against a
+//! baseline measured in the same invocation, so that the load and the speed of the machine
+//! cancel out: render rates against a fixed tiny reference scene (one sphere on a plane under
+//! a light) on the same backend and threads, all-core rates against one thread, and each BVH
+//! build against sorting as many random `u64` keys (`sort_unstable`), the core of a PLOC build. Each render is sized to last about a second, and
+//! each build is the best of a few, so the whole run takes a minute or two.
+//!
+//! Backends are columns: `cpu_backend` and `gpu_backend` are functions of the same shape. The
+//! GPU kernel does not count rays: its rays/s are its samples/s times the rays per sample the
+//! all-core CPU column measured on the same scene and seed. The twins trace the same paths for
+//! the same sample indices, so this is exact per sample; the two runs cover different numbers
+//! of samples, so the per-sample mean may differ by its sampling noise (well under 1% here).
+//! A second table gives the GPU's setup costs: the upload of the scene's buffers, the pipeline
+//! creation (the backend's shader compilation), and the first-frame latency (upload, pipeline
+//! and one sample per pixel read back), each also against the reference scene's.
+
+use glam::{Affine3A, Vec3};
+use raytracer::cpu::render::{render_counted, RenderOptions};
+use raytracer::gpu::{self, adapter, device, dispatch, pipeline, upload};
+use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::scene::{
+    self, Axis, Camera, Lights, Material, MaterialId, Object, Scene, Shape, Texture,
+};
+use std::path::Path;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+/// Image size of every timed render (the scenes' own sizes would take minutes).
+const WIDTH: u32 = 160;
+const HEIGHT: u32 = 90;
+/// Wall-clock time each render measurement aims at.
+const TARGET: Duration = Duration::from_millis(1500);
+/// Builds per scene; the best is kept, to keep other load out of the figure.
+const BUILDS: usize = 3;
+
+/// What one render measured.
+#[derive(Debug, Clone, Copy)]
+struct Rate {
+    samples_per_s: f64,
+    rays_per_s: f64,
+}
+
+/// A renderer under test: name, and a function that renders `spp` samples per pixel and says
+/// how long it took and how many rays it traced, or None when the backend is not available.
+struct Backend {
+    name: String,
+    run: Box<RunFn>,
+    /// The backend counts no rays: derive them from the all-core CPU column's rays per sample.
+    derived_rays: bool,
+}
+
+/// `run(buffers, spp) -> Some((elapsed, rays))`, None when the backend is unavailable.
+type RunFn = dyn Fn(&SceneBuffers, u32) -> Option<(Duration, u64)>;
+
+/// The CPU renderer on `threads` threads (None: every core).
+fn cpu_backend(threads: Option<usize>) -> Backend {
+    let name = match threads {
+        Some(n) => format!("cpu×{n}"),
+        None => format!("cpu×{}", rayon::current_num_threads()),
+    };
+    Backend {
+        name,
+        run: Box::new(move |b, spp| {
+            let opts = RenderOptions {
+                threads,
+                ..Default::default()
+            };
+            let r = render_counted(b, 0..spp, &opts);
+            Some((r.elapsed, r.rays))
+        }),
+        derived_rays: false,
+    }
+}
+
+/// A device, its queue and the render pipeline, on the adapter `auto` would choose.
+struct GpuContext {
+    info: wgpu::AdapterInfo,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipeline: pipeline::RenderPipeline,
+}
+
+/// Opens the GPU the benchmark runs on, or None (with a note on stderr) when there is none.
+fn gpu_context() -> Option<Rc<GpuContext>> {
+    let opened = pollster::block_on(async {
+        let instance = adapter::instance();
+        let chosen = adapter::choose(&instance, None).await?;
+        // Large enough for the grid scene's buffers.
+        let gpu = device::open(&chosen, ("benchmark scenes", 64 << 20)).await?;
+        let pipeline = pipeline::create(&gpu.device).await?;
+        Ok::<_, gpu::GpuError>(GpuContext {
+            info: gpu.info,
+            device: gpu.device,
+            queue: gpu.queue,
+            pipeline,
+        })
+    });
+    match opened {
+        Ok(cx) => Some(Rc::new(cx)),
+        Err(err) => {
+            eprintln!("note: no GPU column: {err}");
+            None
+        }
+    }
+}
+
+/// Renders `samples` of `b` on the GPU; the time of the dispatches and the readback.
+fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) -> Duration {
+    let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
+    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
+    let options = gpu::RenderOptions {
+        samples,
+        paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
+        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
+        cancel: None,
+    };
+    let start = Instant::now();
+    let rendered = pollster::block_on(dispatch::render(
+        &cx.device,
+        &cx.queue,
+        &cx.pipeline,
+        &group,
+        &b.header,
+        &options,
+    ))
+    .expect("the GPU renders the benchmark scenes");
+    std::hint::black_box(&rendered.film);
+    start.elapsed()
+}
+
+/// The GPU renderer on `cx`'s adapter; unavailable without one.
+fn gpu_backend(cx: Option<Rc<GpuContext>>) -> Backend {
+    let name = match &cx {
+        Some(cx) if adapter::is_software(&cx.info) => "gpu(sw)".to_string(),
+        _ => "gpu".to_string(),
+    };
+    Backend {
+        name,
+        run: Box::new(move |b, spp| {
+            let cx = cx.as_ref()?;
+            Some((gpu_render(cx, b, 0..spp), 0))
+        }),
+        derived_rays: true,
+    }
+}
+
+/// The GPU's setup costs for one scene.
+struct Setup {
+    upload: Duration,
+    pipeline: Duration,
+    first_frame: Duration,
+}
+
+/// Upload, pipeline creation and first-frame latency (a fresh pipeline, one sample per pixel,
+/// read back) of `b` on `cx`'s device.
+fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
+    let start = Instant::now();
+    let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
+    // Uploads are queued: wait for them to land, so that the time is the transfer's.
+    cx.device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .expect("the device stays alive");
+    let upload = start.elapsed();
+    let pipeline_start = Instant::now();
+    let fresh = pollster::block_on(pipeline::create(&cx.device)).expect("the shader compiles");
+    let pipeline = pipeline_start.elapsed();
+    let group = pipeline::scene_bind_group(&cx.device, &fresh, &uploaded);
+    let options = gpu::RenderOptions {
+        samples: 0..1,
+        paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
+        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
+        cancel: None,
+    };
+    let rendered = pollster::block_on(dispatch::render(
+        &cx.device, &cx.queue, &fresh, &group, &b.header, &options,
+    ))
+    .expect("the GPU renders the benchmark scenes");
+    std::hint::black_box(&rendered.film);
+    Setup {
+        upload,
+        pipeline,
+        first_frame: start.elapsed(),
+    }
+}
+
+/// The columns of the table: one thread first (the baseline of the others), all cores second
+/// (whose rays per sample the GPU column borrows), then the GPU.
+fn backends(gpu: Option<Rc<GpuContext>>) -> Vec<Backend> {
+    vec![cpu_backend(Some(1)), cpu_backend(None), gpu_backend(gpu)]
+}
+
+/// Index in `backends()` of the all-core CPU column.
+const ALL_CORES: usize = 1;
+
+/// Renders with `backend`, first one sample per pixel to size the run, then enough samples to
+/// last about `TARGET`.
+fn measure(backend: &Backend, b: &SceneBuffers) -> Option<Rate> {
+    let pixels = (b.header.width * b.header.height) as f64;
+    let (probe, _) = (backend.run)(b, 1)?;
+    let spp = (TARGET.as_secs_f64() / probe.as_secs_f64().max(1e-6)).clamp(1.0, 4096.0) as u32;
+    let (elapsed, rays) = (backend.run)(b, spp)?;
+    let secs = elapsed.as_secs_f64();
+    Some(Rate {
+        samples_per_s: pixels * spp as f64 / secs,
+        rays_per_s: rays as f64 / secs,
+    })
+}
+
+/// `scene`, flattened `BUILDS` times; the buffers and the best BVH build time.
+fn build(scene: &Scene) -> (SceneBuffers, Duration) {
+    let mut best = Duration::MAX;
+    let mut buffers = None;
+    for _ in 0..BUILDS {
+        let b = flatten(scene).expect("the benchmark scenes flatten");
+        best = best.min(b.bvh_build_time);
+        buffers = Some(b);
+    }
+    (buffers.expect("BUILDS > 0"), best)
+}
+
+fn camera(look_from: Vec3, look_at: Vec3, vfov: f32) -> Camera {
+    Camera {
+        width: WIDTH,
+        height: HEIGHT,
+        samples: 1,
+        look_from,
+        look_at,
+        up: Vec3::Y,
+        vfov_degrees: vfov,
+        aspect_ratio: WIDTH as f32 / HEIGHT as f32,
+        aperture: 0.0,
+        focus_distance: (look_from - look_at).length(),
+        max_depth: 50,
+        seed: 0,
+    }
+}
+
+fn object(shape: Shape, material: u32) -> Object {
+    Object {
+        shape,
+        material: MaterialId(material),
+        world_from_object: Affine3A::IDENTITY,
+        flip_face: false,
+    }
+}
+
+/// The materials of the generated scenes: grey diffuse, a light, a coloured diffuse, metal.
+fn materials() -> Vec<Material> {
+    vec![
+        Material::Lambertian {
+            albedo: Texture::Solid(Vec3::splat(0.7)),
+        },
+        Material::DiffuseLight {
+            emit: Texture::Solid(Vec3::splat(8.0)),
+        },
+        Material::Lambertian {
+            albedo: Texture::Solid(Vec3::new(0.8, 0.3, 0.2)),
+        },
+        Material::Metal {
+            albedo: Texture::Solid(Vec3::splat(0.9)),
+            fuzz: 0.1,
+        },
+    ]
+}
+
+/// A ceiling rectangle light facing down over the square [-s, s]² at height `y`.
+fn ceiling_light(s: f32, y: f32) -> Object {
+    let mut light = object(
+        Shape::Rect {
+            normal: Axis::Y,
+            u0: -s,
+            u1: s,
+            v0: -s,
+            v1: s,
+            k: y,
+        },
+        1,
+    );
+    light.flip_face = true;
+    light
+}
+
+/// The fixed tiny reference: one sphere on a plane under a rectangle light.
+fn reference_scene() -> Scene {
+    Scene {
+        camera: camera(Vec3::new(0.0, 2.0, 6.0), Vec3::new(0.0, 1.0, 0.0), 40.0),
+        objects: vec![
+            object(
+                Shape::Plane {
+                    axis: Axis::Y,
+                    position: 0.0,
+                },
+                0,
+            ),
+            object(
+                Shape::Sphere {
+                    center: Vec3::Y,
+                    radius: 1.0,
+                },
+                2,
+            ),
+            ceiling_light(1.0, 4.0),
+        ],
+        materials: materials(),
+        lights: Lights::default(),
+    }
+}
+
+/// A grid of `n × n` cells, each with a small sphere and a small triangle beside it: 2·n²
+/// bounded primitives, on a floor plane under a large light.
+fn grid_scene(n: u32) -> Scene {
+    let mut objects = vec![
+        object(
+            Shape::Plane {
+                axis: Axis::Y,
+                position: 0.0,
+            },
+            0,
+        ),
+        ceiling_light(n as f32 * 0.3, 40.0),
+    ];
+    let half = n as f32 / 2.0;
+    for i in 0..n {
+        for j in 0..n {
+            let (x, z) = (i as f32 - half, j as f32 - half);
+            let material = if (i + j) % 5 == 0 { 3 } else { 2 };
+            objects.push(object(
+                Shape::Sphere {
+                    center: Vec3::new(x, 0.3, z),
+                    radius: 0.3,
+                },
+                material,
+            ));
+            objects.push(object(
+                Shape::Triangle {
+                    a: Vec3::new(x + 0.4, 0.0, z),
+                    b: Vec3::new(x + 0.9, 0.0, z + 0.2),
+                    c: Vec3::new(x + 0.6, 0.7, z + 0.4),
+                },
+                0,
+            ));
+        }
+    }
+    Scene {
+        camera: camera(Vec3::new(0.0, 25.0, half * 1.2), Vec3::ZERO, 60.0),
+        objects,
+        materials: materials(),
+        lights: Lights::default(),
+    }
+}
+
+/// The seed's example scene, resized to the benchmark's image size.
+fn example_scene() -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/example.cfg");
+    let mut s = scene::load_file(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .scene;
+    s.camera.width = WIDTH;
+    s.camera.height = HEIGHT;
+    s
+}
+
+/// The best of `BUILDS` times to sort `n` pseudo-random `u64` keys: the build's baseline.
+fn sort_time(n: usize) -> Duration {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let keys: Vec<u64> = (0..n)
+        .map(|_| {
+            // xorshift64: any cheap, well-spread sequence does.
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        })
+        .collect();
+    (0..BUILDS)
+        .map(|_| {
+            let mut k = keys.clone();
+            let start = Instant::now();
+            k.sort_unstable();
+            std::hint::black_box(&k);
+            start.elapsed()
+        })
+        .min()
+        .expect("BUILDS > 0")
+}
+
+fn main() {
+    let scenes = [
+        ("reference (3 primitives)".to_string(), reference_scene()),
+        ("example.cfg".to_string(), example_scene()),
+        (
+            "grid (2×224² + 2 = 100,354 primitives)".to_string(),
+            grid_scene(224),
+        ),
+    ];
+    let gpu = gpu_context();
+    let backends = backends(gpu.clone());
+    println!(
+        "render benchmark: {WIDTH}x{HEIGHT} images, {} rayon threads, {} build",
+        rayon::current_num_threads(),
+        if cfg!(debug_assertions) {
+            "debug"
+        } else {
+            "release"
+        }
+    );
+    match &gpu {
+        Some(cx) => println!("GPU adapter: {}", adapter::describe(&cx.info)),
+        None => println!("GPU adapter: none"),
+    }
+    println!();
+
+    // Builds first: absolute, and against the example scene's build.
+    let built: Vec<(String, SceneBuffers, Duration)> = scenes
+        .iter()
+        .map(|(name, s)| {
+            let (b, t) = build(s);
+            (name.clone(), b, t)
+        })
+        .collect();
+    println!(
+        "{:<42} {:>10} {:>12} {:>14}",
+        "BVH build", "bounded", "best of 3", "× key sort"
+    );
+    for (name, b, t) in &built {
+        let sort = sort_time(b.header.bounded_count as usize)
+            .as_secs_f64()
+            .max(1e-9);
+        println!(
+            "{:<42} {:>10} {:>9.3} ms {:>14.1}",
+            name,
+            b.header.bounded_count,
+            t.as_secs_f64() * 1e3,
+            t.as_secs_f64() / sort
+        );
+    }
+    println!();
+
+    // Renders: one row per scene and backend.
+    println!(
+        "{:<42} {:>8} {:>14} {:>14} {:>12} {:>12}",
+        "render", "backend", "samples/s", "rays/s", "× reference", "× 1 thread"
+    );
+    let mut rates: Vec<Vec<Option<Rate>>> = Vec::new();
+    for (_, b, _) in &built {
+        rates.push(backends.iter().map(|be| measure(be, b)).collect());
+    }
+    for (si, (name, _, _)) in built.iter().enumerate() {
+        for (bi, be) in backends.iter().enumerate() {
+            let Some(mut r) = rates[si][bi] else {
+                println!("{name:<42} {:>8} {:>14}", be.name, "unavailable");
+                continue;
+            };
+            if be.derived_rays {
+                let Some(cpu) = rates[si][ALL_CORES] else {
+                    continue;
+                };
+                r.rays_per_s = r.samples_per_s * cpu.rays_per_s / cpu.samples_per_s;
+            }
+            let vs_ref = rates[0][bi].map(|x| r.samples_per_s / x.samples_per_s);
+            let vs_one = rates[si][0].map(|x| r.samples_per_s / x.samples_per_s);
+            println!(
+                "{:<42} {:>8} {:>14.0} {:>14.0} {:>12} {:>12}",
+                name,
+                be.name,
+                r.samples_per_s,
+                r.rays_per_s,
+                vs_ref.map_or("-".into(), |v| format!("{v:.3}")),
+                vs_one.map_or("-".into(), |v| format!("{v:.2}")),
+            );
+        }
+    }
+
+    // GPU setup costs, against the reference scene's.
+    let Some(cx) = &gpu else {
+        return;
+    };
+    println!();
+    println!(
+        "{:<42} {:>12} {:>12} {:>12} {:>14}",
+        "GPU setup", "upload", "pipeline", "first frame", "× reference"
+    );
+    let setups: Vec<Setup> = built.iter().map(|(_, b, _)| gpu_setup(cx, b)).collect();
+    let ms = |d: Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
+    for ((name, _, _), s) in built.iter().zip(&setups) {
+        println!(
+            "{:<42} {:>12} {:>12} {:>12} {:>14.2}",
+            name,
+            ms(s.upload),
+            ms(s.pipeline),
+            ms(s.first_frame),
+            s.first_frame.as_secs_f64() / setups[0].first_frame.as_secs_f64()
+        );
+    }
+}
