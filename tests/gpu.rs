@@ -477,9 +477,9 @@ fn a_row_too_wide_for_the_accumulation_limit_is_a_clear_error() {
     let err = Plan::new(1 << 20, 4, 0..1, 1 << 18, 1 << 20).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "gpu: the accumulation buffer needs 16777216 bytes, over this adapter's \
-         max_storage_buffer_binding_size of 1048576 bytes; simplify the scene, lower the \
-         resolution, or pass --backend cpu"
+        "gpu: the accumulation buffer needs 16777216 bytes, over this adapter's accumulation \
+         size limit of 1048576 bytes; simplify the scene, lower the resolution, or pass \
+         --backend cpu"
     );
 }
 

@@ -109,9 +109,10 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 }
 
 /// Whether the GPU path on a software adapter (lavapipe) out-ran the CPU renderer in
-/// `cargo bench --bench render`. It did not: on a 2-core machine (release build, 160x90), the
-/// CPU renderer traced 1,014,000 / 699,000 / 237,000 samples/s on the reference, example and
-/// 100k-primitive grid scenes, lavapipe (LLVM 15, 256-bit) 80,200 / 46,600 / 17,400: 13 to 15
-/// times fewer, before its ~4.5 s pipeline compilation. A software rasteriser runs the
-/// megakernel's divergent paths in 8-wide SIMD lanes, while the CPU renderer runs them scalar.
+/// `cargo bench --bench render`. It did not: on a 2-core machine (release build, 160x90; see
+/// BENCHMARKS.md), the CPU renderer on both cores traced 989,594 / 737,632 / 306,320 samples/s
+/// on the reference, example and 100k-primitive grid scenes, lavapipe (LLVM 15, 256-bit)
+/// 81,217 / 44,037 / 29,050: 10 to 17 times fewer, before 3 to 5 s of pipeline compilation. A
+/// software rasteriser runs the megakernel's divergent paths in 8-wide SIMD lanes, while the
+/// CPU renderer runs them scalar.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;

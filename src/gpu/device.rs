@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 /// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
 /// raised to what the largest buffer needs. Fails with `TooLarge` when the adapter cannot hold
-/// `largest_storage` bytes in one storage binding or one buffer.
+/// the `largest` (name, bytes) buffer in one storage binding or one buffer.
 pub fn required_limits(
     adapter: &wgpu::Limits,
     largest: (&'static str, u64),

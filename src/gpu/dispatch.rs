@@ -98,7 +98,9 @@ impl Plan {
                 buffer: "accumulation",
                 size: row_bytes,
                 limit: max_accumulation_bytes,
-                limit_name: "max_storage_buffer_binding_size",
+                // The smallest of max_storage_buffer_binding_size, max_buffer_size and
+                // `RenderOptions::accumulation_bytes`.
+                limit_name: "accumulation size limit",
             });
         }
         let band_rows = (max_accumulation_bytes / row_bytes).min(u64::from(height)) as u32;
