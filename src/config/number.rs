@@ -80,24 +80,31 @@ fn radix<'a>(i: &'a str, prefixes: &'static str, radix: u32, long: bool) -> Res<
 pub(crate) fn lex_number(i: &str) -> Option<(usize, Result<TokenKind, NumberError>)> {
     let radixes = [("xX", 16), ("bB", 2), ("oOqQ", 8)];
     let mut best: Option<(usize, Pattern)> = None;
-    let mut consider = |result: Res<'_>, pattern: Pattern| {
+    fn consider(best: &mut Option<(usize, Pattern)>, result: Res<'_>, pattern: Pattern) {
         if let Ok((_, matched)) = result {
             // Strictly longer wins; on a tie the earlier rule stays, as in flex.
             if best.is_none_or(|(len, _)| matched.len() > len) {
-                best = Some((matched.len(), pattern));
+                *best = Some((matched.len(), pattern));
             }
         }
-    };
-    consider(float(i), Pattern::Float);
-    consider(integer(i), Pattern::Integer);
-    consider(integer64(i), Pattern::Integer64);
-    for (prefixes, r) in radixes {
-        for long in [false, true] {
-            consider(
-                radix(i, prefixes, r, long),
-                Pattern::Radix { radix: r, long },
-            );
+    }
+    // A radix literal is at least three characters, and where one matches, the other patterns
+    // match only its leading `0`: so the others are tried only when no radix literal matches.
+    if i.starts_with('0') {
+        for (prefixes, r) in radixes {
+            for long in [false, true] {
+                consider(
+                    &mut best,
+                    radix(i, prefixes, r, long),
+                    Pattern::Radix { radix: r, long },
+                );
+            }
         }
+    }
+    if best.is_none() {
+        consider(&mut best, float(i), Pattern::Float);
+        consider(&mut best, integer(i), Pattern::Integer);
+        consider(&mut best, integer64(i), Pattern::Integer64);
     }
     let (len, pattern) = best?;
     let text = &i[..len];
@@ -164,6 +171,11 @@ mod tests {
         assert_eq!(lex("0b101"), (5, TokenKind::Int(5)));
         assert_eq!(lex("0q17"), (4, TokenKind::Int(15)));
         assert_eq!(lex("-0x10"), (2, TokenKind::Int(0)));
+        // A prefix without digits is no radix literal: the `0` stands alone.
+        assert_eq!(lex("0x;"), (1, TokenKind::Int(0)));
+        assert_eq!(lex("0b2"), (1, TokenKind::Int(0)));
+        assert_eq!(lex("0.5"), (3, TokenKind::Float(0.5)));
+        assert_eq!(lex("0e1"), (3, TokenKind::Float(0.0)));
     }
 
     #[test]
