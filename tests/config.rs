@@ -483,3 +483,15 @@ fn a_huge_single_line_parses_and_converts_in_linear_time() {
     assert_eq!(elements.len(), count);
     assert_eq!(elements[count - 1]["line"], 1);
 }
+
+#[test]
+fn regression_a_bare_word_that_ends_the_input_is_read_whole() {
+    // nom 8.0.0's `recognize` cut names short when nothing followed them.
+    let doc = parse_in_memory("word = Lambertian", &[], true).expect("parses");
+    assert_eq!(
+        doc.root[0].value.kind,
+        ValueKind::BareWord("Lambertian".into())
+    );
+    let doc = parse_in_memory("a = 1 trailing_name = 2", &[], false).expect("parses");
+    assert_eq!(doc.root[1].name, "trailing_name");
+}

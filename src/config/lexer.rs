@@ -6,6 +6,7 @@
 //! comments, whose scanner states carry across files in libconfig too. Names, numbers and
 //! punctuation are matched with `nom`; numbers live in `number`.
 
+use super::consumed::consumed;
 use super::diagnostic::Diagnostic;
 use super::include::Spliced;
 use super::number::{lex_number, NumberError};
@@ -13,7 +14,6 @@ use super::span::Span;
 use super::token::{Token, TokenKind};
 use nom::bytes::complete::take_while;
 use nom::character::complete::satisfy;
-use nom::combinator::recognize;
 use nom::{IResult, Parser};
 
 /// Produces tokens one at a time, on demand.
@@ -35,7 +35,7 @@ fn is_name_char(c: char) -> bool {
 
 /// `[A-Za-z*][-A-Za-z0-9_*]*`.
 fn name(i: &str) -> IResult<&str, &str> {
-    recognize((satisfy(is_name_start), take_while(is_name_char))).parse(i)
+    consumed((satisfy(is_name_start), take_while(is_name_char))).parse(i)
 }
 
 impl<'a> Lexer<'a> {

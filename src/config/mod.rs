@@ -10,6 +10,7 @@
 //!
 //! This module knows nothing of scenes: what a setting means is the `scene` stage's business.
 
+mod consumed;
 mod diagnostic;
 mod error;
 mod grammar;

@@ -5,10 +5,11 @@
 //! are those rules, written with `nom`; the conversions follow the C functions libconfig calls
 //! (`atof`, `strtoll`, `strtoul`), with errors instead of silent wrap-around beyond 64 bits.
 
+use super::consumed::consumed;
 use super::token::TokenKind;
 use nom::bytes::complete::take_while1;
 use nom::character::complete::{char, digit0, digit1, one_of};
-use nom::combinator::{opt, recognize};
+use nom::combinator::opt;
 use nom::{IResult, Parser};
 
 /// The literal kinds, in libconfig's rule order (which breaks ties between equal lengths).
@@ -30,17 +31,17 @@ pub(crate) enum NumberError {
 type Res<'a> = IResult<&'a str, &'a str>;
 
 fn sign(i: &str) -> Res<'_> {
-    recognize(opt(one_of("+-"))).parse(i)
+    consumed(opt(one_of("+-"))).parse(i)
 }
 
 fn exponent(i: &str) -> Res<'_> {
-    recognize((one_of("eE"), opt(one_of("+-")), digit1)).parse(i)
+    consumed((one_of("eE"), opt(one_of("+-")), digit1)).parse(i)
 }
 
 /// `[-+]?[0-9]*\.[0-9]*([eE][-+]?[0-9]+)?` or `[-+]?[0-9]+(\.[0-9]*)?[eE][-+]?[0-9]+`.
 fn float(i: &str) -> Res<'_> {
-    let with_point = recognize((sign, digit0, char('.'), digit0, opt(exponent))).parse(i);
-    let with_exponent = recognize((sign, digit1, opt((char('.'), digit0)), exponent)).parse(i);
+    let with_point = consumed((sign, digit0, char('.'), digit0, opt(exponent))).parse(i);
+    let with_exponent = consumed((sign, digit1, opt((char('.'), digit0)), exponent)).parse(i);
     match (with_point, with_exponent) {
         (Ok(a), Ok(b)) => Ok(if a.1.len() >= b.1.len() { a } else { b }),
         (Ok(a), Err(_)) => Ok(a),
@@ -50,19 +51,19 @@ fn float(i: &str) -> Res<'_> {
 
 /// `[-+]?[0-9]+`.
 fn integer(i: &str) -> Res<'_> {
-    recognize((sign, digit1)).parse(i)
+    consumed((sign, digit1)).parse(i)
 }
 
 /// `[-+]?[0-9]+L(L)?`.
 fn integer64(i: &str) -> Res<'_> {
-    recognize((sign, digit1, char('L'), opt(char('L')))).parse(i)
+    consumed((sign, digit1, char('L'), opt(char('L')))).parse(i)
 }
 
 /// `0` + one of `prefixes` + digits of `radix`, optionally followed by `L` or `LL` when `long`.
 fn radix<'a>(i: &'a str, prefixes: &'static str, radix: u32, long: bool) -> Res<'a> {
     let digits = take_while1(move |c: char| c.is_digit(radix));
     if long {
-        recognize((
+        consumed((
             char('0'),
             one_of(prefixes),
             digits,
@@ -71,7 +72,7 @@ fn radix<'a>(i: &'a str, prefixes: &'static str, radix: u32, long: bool) -> Res<
         ))
         .parse(i)
     } else {
-        recognize((char('0'), one_of(prefixes), digits)).parse(i)
+        consumed((char('0'), one_of(prefixes), digits)).parse(i)
     }
 }
 
@@ -176,6 +177,15 @@ mod tests {
         assert_eq!(lex("0b2"), (1, TokenKind::Int(0)));
         assert_eq!(lex("0.5"), (3, TokenKind::Float(0.5)));
         assert_eq!(lex("0e1"), (3, TokenKind::Float(0.0)));
+    }
+
+    #[test]
+    fn regression_literals_that_end_the_input_are_read_whole() {
+        // nom 8.0.0's `recognize` cut these short when nothing followed them.
+        assert_eq!(lex("0.5"), (3, TokenKind::Float(0.5)));
+        assert_eq!(lex("12"), (2, TokenKind::Int(12)));
+        assert_eq!(lex("-1.25"), (5, TokenKind::Float(-1.25)));
+        assert_eq!(lex("0x1f"), (4, TokenKind::Int(31)));
     }
 
     #[test]
