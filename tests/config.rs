@@ -437,3 +437,49 @@ fn differential_against_libconfig() {
     assert!(compared > 50, "only {compared} files compared");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+#[test]
+fn comment_openers_do_not_run_across_an_include_seam() {
+    // The included file ends in `/`, the including line goes on with `* c = 2; */`: libconfig
+    // sees a stray `/` (its rules never match across two files), not a comment.
+    let err = parse_in_memory(
+        "@include \"slash.cfg\"* c = 2; */\n",
+        &[("slash.cfg", "a = 1; /")],
+        false,
+    )
+    .expect_err("a stray slash");
+    assert_eq!(err.diagnostic.message, "unexpected character `/`");
+    let loc = err.sources.location(err.diagnostic.span.expect("a span"));
+    assert_eq!(
+        (loc.file.as_str(), loc.line, loc.column),
+        ("slash.cfg", 1, 8)
+    );
+}
+
+#[test]
+fn duplicates_are_found_in_large_groups_too() {
+    // Groups past 16 settings check names through a hash map instead of a scan.
+    for count in [3, 16, 17, 40] {
+        let mut text: String = (0..count).map(|i| format!("s{i} = {i};\n")).collect();
+        text.push_str("s2 = 0;\n");
+        let err = parse_in_memory(&text, &[], false).expect_err("a duplicate");
+        assert_eq!(
+            err.diagnostic.message, "duplicate setting name `s2`",
+            "{count} settings"
+        );
+        assert_eq!(err.diagnostic.notes, ["`s2` was first set at main.cfg:3:1"]);
+    }
+}
+
+#[test]
+fn a_huge_single_line_parses_and_converts_in_linear_time() {
+    // 200 000 elements on one line: anything that counted columns per element would take
+    // quadratic time here and never finish.
+    let count = 200_000;
+    let text = format!("a = ({});\n", vec!["1"; count].join(","));
+    let doc = parse_in_memory(&text, &[], false).expect("parses");
+    let json = config::to_json(&doc);
+    let elements = json["children"][0]["children"].as_array().expect("a list");
+    assert_eq!(elements.len(), count);
+    assert_eq!(elements[count - 1]["line"], 1);
+}
