@@ -1196,3 +1196,16 @@ fn check_fails_on_a_missing_file_and_on_missing_arguments() {
     assert_eq!(code, 2);
     assert!(stderr.contains("<SCENE>"), "{stderr}");
 }
+
+#[test]
+fn check_accepts_every_scene_in_scenes() {
+    for path in scene_files() {
+        let name = path.to_string_lossy().into_owned();
+        let (code, stdout, stderr) = check(&[&name]);
+        assert_eq!(code, 0, "{name}:\n{stderr}");
+        assert!(
+            stdout.starts_with(&format!("scene: {name}\ncamera: ")),
+            "{stdout}"
+        );
+    }
+}
