@@ -509,6 +509,17 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
         ),
         "{err}"
     );
+    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs seven.
+    let few = wgpu::Limits {
+        max_storage_buffers_per_shader_stage: 4,
+        ..wgpu::Limits::default()
+    };
+    let err = device::required_limits(&few, ("primitives", 64)).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "gpu: unsupported adapter: the adapter binds at most 4 storage buffers per shader stage, \
+         the renderer needs 7; pass --backend cpu"
+    );
 }
 
 #[test]

@@ -5,29 +5,25 @@
 use super::GpuError;
 use std::sync::{Arc, Mutex};
 
+/// Storage buffers the kernel binds: the six of the scene (group 0) and the accumulation.
+pub const STORAGE_BUFFERS: u32 = 7;
+
 /// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
-/// raised to what the largest buffer needs. Fails with `TooLarge` when the adapter cannot hold
-/// the `largest` (name, bytes) buffer in one storage binding or one buffer.
+/// raised to what the kernel and the largest buffer need. Fails with `TooLarge` when the adapter
+/// cannot hold the `largest` (name, bytes) buffer in one storage binding or one buffer, and with
+/// `Unsupported` when it cannot bind `STORAGE_BUFFERS` storage buffers.
 pub fn required_limits(
     adapter: &wgpu::Limits,
     largest: (&'static str, u64),
 ) -> Result<wgpu::Limits, GpuError> {
     let (buffer, size) = largest;
-    if size > adapter.max_storage_buffer_binding_size {
-        return Err(GpuError::TooLarge {
-            buffer,
-            size,
-            limit: adapter.max_storage_buffer_binding_size,
-            limit_name: "max_storage_buffer_binding_size",
-        });
-    }
-    if size > adapter.max_buffer_size {
-        return Err(GpuError::TooLarge {
-            buffer,
-            size,
-            limit: adapter.max_buffer_size,
-            limit_name: "max_buffer_size",
-        });
+    super::upload::check_storage(buffer, size, adapter)?;
+    if adapter.max_storage_buffers_per_shader_stage < STORAGE_BUFFERS {
+        return Err(GpuError::Unsupported(format!(
+            "the adapter binds at most {} storage buffers per shader stage, the renderer needs \
+             {STORAGE_BUFFERS}",
+            adapter.max_storage_buffers_per_shader_stage
+        )));
     }
     let mut limits = wgpu::Limits::default();
     if !limits.check_limits(adapter) {
@@ -35,6 +31,9 @@ pub fn required_limits(
     }
     limits.max_storage_buffer_binding_size = limits.max_storage_buffer_binding_size.max(size);
     limits.max_buffer_size = limits.max_buffer_size.max(size);
+    limits.max_storage_buffers_per_shader_stage = limits
+        .max_storage_buffers_per_shader_stage
+        .max(STORAGE_BUFFERS);
     Ok(limits)
 }
 

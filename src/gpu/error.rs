@@ -15,6 +15,10 @@ pub enum GpuError {
     /// The adapter would not open a device with the features and limits asked for.
     #[error("gpu: cannot open a device on {adapter}: {message}")]
     RequestDevice { adapter: String, message: String },
+    /// The adapter lacks a capability the renderer needs (for example, enough storage
+    /// buffers per shader stage, as on WebGL2-class devices).
+    #[error("gpu: unsupported adapter: {0}; pass --backend cpu")]
+    Unsupported(String),
     /// The device was lost (driver reset, watchdog, or destroyed) while rendering.
     #[error("gpu: device lost: {0}")]
     DeviceLost(String),
