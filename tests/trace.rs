@@ -640,6 +640,26 @@ fn spheres_are_hit_at_known_points_under_transforms() {
         8.0,
         -Vec3::X,
     );
+    // A sphere of radius 0.01 at distance 1000: the textbook discriminant half_b² - a·c
+    // loses every digit here (its terms are 10⁶ times r²), the closest-approach form keeps
+    // them. Rays passing 0.009 from the centre hit it, at 0.011 they miss.
+    let tiny = object(
+        Shape::Sphere {
+            center: Vec3::new(0.0, 0.0, 1000.0),
+            radius: 0.01,
+        },
+        0,
+    );
+    check_hit(
+        "tiny far",
+        hit_one(tiny.clone(), Vec3::ZERO, Vec3::Z),
+        999.99,
+        -Vec3::Z,
+    );
+    for (offset, hits) in [(0.009f32, true), (0.011, false)] {
+        let h = hit_one(tiny.clone(), Vec3::new(offset, 0.0, 0.0), Vec3::Z);
+        assert_eq!(h.is_some(), hits, "passing {offset} from the centre: {h:?}");
+    }
     // FlipFace reverses the front normal, not the hit.
     let mut flipped = object(unit, 0);
     flipped.flip_face = true;
@@ -1209,4 +1229,33 @@ fn an_emitter_shines_from_its_front_side_only() {
             assert_eq!(mean, expected as f64, "flip {flip}, side {side}");
         }
     }
+}
+
+#[test]
+fn a_small_far_sphere_light_is_not_shadowed_by_itself() {
+    // The sphere emitter of the floor test shrunk and raised (r = 0.05 at h = 200, and
+    // r/h = 2.5e-4): E = π·Le·(r/h)², so L = a·Le·(r/h)². A sampled point left a little inside
+    // the sphere by rounding would block its own shadow ray and darken the floor.
+    let (r, h) = (0.05f32, 200.0f32);
+    let le = 1.0 / ((r / h) * (r / h));
+    let sphere = object(
+        Shape::Sphere {
+            center: Vec3::new(0.0, h, 0.0),
+            radius: r,
+        },
+        1,
+    );
+    let s = lit_floor(
+        vec![sphere],
+        vec![Material::DiffuseLight { emit: grey(le) }],
+        no_energy(),
+        64,
+    );
+    assert_close(
+        "small far sphere",
+        red_stats(&flatten(&s).unwrap()),
+        0.5,
+        4.0,
+        2e-3,
+    );
 }
