@@ -477,9 +477,9 @@ fn a_row_too_wide_for_the_accumulation_limit_is_a_clear_error() {
     let err = Plan::new(1 << 20, 4, 0..1, 1 << 18, 1 << 20).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "gpu: the accumulation buffer needs 16777216 bytes, over this adapter's \
-         max_storage_buffer_binding_size of 1048576 bytes; simplify the scene, lower the \
-         resolution, or pass --backend cpu"
+        "gpu: the accumulation buffer needs 16777216 bytes, over this adapter's accumulation \
+         size limit of 1048576 bytes; simplify the scene, lower the resolution, or pass \
+         --backend cpu"
     );
 }
 
@@ -508,6 +508,17 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
             }
         ),
         "{err}"
+    );
+    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs seven.
+    let few = wgpu::Limits {
+        max_storage_buffers_per_shader_stage: 4,
+        ..wgpu::Limits::default()
+    };
+    let err = device::required_limits(&few, ("primitives", 64)).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "gpu: unsupported adapter: the adapter binds at most 4 storage buffers per shader stage, \
+         the renderer needs 7; pass --backend cpu"
     );
 }
 
