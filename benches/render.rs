@@ -9,11 +9,8 @@
 //! each build is the best of a few, so the whole run takes a minute or two.
 //!
 //! Backends are columns: `cpu_backend` and `gpu_backend` are functions of the same shape. The
-//! GPU kernel does not count rays: its rays/s are its samples/s times the rays per sample the
-//! all-core CPU column measured on the same scene and seed. The twins trace the same paths for
-//! the same sample indices, so this is exact per sample; the two runs cover different numbers
-//! of samples, so the per-sample mean may differ by its sampling noise (well under 1% here).
-//! A second table gives the GPU's setup costs: the upload of the scene's buffers, the pipeline
+//! GPU kernel counts its rays as the CPU renderer does (the twins cast the same rays for the
+//! same samples; `tests/gpu.rs` checks the counts agree). A second table gives the GPU's setup costs: the upload of the scene's buffers, the pipeline
 //! creation (the backend's shader compilation), and the first-frame latency (upload, pipeline
 //! and one sample per pixel read back), each also against the reference scene's.
 
@@ -48,8 +45,6 @@ struct Rate {
 struct Backend {
     name: String,
     run: Box<RunFn>,
-    /// The backend counts no rays: derive them from the all-core CPU column's rays per sample.
-    derived_rays: bool,
 }
 
 /// `run(buffers, spp) -> Some((elapsed, rays))`, None when the backend is unavailable.
@@ -71,7 +66,6 @@ fn cpu_backend(threads: Option<usize>) -> Backend {
             let r = render_counted(b, 0..spp, &opts);
             Some((r.elapsed, r.rays))
         }),
-        derived_rays: false,
     }
 }
 
@@ -107,8 +101,9 @@ fn gpu_context() -> Option<Rc<GpuContext>> {
     }
 }
 
-/// Renders `samples` of `b` on the GPU; the time of the dispatches and the readback.
-fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) -> Duration {
+/// Renders `samples` of `b` on the GPU: the time of the dispatches and the readback, and the
+/// rays the kernel counted.
+fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) -> (Duration, u64) {
     let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
     let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
     let options = gpu::RenderOptions {
@@ -127,8 +122,9 @@ fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) 
         &options,
     ))
     .expect("the GPU renders the benchmark scenes");
+    let elapsed = start.elapsed();
     std::hint::black_box(&rendered.film);
-    start.elapsed()
+    (elapsed, rendered.rays)
 }
 
 /// The GPU renderer on `cx`'s adapter; unavailable without one.
@@ -141,9 +137,8 @@ fn gpu_backend(cx: Option<Rc<GpuContext>>) -> Backend {
         name,
         run: Box::new(move |b, spp| {
             let cx = cx.as_ref()?;
-            Some((gpu_render(cx, b, 0..spp), 0))
+            Some(gpu_render(cx, b, 0..spp))
         }),
-        derived_rays: true,
     }
 }
 
@@ -186,14 +181,11 @@ fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
     }
 }
 
-/// The columns of the table: one thread first (the baseline of the others), all cores second
-/// (whose rays per sample the GPU column borrows), then the GPU.
+/// The columns of the table: one thread first (the baseline of the others), all cores, then
+/// the GPU.
 fn backends(gpu: Option<Rc<GpuContext>>) -> Vec<Backend> {
     vec![cpu_backend(Some(1)), cpu_backend(None), gpu_backend(gpu)]
 }
-
-/// Index in `backends()` of the all-core CPU column.
-const ALL_CORES: usize = 1;
 
 /// Renders with `backend`, first one sample per pixel to size the run, then enough samples to
 /// last about `TARGET`.
@@ -450,16 +442,10 @@ fn main() {
     }
     for (si, (name, _, _)) in built.iter().enumerate() {
         for (bi, be) in backends.iter().enumerate() {
-            let Some(mut r) = rates[si][bi] else {
+            let Some(r) = rates[si][bi] else {
                 println!("{name:<42} {:>8} {:>14}", be.name, "unavailable");
                 continue;
             };
-            if be.derived_rays {
-                let Some(cpu) = rates[si][ALL_CORES] else {
-                    continue;
-                };
-                r.rays_per_s = r.samples_per_s * cpu.rays_per_s / cpu.samples_per_s;
-            }
             let vs_ref = rates[0][bi].map(|x| r.samples_per_s / x.samples_per_s);
             let vs_one = rates[si][0].map(|x| r.samples_per_s / x.samples_per_s);
             println!(

@@ -24,6 +24,9 @@ struct FrameParams {
 // Per pixel of the band, row-major over the full image width: xyz the sum of the radiance
 // samples, w the number of samples summed.
 @group(1) @binding(1) var<storage, read_write> accumulation: array<vec4<f32>>;
+// Per pixel of the band, as `accumulation`: the rays its samples cast (camera, bounce and
+// shadow rays), the twin of the CPU's `Sample::rays` summed.
+@group(1) @binding(2) var<storage, read_write> rays: array<u32>;
 
 @compute @workgroup_size(WORKGROUP_SIZE_X, WORKGROUP_SIZE_Y, 1)
 fn render(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -36,8 +39,11 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     // Samples are added one at a time, in order, as the CPU renderer adds them, so that both
     // sums round the same way.
     var sum = accumulation[index];
+    var ray_count = rays[index];
     for (var i = 0u; i < frame.sample_count; i += 1u) {
         sum += vec4<f32>(trace_sample(px, py, frame.first_sample + i), 1.0);
+        ray_count += rays_traced;
     }
     accumulation[index] = sum;
+    rays[index] = ray_count;
 }

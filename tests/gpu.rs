@@ -48,6 +48,15 @@ fn context() -> &'static Context {
 
 /// The GPU film of `samples` of `buffers`, at most `paths_per_dispatch` paths per dispatch.
 fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>, paths_per_dispatch: u64) -> Film {
+    gpu_counted(buffers, samples, paths_per_dispatch).0
+}
+
+/// The GPU film of `samples` of `buffers` and the rays the kernel counted.
+fn gpu_counted(
+    buffers: &SceneBuffers,
+    samples: Range<u32>,
+    paths_per_dispatch: u64,
+) -> (Film, u64) {
     let options = RenderOptions {
         samples,
         paths_per_dispatch,
@@ -56,7 +65,7 @@ fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>, paths_per_dispatch: u64
     };
     let rendered = gpu_render(buffers, &options).unwrap_or_else(|err| panic!("{err}"));
     assert!(!rendered.cancelled);
-    rendered.film
+    (rendered.film, rendered.rays)
 }
 
 /// A GPU render with `options`; errors name the adapter.
@@ -85,19 +94,27 @@ fn gpu_render(
 
 /// The CPU film of the same samples, each pixel's samples added in order as the kernel does.
 fn cpu_film(buffers: &SceneBuffers, samples: Range<u32>) -> Film {
+    cpu_counted(buffers, samples).0
+}
+
+/// The CPU film of `samples` of `buffers` and the rays its samples cast.
+fn cpu_counted(buffers: &SceneBuffers, samples: Range<u32>) -> (Film, u64) {
     let (width, height) = (buffers.header.width, buffers.header.height);
     let mut film = Film::new(width, height);
     film.samples = samples.len() as u32;
+    let mut rays = 0u64;
     for py in 0..height {
         for px in 0..width {
             let mut sum = glam::Vec3::ZERO;
             for sample in samples.clone() {
-                sum += raytracer::cpu::trace_sample(buffers, px, py, sample).radiance;
+                let s = raytracer::cpu::trace_sample(buffers, px, py, sample);
+                sum += s.radiance;
+                rays += u64::from(s.rays);
             }
             film.sum[(py * width + px) as usize] = sum.to_array();
         }
     }
-    film
+    (film, rays)
 }
 
 /// A small scene built by hand: an infinite Lambertian floor of albedo 0.5 (the plane y = 0)
@@ -290,9 +307,15 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
         buffers.header.width = 16;
         buffers.header.height = (16 * h / w).clamp(4, 32);
         buffers.header.samples = 4;
-        let cpu = cpu_film(&buffers, 0..4);
-        let gpu = gpu_film(&buffers, 0..4, dispatch::DEFAULT_PATHS_PER_DISPATCH);
+        let (cpu, cpu_rays) = cpu_counted(&buffers, 0..4);
+        let (gpu, gpu_rays) = gpu_counted(&buffers, 0..4, dispatch::DEFAULT_PATHS_PER_DISPATCH);
         failures.extend(twins(&name, &cpu, &gpu).err());
+        // The twins trace the same paths, so they cast the same rays; a path that f32 rounding
+        // sends another way may change the count by a few rays, hence 0.5%.
+        eprintln!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}");
+        if cpu_rays.abs_diff(gpu_rays) as f64 > 0.005 * cpu_rays as f64 {
+            failures.push(format!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}"));
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -509,7 +532,7 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
         ),
         "{err}"
     );
-    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs seven.
+    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs eight.
     let few = wgpu::Limits {
         max_storage_buffers_per_shader_stage: 4,
         ..wgpu::Limits::default()
@@ -518,7 +541,7 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
     assert_eq!(
         err.to_string(),
         "gpu: unsupported adapter: the adapter binds at most 4 storage buffers per shader stage, \
-         the renderer needs 7; pass --backend cpu"
+         the renderer needs 8; pass --backend cpu"
     );
 }
 

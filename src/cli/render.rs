@@ -212,8 +212,7 @@ fn render_gpu(
         gpu.health.check()?;
         Ok(Rendered {
             film: rendered.film,
-            // The kernel does not count its rays (see `summary`).
-            rays: 0,
+            rays: rendered.rays,
             elapsed: start.elapsed(),
             cancelled: rendered.cancelled,
         })
@@ -269,14 +268,9 @@ fn summary(output: &Path, r: &Rendered, requested: u32, backend: Backend) -> Str
     } else {
         String::new()
     };
-    // The GPU kernel does not count rays, and its time includes compiling the pipeline, so
-    // only samples per second are stated for it.
-    let rays = match backend {
-        Backend::Gpu => String::new(),
-        _ => format!(", {:.3} M rays/s", r.rays as f64 / secs / 1e6),
-    };
+    // On the GPU the time includes compiling the pipeline (seconds on a software adapter).
     format!(
-        "wrote {}: {}x{}, {} spp{interrupted} on the {} in {secs:.2} s: {:.3} M samples/s{rays}",
+        "wrote {}: {}x{}, {} spp{interrupted} on the {} in {secs:.2} s: {:.3} M samples/s, {:.3} M rays/s",
         output.display(),
         f.width,
         f.height,
@@ -286,6 +280,7 @@ fn summary(output: &Path, r: &Rendered, requested: u32, backend: Backend) -> Str
             _ => "CPU",
         },
         pixel_samples / secs / 1e6,
+        r.rays as f64 / secs / 1e6,
     )
 }
 

@@ -5,8 +5,9 @@
 use super::GpuError;
 use std::sync::{Arc, Mutex};
 
-/// Storage buffers the kernel binds: the six of the scene (group 0) and the accumulation.
-pub const STORAGE_BUFFERS: u32 = 7;
+/// Storage buffers the kernel binds: the six of the scene (group 0), the accumulation and the
+/// ray counts (group 1).
+pub const STORAGE_BUFFERS: u32 = 8;
 
 /// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
 /// raised to what the kernel and the largest buffer need. Fails with `TooLarge` when the adapter

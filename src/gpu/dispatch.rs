@@ -65,6 +65,9 @@ pub const DEFAULT_ACCUMULATION_BYTES: u64 = 64 << 20;
 /// Bytes of accumulation per pixel: a `vec4<f32>`.
 pub const ACCUMULATION_BYTES_PER_PIXEL: u64 = 16;
 
+/// Bytes of ray count per pixel: a `u32` (enough for 40 million samples of 100 rays).
+pub const RAY_COUNT_BYTES_PER_PIXEL: u64 = 4;
+
 /// How an image is cut into work: bands of `band_rows` rows (one accumulation buffer each),
 /// each rendered as strips of `strip_rows` rows, `samples_per_dispatch` samples at a time.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -177,6 +180,8 @@ pub struct RenderOptions<'a> {
 pub struct Rendered {
     /// The samples traced: all of them, or on cancellation those of the passes completed.
     pub film: Film,
+    /// Rays the film's samples cast (camera, bounce and shadow rays), counted by the kernel.
+    pub rays: u64,
     /// The render stopped on the cancel flag. Only an image of one band (up to 4 Mpixels) can
     /// stop with a partial film; a larger one, or one cancelled before its first pass ended,
     /// fails with `GpuError::Cancelled` instead, since its bands would hold unequal samples.
@@ -204,9 +209,9 @@ pub async fn render(
         options.paths_per_dispatch,
         max_accumulation,
     )?;
-    let band_bytes =
-        u64::from(plan.width) * u64::from(plan.band_rows) * ACCUMULATION_BYTES_PER_PIXEL;
-    let (accumulation, staging, params, frame) = scoped(device, || {
+    let band_pixels = u64::from(plan.width) * u64::from(plan.band_rows);
+    let band_bytes = band_pixels * ACCUMULATION_BYTES_PER_PIXEL;
+    let (accumulation, ray_counts, staging, params, frame) = scoped(device, || {
         let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("accumulation"),
             size: band_bytes,
@@ -215,9 +220,18 @@ pub async fn render(
                 | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
+        let ray_counts = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("ray counts"),
+            size: band_pixels * RAY_COUNT_BYTES_PER_PIXEL,
+            usage: wgpu::BufferUsages::STORAGE
+                | wgpu::BufferUsages::COPY_SRC
+                | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        // The accumulation, then the ray counts.
         let staging = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: band_bytes,
+            size: band_pixels * (ACCUMULATION_BYTES_PER_PIXEL + RAY_COUNT_BYTES_PER_PIXEL),
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -239,9 +253,13 @@ pub async fn render(
                     binding: 1,
                     resource: accumulation.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: ray_counts.as_entire_binding(),
+                },
             ],
         });
-        (accumulation, staging, params, frame)
+        (accumulation, ray_counts, staging, params, frame)
     })
     .await?;
 
@@ -253,10 +271,12 @@ pub async fn render(
     };
     let single_band = plan.band_rows == plan.height;
     let mut cancelled = false;
+    let mut rays = 0u64;
     for band in plan.bands() {
         scoped(device, || {
             let mut encoder = device.create_command_encoder(&Default::default());
             encoder.clear_buffer(&accumulation, 0, None);
+            encoder.clear_buffer(&ray_counts, 0, None);
             queue.submit([encoder.finish()]);
         })
         .await?;
@@ -298,21 +318,27 @@ pub async fn render(
             // at most one dispatch late, and the queue never holds a long backlog of work.
             wait(device)?;
         }
-        let band_pixels = u64::from(plan.width) * u64::from(band.1);
-        let bytes = band_pixels * ACCUMULATION_BYTES_PER_PIXEL;
+        let pixels = u64::from(plan.width) * u64::from(band.1);
+        let bytes = pixels * ACCUMULATION_BYTES_PER_PIXEL;
+        let count_bytes = pixels * RAY_COUNT_BYTES_PER_PIXEL;
         scoped(device, || {
             let mut encoder = device.create_command_encoder(&Default::default());
             encoder.copy_buffer_to_buffer(&accumulation, 0, &staging, 0, bytes);
+            // The counts follow the whole band's accumulation (a multiple of 16 bytes, so the
+            // copy is aligned).
+            encoder.copy_buffer_to_buffer(&ray_counts, 0, &staging, band_bytes, count_bytes);
             queue.submit([encoder.finish()]);
         })
         .await?;
-        map_read(device, &staging, bytes).await?;
+        map_read(device, &staging, band_bytes + count_bytes).await?;
         {
             let view = staging
-                .slice(..bytes)
+                .slice(..band_bytes + count_bytes)
                 .get_mapped_range()
                 .map_err(|err| GpuError::Readback(err.to_string()))?;
-            let texels: &[[f32; 4]] = bytemuck::cast_slice(&view);
+            let counts: &[u32] = bytemuck::cast_slice(&view[band_bytes as usize..]);
+            rays += counts.iter().map(|&c| u64::from(c)).sum::<u64>();
+            let texels: &[[f32; 4]] = bytemuck::cast_slice(&view[..bytes as usize]);
             let start = band.0 as usize * plan.width as usize;
             for (pixel, texel) in film.sum[start..].iter_mut().zip(texels) {
                 assert_eq!(
@@ -324,7 +350,11 @@ pub async fn render(
         }
         staging.unmap();
     }
-    Ok(Rendered { film, cancelled })
+    Ok(Rendered {
+        film,
+        rays,
+        cancelled,
+    })
 }
 
 /// Blocks (on native backends) until the submitted work is done; a failure is a lost device.

@@ -45,7 +45,11 @@ pub async fn create(device: &wgpu::Device) -> Result<RenderPipeline, GpuError> {
         });
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
-            entries: &[entry(0, uniform), entry(1, read_write)],
+            entries: &[
+                entry(0, uniform),
+                entry(1, read_write),
+                entry(2, read_write),
+            ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("render"),
