@@ -110,9 +110,9 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 
 /// Whether the GPU path on a software adapter (lavapipe) out-ran the CPU renderer in
 /// `cargo bench --bench render`. It did not: on a 2-core machine (release build, 160x90; see
-/// BENCHMARKS.md), the CPU renderer on both cores traced 989,594 / 737,632 / 306,320 samples/s
-/// on the reference, example and 100k-primitive grid scenes, lavapipe (LLVM 15, 256-bit)
-/// 81,217 / 44,037 / 29,050: 10 to 17 times fewer, before 3 to 5 s of pipeline compilation. A
-/// software rasteriser runs the megakernel's divergent paths in 8-wide SIMD lanes, while the
-/// CPU renderer runs them scalar.
+/// BENCHMARKS.md), the CPU renderer on both cores traced 2,021,681 / 1,434,925 / 471,251
+/// samples/s on the reference, example and 100k-primitive grid scenes, lavapipe (LLVM 15,
+/// 256-bit) 158,907 / 93,725 / 32,883: 13 to 15 times fewer (10 to 17 over three runs), before
+/// 2 to 5 s of pipeline compilation. A software rasteriser runs the megakernel's divergent
+/// paths in 8-wide SIMD lanes, while the CPU renderer runs them scalar.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;
