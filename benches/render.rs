@@ -111,6 +111,7 @@ fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) 
         paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
+        progress: None,
     };
     let start = Instant::now();
     let rendered = pollster::block_on(dispatch::render(
@@ -168,6 +169,7 @@ fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
         paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
+        progress: None,
     };
     let rendered = pollster::block_on(dispatch::render(
         &cx.device, &cx.queue, &fresh, &group, &b.header, &options,

@@ -62,6 +62,7 @@ fn gpu_counted(
         paths_per_dispatch,
         accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
+        progress: None,
     };
     let rendered = gpu_render(buffers, &options).unwrap_or_else(|err| panic!("{err}"));
     assert!(!rendered.cancelled);
@@ -433,6 +434,7 @@ fn bands_of_rows_give_the_film_of_one_band() {
     // An accumulation buffer of 4 rows of 13 pixels cuts 11 rows into bands of 4, 4 and 3; each
     // pixel still adds the same samples in the same order, so the films are bit-identical.
     let buffers = plane_scene(13, 11, 5, 21, true);
+    let progress = std::sync::atomic::AtomicU64::new(0);
     let banded = gpu_render(
         &buffers,
         &RenderOptions {
@@ -440,10 +442,13 @@ fn bands_of_rows_give_the_film_of_one_band() {
             paths_per_dispatch: 1 << 18,
             accumulation_bytes: 4 * 13 * 16,
             cancel: None,
+            progress: Some(&progress),
         },
     )
     .unwrap();
     assert_eq!(banded.film, gpu_film(&buffers, 0..5, 1 << 18));
+    // Progress counts every path once: 13 x 11 pixels x 5 samples.
+    assert_eq!(progress.into_inner(), 13 * 11 * 5);
 }
 
 #[test]
@@ -454,6 +459,7 @@ fn a_render_cancelled_before_its_first_pass_is_an_error() {
         paths_per_dispatch: 1 << 18,
         accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
         cancel: Some(&cancel),
+        progress: None,
     };
     let err = gpu_render(&plane_scene(8, 8, 4, 0, false), &options).unwrap_err();
     assert!(err.starts_with("gpu: render cancelled"), "{err}");

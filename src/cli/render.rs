@@ -8,9 +8,10 @@ use crate::gpu::{self, adapter, device, upload, GpuError};
 use crate::layout::{flatten, SceneBuffers};
 use crate::scene::{self, Camera, MAX_RESOLUTION};
 use anyhow::Context;
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -188,35 +189,70 @@ fn render_gpu(
     cancel: &AtomicBool,
     verbose: bool,
 ) -> Result<Rendered, GpuError> {
-    pollster::block_on(async {
-        let gpu = device::open(adapter, upload::largest_storage(buffers)).await?;
-        if verbose {
-            let limits = gpu.device.limits();
-            eprintln!(
-                "gpu: {}; limits: max_storage_buffer_binding_size {}, max_buffer_size {}, \
-                 max_compute_workgroups_per_dimension {}",
-                adapter::describe(&gpu.info),
-                limits.max_storage_buffer_binding_size,
-                limits.max_buffer_size,
-                limits.max_compute_workgroups_per_dimension
-            );
-        }
-        let start = Instant::now();
-        let options = gpu::RenderOptions {
-            samples: 0..samples,
-            paths_per_dispatch: gpu::dispatch::paths_per_dispatch(&gpu.info),
-            accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
-            cancel: Some(cancel),
-        };
-        let rendered = gpu::render(&gpu.device, &gpu.queue, buffers, &options).await?;
-        gpu.health.check()?;
-        Ok(Rendered {
-            film: rendered.film,
-            rays: rendered.rays,
-            elapsed: start.elapsed(),
-            cancelled: rendered.cancelled,
-        })
+    let gpu = pollster::block_on(device::open(adapter, upload::largest_storage(buffers)))?;
+    if verbose {
+        let limits = gpu.device.limits();
+        eprintln!(
+            "gpu: {}; limits: max_storage_buffer_binding_size {}, max_buffer_size {}, \
+             max_compute_workgroups_per_dimension {}",
+            adapter::describe(&gpu.info),
+            limits.max_storage_buffer_binding_size,
+            limits.max_buffer_size,
+            limits.max_compute_workgroups_per_dimension
+        );
+    }
+    let start = Instant::now();
+    let done = AtomicU64::new(0);
+    let options = gpu::RenderOptions {
+        samples: 0..samples,
+        paths_per_dispatch: gpu::dispatch::paths_per_dispatch(&gpu.info),
+        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
+        cancel: Some(cancel),
+        progress: Some(&done),
+    };
+    let pixels = u64::from(buffers.header.width) * u64::from(buffers.header.height);
+    // The GPU stage has no threads of its own (it must also run in a browser): the bar is drawn
+    // from a thread of the CLI's, while this one waits on the device.
+    let finished = AtomicBool::new(false);
+    let rendered = std::thread::scope(|scope| {
+        scope.spawn(|| show_progress(&done, pixels * u64::from(samples), &finished));
+        let rendered = pollster::block_on(gpu::render(&gpu.device, &gpu.queue, buffers, &options));
+        finished.store(true, Ordering::Relaxed);
+        rendered
+    })?;
+    gpu.health.check()?;
+    Ok(Rendered {
+        film: rendered.film,
+        rays: rendered.rays,
+        elapsed: start.elapsed(),
+        cancelled: rendered.cancelled,
     })
+}
+
+/// Draws a progress bar of `done` out of `total` paths on stderr until `finished`, once the
+/// render has lasted half a second and only when stderr is a terminal.
+fn show_progress(done: &AtomicU64, total: u64, finished: &AtomicBool) {
+    let start = Instant::now();
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    while !finished.load(Ordering::Relaxed) {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        if bar.is_none()
+            && start.elapsed() > std::time::Duration::from_millis(500)
+            && std::io::stderr().is_terminal()
+        {
+            let style = indicatif::ProgressStyle::with_template(
+                "{percent:>3}% [{bar:40}] {elapsed_precise} elapsed, ETA {eta} (GPU)",
+            )
+            .expect("the progress template is valid");
+            bar = Some(indicatif::ProgressBar::new(total).with_style(style));
+        }
+        if let Some(bar) = &bar {
+            bar.set_position(done.load(Ordering::Relaxed));
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
 }
 
 /// Applies `--spp`, `--width`, `--height` and `--seed` to the camera.

@@ -8,7 +8,7 @@ use super::{device::scoped, pipeline::RenderPipeline, GpuError};
 use crate::film::Film;
 use bytemuck::{Pod, Zeroable};
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::task::{Poll, Waker};
 
@@ -173,6 +173,9 @@ pub struct RenderOptions<'a> {
     /// Checked before each pass (one group of samples over a band); when set, the render stops
     /// there. See `Rendered::cancelled`.
     pub cancel: Option<&'a AtomicBool>,
+    /// Raised after each dispatch by the paths (pixel samples) it traced, for a caller that shows
+    /// progress; the total is width x height x the number of samples.
+    pub progress: Option<&'a AtomicU64>,
 }
 
 /// A finished or cancelled GPU render.
@@ -317,6 +320,12 @@ pub async fn render(
             // Waiting here keeps one dispatch in flight: the cancellation check above is then
             // at most one dispatch late, and the queue never holds a long backlog of work.
             wait(device)?;
+            if let Some(progress) = options.progress {
+                let paths = u64::from(dispatch.rect_width)
+                    * u64::from(dispatch.rect_height)
+                    * u64::from(dispatch.sample_count);
+                progress.fetch_add(paths, Ordering::Relaxed);
+            }
         }
         let pixels = u64::from(plan.width) * u64::from(band.1);
         let bytes = pixels * ACCUMULATION_BYTES_PER_PIXEL;
