@@ -194,29 +194,6 @@ fn every_scene_in_scenes_loads_and_is_lit() {
     }
 }
 
-/// The list a shape is written in.
-fn shape_kind(shape: &Shape) -> &'static str {
-    match shape {
-        Shape::Sphere { .. } => "spheres",
-        Shape::Plane { .. } => "planes",
-        Shape::Cylinder { .. } => "cylinders",
-        Shape::LimitedCylinder { .. } => "limitedCylinders",
-        Shape::Cone { .. } => "cones",
-        Shape::LimitedCone { .. } => "limitedCones",
-        Shape::Cuboid { .. } => "cubes",
-        Shape::Rect {
-            normal: Axis::Z, ..
-        } => "XYrectangles",
-        Shape::Rect {
-            normal: Axis::Y, ..
-        } => "XZrectangles",
-        Shape::Rect {
-            normal: Axis::X, ..
-        } => "YZrectangles",
-        Shape::Triangle { .. } => "triangles",
-    }
-}
-
 #[test]
 fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
     let mut shapes = std::collections::BTreeSet::new();
@@ -227,7 +204,7 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
     for path in scene_files() {
         let s = scene::load_file(&path).expect("loads").scene;
         for o in &s.objects {
-            shapes.insert(shape_kind(&o.shape));
+            shapes.insert(o.shape.list_name());
             flipped |= o.flip_face;
             transformed |= o.world_from_object != glam::Affine3A::IDENTITY;
         }

@@ -3,7 +3,7 @@
 //!
 //! It only reports on the typed scene; it knows nothing of rendering.
 
-use crate::scene::{self, Axis, Material, Scene, Shape};
+use crate::scene::{self, Material, Scene, Shape};
 use glam::Vec3;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -41,44 +41,6 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
             );
             Ok(ExitCode::from(1))
         }
-    }
-}
-
-/// The primitive kinds in the order the summary lists them, with their list names.
-const SHAPE_KINDS: [&str; 11] = [
-    "spheres",
-    "planes",
-    "cylinders",
-    "cones",
-    "cubes",
-    "limitedCylinders",
-    "limitedCones",
-    "XYrectangles",
-    "XZrectangles",
-    "YZrectangles",
-    "triangles",
-];
-
-/// The list name a shape is written under.
-fn shape_kind(shape: &Shape) -> &'static str {
-    match shape {
-        Shape::Sphere { .. } => "spheres",
-        Shape::Plane { .. } => "planes",
-        Shape::Cylinder { .. } => "cylinders",
-        Shape::Cone { .. } => "cones",
-        Shape::Cuboid { .. } => "cubes",
-        Shape::LimitedCylinder { .. } => "limitedCylinders",
-        Shape::LimitedCone { .. } => "limitedCones",
-        Shape::Rect {
-            normal: Axis::Z, ..
-        } => "XYrectangles",
-        Shape::Rect {
-            normal: Axis::Y, ..
-        } => "XZrectangles",
-        Shape::Rect {
-            normal: Axis::X, ..
-        } => "YZrectangles",
-        Shape::Triangle { .. } => "triangles",
     }
 }
 
@@ -128,11 +90,11 @@ pub fn summary(name: &str, scene: &Scene) -> String {
         vec(c.up)
     );
     let _ = writeln!(out, "primitives: {}", scene.objects.len());
-    for kind in SHAPE_KINDS {
+    for kind in Shape::LIST_NAMES {
         let n = scene
             .objects
             .iter()
-            .filter(|o| shape_kind(&o.shape) == kind)
+            .filter(|o| o.shape.list_name() == kind)
             .count();
         if n > 0 {
             let _ = writeln!(out, "  {kind}: {n}");

@@ -63,6 +63,46 @@ pub enum Shape {
     Triangle { a: Vec3, b: Vec3, c: Vec3 },
 }
 
+impl Shape {
+    /// The plural list names of the `primitives` section, in the order the format lists them.
+    pub const LIST_NAMES: [&'static str; 11] = [
+        "spheres",
+        "planes",
+        "cylinders",
+        "cones",
+        "cubes",
+        "limitedCylinders",
+        "limitedCones",
+        "XYrectangles",
+        "XZrectangles",
+        "YZrectangles",
+        "triangles",
+    ];
+
+    /// The (plural) list of the `primitives` section that this shape is written in.
+    pub fn list_name(&self) -> &'static str {
+        match self {
+            Shape::Sphere { .. } => "spheres",
+            Shape::Plane { .. } => "planes",
+            Shape::Cylinder { .. } => "cylinders",
+            Shape::Cone { .. } => "cones",
+            Shape::Cuboid { .. } => "cubes",
+            Shape::LimitedCylinder { .. } => "limitedCylinders",
+            Shape::LimitedCone { .. } => "limitedCones",
+            Shape::Rect {
+                normal: Axis::Z, ..
+            } => "XYrectangles",
+            Shape::Rect {
+                normal: Axis::Y, ..
+            } => "XZrectangles",
+            Shape::Rect {
+                normal: Axis::X, ..
+            } => "YZrectangles",
+            Shape::Triangle { .. } => "triangles",
+        }
+    }
+}
+
 /// A shape placed in the world with a material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {

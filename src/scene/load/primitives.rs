@@ -40,32 +40,6 @@ const LISTS: [(&str, &str, Kind); 11] = [
     ("triangles", "triangle", Kind::Triangle),
 ];
 
-/// Every accepted list name, plural then singular, for suggestions.
-const LIST_NAMES: [&str; 22] = [
-    "spheres",
-    "planes",
-    "cylinders",
-    "cones",
-    "cubes",
-    "limitedCylinders",
-    "limitedCones",
-    "XYrectangles",
-    "XZrectangles",
-    "YZrectangles",
-    "triangles",
-    "sphere",
-    "plane",
-    "cylinder",
-    "cone",
-    "cube",
-    "limitedCylinder",
-    "limitedCone",
-    "XYrectangle",
-    "XZrectangle",
-    "YZrectangle",
-    "triangle",
-];
-
 /// The objects of the scene and the materials they index.
 #[derive(Default)]
 pub struct Primitives {
@@ -102,7 +76,11 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
             .iter()
             .find(|(p, s, _)| setting.name == *p || setting.name == *s)
         else {
-            group::unknown_key(setting, "`primitives`", &LIST_NAMES, d);
+            // Every accepted list name, plural then singular, for the suggestion.
+            let names: Vec<&str> = (LISTS.iter().map(|l| l.0))
+                .chain(LISTS.iter().map(|l| l.1))
+                .collect();
+            group::unknown_key(setting, "`primitives`", &names, d);
             continue;
         };
         if let Some(first) = first_of.get(&kind) {
@@ -506,4 +484,18 @@ fn material_key(m: &Material) -> Vec<u32> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LISTS;
+    use crate::scene::Shape;
+
+    /// The loader's table and the scene model's list names must name the same lists in the same
+    /// order, or `check`'s summary would count shapes under names the loader does not accept.
+    #[test]
+    fn the_loader_accepts_every_list_the_scene_model_names() {
+        let plurals: Vec<&str> = LISTS.iter().map(|l| l.0).collect();
+        assert_eq!(plurals, Shape::LIST_NAMES);
+    }
 }
