@@ -108,13 +108,7 @@ fn object(shape: Shape, material: u32) -> Object {
 }
 
 fn placed(shape: Shape, material: u32, ops: &[Transform]) -> Object {
-    let (world_from_object, flip_face) = Transform::compose(ops);
-    Object {
-        shape,
-        material: MaterialId(material),
-        world_from_object,
-        flip_face,
-    }
+    Object::new(shape, MaterialId(material), ops)
 }
 
 fn grey(x: f32) -> Texture {

@@ -221,13 +221,7 @@ mod tests {
     }
 
     fn object(shape: Shape, material: u32, ops: &[Transform]) -> Object {
-        let (world_from_object, flip_face) = Transform::compose(ops);
-        Object {
-            shape,
-            material: MaterialId(material),
-            world_from_object,
-            flip_face,
-        }
+        Object::new(shape, MaterialId(material), ops)
     }
 
     fn scene(objects: Vec<Object>) -> Scene {

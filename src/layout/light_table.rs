@@ -264,13 +264,7 @@ mod tests {
     };
 
     fn object(shape: Shape, material: u32, ops: &[Transform]) -> Object {
-        let (world_from_object, flip_face) = Transform::compose(ops);
-        Object {
-            shape,
-            material: MaterialId(material),
-            world_from_object,
-            flip_face,
-        }
+        Object::new(shape, MaterialId(material), ops)
     }
 
     /// A scene whose material 0 is grey, 1 emits radiance (1, 2, 3), 2 emits black.

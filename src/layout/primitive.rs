@@ -6,15 +6,6 @@ use crate::scene::{Axis, Shape};
 use glam::{Affine3A, Vec3};
 use obvhs::aabb::Aabb;
 
-/// The index of `axis` in the records' axis lanes: 0, 1, 2 for X, Y, Z.
-pub fn axis_index(axis: Axis) -> u32 {
-    match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
-    }
-}
-
 /// The `SHAPE_*` kind and the packed `data` lanes of `shape`, in its own space (a triangle's
 /// vertices are packed as given: the caller passes them already in world space).
 pub fn pack_shape(shape: &Shape) -> (u32, [[f32; 4]; 3]) {
@@ -25,7 +16,7 @@ pub fn pack_shape(shape: &Shape) -> (u32, [[f32; 4]; 3]) {
             SHAPE_SPHERE
         }
         Shape::Plane { axis, position } => {
-            d[0] = [axis_index(axis) as f32, position, 0.0, 0.0];
+            d[0] = [axis.index() as f32, position, 0.0, 0.0];
             SHAPE_PLANE
         }
         Shape::Cylinder { center, radius } => {
@@ -73,7 +64,7 @@ pub fn pack_shape(shape: &Shape) -> (u32, [[f32; 4]; 3]) {
             k,
         } => {
             d[0] = [u0, u1, v0, v1];
-            d[1] = [k, axis_index(normal) as f32, 0.0, 0.0];
+            d[1] = [k, normal.index() as f32, 0.0, 0.0];
             SHAPE_RECT
         }
         Shape::Triangle { a, b, c } => {

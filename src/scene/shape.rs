@@ -1,6 +1,6 @@
 //! Shapes, in their own object space, and the objects that place them in the world.
 
-use super::MaterialId;
+use super::{MaterialId, Transform};
 use glam::{Affine3A, Vec3};
 
 /// A coordinate axis.
@@ -9,6 +9,17 @@ pub enum Axis {
     X,
     Y,
     Z,
+}
+
+impl Axis {
+    /// The index of the axis in a vector: 0, 1, 2 for X, Y, Z.
+    pub fn index(self) -> usize {
+        match self {
+            Axis::X => 0,
+            Axis::Y => 1,
+            Axis::Z => 2,
+        }
+    }
 }
 
 /// A surface in object space. Cylinders and cones have their axis parallel to Y.
@@ -113,4 +124,17 @@ pub struct Object {
     pub world_from_object: Affine3A,
     /// `FlipFace` was given: the front side (that a `diffuseLight` emits from) is reversed.
     pub flip_face: bool,
+}
+
+impl Object {
+    /// Places `shape` with `material` under the transform operations `ops`, applied in order.
+    pub fn new(shape: Shape, material: MaterialId, ops: &[Transform]) -> Object {
+        let (world_from_object, flip_face) = Transform::compose(ops);
+        Object {
+            shape,
+            material,
+            world_from_object,
+            flip_face,
+        }
+    }
 }

@@ -357,7 +357,7 @@ fn reference_points(shape: &Shape) -> Vec<Vec3> {
         }
         Shape::Plane { axis, position } => {
             let mut p = Vec3::ZERO;
-            p[axis_index(axis)] = position;
+            p[axis.index()] = position;
             vec![p]
         }
         Shape::LimitedCylinder {
@@ -398,15 +398,6 @@ fn reference_points(shape: &Shape) -> Vec<Vec3> {
             corners(lo, hi)
         }
         Shape::Triangle { a, b, c } => vec![a, b, c],
-    }
-}
-
-/// The index of an axis in a vector.
-fn axis_index(axis: Axis) -> usize {
-    match axis {
-        Axis::X => 0,
-        Axis::Y => 1,
-        Axis::Z => 2,
     }
 }
 
