@@ -1,0 +1,407 @@
+#!/usr/bin/env python3
+"""Cross-checks the renderer's CPU backend against Mitsuba 3 on a few of the scenes in scenes/.
+
+For each scene, the equivalent Mitsuba scene is built here by hand (Mitsuba cannot read the
+libconfig format), both renderers draw it at the same small resolution with several seeds, and
+the mean radiance of the whole image and of a few regions is compared per channel. The spread of
+the per-seed means gives the Monte Carlo standard error of each mean, so a difference can be
+told from noise: |z| = |ours - mitsuba| / sqrt(se_ours^2 + se_mitsuba^2) well above 3 is not
+noise.
+
+The conversion follows the scene semantics of docs/scene-format.md:
+- the camera's `fieldOfView` is vertical (`fov_axis: 'y'`), the image has row 0 at the top;
+- Lambertian and metal surfaces are two-sided (Mitsuba's `diffuse` and `conductor` are wrapped
+  in `twosided`), dielectrics are air (index 1, not Mitsuba's default 1.000277) outside;
+- a metal with `fuzz = 0` is a perfect mirror whose reflectance is its colour, whatever the
+  angle: a `conductor` with `material: 'none'` (no Fresnel term) and that colour;
+- `diffuseLight` emits from its front side only, like Mitsuba's `area` emitter;
+- a `point` light's `intensity` is radiant intensity (W/sr), scaled by `lights.diffuse`; with
+  `r > 0` it is a sphere of radiance `diffuse * I / (pi r^2)` that does not reflect;
+- a `directional` light's `x, y, z` point toward the light and its `intensity` is irradiance;
+- `ambient` is the radiance of the background: a `constant` emitter;
+- an infinite plane is rectangles out to a distance where its edge is far below a pixel.
+Path lengths match: our `maxDepth` counts ray segments, as Mitsuba's `max_depth` does.
+
+Known difference that is not a bug: our dielectric uses Schlick's approximation of the Fresnel
+reflectance with the incident cosine on both sides (as the books do), Mitsuba's `dielectric` the
+exact Fresnel equations. The scene `cornell_schlick` is `cornell` with Mitsuba's glass replaced
+by `BooksGlass` below, a Mitsuba BSDF written here that samples exactly as ours does, so that
+the rest of the scene is checked without that difference.
+
+Besides the region table, the image is cut into blocks of 8x8 pixels and each block's mean is
+compared the same way: a difference confined to a small area shows there.
+
+Run from the repository root after `cargo build --release`:
+    python3 tools/crosscheck/mitsuba.py [--spp 128] [--seeds 16] [--size 64] [--scene NAME ...]
+(`pip install mitsuba numpy`; the scalar_rgb variant needs no GPU and no LLVM.)
+"""
+
+import argparse
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+# This file is itself named mitsuba.py: drop its own folder from the module path so that the
+# import below finds the Mitsuba package, not this script.
+_HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path = [d for d in sys.path if os.path.abspath(d or os.curdir) != _HERE]
+import mitsuba as mi  # noqa: E402
+
+mi.set_variant("scalar_rgb")
+T = mi.ScalarTransform4f
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.path.join(ROOT, "target", "release", "raytracer")
+
+
+def rgb(c):
+    return {"type": "rgb", "value": [float(x) for x in c]}
+
+
+def lambertian(c):
+    return {"type": "twosided", "bsdf": {"type": "diffuse", "reflectance": rgb(c)}}
+
+
+def mirror(c):
+    return {
+        "type": "twosided",
+        "bsdf": {"type": "conductor", "material": "none", "specular_reflectance": rgb(c)},
+    }
+
+
+def glass(ior):
+    return {"type": "dielectric", "int_ior": float(ior), "ext_ior": 1.0}
+
+
+class BooksGlass(mi.BSDF):
+    """Our dielectric, for Mitsuba: reflect with Schlick's probability (computed from the
+    incident cosine whichever side the ray comes from) or on total internal reflection, else
+    refract; weight 1 either way, as in the books (no 1/eta^2 radiance scaling, which cancels
+    on a closed object anyway)."""
+
+    def __init__(self, props):
+        mi.BSDF.__init__(self, props)
+        self.ior = props["ior"]
+        sides = mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
+        reflection = mi.BSDFFlags.DeltaReflection | sides
+        transmission = mi.BSDFFlags.DeltaTransmission | sides
+        self.m_components = [reflection, transmission]
+        self.m_flags = reflection | transmission
+
+    def sample(self, ctx, si, sample1, sample2, active=True):
+        # Mitsuba's local frame: z is the normal, wi points away from the surface.
+        wi = si.wi
+        front = wi.z > 0
+        ratio = 1.0 / self.ior if front else self.ior
+        cos = min(abs(wi.z), 1.0)
+        sin = math.sqrt(max(0.0, 1.0 - cos * cos))
+        r0 = ((1.0 - ratio) / (1.0 + ratio)) ** 2
+        schlick = r0 + (1.0 - r0) * (1.0 - cos) ** 5
+        bs = mi.BSDFSample3f()
+        if ratio * sin > 1.0 or schlick > sample1:
+            bs.wo = mi.Vector3f(-wi.x, -wi.y, wi.z)
+            bs.sampled_type = int(mi.BSDFFlags.DeltaReflection)
+            bs.sampled_component = 0
+            bs.eta = 1.0
+        else:
+            px, py = -wi.x * ratio, -wi.y * ratio
+            below = -1.0 if front else 1.0
+            bs.wo = mi.Vector3f(px, py, below * math.sqrt(abs(1.0 - px * px - py * py)))
+            bs.sampled_type = int(mi.BSDFFlags.DeltaTransmission)
+            bs.sampled_component = 1
+            bs.eta = 1.0 / ratio
+        bs.pdf = 1.0
+        return bs, mi.Color3f(1.0)
+
+    def eval(self, ctx, si, wo, active=True):
+        return mi.Color3f(0.0)
+
+    def pdf(self, ctx, si, wo, active=True):
+        return 0.0
+
+    def eval_pdf(self, ctx, si, wo, active=True):
+        return mi.Color3f(0.0), 0.0
+
+    def to_string(self):
+        return f"BooksGlass[ior={self.ior}]"
+
+
+mi.register_bsdf("books_glass", lambda props: BooksGlass(props))
+
+
+BLACK = {"type": "diffuse", "reflectance": rgb((0, 0, 0))}
+
+
+def frame(center, u, v, n):
+    """The affine map whose columns are u, v, n and whose origin is `center`."""
+    m = np.identity(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = u, v, n, center
+    return T(m.tolist())
+
+
+def rect(axis, a0, a1, b0, b1, k, bsdf, emit=None, flip=False):
+    """Our axis-aligned rectangle: `axis` is its normal ('X', 'Y' or 'Z'), (a, b) the other two
+    axes in the order of the scene format (YZ for X, XZ for Y, XY for Z), at coordinate k.
+    Its front side faces +axis, or -axis when flipped (FlipFace)."""
+    i = "XYZ".index(axis)
+    ia, ib = [j for j in range(3) if j != i]
+    e = np.identity(3)
+    center = np.zeros(3)
+    center[i], center[ia], center[ib] = k, (a0 + a1) / 2, (b0 + b1) / 2
+    n = e[i] * (-1 if flip else 1)
+    u, v = e[ia] * (a1 - a0) / 2, e[ib] * (b1 - b0) / 2
+    # Mitsuba's rectangle faces local +z: keep (u, v, n) right-handed so that its normal is n.
+    if np.dot(np.cross(u, v), n) < 0:
+        u, v = v, u
+    d = {"type": "rectangle", "to_world": frame(center, u, v, n), "bsdf": bsdf}
+    if emit is not None:
+        d["emitter"] = {"type": "area", "radiance": rgb(emit)}
+        d["bsdf"] = BLACK
+    return d
+
+
+def plane_y(k, bsdf, inner=50.0, outer=1.0e6):
+    """An infinite plane y = k, for Mitsuba: a square of half side `inner` where the scene is,
+    ringed by four strips out to `outer`. Seen from a height h, the edge of a square of half
+    side a sits h / a radians below the horizon: 1e6 puts it far below a pixel. One rectangle
+    that large would place its hits with float32 errors of about 1e6 * 6e-8 = 0.06 units (the
+    local coordinates are divided by the scale), which blurs shadows near the camera."""
+    a, b = inner, outer
+    tiles = [(-a, a, -a, a), (-b, b, a, b), (-b, b, -b, -a), (a, b, -a, a), (-b, -a, -a, a)]
+    return [rect("Y", x0, x1, z0, z1, k, bsdf) for x0, x1, z0, z1 in tiles]
+
+
+def sphere(c, r, bsdf, emit=None):
+    d = {"type": "sphere", "center": [float(x) for x in c], "radius": float(r), "bsdf": bsdf}
+    if emit is not None:
+        d["emitter"] = {"type": "area", "radiance": rgb(emit)}
+        d["bsdf"] = BLACK
+    return d
+
+
+def base(look_from, look_at, up, fov, max_depth, size):
+    return {
+        "type": "scene",
+        "integrator": {"type": "path", "max_depth": max_depth, "hide_emitters": False},
+        "sensor": {
+            "type": "perspective",
+            "fov": float(fov),
+            "fov_axis": "y",
+            # Mitsuba clips camera rays at 1e4 by default, which cuts the far floor off a
+            # plane seen near its horizon; our camera rays have no far limit.
+            "far_clip": 1.0e8,
+            "to_world": T().look_at(origin=look_from, target=look_at, up=up),
+            "sampler": {"type": "independent"},
+            "film": {
+                "type": "hdrfilm",
+                "width": size,
+                "height": size,
+                "pixel_format": "rgb",
+                # Our film averages samples jittered over the pixel: a box filter.
+                "rfilter": {"type": "box"},
+            },
+        },
+    }
+
+
+def cornell(size):
+    """scenes/cornell.cfg: Lambertian walls, a ceiling light (FlipFace), a mirror box (metal,
+    fuzz 0) rotated 15 degrees, a glass sphere; the two `point` entries carry no energy."""
+    s = base([278, 278, -800], [278, 278, 0], [0, 1, 0], 40.0, 8, size)
+    red, green, white = (0.65, 0.05, 0.05), (0.12, 0.45, 0.15), (0.73, 0.73, 0.73)
+    s["green"] = rect("X", 0, 555, 0, 555, 555, lambertian(green))
+    s["red"] = rect("X", 0, 555, 0, 555, 0, lambertian(red))
+    s["light"] = rect("Y", 213, 343, 227, 332, 554, None, emit=(15, 15, 15), flip=True)
+    # The cfg gives the floor the red texture (the seed scene does so too).
+    s["floor"] = rect("Y", 0, 555, 0, 555, 0, lambertian(red))
+    s["ceiling"] = rect("Y", 0, 555, 0, 555, 555, lambertian(white))
+    s["back"] = rect("Z", 0, 555, 0, 555, 555, lambertian(white))
+    # cube p0 = 0, p1 = (165, 330, 165); rotate 15 degrees about Y, then translate.
+    s["box"] = {
+        "type": "cube",
+        "to_world": T()
+        .translate([265, 0, 295])
+        .rotate([0, 1, 0], 15.0)
+        .translate([82.5, 165, 82.5])
+        .scale([82.5, 165, 82.5]),
+        "bsdf": mirror((0.8, 0.85, 0.88)),
+    }
+    s["sphere"] = sphere((190, 90, 190), 90, glass(1.5))
+    return s
+
+
+def cornell_schlick(size):
+    """scenes/cornell.cfg again, with the glass sampled as ours samples it (BooksGlass)."""
+    s = cornell(size)
+    s["sphere"]["bsdf"] = {"type": "books_glass", "ior": 1.5}
+    return s
+
+
+def sphere_floor(size):
+    """The floor and sphere shared by lights_point.cfg and lights_directional.cfg."""
+    s = base([0, 2, -7], [0, 0.5, 0], [0, 1, 0], 35.0, 8, size)
+    for i, tile in enumerate(plane_y(0.0, lambertian((0.5, 0.5, 0.5)))):
+        s[f"floor{i}"] = tile
+    s["ball"] = sphere((0, 0.6, 0), 0.6, lambertian((0.7, 0.7, 0.7)))
+    s["sky"] = {"type": "constant", "radiance": rgb((0.05, 0.05, 0.05))}
+    return s
+
+
+def lights_point(size):
+    """scenes/lights_point.cfg: a true point light and a sphere light, `diffuse = 0.8`."""
+    s = sphere_floor(size)
+    diffuse = 0.8
+    s["point"] = {
+        "type": "point",
+        "position": [-2.0, 3.0, -1.0],
+        "intensity": rgb(diffuse * np.array([40.0, 30.0, 20.0])),
+    }
+    intensity = 30.0 * np.array([128, 160, 255]) / 255.0
+    r = 0.3
+    s["bulb"] = sphere((2, 2, -1), r, None, emit=diffuse * intensity / (math.pi * r * r))
+    return s
+
+
+def lights_directional(size):
+    """scenes/lights_directional.cfg: a sun toward (-1, 2, -1), irradiance 3 * (1, 0.9, 0.7)."""
+    s = sphere_floor(size)
+    toward = np.array([-1.0, 2.0, -1.0])
+    s["sun"] = {
+        "type": "directional",
+        # Mitsuba's direction is the one the light travels in.
+        "direction": (-toward / np.linalg.norm(toward)).tolist(),
+        "irradiance": rgb(3.0 * np.array([1.0, 0.9, 0.7])),
+    }
+    return s
+
+
+def lights_ambient(size):
+    """scenes/lights_ambient.cfg: the white furnace, albedo 0.5 under a sky of radiance 1."""
+    s = base([0, 0, -5], [0, 0, 0], [0, 1, 0], 30.0, 8, size)
+    s["ball"] = sphere((0, 0, 0), 1.0, lambertian((0.5, 0.5, 0.5)))
+    s["sky"] = {"type": "constant", "radiance": rgb((1, 1, 1))}
+    return s
+
+
+SCENES = {
+    "cornell": cornell,
+    "cornell_schlick": cornell_schlick,
+    "lights_point": lights_point,
+    "lights_directional": lights_directional,
+    "lights_ambient": lights_ambient,
+}
+
+
+def regions(n):
+    """Named pixel boxes (rows, columns; row 0 at the top) of an n x n image."""
+    h, t = n // 2, n // 3
+    c0, c1 = n // 2 - n // 8, n // 2 + n // 8
+    return {
+        "whole": (slice(0, n), slice(0, n)),
+        "top-left": (slice(0, h), slice(0, h)),
+        "top-right": (slice(0, h), slice(h, n)),
+        "bottom-left": (slice(h, n), slice(0, h)),
+        "bottom-right": (slice(h, n), slice(h, n)),
+        "left third": (slice(0, n), slice(0, t)),
+        "right third": (slice(0, n), slice(n - t, n)),
+        "centre": (slice(c0, c1), slice(c0, c1)),
+    }
+
+
+def read_exr(path):
+    return np.array(mi.Bitmap(path), dtype=np.float64)[:, :, :3]
+
+
+def cfg_name(name):
+    return "cornell" if name == "cornell_schlick" else name
+
+
+def render_ours(name, size, spp, seed, tmp):
+    out = os.path.join(tmp, f"{name}_ours_{seed}.exr")
+    cmd = [
+        BINARY, "render", os.path.join(ROOT, "scenes", f"{cfg_name(name)}.cfg"), "-o", out,
+        "--backend", "cpu", "--spp", str(spp), "--width", str(size), "--height", str(size),
+        "--seed", str(seed),
+    ]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    return read_exr(out)
+
+
+def render_mitsuba(scene, spp, seed):
+    return np.array(mi.render(scene, spp=spp, seed=seed), dtype=np.float64)[:, :, :3]
+
+
+def stats(images, box):
+    """Mean over seeds of the per-seed region mean, and its standard error, per channel."""
+    means = np.array([img[box].reshape(-1, 3).mean(axis=0) for img in images])
+    return means.mean(axis=0), means.std(axis=0, ddof=1) / math.sqrt(len(images))
+
+
+def block_z(ours, theirs, block=8):
+    """z of every block x block tile's mean, per channel: shape (rows, columns, 3)."""
+    def tiles(images):
+        a = np.array(images)
+        k, h, w, _ = a.shape
+        return a.reshape(k, h // block, block, w // block, block, 3).mean(axis=(2, 4))
+
+    o, m = tiles(ours), tiles(theirs)
+    k = len(ours)
+    se = np.sqrt(o.var(axis=0, ddof=1) / k + m.var(axis=0, ddof=1) / k)
+    d = o.mean(axis=0) - m.mean(axis=0)
+    return np.divide(d, se, out=np.where(d == 0, 0.0, np.inf), where=se > 0)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--spp", type=int, default=128, help="samples per pixel per seed")
+    p.add_argument("--seeds", type=int, default=16, help="independent renders per renderer")
+    p.add_argument("--size", type=int, default=64, help="image width and height")
+    p.add_argument("--scene", action="append", choices=sorted(SCENES), help="default: all")
+    a = p.parse_args()
+    if not os.path.exists(BINARY):
+        sys.exit(f"{BINARY} is missing: run `cargo build --release` first")
+    names = a.scene or list(SCENES)
+    print(f"{a.size}x{a.size}, {a.spp} spp x {a.seeds} seeds per renderer; "
+          f"z = (ours - mitsuba) / combined standard error")
+    worst, blocks = {}, {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in names:
+            scene = mi.load_dict(SCENES[name](a.size))
+            t0 = time.time()
+            ours = [render_ours(name, a.size, a.spp, 1 + s, tmp) for s in range(a.seeds)]
+            t1 = time.time()
+            theirs = [render_mitsuba(scene, a.spp, 1 + s) for s in range(a.seeds)]
+            t2 = time.time()
+            print(f"\n== {name} (ours {t1 - t0:.0f} s, mitsuba {t2 - t1:.0f} s)")
+            print(f"{'region':<13} {'ch':<2} {'ours':>10} {'±se':>8} {'mitsuba':>10} "
+                  f"{'±se':>8} {'rel diff':>9} {'z':>6}")
+            worst[name] = 0.0
+            for rname, box in regions(a.size).items():
+                mo, so = stats(ours, box)
+                mm, sm = stats(theirs, box)
+                for c, ch in enumerate("RGB"):
+                    se = math.hypot(so[c], sm[c])
+                    z = (mo[c] - mm[c]) / se if se > 0 else float("inf") * (mo[c] != mm[c])
+                    rel = (mo[c] - mm[c]) / mm[c] if mm[c] != 0 else float("nan")
+                    worst[name] = max(worst[name], abs(z) if not math.isnan(z) else 0.0)
+                    print(f"{rname:<13} {ch:<2} {mo[c]:>10.5f} {so[c]:>8.5f} {mm[c]:>10.5f} "
+                          f"{sm[c]:>8.5f} {rel:>+9.2%} {z:>+6.1f}")
+            bz = np.abs(block_z(ours, theirs))
+            blocks[name] = (bz.max(), int((bz > 4).sum()), bz.size)
+            r, c, ch = np.unravel_index(np.argmax(bz), bz.shape)
+            print(f"8x8-pixel blocks: largest |z| {bz.max():.1f} (block row {r}, column {c}, "
+                  f"channel {'RGB'[ch]}); {blocks[name][1]} of {bz.size} block-channels "
+                  f"with |z| > 4")
+    print("\nsummary (largest |z| over the regions; over the 8x8 blocks; blocks with |z| > 4):")
+    for n in names:
+        b = blocks[n]
+        print(f"  {n:<20} {worst[n]:>5.1f} {b[0]:>6.1f} {b[1]:>4d}/{b[2]}")
+
+
+if __name__ == "__main__":
+    main()
