@@ -1,5 +1,5 @@
-// Textures and scattering (Lambertian, metal with fuzz, dielectric with Schlick's Fresnel and
-// total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
+// Textures and scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
+// reflectance and total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
 
 fn texture_value(index: u32, p: vec3<f32>) -> vec3<f32> {
     let texture = textures[index];
@@ -31,11 +31,15 @@ fn reflect_about(d: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     return d - n * (2.0 * dot(d, n));
 }
 
-fn schlick(cosine: f32, ratio: f32) -> f32 {
-    var r0 = (1.0 - ratio) / (1.0 + ratio);
-    r0 = r0 * r0;
-    let m = 1.0 - cosine;
-    return r0 + (1.0 - r0) * (m * m * m * m * m);
+fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
+    let sin_t2 = ratio * ratio * (1.0 - cos_i * cos_i);
+    if sin_t2 >= 1.0 {
+        return 1.0;
+    }
+    let cos_t = sqrt(1.0 - sin_t2);
+    let rs = (ratio * cos_i - cos_t) / (ratio * cos_i + cos_t);
+    let rp = (cos_i - ratio * cos_t) / (cos_i + ratio * cos_t);
+    return 0.5 * (rs * rs + rp * rp);
 }
 
 fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: vec3<f32>, key: u32, bounce: u32) -> Scatter {
@@ -74,7 +78,7 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
             let cos_i = min(dot(-d, n), 1.0);
             let sin_i = sqrt(max(1.0 - cos_i * cos_i, 0.0));
             var direction: vec3<f32>;
-            if ratio * sin_i > 1.0 || schlick(cos_i, ratio) > w {
+            if ratio * sin_i > 1.0 || fresnel_dielectric(cos_i, ratio) > w {
                 direction = reflect_about(d, n);
             } else {
                 let perp = (d + n * cos_i) * ratio;

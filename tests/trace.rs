@@ -203,7 +203,7 @@ fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
     // direction the ray leaves in: each path escapes with throughput 1. So every sample, not
     // just the mean, is L; a path that re-hit its own surface through a poor offset, or lost
     // energy, would show. Glass paths are cut at depth 64, which none reaches: a ray inside a
-    // sphere meets the surface at its entry angle every time (reflecting with Schlick's R, and
+    // sphere meets the surface at its entry angle every time (reflecting with the Fresnel R, and
     // R^64 is nothing), and one inside a box reflects totally off the faces beside its entry
     // face and leaves through the opposite one, or back through its entry face, at its entry
     // angle.

@@ -1,5 +1,5 @@
 //! Scattering at a surface: Lambertian (cosine-weighted), metal with fuzz, dielectric (Snell's
-//! law, Schlick's Fresnel approximation, total internal reflection). Emitters do not scatter.
+//! law, the exact Fresnel reflectance of unpolarised light, total internal reflection). Emitters do not scatter.
 //! Every material here is two-sided; knows nothing of lights or the BVH.
 
 use super::rng::{random_f32, DIM_BSDF_U, DIM_BSDF_V, DIM_BSDF_W};
@@ -32,13 +32,20 @@ pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
     d - n * (2.0 * d.dot(n))
 }
 
-/// Schlick's approximation of the Fresnel reflectance for `cosine` of the incident angle and
-/// relative index `ratio`.
-pub fn schlick(cosine: f32, ratio: f32) -> f32 {
-    let r0 = (1.0 - ratio) / (1.0 + ratio);
-    let r0 = r0 * r0;
-    let m = 1.0 - cosine;
-    r0 + (1.0 - r0) * (m * m * m * m * m)
+/// The Fresnel reflectance of unpolarised light at a smooth dielectric boundary, for the cosine
+/// `cos_i` of the incident angle and the relative index `ratio` = η_incident / η_transmitted;
+/// 1 beyond the critical angle. The exact equations rather than Schlick's approximation: with
+/// the incident cosine, as the books write it, Schlick's formula reflects far too little light
+/// leaving the dense side near the critical angle (about 0.04 where the truth tends to 1).
+pub fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
+    let sin_t2 = ratio * ratio * (1.0 - cos_i * cos_i);
+    if sin_t2 >= 1.0 {
+        return 1.0;
+    }
+    let cos_t = (1.0 - sin_t2).sqrt();
+    let rs = (ratio * cos_i - cos_t) / (ratio * cos_i + cos_t);
+    let rp = (cos_i - ratio * cos_t) / (cos_i + ratio * cos_t);
+    0.5 * (rs * rs + rp * rp)
 }
 
 /// Samples the material at a point whose front normal is `normal`, hit by the unit direction
@@ -94,7 +101,7 @@ pub fn scatter(
             };
             let cos = (-d).dot(n).min(1.0);
             let sin = (1.0 - cos * cos).max(0.0).sqrt();
-            let direction = if ratio * sin > 1.0 || schlick(cos, ratio) > w {
+            let direction = if ratio * sin > 1.0 || fresnel_dielectric(cos, ratio) > w {
                 reflect(d, n)
             } else {
                 let perp = (d + n * cos) * ratio;
@@ -135,9 +142,10 @@ mod tests {
     }
 
     #[test]
-    fn glass_refracts_by_snells_law_and_reflects_with_schlicks_share() {
-        // Entering glass of index 1.5 at 30° from the normal: sin θt = sin 30° / 1.5 = 1/3.
-        // Schlick's reflectance there is R0 + (1 - R0)(1 - cos 30°)^5 ≈ 0.0400, R0 = 0.04.
+    fn glass_refracts_by_snells_law_and_reflects_with_the_fresnel_share() {
+        // Entering glass of index 1.5 at 30° from the normal: sin θt = sin 30° / 1.5 = 1/3,
+        // cos θt = 0.9428; rs = (cos 30°/1.5 - cos θt)/(cos 30°/1.5 + cos θt) = -0.2404,
+        // rp = (cos 30° - cos θt/1.5)/(cos 30° + cos θt/1.5) = 0.1589, R = (rs² + rp²)/2 = 0.0415.
         let n = Vec3::Y;
         let d = Vec3::new(0.5, -(0.75f32).sqrt(), 0.0);
         let all = outcomes(&glass(1.5), d, n);
@@ -153,6 +161,38 @@ mod tests {
         }
         // About 4% of 256 (10); 0 or 40 would mean a wrong Fresnel term.
         assert!((2..=25).contains(&reflected), "{reflected} reflections");
+    }
+
+    #[test]
+    fn fresnel_reflectance_matches_the_closed_forms() {
+        // Normal incidence: ((1 - 1.5)/(1 + 1.5))² = 0.04 from either side.
+        assert!((fresnel_dielectric(1.0, 1.0 / 1.5) - 0.04).abs() < 1e-6);
+        assert!((fresnel_dielectric(1.0, 1.5) - 0.04).abs() < 1e-6);
+        // Leaving glass at 40°, just inside the critical angle (41.8°): sin θt = 1.5 sin 40° =
+        // 0.9642, cos θt = 0.2651; rs = 0.6251, rp = 0.3165, R = (rs² + rp²)/2 = 0.2455.
+        let r = fresnel_dielectric(40f32.to_radians().cos(), 1.5);
+        assert!((r - 0.2455).abs() < 1e-3, "{r}");
+        // Reciprocity: the reflectance is the same for the reversed path through the boundary.
+        let cos_t = (1.0 - 1.5f32.powi(2) * 40f32.to_radians().sin().powi(2)).sqrt();
+        assert!((fresnel_dielectric(cos_t, 1.0 / 1.5) - r).abs() < 1e-4);
+        // Beyond the critical angle everything reflects.
+        assert_eq!(fresnel_dielectric(45f32.to_radians().cos(), 1.5), 1.0);
+    }
+
+    #[test]
+    fn glass_reflects_the_fresnel_share_when_leaving_near_the_critical_angle() {
+        // Schlick's approximation with the incident cosine (as the books write it) reflects
+        // 4.1% here; the exact reflectance is 24.6% (see above). Of 256 paths about 63 reflect;
+        // 10 would mean the approximation is back.
+        let n = Vec3::Y;
+        let a = 40f32.to_radians();
+        let d = Vec3::new(a.sin(), a.cos(), 0.0);
+        let reflected = outcomes(&glass(1.5), d, n)
+            .into_iter()
+            .map(|s| s.expect("glass never absorbs"))
+            .filter(|s| s.direction.y < 0.0)
+            .count();
+        assert!((40..=90).contains(&reflected), "{reflected} reflections");
     }
 
     #[test]
