@@ -22,11 +22,9 @@ The conversion follows the scene semantics of docs/scene-format.md:
 - an infinite plane is rectangles out to a distance where its edge is far below a pixel.
 Path lengths match: our `maxDepth` counts ray segments, as Mitsuba's `max_depth` does.
 
-Known difference that is not a bug: our dielectric uses Schlick's approximation of the Fresnel
-reflectance with the incident cosine on both sides (as the books do), Mitsuba's `dielectric` the
-exact Fresnel equations. The scene `cornell_schlick` is `cornell` with Mitsuba's glass replaced
-by `BooksGlass` below, a Mitsuba BSDF written here that samples exactly as ours does, so that
-the rest of the scene is checked without that difference.
+Our dielectric uses the exact Fresnel equations, as Mitsuba's `dielectric` does. (This check
+is how the earlier Schlick approximation with the incident cosine, which the books use, was found
+to reflect far too little light leaving the glass near the critical angle.)
 
 Besides the region table, the image is cut into blocks of 8x8 pixels and each block's mean is
 compared the same way: a difference confined to a small area shows there.
@@ -76,62 +74,6 @@ def mirror(c):
 
 def glass(ior):
     return {"type": "dielectric", "int_ior": float(ior), "ext_ior": 1.0}
-
-
-class BooksGlass(mi.BSDF):
-    """Our dielectric, for Mitsuba: reflect with Schlick's probability (computed from the
-    incident cosine whichever side the ray comes from) or on total internal reflection, else
-    refract; weight 1 either way, as in the books (no 1/eta^2 radiance scaling, which cancels
-    on a closed object anyway)."""
-
-    def __init__(self, props):
-        mi.BSDF.__init__(self, props)
-        self.ior = props["ior"]
-        sides = mi.BSDFFlags.FrontSide | mi.BSDFFlags.BackSide
-        reflection = mi.BSDFFlags.DeltaReflection | sides
-        transmission = mi.BSDFFlags.DeltaTransmission | sides
-        self.m_components = [reflection, transmission]
-        self.m_flags = reflection | transmission
-
-    def sample(self, ctx, si, sample1, sample2, active=True):
-        # Mitsuba's local frame: z is the normal, wi points away from the surface.
-        wi = si.wi
-        front = wi.z > 0
-        ratio = 1.0 / self.ior if front else self.ior
-        cos = min(abs(wi.z), 1.0)
-        sin = math.sqrt(max(0.0, 1.0 - cos * cos))
-        r0 = ((1.0 - ratio) / (1.0 + ratio)) ** 2
-        schlick = r0 + (1.0 - r0) * (1.0 - cos) ** 5
-        bs = mi.BSDFSample3f()
-        if ratio * sin > 1.0 or schlick > sample1:
-            bs.wo = mi.Vector3f(-wi.x, -wi.y, wi.z)
-            bs.sampled_type = int(mi.BSDFFlags.DeltaReflection)
-            bs.sampled_component = 0
-            bs.eta = 1.0
-        else:
-            px, py = -wi.x * ratio, -wi.y * ratio
-            below = -1.0 if front else 1.0
-            bs.wo = mi.Vector3f(px, py, below * math.sqrt(abs(1.0 - px * px - py * py)))
-            bs.sampled_type = int(mi.BSDFFlags.DeltaTransmission)
-            bs.sampled_component = 1
-            bs.eta = 1.0 / ratio
-        bs.pdf = 1.0
-        return bs, mi.Color3f(1.0)
-
-    def eval(self, ctx, si, wo, active=True):
-        return mi.Color3f(0.0)
-
-    def pdf(self, ctx, si, wo, active=True):
-        return 0.0
-
-    def eval_pdf(self, ctx, si, wo, active=True):
-        return mi.Color3f(0.0), 0.0
-
-    def to_string(self):
-        return f"BooksGlass[ior={self.ior}]"
-
-
-mi.register_bsdf("books_glass", lambda props: BooksGlass(props))
 
 
 BLACK = {"type": "diffuse", "reflectance": rgb((0, 0, 0))}
@@ -235,13 +177,6 @@ def cornell(size):
     return s
 
 
-def cornell_schlick(size):
-    """scenes/cornell.cfg again, with the glass sampled as ours samples it (BooksGlass)."""
-    s = cornell(size)
-    s["sphere"]["bsdf"] = {"type": "books_glass", "ior": 1.5}
-    return s
-
-
 def sphere_floor(size):
     """The floor and sphere shared by lights_point.cfg and lights_directional.cfg."""
     s = base([0, 2, -7], [0, 0.5, 0], [0, 1, 0], 35.0, 8, size)
@@ -290,7 +225,6 @@ def lights_ambient(size):
 
 SCENES = {
     "cornell": cornell,
-    "cornell_schlick": cornell_schlick,
     "lights_point": lights_point,
     "lights_directional": lights_directional,
     "lights_ambient": lights_ambient,
@@ -317,14 +251,10 @@ def read_exr(path):
     return np.array(mi.Bitmap(path), dtype=np.float64)[:, :, :3]
 
 
-def cfg_name(name):
-    return "cornell" if name == "cornell_schlick" else name
-
-
 def render_ours(name, size, spp, seed, tmp):
     out = os.path.join(tmp, f"{name}_ours_{seed}.exr")
     cmd = [
-        BINARY, "render", os.path.join(ROOT, "scenes", f"{cfg_name(name)}.cfg"), "-o", out,
+        BINARY, "render", os.path.join(ROOT, "scenes", f"{name}.cfg"), "-o", out,
         "--backend", "cpu", "--spp", str(spp), "--width", str(size), "--height", str(size),
         "--seed", str(seed),
     ]
