@@ -1,5 +1,5 @@
 //! Render speed: BVH build time, samples per second and rays per second of the CPU renderer on
-//! the seed's example scene and on a generated scene of over 100,000 primitives.
+//! the format's example scene and on a generated scene of over 100,000 primitives.
 //!
 //! Run with `cargo bench --bench render`. Every figure is also printed as a ratio against a
 //! baseline measured in the same invocation, so that the load and the speed of the machine
@@ -346,7 +346,7 @@ fn grid_scene(n: u32) -> Scene {
     }
 }
 
-/// The seed's example scene, resized to the benchmark's image size.
+/// The format's example scene, resized to the benchmark's image size.
 fn example_scene() -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/example.cfg");
     let mut s = scene::load_file(&path)

@@ -983,7 +983,7 @@ fn point_lights_read_position_radius_and_energy() {
     assert_eq!(lights.diffuse, 0.6);
     let p = &lights.points;
     assert_eq!(p.len(), 4);
-    // The seed's form: a sampling target of radius 100 with no energy.
+    // The format example's form: a sampling target of radius 100 with no energy.
     assert_eq!(
         (p[0].position, p[0].radius, p[0].intensity),
         (Vec3::new(400.0, 100.0, 500.0), 100.0, Vec3::ZERO)

@@ -476,7 +476,7 @@ mod tests {
                     radius: 0.0,
                     intensity: Vec3::splat(10.0),
                 },
-                // No energy: a sampling target only in the seed's scenes, left out here.
+                // No energy: a sampling target only in the format's example scenes, left out here.
                 PointLight {
                     position: Vec3::ZERO,
                     radius: 0.0,

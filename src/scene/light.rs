@@ -33,7 +33,7 @@ pub struct PointLight {
     pub radius: f32,
     /// Radiant intensity in W/sr per channel for a point (`radius` 0); for a sphere, the same
     /// total power: its surface radiance is `intensity / (π r²)`. Zero: no energy (a sampling
-    /// target only, as the seed's `material = { name = "none"; }` entries).
+    /// target only, as the format's example `material = { name = "none"; }` entries).
     pub intensity: Vec3,
 }
 

@@ -159,7 +159,7 @@ def cornell(size):
     s["green"] = rect("X", 0, 555, 0, 555, 555, lambertian(green))
     s["red"] = rect("X", 0, 555, 0, 555, 0, lambertian(red))
     s["light"] = rect("Y", 213, 343, 227, 332, 554, None, emit=(15, 15, 15), flip=True)
-    # The cfg gives the floor the red texture (the seed scene does so too).
+    # The cfg gives the floor the red texture (the format's example scene does so too).
     s["floor"] = rect("Y", 0, 555, 0, 555, 0, lambertian(red))
     s["ceiling"] = rect("Y", 0, 555, 0, 555, 555, lambertian(white))
     s["back"] = rect("Z", 0, 555, 0, 555, 555, lambertian(white))
