@@ -150,7 +150,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         lights.push(LightRecord {
             kind: LIGHT_POINT,
             primitive: NONE,
-            alias: 0,
+            alias_index: 0,
             alias_prob: 1.0,
             p: [0.5, 2.0, -2.0],
             pmf: 1.0,

@@ -144,14 +144,13 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         fields!(TextureRecord; even, kind, odd, scale),
         &[],
     );
-    // `alias` is a reserved word in WGSL, so the twin's field is `alias_index`.
     check(
         &wgsl,
         "LightRecord",
         size_of::<LightRecord>(),
-        fields!(LightRecord; kind, primitive, alias, alias_prob, p, radius_or_area, e1, pmf, e2,
+        fields!(LightRecord; kind, primitive, alias_index, alias_prob, p, radius_or_area, e1, pmf, e2,
             _pad0, emission, _pad1),
-        &[("alias", "alias_index")],
+        &[],
     );
     // The WGSL twin of obvhs's node reads its byte arrays as u32 lanes: `e` ([u8; 3]) and
     // `imask` (u8) share the lane `e_imask`, so `imask` is checked apart, as its byte 3.

@@ -36,7 +36,7 @@ pub fn pick_light(lights: &[LightRecord], count: u32, u: f32, v: f32) -> u32 {
     if v < light.alias_prob {
         i
     } else {
-        light.alias
+        light.alias_index
     }
 }
 

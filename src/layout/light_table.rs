@@ -133,7 +133,7 @@ pub fn build_light_table(
         .zip(table)
         .map(|(c, entry)| LightRecord {
             pmf: (c.power / total) as f32,
-            alias: entry.alias,
+            alias_index: entry.alias,
             alias_prob: entry.prob,
             ..c.record
         })
@@ -564,7 +564,7 @@ mod tests {
         let mut implied = vec![0.0f32; b.lights.len()];
         for (i, l) in b.lights.iter().enumerate() {
             implied[i] += l.alias_prob / n;
-            implied[l.alias as usize] += (1.0 - l.alias_prob) / n;
+            implied[l.alias_index as usize] += (1.0 - l.alias_prob) / n;
         }
         for (l, p) in b.lights.iter().zip(implied) {
             assert!((l.pmf - p).abs() < 1e-6, "{} vs {p}", l.pmf);

@@ -159,7 +159,7 @@ pub struct TextureRecord {
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`
 /// through the alias method: draw i uniformly, keep it when a second uniform number is below
-/// `alias_prob`, else take `alias`. World space throughout.
+/// `alias_prob`, else take `alias_index`. World space throughout.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct LightRecord {
@@ -168,7 +168,7 @@ pub struct LightRecord {
     /// The emitting primitive (index into `primitives`) for area lights, NONE for delta lights.
     /// Its material gives the emitted radiance.
     pub primitive: u32,
-    pub alias: u32,
+    pub alias_index: u32,
     pub alias_prob: f32,
     /// Corner, triangle vertex a, sphere centre or point position.
     pub p: [f32; 3],
