@@ -7,7 +7,7 @@ use super::bvh::build_bvh;
 use super::camera::camera_record;
 use super::light_table::build_light_table;
 use super::material::push_material;
-use super::primitive::{object_bounds, pack_shape, world_bounds};
+use super::primitive::{pack_shape, world_bounds};
 use super::transform::transform_record;
 use super::*;
 use crate::scene::{Material, Scene, Shape, Texture};
@@ -75,10 +75,10 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         // A baked triangle is bounded by its world-space vertices, tighter than its
         // transformed object-space box.
         let aabb = match shape {
-            Shape::Triangle { .. } => {
-                object_bounds(&shape).map(|b| world_bounds(b, &Affine3A::IDENTITY))
-            }
-            _ => object_bounds(&object.shape).map(|b| world_bounds(b, m)),
+            Shape::Triangle { .. } => shape
+                .object_bounds()
+                .map(|b| world_bounds(b, &Affine3A::IDENTITY)),
+            _ => object.shape.object_bounds().map(|b| world_bounds(b, m)),
         };
         let record = PrimitiveRecord {
             kind: kind | if flip { FLAG_FLIP_FACE } else { 0 },
@@ -107,7 +107,9 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
             radius: point.radius,
         };
         let (kind, data) = pack_shape(&shape);
-        let aabb = object_bounds(&shape).map(|b| world_bounds(b, &Affine3A::IDENTITY));
+        let aabb = shape
+            .object_bounds()
+            .map(|b| world_bounds(b, &Affine3A::IDENTITY));
         let record = PrimitiveRecord {
             kind,
             material,

@@ -2,7 +2,7 @@
 //! `records` documents), and its object-space bounds. It knows nothing of BVHs or lights.
 
 use super::*;
-use crate::scene::{Axis, Shape};
+use crate::scene::Shape;
 use glam::{Affine3A, Vec3};
 use obvhs::aabb::Aabb;
 
@@ -77,54 +77,6 @@ pub fn pack_shape(shape: &Shape) -> (u32, [[f32; 4]; 3]) {
     (kind, d)
 }
 
-/// The object-space bounding box of `shape` as (min, max), or None for the unbounded shapes
-/// (planes, infinite cylinders and cones).
-pub fn object_bounds(shape: &Shape) -> Option<(Vec3, Vec3)> {
-    match *shape {
-        Shape::Plane { .. } | Shape::Cylinder { .. } | Shape::Cone { .. } => None,
-        Shape::Sphere { center, radius } => {
-            Some((center - Vec3::splat(radius), center + Vec3::splat(radius)))
-        }
-        // Both closed shapes stand on their base disc and rise `height` along +Y.
-        Shape::LimitedCylinder {
-            center,
-            radius,
-            height,
-        }
-        | Shape::LimitedCone {
-            center,
-            radius,
-            height,
-        } => Some((
-            center - Vec3::new(radius, 0.0, radius),
-            center + Vec3::new(radius, height, radius),
-        )),
-        Shape::Cuboid { min, max } => Some((min, max)),
-        Shape::Rect {
-            normal,
-            u0,
-            u1,
-            v0,
-            v1,
-            k,
-        } => {
-            let (a, b) = (rect_point(normal, u0, v0, k), rect_point(normal, u1, v1, k));
-            Some((a.min(b), a.max(b)))
-        }
-        Shape::Triangle { a, b, c } => Some((a.min(b).min(c), a.max(b).max(c))),
-    }
-}
-
-/// The point of a rectangle with normal axis `normal` at plane coordinate `k` and in-plane
-/// coordinates (u, v) (XY: u = x, v = y; XZ: u = x, v = z; YZ: u = y, v = z).
-pub fn rect_point(normal: Axis, u: f32, v: f32, k: f32) -> Vec3 {
-    match normal {
-        Axis::Z => Vec3::new(u, v, k),
-        Axis::Y => Vec3::new(u, k, v),
-        Axis::X => Vec3::new(k, u, v),
-    }
-}
-
 /// The world-space box around an object-space box under `world_from_object`: the bounds of
 /// its eight transformed corners.
 pub fn world_bounds(bounds: (Vec3, Vec3), world_from_object: &Affine3A) -> Aabb {
@@ -144,6 +96,7 @@ pub fn world_bounds(bounds: (Vec3, Vec3), world_from_object: &Affine3A) -> Aabb 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::Axis;
 
     #[test]
     fn every_shape_kind_packs_as_records_documents() {
@@ -234,45 +187,6 @@ mod tests {
         for (shape, kind, data) in cases {
             assert_eq!(pack_shape(&shape), (kind, data), "{shape:?}");
         }
-    }
-
-    #[test]
-    fn bounds_of_closed_shapes_rise_along_y_and_unbounded_shapes_have_none() {
-        let s = Shape::LimitedCone {
-            center: Vec3::new(1.0, 2.0, 3.0),
-            radius: 0.5,
-            height: 2.0,
-        };
-        assert_eq!(
-            object_bounds(&s),
-            Some((Vec3::new(0.5, 2.0, 2.5), Vec3::new(1.5, 4.0, 3.5)))
-        );
-        let r = Shape::Rect {
-            normal: Axis::Y,
-            u0: 0.0,
-            u1: 1.0,
-            v0: 2.0,
-            v1: 3.0,
-            k: 7.0,
-        };
-        assert_eq!(
-            object_bounds(&r),
-            Some((Vec3::new(0.0, 7.0, 2.0), Vec3::new(1.0, 7.0, 3.0)))
-        );
-        assert_eq!(
-            object_bounds(&Shape::Plane {
-                axis: Axis::Z,
-                position: 0.0
-            }),
-            None
-        );
-        assert_eq!(
-            object_bounds(&Shape::Cylinder {
-                center: Vec3::ZERO,
-                radius: 1.0
-            }),
-            None
-        );
     }
 
     #[test]

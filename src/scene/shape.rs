@@ -90,6 +90,44 @@ impl Shape {
         "triangles",
     ];
 
+    /// The object-space bounding box of `shape` as (min, max), or None for the unbounded shapes
+    /// (planes, infinite cylinders and cones).
+    pub fn object_bounds(&self) -> Option<(Vec3, Vec3)> {
+        match *self {
+            Shape::Plane { .. } | Shape::Cylinder { .. } | Shape::Cone { .. } => None,
+            Shape::Sphere { center, radius } => {
+                Some((center - Vec3::splat(radius), center + Vec3::splat(radius)))
+            }
+            // Both closed shapes stand on their base disc and rise `height` along +Y.
+            Shape::LimitedCylinder {
+                center,
+                radius,
+                height,
+            }
+            | Shape::LimitedCone {
+                center,
+                radius,
+                height,
+            } => Some((
+                center - Vec3::new(radius, 0.0, radius),
+                center + Vec3::new(radius, height, radius),
+            )),
+            Shape::Cuboid { min, max } => Some((min, max)),
+            Shape::Rect {
+                normal,
+                u0,
+                u1,
+                v0,
+                v1,
+                k,
+            } => {
+                let (a, b) = (rect_point(normal, u0, v0, k), rect_point(normal, u1, v1, k));
+                Some((a.min(b), a.max(b)))
+            }
+            Shape::Triangle { a, b, c } => Some((a.min(b).min(c), a.max(b).max(c))),
+        }
+    }
+
     /// The (plural) list of the `primitives` section that this shape is written in.
     pub fn list_name(&self) -> &'static str {
         match self {
@@ -136,5 +174,61 @@ impl Object {
             world_from_object,
             flip_face,
         }
+    }
+}
+
+/// The point of a rectangle with normal axis `normal` at plane coordinate `k` and in-plane
+/// coordinates (u, v) (XY: u = x, v = y; XZ: u = x, v = z; YZ: u = y, v = z).
+fn rect_point(normal: Axis, u: f32, v: f32, k: f32) -> Vec3 {
+    match normal {
+        Axis::Z => Vec3::new(u, v, k),
+        Axis::Y => Vec3::new(u, k, v),
+        Axis::X => Vec3::new(k, u, v),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_of_closed_shapes_rise_along_y_and_unbounded_shapes_have_none() {
+        let s = Shape::LimitedCone {
+            center: Vec3::new(1.0, 2.0, 3.0),
+            radius: 0.5,
+            height: 2.0,
+        };
+        assert_eq!(
+            s.object_bounds(),
+            Some((Vec3::new(0.5, 2.0, 2.5), Vec3::new(1.5, 4.0, 3.5)))
+        );
+        let r = Shape::Rect {
+            normal: Axis::Y,
+            u0: 0.0,
+            u1: 1.0,
+            v0: 2.0,
+            v1: 3.0,
+            k: 7.0,
+        };
+        assert_eq!(
+            r.object_bounds(),
+            Some((Vec3::new(0.0, 7.0, 2.0), Vec3::new(1.0, 7.0, 3.0)))
+        );
+        assert_eq!(
+            Shape::Plane {
+                axis: Axis::Z,
+                position: 0.0
+            }
+            .object_bounds(),
+            None
+        );
+        assert_eq!(
+            Shape::Cylinder {
+                center: Vec3::ZERO,
+                radius: 1.0
+            }
+            .object_bounds(),
+            None
+        );
     }
 }

@@ -340,7 +340,7 @@ fn shape(g: &mut Group, kind: Kind, d: &mut Diags) -> Option<Shape> {
 /// Points that bound a shape in object space (the corners of its box, for a bounded shape) or
 /// that define it (for an unbounded one): where they land in the world says how far it reaches.
 fn reference_points(shape: &Shape) -> Vec<Vec3> {
-    let corners = |lo: Vec3, hi: Vec3| -> Vec<Vec3> {
+    let corners = |(lo, hi): (Vec3, Vec3)| -> Vec<Vec3> {
         (0..8)
             .map(|i| {
                 Vec3::new(
@@ -352,52 +352,28 @@ fn reference_points(shape: &Shape) -> Vec<Vec3> {
             .collect()
     };
     match *shape {
-        Shape::Sphere { center, radius } | Shape::Cylinder { center, radius } => {
-            corners(center - radius, center + radius)
-        }
+        Shape::Triangle { a, b, c } => vec![a, b, c],
         Shape::Plane { axis, position } => {
             let mut p = Vec3::ZERO;
             p[axis.index()] = position;
             vec![p]
         }
-        Shape::LimitedCylinder {
+        // The unbounded shapes are defined by the box of their base circle (and, for a cone,
+        // its apex).
+        Shape::Cylinder { center, radius } => corners((center - radius, center + radius)),
+        Shape::Cone {
             center,
             radius,
             height,
-        }
-        | Shape::Cone {
-            center,
-            radius,
-            height,
-        }
-        | Shape::LimitedCone {
-            center,
-            radius,
-            height,
-        } => corners(
+        } => corners((
             center - Vec3::new(radius, 0.0, radius),
             center + Vec3::new(radius, height, radius),
+        )),
+        _ => corners(
+            shape
+                .object_bounds()
+                .expect("every shape but planes, cylinders and cones is bounded"),
         ),
-        Shape::Cuboid { min, max } => corners(min, max),
-        Shape::Rect {
-            normal,
-            u0,
-            u1,
-            v0,
-            v1,
-            k,
-        } => {
-            let (u, v, n) = match normal {
-                Axis::Z => (0, 1, 2),
-                Axis::Y => (0, 2, 1),
-                Axis::X => (1, 2, 0),
-            };
-            let mut lo = Vec3::ZERO;
-            let mut hi = Vec3::ZERO;
-            (lo[u], hi[u], lo[v], hi[v], lo[n], hi[n]) = (u0, u1, v0, v1, k, k);
-            corners(lo, hi)
-        }
-        Shape::Triangle { a, b, c } => vec![a, b, c],
     }
 }
 
