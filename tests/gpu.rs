@@ -365,14 +365,14 @@ fn max_z(a: &[(f64, f64)], b: &[(f64, f64)], scale: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-#[test]
-fn cpu_and_gpu_are_statistically_equal_with_different_seeds_and_a_1_percent_bias_shows() {
-    // Eight seeds per renderer, disjoint between them, over the floor, wall and point light
-    // (BSDF sampling and next-event estimation through the light table) in 2 x 2
-    // blocks: each seed's block mean is one estimate, and their spread its standard error.
+/// Renders `SEEDS` films per renderer with disjoint seeds (`scene(seed)` builds the buffers),
+/// compares their means in 2 x 2 blocks, and asserts that the renderers agree (every block at
+/// |z| < 4) and that the same data would reject a 1% bias in either (|z| > 4), so that the test
+/// has the power it claims. Each seed's block mean is one estimate, and their spread its standard
+/// error. Four blocks compared at |z| < 4: a false alarm has probability about 3e-4 (and none can
+/// come and go: the seeds are fixed, so the outcome is too).
+fn assert_unbiased(name: &str, spp: u32, scene: impl Fn(u32) -> SceneBuffers) {
     const SEEDS: u32 = 8;
-    let (w, h, spp) = (32, 32, 64);
-    let scene = |seed| plane_scene(w, h, spp, seed, true);
     let cpu: Vec<Film> = (0..SEEDS)
         .map(|s| cpu_film(&scene(1000 + s), 0..spp))
         .collect();
@@ -387,22 +387,51 @@ fn cpu_and_gpu_are_statistically_equal_with_different_seeds_and_a_1_percent_bias
         .collect();
     let (c, g) = (block_stats(&cpu, 2), block_stats(&gpu, 2));
     let adapter = &context().info.name;
-    // Four blocks compared at |z| < 4: a false alarm has probability about 3e-4.
     let z = max_z(&c, &g, 1.0);
     let biased = [1.01, 0.99].map(|scale| max_z(&c, &g, scale));
-    eprintln!("seeds: block |z| up to {z:.2}; with a 1% bias {biased:.2?}; adapter {adapter}");
+    eprintln!(
+        "{name}, seeds: block |z| up to {z:.2}; with a 1% bias {biased:.2?}; adapter {adapter}"
+    );
     assert!(
         z < 4.0,
-        "GPU on {adapter} vs CPU: block |z| up to {z:.2}; blocks (mean, se) CPU {c:?} GPU {g:?}"
+        "{name}: GPU on {adapter} vs CPU: block |z| up to {z:.2}; blocks (mean, se) CPU {c:?} GPU {g:?}"
     );
-    // The same data must reject a 1% bias in either renderer, or the test has no power.
-    for scale in [1.01, 0.99] {
-        let biased = max_z(&c, &g, scale);
+    for (scale, biased) in [1.01, 0.99].into_iter().zip(biased) {
         assert!(
             biased > 4.0,
-            "a bias of {scale} gives only |z| = {biased:.2}: CPU {c:?} GPU {g:?}"
+            "{name}: a bias of {scale} gives only |z| = {biased:.2}: CPU {c:?} GPU {g:?}"
         );
     }
+}
+
+#[test]
+fn cpu_and_gpu_are_statistically_equal_with_different_seeds_and_a_1_percent_bias_shows() {
+    // The floor, wall and point light: BSDF sampling and next-event estimation of a delta light.
+    assert_unbiased("planes", 64, |seed| plane_scene(32, 32, 64, seed, true));
+}
+
+#[test]
+fn cpu_and_gpu_are_statistically_equal_with_an_area_light_and_mis() {
+    // scenes/transforms.cfg: a rectangle light over transformed shapes, so light sampling of an
+    // area light and its MIS weights against BSDF sampling are on both sides of the comparison.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/transforms.cfg");
+    let loaded = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let base = raytracer::layout::flatten(&loaded.scene).unwrap_or_else(|err| panic!("{err}"));
+    assert!(
+        base.lights
+            .iter()
+            .any(|l| l.kind == raytracer::layout::LIGHT_PARALLELOGRAM),
+        "transforms.cfg is meant to hold a rectangle light"
+    );
+    assert_unbiased("transforms.cfg", 64, |seed| {
+        let mut buffers = base.clone();
+        buffers.header.width = 32;
+        buffers.header.height = 32;
+        buffers.header.samples = 64;
+        buffers.header.seed = seed;
+        buffers
+    });
 }
 
 #[test]
