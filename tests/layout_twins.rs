@@ -61,6 +61,22 @@ impl Wgsl {
             })
             .collect()
     }
+
+    /// Every named floating-point constant of the module, by name.
+    fn float_constants(&self) -> HashMap<String, f64> {
+        self.module
+            .constants
+            .iter()
+            .filter_map(|(_, c)| {
+                let value = match self.module.global_expressions[c.init] {
+                    naga::Expression::Literal(naga::Literal::F32(v)) => f64::from(v),
+                    naga::Expression::Literal(naga::Literal::AbstractFloat(v)) => v,
+                    _ => return None,
+                };
+                Some((c.name.clone()?, value))
+            })
+            .collect()
+    }
 }
 
 /// `(field name, byte offset)` of each listed field of a Rust record, in order.
@@ -209,4 +225,53 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
         .map(|(name, value)| format!("{name}: Rust {value}, WGSL {:?}", wgsl.get(*name)))
         .collect();
     assert!(mismatches.is_empty(), "constants disagree: {mismatches:#?}");
+}
+
+#[test]
+fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
+    // The tracing twins draw their random numbers by the same dimensions, cut paths at the
+    // same depths and offset ray origins by the same amounts; a constant changed on one side
+    // only would trace other paths, which the image diffs would show less plainly than this.
+    use raytracer::cpu::{bvh, integrator, ray, rng};
+    let integers: &[(&str, u32)] = &[
+        ("DIMS_PER_BOUNCE", rng::DIMS_PER_BOUNCE),
+        ("DIM_PIXEL_X", rng::DIM_PIXEL_X),
+        ("DIM_PIXEL_Y", rng::DIM_PIXEL_Y),
+        ("DIM_LENS_U", rng::DIM_LENS_U),
+        ("DIM_LENS_V", rng::DIM_LENS_V),
+        ("DIM_LIGHT_PICK", rng::DIM_LIGHT_PICK),
+        ("DIM_LIGHT_ALIAS", rng::DIM_LIGHT_ALIAS),
+        ("DIM_LIGHT_U", rng::DIM_LIGHT_U),
+        ("DIM_LIGHT_V", rng::DIM_LIGHT_V),
+        ("DIM_BSDF_U", rng::DIM_BSDF_U),
+        ("DIM_BSDF_V", rng::DIM_BSDF_V),
+        ("DIM_BSDF_W", rng::DIM_BSDF_W),
+        ("DIM_ROULETTE", rng::DIM_ROULETTE),
+        ("ROULETTE_DEPTH", integrator::ROULETTE_DEPTH),
+        ("BVH_STACK_SIZE", bvh::STACK_SIZE as u32),
+    ];
+    let floats: &[(&str, f32)] = &[
+        ("T_FAR", ray::T_FAR),
+        ("OFFSET_ORIGIN", ray::OFFSET_ORIGIN),
+        ("OFFSET_FLOAT_SCALE", ray::OFFSET_FLOAT_SCALE),
+        ("OFFSET_INT_SCALE", ray::OFFSET_INT_SCALE),
+    ];
+    let wgsl = Wgsl::parse();
+    let (ints, fl) = (wgsl.constants(), wgsl.float_constants());
+    let mut mismatches: Vec<String> = integers
+        .iter()
+        .filter(|(name, value)| ints.get(*name) != Some(&i64::from(*value)))
+        .map(|(name, value)| format!("{name}: Rust {value}, WGSL {:?}", ints.get(*name)))
+        .collect();
+    // Compared as f32: the WGSL literal is parsed to the nearest f32 as the shader uses it.
+    mismatches.extend(
+        floats
+            .iter()
+            .filter(|(name, value)| fl.get(*name).map(|&v| v as f32) != Some(*value))
+            .map(|(name, value)| format!("{name}: Rust {value:e}, WGSL {:?}", fl.get(*name))),
+    );
+    assert!(
+        mismatches.is_empty(),
+        "tracer constants disagree: {mismatches:#?}"
+    );
 }

@@ -34,9 +34,12 @@ pub fn offset_point(p: Vec3, n: Vec3) -> Vec3 {
 }
 
 /// Below this magnitude a coordinate is offset by `FLOAT_SCALE·n` instead of by ulps.
-const OFFSET_ORIGIN: f32 = 1.0 / 32.0;
-const OFFSET_FLOAT_SCALE: f32 = 1.0 / 65536.0;
-const OFFSET_INT_SCALE: f32 = 256.0;
+pub const OFFSET_ORIGIN: f32 = 1.0 / 32.0;
+/// The offset, in scene units along the normal, of a coordinate near the origin.
+pub const OFFSET_FLOAT_SCALE: f32 = 1.0 / 65536.0;
+/// The offset, in ulps of the coordinate per unit of normal, of a coordinate away from the
+/// origin.
+pub const OFFSET_INT_SCALE: f32 = 256.0;
 
 fn offset_coordinate(p: f32, n: f32) -> f32 {
     let of_i = (OFFSET_INT_SCALE * n) as i32;
