@@ -219,7 +219,7 @@ struct Diff {
     cpu_mean: f64,
 }
 
-/// See `cpu_and_gpu_agree_with_the_same_seed` for why this tolerance.
+/// The measures of a CPU-vs-GPU film comparison; `twins` says why its tolerance is what it is.
 fn diff(cpu: &Film, gpu: &Film) -> Diff {
     let (cpu, gpu) = (cpu.mean(), gpu.mean());
     let mut abs = 0.0;
