@@ -300,6 +300,8 @@ fn reference_scene() -> Scene {
         ],
         materials: materials(),
         lights: Lights::default(),
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 
@@ -343,6 +345,8 @@ fn grid_scene(n: u32) -> Scene {
         objects,
         materials: materials(),
         lights: Lights::default(),
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 

@@ -125,6 +125,8 @@ fn scene(camera: Camera, objects: Vec<Object>, materials: Vec<Material>, lights:
         objects,
         materials,
         lights,
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 

@@ -14,6 +14,36 @@ pub trait Resolver {
     /// Two loads that name the same file must return the same display name: include cycles are
     /// detected by it.
     fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String>;
+
+    /// The display name that `load` and `load_bytes` give the file `path` named from
+    /// `including_file`, without reading it.
+    fn name(&self, path: &str, including_file: Option<&str>) -> String {
+        FsResolver::resolve_path(path, including_file)
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    /// The display name and bytes of a binary file (a mesh model, its buffers), named as
+    /// `load` names files, refused when it holds more than `max_bytes`. `Err` holds the
+    /// reason. A resolver that serves no binary files refuses every one.
+    fn load_bytes(
+        &self,
+        path: &str,
+        including_file: Option<&str>,
+        max_bytes: u64,
+    ) -> Result<(String, Vec<u8>), String> {
+        let _ = max_bytes;
+        let name = FsResolver::resolve_path(path, including_file);
+        Err(format!(
+            "cannot read `{}`: no binary files here",
+            name.display()
+        ))
+    }
+}
+
+/// The error for a file of more than `max_bytes`.
+fn too_large(name: &str, max_bytes: u64) -> String {
+    format!("`{name}` is larger than {max_bytes} bytes, the most a model file may hold")
 }
 
 /// Reads files from disk. A relative path is taken relative to the directory of the file that
@@ -67,6 +97,32 @@ impl Resolver for FsResolver {
             Err(err) => Err(format!("cannot read `{name}`: {err}")),
         }
     }
+
+    fn load_bytes(
+        &self,
+        path: &str,
+        including_file: Option<&str>,
+        max_bytes: u64,
+    ) -> Result<(String, Vec<u8>), String> {
+        use std::io::Read;
+        let resolved = Self::resolve_path(path, including_file);
+        let name = resolved.to_string_lossy().into_owned();
+        let cannot = |err: std::io::Error| format!("cannot read `{name}`: {err}");
+        let file = std::fs::File::open(&resolved).map_err(cannot)?;
+        if file.metadata().map_err(cannot)?.is_dir() {
+            return Err(format!("cannot read `{name}`: it is a directory"));
+        }
+        // Read at most one byte more than allowed, so that a device or a growing file (whose
+        // reported size says nothing) cannot make the read unbounded.
+        let mut bytes = Vec::new();
+        file.take(max_bytes.saturating_add(1))
+            .read_to_end(&mut bytes)
+            .map_err(cannot)?;
+        if bytes.len() as u64 > max_bytes {
+            return Err(too_large(&name, max_bytes));
+        }
+        Ok((name, bytes))
+    }
 }
 
 /// Serves files from memory by name. Relative names are resolved as `FsResolver` does, so that
@@ -74,6 +130,7 @@ impl Resolver for FsResolver {
 #[derive(Debug, Clone, Default)]
 pub struct MemoryResolver {
     files: HashMap<String, String>,
+    binaries: HashMap<String, Vec<u8>>,
 }
 
 impl MemoryResolver {
@@ -87,6 +144,13 @@ impl MemoryResolver {
         self.files.insert(name.into(), text.into());
         self
     }
+
+    /// Adds (or replaces) the binary file `name`, served by `load_bytes`; text files added by
+    /// `with_file` are served there too, as their bytes.
+    pub fn with_bytes(mut self, name: impl Into<String>, bytes: impl Into<Vec<u8>>) -> Self {
+        self.binaries.insert(name.into(), bytes.into());
+        self
+    }
 }
 
 impl Resolver for MemoryResolver {
@@ -98,6 +162,26 @@ impl Resolver for MemoryResolver {
             Some(text) => Ok((name, text.clone())),
             None => Err(format!("cannot read `{name}`: no such file")),
         }
+    }
+
+    fn load_bytes(
+        &self,
+        path: &str,
+        including_file: Option<&str>,
+        max_bytes: u64,
+    ) -> Result<(String, Vec<u8>), String> {
+        let name = FsResolver::resolve_path(path, including_file)
+            .to_string_lossy()
+            .into_owned();
+        let bytes = match (self.binaries.get(&name), self.files.get(&name)) {
+            (Some(bytes), _) => bytes.clone(),
+            (None, Some(text)) => text.clone().into_bytes(),
+            (None, None) => return Err(format!("cannot read `{name}`: no such file")),
+        };
+        if bytes.len() as u64 > max_bytes {
+            return Err(too_large(&name, max_bytes));
+        }
+        Ok((name, bytes))
     }
 }
 
@@ -133,5 +217,43 @@ mod tests {
             r.load("c.cfg", Some("dir/a.cfg")),
             Err("cannot read `dir/c.cfg`: no such file".to_owned())
         );
+    }
+
+    #[test]
+    fn binary_files_resolve_like_includes_and_are_bounded() {
+        let r = MemoryResolver::new()
+            .with_bytes("dir/m/a.bin", vec![1u8, 2, 3])
+            .with_file("dir/b.obj", "v 0 0 0\n");
+        assert_eq!(
+            r.load_bytes("m/a.bin", Some("dir/s.cfg"), 3),
+            Ok(("dir/m/a.bin".to_owned(), vec![1, 2, 3]))
+        );
+        assert_eq!(
+            r.load_bytes("b.obj", Some("dir/s.cfg"), 100),
+            Ok(("dir/b.obj".to_owned(), b"v 0 0 0\n".to_vec()))
+        );
+        assert!(r
+            .load_bytes("m/a.bin", Some("dir/s.cfg"), 2)
+            .unwrap_err()
+            .contains("larger than 2 bytes"));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.bin");
+        std::fs::write(&path, [7u8; 10]).unwrap();
+        let p = path.to_string_lossy().into_owned();
+        assert_eq!(
+            FsResolver.load_bytes(&p, None, 10).unwrap().1,
+            vec![7u8; 10]
+        );
+        assert!(FsResolver.load_bytes(&p, None, 9).is_err());
+        let d = dir.path().to_string_lossy().into_owned();
+        assert!(FsResolver
+            .load_bytes(&d, None, 9)
+            .unwrap_err()
+            .contains("is a directory"));
+        // A device reports no size: the bound still holds.
+        assert!(FsResolver
+            .load_bytes("/dev/zero", None, 1000)
+            .unwrap_err()
+            .contains("larger than 1000"));
     }
 }

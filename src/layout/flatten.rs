@@ -239,6 +239,8 @@ mod tests {
                 },
             ],
             lights: Lights::default(),
+            meshes: Vec::new(),
+            instances: Vec::new(),
         }
     }
 

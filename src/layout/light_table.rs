@@ -297,6 +297,8 @@ mod tests {
                 },
             ],
             lights,
+            meshes: Vec::new(),
+            instances: Vec::new(),
         }
     }
 

@@ -11,6 +11,7 @@ mod diags;
 mod group;
 mod lights;
 mod material;
+mod meshes;
 mod primitives;
 mod suggest;
 mod transform;
@@ -19,7 +20,7 @@ mod values;
 pub use camera::MAX_RESOLUTION;
 
 use super::{Lights, Material, Scene};
-use crate::config::{self, Diagnostic, Document, ParseOptions, Resolver, Sources};
+use crate::config::{self, Diagnostic, Document, FsResolver, ParseOptions, Resolver, Sources};
 use diags::Diags;
 use std::fmt;
 use std::path::Path;
@@ -67,11 +68,11 @@ impl fmt::Debug for SceneError {
 /// the format's own examples write `name = Lambertian;`.
 pub const SCENE_PARSE: ParseOptions = ParseOptions { bare_words: true };
 
-/// Parses and loads the scene file at `path`; `@include` paths resolve against the including
-/// file's directory.
+/// Parses and loads the scene file at `path`; `@include` and model paths resolve against the
+/// directory of the file that names them.
 pub fn load_file(path: &Path) -> Result<LoadedScene, SceneError> {
     match config::parse_file(path, SCENE_PARSE) {
-        Ok(doc) => load(&doc),
+        Ok(doc) => load_with(&doc, &FsResolver),
         Err(err) => Err(SceneError {
             diagnostics: vec![err.diagnostic],
             sources: err.sources,
@@ -79,14 +80,15 @@ pub fn load_file(path: &Path) -> Result<LoadedScene, SceneError> {
     }
 }
 
-/// Parses and loads scene text named `name`, resolving `@include` through `resolver`.
+/// Parses and loads scene text named `name`, resolving `@include` and model files through
+/// `resolver`.
 pub fn load_str(
     name: &str,
     text: &str,
     resolver: &dyn Resolver,
 ) -> Result<LoadedScene, SceneError> {
     match config::parse(name, text, resolver, SCENE_PARSE) {
-        Ok(doc) => load(&doc),
+        Ok(doc) => load_with(&doc, resolver),
         Err(err) => Err(SceneError {
             diagnostics: vec![err.diagnostic],
             sources: err.sources,
@@ -97,8 +99,14 @@ pub fn load_str(
 /// The sections of a scene file, for suggestions.
 const SECTIONS: [&str; 3] = ["camera", "primitives", "lights"];
 
-/// Loads a parsed document: `camera` (required), `primitives` and `lights` (optional).
+/// Loads a parsed document, reading model files from the filesystem.
 pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
+    load_with(doc, &FsResolver)
+}
+
+/// Loads a parsed document: `camera` (required), `primitives` and `lights` (optional); model
+/// files are read through `resolver`.
+pub fn load_with(doc: &Document, resolver: &dyn Resolver) -> Result<LoadedScene, SceneError> {
     let mut d = Diags::new(&doc.sources);
     let mut camera = None;
     let mut camera_seen = false;
@@ -110,7 +118,7 @@ pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
                 camera_seen = true;
                 camera = camera::camera(&setting.value, &mut d);
             }
-            "primitives" => primitives = primitives::primitives(&setting.value, &mut d),
+            "primitives" => primitives = primitives::primitives(&setting.value, &mut d, resolver),
             "lights" => lights = lights::lights(&setting.value, &mut d),
             _ => group::unknown_key(setting, "the scene", &SECTIONS, &mut d),
         }
@@ -134,6 +142,8 @@ pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
         objects: primitives.objects,
         materials: primitives.materials,
         lights,
+        meshes: primitives.meshes,
+        instances: primitives.instances,
     });
     match scene {
         Some(scene) if d.errors.is_empty() => {

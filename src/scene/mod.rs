@@ -8,14 +8,19 @@ mod camera;
 mod light;
 mod load;
 mod material;
+mod mesh;
+pub mod model;
 mod shape;
 mod texture;
 mod transform;
 
 pub use camera::Camera;
 pub use light::{DirectionalLight, Lights, PointLight};
-pub use load::{load, load_file, load_str, LoadedScene, SceneError, MAX_RESOLUTION, SCENE_PARSE};
+pub use load::{
+    load, load_file, load_str, load_with, LoadedScene, SceneError, MAX_RESOLUTION, SCENE_PARSE,
+};
 pub use material::{Material, MaterialId};
+pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use shape::{Axis, Object, Shape};
 pub use texture::Texture;
 pub use transform::Transform;
@@ -29,4 +34,8 @@ pub struct Scene {
     /// Materials referenced by `Object::material`. Identical materials may or may not be shared.
     pub materials: Vec<Material>,
     pub lights: Lights,
+    /// The triangle meshes of the `meshes` list, each stored once.
+    pub meshes: Vec<Mesh>,
+    /// The placements of the meshes, in file order.
+    pub instances: Vec<MeshInstance>,
 }

@@ -52,6 +52,11 @@ impl<'s> Diags<'s> {
         format!("{file}:{line}:{column}")
     }
 
+    /// The name of the file a span was written in, as its resolver named it.
+    pub fn file_of(&self, span: Span) -> String {
+        self.sources.location(span).file
+    }
+
     /// The number of errors recorded so far, to tell whether a part read cleanly.
     pub fn error_count(&self) -> usize {
         self.errors.len()

@@ -4,10 +4,13 @@
 use super::diags::Diags;
 use super::group::{self, Group};
 use super::material;
+use super::meshes::{mesh_entry, ModelCache};
 use super::transform;
 use super::values::{self, Bound};
-use crate::config::{Diagnostic, Setting, Value, ValueKind};
-use crate::scene::{Axis, Material, MaterialId, Object, Shape, Texture, Transform};
+use crate::config::{Diagnostic, Resolver, Setting, Value, ValueKind};
+use crate::scene::{
+    Axis, Material, MaterialId, Mesh, MeshInstance, Object, Shape, Texture, Transform,
+};
 use glam::Vec3;
 use std::collections::HashMap;
 
@@ -47,11 +50,19 @@ pub struct Primitives {
     pub materials: Vec<Material>,
     /// Identical materials share one slot: the key is the material's bit pattern.
     index: HashMap<Vec<u32>, MaterialId>,
+    /// The meshes of the `meshes` list, each model file's stored once.
+    pub meshes: Vec<Mesh>,
+    pub instances: Vec<MeshInstance>,
+    /// The model files read, by display name.
+    pub models: ModelCache,
 }
+
+/// The `meshes` list's plural and singular names.
+const MESHES: (&str, &str) = ("meshes", "mesh");
 
 impl Primitives {
     /// The id of `material`, adding it unless an identical one is already there.
-    fn intern(&mut self, material: Material) -> MaterialId {
+    pub fn intern(&mut self, material: Material) -> MaterialId {
         let key = material_key(&material);
         if let Some(&id) = self.index.get(&key) {
             return id;
@@ -63,42 +74,36 @@ impl Primitives {
     }
 }
 
-/// Reads the `primitives` section.
-pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
+/// Reads the `primitives` section; model files named by `meshes` are read through `resolver`.
+pub fn primitives(v: &Value, d: &mut Diags, resolver: &dyn Resolver) -> Primitives {
     let mut out = Primitives::default();
     let ValueKind::Group(settings) = &v.kind else {
         Group::of(v, "`primitives`", d);
         return out;
     };
-    let mut first_of: HashMap<Kind, &Setting> = HashMap::new();
+    let mut first_of: HashMap<Option<Kind>, &Setting> = HashMap::new();
     for setting in settings {
+        if setting.name == MESHES.0 || setting.name == MESHES.1 {
+            given_twice(&mut first_of, None, MESHES, setting, d);
+            for entry_value in entries(&setting.value, MESHES.0, d) {
+                mesh_entry(entry_value, d, &mut out, resolver);
+            }
+            continue;
+        }
         let Some(&(plural, singular, kind)) = LISTS
             .iter()
             .find(|(p, s, _)| setting.name == *p || setting.name == *s)
         else {
             // Every accepted list name, plural then singular, for the suggestion.
             let names: Vec<&str> = (LISTS.iter().map(|l| l.0))
+                .chain([MESHES.0])
                 .chain(LISTS.iter().map(|l| l.1))
+                .chain([MESHES.1])
                 .collect();
             group::unknown_key(setting, "`primitives`", &names, d);
             continue;
         };
-        if let Some(first) = first_of.get(&kind) {
-            d.push_error(
-                Diagnostic::error(
-                    setting.name_span,
-                    format!("`{plural}` is given twice (`{singular}` is the same list)"),
-                )
-                .with_label("a second list of the same kind".to_string())
-                .with_note(format!(
-                    "`{}` was first given at {}; put all entries in one list",
-                    first.name,
-                    d.place(first.name_span)
-                )),
-            );
-        } else {
-            first_of.insert(kind, setting);
-        }
+        given_twice(&mut first_of, Some(kind), (plural, singular), setting, d);
         for entry_value in entries(&setting.value, plural, d) {
             if let Some(object) = entry(entry_value, kind, singular, d, &mut out) {
                 out.objects.push(object);
@@ -106,6 +111,33 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
         }
     }
     out
+}
+
+/// Records an error when a list of `kind` (None: `meshes`) was given before, under either of
+/// its `names`.
+fn given_twice<'a>(
+    first_of: &mut HashMap<Option<Kind>, &'a Setting>,
+    kind: Option<Kind>,
+    (plural, singular): (&str, &str),
+    setting: &'a Setting,
+    d: &mut Diags,
+) {
+    if let Some(first) = first_of.get(&kind) {
+        d.push_error(
+            Diagnostic::error(
+                setting.name_span,
+                format!("`{plural}` is given twice (`{singular}` is the same list)"),
+            )
+            .with_label("a second list of the same kind".to_string())
+            .with_note(format!(
+                "`{}` was first given at {}; put all entries in one list",
+                first.name,
+                d.place(first.name_span)
+            )),
+        );
+    } else {
+        first_of.insert(kind, setting);
+    }
 }
 
 /// The entries of a list: a list of groups, a single group, or an empty array.
@@ -323,7 +355,7 @@ fn shape(g: &mut Group, kind: Kind, d: &mut Diags) -> Option<Shape> {
             let b = point(g, "pb", d);
             let c = point(g, "pc", d);
             let (a, b, c) = (a?, b?, c?);
-            if is_degenerate(a, b, c) {
+            if crate::scene::model::is_degenerate(a, b, c) {
                 d.warn(
                     g.brace(),
                     "degenerate triangle: its three points are on one line",
@@ -392,14 +424,6 @@ fn ordered(g: &mut Group, keys: [&'static str; 2], lo: f32, hi: f32, d: &mut Dia
         format!("not above `{}`", keys[0]),
     );
     false
-}
-
-/// Whether a triangle has no area (in f64, relative to its edge lengths, so that a tiny but
-/// proper triangle is kept). The points are finite f32, so nothing here overflows in f64.
-fn is_degenerate(a: Vec3, b: Vec3, c: Vec3) -> bool {
-    let (ab, ac) = ((b - a).as_dvec3(), (c - a).as_dvec3());
-    let cross = ab.cross(ac).length();
-    cross <= 1e-7 * ab.length() * ac.length()
 }
 
 /// `axis = "X" | "Y" | "Z"`, in either case, quoted or bare.
