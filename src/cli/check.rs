@@ -100,6 +100,17 @@ pub fn summary(name: &str, scene: &Scene) -> String {
             let _ = writeln!(out, "  {kind}: {n}");
         }
     }
+    if !scene.instances.is_empty() {
+        let triangles = |m: &crate::scene::MeshId| scene.meshes[m.0 as usize].triangles.len();
+        let stored: usize = scene.meshes.iter().map(|m| m.triangles.len()).sum();
+        let placed: usize = scene.instances.iter().map(|i| triangles(&i.mesh)).sum();
+        let _ = writeln!(
+            out,
+            "meshes: {} stored ({stored} triangles), {} instances ({placed} triangles placed)",
+            scene.meshes.len(),
+            scene.instances.len()
+        );
+    }
     let _ = writeln!(out, "materials: {}", scene.materials.len());
     for kind in MATERIAL_KINDS {
         let n = scene
