@@ -12,8 +12,12 @@ const SHAPE_LIMITED_CONE: u32 = 5u;
 const SHAPE_CUBOID: u32 = 6u;
 const SHAPE_RECT: u32 = 7u;
 const SHAPE_TRIANGLE: u32 = 8u;
+const SHAPE_MESH: u32 = 9u;
 const SHAPE_KIND_MASK: u32 = 0xffu;
 const FLAG_FLIP_FACE: u32 = 0x100u;
+const FLAG_SMOOTH: u32 = 0x200u;
+const FLAG_UV: u32 = 0x400u;
+const FLAG_FLIP_WINDING: u32 = 0x800u;
 
 const MATERIAL_LAMBERTIAN: u32 = 0u;
 const MATERIAL_METAL: u32 = 1u;
@@ -58,7 +62,7 @@ struct CameraRecord {
 }
 
 struct PrimitiveRecord {
-    kind: u32,          // SHAPE_* in bits 0..8, FLAG_FLIP_FACE in bit 8
+    kind: u32,          // SHAPE_* in bits 0..8, FLAG_* in bits 8..12
     material: u32,
     transform: u32,     // NONE: object space is world space
     light: u32,         // NONE: not in the light table

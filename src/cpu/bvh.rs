@@ -101,6 +101,17 @@ pub fn traverse(
     nodes: &[CwBvhNode],
     ray: &Ray,
     t_max: f32,
+    visit: impl FnMut(u32, f32) -> Option<f32>,
+) {
+    traverse_from(nodes, 0, ray, t_max, visit);
+}
+
+/// `traverse` of the tree whose root is `nodes[root]` (a mesh's BVH among the scene's nodes).
+pub fn traverse_from(
+    nodes: &[CwBvhNode],
+    root: u32,
+    ray: &Ray,
+    t_max: f32,
     mut visit: impl FnMut(u32, f32) -> Option<f32>,
 ) {
     if nodes.is_empty() {
@@ -112,7 +123,7 @@ pub fn traverse(
     let mut stack_len = 0usize;
     // A node group is (first child node index, hit bits in 24..32 | imask in 0..8); a primitive
     // group is (first primitive index, unvisited primitive bits in 0..24).
-    let mut current = UVec2::new(0, 0x8000_0000);
+    let mut current = UVec2::new(root, 0x8000_0000);
     let mut primitives = UVec2::ZERO;
     loop {
         while primitives.y != 0 {

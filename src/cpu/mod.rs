@@ -9,6 +9,7 @@ pub mod integrator;
 pub mod intersect;
 pub mod lights;
 pub mod material;
+pub mod mesh;
 pub mod ray;
 pub mod render;
 pub mod rng;

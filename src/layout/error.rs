@@ -31,6 +31,13 @@ pub enum LayoutError {
     /// taken to object space.
     #[error("layout: the transform of object {object} is not invertible")]
     SingularTransform { object: usize },
+    /// A mesh instance has no material: neither its own nor its mesh's (the loader never makes
+    /// such a scene).
+    #[error("layout: mesh instance {instance} has no material")]
+    MeshWithoutMaterial { instance: usize },
+    /// A mesh instance's transform has no inverse.
+    #[error("layout: the transform of mesh instance {instance} is not invertible")]
+    SingularInstanceTransform { instance: usize },
     /// The camera has no view direction (`look_from` equals `look_at`), or `up` is parallel to
     /// it, so no image plane can be set up.
     #[error("layout: the camera is degenerate (look_from = look_at, or up parallel to the view direction)")]

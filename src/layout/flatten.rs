@@ -5,8 +5,10 @@
 
 use super::bvh::build_bvh;
 use super::camera::camera_record;
+use super::instance::{link_meshes, place_instances};
 use super::light_table::build_light_table;
 use super::material::push_material;
+use super::mesh::pack_meshes;
 use super::primitive::{pack_shape, world_bounds};
 use super::transform::transform_record;
 use super::*;
@@ -90,6 +92,11 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         placed.push((record, aabb));
     }
 
+    let mut meshes = pack_meshes(&scene.meshes);
+    for (record, aabb) in place_instances(scene, &meshes, &mut transforms)? {
+        placed.push((record, Some(aabb)));
+    }
+
     for point in &scene.lights.points {
         if point.radius <= 0.0 || point.intensity == Vec3::ZERO {
             continue;
@@ -137,6 +144,9 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         .map(|&i| bounded[i as usize].0)
         .chain(unbounded.iter().map(|(r, _)| *r))
         .collect();
+    let mut bvh_nodes = bvh.nodes;
+    let geometry = std::mem::take(&mut meshes.geometry);
+    link_meshes(&mut primitives, meshes, &mut bvh_nodes);
 
     let lights = build_light_table(
         &mut primitives,
@@ -153,7 +163,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         primitive_count: primitives.len() as u32,
         bounded_count: boxes.len() as u32,
         light_count: lights.len() as u32,
-        node_count: bvh.nodes.len() as u32,
+        node_count: bvh_nodes.len() as u32,
         width: scene.camera.width,
         height: scene.camera.height,
         samples: scene.camera.samples,
@@ -168,7 +178,8 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         materials,
         textures,
         lights,
-        bvh_nodes: bvh.nodes,
+        bvh_nodes,
+        geometry,
         bvh_build_time: bvh.build_time,
     })
 }

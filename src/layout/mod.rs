@@ -10,8 +10,10 @@ pub mod bvh;
 pub mod camera;
 mod error;
 mod flatten;
+pub mod instance;
 pub mod light_table;
 pub mod material;
+pub mod mesh;
 pub mod primitive;
 pub mod records;
 pub mod transform;
@@ -33,7 +35,11 @@ pub struct SceneBuffers {
     pub materials: Vec<MaterialRecord>,
     pub textures: Vec<TextureRecord>,
     pub lights: Vec<LightRecord>,
+    /// The top-level BVH (over the bounded primitives) from index 0, then every mesh's
+    /// bottom-level BVH.
     pub bvh_nodes: Vec<CwBvhNode>,
+    /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
+    pub geometry: Vec<[f32; 4]>,
     /// How long building the BVH took.
     pub bvh_build_time: std::time::Duration,
 }

@@ -22,10 +22,19 @@ pub const SHAPE_LIMITED_CONE: u32 = 5;
 pub const SHAPE_CUBOID: u32 = 6;
 pub const SHAPE_RECT: u32 = 7;
 pub const SHAPE_TRIANGLE: u32 = 8;
+/// An instance of a mesh: its triangles are in `geometry`, its bottom-level BVH in `bvh_nodes`.
+pub const SHAPE_MESH: u32 = 9;
 /// Mask of the shape kind in `PrimitiveRecord::kind`.
 pub const SHAPE_KIND_MASK: u32 = 0xff;
 /// `PrimitiveRecord::kind` flag: the front side is reversed (`FlipFace`).
 pub const FLAG_FLIP_FACE: u32 = 0x100;
+/// `PrimitiveRecord::kind` flag of a mesh instance: normals interpolated from the vertices'.
+pub const FLAG_SMOOTH: u32 = 0x200;
+/// `PrimitiveRecord::kind` flag of a mesh instance: texture coordinates from the vertices'.
+pub const FLAG_UV: u32 = 0x400;
+/// `PrimitiveRecord::kind` flag of a mesh instance: every triangle's vertex order is read
+/// reversed (`flipWinding`), so its geometric and vertex normals are negated.
+pub const FLAG_FLIP_WINDING: u32 = 0x800;
 
 // Material kinds, in `MaterialRecord::kind`.
 pub const MATERIAL_LAMBERTIAN: u32 = 0;
@@ -106,10 +115,15 @@ pub struct CameraRecord {
 /// - CUBOID: `data[0].xyz` = min corner, `data[1].xyz` = max corner
 /// - RECT: `data[0]` = (u0, u1, v0, v1), `data[1]` = (k, normal axis index 0/1/2, 0, 0)
 /// - TRIANGLE: `data[0..3].xyz` = vertices a, b, c in world space (`transform` is NONE)
+/// - MESH: `data[0]` holds four `u32` as their bits (`f32::from_bits`, WGSL `bitcast`): the
+///   index in `bvh_nodes` of the mesh's BVH root, the index in `geometry` of its first
+///   triangle record and of its first vertex record, and its triangle count (see
+///   `layout::mesh`); `material` applies to every triangle
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct PrimitiveRecord {
-    /// Shape kind in bits 0..8 (`SHAPE_*`), `FLAG_FLIP_FACE` in bit 8.
+    /// Shape kind in bits 0..8 (`SHAPE_*`), `FLAG_FLIP_FACE` in bit 8, and for a mesh
+    /// `FLAG_SMOOTH`, `FLAG_UV` and `FLAG_FLIP_WINDING` in bits 9..12.
     pub kind: u32,
     /// Index into `materials`.
     pub material: u32,

@@ -215,6 +215,63 @@ def lights_directional(size):
     return s
 
 
+def obj_mesh(name, to_world, bsdf, face_normals):
+    """A model of scenes/models/ through Mitsuba's own OBJ reader: the same file, its vertex
+    normals interpolated unless `face_normals`."""
+    return {
+        "type": "obj",
+        "filename": os.path.join(ROOT, "scenes", "models", name),
+        "to_world": to_world,
+        "face_normals": face_normals,
+        "bsdf": bsdf,
+    }
+
+
+def mesh_cornell(size):
+    """scenes/mesh_cornell.cfg: the second book's Cornell box, whose two white boxes are the
+    unit cube of cube.obj placed twice (scale, rotate about Y, translate), walls as rectangles."""
+    s = base([278, 278, -800], [278, 278, 0], [0, 1, 0], 40.0, 8, size)
+    red, green, white = (0.65, 0.05, 0.05), (0.12, 0.45, 0.15), (0.73, 0.73, 0.73)
+    s["green"] = rect("X", 0, 555, 0, 555, 555, lambertian(green))
+    s["red"] = rect("X", 0, 555, 0, 555, 0, lambertian(red))
+    s["light"] = rect("Y", 213, 343, 227, 332, 554, None, emit=(15, 15, 15), flip=True)
+    s["floor"] = rect("Y", 0, 555, 0, 555, 0, lambertian(white))
+    s["ceiling"] = rect("Y", 0, 555, 0, 555, 555, lambertian(white))
+    s["back"] = rect("Z", 0, 555, 0, 555, 555, lambertian(white))
+    # Our transforms apply in the order written; Mitsuba's chain applies its last call first.
+    s["tall"] = obj_mesh(
+        "cube.obj",
+        T().translate([265, 0, 295]).rotate([0, 1, 0], 15.0).scale([165, 330, 165]),
+        lambertian(white),
+        True,
+    )
+    s["short"] = obj_mesh(
+        "cube.obj",
+        T().translate([130, 0, 65]).rotate([0, 1, 0], -18.0).scale([165, 165, 165]),
+        lambertian(white),
+        True,
+    )
+    return s
+
+
+def mesh_sphere(size):
+    """scenes/mesh_sphere.cfg: the 320-triangle icosphere of icosphere.obj, smooth-shaded from
+    its vertex normals, with its MTL colour (0.7, 0.12, 0.1), on a floor under a square ceiling
+    light (FlipFace) and a sky of 0.05."""
+    s = base([0, 2, -7], [0, 0.5, 0], [0, 1, 0], 35.0, 8, size)
+    for i, tile in enumerate(plane_y(0.0, lambertian((0.5, 0.5, 0.5)))):
+        s[f"floor{i}"] = tile
+    s["light"] = rect("Y", -1.0, 1.0, -1.5, 0.5, 3.0, None, emit=(4, 4, 4), flip=True)
+    s["ball"] = obj_mesh(
+        "icosphere.obj",
+        T().translate([0, 0.6, 0]).scale(0.6),
+        lambertian((0.7, 0.12, 0.1)),
+        False,
+    )
+    s["sky"] = {"type": "constant", "radiance": rgb((0.05, 0.05, 0.05))}
+    return s
+
+
 def lights_ambient(size):
     """scenes/lights_ambient.cfg: the white furnace, albedo 0.5 under a sky of radiance 1."""
     s = base([0, 0, -5], [0, 0, 0], [0, 1, 0], 30.0, 8, size)
@@ -228,6 +285,8 @@ SCENES = {
     "lights_point": lights_point,
     "lights_directional": lights_directional,
     "lights_ambient": lights_ambient,
+    "mesh_cornell": mesh_cornell,
+    "mesh_sphere": mesh_sphere,
 }
 
 
