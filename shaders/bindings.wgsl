@@ -6,6 +6,8 @@
 @group(0) @binding(2) var<storage, read> primitives: array<PrimitiveRecord>;
 @group(0) @binding(3) var<storage, read> transforms: array<TransformRecord>;
 @group(0) @binding(4) var<storage, read> materials: array<MaterialRecord>;
-@group(0) @binding(5) var<storage, read> textures: array<TextureRecord>;
-@group(0) @binding(6) var<storage, read> lights: array<LightRecord>;
-@group(0) @binding(7) var<storage, read> bvh_nodes: array<CwBvhNode>;
+@group(0) @binding(5) var<storage, read> lights: array<LightRecord>;
+// The top-level BVH from node 0, then every mesh's bottom-level BVH.
+@group(0) @binding(6) var<storage, read> bvh_nodes: array<CwBvhNode>;
+// Variable-length data: the triangles and vertices of every mesh (src/layout/mesh.rs).
+@group(0) @binding(7) var<storage, read> geometry: array<vec4<f32>>;

@@ -86,14 +86,77 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     return hit_mask;
 }
 
-// One primitive against a world ray, in its object space.
+// A walk of one tree in progress (the twin of the CPU's `Walk`): the ray's slab terms, the
+// stack of node groups still to visit, the node group (first child node, hit bits 24..32 |
+// imask 0..8) and the primitive group (first primitive, unvisited primitive bits 0..24).
+struct Walk {
+    ray: NodeRay,
+    stack: array<vec2<u32>, BVH_STACK_SIZE>,
+    stack_len: u32,
+    current: vec2<u32>,
+    prims: vec2<u32>,
+}
+
+fn start_walk(root: u32, ray: Ray) -> Walk {
+    var w: Walk;
+    w.ray = make_node_ray(ray);
+    w.stack_len = 0u;
+    w.current = vec2<u32>(root, 0x80000000u);
+    w.prims = vec2<u32>(0u, 0u);
+    return w;
+}
+
+// The next primitive whose leaf the ray's box test reaches within (0, t_max), or NONE when
+// the walk is over.
+fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
+    loop {
+        if (*w).prims.y != 0u {
+            let offset = firstLeadingBit((*w).prims.y);
+            (*w).prims.y &= ~(1u << offset);
+            return (*w).prims.x + offset;
+        }
+        if ((*w).current.y & 0xff000000u) != 0u {
+            let hits_imask = (*w).current.y;
+            let child_offset = firstLeadingBit(hits_imask);
+            (*w).current.y &= ~(1u << child_offset);
+            if ((*w).current.y & 0xff000000u) != 0u {
+                // The tree's depth is validated below the stack size when it is built.
+                (*w).stack[min((*w).stack_len, BVH_STACK_SIZE - 1u)] = (*w).current;
+                (*w).stack_len += 1u;
+            }
+            let slot = (child_offset - 24u) ^ ((*w).ray.oct_inv4 & 0xffu);
+            let relative = countOneBits(hits_imask & ~(0xffffffffu << slot));
+            let node = bvh_nodes[(*w).current.x + relative];
+            let hit_mask = intersect_node(node, (*w).ray, t_max);
+            (*w).current = vec2<u32>(node.child_base_idx, (hit_mask & 0xff000000u) | (node.e_imask >> 24u));
+            (*w).prims = vec2<u32>(node.primitive_base_idx, hit_mask & 0x00ffffffu);
+        } else {
+            (*w).current = vec2<u32>(0u, 0u);
+        }
+        if (*w).prims.y == 0u && ((*w).current.y & 0xff000000u) == 0u {
+            if (*w).stack_len == 0u {
+                return NONE;
+            }
+            (*w).stack_len -= 1u;
+            (*w).current = (*w).stack[min((*w).stack_len, BVH_STACK_SIZE - 1u)];
+        }
+    }
+    // Not reached: the loop ends only by returning.
+    return NONE;
+}
+
+// One primitive against a world ray, in its object space; a mesh instance walks its mesh's
+// own tree.
 fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
     let prim = primitives[index];
-    if prim.transform == NONE {
-        return intersect_shape(prim, ray, t_max);
+    var object_ray = ray;
+    if prim.transform != NONE {
+        let m = transforms[prim.transform].object_from_world;
+        object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
     }
-    let m = transforms[prim.transform].object_from_world;
-    let object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
+    if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        return intersect_mesh(prim, object_ray, t_max);
+    }
     return intersect_shape(prim, object_ray, t_max);
 }
 
@@ -108,51 +171,19 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
     var best = SceneQuery(no_hit(), NONE);
     var t_max = t_max_in;
     if header.node_count > 0u {
-        let node_ray = make_node_ray(ray);
-        var stack: array<vec2<u32>, BVH_STACK_SIZE>;
-        var stack_len = 0u;
-        // Node group: (first child node, hit bits 24..32 | imask 0..8); primitive group:
-        // (first primitive, unvisited primitive bits 0..24).
-        var current = vec2<u32>(0u, 0x80000000u);
-        var prims = vec2<u32>(0u, 0u);
+        var walk = start_walk(0u, ray);
         loop {
-            while prims.y != 0u {
-                let offset = firstLeadingBit(prims.y);
-                prims.y &= ~(1u << offset);
-                let index = prims.x + offset;
-                let h = intersect_primitive(index, ray, t_max);
-                if h.valid {
-                    best = SceneQuery(h, index);
-                    t_max = h.t;
-                    if any_hit {
-                        return best;
-                    }
-                }
+            let index = walk_next(&walk, t_max);
+            if index == NONE {
+                break;
             }
-            if (current.y & 0xff000000u) != 0u {
-                let hits_imask = current.y;
-                let child_offset = firstLeadingBit(hits_imask);
-                current.y &= ~(1u << child_offset);
-                if (current.y & 0xff000000u) != 0u {
-                    // The tree's depth is validated below the stack size when it is built.
-                    stack[min(stack_len, BVH_STACK_SIZE - 1u)] = current;
-                    stack_len += 1u;
+            let h = intersect_primitive(index, ray, t_max);
+            if h.valid {
+                best = SceneQuery(h, index);
+                t_max = h.t;
+                if any_hit {
+                    return best;
                 }
-                let slot = (child_offset - 24u) ^ (node_ray.oct_inv4 & 0xffu);
-                let relative = countOneBits(hits_imask & ~(0xffffffffu << slot));
-                let node = bvh_nodes[current.x + relative];
-                let hit_mask = intersect_node(node, node_ray, t_max);
-                current = vec2<u32>(node.child_base_idx, (hit_mask & 0xff000000u) | (node.e_imask >> 24u));
-                prims = vec2<u32>(node.primitive_base_idx, hit_mask & 0x00ffffffu);
-            } else {
-                current = vec2<u32>(0u, 0u);
-            }
-            if prims.y == 0u && (current.y & 0xff000000u) == 0u {
-                if stack_len == 0u {
-                    break;
-                }
-                stack_len -= 1u;
-                current = stack[min(stack_len, BVH_STACK_SIZE - 1u)];
             }
         }
     }
@@ -175,28 +206,46 @@ struct Hit {
     primitive: u32,
     t: f32,
     p: vec3<f32>,
-    normal: vec3<f32>,  // unit, on the front side (FLAG_FLIP_FACE applied)
-    face: u32,
+    normal: vec3<f32>,          // unit, on the front side (FLAG_FLIP_FACE applied)
+    shading_normal: vec3<f32>,  // unit, on the side of `normal`: a smooth mesh's, else `normal`
+    uv: vec2<f32>,              // a mesh's texture coordinates, else zero
+    material: u32,
+    face: u32,                  // cuboid face or mesh triangle: the light is prim.light + face
 }
 
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     let q = query_scene(ray, t_max, false);
     if !q.hit.valid {
-        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0u);
+        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     }
     let prim = primitives[q.primitive];
+    var shading = q.hit.n;
+    var uv = vec2<f32>(0.0);
+    if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        let surface = mesh_surface(prim, q.hit);
+        shading = surface.shading;
+        uv = surface.uv;
+    }
     var p = q.hit.p;
     var n = q.hit.n;
+    var s = shading;
     if prim.transform != NONE {
         let transform = transforms[prim.transform];
         p = transform_point(transform.world_from_object, q.hit.p);
         n = normal_to_world(transform.object_from_world, q.hit.n);
+        s = normal_to_world(transform.object_from_world, shading);
     }
     n = n / vec_length(n);
+    // The shading normal on the geometric normal's side.
+    s = s / vec_length(s);
+    if dot(s, n) < 0.0 {
+        s = -s;
+    }
     if (prim.kind & FLAG_FLIP_FACE) != 0u {
         n = -n;
+        s = -s;
     }
-    return Hit(true, q.primitive, q.hit.t, p, n, q.hit.face);
+    return Hit(true, q.primitive, q.hit.t, p, n, s, uv, prim.material, q.hit.face);
 }
 
 fn occluded(ray: Ray, t_max: f32) -> bool {

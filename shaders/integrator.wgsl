@@ -45,11 +45,11 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             break;
         }
         let prim = primitives[hit.primitive];
-        let material = materials[prim.material];
+        let material = materials[hit.material];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters emit from the front side only, and do not scatter.
             if dot(ray.direction, hit.normal) < 0.0 {
-                let emitted = texture_value(material.texture, hit.p);
+                let emitted = texture_value(material, hit.p);
                 var weight = 1.0;
                 if !specular && prim.light != NONE {
                     let pdf = light_pdf(prim.light + hit.face, prev_point, hit.p);
@@ -61,21 +61,27 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         var albedo = vec3<f32>(1.0);
         if material.texture != NONE {
-            albedo = texture_value(material.texture, hit.p);
+            albedo = texture_value(material, hit.p);
         }
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
         if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
+            // The sides of the geometric and shading normals the path arrived on.
             var facing = -hit.normal;
+            var facing_shading = -hit.shading_normal;
             if dot(ray.direction, hit.normal) < 0.0 {
                 facing = hit.normal;
+                facing_shading = hit.shading_normal;
             }
             let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
             let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
             if ls.valid {
-                let cos_wi = dot(ls.wi, facing);
+                // The BSDF's cosine is the shading normal's; the light must also be above the
+                // surface itself, where the shadow ray starts.
+                let cos_wi = dot(ls.wi, facing_shading);
                 let energetic = max_component(ls.radiance) > 0.0;
-                if cos_wi > 0.0 && ls.pdf > 0.0 && energetic {
+                let above = dot(ls.wi, facing) > 0.0;
+                if cos_wi > 0.0 && above && ls.pdf > 0.0 && energetic {
                     let origin = offset_point(hit.p, facing);
                     rays_traced += 1u;
                     var blocked: bool;
@@ -94,7 +100,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 }
             }
         }
-        let s = scatter(material, albedo, ray.direction, hit.normal, key, bounce);
+        let s = scatter(material, albedo, ray.direction, hit.normal, hit.shading_normal, key, bounce);
         if !s.valid {
             break;
         }

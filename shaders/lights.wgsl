@@ -26,7 +26,7 @@ fn pick_light(count: u32, u: f32, v: f32) -> u32 {
 
 fn area_emission(light: LightRecord, p: vec3<f32>) -> vec3<f32> {
     let prim = primitives[light.primitive];
-    return texture_value(materials[prim.material].texture, p);
+    return texture_value(materials[prim.material], p);
 }
 
 // Solid-angle density at x of the point y chosen uniformly by area; zero on the back side.

@@ -1,9 +1,8 @@
 // Textures and scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
 // reflectance and total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
 
-fn texture_value(index: u32, p: vec3<f32>) -> vec3<f32> {
-    let texture = textures[index];
-    if texture.kind == TEXTURE_CHECKER {
+fn texture_value(texture: MaterialRecord, p: vec3<f32>) -> vec3<f32> {
+    if texture.texture == TEXTURE_CHECKER {
         let cells = floor(p.x / texture.scale) + floor(p.y / texture.scale) + floor(p.z / texture.scale);
         let half_cells = cells * 0.5;
         if half_cells == floor(half_cells) {
@@ -42,12 +41,16 @@ fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
     return 0.5 * (rs * rs + rp * rp);
 }
 
-fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: vec3<f32>, key: u32, bounce: u32) -> Scatter {
-    // Two-sided: the normal on the side the ray came from.
+// The BSDF is the shading normal's; a reflection that would leave below the surface itself
+// (the geometric normal's side) is absorbed.
+fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: vec3<f32>, shading: vec3<f32>, key: u32, bounce: u32) -> Scatter {
+    // Two-sided: the normals on the side the ray came from (the geometric one decides it).
     let front = dot(d, normal) < 0.0;
-    var n = -normal;
+    var geometric = -normal;
+    var n = -shading;
     if front {
-        n = normal;
+        geometric = normal;
+        n = shading;
     }
     let u = random_f32(key, bounce, DIM_BSDF_U);
     let v = random_f32(key, bounce, DIM_BSDF_V);
@@ -56,7 +59,7 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
         case MATERIAL_LAMBERTIAN: {
             let wi = cosine_hemisphere(n, u, v);
             let cos_wi = dot(wi, n);
-            if cos_wi <= 0.0 {
+            if cos_wi <= 0.0 || dot(wi, geometric) <= 0.0 {
                 return absorbed();
             }
             return Scatter(true, wi, albedo, cos_wi * FRAC_1_PI, false);
@@ -64,7 +67,7 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
         case MATERIAL_METAL: {
             let r = reflect_about(d, n);
             let s = r / vec_length(r) + unit_ball(u, v, w) * material.param;
-            if dot(s, n) <= 0.0 {
+            if dot(s, n) <= 0.0 || dot(s, geometric) <= 0.0 {
                 return absorbed();
             }
             return Scatter(true, s / vec_length(s), albedo, 0.0, true);
@@ -75,7 +78,7 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
             if front {
                 ratio = 1.0 / material.param;
             }
-            let cos_i = min(dot(-d, n), 1.0);
+            let cos_i = clamp(dot(-d, n), 0.0, 1.0);
             let sin_i = sqrt(max(1.0 - cos_i * cos_i, 0.0));
             var direction: vec3<f32>;
             if ratio * sin_i > 1.0 || fresnel_dielectric(cos_i, ratio) > w {

@@ -74,18 +74,15 @@ struct TransformRecord {
     world_from_object: array<vec4<f32>, 3>,
 }
 
+// A material with its texture folded in (the albedo, or the emitted radiance).
 struct MaterialRecord {
-    kind: u32,
-    texture: u32,
-    param: f32,         // METAL: fuzz; DIELECTRIC: refractive index
-    _pad: u32,
-}
-
-struct TextureRecord {
     even: vec3<f32>,
     kind: u32,
     odd: vec3<f32>,
-    scale: f32,
+    param: f32,         // METAL: fuzz; DIELECTRIC: refractive index
+    texture: u32,       // TEXTURE_*; NONE for DIELECTRIC
+    scale: f32,         // CHECKER: cell side
+    _pad: vec2<u32>,
 }
 
 struct LightRecord {

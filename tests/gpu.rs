@@ -131,17 +131,13 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         light: NONE,
         data: [[axis, position, 0.0, 0.0], [0.0; 4], [0.0; 4]],
     };
-    let lambertian = |texture: u32| MaterialRecord {
-        kind: MATERIAL_LAMBERTIAN,
-        texture,
-        param: 0.0,
-        _pad: 0,
-    };
-    let solid = |albedo: f32| TextureRecord {
+    let lambertian = |albedo: f32| MaterialRecord {
         even: [albedo; 3],
-        kind: TEXTURE_SOLID,
+        kind: MATERIAL_LAMBERTIAN,
         odd: [albedo; 3],
+        texture: TEXTURE_SOLID,
         scale: 1.0,
+        ..MaterialRecord::default()
     };
     let mut primitives = vec![plane(1.0, 0.0, 0)];
     let mut lights = Vec::new();
@@ -183,8 +179,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         },
         primitives,
         lights,
-        materials: vec![lambertian(0), lambertian(1)],
-        textures: vec![solid(0.5), solid(0.7)],
+        materials: vec![lambertian(0.5), lambertian(0.7)],
         ..Default::default()
     }
 }

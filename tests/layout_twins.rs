@@ -150,14 +150,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "MaterialRecord",
         size_of::<MaterialRecord>(),
-        fields!(MaterialRecord; kind, texture, param, _pad),
-        &[],
-    );
-    check(
-        &wgsl,
-        "TextureRecord",
-        size_of::<TextureRecord>(),
-        fields!(TextureRecord; even, kind, odd, scale),
+        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad),
         &[],
     );
     check(
@@ -202,8 +195,12 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
         ("SHAPE_CUBOID", SHAPE_CUBOID),
         ("SHAPE_RECT", SHAPE_RECT),
         ("SHAPE_TRIANGLE", SHAPE_TRIANGLE),
+        ("SHAPE_MESH", SHAPE_MESH),
         ("SHAPE_KIND_MASK", SHAPE_KIND_MASK),
         ("FLAG_FLIP_FACE", FLAG_FLIP_FACE),
+        ("FLAG_SMOOTH", FLAG_SMOOTH),
+        ("FLAG_UV", FLAG_UV),
+        ("FLAG_FLIP_WINDING", FLAG_FLIP_WINDING),
         ("MATERIAL_LAMBERTIAN", MATERIAL_LAMBERTIAN),
         ("MATERIAL_METAL", MATERIAL_METAL),
         ("MATERIAL_DIELECTRIC", MATERIAL_DIELECTRIC),

@@ -13,6 +13,7 @@ const TRACER_SHADERS: &[&str] = &[
     "camera",
     "shapes",
     "bvh",
+    "mesh",
     "materials",
     "lights",
     "integrator",

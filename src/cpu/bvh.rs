@@ -94,6 +94,74 @@ fn ordered(q_min: u8, q_max: u8, negative: bool) -> (f32, f32) {
     }
 }
 
+/// A walk of one tree in progress, the twin of WGSL's `Walk`: the ray's slab terms, the stack
+/// of node groups still to visit, the node group and the primitive group being visited. A node
+/// group is (first child node index, hit bits in 24..32 | imask in 0..8); a primitive group is
+/// (first primitive index, unvisited primitive bits in 0..24).
+pub struct Walk {
+    ray: NodeRay,
+    stack: [UVec2; STACK_SIZE],
+    stack_len: usize,
+    current: UVec2,
+    primitives: UVec2,
+}
+
+impl Walk {
+    /// A walk of the tree whose root is node `root`.
+    pub fn start(root: u32, ray: &Ray) -> Walk {
+        Walk {
+            ray: NodeRay::new(ray),
+            stack: [UVec2::ZERO; STACK_SIZE],
+            stack_len: 0,
+            current: UVec2::new(root, 0x8000_0000),
+            primitives: UVec2::ZERO,
+        }
+    }
+
+    /// The next primitive whose leaf the ray's box test reaches within (0, t_max), or None
+    /// when the walk is over. Primitive groups come in near-to-far order of their nodes.
+    pub fn next(&mut self, nodes: &[CwBvhNode], t_max: f32) -> Option<u32> {
+        loop {
+            if self.primitives.y != 0 {
+                let offset = 31 - self.primitives.y.leading_zeros();
+                self.primitives.y &= !(1u32 << offset);
+                return Some(self.primitives.x + offset);
+            }
+            if self.current.y & 0xff00_0000 != 0 {
+                let hits_imask = self.current.y;
+                let child_offset = 31 - hits_imask.leading_zeros();
+                self.current.y &= !(1u32 << child_offset);
+                if self.current.y & 0xff00_0000 != 0 {
+                    assert!(
+                        self.stack_len < STACK_SIZE,
+                        "the BVH is deeper than its stack"
+                    );
+                    self.stack[self.stack_len] = self.current;
+                    self.stack_len += 1;
+                }
+                let slot = (child_offset - 24) ^ (self.ray.oct_inv4 & 0xff);
+                let relative = (hits_imask & !(0xffff_ffffu32 << slot)).count_ones();
+                let node = &nodes[(self.current.x + relative) as usize];
+                let hit_mask = intersect_node(node, &self.ray, t_max);
+                self.current = UVec2::new(
+                    node.child_base_idx,
+                    (hit_mask & 0xff00_0000) | node.imask as u32,
+                );
+                self.primitives = UVec2::new(node.primitive_base_idx, hit_mask & 0x00ff_ffff);
+            } else {
+                self.current = UVec2::ZERO;
+            }
+            if self.primitives.y == 0 && self.current.y & 0xff00_0000 == 0 {
+                if self.stack_len == 0 {
+                    return None;
+                }
+                self.stack_len -= 1;
+                self.current = self.stack[self.stack_len];
+            }
+        }
+    }
+}
+
 /// Walks the tree for `ray`, calling `visit(primitive, t_max)` for every primitive of every
 /// leaf the ray's box test reaches, with the current `t_max`; `visit` returns the new `t_max`
 /// (a closest-hit search shrinks it) or None to stop the walk (an any-hit search).
@@ -117,50 +185,12 @@ pub fn traverse_from(
     if nodes.is_empty() {
         return;
     }
-    let node_ray = NodeRay::new(ray);
+    let mut walk = Walk::start(root, ray);
     let mut t_max = t_max;
-    let mut stack = [UVec2::ZERO; STACK_SIZE];
-    let mut stack_len = 0usize;
-    // A node group is (first child node index, hit bits in 24..32 | imask in 0..8); a primitive
-    // group is (first primitive index, unvisited primitive bits in 0..24).
-    let mut current = UVec2::new(root, 0x8000_0000);
-    let mut primitives = UVec2::ZERO;
-    loop {
-        while primitives.y != 0 {
-            let offset = 31 - primitives.y.leading_zeros();
-            primitives.y &= !(1u32 << offset);
-            match visit(primitives.x + offset, t_max) {
-                Some(t) => t_max = t,
-                None => return,
-            }
-        }
-        if current.y & 0xff00_0000 != 0 {
-            let hits_imask = current.y;
-            let child_offset = 31 - hits_imask.leading_zeros();
-            current.y &= !(1u32 << child_offset);
-            if current.y & 0xff00_0000 != 0 {
-                assert!(stack_len < STACK_SIZE, "the BVH is deeper than its stack");
-                stack[stack_len] = current;
-                stack_len += 1;
-            }
-            let slot = (child_offset - 24) ^ (node_ray.oct_inv4 & 0xff);
-            let relative = (hits_imask & !(0xffff_ffffu32 << slot)).count_ones();
-            let node = &nodes[(current.x + relative) as usize];
-            let hit_mask = intersect_node(node, &node_ray, t_max);
-            current = UVec2::new(
-                node.child_base_idx,
-                (hit_mask & 0xff00_0000) | node.imask as u32,
-            );
-            primitives = UVec2::new(node.primitive_base_idx, hit_mask & 0x00ff_ffff);
-        } else {
-            current = UVec2::ZERO;
-        }
-        if primitives.y == 0 && current.y & 0xff00_0000 == 0 {
-            if stack_len == 0 {
-                return;
-            }
-            stack_len -= 1;
-            current = stack[stack_len];
+    while let Some(primitive) = walk.next(nodes, t_max) {
+        match visit(primitive, t_max) {
+            Some(t) => t_max = t,
+            None => return,
         }
     }
 }

@@ -41,11 +41,11 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             break;
         };
         let prim = &buffers.primitives[hit.primitive as usize];
-        let material = &buffers.materials[prim.material as usize];
+        let material = &buffers.materials[hit.material as usize];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters emit from the front side only, and do not scatter.
             if ray.direction.dot(hit.normal) < 0.0 {
-                let emitted = texture_value(&buffers.textures[material.texture as usize], hit.p);
+                let emitted = texture_value(material, hit.p);
                 let weight = if specular || prim.light == NONE {
                     1.0
                 } else {
@@ -59,7 +59,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         let albedo = if material.texture == NONE {
             Vec3::ONE
         } else {
-            texture_value(&buffers.textures[material.texture as usize], hit.p)
+            texture_value(material, hit.p)
         };
         let bounce = depth + 1;
         // Light sampling, only where the path may still continue, so that both strategies
@@ -68,10 +68,11 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             && header.light_count > 0
             && bounce < header.max_depth
         {
-            let facing = if ray.direction.dot(hit.normal) < 0.0 {
-                hit.normal
+            // The sides of the geometric and shading normals the path arrived on.
+            let (facing, facing_shading) = if ray.direction.dot(hit.normal) < 0.0 {
+                (hit.normal, hit.shading_normal)
             } else {
-                -hit.normal
+                (-hit.normal, -hit.shading_normal)
             };
             let index = pick_light(
                 &buffers.lights,
@@ -87,9 +88,12 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                 random_f32(key, bounce, DIM_LIGHT_V),
             );
             if let Some(ls) = sampled {
-                let cos = ls.wi.dot(facing);
+                // The BSDF's cosine is the shading normal's; the light must also be above the
+                // surface itself, where the shadow ray starts.
+                let cos = ls.wi.dot(facing_shading);
                 let energetic = ls.radiance.max_element() > 0.0;
-                if cos > 0.0 && ls.pdf > 0.0 && energetic {
+                let above = ls.wi.dot(facing) > 0.0;
+                if cos > 0.0 && above && ls.pdf > 0.0 && energetic {
                     let origin = offset_point(hit.p, facing);
                     rays += 1;
                     let blocked = if ls.infinite {
@@ -125,7 +129,8 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                 }
             }
         }
-        let Some(s) = scatter(material, albedo, ray.direction, hit.normal, key, bounce) else {
+        let normals = (hit.normal, hit.shading_normal);
+        let Some(s) = scatter(material, albedo, ray.direction, normals, key, bounce) else {
             break;
         };
         throughput *= s.attenuation;

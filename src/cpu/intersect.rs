@@ -1,13 +1,15 @@
 //! Scene queries over the flattened buffers: the closest hit of a ray, and whether anything
 //! blocks a shadow ray. Bounded primitives are found through the BVH, the unbounded ones after
-//! `header.bounded_count` are tested on every ray.
+//! `header.bounded_count` are tested on every ray. A mesh instance is a primitive of the top
+//! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
 use super::bvh::traverse;
+use super::mesh::{intersect_mesh, mesh_surface};
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
 use super::transform::{normal_to_world, ray_to_object, transform_point};
-use crate::layout::{SceneBuffers, FLAG_FLIP_FACE, NONE};
-use glam::Vec3;
+use crate::layout::{SceneBuffers, FLAG_FLIP_FACE, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
+use glam::{Vec2, Vec3};
 
 /// The closest hit of a world ray.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,7 +23,15 @@ pub struct Hit {
     /// Unit world-space geometric normal on the primitive's front side (`FLAG_FLIP_FACE`
     /// already applied).
     pub normal: Vec3,
-    /// The cuboid face hit (0..6), 0 for other shapes.
+    /// Unit world-space shading normal, on the side of `normal`: interpolated from a smooth
+    /// mesh's vertex normals, else `normal` itself.
+    pub shading_normal: Vec3,
+    /// Texture coordinates: a mesh's interpolated ones, else zero.
+    pub uv: Vec2,
+    /// Index into `materials`.
+    pub material: u32,
+    /// The cuboid face or mesh triangle hit (its light is the primitive's `light` plus this),
+    /// 0 for other shapes.
     pub face: u32,
 }
 
@@ -33,10 +43,14 @@ pub fn intersect_primitive(
     t_max: f32,
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[index as usize];
-    if prim.transform == NONE {
-        intersect_shape(prim, ray, t_max)
+    let object_ray = if prim.transform == NONE {
+        *ray
     } else {
-        let object_ray = ray_to_object(&buffers.transforms[prim.transform as usize], ray);
+        ray_to_object(&buffers.transforms[prim.transform as usize], ray)
+    };
+    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+        intersect_mesh(buffers, prim, &object_ray, t_max)
+    } else {
         intersect_shape(prim, &object_ray, t_max)
     }
 }
@@ -64,26 +78,36 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     }
     let (index, h) = best?;
     let prim = &buffers.primitives[index as usize];
-    let (p, n) = if prim.transform == NONE {
-        (h.p, h.n)
+    let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+        mesh_surface(buffers, prim, &h)
+    } else {
+        (h.n, Vec2::ZERO)
+    };
+    let (p, n, s) = if prim.transform == NONE {
+        (h.p, h.n, shading)
     } else {
         let transform = &buffers.transforms[prim.transform as usize];
         (
             transform_point(&transform.world_from_object, h.p),
             normal_to_world(transform, h.n),
+            normal_to_world(transform, shading),
         )
     };
     let n = n / n.length();
-    let normal = if prim.kind & FLAG_FLIP_FACE != 0 {
-        -n
-    } else {
-        n
-    };
+    // The shading normal on the geometric normal's side (a file's vertex normals may disagree
+    // with its winding).
+    let s = s / s.length();
+    let s = if s.dot(n) < 0.0 { -s } else { s };
+    let flip = prim.kind & FLAG_FLIP_FACE != 0;
+    let (normal, shading_normal) = if flip { (-n, -s) } else { (n, s) };
     Some(Hit {
         primitive: index,
         t: h.t,
         p,
         normal,
+        shading_normal,
+        uv,
+        material: prim.material,
         face: h.face,
     })
 }

@@ -44,7 +44,7 @@ pub fn pick_light(lights: &[LightRecord], count: u32, u: f32, v: f32) -> u32 {
 fn area_emission(buffers: &SceneBuffers, light: &LightRecord, p: Vec3) -> Vec3 {
     let prim = &buffers.primitives[light.primitive as usize];
     let material = &buffers.materials[prim.material as usize];
-    texture_value(&buffers.textures[material.texture as usize], p)
+    texture_value(material, p)
 }
 
 /// Solid-angle density, at `x`, of choosing the point `y` on a parallelogram or triangle light

@@ -48,20 +48,26 @@ pub fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
     0.5 * (rs * rs + rp * rp)
 }
 
-/// Samples the material at a point whose front normal is `normal`, hit by the unit direction
-/// `d`, with the numbers of `bounce`. None when the path is absorbed (a fuzzed metal ray below
+/// Samples the material at a point whose front geometric and shading normals are `normals`
+/// (the same for every shape but a smooth mesh), hit by the unit direction `d`, with the
+/// numbers of `bounce`. The BSDF is the shading normal's; a reflection that would leave below
+/// the surface itself is absorbed. None when the path is absorbed (a fuzzed metal ray below
 /// the surface).
 pub fn scatter(
     material: &MaterialRecord,
     albedo: Vec3,
     d: Vec3,
-    normal: Vec3,
+    normals: (Vec3, Vec3),
     key: u32,
     bounce: u32,
 ) -> Option<Scatter> {
-    // Two-sided: the normal on the side the ray came from.
-    let front = d.dot(normal) < 0.0;
-    let n = if front { normal } else { -normal };
+    // Two-sided: the normals on the side the ray came from (the geometric one decides it).
+    let front = d.dot(normals.0) < 0.0;
+    let (geometric, n) = if front {
+        normals
+    } else {
+        (-normals.0, -normals.1)
+    };
     let u = random_f32(key, bounce, DIM_BSDF_U);
     let v = random_f32(key, bounce, DIM_BSDF_V);
     let w = random_f32(key, bounce, DIM_BSDF_W);
@@ -69,7 +75,7 @@ pub fn scatter(
         MATERIAL_LAMBERTIAN => {
             let wi = cosine_hemisphere(n, u, v);
             let cos = wi.dot(n);
-            if cos <= 0.0 {
+            if cos <= 0.0 || wi.dot(geometric) <= 0.0 {
                 return None;
             }
             Some(Scatter {
@@ -82,7 +88,7 @@ pub fn scatter(
         MATERIAL_METAL => {
             let r = reflect(d, n);
             let s = r / r.length() + unit_ball(u, v, w) * material.param;
-            if s.dot(n) <= 0.0 {
+            if s.dot(n) <= 0.0 || s.dot(geometric) <= 0.0 {
                 return None;
             }
             Some(Scatter {
@@ -99,7 +105,7 @@ pub fn scatter(
             } else {
                 material.param
             };
-            let cos = (-d).dot(n).min(1.0);
+            let cos = (-d).dot(n).clamp(0.0, 1.0);
             let sin = (1.0 - cos * cos).max(0.0).sqrt();
             let direction = if ratio * sin > 1.0 || fresnel_dielectric(cos, ratio) > w {
                 reflect(d, n)
@@ -130,14 +136,14 @@ mod tests {
             kind: MATERIAL_DIELECTRIC,
             texture: NONE,
             param: ior,
-            _pad: 0,
+            ..MaterialRecord::default()
         }
     }
 
     /// Scatters with the numbers of many paths, returning every outcome.
     fn outcomes(m: &MaterialRecord, d: Vec3, n: Vec3) -> Vec<Option<Scatter>> {
         (0..256)
-            .map(|i| scatter(m, Vec3::ONE, d, n, path_key(3, i, 0, 0), 1))
+            .map(|i| scatter(m, Vec3::ONE, d, (n, n), path_key(3, i, 0, 0), 1))
             .collect()
     }
 
@@ -217,9 +223,8 @@ mod tests {
         // is 2/3; over 256 samples its standard error is about 0.015.
         let m = MaterialRecord {
             kind: MATERIAL_LAMBERTIAN,
-            texture: 0,
             param: 0.0,
-            _pad: 0,
+            ..MaterialRecord::default()
         };
         let cosines: Vec<f32> = outcomes(&m, Vec3::new(0.3, 1.0, 0.0).normalize(), Vec3::Y)
             .into_iter()
@@ -238,9 +243,8 @@ mod tests {
     fn fuzzed_metal_scatters_near_the_mirror_direction_or_is_absorbed() {
         let m = MaterialRecord {
             kind: MATERIAL_METAL,
-            texture: 0,
             param: 0.3,
-            _pad: 0,
+            ..MaterialRecord::default()
         };
         let d = Vec3::new(1.0, -1.0, 0.0).normalize();
         let mirror = reflect(d, Vec3::Y);

@@ -73,6 +73,10 @@ pub fn mesh_surface(
         (b - a).cross(p - a).dot(n),
     );
     let w = w / (w.x + w.y + w.z);
+    if prim.kind & (FLAG_SMOOTH | FLAG_UV) == 0 {
+        // The mesh has no vertex records.
+        return (hit.n, Vec2::ZERO);
+    }
     let vertex = |k: usize| Vec4::from(buffers.geometry[(vertices + index[k]) as usize]);
     let (va, vb, vc) = (vertex(0), vertex(1), vertex(2));
     let mut shading = hit.n;

@@ -13,9 +13,9 @@ pub const STORAGE_NAMES: [&str; 6] = [
     "primitives",
     "transforms",
     "materials",
-    "textures",
     "lights",
     "bvh_nodes",
+    "geometry",
 ];
 
 /// The scene on the device, ready to bind as group 0.
@@ -42,9 +42,9 @@ pub fn storage_bytes(scene: &SceneBuffers) -> [Vec<u8>; 6] {
         padded(&scene.primitives),
         padded(&scene.transforms),
         padded(&scene.materials),
-        padded(&scene.textures),
         padded(&scene.lights),
         padded(&scene.bvh_nodes),
+        padded(&scene.geometry),
     ]
 }
 
@@ -54,9 +54,9 @@ pub fn largest_storage(scene: &SceneBuffers) -> (&'static str, u64) {
         padded_size(&scene.primitives),
         padded_size(&scene.transforms),
         padded_size(&scene.materials),
-        padded_size(&scene.textures),
         padded_size(&scene.lights),
         padded_size(&scene.bvh_nodes),
+        padded_size(&scene.geometry),
     ];
     let (index, size) = sizes
         .into_iter()

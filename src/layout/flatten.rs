@@ -33,9 +33,8 @@ const MAX_INDEX: u32 = NONE - 1;
 pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let camera = camera_record(&scene.camera)?;
     let mut materials = Vec::new();
-    let mut textures = Vec::new();
     for material in &scene.materials {
-        push_material(&mut materials, &mut textures, material);
+        push_material(&mut materials, material);
     }
 
     let mut transforms = Vec::new();
@@ -104,7 +103,6 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         let radiance = scene.lights.diffuse * point.intensity / (PI * point.radius * point.radius);
         let material = push_material(
             &mut materials,
-            &mut textures,
             &Material::DiffuseLight {
                 emit: Texture::Solid(radiance),
             },
@@ -129,7 +127,6 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
 
     check_count("primitives", placed.len())?;
     check_count("materials", materials.len())?;
-    check_count("textures", textures.len())?;
     check_count("transforms", transforms.len())?;
 
     let (bounded, unbounded): (Vec<_>, Vec<_>) = placed.into_iter().partition(|(_, b)| b.is_some());
@@ -152,7 +149,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         &mut primitives,
         &transforms,
         &materials,
-        &textures,
+        &geometry,
         &scene.lights,
         scene_radius(&boxes, scene.camera.look_from),
     );
@@ -176,7 +173,6 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         primitives,
         transforms,
         materials,
-        textures,
         lights,
         bvh_nodes,
         geometry,
@@ -440,7 +436,7 @@ mod tests {
         let m = b.materials[p.material as usize];
         assert_eq!(m.kind, MATERIAL_DIFFUSE_LIGHT);
         // L = diffuse · I / (π r²) = 0.5 · 8 / 4π.
-        let l = b.textures[m.texture as usize].even[0];
+        let l = m.even[0];
         assert!((l - 1.0 / PI).abs() < 1e-6, "{l}");
         assert_eq!(b.lights.len(), 1);
         assert_eq!(

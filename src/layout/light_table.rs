@@ -10,6 +10,10 @@
 //!   through `world_from_object`, and the edges are ordered so that `e1 × e2` points to the
 //!   front side the renderers see (the object-space front normal taken to world space by the
 //!   inverse transpose, reversed by `FlipFace`);
+//! - every triangle of an emissive mesh instance (a TRIANGLE each, in the order of the mesh's
+//!   BVH leaves, so that a hit's triangle index is its entry's offset from the instance's
+//!   first), its vertices taken to world space, up to `MAX_MESH_LIGHTS` entries for all meshes
+//!   together (an instance beyond them is reached by BSDF sampling alone);
 //! - emissive spheres (a SPHERE) whose transform is a similarity, so that the world-space shape
 //!   is still a sphere, and whose front side is the outside (a flipped sphere emits inward,
 //!   where sampling by subtended solid angle does not apply);
@@ -33,6 +37,10 @@ use crate::scene::Lights;
 use glam::Vec3;
 use std::f32::consts::PI;
 
+/// The most light-table entries that mesh triangles may take, all instances together: an
+/// emissive model instanced thousands of times would otherwise fill memory with lights.
+pub const MAX_MESH_LIGHTS: usize = 1 << 22;
+
 /// Rec. 709 luminance of a linear RGB colour.
 pub fn luminance(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
@@ -52,19 +60,27 @@ pub fn build_light_table(
     primitives: &mut [PrimitiveRecord],
     transforms: &[TransformRecord],
     materials: &[MaterialRecord],
-    textures: &[TextureRecord],
+    geometry: &[[f32; 4]],
     lights: &Lights,
     scene_radius: f32,
 ) -> Vec<LightRecord> {
     let mut candidates = Vec::new();
     let mut first_entry = vec![NONE; primitives.len()];
+    let mut mesh_entries = 0;
     for (index, prim) in primitives.iter().enumerate() {
-        let radiance = mean_emission(&materials[prim.material as usize], textures);
+        let radiance = mean_emission(&materials[prim.material as usize]);
         let lum = luminance(radiance);
         if lum <= 0.0 {
             continue;
         }
-        let entries = area_lights(prim, index as u32, transforms);
+        if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+            let count = prim.data[0][3].to_bits() as usize;
+            if mesh_entries + count > MAX_MESH_LIGHTS {
+                continue;
+            }
+            mesh_entries += count;
+        }
+        let entries = area_lights(prim, index as u32, transforms, geometry);
         if !entries.is_empty() {
             first_entry[index] = candidates.len() as u32;
         }
@@ -106,11 +122,29 @@ pub fn build_light_table(
         });
     }
 
-    // Drop what carries no power, and renumber the primitives' first entries to match.
+    // Drop what carries no power, and renumber the primitives' first entries to match. The
+    // entries of one primitive (a cuboid's faces, a mesh's triangles) stay together, so that
+    // its first entry plus a face or triangle index is that face's entry: they go only when
+    // none of them carries power, and an entry of no power among them keeps a weight of 0.
+    let mut owner_power = vec![0.0f64; primitives.len()];
+    for c in &candidates {
+        if c.record.primitive != NONE && c.power.is_finite() {
+            owner_power[c.record.primitive as usize] += c.power;
+        }
+    }
     let mut new_index = vec![NONE; candidates.len()];
     let mut kept = Vec::new();
-    for (i, c) in candidates.into_iter().enumerate() {
-        if c.power > 0.0 && c.power.is_finite() {
+    for (i, mut c) in candidates.into_iter().enumerate() {
+        let valid = |p: f64| p > 0.0 && p.is_finite();
+        let keep = if c.record.primitive == NONE {
+            valid(c.power)
+        } else {
+            valid(owner_power[c.record.primitive as usize])
+        };
+        if keep {
+            if !valid(c.power) {
+                c.power = 0.0;
+            }
             new_index[i] = kept.len() as u32;
             kept.push(c);
         }
@@ -146,6 +180,7 @@ fn area_lights(
     prim: &PrimitiveRecord,
     index: u32,
     transforms: &[TransformRecord],
+    geometry: &[[f32; 4]],
 ) -> Vec<LightRecord> {
     let identity = TransformRecord {
         object_from_world: IDENTITY_ROWS,
@@ -232,6 +267,34 @@ fn area_lights(
                 e2: e2.to_array(),
                 ..Default::default()
             }]
+        }
+        SHAPE_MESH => {
+            // The object-space front is (b - a) × (c - a), reversed by flipWinding; taken to
+            // world space by the inverse transpose, which a mirror turns against e1 × e2.
+            let reversed = mirrored ^ flip ^ (prim.kind & FLAG_FLIP_WINDING != 0);
+            let [_, base, _, count] = d[0].map(f32::to_bits);
+            (0..count)
+                .map(|t| {
+                    let r = |k: u32| {
+                        let v = geometry[(base + 3 * t + k) as usize];
+                        apply_point(m, Vec3::new(v[0], v[1], v[2]))
+                    };
+                    let a = r(0);
+                    let (mut e1, mut e2) = (r(1) - a, r(2) - a);
+                    if reversed {
+                        std::mem::swap(&mut e1, &mut e2);
+                    }
+                    LightRecord {
+                        kind: LIGHT_TRIANGLE,
+                        primitive: index,
+                        p: a.to_array(),
+                        radius_or_area: 0.5 * e1.cross(e2).length(),
+                        e1: e1.to_array(),
+                        e2: e2.to_array(),
+                        ..Default::default()
+                    }
+                })
+                .collect()
         }
         SHAPE_SPHERE if !flip => match similarity_scale(&linear_part(m)) {
             Some(scale) => vec![LightRecord {

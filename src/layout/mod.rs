@@ -32,8 +32,8 @@ pub struct SceneBuffers {
     /// index here), then the unbounded ones (planes, infinite cylinders and cones).
     pub primitives: Vec<PrimitiveRecord>,
     pub transforms: Vec<TransformRecord>,
+    /// One per material, its texture folded in.
     pub materials: Vec<MaterialRecord>,
-    pub textures: Vec<TextureRecord>,
     pub lights: Vec<LightRecord>,
     /// The top-level BVH (over the bounded primitives) from index 0, then every mesh's
     /// bottom-level BVH.

@@ -42,7 +42,7 @@ pub const MATERIAL_METAL: u32 = 1;
 pub const MATERIAL_DIELECTRIC: u32 = 2;
 pub const MATERIAL_DIFFUSE_LIGHT: u32 = 3;
 
-// Texture kinds, in `TextureRecord::kind`.
+// Texture kinds, in `MaterialRecord::texture`.
 pub const TEXTURE_SOLID: u32 = 0;
 pub const TEXTURE_CHECKER: u32 = 1;
 
@@ -145,30 +145,23 @@ pub struct TransformRecord {
     pub world_from_object: [[f32; 4]; 3],
 }
 
-/// One material.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
-pub struct MaterialRecord {
-    /// `MATERIAL_*`.
-    pub kind: u32,
-    /// Index into `textures` (albedo, or emitted radiance for DIFFUSE_LIGHT); NONE for
-    /// DIELECTRIC.
-    pub texture: u32,
-    /// METAL: fuzz; DIELECTRIC: refractive index; otherwise 0.
-    pub param: f32,
-    pub _pad: u32,
-}
-
-/// One texture. SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
+/// One material, with its texture (the albedo, or the emitted radiance for DIFFUSE_LIGHT)
+/// folded in: SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
 /// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
-pub struct TextureRecord {
+pub struct MaterialRecord {
     pub even: [f32; 3],
-    /// `TEXTURE_*`.
+    /// `MATERIAL_*`.
     pub kind: u32,
     pub odd: [f32; 3],
+    /// METAL: fuzz; DIELECTRIC: refractive index; otherwise 0.
+    pub param: f32,
+    /// `TEXTURE_*`; NONE for DIELECTRIC, which has no colour.
+    pub texture: u32,
+    /// CHECKER: the side of a cell, in scene units; otherwise 1.
     pub scale: f32,
+    pub _pad: [u32; 2],
 }
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`

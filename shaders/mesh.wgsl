@@ -1,0 +1,101 @@
+// Mesh instances: the walk of a mesh's bottom-level BVH for an object-space ray, and the
+// surface at a hit (the shading normal interpolated from the vertex normals, the texture
+// coordinates), from the `geometry` records of src/layout/mesh.rs: the twin of
+// src/cpu/mesh.rs.
+
+// The four words of a mesh instance's data[0]: BVH root, first triangle record, first vertex
+// record, triangle count.
+fn mesh_words(prim: PrimitiveRecord) -> vec4<u32> {
+    return bitcast<vec4<u32>>(prim.data[0]);
+}
+
+// The nearest triangle of a mesh instance that the object-space ray meets within (0, t_max):
+// its `face` is the triangle's index (in BVH order), its normal (b - a) x (c - a) (negated
+// under FLAG_FLIP_WINDING).
+fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, t_max_in: f32) -> ShapeHit {
+    let words = mesh_words(prim);
+    var best = no_hit();
+    var t_max = t_max_in;
+    var walk = start_walk(words.x, ray);
+    loop {
+        let index = walk_next(&walk, t_max);
+        if index == NONE {
+            break;
+        }
+        let r = words.y + 3u * index;
+        let h = intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, t_max);
+        if h.valid {
+            best = h;
+            best.face = index;
+            t_max = h.t;
+        }
+    }
+    if best.valid && (prim.kind & FLAG_FLIP_WINDING) != 0u {
+        best.n = -best.n;
+    }
+    return best;
+}
+
+// The object-space shading normal (not unit) and texture coordinates at a mesh hit.
+struct MeshSurface {
+    shading: vec3<f32>,
+    uv: vec2<f32>,
+}
+
+fn mesh_surface(prim: PrimitiveRecord, hit: ShapeHit) -> MeshSurface {
+    let words = mesh_words(prim);
+    let r = words.y + 3u * hit.face;
+    let ra = geometry[r];
+    let rb = geometry[r + 1u];
+    let rc = geometry[r + 2u];
+    let a = ra.xyz;
+    let b = rb.xyz;
+    let c = rc.xyz;
+    let n = cross(b - a, c - a);
+    let p = hit.p;
+    let w0 = vec3<f32>(dot(cross(c - b, p - b), n), dot(cross(a - c, p - c), n), dot(cross(b - a, p - a), n));
+    let w = w0 / (w0.x + w0.y + w0.z);
+    if (prim.kind & (FLAG_SMOOTH | FLAG_UV)) == 0u {
+        // The mesh has no vertex records.
+        return MeshSurface(hit.n, vec2<f32>(0.0));
+    }
+    let va = geometry[words.z + bitcast<u32>(ra.w)];
+    let vb = geometry[words.z + bitcast<u32>(rb.w)];
+    let vc = geometry[words.z + bitcast<u32>(rc.w)];
+    var shading = hit.n;
+    if (prim.kind & FLAG_SMOOTH) != 0u {
+        var s = oct_decode(va.xy) * w.x + oct_decode(vb.xy) * w.y + oct_decode(vc.xy) * w.z;
+        if (prim.kind & FLAG_FLIP_WINDING) != 0u {
+            s = -s;
+        }
+        // Interpolated normals can cancel: keep the geometric one then.
+        if dot(s, s) > 0.0 {
+            shading = s;
+        }
+    }
+    var uv = vec2<f32>(0.0);
+    if (prim.kind & FLAG_UV) != 0u {
+        uv = va.zw * w.x + vb.zw * w.y + vc.zw * w.z;
+    }
+    return MeshSurface(shading, uv);
+}
+
+fn sign_not_zero(x: f32) -> f32 {
+    if x >= 0.0 {
+        return 1.0;
+    }
+    return -1.0;
+}
+
+// The unit vector of an octahedral encoding (the inverse of layout::mesh::oct_encode).
+fn oct_decode(e: vec2<f32>) -> vec3<f32> {
+    let z = 1.0 - abs(e.x) - abs(e.y);
+    var x = e.x;
+    var y = e.y;
+    if z < 0.0 {
+        x = (1.0 - abs(e.y)) * sign_not_zero(e.x);
+        y = (1.0 - abs(e.x)) * sign_not_zero(e.y);
+    }
+    let v = vec3<f32>(x, y, z);
+    return v / vec_length(v);
+}
