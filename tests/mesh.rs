@@ -358,3 +358,527 @@ fn broken_binary_gltf_is_an_error_naming_the_file_never_a_panic() {
         "{err}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// Geometry on the CPU twin
+
+use raytracer::cpu::intersect::{closest_hit, Hit};
+use raytracer::cpu::ray::{Ray, T_FAR};
+use raytracer::cpu::trace_sample;
+use raytracer::layout::{flatten, SceneBuffers, LIGHT_TRIANGLE, SHAPE_MESH};
+use raytracer::scene::{Camera, Lights, MaterialId, Mesh, MeshId, MeshInstance, Scene, Transform};
+
+/// A camera at `eye` looking at the origin, `size` pixels square.
+fn camera(eye: Vec3, at: Vec3, size: u32, spp: u32, vfov: f32) -> Camera {
+    Camera {
+        width: size,
+        height: size,
+        samples: spp,
+        look_from: eye,
+        look_at: at,
+        up: Vec3::Y,
+        vfov_degrees: vfov,
+        aspect_ratio: 1.0,
+        aperture: 0.0,
+        focus_distance: 10.0,
+        max_depth: 64,
+        seed: 1,
+    }
+}
+
+/// The unit square z = 0, x and y in [0, 1], as two triangles facing +Z, with a vertex normal
+/// leaning toward each corner and texture coordinates (x, y).
+fn quad() -> Mesh {
+    let positions = vec![
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(0.0, 1.0, 0.0),
+    ];
+    Mesh {
+        name: "quad".into(),
+        normals: positions
+            .iter()
+            .map(|p| {
+                (Vec3::Z + 0.5 * (p.truncate().extend(0.0) - Vec3::new(0.5, 0.5, 0.0))).normalize()
+            })
+            .collect(),
+        uvs: positions.iter().map(|p| p.truncate()).collect(),
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+        positions,
+        material: Some(MaterialId(0)),
+    }
+}
+
+fn instance(ops: &[Transform], shading: Shading, flip_winding: bool) -> MeshInstance {
+    let (world_from_object, flip_face) = Transform::compose(ops);
+    MeshInstance {
+        mesh: MeshId(0),
+        material: None,
+        world_from_object,
+        flip_face,
+        flip_winding,
+        shading,
+    }
+}
+
+/// A scene of `instances` of `mesh` (grey Lambertian) under an ambient light.
+fn mesh_scene(mesh: Mesh, instances: Vec<MeshInstance>, cam: Camera, ambient: f32) -> Scene {
+    Scene {
+        camera: cam,
+        objects: Vec::new(),
+        materials: vec![Material::Lambertian {
+            albedo: Texture::Solid(Vec3::splat(0.5)),
+        }],
+        lights: Lights {
+            ambient: Vec3::splat(ambient),
+            ..Lights::default()
+        },
+        meshes: vec![mesh],
+        instances,
+    }
+}
+
+fn hit(buffers: &SceneBuffers, origin: Vec3, direction: Vec3) -> Option<Hit> {
+    closest_hit(
+        buffers,
+        &Ray {
+            origin,
+            direction: direction.normalize(),
+        },
+        T_FAR,
+    )
+}
+
+#[test]
+fn mesh_triangles_are_hit_at_known_points_normals_and_uvs_under_transforms_and_instancing() {
+    // The object point (0.25, 0.5) lies in triangle (0, 2, 3) with barycentric weights 0.5,
+    // 0.25, 0.25, so its shading normal is those weights on the corners' normals.
+    let m = quad();
+    let object_point = Vec3::new(0.25, 0.5, 0.0);
+    let shading_object = m.normals[0] * 0.5 + m.normals[2] * 0.25 + m.normals[3] * 0.25;
+    let cases: Vec<(&str, Vec<Transform>, Shading, bool)> = vec![
+        ("identity", vec![], Shading::Smooth, false),
+        (
+            "scaled and moved",
+            vec![
+                Transform::Scale(Vec3::new(2.0, 3.0, 1.0)),
+                Transform::Translate(Vec3::new(5.0, 0.0, 0.0)),
+            ],
+            Shading::Smooth,
+            false,
+        ),
+        (
+            "rotated and mirrored",
+            vec![
+                Transform::Rotate(Vec3::new(30.0, 45.0, 10.0)),
+                Transform::Scale(Vec3::new(-1.0, 1.0, 1.0)),
+            ],
+            Shading::Smooth,
+            false,
+        ),
+        (
+            "flat",
+            vec![Transform::Translate(Vec3::new(0.0, 0.0, 7.0))],
+            Shading::Flat,
+            false,
+        ),
+        (
+            "wound the other way",
+            vec![Transform::Translate(Vec3::new(0.0, -9.0, 0.0))],
+            Shading::Smooth,
+            true,
+        ),
+    ];
+    let instances = cases
+        .iter()
+        .map(|(_, ops, s, f)| instance(ops, *s, *f))
+        .collect();
+    let cam = camera(Vec3::new(0.0, 0.0, -10.0), Vec3::ZERO, 1, 1, 40.0);
+    let buffers = flatten(&mesh_scene(m, instances, cam, 0.0)).unwrap();
+    // Five instances of one mesh: five top-level leaves, one mesh's triangles stored.
+    let instances = buffers
+        .primitives
+        .iter()
+        .filter(|p| p.kind & 0xff == SHAPE_MESH)
+        .count();
+    assert_eq!((instances, buffers.geometry.len()), (5, 2 * 3 + 4));
+    for (name, ops, shading, flip) in &cases {
+        let (world, _) = Transform::compose(ops);
+        let inverse_transpose = world.matrix3.inverse().transpose();
+        let sign = if *flip { -1.0 } else { 1.0 };
+        let n = (inverse_transpose * Vec3::Z * sign).normalize();
+        let p = world.transform_point3(object_point);
+        // From 3 units in front of the surface, straight at it.
+        let h = hit(&buffers, p + 3.0 * n, -n).unwrap_or_else(|| panic!("{name}: missed"));
+        assert!((h.t - 3.0).abs() < 1e-5, "{name}: t = {}", h.t);
+        assert!(
+            (h.p - p).length() < 1e-5,
+            "{name}: p = {}, expected {p}",
+            h.p
+        );
+        assert!(
+            (h.normal - n).length() < 1e-5,
+            "{name}: normal {} != {n}",
+            h.normal
+        );
+        let s = match shading {
+            Shading::Smooth => (inverse_transpose * shading_object * sign).normalize(),
+            Shading::Flat => n,
+        };
+        assert!(
+            (h.shading_normal - s).length() < 1e-5,
+            "{name}: shading {} != {s}",
+            h.shading_normal
+        );
+        assert!(
+            (h.uv - glam::Vec2::new(0.25, 0.5)).length() < 1e-6,
+            "{name}: uv {}",
+            h.uv
+        );
+        assert_eq!(h.material, 0);
+        // From behind, the same point and the same (front) normals.
+        let back =
+            hit(&buffers, p - 2.0 * n, n).unwrap_or_else(|| panic!("{name}: missed from behind"));
+        assert!(
+            (back.t - 2.0).abs() < 1e-5 && (back.normal - n).length() < 1e-5,
+            "{name}"
+        );
+        // Beside the quad (object x = 1.5): nothing.
+        let beside = world.transform_point3(Vec3::new(1.5, 0.5, 0.0));
+        assert!(
+            hit(&buffers, beside + 3.0 * n, -n).is_none(),
+            "{name}: hit beside the quad"
+        );
+    }
+}
+
+/// Every sample of every pixel of `buffers`, as (pixel, sample, radiance).
+fn samples(buffers: &SceneBuffers) -> Vec<((u32, u32), u32, Vec3)> {
+    let h = &buffers.header;
+    let mut out = Vec::new();
+    for py in 0..h.height {
+        for px in 0..h.width {
+            for i in 0..h.samples {
+                out.push(((px, py), i, trace_sample(buffers, px, py, i).radiance));
+            }
+        }
+    }
+    out
+}
+
+/// The scene of the icosphere `file` (with `shading`) under `material`, scaled by `size` and
+/// moved to `at`, seen from 4 sizes away, under a uniform sky of 0.7.
+fn furnace(
+    file: &str,
+    shading: &str,
+    material: &str,
+    at: Vec3,
+    size: f32,
+    files: &[(&str, Vec<u8>)],
+) -> SceneBuffers {
+    let eye = at + Vec3::new(0.0, 0.5, -4.0) * size;
+    let text = format!(
+        "camera : {{ resolution = {{ width = 12; height = 12; }}; samples = 4; maxDepth = 64; \
+           fieldOfView = 40.0; look_from = {{ x = {:?}; y = {:?}; z = {:?}; }}; \
+           look_at = {{ x = {:?}; y = {:?}; z = {:?}; }}; up = {{ x = 0; y = 1; z = 0; }}; }};\n\
+         primitives : {{ meshes = ( {{ file = \"{file}\"; shading = \"{shading}\"; material = {material}; \
+           transform = ( {{ scale = {size:?}; }}, {{ translate = {{ x = {:?}; y = {:?}; z = {:?}; }}; }} ); }} ); }};\n\
+         lights : {{ ambient = 0.7; }};\n",
+        eye.x, eye.y, eye.z, at.x, at.y, at.z, at.x, at.y, at.z
+    );
+    flatten(&load(&text, files).scene).unwrap()
+}
+
+const WHITE: &str = "{ name = \"Lambertian\"; color = { r = 1.0; g = 1.0; b = 1.0; }; }";
+const MIRROR: &str = "{ name = \"Metal\"; color = { r = 1.0; g = 1.0; b = 1.0; }; fuzz = 0.0; }";
+const GLASS: &str = "{ name = \"Dielectric\"; refIdx = 1.5; }";
+
+#[test]
+fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_at_every_scale() {
+    // A closed convex mesh that scatters without loss (white Lambertian, white mirror, clear
+    // glass), flat-shaded, under a uniform sky: every path escapes with throughput 1, so every
+    // sample is the sky. A ray slipping between two triangles, or re-hitting the surface it
+    // leaves, would show as a darker sample.
+    let g = icosphere(2);
+    let files = [
+        ("ico.obj", to_obj(&g, None).into_bytes()),
+        ("ico.gltf", to_gltf(&g, None).into_bytes()),
+    ];
+    let places = [
+        (Vec3::new(0.3, -0.2, 0.1), 1.0),
+        (Vec3::new(1e4, -3e3, 5e3), 1000.0),
+        (Vec3::new(0.5, 0.5, 0.5), 1e-3),
+    ];
+    for file in ["ico.obj", "ico.gltf"] {
+        for material in [WHITE, MIRROR, GLASS] {
+            for (at, size) in places {
+                let buffers = furnace(file, "flat", material, at, size, &files);
+                for (pixel, i, r) in samples(&buffers) {
+                    assert!(
+                        (r - Vec3::splat(0.7)).abs().max_element() < 1e-4,
+                        "{file} {material} at {at} size {size}, pixel {pixel:?} sample {i}: {r}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_smooth_icosphere_in_a_furnace_creates_no_light_and_its_glass_loses_none() {
+    // With shading normals the BSDF turns about the interpolated normal; a reflection that
+    // would leave below the triangle itself is absorbed (there is nothing it could see but the
+    // mesh's inside), so a white Lambertian or mirror may lose a little light near the
+    // silhouette but never gain any. Glass loses none: whatever normal it turns about, every
+    // path leaves with throughput 1.
+    let g = icosphere(2);
+    let files = [("ico.obj", to_obj(&g, None).into_bytes())];
+    for material in [WHITE, MIRROR, GLASS] {
+        let buffers = furnace(
+            "ico.obj",
+            "smooth",
+            material,
+            Vec3::new(0.3, -0.2, 0.1),
+            1.0,
+            &files,
+        );
+        let all = samples(&buffers);
+        let mean = all.iter().map(|s| f64::from(s.2.x)).sum::<f64>() / all.len() as f64;
+        for (pixel, i, r) in &all {
+            assert!(
+                r.max_element() <= 0.7 + 1e-4,
+                "{material}: pixel {pixel:?} sample {i}: {r}"
+            );
+            if material == GLASS {
+                assert!(
+                    (r - Vec3::splat(0.7)).abs().max_element() < 1e-4,
+                    "glass: {pixel:?} {i}: {r}"
+                );
+            }
+        }
+        assert!(mean > 0.99 * 0.7, "{material}: mean {mean}");
+    }
+}
+
+/// The image (per-pixel sums over its samples) of `buffers`.
+fn image(buffers: &SceneBuffers) -> Vec<Vec3> {
+    let h = &buffers.header;
+    let mut out = vec![Vec3::ZERO; (h.width * h.height) as usize];
+    for ((px, py), _, r) in samples(buffers) {
+        out[(py * h.width + px) as usize] += r;
+    }
+    out
+}
+
+#[test]
+fn one_model_from_obj_from_gltf_and_as_triangles_renders_the_same_image() {
+    let g = icosphere(1);
+    let material = "{ name = \"Lambertian\"; color = { r = 0.7; g = 0.5; b = 0.3; }; }";
+    let files = [
+        ("ico.obj", to_obj(&g, None).into_bytes()),
+        ("ico.glb", to_glb(&g, None)),
+    ];
+    let scene_with = |primitives: String| {
+        format!(
+            "camera : {{ resolution = {{ width = 24; height = 24; }}; samples = 4; maxDepth = 6; \
+               look_from = {{ x = 0.3; y = 1.0; z = -3.5; }}; look_at = {{ x = 0; y = 0; z = 0; }}; \
+               up = {{ x = 0; y = 1; z = 0; }}; fieldOfView = 40.0; }};\n\
+             primitives : {{ planes = ( {{ axis = \"Y\"; position = -1.0; material = {material}; }} ); {primitives} }};\n\
+             lights : {{ ambient = 0.2; point = ( {{ x = 2; y = 3; z = -2; intensity = 10.0; }} ); }};\n"
+        )
+    };
+    let mesh = |file: &str| {
+        scene_with(format!(
+            "meshes = ( {{ file = \"{file}\"; shading = \"flat\"; material = {material}; }} );"
+        ))
+    };
+    let obj = image(&flatten(&load(&mesh("ico.obj"), &files).scene).unwrap());
+    let glb = image(&flatten(&load(&mesh("ico.glb"), &files).scene).unwrap());
+    let listed = scene_with(format!("triangles = ( {} );", to_triangles(&g, material)));
+    let triangles = image(&flatten(&load(&listed, &files).scene).unwrap());
+    let differing = |a: &[Vec3], b: &[Vec3]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+    assert_eq!(differing(&obj, &glb), 0, "OBJ and GLB");
+    assert_eq!(differing(&obj, &triangles), 0, "OBJ and the triangles list");
+    assert!(obj.iter().any(|p| p.x > 0.0));
+}
+
+/// Mean and standard error of the red channel over every sample.
+fn red_stats(buffers: &SceneBuffers) -> (f64, f64) {
+    let values: Vec<f64> = samples(buffers).iter().map(|s| f64::from(s.2.x)).collect();
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+/// Irradiance on the axis of a parallel square emitter of half side s at height h, radiance Le
+/// (Howell's catalogue, C-11, four corner form factors).
+fn square_irradiance(le: f64, s: f64, h: f64) -> f64 {
+    let a = s / h;
+    let k = a / (1.0 + a * a).sqrt();
+    4.0 * le * k * k.atan()
+}
+
+/// A floor of albedo 0.5 seen at its origin from the side through a narrow camera, under an
+/// OBJ square of half side 1 at height 2, emitting radiance 2 downward (it faces +Y as
+/// written, so `flipWinding` turns it down), placed by `instances`.
+fn floor_under_a_mesh_light(instances: &str, spp: u32) -> SceneBuffers {
+    let square = "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nf 1 4 3 2\n";
+    let text = format!(
+        "camera : {{ resolution = {{ width = 4; height = 4; }}; samples = {spp}; maxDepth = 64; \
+           look_from = {{ x = 4.0; y = 1.0; z = 0.3; }}; look_at = {{ x = 0; y = 0; z = 0; }}; \
+           up = {{ x = 0; y = 1; z = 0; }}; fieldOfView = 0.2; }};\n\
+         primitives : {{ planes = ( {{ axis = \"Y\"; position = 0.0; {GREY} }} );\n\
+           meshes = ( {{ file = \"square.obj\"; flipWinding = true; \
+             material = {{ name = \"diffuseLight\"; color = {{ r = 2.0; g = 2.0; b = 2.0; }}; }}; \
+             instances = ( {instances} ); }} ); }};\n\
+         lights : {{ ambient = 0.0; }};\n"
+    );
+    flatten(&load(&text, &[("square.obj", square.as_bytes().to_vec())]).scene).unwrap()
+}
+
+#[test]
+fn an_emissive_mesh_lights_a_floor_by_the_closed_form_through_its_light_table_entries() {
+    let buffers = floor_under_a_mesh_light("{ translate = { y = 2.0; }; }", 256);
+    // Its two triangles are the light table, each with half the power, facing down.
+    assert_eq!(buffers.lights.len(), 2);
+    for l in &buffers.lights {
+        assert_eq!(l.kind, LIGHT_TRIANGLE);
+        assert!((l.pmf - 0.5).abs() < 1e-6 && (l.radius_or_area - 2.0).abs() < 1e-6);
+        let n = Vec3::from(l.e1).cross(Vec3::from(l.e2));
+        assert!(n.y < 0.0, "a light entry faces {n}");
+    }
+    let expected = 0.5 / std::f64::consts::PI * square_irradiance(2.0, 1.0, 2.0);
+    let (mean, se) = red_stats(&buffers);
+    assert!(
+        (mean - expected).abs() <= 4.0 * se + 2e-3 * expected,
+        "{mean} ± {se}, expected {expected}"
+    );
+    // BSDF sampling alone finds the same light: the MIS weights sum to one.
+    let mut alone = buffers.clone();
+    alone.lights.clear();
+    alone.header.light_count = 0;
+    for p in &mut alone.primitives {
+        p.light = raytracer::layout::NONE;
+    }
+    let (mean_alone, se_alone) = red_stats(&alone);
+    assert!(
+        (mean_alone - expected).abs() <= 4.0 * se_alone + 2e-3 * expected,
+        "{mean_alone} ± {se_alone}"
+    );
+    assert!(
+        se < se_alone,
+        "light sampling must be the less noisy: {se} vs {se_alone}"
+    );
+}
+
+#[test]
+fn instances_of_an_emissive_mesh_are_chosen_in_proportion_to_their_power() {
+    // The same square placed twice, once scaled by 2 (four times the area and the power).
+    let buffers = floor_under_a_mesh_light(
+        "{ translate = { y = 2.0; }; }, ( { scale = 2.0; }, { translate = { x = 10.0; y = 3.0; }; } )",
+        1,
+    );
+    let pmf: Vec<f32> = buffers.lights.iter().map(|l| l.pmf).collect();
+    assert_eq!(pmf.len(), 4);
+    let (small, large): (Vec<&raytracer::layout::LightRecord>, Vec<_>) =
+        buffers.lights.iter().partition(|l| l.radius_or_area < 3.0);
+    assert_eq!((small.len(), large.len()), (2, 2));
+    for (s, l) in small.iter().zip(&large) {
+        assert!(
+            (s.pmf - 0.1).abs() < 1e-6 && (l.pmf - 0.4).abs() < 1e-6,
+            "{pmf:?}"
+        );
+    }
+    // Each instance's first entry plus a triangle's index is that triangle's entry.
+    for prim in buffers
+        .primitives
+        .iter()
+        .filter(|p| p.kind & 0xff == SHAPE_MESH)
+    {
+        let first = prim.light as usize;
+        let entries = &buffers.lights[first..first + 2];
+        assert!(entries.iter().all(|l| l.primitive == entries[0].primitive));
+    }
+}
+
+#[test]
+fn two_level_traversal_finds_the_hits_of_the_same_triangles_in_one_level() {
+    // A terrain (512 triangles) placed three times, rotated and moved, among spheres, against
+    // the same triangles baked into the world and written as a `triangles` list: every ray of
+    // a fan must hit the same point in both (up to rounding), or miss in both.
+    let g = terrain(16);
+    let placements = [
+        "( { rotate = { x = 20.0; y = 10.0; }; }, { translate = { y = 0.5; }; } )",
+        "( { scale = { x = 0.5; y = 2.0; z = 0.5; }; }, { translate = { x = 1.5; z = 1.0; }; } )",
+        "( { rotate = { degree = 90.0; }; }, { scale = -1.0; }, { translate = { x = -1.5; y = -0.5; }; } )",
+    ];
+    let spheres = "spheres = ( { x = 0.2; y = 1.2; z = -0.3; r = 0.3; material = { name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; }; }, \
+                   { x = -1.0; y = 0.9; z = 0.8; r = 0.4; material = { name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; }; } );";
+    let files = [("t.obj", to_obj(&g, None).into_bytes())];
+    let instanced = format!(
+        "{CAMERA}primitives : {{ {spheres} meshes = ( {{ file = \"t.obj\"; {GREY} instances = ( {} ); }} ); }};\nlights : {{ ambient = 0.5; }};\n",
+        placements.join(", ")
+    );
+    let two_level = flatten(&load(&instanced, &files).scene).unwrap();
+    // The same world-space triangles, through the scene's own transform arithmetic.
+    let s = load(&instanced, &files).scene;
+    let mut baked = Geometry::default();
+    for inst in &s.instances {
+        let m = &s.meshes[inst.mesh.0 as usize];
+        let base = baked.positions.len() as u32;
+        baked.positions.extend(
+            m.positions
+                .iter()
+                .map(|p| inst.world_from_object.transform_point3(*p).to_array()),
+        );
+        // A mirror reverses the winding; the front stays where the transformed normal points
+        // (as `flatten` keeps it for a transformed triangle).
+        let mirrored = inst.world_from_object.matrix3.determinant() < 0.0;
+        baked.triangles.extend(m.triangles.iter().map(|t| {
+            let [a, b, c] = t.map(|i| i + base);
+            if mirrored {
+                [a, c, b]
+            } else {
+                [a, b, c]
+            }
+        }));
+    }
+    let listed = format!(
+        "{CAMERA}primitives : {{ {spheres} triangles = ( {} ); }};\nlights : {{ ambient = 0.5; }};\n",
+        to_triangles(&baked, "{ name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; }")
+    );
+    let one_level = flatten(&load(&listed, &files).scene).unwrap();
+    assert_eq!(one_level.header.bounded_count as usize, 3 * 512 + 2);
+    let (mut hits, mut disagreements) = (0, 0);
+    for i in 0..4000 {
+        let t = i as f32 * 0.7548;
+        let origin = Vec3::new(
+            3.0 * (1.3 * t).sin(),
+            2.0 + (0.7 * t).cos(),
+            3.0 * (0.9 * t).cos(),
+        );
+        let target = Vec3::new(
+            1.5 * (2.1 * t).sin(),
+            0.6 * (1.7 * t).cos(),
+            1.5 * (2.9 * t).sin(),
+        );
+        let direction = target - origin;
+        match (
+            hit(&two_level, origin, direction),
+            hit(&one_level, origin, direction),
+        ) {
+            (Some(a), Some(b)) => {
+                hits += 1;
+                if (a.p - b.p).length() > 1e-4 || a.normal.dot(b.normal) < 0.9999 {
+                    disagreements += 1;
+                }
+            }
+            (None, None) => {}
+            _ => disagreements += 1,
+        }
+    }
+    assert!(hits > 2000, "only {hits} hits");
+    assert_eq!(disagreements, 0, "of {hits} hits");
+}
