@@ -30,7 +30,7 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         line,
         message,
     };
-    let gltf = Gltf::from_slice(bytes).map_err(|err| match err {
+    let mut gltf = Gltf::from_slice(bytes).map_err(|err| match err {
         ::gltf::Error::Deserialize(e) => {
             malformed(Some(e.line() as u32), format!("not valid glTF JSON: {e}"))
         }
@@ -54,7 +54,7 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
             message: format!("the file requires the extension `{ext}`, which is not supported"),
         });
     }
-    let buffers = read_buffers(name, &gltf, read)?;
+    let buffers = read_buffers(name, &mut gltf, read)?;
     let mut out = Model::default();
     for material in gltf.materials() {
         let (mapped, notes) = gltf_material::material(&material);
@@ -78,16 +78,19 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
 }
 
 /// The bytes of every buffer, in order, each at least as long as it says.
-fn read_buffers(name: &str, gltf: &Gltf, read: ReadFile) -> Result<Vec<Vec<u8>>, ModelError> {
+fn read_buffers(name: &str, gltf: &mut Gltf, read: ReadFile) -> Result<Vec<Vec<u8>>, ModelError> {
     let malformed = |message: String| ModelError::Malformed {
         file: name.to_string(),
         line: None,
         message,
     };
+    let mut blob = gltf.blob.take();
     let mut buffers = Vec::new();
     for buffer in gltf.buffers() {
         let data = match buffer.source() {
-            ::gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+            // The binary chunk is one buffer's: taken, not copied (the glTF rules allow only
+            // buffer 0 to use it, and a second claim finds it gone).
+            ::gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
                 malformed(format!(
                     "buffer {} is the GLB binary chunk, but the file has none",
                     buffer.index()

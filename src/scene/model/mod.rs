@@ -13,6 +13,7 @@ mod gltf;
 mod gltf_material;
 mod mtl;
 mod obj;
+mod obj_scan;
 
 use super::{Material, Mesh};
 use glam::Affine3A;

@@ -8,7 +8,7 @@
 //! `tobj` has read when it stopped, or for an index out of range by finding the face itself.
 
 use super::clean::{check_finite, mesh_from_arrays};
-use super::{mtl, Model, ModelError, ReadFile};
+use super::{mtl, obj_scan, Model, ModelError, ReadFile};
 use std::io::{BufRead, Read};
 
 /// Reads an OBJ file and its MTL libraries.
@@ -44,10 +44,11 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         libraries.borrow_mut().push(Ok((library_name, failure)));
         result
     };
-    if let Some((line, message)) = bad_face(&text) {
+    let scan = obj_scan::scan(bytes);
+    if let Some((line, message)) = scan.bad_index {
         return Err(ModelError::BadIndex {
             file: name.to_string(),
-            line,
+            line: Some(line),
             message,
         });
     }
@@ -59,7 +60,7 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
     };
     let (models, materials) = match loaded {
         Ok(loaded) => loaded,
-        Err(error) => return Err(obj_error(name, &text, &error, reader.lines_read())),
+        Err(error) => return Err(obj_error(name, &error, reader.lines_read())),
     };
     let materials = match (&out.material_error, materials) {
         (None, Ok(materials)) => materials,
@@ -84,7 +85,7 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
     }
     if out.material_error.is_none() {
         out.material_notes
-            .extend(unknown_material_notes(&text, &materials));
+            .extend(unknown_material_notes(&scan.materials_used, &materials));
     }
     for model in models {
         let m = model.mesh;
@@ -139,17 +140,16 @@ fn read_library(path: &std::path::Path, read: ReadFile) -> Result<(String, Strin
     Ok((library_name, String::from_utf8_lossy(&bytes).into_owned()))
 }
 
-/// The error for a failed `tobj` load, with the line where it stopped (or, for an index out of
-/// range, the line of the face).
-fn obj_error(name: &str, text: &str, error: &tobj::LoadError, lines_read: u32) -> ModelError {
+/// The error for a failed `tobj` load, with the line where it stopped.
+fn obj_error(name: &str, error: &tobj::LoadError, lines_read: u32) -> ModelError {
     use tobj::LoadError as E;
     match error {
+        // The scan before rules these out; kept for what it may not foresee.
         E::FaceVertexOutOfBounds | E::FaceTexCoordOutOfBounds | E::FaceNormalOutOfBounds => {
-            let (line, message) = bad_face(text).unwrap_or((None, describe(error)));
             ModelError::BadIndex {
                 file: name.to_string(),
-                line,
-                message,
+                line: None,
+                message: describe(error),
             }
         }
         _ => ModelError::Malformed {
@@ -194,79 +194,10 @@ fn nth_line(text: &str, keyword: &str, index: usize) -> Option<u32> {
         .map(|(n, _)| n as u32 + 1)
 }
 
-/// The statements that define vertex data, with what they define.
-const KINDS: [(&str, &str); 3] = [
-    ("v", "vertex"),
-    ("vt", "texture coordinate"),
-    ("vn", "normal"),
-];
-
-/// Finds the first face index out of range, as (line, message): OBJ indices are 1-based up to
-/// the number of statements in the file, and negative ones count back from the latest one.
-/// Checked before `tobj` reads the file, which computes with indices it has not bounded.
-fn bad_face(text: &str) -> Option<(Option<u32>, String)> {
-    let mut totals = [0i64; 3];
-    for line in text.lines() {
-        let keyword = line.split_whitespace().next();
-        if let Some(kind) = KINDS.iter().position(|(k, _)| Some(*k) == keyword) {
-            totals[kind] += 1;
-        }
-    }
-    let mut seen = [0i64; 3];
-    for (n, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        let keyword = words.next();
-        if let Some(kind) = KINDS.iter().position(|(k, _)| Some(*k) == keyword) {
-            seen[kind] += 1;
-            continue;
-        }
-        if keyword != Some("f") {
-            continue;
-        }
-        for word in words {
-            for (kind, index) in word.split('/').enumerate().take(3) {
-                let Ok(i) = index.parse::<i64>() else {
-                    continue;
-                };
-                let (resolved, count) = if i < 0 {
-                    (seen[kind] + i + 1, seen[kind])
-                } else {
-                    (i, totals[kind])
-                };
-                if resolved < 1 || resolved > count {
-                    let what = KINDS[kind].1;
-                    let before = if i < 0 { " before it" } else { "" };
-                    return Some((
-                        Some(n as u32 + 1),
-                        format!(
-                            "a face refers to {what} {i}, but the file has {count} `{}` \
-                             statement{}{before}",
-                            KINDS[kind].0,
-                            if count == 1 { "" } else { "s" }
-                        ),
-                    ));
-                }
-            }
-        }
-    }
-    None
-}
-
-/// A note for every `usemtl` name that no library defines.
-fn unknown_material_notes(text: &str, materials: &[tobj::Material]) -> Vec<String> {
-    let mut missing: Vec<&str> = Vec::new();
-    for line in text.lines() {
-        let Some(rest) = line.trim_start().strip_prefix("usemtl") else {
-            continue;
-        };
-        let name = rest.trim();
-        if !name.is_empty() && !materials.iter().any(|m| m.name == name) && !missing.contains(&name)
-        {
-            missing.push(name);
-        }
-    }
-    missing
-        .into_iter()
+/// A note for every material name `usemtl` asks for that no library defines.
+fn unknown_material_notes(used: &[String], materials: &[tobj::Material]) -> Vec<String> {
+    used.iter()
+        .filter(|name| !materials.iter().any(|m| &m.name == *name))
         .map(|name| format!("material `{name}` is used but no MTL library defines it"))
         .collect()
 }
