@@ -18,6 +18,7 @@ mod transform;
 mod values;
 
 pub use camera::MAX_RESOLUTION;
+pub use meshes::ModelFiles;
 
 use super::{Lights, Material, Scene};
 use crate::config::{self, Diagnostic, Document, FsResolver, ParseOptions, Resolver, Sources};
@@ -71,8 +72,20 @@ pub const SCENE_PARSE: ParseOptions = ParseOptions { bare_words: true };
 /// Parses and loads the scene file at `path`; `@include` and model paths resolve against the
 /// directory of the file that names them.
 pub fn load_file(path: &Path) -> Result<LoadedScene, SceneError> {
+    load_file_reporting(path, &crate::scene::model::quiet)
+}
+
+/// `load_file`, telling `progress` how far the parse of each model file has got.
+pub fn load_file_reporting(
+    path: &Path,
+    progress: crate::scene::model::ReadProgress,
+) -> Result<LoadedScene, SceneError> {
+    let files = ModelFiles {
+        resolver: &FsResolver,
+        progress,
+    };
     match config::parse_file(path, SCENE_PARSE) {
-        Ok(doc) => load_with(&doc, &FsResolver),
+        Ok(doc) => load_with(&doc, files),
         Err(err) => Err(SceneError {
             diagnostics: vec![err.diagnostic],
             sources: err.sources,
@@ -87,8 +100,12 @@ pub fn load_str(
     text: &str,
     resolver: &dyn Resolver,
 ) -> Result<LoadedScene, SceneError> {
+    let files = ModelFiles {
+        resolver,
+        progress: &crate::scene::model::quiet,
+    };
     match config::parse(name, text, resolver, SCENE_PARSE) {
-        Ok(doc) => load_with(&doc, resolver),
+        Ok(doc) => load_with(&doc, files),
         Err(err) => Err(SceneError {
             diagnostics: vec![err.diagnostic],
             sources: err.sources,
@@ -101,12 +118,16 @@ const SECTIONS: [&str; 3] = ["camera", "primitives", "lights"];
 
 /// Loads a parsed document, reading model files from the filesystem.
 pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
-    load_with(doc, &FsResolver)
+    let files = ModelFiles {
+        resolver: &FsResolver,
+        progress: &crate::scene::model::quiet,
+    };
+    load_with(doc, files)
 }
 
 /// Loads a parsed document: `camera` (required), `primitives` and `lights` (optional); model
-/// files are read through `resolver`.
-pub fn load_with(doc: &Document, resolver: &dyn Resolver) -> Result<LoadedScene, SceneError> {
+/// files are read as `files` says.
+pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, SceneError> {
     let mut d = Diags::new(&doc.sources);
     let mut camera = None;
     let mut camera_seen = false;
@@ -118,7 +139,7 @@ pub fn load_with(doc: &Document, resolver: &dyn Resolver) -> Result<LoadedScene,
                 camera_seen = true;
                 camera = camera::camera(&setting.value, &mut d);
             }
-            "primitives" => primitives = primitives::primitives(&setting.value, &mut d, resolver),
+            "primitives" => primitives = primitives::primitives(&setting.value, &mut d, files),
             "lights" => lights = lights::lights(&setting.value, &mut d),
             _ => group::unknown_key(setting, "the scene", &SECTIONS, &mut d),
         }

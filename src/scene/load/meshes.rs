@@ -10,7 +10,7 @@ use super::transform;
 use super::values::{self, MAX_COORDINATE};
 use super::{material, primitives::Primitives};
 use crate::config::{Diagnostic, Resolver, Span, Value, ValueKind};
-use crate::scene::model::{self, ModelError, MAX_MODEL_BYTES};
+use crate::scene::model::{self, ModelError, ReadProgress, MAX_MODEL_BYTES};
 use crate::scene::{MaterialId, MeshId, MeshInstance, Shading, Transform};
 use glam::Affine3A;
 use std::collections::HashMap;
@@ -29,9 +29,17 @@ pub struct LoadedModel {
 /// The model files read so far, by display name.
 pub type ModelCache = HashMap<String, Option<LoadedModel>>;
 
+/// How a load reads the model files a scene names: through the resolver that read the scene,
+/// telling `progress` how far a file's parse has got.
+#[derive(Clone, Copy)]
+pub struct ModelFiles<'a> {
+    pub resolver: &'a dyn Resolver,
+    pub progress: ReadProgress<'a>,
+}
+
 /// Reads one entry of `meshes`, adding its meshes (the first time its file is named) and its
 /// instances to `out`.
-pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, resolver: &dyn Resolver) {
+pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, files: ModelFiles) {
     let errors_before = d.error_count();
     let Some(mut g) = Group::of(v, "`meshes` entry", d) else {
         return;
@@ -64,7 +72,7 @@ pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, resolver: &dyn
         (None, None) => vec![(Vec::new(), None)],
         (None, Some(_)) => return,
     };
-    let Some(model_name) = read_model(&file, file_span, d, out, resolver) else {
+    let Some(model_name) = read_model(&file, file_span, d, out, files) else {
         return;
     };
     let entry = Entry {
@@ -110,8 +118,9 @@ fn read_model(
     file_span: Span,
     d: &mut Diags,
     out: &mut Primitives,
-    resolver: &dyn Resolver,
+    files: ModelFiles,
 ) -> Option<String> {
+    let resolver = files.resolver;
     let scene_file = d.file_of(file_span);
     let name = resolver.name(file, Some(&scene_file));
     if let Some(cached) = out.models.get(&name) {
@@ -120,7 +129,9 @@ fn read_model(
     let read = |path: &str, from: &str| resolver.load_bytes(path, Some(from), MAX_MODEL_BYTES);
     let result = read(file, &scene_file)
         .map_err(ModelError::Read)
-        .and_then(|(name, bytes)| model::load(&name, &bytes, &|path| read(path, &name)));
+        .and_then(|(name, bytes)| {
+            model::load(&name, &bytes, &|path| read(path, &name), files.progress)
+        });
     match result {
         Ok(m) => {
             add_model(&name, m, file_span, d, out);

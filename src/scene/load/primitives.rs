@@ -4,10 +4,10 @@
 use super::diags::Diags;
 use super::group::{self, Group};
 use super::material;
-use super::meshes::{mesh_entry, ModelCache};
+use super::meshes::{mesh_entry, ModelCache, ModelFiles};
 use super::transform;
 use super::values::{self, Bound};
-use crate::config::{Diagnostic, Resolver, Setting, Value, ValueKind};
+use crate::config::{Diagnostic, Setting, Value, ValueKind};
 use crate::scene::{
     Axis, Material, MaterialId, Mesh, MeshInstance, Object, Shape, Texture, Transform,
 };
@@ -74,8 +74,8 @@ impl Primitives {
     }
 }
 
-/// Reads the `primitives` section; model files named by `meshes` are read through `resolver`.
-pub fn primitives(v: &Value, d: &mut Diags, resolver: &dyn Resolver) -> Primitives {
+/// Reads the `primitives` section; model files named by `meshes` are read through `files`.
+pub fn primitives(v: &Value, d: &mut Diags, files: ModelFiles) -> Primitives {
     let mut out = Primitives::default();
     let ValueKind::Group(settings) = &v.kind else {
         Group::of(v, "`primitives`", d);
@@ -86,7 +86,7 @@ pub fn primitives(v: &Value, d: &mut Diags, resolver: &dyn Resolver) -> Primitiv
         if setting.name == MESHES.0 || setting.name == MESHES.1 {
             given_twice(&mut first_of, None, MESHES, setting, d);
             for entry_value in entries(&setting.value, MESHES.0, d) {
-                mesh_entry(entry_value, d, &mut out, resolver);
+                mesh_entry(entry_value, d, &mut out, files);
             }
             continue;
         }

@@ -26,6 +26,13 @@ pub const MAX_MODEL_BYTES: u64 = 1 << 31;
 /// Reads a file that a model names, relative to the model file: its display name and bytes.
 pub type ReadFile<'a> = &'a dyn Fn(&str) -> Result<(String, Vec<u8>), String>;
 
+/// Told how far the reading of a model file has got: the file's name, the bytes read and its
+/// size, now and then while a large file is parsed (a user must see a long load move).
+pub type ReadProgress<'a> = &'a dyn Fn(&str, u64, u64);
+
+/// A `ReadProgress` that tells no one.
+pub fn quiet(_: &str, _: u64, _: u64) {}
+
 /// A model file's contents.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Model {
@@ -105,11 +112,18 @@ fn place(file: &str, line: Option<u32>) -> String {
 }
 
 /// Reads the model `name` from `bytes`, by its extension. `read` reads the files it names,
-/// relative to it.
-pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelError> {
+/// relative to it; `progress` hears how far the parse has got.
+pub fn load(
+    name: &str,
+    bytes: &[u8],
+    read: ReadFile,
+    progress: ReadProgress,
+) -> Result<Model, ModelError> {
     let lower = name.to_ascii_lowercase();
+    let total = bytes.len() as u64;
+    progress(name, 0, total);
     let mut model = if lower.ends_with(".obj") {
-        obj::load(name, bytes, read)?
+        obj::load(name, bytes, read, &|done| progress(name, done, total))?
     } else if lower.ends_with(".gltf") || lower.ends_with(".glb") {
         gltf::load(name, bytes, read)?
     } else {
@@ -129,5 +143,6 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         });
     }
     clean::drop_empty_meshes(&mut model);
+    progress(name, total, total);
     Ok(model)
 }

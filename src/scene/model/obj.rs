@@ -11,8 +11,13 @@ use super::clean::{check_finite, mesh_from_arrays};
 use super::{mtl, obj_scan, Model, ModelError, ReadFile};
 use std::io::{BufRead, Read};
 
-/// Reads an OBJ file and its MTL libraries.
-pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelError> {
+/// Reads an OBJ file and its MTL libraries; `progress` hears the bytes parsed, now and then.
+pub fn load(
+    name: &str,
+    bytes: &[u8],
+    read: ReadFile,
+    progress: &dyn Fn(u64),
+) -> Result<Model, ModelError> {
     let text = String::from_utf8_lossy(bytes);
     let options = tobj::LoadOptions {
         triangulate: true,
@@ -53,6 +58,7 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         });
     }
     let mut reader = LineCounter::new(text.as_bytes());
+    reader.progress = Some(progress);
     let loaded = tobj::load_obj_buf(&mut reader, &options, load_library);
     let mut out = Model {
         material_error: library_error(libraries.into_inner()),
@@ -203,12 +209,17 @@ fn unknown_material_notes(used: &[String], materials: &[tobj::Material]) -> Vec<
 }
 
 /// A `BufRead` over bytes that counts the lines consumed, so that the line a parser stopped at
-/// is known.
+/// is known, and tells `progress` of every `PROGRESS_STEP` bytes consumed.
 struct LineCounter<'a> {
     data: &'a [u8],
     pos: usize,
     newlines: u32,
+    progress: Option<&'a dyn Fn(u64)>,
+    next_report: usize,
 }
+
+/// Bytes between two reports of a parse's progress.
+const PROGRESS_STEP: usize = 1 << 20;
 
 impl<'a> LineCounter<'a> {
     fn new(data: &'a [u8]) -> Self {
@@ -216,6 +227,8 @@ impl<'a> LineCounter<'a> {
             data,
             pos: 0,
             newlines: 0,
+            progress: None,
+            next_report: PROGRESS_STEP,
         }
     }
 
@@ -245,6 +258,12 @@ impl BufRead for LineCounter<'_> {
         let consumed = &self.data[self.pos..end];
         self.newlines += consumed.iter().filter(|&&b| b == b'\n').count() as u32;
         self.pos = end;
+        if let Some(progress) = self.progress {
+            if self.pos >= self.next_report {
+                progress(self.pos as u64);
+                self.next_report = self.pos + PROGRESS_STEP;
+            }
+        }
     }
 }
 
@@ -257,7 +276,7 @@ mod tests {
     }
 
     fn load_text(text: &str) -> Result<Model, ModelError> {
-        load("m.obj", text.as_bytes(), &no_files)
+        load("m.obj", text.as_bytes(), &no_files, &|_| {})
     }
 
     #[test]
