@@ -17,8 +17,8 @@ mod transform;
 pub use camera::Camera;
 pub use light::{DirectionalLight, Lights, PointLight};
 pub use load::{
-    load, load_file, load_file_reporting, load_str, load_with, LoadedScene, ModelFiles,
-    SceneError, MAX_RESOLUTION, SCENE_PARSE,
+    load, load_file, load_file_reporting, load_str, load_with, LoadedScene, ModelFiles, SceneError,
+    MAX_RESOLUTION, SCENE_PARSE,
 };
 pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};

@@ -30,7 +30,7 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         line,
         message,
     };
-    let mut gltf = Gltf::from_slice(bytes).map_err(|err| match err {
+    let describe = |err: ::gltf::Error| match err {
         ::gltf::Error::Deserialize(e) => {
             malformed(Some(e.line() as u32), format!("not valid glTF JSON: {e}"))
         }
@@ -44,7 +44,15 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         }
         ::gltf::Error::Binary(e) => malformed(None, format!("not a valid GLB file: {e}")),
         other => malformed(None, format!("not a valid glTF file: {other}")),
-    })?;
+    };
+    // Parsed first, validated after a check of our own: `gltf-json`'s validation looks up a
+    // primitive's POSITION accessor before it has checked that it exists (and panics when it
+    // does not).
+    let Gltf { document, blob } = Gltf::from_slice_without_validation(bytes).map_err(describe)?;
+    let json = document.into_json();
+    check_positions(&json).map_err(|message| malformed(None, message))?;
+    let document = ::gltf::Document::from_json(json).map_err(describe)?;
+    let mut gltf = Gltf { document, blob };
     if let Some(ext) = gltf
         .extensions_required()
         .find(|e| !SUPPORTED_REQUIRED.contains(e))
@@ -75,6 +83,27 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
     }
     place_nodes(name, &gltf, &primitives_of, &mut out)?;
     Ok(out)
+}
+
+/// Checks that every primitive's POSITION accessor exists, before the crate's validation reads
+/// it unchecked.
+fn check_positions(json: &::gltf::json::Root) -> Result<(), String> {
+    let positions = ::gltf::json::validation::Checked::Valid(Semantic::Positions);
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if let Some(index) = primitive.attributes.get(&positions) {
+                if index.value() >= json.accessors.len() {
+                    return Err(format!(
+                        "mesh {m} primitive {p}: its POSITION accessor {} does not exist (the \
+                         file has {})",
+                        index.value(),
+                        json.accessors.len()
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The bytes of every buffer, in order, each at least as long as it says.
