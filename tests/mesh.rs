@@ -357,6 +357,18 @@ fn broken_binary_gltf_is_an_error_naming_the_file_never_a_panic() {
             .contains("reaches past the end of its buffer"),
         "{err}"
     );
+    // A POSITION accessor that does not exist (which `gltf-json`'s own validation looks up
+    // unchecked; found by fuzzing).
+    let json = to_gltf(&g, None).replace("\"POSITION\": 0", "\"POSITION\": 99");
+    let err = load_err(
+        &with_meshes(&format!("{{ file = \"m.gltf\"; {GREY} }}")),
+        &[("m.gltf", json.into_bytes())],
+    );
+    assert!(
+        err.to_string()
+            .contains("POSITION accessor 99 does not exist"),
+        "{err}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
