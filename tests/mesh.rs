@@ -346,6 +346,12 @@ fn broken_binary_gltf_is_an_error_naming_the_file_never_a_panic() {
     let mut lying = glb.clone();
     lying[12..16].copy_from_slice(&u32::MAX.to_le_bytes());
     assert!(load_with(&with_meshes(&entry), &[("m.glb", lying)]).is_err());
+    // A header whose length is below its own size (the crate subtracted it unchecked; found by
+    // fuzzing).
+    let mut short = glb.clone();
+    short[8..12].copy_from_slice(&3u32.to_le_bytes());
+    let err = load_err(&with_meshes(&entry), &[("m.glb", short)]);
+    assert!(err.to_string().contains("not a valid GLB file"), "{err}");
     // An accessor reaching past its buffer view.
     let json = to_gltf(&g, None).replace("\"count\": 12,", "\"count\": 13,");
     let err = load_err(

@@ -45,6 +45,19 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
         ::gltf::Error::Binary(e) => malformed(None, format!("not a valid GLB file: {e}")),
         other => malformed(None, format!("not a valid glTF file: {other}")),
     };
+    // The crate subtracts the header's size from the length the header gives, unchecked.
+    if bytes.starts_with(b"glTF") {
+        let length = bytes
+            .get(8..12)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        if length.is_none_or(|l| l < 12) {
+            return Err(malformed(
+                None,
+                "not a valid GLB file: its header is cut short or gives a length below its own"
+                    .to_string(),
+            ));
+        }
+    }
     // Parsed first, validated after a check of our own: `gltf-json`'s validation looks up a
     // primitive's POSITION accessor before it has checked that it exists (and panics when it
     // does not).
