@@ -1,28 +1,30 @@
-//! Render speed: BVH build time, samples per second and rays per second of the CPU renderer on
-//! the format's example scene and on a generated scene of over 100,000 primitives.
+//! Render speed: flatten (BVH build) time, samples per second and rays per second of each
+//! renderer on the format's example scene and on a generated scene of over 100,000 primitives,
+//! all through the render facade (`raytracer::render`).
 //!
 //! Run with `cargo bench --bench render`. Every figure is also printed as a ratio against a
 //! baseline measured in the same invocation, so that the load and the speed of the machine
 //! cancel out: render rates against a fixed tiny reference scene (one sphere on a plane under
-//! a light) on the same backend and threads, all-core rates against one thread, and each BVH
-//! build against sorting as many random `u64` keys (`sort_unstable`), the core of a PLOC build. Each render is sized to last about a second, and
-//! each build is the best of a few, so the whole run takes a minute or two.
+//! a light) on the same backend and threads, all-core rates against one thread, and each
+//! flatten against sorting as many random `u64` keys (`sort_unstable`), the core of a PLOC
+//! build. Each render is sized to last about a second, and each build is the best of a few, so
+//! the whole run takes a minute or two.
 //!
-//! Backends are columns: `cpu_backend` and `gpu_backend` are functions of the same shape. The
-//! GPU kernel counts its rays as the CPU renderer does (the twins cast the same rays for the
-//! same samples; `tests/gpu.rs` checks the counts agree). A second table gives the GPU's setup costs: the upload of the scene's buffers, the pipeline
-//! creation (the backend's shader compilation), and the first-frame latency (upload, pipeline
-//! and one sample per pixel read back), each also against the reference scene's.
+//! Backends are columns: `cpu_backend` and `gpu::backend` make renderers of the same shape,
+//! once per scene, and only the render calls are timed (`Rendered::elapsed`). The GPU kernel
+//! counts its rays as the CPU renderer does (the twins cast the same rays for the same
+//! samples; `tests/gpu.rs` checks the counts agree). With the `gpu` feature, a second table
+//! gives the GPU's setup costs: the upload of the scene's buffers, the pipeline creation (the
+//! backend's shader compilation), and the first-frame latency (pipeline, upload and one sample
+//! per pixel read back), each also against the reference scene's.
 
 use glam::{Affine3A, Vec3};
-use raytracer::cpu::render::{render_counted, RenderOptions};
-use raytracer::gpu::{self, adapter, device, dispatch, pipeline, upload};
 use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::render::{CpuRenderer, Progress, Renderer, Request};
 use raytracer::scene::{
     self, Axis, Camera, Lights, Material, MaterialId, Object, Scene, Shape, Texture,
 };
 use std::path::Path;
-use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 /// Image size of every timed render (the scenes' own sizes would take minutes).
@@ -40,15 +42,14 @@ struct Rate {
     rays_per_s: f64,
 }
 
-/// A renderer under test: name, and a function that renders `spp` samples per pixel and says
-/// how long it took and how many rays it traced, or None when the backend is not available.
+/// A renderer under test: a name, and a function that makes its renderer for a scene (outside
+/// the timed part), or None when the backend is not available.
 struct Backend {
     name: String,
-    run: Box<RunFn>,
+    open: Box<OpenFn>,
 }
 
-/// `run(buffers, spp) -> Some((elapsed, rays))`, None when the backend is unavailable.
-type RunFn = dyn Fn(&SceneBuffers, u32) -> Option<(Duration, u64)>;
+type OpenFn = dyn Fn(&SceneBuffers) -> Option<Renderer>;
 
 /// The CPU renderer on `threads` threads (None: every core).
 fn cpu_backend(threads: Option<usize>) -> Backend {
@@ -58,144 +59,35 @@ fn cpu_backend(threads: Option<usize>) -> Backend {
     };
     Backend {
         name,
-        run: Box::new(move |b, spp| {
-            let opts = RenderOptions {
-                threads,
-                ..Default::default()
-            };
-            let r = render_counted(b, 0..spp, &opts);
-            Some((r.elapsed, r.rays))
+        open: Box::new(move |b| {
+            let renderer = CpuRenderer::new(b.clone(), threads).expect("the threads start");
+            Some(Renderer::Cpu(renderer))
         }),
     }
 }
 
-/// A device, its queue and the render pipeline, on the adapter `auto` would choose.
-struct GpuContext {
-    info: wgpu::AdapterInfo,
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    pipeline: pipeline::RenderPipeline,
-}
-
-/// Opens the GPU the benchmark runs on, or None (with a note on stderr) when there is none.
-fn gpu_context() -> Option<Rc<GpuContext>> {
-    let opened = pollster::block_on(async {
-        let instance = adapter::instance();
-        let chosen = adapter::choose(&instance, None).await?;
-        // Large enough for the grid scene's buffers.
-        let gpu = device::open(&chosen, ("benchmark scenes", 64 << 20)).await?;
-        let pipeline = pipeline::create(&gpu.device).await?;
-        Ok::<_, gpu::GpuError>(GpuContext {
-            info: gpu.info,
-            device: gpu.device,
-            queue: gpu.queue,
-            pipeline,
-        })
-    });
-    match opened {
-        Ok(cx) => Some(Rc::new(cx)),
-        Err(err) => {
-            eprintln!("note: no GPU column: {err}");
-            None
-        }
-    }
-}
-
-/// Renders `samples` of `b` on the GPU: the time of the dispatches and the readback, and the
-/// rays the kernel counted.
-fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) -> (Duration, u64) {
-    let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
-    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
-    let options = gpu::RenderOptions {
-        samples,
-        paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
-        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
-        cancel: None,
-        progress: None,
+/// Renders samples `0..spp` of the whole image: the render's own time (the facade's
+/// `elapsed`, which excludes the setup) and the rays it cast.
+fn run(renderer: &mut Renderer, b: &SceneBuffers, spp: u32) -> (Duration, u64) {
+    let request = Request {
+        samples: 0..spp,
+        ..Request::full(&b.header)
     };
-    let start = Instant::now();
-    let rendered = pollster::block_on(dispatch::render(
-        &cx.device,
-        &cx.queue,
-        &cx.pipeline,
-        &group,
-        &b.header,
-        &options,
-    ))
-    .expect("the GPU renders the benchmark scenes");
-    let elapsed = start.elapsed();
+    let rendered = renderer
+        .render(&request, &Progress::new())
+        .expect("the benchmark scenes render");
     std::hint::black_box(&rendered.film);
-    (elapsed, rendered.rays)
-}
-
-/// The GPU renderer on `cx`'s adapter; unavailable without one.
-fn gpu_backend(cx: Option<Rc<GpuContext>>) -> Backend {
-    let name = match &cx {
-        Some(cx) if adapter::is_software(&cx.info) => "gpu(sw)".to_string(),
-        _ => "gpu".to_string(),
-    };
-    Backend {
-        name,
-        run: Box::new(move |b, spp| {
-            let cx = cx.as_ref()?;
-            Some(gpu_render(cx, b, 0..spp))
-        }),
-    }
-}
-
-/// The GPU's setup costs for one scene.
-struct Setup {
-    upload: Duration,
-    pipeline: Duration,
-    first_frame: Duration,
-}
-
-/// Upload, pipeline creation and first-frame latency (a fresh pipeline, one sample per pixel,
-/// read back) of `b` on `cx`'s device.
-fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
-    let start = Instant::now();
-    let uploaded = upload::upload(&cx.device, b).expect("the benchmark scenes fit the GPU");
-    // Uploads are queued: wait for them to land, so that the time is the transfer's.
-    cx.device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .expect("the device stays alive");
-    let upload = start.elapsed();
-    let pipeline_start = Instant::now();
-    let fresh = pollster::block_on(pipeline::create(&cx.device)).expect("the shader compiles");
-    let pipeline = pipeline_start.elapsed();
-    let group = pipeline::scene_bind_group(&cx.device, &fresh, &uploaded);
-    let options = gpu::RenderOptions {
-        samples: 0..1,
-        paths_per_dispatch: dispatch::paths_per_dispatch(&cx.info),
-        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
-        cancel: None,
-        progress: None,
-    };
-    let rendered = pollster::block_on(dispatch::render(
-        &cx.device, &cx.queue, &fresh, &group, &b.header, &options,
-    ))
-    .expect("the GPU renders the benchmark scenes");
-    std::hint::black_box(&rendered.film);
-    Setup {
-        upload,
-        pipeline,
-        first_frame: start.elapsed(),
-    }
-}
-
-/// The columns of the table: one thread first (the baseline of the others), all cores, then
-/// the GPU.
-fn backends(gpu: Option<Rc<GpuContext>>) -> Vec<Backend> {
-    vec![cpu_backend(Some(1)), cpu_backend(None), gpu_backend(gpu)]
+    (rendered.elapsed, rendered.rays)
 }
 
 /// Renders with `backend`, first one sample per pixel to size the run, then enough samples to
-/// last about `TARGET`.
+/// last about `TARGET`, on one renderer made beforehand.
 fn measure(backend: &Backend, b: &SceneBuffers) -> Option<Rate> {
+    let mut renderer = (backend.open)(b)?;
     let pixels = (b.header.width * b.header.height) as f64;
-    let (probe, _) = (backend.run)(b, 1)?;
+    let (probe, _) = run(&mut renderer, b, 1);
     let spp = (TARGET.as_secs_f64() / probe.as_secs_f64().max(1e-6)).clamp(1.0, 4096.0) as u32;
-    let (elapsed, rays) = (backend.run)(b, spp)?;
+    let (elapsed, rays) = run(&mut renderer, b, spp);
     let secs = elapsed.as_secs_f64();
     Some(Rate {
         samples_per_s: pixels * spp as f64 / secs,
@@ -203,16 +95,124 @@ fn measure(backend: &Backend, b: &SceneBuffers) -> Option<Rate> {
     })
 }
 
-/// `scene`, flattened `BUILDS` times; the buffers and the best BVH build time.
+/// `scene`, flattened `BUILDS` times; the buffers and the best time of `flatten` (the BVH
+/// build is most of it for a large scene).
 fn build(scene: &Scene) -> (SceneBuffers, Duration) {
     let mut best = Duration::MAX;
     let mut buffers = None;
     for _ in 0..BUILDS {
+        let start = Instant::now();
         let b = flatten(scene).expect("the benchmark scenes flatten");
-        best = best.min(b.bvh_build_time);
+        best = best.min(start.elapsed());
         buffers = Some(b);
     }
     (buffers.expect("BUILDS > 0"), best)
+}
+
+#[cfg(feature = "gpu")]
+mod gpu {
+    //! The GPU column and the GPU's setup costs (the `gpu` feature).
+    use super::{Backend, SceneBuffers};
+    use raytracer::gpu::{adapter, device, pipeline, Budget, Gpu, GpuError};
+    use raytracer::render::{GpuRenderer, Progress, Renderer, Request};
+    use std::rc::Rc;
+    use std::time::{Duration, Instant};
+
+    /// A device and the render pipeline, on the adapter `auto` would choose.
+    pub struct Context {
+        pub gpu: Gpu,
+        pipeline: pipeline::RenderPipeline,
+    }
+
+    /// Opens the GPU the benchmark runs on, or None (with a note on stderr) when there is none.
+    pub fn context() -> Option<Rc<Context>> {
+        let opened = pollster::block_on(async {
+            let instance = adapter::instance();
+            let chosen = adapter::choose(&instance, None).await?;
+            // Large enough for the grid scene's buffers.
+            let gpu = device::open(&chosen, ("benchmark scenes", 64 << 20)).await?;
+            let pipeline = pipeline::create(&gpu.device).await?;
+            Ok::<_, GpuError>(Context { gpu, pipeline })
+        });
+        match opened {
+            Ok(cx) => Some(Rc::new(cx)),
+            Err(err) => {
+                eprintln!("note: no GPU column: {err}");
+                None
+            }
+        }
+    }
+
+    fn renderer(
+        cx: &Context,
+        pipeline: &pipeline::RenderPipeline,
+        b: &SceneBuffers,
+    ) -> GpuRenderer {
+        let budget = Budget::for_adapter(&cx.gpu.info);
+        pollster::block_on(GpuRenderer::new(&cx.gpu, pipeline, b, budget))
+            .expect("the benchmark scenes fit the GPU")
+    }
+
+    /// The GPU renderer on `cx`'s adapter; unavailable without one.
+    pub fn backend(cx: Option<Rc<Context>>) -> Backend {
+        let name = match &cx {
+            Some(cx) if adapter::is_software(&cx.gpu.info) => "gpu(sw)".to_string(),
+            _ => "gpu".to_string(),
+        };
+        Backend {
+            name,
+            open: Box::new(move |b| {
+                let cx = cx.as_ref()?;
+                Some(Renderer::Gpu(Box::new(renderer(cx, &cx.pipeline, b))))
+            }),
+        }
+    }
+
+    /// The GPU's setup costs for one scene.
+    pub struct Setup {
+        pub upload: Duration,
+        pub pipeline: Duration,
+        pub first_frame: Duration,
+    }
+
+    /// Upload, pipeline creation and first-frame latency (a fresh pipeline, one sample per
+    /// pixel, read back) of `b` on `cx`'s device.
+    pub fn setup(cx: &Context, b: &SceneBuffers) -> Setup {
+        let start = Instant::now();
+        let uploaded = renderer(cx, &cx.pipeline, b);
+        // Uploads are queued: wait for them to land, so that the time is the transfer's.
+        device::wait(&cx.gpu.device).expect("the device stays alive");
+        let upload = start.elapsed();
+        drop(uploaded);
+        let first = Instant::now();
+        let fresh =
+            pollster::block_on(pipeline::create(&cx.gpu.device)).expect("the shader compiles");
+        let pipeline = first.elapsed();
+        let mut renderer = renderer(cx, &fresh, b);
+        let request = Request {
+            samples: 0..1,
+            ..Request::full(&b.header)
+        };
+        let rendered = pollster::block_on(renderer.render(&request, &Progress::new()))
+            .expect("the GPU renders the benchmark scenes");
+        std::hint::black_box(&rendered.film);
+        Setup {
+            upload,
+            pipeline,
+            first_frame: first.elapsed(),
+        }
+    }
+}
+
+/// The columns of the table: one thread first (the baseline of the others), all cores, then
+/// the GPU.
+fn backends(#[cfg(feature = "gpu")] gpu: Option<std::rc::Rc<gpu::Context>>) -> Vec<Backend> {
+    let cpu = [cpu_backend(Some(1)), cpu_backend(None)];
+    #[cfg(feature = "gpu")]
+    let all = cpu.into_iter().chain([gpu::backend(gpu)]).collect();
+    #[cfg(not(feature = "gpu"))]
+    let all = cpu.into_iter().collect();
+    all
 }
 
 fn camera(look_from: Vec3, look_at: Vec3, vfov: f32) -> Camera {
@@ -390,8 +390,12 @@ fn main() {
             grid_scene(224),
         ),
     ];
-    let gpu = gpu_context();
-    let backends = backends(gpu.clone());
+    #[cfg(feature = "gpu")]
+    let gpu = gpu::context();
+    let backends = backends(
+        #[cfg(feature = "gpu")]
+        gpu.clone(),
+    );
     println!(
         "render benchmark: {WIDTH}x{HEIGHT} images, {} rayon threads, {} build",
         rayon::current_num_threads(),
@@ -401,8 +405,12 @@ fn main() {
             "release"
         }
     );
+    #[cfg(feature = "gpu")]
     match &gpu {
-        Some(cx) => println!("GPU adapter: {}", adapter::describe(&cx.info)),
+        Some(cx) => println!(
+            "GPU adapter: {}",
+            raytracer::gpu::adapter::describe(&cx.gpu.info)
+        ),
         None => println!("GPU adapter: none"),
     }
     println!();
@@ -417,7 +425,7 @@ fn main() {
         .collect();
     println!(
         "{:<42} {:>10} {:>12} {:>14}",
-        "BVH build", "bounded", "best of 3", "× key sort"
+        "flatten (BVH build)", "bounded", "best of 3", "× key sort"
     );
     for (name, b, t) in &built {
         let sort = sort_time(b.header.bounded_count as usize)
@@ -463,24 +471,24 @@ fn main() {
     }
 
     // GPU setup costs, against the reference scene's.
-    let Some(cx) = &gpu else {
-        return;
-    };
-    println!();
-    println!(
-        "{:<42} {:>12} {:>12} {:>12} {:>14}",
-        "GPU setup", "upload", "pipeline", "first frame", "× reference"
-    );
-    let setups: Vec<Setup> = built.iter().map(|(_, b, _)| gpu_setup(cx, b)).collect();
-    let ms = |d: Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
-    for ((name, _, _), s) in built.iter().zip(&setups) {
+    #[cfg(feature = "gpu")]
+    if let Some(cx) = &gpu {
+        println!();
         println!(
-            "{:<42} {:>12} {:>12} {:>12} {:>14.2}",
-            name,
-            ms(s.upload),
-            ms(s.pipeline),
-            ms(s.first_frame),
-            s.first_frame.as_secs_f64() / setups[0].first_frame.as_secs_f64()
+            "{:<42} {:>12} {:>12} {:>12} {:>14}",
+            "GPU setup", "upload", "pipeline", "first frame", "× reference"
         );
+        let setups: Vec<gpu::Setup> = built.iter().map(|(_, b, _)| gpu::setup(cx, b)).collect();
+        let ms = |d: Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
+        for ((name, _, _), s) in built.iter().zip(&setups) {
+            println!(
+                "{:<42} {:>12} {:>12} {:>12} {:>14.2}",
+                name,
+                ms(s.upload),
+                ms(s.pipeline),
+                ms(s.first_frame),
+                s.first_frame.as_secs_f64() / setups[0].first_frame.as_secs_f64()
+            );
+        }
     }
 }

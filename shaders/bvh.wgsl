@@ -2,8 +2,13 @@
 // stack, and the scene queries built on it (closest hit, any hit): the twin of
 // src/cpu/bvh.rs and src/cpu/intersect.rs.
 
-// Entries of the traversal stack; obvhs validates that a tree is shallower than this.
+// Entries of the traversal stack. A tree deeper than this overflows it: the walk drops the node
+// group it cannot push and counts one overflow in `bvh_overflows` (the twin of the CPU's
+// per-thread counter), which render.wgsl reads after each sample.
 const BVH_STACK_SIZE: u32 = 32u;
+
+// Walks whose stack overflowed since render.wgsl last cleared it.
+var<private> bvh_overflows: u32;
 
 // Byte `i` (0..8) of a vec2<u32> holding 8 bytes little-endian.
 fn node_byte(v: vec2<u32>, i: u32) -> u32 {
@@ -111,6 +116,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
         let node_ray = make_node_ray(ray);
         var stack: array<vec2<u32>, BVH_STACK_SIZE>;
         var stack_len = 0u;
+        var overflowed = false;
         // Node group: (first child node, hit bits 24..32 | imask 0..8); primitive group:
         // (first primitive, unvisited primitive bits 0..24).
         var current = vec2<u32>(0u, 0x80000000u);
@@ -134,9 +140,14 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
                 let child_offset = firstLeadingBit(hits_imask);
                 current.y &= ~(1u << child_offset);
                 if (current.y & 0xff000000u) != 0u {
-                    // The tree's depth is validated below the stack size when it is built.
-                    stack[min(stack_len, BVH_STACK_SIZE - 1u)] = current;
-                    stack_len += 1u;
+                    if stack_len < BVH_STACK_SIZE {
+                        stack[stack_len] = current;
+                        stack_len += 1u;
+                    } else if !overflowed {
+                        // The group's remaining children are dropped: count it, once per walk.
+                        overflowed = true;
+                        bvh_overflows += 1u;
+                    }
                 }
                 let slot = (child_offset - 24u) ^ (node_ray.oct_inv4 & 0xffu);
                 let relative = countOneBits(hits_imask & ~(0xffffffffu << slot));
@@ -152,7 +163,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
                     break;
                 }
                 stack_len -= 1u;
-                current = stack[min(stack_len, BVH_STACK_SIZE - 1u)];
+                current = stack[stack_len];
             }
         }
     }

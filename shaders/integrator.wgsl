@@ -4,29 +4,12 @@
 
 const ROULETTE_DEPTH: u32 = 3u;
 
-// NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
-fn is_not_finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
-}
-
-fn is_bad(x: f32) -> bool {
-    return is_not_finite(x) || x < 0.0;
-}
-
-// The radiance when every channel is finite and not negative, otherwise zero (the sample's
-// contribution is dropped whole).
-fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
-    if is_bad(l.x) || is_bad(l.y) || is_bad(l.z) {
-        return vec3<f32>(0.0);
-    }
-    return l;
-}
-
 // The rays the last call of trace_sample cast (camera, bounce and shadow rays), as the CPU's
 // Sample::rays: an invocation's own counter, for a caller that reports rays per second.
 var<private> rays_traced: u32;
 
-// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index.
+// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
+// radiance is returned as traced: render.wgsl drops and counts an invalid one.
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
     let key = path_key(header.seed, px, py, sample_index);
@@ -116,5 +99,5 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         ray = Ray(offset_point(hit.p, side), s.direction);
     }
-    return valid_radiance(radiance);
+    return radiance;
 }

@@ -1,14 +1,22 @@
-// The megakernel's entry point and the frame bindings (group 1). One invocation traces the
-// samples of one pixel of the dispatched rectangle and adds them, in sample order, to that
-// pixel's accumulator. The host keeps each dispatch small (a few samples over a rectangle of a
-// band of rows) so that no dispatch approaches an operating system's GPU watchdog.
+// The megakernel's entry point and the frame bindings (group 1): the twin of the CPU's tile
+// driver (src/cpu/render.rs) and of the film's fixed-point samples (src/film/fixed.rs). One
+// invocation traces the samples of one pixel of the dispatched rectangle and adds them to that
+// pixel's record: radiance in fixed point (u64 sums held as two u32 words, added with carry and
+// saturation), the sample count, the rays, the invalid samples and the BVH overflows. The host
+// keeps each dispatch small (a few samples over a strip of a band of rows) so that no dispatch
+// approaches an operating system's GPU watchdog.
 
 // The workgroup is 8 x 8 invocations; the host rounds the grid up and the kernel drops the
 // invocations that fall outside the rectangle.
 const WORKGROUP_SIZE_X: u32 = 8u;
 const WORKGROUP_SIZE_Y: u32 = 8u;
 
-// Per-dispatch parameters. Must match `FrameParams` in src/gpu/dispatch.rs (a test checks).
+// Fixed-point units per unit of radiance (2^24), and the largest radiance a sample's channel
+// keeps (the largest f32 below 2^39). Twins of src/film/fixed.rs.
+const FIXED_SCALE: f32 = 16777216.0;
+const MAX_SAMPLE_RADIANCE: f32 = 549755781120.0;
+
+// Per-dispatch parameters. Must match `FrameParams` in src/gpu/frame.rs (a test checks).
 struct FrameParams {
     first_sample: u32,  // absolute index of this dispatch's first sample
     sample_count: u32,  // samples per pixel in this dispatch
@@ -16,17 +24,59 @@ struct FrameParams {
     rect_y: u32,
     rect_width: u32,    // size of the rectangle in pixels
     rect_height: u32,
-    band_y: u32,        // first image row held by `accumulation`
+    band_x: u32,        // image coordinates of the top-left pixel held by `accumulation`
+    band_y: u32,
+    band_width: u32,    // pixels per row of `accumulation`
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+// One pixel's samples. Must match `AccumulationRecord` in src/gpu/frame.rs (a test checks).
+struct AccumulationRecord {
+    sum: array<vec2<u32>, 3>,  // per channel, the fixed-point sum as (low, high) words
+    rays: vec2<u32>,           // rays cast, as (low, high) words
+    samples: u32,              // samples added, invalid ones included
+    invalid: u32,              // samples dropped for a NaN, infinite or negative channel
+    overflows: u32,            // BVH walks whose stack overflowed
     _pad: u32,
 }
 
 @group(1) @binding(0) var<uniform> frame: FrameParams;
-// Per pixel of the band, row-major over the full image width: xyz the sum of the radiance
-// samples, w the number of samples summed.
-@group(1) @binding(1) var<storage, read_write> accumulation: array<vec4<f32>>;
-// Per pixel of the band, as `accumulation`: the rays its samples cast (camera, bounce and
-// shadow rays), the twin of the CPU's `Sample::rays` summed.
-@group(1) @binding(2) var<storage, read_write> rays: array<u32>;
+// Per pixel of the band, row-major over `frame.band_width` pixels.
+@group(1) @binding(1) var<storage, read_write> accumulation: array<AccumulationRecord>;
+
+// NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
+fn is_not_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
+
+fn is_invalid_radiance(l: vec3<f32>) -> bool {
+    return is_not_finite(l.x) || is_not_finite(l.y) || is_not_finite(l.z)
+        || l.x < 0.0 || l.y < 0.0 || l.z < 0.0;
+}
+
+// round_ties_even(min(c, MAX_SAMPLE_RADIANCE) * 2^24) as (low, high) words. The product by a
+// power of two, the rounding and the split by ldexp are exact in f32, so the integer is the
+// CPU's. A valid channel only (finite, not negative).
+fn fixed_from_radiance(c: f32) -> vec2<u32> {
+    let v = round(min(c, MAX_SAMPLE_RADIANCE) * FIXED_SCALE);
+    let high = floor(ldexp(v, -32));
+    let low = v - ldexp(high, 32);
+    return vec2<u32>(u32(low), u32(high));
+}
+
+// a + b for u64 held as (low, high), saturating at 2^64 - 1.
+fn add_saturating(a: vec2<u32>, b: vec2<u32>) -> vec2<u32> {
+    let low = a.x + b.x;
+    let carry = select(0u, 1u, low < a.x);
+    let high = a.y + b.y;
+    let high_carried = high + carry;
+    if high < a.y || high_carried < high {
+        return vec2<u32>(0xffffffffu, 0xffffffffu);
+    }
+    return vec2<u32>(low, high_carried);
+}
 
 @compute @workgroup_size(WORKGROUP_SIZE_X, WORKGROUP_SIZE_Y, 1)
 fn render(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -35,15 +85,21 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let px = frame.rect_x + id.x;
     let py = frame.rect_y + id.y;
-    let index = (py - frame.band_y) * header.width + px;
-    // Samples are added one at a time, in order, as the CPU renderer adds them, so that both
-    // sums round the same way.
-    var sum = accumulation[index];
-    var ray_count = rays[index];
+    let index = (py - frame.band_y) * frame.band_width + (px - frame.band_x);
+    var record = accumulation[index];
     for (var i = 0u; i < frame.sample_count; i += 1u) {
-        sum += vec4<f32>(trace_sample(px, py, frame.first_sample + i), 1.0);
-        ray_count += rays_traced;
+        bvh_overflows = 0u;
+        let l = trace_sample(px, py, frame.first_sample + i);
+        record.rays = add_saturating(record.rays, vec2<u32>(rays_traced, 0u));
+        record.overflows += bvh_overflows;
+        if is_invalid_radiance(l) {
+            record.invalid += 1u;
+        } else {
+            record.sum[0] = add_saturating(record.sum[0], fixed_from_radiance(l.x));
+            record.sum[1] = add_saturating(record.sum[1], fixed_from_radiance(l.y));
+            record.sum[2] = add_saturating(record.sum[2], fixed_from_radiance(l.z));
+        }
+        record.samples += 1u;
     }
-    accumulation[index] = sum;
-    rays[index] = ray_count;
+    accumulation[index] = record;
 }

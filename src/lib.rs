@@ -3,12 +3,16 @@
 //! The stages, each a plain function over plain data (see `ARCHITECTURE.md`):
 //! `config` (libconfig text to a value tree with spans) → `scene` (a checked, typed scene) →
 //! `layout` (structure-of-arrays `bytemuck` buffers and an `obvhs` BVH) → `cpu` | `gpu`
-//! (renderers over the same buffers) → `film` (accumulation, tone mapping, image files).
+//! (renderers over the same buffers, behind the facade `render`) → `film` (fixed-point
+//! accumulation, tone mapping, image files). The `gpu` feature (on by default) brings the GPU
+//! renderer and wgpu; without it the crate renders on the CPU and links no GPU code.
 
 pub mod cli;
 pub mod config;
 pub mod cpu;
 pub mod film;
+#[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod layout;
+pub mod render;
 pub mod scene;

@@ -3,20 +3,18 @@
 //! ones; dispatches stay bounded; and failures carry clear messages. A test that finds no
 //! adapter fails with a message saying how to install lavapipe; none is skipped.
 
-use raytracer::film::Film;
-use raytracer::gpu::dispatch::{self, Plan, RenderOptions};
-use raytracer::gpu::{adapter, device, pipeline, upload, GpuError};
+use raytracer::film::{fixed, Film};
+use raytracer::gpu::plan::{Budget, Plan, MAX_SAMPLES_PER_DISPATCH};
+use raytracer::gpu::{adapter, device, pipeline, upload, Gpu, GpuError};
 use raytracer::layout::*;
+use raytracer::render::{CpuRenderer, GpuRenderer, Progress, Region, Rendered, Request};
 use std::ops::Range;
 use std::sync::OnceLock;
 
 /// One device and pipeline shared by every test: the megakernel takes seconds to compile on
 /// lavapipe, and wgpu devices may be used from several threads.
 struct Context {
-    info: wgpu::AdapterInfo,
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    health: device::Health,
+    gpu: Gpu,
     pipeline: pipeline::RenderPipeline,
 }
 
@@ -35,87 +33,65 @@ fn context() -> &'static Context {
             let pipeline = pipeline::create(&gpu.device)
                 .await
                 .unwrap_or_else(|err| panic!("{err}"));
-            Context {
-                info: gpu.info,
-                device: gpu.device,
-                queue: gpu.queue,
-                health: gpu.health,
-                pipeline,
-            }
+            Context { gpu, pipeline }
         })
     })
 }
 
-/// The GPU film of `samples` of `buffers`, at most `paths_per_dispatch` paths per dispatch.
-fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>, paths_per_dispatch: u64) -> Film {
-    gpu_counted(buffers, samples, paths_per_dispatch).0
+fn adapter_name() -> &'static str {
+    &context().gpu.info.name
 }
 
-/// The GPU film of `samples` of `buffers` and the rays the kernel counted.
-fn gpu_counted(
-    buffers: &SceneBuffers,
-    samples: Range<u32>,
-    paths_per_dispatch: u64,
-) -> (Film, u64) {
-    let options = RenderOptions {
+/// The budget of the adapter the tests run on.
+fn budget() -> Budget {
+    Budget::for_adapter(&context().gpu.info)
+}
+
+/// The whole image of `buffers`, samples `samples`.
+fn full(buffers: &SceneBuffers, samples: Range<u32>) -> Request {
+    Request {
         samples,
-        paths_per_dispatch,
-        accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
-        cancel: None,
-        progress: None,
-    };
-    let rendered = gpu_render(buffers, &options).unwrap_or_else(|err| panic!("{err}"));
-    assert!(!rendered.cancelled);
-    (rendered.film, rendered.rays)
-}
-
-/// A GPU render with `options`; errors name the adapter.
-fn gpu_render(
-    buffers: &SceneBuffers,
-    options: &RenderOptions<'_>,
-) -> Result<dispatch::Rendered, String> {
-    let cx = context();
-    let uploaded = upload::upload(&cx.device, buffers).unwrap_or_else(|err| panic!("{err}"));
-    let group = pipeline::scene_bind_group(&cx.device, &cx.pipeline, &uploaded);
-    let rendered = pollster::block_on(dispatch::render(
-        &cx.device,
-        &cx.queue,
-        &cx.pipeline,
-        &group,
-        &buffers.header,
-        options,
-    ))
-    .map_err(|err| format!("{err} (adapter {})", cx.info.name))?;
-    // Errors outside the render's error scopes reach the device's handler: none may occur.
-    cx.health
-        .check()
-        .map_err(|err| format!("{err} (adapter {})", cx.info.name))?;
-    Ok(rendered)
-}
-
-/// The CPU film of the same samples, each pixel's samples added in order as the kernel does.
-fn cpu_film(buffers: &SceneBuffers, samples: Range<u32>) -> Film {
-    cpu_counted(buffers, samples).0
-}
-
-/// The CPU film of `samples` of `buffers` and the rays its samples cast.
-fn cpu_counted(buffers: &SceneBuffers, samples: Range<u32>) -> (Film, u64) {
-    let (width, height) = (buffers.header.width, buffers.header.height);
-    let mut film = Film::new(width, height);
-    film.samples = samples.len() as u32;
-    let mut rays = 0u64;
-    for py in 0..height {
-        for px in 0..width {
-            let mut sum = glam::Vec3::ZERO;
-            for sample in samples.clone() {
-                let s = raytracer::cpu::trace_sample(buffers, px, py, sample);
-                sum += s.radiance;
-                rays += u64::from(s.rays);
-            }
-            film.sum[(py * width + px) as usize] = sum.to_array();
-        }
+        region: Region::full(buffers.header.width, buffers.header.height),
     }
-    (film, rays)
+}
+
+/// A GPU render of `request` within `budget`, reporting to `progress`; errors name the adapter.
+fn gpu_render_with(
+    buffers: &SceneBuffers,
+    request: &Request,
+    budget: Budget,
+    progress: &Progress,
+) -> Result<Rendered, String> {
+    let cx = context();
+    let name = adapter_name();
+    let mut renderer = pollster::block_on(GpuRenderer::new(&cx.gpu, &cx.pipeline, buffers, budget))
+        .map_err(|err| format!("{err} (adapter {name})"))?;
+    pollster::block_on(renderer.render(request, progress))
+        .map_err(|err| format!("{err} (adapter {name})"))
+}
+
+/// A complete GPU render of `request` within `budget`.
+fn gpu_render(buffers: &SceneBuffers, request: &Request, budget: Budget) -> Rendered {
+    let rendered = gpu_render_with(buffers, request, budget, &Progress::new())
+        .unwrap_or_else(|err| panic!("{err}"));
+    assert!(!rendered.cancelled);
+    rendered
+}
+
+/// The GPU film of `samples` of the whole image of `buffers`, in the adapter's budget.
+fn gpu_film(buffers: &SceneBuffers, samples: Range<u32>) -> Film {
+    gpu_render(buffers, &full(buffers, samples), budget()).film
+}
+
+/// The CPU render of the same request.
+fn cpu_render(buffers: &SceneBuffers, request: &Request) -> Rendered {
+    let renderer = CpuRenderer::new(buffers.clone(), Some(2)).unwrap();
+    renderer.render(request, &Progress::new()).unwrap()
+}
+
+/// The CPU film of `samples` of the whole image.
+fn cpu_film(buffers: &SceneBuffers, samples: Range<u32>) -> Film {
+    cpu_render(buffers, &full(buffers, samples)).film
 }
 
 /// A small scene built by hand: an infinite Lambertian floor of albedo 0.5 (the plane y = 0)
@@ -194,7 +170,7 @@ fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
     // Every path from the floor bounces up into the sky, so the floor's radiance is exactly
     // albedo x sky = 0.5 x 0.8 = 0.4 whatever the sample, and the sky's is 0.8. The camera's
     // horizon is the middle row: rows 0..8 see sky, rows 8..16 floor.
-    let film = gpu_film(&plane_scene(8, 16, 4, 1, false), 0..4, 1 << 18);
+    let film = gpu_film(&plane_scene(8, 16, 4, 1, false), 0..4);
     let mean = film.mean();
     for y in 0..16 {
         let expected = if y < 8 { 0.8 } else { 0.4 };
@@ -203,7 +179,7 @@ fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
             assert!(
                 p.iter().all(|&c| (c - expected).abs() <= 1e-5),
                 "pixel ({x}, {y}) is {p:?}, want {expected} (adapter {})",
-                context().info.name
+                adapter_name()
             );
         }
     }
@@ -253,7 +229,7 @@ fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
 /// Near-identity of the two films of `name`, or a message stating the measures and the adapter.
 fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
     let d = diff(cpu, gpu);
-    let adapter = &context().info.name;
+    let adapter = adapter_name();
     // Identical paths differ only by rounding: the GPU compiler may fuse a·b + c or reorder a
     // sum where Rust does not, about 1e-7 relative per operation, grown over a path's bounces to
     // well under 1e-3 (hence the per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an
@@ -284,7 +260,7 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
 fn cpu_and_gpu_agree_on_the_plane_scene_with_the_same_seed() {
     let buffers = plane_scene(16, 16, 8, 7, true);
     let cpu = cpu_film(&buffers, 0..8);
-    let gpu = gpu_film(&buffers, 0..8, dispatch::DEFAULT_PATHS_PER_DISPATCH);
+    let gpu = gpu_film(&buffers, 0..8);
     assert_twins("planes", &cpu, &gpu);
 }
 
@@ -308,9 +284,22 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
         buffers.header.width = 16;
         buffers.header.height = (16 * h / w).clamp(4, 32);
         buffers.header.samples = 4;
-        let (cpu, cpu_rays) = cpu_counted(&buffers, 0..4);
-        let (gpu, gpu_rays) = gpu_counted(&buffers, 0..4, dispatch::DEFAULT_PATHS_PER_DISPATCH);
-        failures.extend(twins(&name, &cpu, &gpu).err());
+        let request = full(&buffers, 0..4);
+        let (cpu, gpu) = (
+            cpu_render(&buffers, &request),
+            gpu_render(&buffers, &request, budget()),
+        );
+        failures.extend(twins(&name, &cpu.film, &gpu.film).err());
+        // Neither twin may drop a sample as invalid or miss geometry on a stack overflow.
+        for (side, r) in [("CPU", &cpu), ("GPU", &gpu)] {
+            if r.invalid_samples != 0 || r.overflows != 0 {
+                failures.push(format!(
+                    "{name}: {side} has {} invalid samples and {} BVH overflows",
+                    r.invalid_samples, r.overflows
+                ));
+            }
+        }
+        let (cpu_rays, gpu_rays) = (cpu.rays, gpu.rays);
         // The twins trace the same paths, so they cast the same rays; a path that f32 rounding
         // sends another way may change the count by a few rays, hence 0.5%.
         eprintln!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}");
@@ -325,7 +314,7 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
 /// independent seeds: each film gives one estimate of each block's mean, and their spread gives
 /// its standard error.
 fn block_stats(films: &[Film], blocks: u32) -> Vec<(f64, f64)> {
-    let (w, h) = (films[0].width, films[0].height);
+    let (w, h) = (films[0].width(), films[0].height());
     let mut out = Vec::new();
     for by in 0..blocks {
         for bx in 0..blocks {
@@ -377,16 +366,10 @@ fn assert_unbiased(name: &str, spp: u32, scene: impl Fn(u32) -> SceneBuffers) {
         .map(|s| cpu_film(&scene(1000 + s), 0..spp))
         .collect();
     let gpu: Vec<Film> = (0..SEEDS)
-        .map(|s| {
-            gpu_film(
-                &scene(2000 + s),
-                0..spp,
-                dispatch::DEFAULT_PATHS_PER_DISPATCH,
-            )
-        })
+        .map(|s| gpu_film(&scene(2000 + s), 0..spp))
         .collect();
     let (c, g) = (block_stats(&cpu, 2), block_stats(&gpu, 2));
-    let adapter = &context().info.name;
+    let adapter = adapter_name();
     let z = max_z(&c, &g, 1.0);
     let biased = [1.01, 0.99].map(|scale| max_z(&c, &g, scale));
     eprintln!(
@@ -434,109 +417,394 @@ fn cpu_and_gpu_are_statistically_equal_with_an_area_light_and_mis() {
     });
 }
 
+/// A scene of nothing under a sky of radiance `ambient` (any value, even invalid ones), so that
+/// every sample of every pixel is exactly `ambient`.
+fn sky_scene(ambient: [f32; 3], samples: u32) -> SceneBuffers {
+    let mut buffers = plane_scene(4, 3, samples, 0, false);
+    buffers.primitives.clear();
+    buffers.header.primitive_count = 0;
+    buffers.header.ambient = ambient;
+    buffers
+}
+
+#[test]
+fn the_kernel_converts_to_fixed_point_exactly_as_the_cpu_with_carry_and_saturation() {
+    // Per channel: 2^32 - 256 units (the largest f32 below 256), whose second sample carries
+    // into the high word; a tie that rounds to even (1.5 units: 2); 0.3 (5,033,164.8 units:
+    // 5,033,165); then the largest kept value and one above it (clamped), whose sums saturate,
+    // and 300 (over 2^32 units in one sample).
+    let tie = 3.0 * 2f32.powi(-25);
+    let below_256 = f32::from_bits(256f32.to_bits() - 1);
+    let cases = [
+        ([below_256, tie, 0.3], 5),
+        ([fixed::MAX_SAMPLE_RADIANCE, 1e30, 300.0], 3),
+    ];
+    for (ambient, samples) in cases {
+        let buffers = sky_scene(ambient, samples);
+        let gpu = gpu_render(&buffers, &full(&buffers, 0..samples), budget());
+        let cpu = cpu_render(&buffers, &full(&buffers, 0..samples));
+        let expected = ambient.map(|c| {
+            (0..samples).fold(0u64, |sum, _| {
+                sum.saturating_add(fixed::fixed_from_radiance(c))
+            })
+        });
+        assert!(
+            gpu.film.sums().iter().all(|s| *s == expected),
+            "GPU on {}: {:?}, want {expected:?}",
+            adapter_name(),
+            gpu.film.sums()[0]
+        );
+        assert_eq!(gpu.film, cpu.film);
+    }
+    assert_eq!(fixed::fixed_from_radiance(tie), 2);
+    let saturated = sky_scene([fixed::MAX_SAMPLE_RADIANCE; 3], 3);
+    let film = gpu_film(&saturated, 0..3);
+    assert_eq!(film.sums()[0], [u64::MAX; 3]);
+}
+
+#[test]
+fn invalid_samples_are_dropped_and_counted_alike_on_both_twins() {
+    // A negative or NaN sky makes every escaping path invalid; the floor and wall scene mixes
+    // paths that escape (invalid) with paths that do not (the point light's direct light).
+    for ambient in [[-0.5, 0.2, 0.2], [f32::NAN, 0.0, 0.0]] {
+        let buffers = sky_scene(ambient, 4);
+        let request = full(&buffers, 0..4);
+        let (cpu, gpu) = (
+            cpu_render(&buffers, &request),
+            gpu_render(&buffers, &request, budget()),
+        );
+        assert_eq!(cpu.invalid_samples, 4 * 12, "{ambient:?}");
+        assert_eq!(
+            gpu.invalid_samples,
+            4 * 12,
+            "{ambient:?} on {}",
+            adapter_name()
+        );
+        assert!(
+            gpu.film.sums().iter().all(|s| *s == [0; 3]),
+            "dropped, not added"
+        );
+        assert_eq!(
+            gpu.film.uniform_samples(),
+            Some(4),
+            "counted in the pixel's samples"
+        );
+    }
+    let mut mixed = plane_scene(16, 16, 8, 7, true);
+    mixed.header.ambient = [-0.1; 3];
+    let request = full(&mixed, 0..8);
+    let (cpu, gpu) = (
+        cpu_render(&mixed, &request),
+        gpu_render(&mixed, &request, budget()),
+    );
+    assert!(
+        cpu.invalid_samples > 0 && cpu.invalid_samples < 16 * 16 * 8,
+        "{}",
+        cpu.invalid_samples
+    );
+    assert_eq!(cpu.invalid_samples, gpu.invalid_samples);
+    assert_twins("planes under a negative sky", &cpu.film, &gpu.film);
+}
+
+/// A BVH of one chain of `depth` nodes over a box around the scene, each node with two inner
+/// children: slot 1 the next node (visited first by rays along -z), slot 0 a sibling that waits
+/// on the stack. Every sibling is empty but the one pushed at `leaf_level`, which holds the one
+/// primitive, a sphere of radius 1 at (0, 0, -3) with an emitting material.
+fn chain_scene(depth: u32, leaf_level: u32) -> SceneBuffers {
+    let node = |imask: u8, child_base_idx: u32, meta: [u8; 8]| CwBvhNode {
+        p: glam::Vec3::splat(-1000.0),
+        e: [130; 3],
+        imask,
+        child_base_idx,
+        primitive_base_idx: 0,
+        child_meta: meta,
+        child_min_x: [0; 8],
+        child_max_x: [255; 8],
+        child_min_y: [0; 8],
+        child_max_y: [255; 8],
+        child_min_z: [0; 8],
+        child_max_z: [255; 8],
+    };
+    let inner = [0b001_00000 | 24, 0b001_00000 | 25, 0, 0, 0, 0, 0, 0];
+    let leaf = node(0, 0, [0b001_00000, 0, 0, 0, 0, 0, 0, 0]);
+    let empty = node(0, 0, [0; 8]);
+    let mut nodes = vec![node(0b11, 1, inner)];
+    for level in 0..depth {
+        nodes.push(if level == leaf_level { leaf } else { empty });
+        nodes.push(if level + 1 == depth {
+            empty
+        } else {
+            node(0b11, 2 * level + 3, inner)
+        });
+    }
+    let mut buffers = plane_scene(4, 4, 1, 0, false);
+    buffers.header.ambient = [0.0; 3];
+    buffers.primitives = vec![PrimitiveRecord {
+        kind: SHAPE_SPHERE,
+        material: 2,
+        transform: NONE,
+        light: NONE,
+        data: [[0.0, 0.0, -3.0, 1.0], [0.0; 4], [0.0; 4]],
+    }];
+    buffers.materials.push(MaterialRecord {
+        kind: MATERIAL_DIFFUSE_LIGHT,
+        texture: 0,
+        param: 0.0,
+        _pad: 0,
+    });
+    buffers.camera.origin = [0.0, 0.0, 0.0];
+    buffers.camera.lower_left = [-0.1, -0.1, -1.0];
+    buffers.camera.horizontal = [0.2, 0.0, 0.0];
+    buffers.camera.vertical = [0.0, 0.2, 0.0];
+    buffers.header.primitive_count = 1;
+    buffers.header.bounded_count = 1;
+    buffers.header.node_count = nodes.len() as u32;
+    buffers.bvh_nodes = nodes;
+    buffers
+}
+
+#[test]
+fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
+    // Within the stack the sphere is found; one level deeper its node is dropped: both twins
+    // count one overflow per camera ray and see the sky instead (black).
+    let within = chain_scene(40, 31);
+    let request = full(&within, 0..2);
+    for (buffers, overflows, lit) in [
+        (within.clone(), 16 * 2, true),
+        (chain_scene(40, 32), 16 * 2, false),
+        (chain_scene(32, 0), 0, true),
+    ] {
+        let cpu = cpu_render(&buffers, &request);
+        let gpu = gpu_render(&buffers, &request, budget());
+        assert_eq!(cpu.overflows, overflows);
+        assert_eq!(gpu.overflows, overflows, "GPU on {}", adapter_name());
+        // The emitter's radiance is its texture's, 0.5.
+        let want = if lit { [0.5; 3] } else { [0.0; 3] };
+        assert!(
+            gpu.film.mean().iter().all(|p| *p == want),
+            "{:?}",
+            gpu.film.mean()[0]
+        );
+        assert_eq!(cpu.film, gpu.film);
+    }
+}
+
+/// The adapter's budget with `rays_per_dispatch` rays per dispatch and an accumulation buffer
+/// of `accumulation_bytes`.
+fn small_budget(rays_per_dispatch: u64, accumulation_bytes: u64) -> Budget {
+    Budget {
+        rays_per_dispatch,
+        accumulation_bytes,
+        ..budget()
+    }
+}
+
 #[test]
 fn splitting_work_into_small_dispatches_changes_no_pixel() {
-    // 13 x 11 pixels with a budget of 20 paths per dispatch: strips of one row, one sample at a
-    // time, versus one dispatch of many samples. Each pixel adds the same samples in the same
-    // order either way, so the films are bit-identical.
+    // 13 x 11 pixels of depth 8 with a budget of 320 rays (20 paths) per dispatch: strips of
+    // one row, one sample at a time, versus one dispatch of many samples. The sums are integers,
+    // so the films are bit-identical.
     let buffers = plane_scene(13, 11, 6, 3, true);
-    let small = gpu_film(&buffers, 0..6, 20);
-    let large = gpu_film(&buffers, 0..6, 1 << 20);
-    assert_eq!(small, large);
-    // Disjoint sample ranges merge into the whole: the random numbers are keyed by the absolute
-    // sample index.
-    let mut merged = gpu_film(&buffers, 0..2, 1 << 20);
-    merged.merge(&gpu_film(&buffers, 2..6, 1 << 20));
-    let whole = large.mean();
-    for (m, w) in merged.mean().iter().zip(&whole) {
-        for k in 0..3 {
-            assert!(
-                (m[k] - w[k]).abs() <= 1e-6 * w[k].abs().max(1.0),
-                "{m:?} vs {w:?}"
-            );
+    let request = full(&buffers, 0..6);
+    let small = gpu_render(&buffers, &request, small_budget(320, 1 << 20));
+    let large = gpu_render(&buffers, &request, small_budget(1 << 24, 1 << 20));
+    assert_eq!(small.film, large.film);
+    assert_eq!(
+        (small.rays, small.invalid_samples),
+        (large.rays, large.invalid_samples)
+    );
+}
+
+#[test]
+fn sample_ranges_and_regions_merge_bit_for_bit_on_the_gpu() {
+    // Disjoint sample ranges of four regions merge into the one-shot film exactly: the random
+    // numbers are keyed by the absolute sample index, and the sums are integers.
+    let buffers = plane_scene(13, 11, 6, 3, true);
+    let whole = gpu_film(&buffers, 0..6);
+    let mut merged = Film::new(Region::full(13, 11));
+    let quadrants = [(0, 0, 5, 4), (5, 0, 8, 4), (0, 4, 5, 7), (5, 4, 8, 7)];
+    for (x, y, width, height) in quadrants {
+        let region = Region {
+            x,
+            y,
+            width,
+            height,
+        };
+        for samples in [0..1, 1..6] {
+            let part = gpu_render(&buffers, &Request { samples, region }, budget());
+            assert_eq!(part.film.region(), region);
+            merged.merge(&part.film).unwrap();
         }
+    }
+    assert_eq!(merged, whole);
+}
+
+#[test]
+fn one_renderer_renders_many_requests_without_rebuilding() {
+    // A renderer made once renders several ranges and regions; its frame buffers grow to the
+    // largest band and the results are those of fresh renderers.
+    let buffers = plane_scene(13, 11, 6, 5, true);
+    let cx = context();
+    let mut renderer =
+        pollster::block_on(GpuRenderer::new(&cx.gpu, &cx.pipeline, &buffers, budget())).unwrap();
+    let small = Request {
+        samples: 2..4,
+        region: Region {
+            x: 3,
+            y: 2,
+            width: 4,
+            height: 3,
+        },
+    };
+    for request in [small.clone(), full(&buffers, 0..6), small] {
+        let again = pollster::block_on(renderer.render(&request, &Progress::new())).unwrap();
+        assert_eq!(again.film, gpu_render(&buffers, &request, budget()).film);
     }
 }
 
 #[test]
 fn bands_of_rows_give_the_film_of_one_band() {
-    // An accumulation buffer of 4 rows of 13 pixels cuts 11 rows into bands of 4, 4 and 3; each
-    // pixel still adds the same samples in the same order, so the films are bit-identical.
+    // An accumulation buffer of 4 rows of 13 pixels cuts 11 rows into bands of 4, 4 and 3,
+    // rendered pass by pass and added to the host film band by band: the same film, exactly.
     let buffers = plane_scene(13, 11, 5, 21, true);
-    let progress = std::sync::atomic::AtomicU64::new(0);
-    let banded = gpu_render(
-        &buffers,
-        &RenderOptions {
-            samples: 0..5,
-            paths_per_dispatch: 1 << 18,
-            accumulation_bytes: 4 * 13 * 16,
-            cancel: None,
-            progress: Some(&progress),
-        },
-    )
-    .unwrap();
-    assert_eq!(banded.film, gpu_film(&buffers, 0..5, 1 << 18));
+    let progress = Progress::new();
+    let request = full(&buffers, 0..5);
+    let four_rows = small_budget(1 << 22, 4 * 13 * 48);
+    let banded = gpu_render_with(&buffers, &request, four_rows, &progress).unwrap();
+    assert_eq!(banded.film, gpu_film(&buffers, 0..5));
     // Progress counts every path once: 13 x 11 pixels x 5 samples.
-    assert_eq!(progress.into_inner(), 13 * 11 * 5);
+    assert_eq!(progress.paths(), 13 * 11 * 5);
+    assert!(progress.passes() >= 1);
+}
+
+/// Renders `request` while a thread cancels it once `after` passes have finished; the result
+/// must stop between passes with every pixel holding the same samples, exactly the film of a
+/// complete render of those samples.
+fn assert_cancels_between_passes(buffers: &SceneBuffers, request: &Request, budget: Budget) {
+    let progress = Progress::new();
+    let rendered = std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while progress.passes() < 2 {
+                std::thread::yield_now();
+            }
+            progress.cancel();
+        });
+        gpu_render_with(buffers, request, budget, &progress).unwrap()
+    });
+    assert!(rendered.cancelled, "the render outlived its cancellation");
+    let done = rendered
+        .film
+        .uniform_samples()
+        .expect("every pixel holds the same samples");
+    assert!(
+        done > 0 && done < request.samples.len() as u32,
+        "{done} samples"
+    );
+    let samples = request.samples.start..request.samples.start + done;
+    let complete = gpu_render(
+        buffers,
+        &Request {
+            samples,
+            ..request.clone()
+        },
+        budget,
+    );
+    assert_eq!(rendered.film, complete.film);
 }
 
 #[test]
-fn a_render_cancelled_before_its_first_pass_is_an_error() {
-    let cancel = std::sync::atomic::AtomicBool::new(true);
-    let options = RenderOptions {
-        samples: 0..4,
-        paths_per_dispatch: 1 << 18,
-        accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
-        cancel: Some(&cancel),
-        progress: None,
+fn a_cancelled_render_keeps_whole_passes_on_one_band_and_on_several() {
+    // Passes of one sample (a budget of one sample over the image per dispatch), long enough
+    // to be cancelled after the second.
+    let buffers = plane_scene(8, 8, 4096, 2, true);
+    let request = full(&buffers, 0..4096);
+    assert_cancels_between_passes(&buffers, &request, small_budget(64 * 16, 1 << 20));
+    // Bands of 2 rows: each pass goes over the four bands before a cancellation is seen.
+    let bands = Budget {
+        pass_paths: 64,
+        ..small_budget(64 * 16, 2 * 8 * 48)
     };
-    let err = gpu_render(&plane_scene(8, 8, 4, 0, false), &options).unwrap_err();
-    assert!(err.starts_with("gpu: render cancelled"), "{err}");
+    assert_cancels_between_passes(&buffers, &request, bands);
+}
+
+#[test]
+fn a_render_cancelled_before_its_first_pass_has_no_samples() {
+    let progress = Progress::new();
+    progress.cancel();
+    let buffers = plane_scene(8, 8, 4, 0, false);
+    let rendered = gpu_render_with(&buffers, &full(&buffers, 0..4), budget(), &progress).unwrap();
+    assert!(rendered.cancelled);
+    assert_eq!(
+        (rendered.film.uniform_samples(), rendered.rays),
+        (Some(0), 0)
+    );
+}
+
+#[test]
+fn a_request_outside_the_image_is_refused() {
+    let buffers = plane_scene(8, 8, 4, 0, false);
+    let request = Request {
+        samples: 0..1,
+        region: Region {
+            x: 4,
+            y: 0,
+            width: 5,
+            height: 8,
+        },
+    };
+    let err = gpu_render_with(&buffers, &request, budget(), &Progress::new()).unwrap_err();
+    assert!(
+        err.starts_with(
+            "render: the region 5×8 at (4, 0) is not a non-empty part of the 8×8 image"
+        ),
+        "{err}"
+    );
 }
 
 #[test]
 fn every_dispatch_of_a_plan_stays_within_budget_and_covers_each_sample_once() {
-    // 1000 x 700 pixels, 37 samples, 50 000 paths per dispatch, and an accumulation limit of
-    // 300 rows (so three bands): every pixel must see samples 0..37 exactly once, in order.
+    // 1000 x 700 pixels, 37 samples, 50 000 paths per dispatch, and bands of 300 rows (so
+    // three): every pixel must see samples 0..37 exactly once, in order, pass by pass.
     let budget = 50_000;
-    let plan = Plan::new(1000, 700, 0..37, budget, 300 * 1000 * 16).unwrap();
+    let region = Region::full(1000, 700);
+    let plan = Plan::new(region, 0..37, budget, 300 * 1000, 4_000_000).unwrap();
     assert_eq!(
         plan.bands().collect::<Vec<_>>(),
         [(0, 300), (300, 300), (600, 100)]
     );
+    assert_eq!(plan.samples_per_pass, 5, "4 M paths over 0.7 M pixels");
     let mut next_sample = vec![0u32; 700];
-    for band in plan.bands() {
-        for d in plan.dispatches(band) {
-            let paths =
-                u64::from(d.rect_width) * u64::from(d.rect_height) * u64::from(d.sample_count);
-            assert!(paths <= budget, "{d:?} traces {paths} paths");
-            assert_eq!((d.rect_x, d.rect_width), (0, 1000));
-            assert!(d.rect_y >= band.0 && d.rect_y + d.rect_height <= band.0 + band.1);
-            for row in d.rect_y..d.rect_y + d.rect_height {
-                assert_eq!(
-                    next_sample[row as usize], d.first_sample,
-                    "row {row} out of order"
-                );
-                next_sample[row as usize] += d.sample_count;
+    for pass in plan.passes() {
+        for band in plan.bands() {
+            for d in plan.dispatches(band, pass.clone()) {
+                assert!(d.paths() <= budget, "{d:?} traces {} paths", d.paths());
+                assert_eq!((d.rect_x, d.rect_width), (0, 1000));
+                assert!(d.rect_y >= band.0 && d.rect_y + d.rect_height <= band.0 + band.1);
+                for row in d.rect_y..d.rect_y + d.rect_height {
+                    assert_eq!(
+                        next_sample[row as usize], d.first_sample,
+                        "row {row} out of order"
+                    );
+                    next_sample[row as usize] += d.sample_count;
+                }
             }
         }
+        // A pass ends with every row at the same sample.
+        assert!(next_sample.iter().all(|&n| n == pass.end));
     }
     assert!(next_sample.iter().all(|&n| n == 37));
     // A small image gets several samples per dispatch, up to the cap.
-    let small = Plan::new(16, 16, 0..100, 1 << 18, 1 << 30).unwrap();
-    assert_eq!(
-        small.samples_per_dispatch,
-        dispatch::MAX_SAMPLES_PER_DISPATCH
-    );
+    let small = Plan::new(Region::full(16, 16), 0..100, 1 << 18, 1 << 30, 1 << 20).unwrap();
+    assert_eq!(small.samples_per_dispatch, MAX_SAMPLES_PER_DISPATCH);
 }
 
 #[test]
 fn a_row_too_wide_for_the_accumulation_limit_is_a_clear_error() {
-    let err = Plan::new(1 << 20, 4, 0..1, 1 << 18, 1 << 20).unwrap_err();
+    let err = Plan::new(Region::full(1 << 20, 4), 0..1, 1 << 18, 1 << 15, 1 << 20).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "gpu: the accumulation buffer needs 16777216 bytes, over this adapter's accumulation \
-         size limit of 1048576 bytes; simplify the scene, lower the resolution, or pass \
+        "gpu: the accumulation buffer needs 50331648 bytes, over this adapter's accumulation \
+         size limit of 1572864 bytes; simplify the scene, lower the resolution, or pass \
          --backend cpu"
     );
 }
@@ -567,7 +835,7 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
         ),
         "{err}"
     );
-    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs eight.
+    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs seven.
     let few = wgpu::Limits {
         max_storage_buffers_per_shader_stage: 4,
         ..wgpu::Limits::default()
@@ -576,7 +844,7 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
     assert_eq!(
         err.to_string(),
         "gpu: unsupported adapter: the adapter binds at most 4 storage buffers per shader stage, \
-         the renderer needs 8; pass --backend cpu"
+         the renderer needs 7; pass --backend cpu"
     );
 }
 
@@ -584,11 +852,11 @@ fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
 fn a_scene_buffer_over_the_device_limit_fails_upload_with_its_name() {
     // 2^21 records of 64 bytes exceed the 128 MiB a device opened with default limits may bind.
     let cx = context();
-    let limit = cx.device.limits().max_storage_buffer_binding_size;
+    let limit = cx.gpu.device.limits().max_storage_buffer_binding_size;
     let count = (limit / 64 + 1) as usize;
     let mut buffers = plane_scene(4, 4, 1, 0, false);
     buffers.primitives = vec![PrimitiveRecord::default(); count];
-    let err = upload::upload(&cx.device, &buffers).unwrap_err();
+    let err = upload::upload(&cx.gpu.device, &buffers).unwrap_err();
     assert!(
         matches!(err, GpuError::TooLarge { buffer: "primitives", size, limit: l, .. }
             if size == count as u64 * 64 && l == limit),
@@ -618,7 +886,7 @@ fn no_adapter_says_how_to_install_lavapipe() {
 
 #[test]
 fn auto_prefers_hardware_then_vulkan_and_a_name_selects() {
-    let base = context().info.clone();
+    let base = context().gpu.info.clone();
     let with = |name: &str, device_type, backend| wgpu::AdapterInfo {
         name: name.into(),
         device_type,
@@ -660,7 +928,7 @@ fn raytracer(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
 #[test]
 fn the_cli_renders_on_the_gpu_and_a_gpu_error_exits_1_without_an_image() {
     // Make the device exist first, so a missing adapter fails here with the lavapipe message.
-    let adapter = &context().info.name;
+    let adapter = adapter_name();
     let dir = tempfile::tempdir().unwrap();
     let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sphere.cfg");
     let tiny = ["--width", "8", "--height", "8", "--spp", "2"];
@@ -698,7 +966,7 @@ fn the_cli_renders_on_the_gpu_and_a_gpu_error_exits_1_without_an_image() {
 
 #[test]
 fn info_lists_the_adapters_marks_the_one_in_use_and_gives_its_limits() {
-    let adapter = &context().info.name;
+    let adapter = adapter_name();
     let dir = tempfile::tempdir().unwrap();
     let out = raytracer(dir.path(), &["info"]);
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -713,7 +981,7 @@ fn info_lists_the_adapters_marks_the_one_in_use_and_gives_its_limits() {
 
 #[test]
 fn wgpu_adapter_name_selects_the_adapter_and_an_unknown_one_is_an_error() {
-    let adapter = &context().info.name;
+    let adapter = adapter_name();
     let dir = tempfile::tempdir().unwrap();
     let run = |name: &str| {
         std::process::Command::new(env!("CARGO_BIN_EXE_raytracer"))
@@ -734,4 +1002,45 @@ fn wgpu_adapter_name_selects_the_adapter_and_an_unknown_one_is_an_error() {
         stderr.contains("apt-get install mesa-vulkan-drivers"),
         "{stderr}"
     );
+}
+
+#[test]
+fn a_headless_machine_prints_nothing_on_stderr_but_our_own_lines() {
+    // Without a desktop session (no XDG_RUNTIME_DIR, no display), Mesa's device-selection
+    // layer would print "error: XDG_RUNTIME_DIR is invalid or not set" twice per process.
+    let adapter = adapter_name();
+    let dir = tempfile::tempdir().unwrap();
+    let headless = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_raytracer"))
+            .current_dir(dir.path())
+            .env_remove("XDG_RUNTIME_DIR")
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("NODEVICE_SELECT")
+            .args(args)
+            .output()
+            .expect("the raytracer binary runs")
+    };
+    let out = headless(&["info"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "",
+        "info on {adapter}"
+    );
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sphere.cfg");
+    let tiny = ["--width", "8", "--height", "8", "--spp", "1", "-o", "o.png"];
+    let out = headless(&[&["render", scene][..], &tiny].concat());
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // The default backend: the CPU with a note where the only adapter is a software one.
+    let expected = if adapter::auto_uses_gpu(&context().gpu.info) {
+        String::new()
+    } else {
+        format!(
+            "note: {adapter} is a software adapter, slower than the CPU renderer here; rendering \
+             on the CPU (--backend gpu renders on it anyway)\n"
+        )
+    };
+    assert_eq!(stderr, expected);
 }

@@ -1,10 +1,11 @@
 //! The record contract between Rust and WGSL: every `#[repr(C)]` record of `layout::records`
-//! (and the frame parameters of `gpu::dispatch`) has the size and field offsets of its WGSL twin
+//! (and the frame parameters and accumulation record of `gpu::frame`) has the size and field offsets of its WGSL twin
 //! as naga's layouter computes them, and every constant has a WGSL twin of the same name and
 //! value. No GPU is needed: the assembled shader is parsed with naga.
 
 use naga::proc::Layouter;
-use raytracer::gpu::dispatch::{FrameParams, WORKGROUP_SIZE};
+use raytracer::gpu::dispatch::WORKGROUP_SIZE;
+use raytracer::gpu::frame::{AccumulationRecord, FrameParams};
 use raytracer::gpu::shader;
 use raytracer::layout::*;
 use std::collections::HashMap;
@@ -184,7 +185,14 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "FrameParams",
         size_of::<FrameParams>(),
         fields!(FrameParams; first_sample, sample_count, rect_x, rect_y, rect_width,
-            rect_height, band_y, _pad),
+            rect_height, band_x, band_y, band_width, _pad0, _pad1, _pad2),
+        &[],
+    );
+    check(
+        &wgsl,
+        "AccumulationRecord",
+        size_of::<AccumulationRecord>(),
+        fields!(AccumulationRecord; sum, rays, samples, invalid, overflows, _pad),
         &[],
     );
 }
@@ -233,6 +241,7 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     // same depths and offset ray origins by the same amounts; a constant changed on one side
     // only would trace other paths, which the image diffs would show less plainly than this.
     use raytracer::cpu::{bvh, integrator, ray, rng};
+    use raytracer::film::fixed;
     let integers: &[(&str, u32)] = &[
         ("DIMS_PER_BOUNCE", rng::DIMS_PER_BOUNCE),
         ("DIM_PIXEL_X", rng::DIM_PIXEL_X),
@@ -255,6 +264,8 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("OFFSET_ORIGIN", ray::OFFSET_ORIGIN),
         ("OFFSET_FLOAT_SCALE", ray::OFFSET_FLOAT_SCALE),
         ("OFFSET_INT_SCALE", ray::OFFSET_INT_SCALE),
+        ("FIXED_SCALE", fixed::FIXED_SCALE),
+        ("MAX_SAMPLE_RADIANCE", fixed::MAX_SAMPLE_RADIANCE),
     ];
     let wgsl = Wgsl::parse();
     let (ints, fl) = (wgsl.constants(), wgsl.float_constants());

@@ -1,10 +1,11 @@
-//! Scene-level render tests: every canonical scene renders to valid radiance, renders are
-//! deterministic, image files hold the film's numbers, and the `render` command handles its
-//! overrides and bad input. Images are tiny so that the suite stays fast in a debug build.
+//! Scene-level render tests: every canonical scene renders to valid radiance with no invalid
+//! sample and no BVH overflow, renders are deterministic and any split merges bit for bit,
+//! image files hold the film's numbers, and the `render` command handles its overrides, its
+//! output path and bad input. Images are tiny so that the suite stays fast in a debug build.
 
-use raytracer::cpu::render::{render, render_counted, RenderOptions};
-use raytracer::film::{tonemap::to_srgb8_image, Film};
+use raytracer::film::{output::srgb8_bytes, Film};
 use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::render::{CpuRenderer, Progress, Region, Rendered, Request};
 use raytracer::scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -25,15 +26,22 @@ fn buffers(path: &Path, width: u32, spp: u32) -> SceneBuffers {
     flatten(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-fn opts(threads: usize) -> RenderOptions {
-    RenderOptions {
-        threads: Some(threads),
-        ..Default::default()
-    }
+/// Renders `samples` of `region` (None: the whole image) of `b` on `threads` threads.
+fn render_part(
+    b: &SceneBuffers,
+    samples: std::ops::Range<u32>,
+    region: Option<Region>,
+    threads: usize,
+) -> Rendered {
+    let renderer = CpuRenderer::new(b.clone(), Some(threads)).unwrap();
+    let region = region.unwrap_or(Region::full(b.header.width, b.header.height));
+    let request = Request { samples, region };
+    renderer.render(&request, &Progress::new()).unwrap()
 }
 
-fn bits(film: &Film) -> Vec<u32> {
-    film.sum.iter().flatten().map(|c| c.to_bits()).collect()
+/// The film of `samples` of the whole image of `b` on `threads` threads.
+fn render(b: &SceneBuffers, samples: std::ops::Range<u32>, threads: usize) -> Film {
+    render_part(b, samples, None, threads).film
 }
 
 fn example() -> PathBuf {
@@ -41,7 +49,7 @@ fn example() -> PathBuf {
 }
 
 #[test]
-fn every_scene_renders_finite_non_negative_radiance() {
+fn every_scene_renders_valid_radiance_with_no_invalid_sample_and_no_overflow() {
     let mut paths: Vec<PathBuf> = std::fs::read_dir(scenes_dir())
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -55,21 +63,23 @@ fn every_scene_renders_finite_non_negative_radiance() {
     let mut lit = 0;
     for path in &paths {
         let b = buffers(path, 12, 2);
-        let r = render_counted(&b, 0..2, &opts(2));
-        assert_eq!(r.film.samples, 2);
+        let r = render_part(&b, 0..2, None, 2);
+        let name = path.display();
+        assert_eq!(r.film.uniform_samples(), Some(2));
+        // A NaN or negative sample is dropped and counted: a correct renderer makes none.
+        assert_eq!(r.invalid_samples, 0, "{name}: invalid samples");
+        assert_eq!(r.overflows, 0, "{name}: BVH stack overflows");
         for (i, p) in r.film.mean().iter().enumerate() {
             assert!(
                 p.iter().all(|c| c.is_finite() && *c >= 0.0),
-                "{}: pixel {i} is {p:?}",
-                path.display()
+                "{name}: pixel {i} is {p:?}"
             );
         }
         assert!(
             r.rays >= 12 * 12 * 2,
-            "{}: one camera ray per sample at least",
-            path.display()
+            "{name}: one camera ray per sample at least"
         );
-        if r.film.sum.iter().flatten().any(|&c| c > 0.0) {
+        if r.film.sums().iter().flatten().any(|&c| c > 0) {
             lit += 1;
         }
     }
@@ -84,44 +94,74 @@ fn every_scene_renders_finite_non_negative_radiance() {
 #[test]
 fn one_seed_gives_one_film_whatever_the_thread_count() {
     let b = buffers(&example(), 24, 3);
-    let one = render(&b, 0..3, &opts(1));
-    let three = render(&b, 0..3, &opts(3));
-    assert_eq!(bits(&one), bits(&three));
-    let again = render(&b, 0..3, &opts(2));
-    assert_eq!(bits(&one), bits(&again));
+    let one = render(&b, 0..3, 1);
+    assert_eq!(one, render(&b, 0..3, 3));
+    assert_eq!(one, render(&b, 0..3, 2));
 }
 
 #[test]
 fn two_seeds_give_two_films() {
     let mut b = buffers(&example(), 24, 3);
-    let first = render(&b, 0..3, &opts(2));
+    let first = render(&b, 0..3, 2);
     b.header.seed = b.header.seed.wrapping_add(1);
-    let second = render(&b, 0..3, &opts(2));
+    let second = render(&b, 0..3, 2);
     let differing = first
-        .sum
+        .sums()
         .iter()
-        .zip(&second.sum)
+        .zip(second.sums())
         .filter(|(a, b)| a != b)
         .count();
     // Most lit pixels change; a handful of always-black ones may not.
     assert!(
-        differing * 2 > first.sum.len(),
+        differing * 2 > first.sums().len(),
         "only {differing} pixels differ"
     );
 }
 
 #[test]
-fn split_sample_ranges_merge_into_the_whole() {
-    // The random numbers are keyed by the absolute sample index, so samples 0..2 and 2..4
-    // together are the samples 0..4: same mean, up to float summation order.
-    let b = buffers(&example(), 16, 4);
-    let whole = render(&b, 0..4, &opts(2));
-    let mut halves = render(&b, 0..2, &opts(2));
-    halves.merge(&render(&b, 2..4, &opts(2)));
-    assert_eq!(halves.samples, 4);
-    for (a, b) in whole.sum.iter().flatten().zip(halves.sum.iter().flatten()) {
-        assert!((a - b).abs() <= 1e-5 * a.abs().max(1.0), "{a} vs {b}");
+fn split_ranges_and_regions_merge_bit_for_bit_into_the_whole() {
+    // The random numbers are keyed by the absolute sample index and the sums are integers, so
+    // samples 0..2 and 2..5 of four quadrants of odd sizes are exactly the one-shot film.
+    let b = buffers(&example(), 17, 5);
+    let (w, h) = (b.header.width, b.header.height);
+    let whole = render(&b, 0..5, 2);
+    let mut merged = Film::new(Region::full(w, h));
+    let (cx, cy) = (7, 4);
+    let quadrants = [
+        Region {
+            x: 0,
+            y: 0,
+            width: cx,
+            height: cy,
+        },
+        Region {
+            x: cx,
+            y: 0,
+            width: w - cx,
+            height: cy,
+        },
+        Region {
+            x: 0,
+            y: cy,
+            width: cx,
+            height: h - cy,
+        },
+        Region {
+            x: cx,
+            y: cy,
+            width: w - cx,
+            height: h - cy,
+        },
+    ];
+    for region in quadrants {
+        for samples in [0..2, 2..5] {
+            let part = render_part(&b, samples, Some(region), 3);
+            assert_eq!(part.film.region(), region);
+            merged.merge(&part.film).unwrap();
+        }
     }
+    assert_eq!(merged, whole);
+    assert_eq!(merged.uniform_samples(), Some(5));
 }
 
 /// Runs `raytracer ARGS` in `dir`.
@@ -179,8 +219,8 @@ fn the_cli_writes_the_film_the_library_renders_in_each_format() {
     // The same render through the library: 16 wide keeps 1280×720's ratio, 16×9.
     let mut b = buffers(&example(), 16, 2);
     b.header.seed = 5;
-    let film = render(&b, 0..2, &opts(1));
-    assert_eq!((film.width, film.height), (16, 9));
+    let film = render(&b, 0..2, 1);
+    assert_eq!((film.width(), film.height()), (16, 9));
     let exr = image::open(dir.path().join("o.exr")).unwrap().to_rgb32f();
     let mean: Vec<f32> = film.mean().into_iter().flatten().collect();
     assert_eq!(
@@ -188,7 +228,7 @@ fn the_cli_writes_the_film_the_library_renders_in_each_format() {
         mean,
         "the EXR holds the untouched mean radiance"
     );
-    let srgb = to_srgb8_image(&film.mean());
+    let srgb = srgb8_bytes(&film);
     for name in ["o.png", "o.ppm"] {
         let img = image::open(dir.path().join(name)).unwrap().to_rgb8();
         assert_eq!(img.dimensions(), (16, 9));
@@ -228,13 +268,12 @@ fn a_bad_extension_fails_before_rendering_and_writes_nothing() {
         dir.path(),
         &["render", scene.to_str().unwrap(), "-o", "o.jpg"],
     );
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        stderr(&out).contains("film: o.jpg: unknown image extension (expected .png, .ppm or .exr)"),
-        "{}",
-        stderr(&out)
+    assert_refused(
+        &out,
+        "film: o.jpg: unknown image extension (expected .png, .ppm or .exr)",
+        dir.path(),
+        &[],
     );
-    assert!(files_in(dir.path()).is_empty());
 }
 
 #[test]
@@ -262,37 +301,199 @@ fn an_invalid_scene_reports_its_location_and_writes_nothing() {
     assert_eq!(files_in(dir.path()), ["bad.cfg"]);
 }
 
+/// `raytracer render SCENE --backend cpu` with `args` in `dir` (8 pixels wide and 1 sample per
+/// pixel unless `args` give a size).
+fn render_cli(dir: &Path, scene: &str, args: &[&str]) -> std::process::Output {
+    let base = ["render", scene, "--backend", "cpu"];
+    let size: &[&str] = if args.contains(&"--spp") {
+        &[]
+    } else {
+        &["--width", "8", "--spp", "1"]
+    };
+    raytracer(dir, &[&base[..], size, args].concat())
+}
+
+/// Asserts that a render failed at once with exactly `message` (after `error: `) on stderr, and
+/// left `dir` holding only `files`.
+fn assert_refused(out: &std::process::Output, message: &str, dir: &Path, files: &[&str]) {
+    let err = stderr(out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert_eq!(
+        err,
+        format!("error: {message}\n"),
+        "one message, naming the path once"
+    );
+    assert!(out.stdout.is_empty(), "nothing rendered");
+    assert_eq!(files_in(dir), files);
+}
+
 #[test]
-fn an_unwritable_output_names_the_path_and_leaves_nothing() {
+fn an_output_in_a_missing_directory_fails_at_once_naming_the_path() {
     let dir = tempfile::tempdir().unwrap();
-    let scene = example();
-    let out = raytracer(
+    // A scene that would take minutes: the check comes before any of it.
+    let example = example();
+    let out = render_cli(
         dir.path(),
+        example.to_str().unwrap(),
         &[
-            "render",
-            scene.to_str().unwrap(),
-            "--backend",
-            "cpu",
-            "--width",
-            "8",
             "--spp",
-            "1",
+            "100000",
+            "--width",
+            "64",
             "-o",
             "no/such/dir/o.png",
         ],
     );
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        stderr(&out).contains("film: no/such/dir/o.png: "),
-        "{}",
-        stderr(&out)
+    assert_refused(
+        &out,
+        "film: cannot write no/such/dir/o.png: the directory no/such/dir does not exist",
+        dir.path(),
+        &[],
     );
-    assert!(files_in(dir.path()).is_empty());
+}
+
+#[test]
+fn an_output_that_is_a_directory_or_under_a_file_fails_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("d.png")).unwrap();
+    std::fs::write(dir.path().join("f"), b"").unwrap();
+    let scene = example();
+    let scene = scene.to_str().unwrap();
+    let out = render_cli(dir.path(), scene, &["-o", "d.png"]);
+    assert_refused(
+        &out,
+        "film: cannot write d.png: it is a directory",
+        dir.path(),
+        &["d.png", "f"],
+    );
+    let out = render_cli(dir.path(), scene, &["-o", "f/o.png"]);
+    assert_refused(
+        &out,
+        "film: cannot write f/o.png: f is not a directory",
+        dir.path(),
+        &["d.png", "f"],
+    );
 }
 
 #[cfg(unix)]
 #[test]
-fn ctrl_c_saves_the_samples_so_far() {
+fn an_output_without_write_permission_fails_at_once() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let locked = dir.path().join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555)).unwrap();
+    // Permissions do not bind the superuser; sysfs refuses new files to everyone.
+    let bound = std::fs::write(locked.join("probe"), b"").is_err();
+    let _ = std::fs::remove_file(locked.join("probe"));
+    let target = if bound {
+        "locked/o.png".to_string()
+    } else {
+        "/sys/o.png".to_string()
+    };
+    let scene = example();
+    let out = render_cli(dir.path(), scene.to_str().unwrap(), &["-o", &target]);
+    assert_refused(
+        &out,
+        &format!("film: cannot write {target}: permission denied"),
+        dir.path(),
+        &["locked"],
+    );
+    assert_eq!(std::fs::read_dir(&locked).unwrap().count(), 0);
+    // An existing file that may not be written is refused too (when permissions bind).
+    if bound {
+        std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o755)).unwrap();
+        std::fs::write(locked.join("o.png"), b"old").unwrap();
+        std::fs::set_permissions(locked.join("o.png"), std::fs::Permissions::from_mode(0o444))
+            .unwrap();
+        let out = render_cli(dir.path(), scene.to_str().unwrap(), &["-o", &target]);
+        assert_refused(
+            &out,
+            &format!("film: cannot write {target}: permission denied"),
+            dir.path(),
+            &["locked"],
+        );
+        assert_eq!(std::fs::read(locked.join("o.png")).unwrap(), b"old");
+    }
+}
+
+#[test]
+fn the_scene_file_and_the_files_it_includes_are_never_overwritten() {
+    let dir = tempfile::tempdir().unwrap();
+    let camera = "camera = {\n  resolution = { width = 8; height = 8; };\n  samples = 1;\n  \
+                  look_from = { x = 0.0; y = 0.0; z = 0.0; };\n  \
+                  look_at = { x = 0.0; y = 0.0; z = -1.0; };\n  \
+                  up = { x = 0.0; y = 1.0; z = 0.0; };\n};\n";
+    // A scene file named like an image: with no -o, the default output is the file itself.
+    let scene = format!("{camera}@include \"light.png\"\n");
+    std::fs::write(dir.path().join("scene.png"), &scene).unwrap();
+    std::fs::write(
+        dir.path().join("light.png"),
+        "lights = { ambient = 0.5; };\n",
+    )
+    .unwrap();
+    let out = raytracer(dir.path(), &["render", "scene.png", "--backend", "cpu"]);
+    assert_refused(
+        &out,
+        "cannot write scene.png: it is the scene file; name another output with -o",
+        dir.path(),
+        &["light.png", "scene.png"],
+    );
+    let out = raytracer(
+        dir.path(),
+        &[
+            "render",
+            "scene.png",
+            "--backend",
+            "cpu",
+            "-o",
+            "./light.png",
+        ],
+    );
+    assert_refused(
+        &out,
+        "cannot write ./light.png: the scene reads it (@include of light.png); name another \
+         output with -o",
+        dir.path(),
+        &["light.png", "scene.png"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("scene.png")).unwrap(),
+        scene
+    );
+    // Another name renders.
+    let out = raytracer(
+        dir.path(),
+        &["render", "scene.png", "--backend", "cpu", "-o", "o.png"],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
+#[test]
+fn a_thread_count_out_of_range_is_refused_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = example();
+    for threads in ["0", "1025", "4000000000"] {
+        let out = render_cli(
+            dir.path(),
+            scene.to_str().unwrap(),
+            &["--threads", threads, "-o", "o.png"],
+        );
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "a usage error: {err}");
+        assert!(
+            err.contains(&format!(
+                "invalid value '{threads}' for '--threads <THREADS>'"
+            )) && err.contains("not in 1..=1024"),
+            "{err}"
+        );
+        assert!(files_in(dir.path()).is_empty());
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_saves_the_samples_of_the_passes_finished() {
     use std::io::{BufRead, BufReader};
     use std::process::Stdio;
     let dir = tempfile::tempdir().unwrap();
@@ -308,24 +509,23 @@ fn ctrl_c_saves_the_samples_so_far() {
             "--width",
             "16",
         ])
-        .args(["--spp", "100000", "-v", "-o", "o.exr"])
+        .args(["--spp", "100000", "-o", "o.exr"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // The handler is installed before the scene loads, and `-v` prints once it is flattened:
-    // from that line on, an interrupt is caught.
+    // stderr is not a terminal, so progress comes as plain lines, the first when the first
+    // pass has finished: from then on an interrupt saves an image.
     let mut err = BufReader::new(child.stderr.take().unwrap());
     let mut line = String::new();
-    while !line.starts_with("flattened:") {
+    while !line.starts_with("progress: ") {
         line.clear();
         assert!(
             err.read_line(&mut line).unwrap() > 0,
-            "no `flattened:` line on stderr"
+            "no `progress:` line on stderr"
         );
     }
-    // Long enough for the first passes (65,536 pixel-samples each) to finish.
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(line.contains("M samples/s, ETA "), "{line}");
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -373,4 +573,38 @@ fn scene_warnings_are_printed_with_their_location_and_the_render_goes_on() {
         "{:?}",
         img.get_pixel(0, 0)
     );
+}
+
+#[cfg(not(feature = "gpu"))]
+#[test]
+fn a_build_without_the_gpu_feature_says_so_when_the_gpu_is_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = example();
+    let out = raytracer(
+        dir.path(),
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "--backend",
+            "gpu",
+            "-o",
+            "o.png",
+        ],
+    );
+    assert_refused(
+        &out,
+        "this build has no GPU renderer (it was built without the `gpu` feature); pass \
+         --backend cpu",
+        dir.path(),
+        &[],
+    );
+    let out = raytracer(dir.path(), &["info"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        stderr(&out),
+        "error: this build has no GPU renderer (it was built without the `gpu` feature)\n"
+    );
+    // The default backend renders on the CPU.
+    let out = render_cli(dir.path(), scene.to_str().unwrap(), &["-o", "o.png"]);
+    assert!(out.status.success(), "{}", stderr(&out));
 }

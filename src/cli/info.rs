@@ -1,6 +1,8 @@
 //! `raytracer info`: every GPU adapter wgpu finds, the one a render would use, and the limits of
-//! that one that bound a scene. Only glue over `gpu::adapter`.
+//! that one that bound a scene. Only glue over `gpu::adapter`; a build without the `gpu`
+//! feature says it has no GPU renderer.
 
+#[cfg(feature = "gpu")]
 use crate::gpu::adapter;
 use std::process::ExitCode;
 
@@ -13,6 +15,13 @@ pub struct InfoArgs {
 }
 
 /// Runs `raytracer info`.
+#[cfg(not(feature = "gpu"))]
+pub fn run(_: &InfoArgs) -> anyhow::Result<ExitCode> {
+    anyhow::bail!("this build has no GPU renderer (it was built without the `gpu` feature)")
+}
+
+/// Runs `raytracer info`.
+#[cfg(feature = "gpu")]
 pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
     let instance = adapter::instance();
     let adapters = pollster::block_on(adapter::adapters(&instance));

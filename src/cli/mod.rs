@@ -4,9 +4,12 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod backend;
 pub mod check;
 pub mod info;
+pub mod output;
 pub mod parse;
+pub mod progress;
 pub mod render;
 
 /// A GPU path tracer for libconfig scene files.

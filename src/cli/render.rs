@@ -1,17 +1,19 @@
-//! `raytracer render SCENE -o OUT`: loads a scene, applies the command-line overrides, flattens
-//! it, renders it on the chosen backend and writes the image atomically. Ctrl-C stops after the
-//! current pass and saves the samples so far. It is glue: each step is a library call.
+//! `raytracer render SCENE -o OUT`: checks the output, loads a scene, applies the command-line
+//! overrides, flattens it, renders it through the facade on the chosen backend while the
+//! progress is drawn, and writes the image atomically. Ctrl-C stops after the current pass and
+//! saves the samples so far. It is glue: each step is a library call.
 
-use crate::cpu::render::{render_counted, RenderOptions, Rendered};
-use crate::film::{write_image, OutputFormat};
-use crate::gpu::{self, adapter, device, upload, GpuError};
+use super::backend::{self, Backend};
+use super::output::{default_output, refuse_inputs};
+use super::progress::with_progress;
+use crate::film::{check_output, write_image};
 use crate::layout::{flatten, SceneBuffers};
-use crate::scene::{self, Camera, MAX_RESOLUTION};
+use crate::render::{Progress, Rendered, Request, MAX_THREADS};
+use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION};
 use anyhow::Context;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -24,8 +26,9 @@ const EXIT_INTERRUPTED: u8 = 130;
 pub struct RenderArgs {
     /// The scene file to render.
     pub scene: PathBuf,
-    /// The image to write: .png (8-bit sRGB), .ppm (P6) or .exr (linear radiance). Default:
-    /// the scene file's name with .png, in the current directory.
+    /// The image to write: .png (8-bit sRGB), .ppm (binary P6) or .exr (linear radiance).
+    /// Default: the scene file's name with .png, in the current directory. Checked before any
+    /// work; never the scene file or a file it includes.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Where to render: `cpu`, `gpu`, or `auto` (a hardware GPU when there is one; with only a
@@ -48,21 +51,13 @@ pub struct RenderArgs {
     /// Seed of the random numbers, instead of the scene's `seed`.
     #[arg(long)]
     pub seed: Option<u32>,
-    /// CPU worker threads (default: every core).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// CPU worker threads, 1 to 1024 (default: every core).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_THREADS as i64))]
     pub threads: Option<u32>,
     /// Print what was flattened (primitives, lights, BVH) and, on the GPU, the adapter, its
     /// backend and limits, before rendering.
     #[arg(short, long)]
     pub verbose: bool,
-}
-
-/// The renderer asked for on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Backend {
-    Auto,
-    Cpu,
-    Gpu,
 }
 
 /// Runs `raytracer render`.
@@ -72,67 +67,40 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.scene));
-    OutputFormat::from_path(&output)?;
-
+    check_output(&output)?;
     // Installed before any work, so that an early Ctrl-C ends the run cleanly too.
-    let cancel = Arc::new(AtomicBool::new(false));
-    let flag = cancel.clone();
-    // A second handler cannot be installed in one process; the render then simply cannot be
-    // interrupted gracefully, which is no reason to refuse it.
-    if let Err(err) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
-        eprintln!("note: Ctrl-C will not save a partial image: {err}");
-    }
+    let progress = Arc::new(Progress::new());
+    let saving = Arc::new(AtomicBool::new(false));
+    handle_interrupts(&progress, &saving);
 
-    let loaded = match scene::load_file(&args.scene) {
-        Ok(loaded) => loaded,
-        Err(err) => {
-            eprint!("{err}");
-            anyhow::bail!("{}: invalid scene, nothing rendered", args.scene.display());
-        }
-    };
-    eprint!("{}", loaded.rendered_warnings());
+    let loaded = load(&args.scene)?;
+    refuse_inputs(&output, &loaded.sources)?;
     let mut scene = loaded.scene;
     apply_overrides(&mut scene.camera, args);
+    let start = Instant::now();
     let buffers = flatten(&scene).with_context(|| format!("{}", args.scene.display()))?;
     if args.verbose {
-        eprintln!("{}", describe(&buffers));
+        eprintln!("{}", describe(&buffers, start.elapsed().as_secs_f64()));
     }
-
-    let (choice, note) = choose_backend(args.backend, args.adapter.as_deref())?;
-    if let Some(note) = note {
-        eprintln!("note: {note}");
-    }
-    let samples = scene.camera.samples;
-    let backend = match choice {
-        Choice::Cpu => Backend::Cpu,
-        Choice::Gpu(_) => Backend::Gpu,
+    let request = Request::full(&buffers.header);
+    let options = backend::Options {
+        backend: args.backend,
+        adapter: args.adapter.as_deref(),
+        threads: args.threads.map(|t| t as usize),
+        verbose: args.verbose,
     };
-    let rendered = match choice {
-        Choice::Gpu(adapter) => {
-            match render_gpu(&adapter, &buffers, samples, &cancel, args.verbose) {
-                Ok(rendered) => rendered,
-                Err(GpuError::Cancelled) => {
-                    anyhow::bail!("interrupted before the first pass finished; nothing written")
-                }
-                Err(err) => return Err(err.into()),
-            }
-        }
-        Choice::Cpu => render_counted(
-            &buffers,
-            0..samples,
-            &RenderOptions {
-                threads: args.threads.map(|t| t as usize),
-                progress: true,
-                cancel: Some(cancel),
-            },
-        ),
-    };
-
-    if rendered.film.samples == 0 {
+    let mut renderer = backend::open(&options, buffers)?;
+    let name = renderer.backend();
+    let rendered = with_progress(&progress, request.paths(), name, || {
+        renderer.render(&request, &progress)
+    })?;
+    report_counts(&rendered);
+    if rendered.samples() == 0 {
         anyhow::bail!("interrupted before the first pass finished; nothing written");
     }
+    saving.store(true, Ordering::Relaxed);
     write_image(&rendered.film, &output)?;
-    println!("{}", summary(&output, &rendered, samples, backend));
+    println!("{}", summary(&output, &rendered, request.samples.end, name));
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
@@ -140,118 +108,62 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     })
 }
 
-/// The scene file's name with `.png`, in the current directory.
-fn default_output(scene: &Path) -> PathBuf {
-    let stem = scene.file_stem().unwrap_or(scene.as_os_str());
-    PathBuf::from(stem).with_extension("png")
-}
-
-/// A concrete renderer: the CPU, or the GPU on a chosen adapter.
-enum Choice {
-    Cpu,
-    Gpu(wgpu::Adapter),
-}
-
-/// The renderer that will run, and a note when `auto` settled on the CPU. `gpu` (or `auto` with
-/// `--adapter`) without a usable adapter is an error whose message says how to get lavapipe.
-fn choose_backend(
-    requested: Backend,
-    adapter_name: Option<&str>,
-) -> anyhow::Result<(Choice, Option<String>)> {
-    if requested == Backend::Cpu {
-        return Ok((Choice::Cpu, None));
+/// Loads the scene file, printing its warnings; its errors are printed and end the run.
+fn load(path: &Path) -> anyhow::Result<LoadedScene> {
+    match scene::load_file(path) {
+        Ok(loaded) => {
+            eprint!("{}", loaded.rendered_warnings());
+            Ok(loaded)
+        }
+        Err(err) => {
+            eprint!("{err}");
+            anyhow::bail!("{}: invalid scene, nothing rendered", path.display());
+        }
     }
-    let instance = adapter::instance();
-    let found = pollster::block_on(adapter::choose(&instance, adapter_name));
-    if requested == Backend::Gpu || adapter_name.is_some() {
-        return Ok((Choice::Gpu(found?), None));
-    }
-    Ok(match found {
-        Ok(chosen) if adapter::auto_uses_gpu(&chosen.get_info()) => (Choice::Gpu(chosen), None),
-        Ok(chosen) => (
-            Choice::Cpu,
-            Some(format!(
-                "{} is a software adapter, slower than the CPU renderer here; rendering on the \
-                 CPU (--backend gpu renders on it anyway)",
-                chosen.get_info().name
-            )),
-        ),
-        Err(err) => (Choice::Cpu, Some(format!("rendering on the CPU: {err}"))),
-    })
 }
 
-/// Renders `0..samples` on `adapter`; the film is complete, or holds the passes finished when
-/// `cancel` was set.
-fn render_gpu(
-    adapter: &wgpu::Adapter,
-    buffers: &SceneBuffers,
-    samples: u32,
-    cancel: &AtomicBool,
-    verbose: bool,
-) -> Result<Rendered, GpuError> {
-    let gpu = pollster::block_on(device::open(adapter, upload::largest_storage(buffers)))?;
-    if verbose {
-        let limits = gpu.device.limits();
+/// Ctrl-C: the first cancels the render at the end of the current pass (the samples so far
+/// are saved); a second, while still rendering, ends the process without writing anything.
+fn handle_interrupts(progress: &Arc<Progress>, saving: &Arc<AtomicBool>) {
+    let (progress, saving) = (progress.clone(), saving.clone());
+    let handler = move || {
+        if saving.load(Ordering::Relaxed) {
+            return;
+        }
+        if progress.is_cancelled() {
+            eprintln!("\ninterrupted again: stopping without writing an image");
+            std::process::exit(i32::from(EXIT_INTERRUPTED));
+        }
+        progress.cancel();
         eprintln!(
-            "gpu: {}; limits: max_storage_buffer_binding_size {}, max_buffer_size {}, \
-             max_compute_workgroups_per_dimension {}",
-            adapter::describe(&gpu.info),
-            limits.max_storage_buffer_binding_size,
-            limits.max_buffer_size,
-            limits.max_compute_workgroups_per_dimension
+            "\ninterrupted: saving the samples of the passes finished (Ctrl-C again to quit \
+             without saving)"
+        );
+    };
+    // A second handler cannot be installed in one process; the render then simply cannot be
+    // interrupted gracefully, which is no reason to refuse it.
+    if let Err(err) = ctrlc::set_handler(handler) {
+        eprintln!("note: Ctrl-C will not save a partial image: {err}");
+    }
+}
+
+/// Warnings for samples dropped as invalid and for BVH traversals that overflowed: neither
+/// happens in a correct render, and neither may go unnoticed.
+fn report_counts(r: &Rendered) {
+    if r.invalid_samples > 0 {
+        eprintln!(
+            "warning: {} samples had a NaN, infinite or negative radiance and were dropped \
+             (added as black)",
+            r.invalid_samples
         );
     }
-    let start = Instant::now();
-    let done = AtomicU64::new(0);
-    let options = gpu::RenderOptions {
-        samples: 0..samples,
-        paths_per_dispatch: gpu::dispatch::paths_per_dispatch(&gpu.info),
-        accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
-        cancel: Some(cancel),
-        progress: Some(&done),
-    };
-    let pixels = u64::from(buffers.header.width) * u64::from(buffers.header.height);
-    // The GPU stage has no threads of its own (it must also run in a browser): the bar is drawn
-    // from a thread of the CLI's, while this one waits on the device.
-    let finished = AtomicBool::new(false);
-    let rendered = std::thread::scope(|scope| {
-        scope.spawn(|| show_progress(&done, pixels * u64::from(samples), &finished));
-        let rendered = pollster::block_on(gpu::render(&gpu.device, &gpu.queue, buffers, &options));
-        finished.store(true, Ordering::Relaxed);
-        rendered
-    })?;
-    gpu.health.check()?;
-    Ok(Rendered {
-        film: rendered.film,
-        rays: rendered.rays,
-        elapsed: start.elapsed(),
-        cancelled: rendered.cancelled,
-    })
-}
-
-/// Draws a progress bar of `done` out of `total` paths on stderr until `finished`, once the
-/// render has lasted half a second and only when stderr is a terminal.
-fn show_progress(done: &AtomicU64, total: u64, finished: &AtomicBool) {
-    let start = Instant::now();
-    let mut bar: Option<indicatif::ProgressBar> = None;
-    while !finished.load(Ordering::Relaxed) {
-        std::thread::sleep(std::time::Duration::from_millis(100));
-        if bar.is_none()
-            && start.elapsed() > std::time::Duration::from_millis(500)
-            && std::io::stderr().is_terminal()
-        {
-            let style = indicatif::ProgressStyle::with_template(
-                "{percent:>3}% [{bar:40}] {elapsed_precise} elapsed, ETA {eta} (GPU)",
-            )
-            .expect("the progress template is valid");
-            bar = Some(indicatif::ProgressBar::new(total).with_style(style));
-        }
-        if let Some(bar) = &bar {
-            bar.set_position(done.load(Ordering::Relaxed));
-        }
-    }
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
+    if r.overflows > 0 {
+        eprintln!(
+            "warning: {} ray traversals overflowed the BVH stack of {} entries and skipped part \
+             of the tree; geometry may be missing from the image",
+            r.overflows,
+            crate::cpu::bvh::STACK_SIZE
+        );
     }
 }
 
@@ -281,40 +193,36 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
     (camera.width, camera.height) = (width, height);
 }
 
-/// A line on what was flattened.
-fn describe(b: &SceneBuffers) -> String {
+/// A line on what was flattened, and how long it took.
+fn describe(b: &SceneBuffers, secs: f64) -> String {
     let h = &b.header;
     format!(
-        "flattened: {} primitives ({} bounded), {} lights, {} BVH nodes built in {:.3} ms",
+        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes",
+        secs * 1e3,
         h.primitive_count,
         h.bounded_count,
         h.light_count,
         h.node_count,
-        b.bvh_build_time.as_secs_f64() * 1e3
     )
 }
 
 /// The closing line: what was written, and how fast.
-fn summary(output: &Path, r: &Rendered, requested: u32, backend: Backend) -> String {
+fn summary(output: &Path, r: &Rendered, requested: u32, backend: &str) -> String {
     let f = &r.film;
     let secs = r.elapsed.as_secs_f64().max(1e-9);
-    let pixel_samples = f.width as f64 * f.height as f64 * f.samples as f64;
+    let pixel_samples = f.width() as f64 * f.height() as f64 * r.samples() as f64;
     let interrupted = if r.cancelled {
-        format!(" (interrupted: {} of {requested} samples)", f.samples)
+        format!(" (interrupted: {} of {requested} samples)", r.samples())
     } else {
         String::new()
     };
-    // On the GPU the time includes compiling the pipeline (seconds on a software adapter).
     format!(
-        "wrote {}: {}x{}, {} spp{interrupted} on the {} in {secs:.2} s: {:.3} M samples/s, {:.3} M rays/s",
+        "wrote {}: {}x{}, {} spp{interrupted} on the {backend} in {secs:.2} s: {:.3} M samples/s, \
+         {:.3} M rays/s",
         output.display(),
-        f.width,
-        f.height,
-        f.samples,
-        match backend {
-            Backend::Gpu => "GPU",
-            _ => "CPU",
-        },
+        f.width(),
+        f.height(),
+        r.samples(),
         pixel_samples / secs / 1e6,
         r.rays as f64 / secs / 1e6,
     )
@@ -398,16 +306,14 @@ mod tests {
     }
 
     #[test]
-    fn the_default_output_is_the_scene_stem_as_png_here() {
-        assert_eq!(
-            default_output(Path::new("scenes/cornell.cfg")),
-            PathBuf::from("cornell.png")
-        );
-    }
-
-    #[test]
     fn zero_sizes_and_samples_are_refused_by_the_parser() {
-        for bad in [["--spp", "0"], ["--width", "0"], ["--height", "20000"]] {
+        for bad in [
+            ["--spp", "0"],
+            ["--width", "0"],
+            ["--height", "20000"],
+            ["--threads", "0"],
+            ["--threads", "4000000000"],
+        ] {
             let line = std::iter::once("render").chain(["s.cfg"]).chain(bad);
             assert!(Wrapper::try_parse_from(line).is_err(), "{bad:?}");
         }

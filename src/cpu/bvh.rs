@@ -2,13 +2,28 @@
 //! child boxes quantised to 8 bits on a per-node grid), the twin of `shaders/bvh.wgsl`. It
 //! yields candidate primitive indices in near-to-far order of the node groups; what a
 //! primitive is, and what a hit means, is the caller's business.
+//!
+//! A traversal whose stack is full drops the node group it cannot push (geometry of that part
+//! of the tree is then missed) and counts one overflow in a per-thread counter, the twin of the
+//! shader's `bvh_overflows`; the render driver reads it after each sample (`take_overflows`).
 
 use super::ray::{safe_inverse, Ray};
 use crate::layout::CwBvhNode;
 use glam::{UVec2, Vec3};
+use std::cell::Cell;
 
-/// Entries of the traversal stack. `obvhs` validates that a tree is shallower than this.
+/// Entries of the traversal stack. A tree deeper than this overflows it (counted, see above).
 pub const STACK_SIZE: usize = 32;
+
+thread_local! {
+    /// Traversals on this thread whose stack overflowed since the last `take_overflows`.
+    static OVERFLOWS: Cell<u32> = const { Cell::new(0) };
+}
+
+/// The traversals on this thread whose stack overflowed since the last call, and a reset.
+pub fn take_overflows() -> u32 {
+    OVERFLOWS.with(|c| c.replace(0))
+}
 
 /// The ray octant as `obvhs` encodes it: for each axis whose direction is not negative, a bit
 /// (X 4, Y 2, Z 1), repeated in every byte. Child slots are visited in the order this XOR
@@ -110,6 +125,7 @@ pub fn traverse(
     let mut t_max = t_max;
     let mut stack = [UVec2::ZERO; STACK_SIZE];
     let mut stack_len = 0usize;
+    let mut overflowed = false;
     // A node group is (first child node index, hit bits in 24..32 | imask in 0..8); a primitive
     // group is (first primitive index, unvisited primitive bits in 0..24).
     let mut current = UVec2::new(0, 0x8000_0000);
@@ -128,9 +144,14 @@ pub fn traverse(
             let child_offset = 31 - hits_imask.leading_zeros();
             current.y &= !(1u32 << child_offset);
             if current.y & 0xff00_0000 != 0 {
-                assert!(stack_len < STACK_SIZE, "the BVH is deeper than its stack");
-                stack[stack_len] = current;
-                stack_len += 1;
+                if stack_len < STACK_SIZE {
+                    stack[stack_len] = current;
+                    stack_len += 1;
+                } else if !overflowed {
+                    // The group's remaining children are dropped: count it, once per walk.
+                    overflowed = true;
+                    OVERFLOWS.with(|c| c.set(c.get().saturating_add(1)));
+                }
             }
             let slot = (child_offset - 24) ^ (node_ray.oct_inv4 & 0xff);
             let relative = (hits_imask & !(0xffff_ffffu32 << slot)).count_ones();
@@ -151,5 +172,87 @@ pub fn traverse(
             stack_len -= 1;
             current = stack[stack_len];
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An inner child's meta byte in `slot`: one node, at child bit 24 + slot.
+    fn inner(slot: u8) -> u8 {
+        0b001_00000 | (24 + slot)
+    }
+
+    /// A chain of `depth` nodes over one box around the origin, each with two inner children:
+    /// slot 1 the next node of the chain (visited first by a ray along -z), slot 0 a sibling
+    /// that waits on the stack. Every sibling is empty but the one pushed at `leaf_level`, which
+    /// holds primitive 0.
+    fn chain(depth: u32, leaf_level: u32) -> Vec<CwBvhNode> {
+        let node = |imask: u8, child_base_idx: u32, meta: [u8; 8]| CwBvhNode {
+            p: Vec3::splat(-1000.0),
+            e: [130; 3], // cells of 2^3: 255 of them span the box
+            imask,
+            child_base_idx,
+            primitive_base_idx: 0,
+            child_meta: meta,
+            child_min_x: [0; 8],
+            child_max_x: [255; 8],
+            child_min_y: [0; 8],
+            child_max_y: [255; 8],
+            child_min_z: [0; 8],
+            child_max_z: [255; 8],
+        };
+        let mut meta = [0u8; 8];
+        (meta[0], meta[1]) = (inner(0), inner(1));
+        let leaf = {
+            let mut m = [0u8; 8];
+            m[0] = 0b001_00000; // one primitive at offset 0
+            node(0, 0, m)
+        };
+        let empty = node(0, 0, [0; 8]);
+        // Chain node k is at index 2k; its children at 2k + 1 (sibling) and 2k + 2 (next).
+        let mut nodes = vec![node(0b11, 1, meta)];
+        for level in 0..depth {
+            nodes.push(if level == leaf_level { leaf } else { empty });
+            nodes.push(if level + 1 == depth {
+                empty
+            } else {
+                node(0b11, 2 * level + 3, meta)
+            });
+        }
+        nodes
+    }
+
+    fn primitives_reached(nodes: &[CwBvhNode]) -> Vec<u32> {
+        let ray = Ray {
+            origin: Vec3::ZERO,
+            direction: -Vec3::Z,
+        };
+        let mut reached = Vec::new();
+        traverse(nodes, &ray, 1e30, |p, t| {
+            reached.push(p);
+            Some(t)
+        });
+        reached
+    }
+
+    #[test]
+    fn a_tree_within_the_stack_reaches_everything_and_counts_nothing() {
+        take_overflows();
+        assert_eq!(primitives_reached(&chain(32, 0)), [0]);
+        assert_eq!(take_overflows(), 0);
+    }
+
+    #[test]
+    fn an_overflow_drops_the_group_it_cannot_push_and_is_counted_once() {
+        take_overflows();
+        // Siblings 0..32 fill the stack; the one at level 32 cannot be pushed, nor the next.
+        assert!(primitives_reached(&chain(40, 32)).is_empty());
+        assert_eq!(take_overflows(), 1);
+        assert_eq!(take_overflows(), 0, "taking resets the count");
+        // A sibling pushed before the stack filled is still reached.
+        assert_eq!(primitives_reached(&chain(40, 31)), [0]);
+        assert_eq!(take_overflows(), 1);
     }
 }

@@ -9,7 +9,7 @@ use super::lights::{light_pdf, pick_light, sample_light};
 use super::material::{lambertian_f, scatter};
 use super::ray::{offset_point, Ray, T_FAR};
 use super::rng::*;
-use super::sample::{valid_radiance, Sample};
+use super::sample::Sample;
 use super::sampling::power_heuristic;
 use super::texture::texture_value;
 use crate::layout::*;
@@ -19,8 +19,8 @@ use glam::Vec3;
 pub const ROULETTE_DEPTH: u32 = 3;
 
 /// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index
-/// `sample`. Deterministic in its arguments and `header.seed`; the radiance is never NaN,
-/// infinite or negative.
+/// `sample`. Deterministic in its arguments and `header.seed`. The radiance is returned as
+/// traced: a NaN, infinite or negative one is dropped and counted by the caller (`film::fixed`).
 pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sample {
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
@@ -150,8 +150,5 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             direction: s.direction,
         };
     }
-    Sample {
-        radiance: valid_radiance(radiance),
-        rays,
-    }
+    Sample { radiance, rays }
 }

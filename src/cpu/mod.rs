@@ -1,7 +1,9 @@
 //! The CPU reference renderer over `layout`'s buffers: the path tracer, one pixel sample at a
 //! time (`trace_sample`), written as the twin of the WGSL shaders (`shaders/{rng,camera,bvh,
 //! shapes,materials,lights,integrator}.wgsl`): the same buffers, random numbers and formulas in
-//! the same order, in f32. `render` drives it over tiles on every core. It never links wgpu.
+//! the same order, in f32. `render` drives it over tiles on every core (the twin of the
+//! kernel's entry point, `shaders/render.wgsl`). Nothing here uses wgpu; a build without the
+//! `gpu` feature links none.
 
 pub mod bvh;
 pub mod camera;

@@ -1,237 +1,135 @@
-//! The CPU tile driver: renders a range of sample indices over the whole image, in passes of a
-//! few samples per pixel, each pass parallel over 16×16 tiles. It knows nothing of how one
-//! sample is traced (that is `crate::cpu::trace_sample`), only that a sample is a pure function
-//! of the buffers, the pixel and the absolute sample index.
+//! The CPU tile driver: renders a request (a range of sample indices over a region) in passes
+//! of a few samples per pixel, each pass parallel over 16×16 tiles that add to the film in
+//! place. It knows nothing of how one sample is traced (that is `crate::cpu::trace_sample`),
+//! only that a sample is a pure function of the buffers, the pixel and the absolute sample
+//! index. The twin of the kernel's entry point in `shaders/render.wgsl`: per sample, the rays
+//! and BVH overflows are counted, and the radiance is added in fixed point or, if invalid,
+//! dropped and counted (`film::fixed`).
 //!
-//! Determinism: every pixel's sum is built in sample order, one addition per sample, whatever
-//! the thread count or the order in which tiles finish; the pass size depends on the image size
-//! alone. So one seed gives one film, bit for bit.
+//! Determinism: the film's sums are integers, so the film is the same bit for bit whatever the
+//! thread count, the pass size, the order in which tiles finish, or how the request is split.
 
-use crate::film::Film;
+use super::bvh::take_overflows;
+use super::Sample;
+use crate::film::{fixed, Film, TileMut};
 use crate::layout::SceneBuffers;
-use glam::Vec3;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
+use crate::render::{Progress, Rendered, Request};
 use rayon::prelude::*;
-use std::io::IsTerminal;
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 /// Side of a square tile in pixels.
 const TILE: u32 = 16;
-/// Pixel-samples a pass aims at, so that small images do not pay a pass per sample.
-const PASS_WORK: u64 = 1 << 16;
-/// Renders shorter than this never show a progress bar.
-const PROGRESS_DELAY: Duration = Duration::from_millis(500);
 
-/// How to run a CPU render.
-#[derive(Debug, Clone, Default)]
-pub struct RenderOptions {
-    /// Worker threads; None uses every core.
-    pub threads: Option<usize>,
-    /// Show a progress bar on stderr (only when stderr is a terminal, and only once the render
-    /// has lasted `PROGRESS_DELAY`).
-    pub progress: bool,
-    /// Set from elsewhere (a Ctrl-C handler) to stop after the current pass; the film then holds
-    /// the samples of the passes completed.
-    pub cancel: Option<Arc<AtomicBool>>,
+/// Pixel-samples a pass aims at, so that small images do not pay a pass per sample: about 25 ms
+/// on two cores, so a cancellation is answered at once. A pass is at least one sample per
+/// pixel, so on a region whose single sample takes longer, a cancellation waits for that.
+pub const PASS_WORK: u64 = 1 << 16;
+
+/// One sample: `trace(buffers, x, y, sample)`, (x, y) in image coordinates from the top-left.
+pub type TraceFn<'a> = dyn Fn(&SceneBuffers, u32, u32, u32) -> Sample + Sync + 'a;
+
+/// Samples per pixel in one pass over a region of `pixels`.
+pub fn samples_per_pass(pixels: u64) -> u32 {
+    (PASS_WORK / pixels.max(1)).clamp(1, u64::from(u32::MAX)) as u32
 }
 
-/// A finished (or cancelled) render and what it cost.
-#[derive(Debug, Clone)]
-pub struct Rendered {
-    pub film: Film,
-    /// Rays traced, over all samples.
-    pub rays: u64,
-    /// Wall-clock time of the render.
-    pub elapsed: Duration,
-    /// The render stopped early on the cancel flag.
-    pub cancelled: bool,
+/// What the samples of some pixels cast and found, besides their radiance.
+#[derive(Debug, Default, Clone, Copy)]
+struct Counts {
+    rays: u64,
+    invalid: u64,
+    overflows: u64,
 }
 
-/// Renders the samples `samples` (absolute sample indices) of every pixel with the path tracer.
-pub fn render(buffers: &SceneBuffers, samples: Range<u32>, opts: &RenderOptions) -> Film {
-    render_counted(buffers, samples, opts).film
+/// `Counts` added to from every worker thread.
+#[derive(Debug, Default)]
+struct Tally {
+    rays: AtomicU64,
+    invalid: AtomicU64,
+    overflows: AtomicU64,
 }
 
-/// `render`, with the ray count, the time taken and whether it was cancelled.
-pub fn render_counted(
+impl Tally {
+    fn add(&self, c: Counts) {
+        self.rays.fetch_add(c.rays, Ordering::Relaxed);
+        self.invalid.fetch_add(c.invalid, Ordering::Relaxed);
+        self.overflows.fetch_add(c.overflows, Ordering::Relaxed);
+    }
+}
+
+/// Renders `request` (already checked against the image) on `pool` with `trace`: pass after
+/// pass until the range is done or `progress` is cancelled between two passes.
+pub fn render(
     buffers: &SceneBuffers,
-    samples: Range<u32>,
-    opts: &RenderOptions,
-) -> Rendered {
-    render_with(buffers, samples, opts, &|b, x, y, s| {
-        let sample = crate::cpu::trace_sample(b, x, y, s);
-        (sample.radiance, sample.rays)
-    })
-}
-
-/// The driver over any per-sample function `trace(buffers, x, y, sample) -> (radiance, rays)`,
-/// (x, y) counted from the top-left pixel.
-pub fn render_with(
-    buffers: &SceneBuffers,
-    samples: Range<u32>,
-    opts: &RenderOptions,
-    trace: &TraceFn,
+    pool: &rayon::ThreadPool,
+    request: &Request,
+    progress: &Progress,
+    trace: &TraceFn<'_>,
 ) -> Rendered {
     let start = Instant::now();
-    let (width, height) = (buffers.header.width, buffers.header.height);
-    let mut film = Film::new(width, height);
-    let pixels = width as u64 * height as u64;
-    let total = samples.len() as u64;
-    let per_pass = (PASS_WORK / pixels.max(1)).clamp(1, u32::MAX as u64) as u32;
-    let tiles = tiles(width, height);
-    let rays = AtomicU64::new(0);
-    let progress = progress_bar(pixels * total);
+    let mut film = Film::new(request.region);
+    let per_pass = samples_per_pass(request.region.pixels());
+    let tally = Tally::default();
     let mut cancelled = false;
-
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = opts.threads {
-        pool = pool.num_threads(n.max(1));
-    }
-    let pool = pool.build().expect("a rayon thread pool can be built");
-
-    let mut next = samples.start;
-    while next < samples.end {
-        if opts
-            .cancel
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-        {
+    let mut next = request.samples.start;
+    while next < request.samples.end {
+        if progress.is_cancelled() {
             cancelled = true;
             break;
         }
-        let pass = next..samples.end.min(next.saturating_add(per_pass));
-        let sums: Vec<Vec<[f32; 3]>> = pool.install(|| {
-            tiles
-                .par_iter()
-                .map(|tile| {
-                    let (sums, tile_rays) = render_tile(buffers, &film, tile, pass.clone(), trace);
-                    rays.fetch_add(tile_rays, Ordering::Relaxed);
-                    progress.inc(tile.pixels() * pass.len() as u64);
-                    sums
-                })
-                .collect()
+        let pass = next..request.samples.end.min(next.saturating_add(per_pass));
+        let tiles = film.tiles_mut(TILE);
+        pool.install(|| {
+            tiles.into_par_iter().for_each(|mut tile| {
+                tally.add(render_tile(buffers, &mut tile, pass.clone(), trace));
+                progress.add_paths(tile.pixels() * pass.len() as u64);
+            })
         });
-        for (tile, sums) in tiles.iter().zip(sums) {
-            tile.scatter(&mut film, &sums);
-        }
-        film.samples += pass.len() as u32;
+        progress.finish_pass();
         next = pass.end;
-        if opts.progress
-            && progress.is_hidden()
-            && start.elapsed() > PROGRESS_DELAY
-            && std::io::stderr().is_terminal()
-        {
-            progress.set_draw_target(ProgressDrawTarget::stderr());
-        }
     }
-    progress.finish_and_clear();
     Rendered {
         film,
-        rays: rays.into_inner(),
-        elapsed: start.elapsed(),
+        rays: tally.rays.into_inner(),
+        invalid_samples: tally.invalid.into_inner(),
+        overflows: tally.overflows.into_inner(),
         cancelled,
+        elapsed: start.elapsed(),
     }
 }
 
-/// One sample: `trace(buffers, x, y, sample) -> (radiance, rays traced)`, (x, y) from the
-/// top-left pixel.
-pub type TraceFn = dyn Fn(&SceneBuffers, u32, u32, u32) -> (Vec3, u32) + Sync;
-
-/// A rectangle of pixels: columns `x0..x1`, rows `y0..y1`.
-#[derive(Debug, Clone, Copy)]
-struct Tile {
-    x0: u32,
-    y0: u32,
-    x1: u32,
-    y1: u32,
-}
-
-impl Tile {
-    fn pixels(&self) -> u64 {
-        (self.x1 - self.x0) as u64 * (self.y1 - self.y0) as u64
-    }
-
-    /// The tile's pixels, row by row.
-    fn each(&self) -> impl Iterator<Item = (u32, u32)> + '_ {
-        (self.y0..self.y1).flat_map(move |y| (self.x0..self.x1).map(move |x| (x, y)))
-    }
-
-    /// Writes the tile's sums (in `each` order) into `film`.
-    fn scatter(&self, film: &mut Film, sums: &[[f32; 3]]) {
-        for ((x, y), s) in self.each().zip(sums) {
-            let i = film.index(x, y);
-            film.sum[i] = *s;
-        }
-    }
-}
-
-/// The tiles covering a `width × height` image, row by row.
-fn tiles(width: u32, height: u32) -> Vec<Tile> {
-    let mut out = Vec::new();
-    for y0 in (0..height).step_by(TILE as usize) {
-        for x0 in (0..width).step_by(TILE as usize) {
-            out.push(Tile {
-                x0,
-                y0,
-                x1: (x0 + TILE).min(width),
-                y1: (y0 + TILE).min(height),
-            });
-        }
-    }
-    out
-}
-
-/// The tile's pixel sums after adding the samples `pass` to the film's sums so far, in sample
-/// order; and the rays traced.
+/// Adds the samples `pass` of each pixel of `tile` to it.
 fn render_tile(
     buffers: &SceneBuffers,
-    film: &Film,
-    tile: &Tile,
+    tile: &mut TileMut<'_>,
     pass: Range<u32>,
-    trace: &TraceFn,
-) -> (Vec<[f32; 3]>, u64) {
-    let mut rays = 0u64;
-    let sums = tile
-        .each()
-        .map(|(x, y)| {
-            let mut sum = Vec3::from(film.sum[film.index(x, y)]);
-            for s in pass.clone() {
-                let (radiance, r) = trace(buffers, x, y, s);
-                sum += radiance;
-                rays += r as u64;
+    trace: &TraceFn<'_>,
+) -> Counts {
+    let mut counts = Counts::default();
+    // Overflows this thread counted outside any sample of this render are not its own.
+    take_overflows();
+    tile.for_each(|x, y, sum, count| {
+        for s in pass.clone() {
+            let sample = trace(buffers, x, y, s);
+            counts.rays += u64::from(sample.rays);
+            counts.overflows += u64::from(take_overflows());
+            if !fixed::add_sample(sum, sample.radiance.to_array()) {
+                counts.invalid += 1;
             }
-            sum.to_array()
-        })
-        .collect();
-    (sums, rays)
-}
-
-/// A progress bar over `len` pixel-samples, hidden until `render_with` decides to show it.
-fn progress_bar(len: u64) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
-    let style = ProgressStyle::with_template(
-        "{percent:>3}% [{bar:40}] {elapsed_precise} elapsed, ETA {eta}, {rate}",
-    )
-    .expect("the progress template is valid")
-    .with_key(
-        "rate",
-        |state: &ProgressState, w: &mut dyn std::fmt::Write| {
-            // The bar counts pixel-samples; shown in millions, as the closing summary does.
-            let _ = write!(w, "{:.3} M samples/s", state.per_sec() / 1e6);
-        },
-    )
-    .progress_chars("=> ");
-    bar.set_style(style);
-    bar
+        }
+        *count += pass.len() as u32;
+    });
+    counts
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::layout::SceneHeader;
+    use crate::render::Region;
+    use glam::Vec3;
 
     fn buffers(width: u32, height: u32) -> SceneBuffers {
         SceneBuffers {
@@ -244,61 +142,90 @@ mod tests {
         }
     }
 
-    /// A stand-in tracer whose value depends on pixel and sample in a way that makes float
-    /// sums order-sensitive (values of very different magnitudes).
-    fn fake(_: &SceneBuffers, x: u32, y: u32, s: u32) -> (Vec3, u32) {
+    fn pool(threads: usize) -> rayon::ThreadPool {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+    }
+
+    fn request(samples: Range<u32>, region: Region) -> Request {
+        Request { samples, region }
+    }
+
+    /// A stand-in tracer whose value depends on pixel and sample, with values of very different
+    /// magnitudes (which would make float sums order-sensitive), and a NaN now and then.
+    fn fake(_: &SceneBuffers, x: u32, y: u32, s: u32) -> Sample {
         let h =
             (x.wrapping_mul(73856093) ^ y.wrapping_mul(19349663) ^ s.wrapping_mul(83492791)) % 1000;
-        let v = (h as f32 * 0.37).exp2() * 1e-30;
-        (
-            Vec3::new(v, s as f32 * 0.1, 1.0 / (1.0 + h as f32)),
-            1 + (h % 3),
-        )
+        let v = (h as f32 * 0.05).exp2() * 1e-6;
+        let radiance = if h % 50 == 7 {
+            Vec3::new(1.0, f32::NAN, 0.0)
+        } else {
+            Vec3::new(v, s as f32 * 0.1, 1.0 / (1.0 + h as f32))
+        };
+        Sample {
+            radiance,
+            rays: 1 + (h % 3),
+        }
+    }
+
+    fn run(b: &SceneBuffers, threads: usize, req: &Request) -> Rendered {
+        render(b, &pool(threads), req, &Progress::new(), &fake)
     }
 
     #[test]
     fn the_film_does_not_depend_on_the_thread_count() {
         let b = buffers(37, 21);
-        let run = |threads| {
-            render_with(
-                &b,
-                3..40,
-                &RenderOptions {
-                    threads: Some(threads),
-                    ..Default::default()
-                },
-                &fake,
-            )
-        };
-        let (one, many) = (run(1), run(4));
-        assert_eq!(one.film.samples, 37);
+        let req = request(3..40, Region::full(37, 21));
+        let (one, many) = (run(&b, 1, &req), run(&b, 4, &req));
+        assert_eq!(one.film.uniform_samples(), Some(37));
         assert_eq!(one.rays, many.rays);
-        let bits = |f: &Film| {
-            f.sum
-                .iter()
-                .flatten()
-                .map(|c| c.to_bits())
-                .collect::<Vec<_>>()
-        };
-        assert_eq!(bits(&one.film), bits(&many.film));
+        assert_eq!(one.invalid_samples, many.invalid_samples);
+        assert_eq!(one.film, many.film);
     }
 
     #[test]
-    fn each_pixel_sums_its_samples_in_order() {
+    fn each_pixel_sums_its_samples_in_fixed_point_and_counts_the_invalid_ones() {
         let b = &buffers(20, 3);
-        let r = render_with(b, 5..9, &RenderOptions::default(), &fake);
-        for (x, y) in [(0, 0), (19, 2), (7, 1)] {
-            let mut sum = Vec3::ZERO;
-            for s in 5..9 {
-                sum += fake(b, x, y, s).0;
+        let r = run(b, 2, &request(5..9, Region::full(20, 3)));
+        let (mut rays, mut invalid) = (0, 0);
+        for y in 0..3 {
+            for x in 0..20 {
+                let mut sum = [0u64; 3];
+                for s in 5..9 {
+                    let sample = fake(b, x, y, s);
+                    rays += u64::from(sample.rays);
+                    invalid += u64::from(!fixed::add_sample(&mut sum, sample.radiance.into()));
+                }
+                assert_eq!(r.film.sums()[r.film.index(x, y)], sum);
             }
-            assert_eq!(r.film.sum[r.film.index(x, y)], sum.to_array());
         }
-        let rays: u64 = (0..20)
-            .flat_map(|x| (0..3).map(move |y| (x, y)))
-            .flat_map(|(x, y)| (5..9).map(move |s| fake(b, x, y, s).1 as u64))
-            .sum();
-        assert_eq!(r.rays, rays);
+        assert_eq!((r.rays, r.invalid_samples), (rays, invalid));
+        assert!(invalid > 0, "the fake tracer makes some NaN samples");
+        assert!(r.film.counts().iter().all(|&c| c == 4));
+    }
+
+    #[test]
+    fn ranges_and_regions_merge_bit_for_bit_into_the_one_shot_film() {
+        let b = buffers(37, 21);
+        let whole = run(&b, 2, &request(0..13, Region::full(37, 21)));
+        let mut merged = Film::new(Region::full(37, 21));
+        let halves = [
+            Region::full(37, 10),
+            Region {
+                x: 0,
+                y: 10,
+                width: 37,
+                height: 11,
+            },
+        ];
+        for (region, samples) in halves.iter().flat_map(|r| [(r, 0..5), (r, 5..13)]) {
+            let part = run(&b, 3, &request(samples, *region));
+            assert_eq!(part.film.region(), *region);
+            merged.merge(&part.film).unwrap();
+        }
+        assert_eq!(merged, whole.film);
     }
 
     #[test]
@@ -306,31 +233,30 @@ mod tests {
         // A 256×256 image makes each pass one sample per pixel; the tracer raises the flag
         // while sample 2 is traced, so passes 0, 1 and 2 complete and the film holds 3 samples.
         let b = buffers(256, 256);
-        let cancel = Arc::new(AtomicBool::new(false));
-        let flag = cancel.clone();
-        let trace = move |_: &SceneBuffers, _: u32, _: u32, s: u32| {
+        let progress = Progress::new();
+        let trace = |_: &SceneBuffers, _: u32, _: u32, s: u32| {
             if s == 2 {
-                flag.store(true, Ordering::Relaxed);
+                progress.cancel();
             }
-            (Vec3::ONE, 1)
+            Sample {
+                radiance: Vec3::ONE,
+                rays: 1,
+            }
         };
-        let opts = RenderOptions {
-            cancel: Some(cancel.clone()),
-            ..Default::default()
-        };
-        let r = render_with(&b, 0..100, &opts, &trace);
+        let req = request(0..100, Region::full(256, 256));
+        let r = render(&b, &pool(2), &req, &progress, &trace);
         assert!(r.cancelled);
-        assert_eq!(r.film.samples, 3);
+        assert_eq!(r.film.uniform_samples(), Some(3));
+        assert_eq!((progress.passes(), progress.paths()), (3, 3 * 256 * 256));
         assert!(r.film.mean().iter().all(|p| *p == [1.0; 3]));
     }
 
     #[test]
     fn an_already_cancelled_render_has_no_samples() {
-        let opts = RenderOptions {
-            cancel: Some(Arc::new(AtomicBool::new(true))),
-            ..Default::default()
-        };
-        let r = render_with(&buffers(4, 4), 0..10, &opts, &fake);
-        assert!(r.cancelled && r.film.samples == 0 && r.rays == 0);
+        let progress = Progress::new();
+        progress.cancel();
+        let req = request(0..10, Region::full(4, 4));
+        let r = render(&buffers(4, 4), &pool(1), &req, &progress, &fake);
+        assert!(r.cancelled && r.film.uniform_samples() == Some(0) && r.rays == 0);
     }
 }

@@ -1,4 +1,5 @@
-//! One pixel sample's result, and the rule that keeps invalid values off the film.
+//! One pixel sample's result. What becomes of an invalid radiance (NaN, infinite, negative) is
+//! the film's rule (`crate::film::fixed`): the sample is dropped and counted there.
 
 use glam::Vec3;
 
@@ -8,41 +9,4 @@ use glam::Vec3;
 pub struct Sample {
     pub radiance: Vec3,
     pub rays: u32,
-}
-
-/// Whether an f32 is NaN or ±∞: its exponent bits are all set. Tested on the bits, as the
-/// shader does, because a compiler may assume `x != x` is false.
-pub fn is_not_finite(x: f32) -> bool {
-    x.to_bits() & 0x7f80_0000 == 0x7f80_0000
-}
-
-/// The radiance itself when every channel is finite and not negative, otherwise zero: such a
-/// sample's contribution is dropped whole.
-pub fn valid_radiance(l: Vec3) -> Vec3 {
-    let bad = |x: f32| is_not_finite(x) || x < 0.0;
-    if bad(l.x) || bad(l.y) || bad(l.z) {
-        Vec3::ZERO
-    } else {
-        l
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_sample_with_any_invalid_channel_is_dropped_whole() {
-        let ok = Vec3::new(0.0, 1.5, 1e30);
-        assert_eq!(valid_radiance(ok), ok);
-        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -1e-30] {
-            assert_eq!(
-                valid_radiance(Vec3::new(1.0, bad, 2.0)),
-                Vec3::ZERO,
-                "{bad}"
-            );
-        }
-        // The largest finite value is kept: only an all-ones exponent is not finite.
-        assert!(!is_not_finite(f32::MAX) && is_not_finite(f32::NAN));
-    }
 }

@@ -24,11 +24,6 @@ pub fn to_srgb8(linear: f32) -> u8 {
     (srgb_encode(clamped) * 255.0).round() as u8
 }
 
-/// The 8-bit sRGB bytes (RGB, row-major) of a row-major image of linear radiance.
-pub fn to_srgb8_image(mean: &[[f32; 3]]) -> Vec<u8> {
-    mean.iter().flat_map(|p| p.map(to_srgb8)).collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -50,6 +45,6 @@ mod tests {
         assert_eq!(to_srgb8(7.5), 255);
         assert_eq!(to_srgb8(-1.0), 0);
         assert_eq!(to_srgb8(f32::NAN), 0);
-        assert_eq!(to_srgb8_image(&[[2.0, 0.5, 0.0]]), vec![255, 188, 0]);
+        assert_eq!([2.0, 0.5, 0.0].map(to_srgb8), [255, 188, 0]);
     }
 }

@@ -5,9 +5,32 @@
 use super::GpuError;
 
 /// A wgpu instance without a display, its backends and flags taken from the usual environment
-/// variables (`WGPU_BACKEND`, `WGPU_DEBUG`, ...).
+/// variables (`WGPU_BACKEND`, `WGPU_DEBUG`, ...). On a headless machine the Vulkan loader's
+/// device-selection layer is switched off first (`quiet_headless_probe`).
 pub fn instance() -> wgpu::Instance {
+    quiet_headless_probe();
     wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+}
+
+/// Mesa's implicit Vulkan layer `VK_LAYER_MESA_device_select` orders the GPUs by the display
+/// they drive; to find it, it connects to Wayland, whose client library prints "error:
+/// XDG_RUNTIME_DIR is invalid or not set in the environment." twice where there is no session,
+/// as on a server or in CI. With no display to find (neither `WAYLAND_DISPLAY` nor `DISPLAY`
+/// set) the layer has nothing to do, and the renderer orders adapters itself (`choose_index`),
+/// so it is disabled through its own switch, `NODEVICE_SELECT`, unless the user set it. Done
+/// once, before any instance exists.
+fn quiet_headless_probe() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let unset = |name: &str| std::env::var_os(name).is_none_or(|v| v.is_empty());
+        if cfg!(target_os = "linux")
+            && unset("WAYLAND_DISPLAY")
+            && unset("DISPLAY")
+            && std::env::var_os("NODEVICE_SELECT").is_none()
+        {
+            std::env::set_var("NODEVICE_SELECT", "1");
+        }
+    });
 }
 
 /// Every adapter the instance can see, in the instance's order.

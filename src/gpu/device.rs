@@ -5,20 +5,26 @@
 use super::GpuError;
 use std::sync::{Arc, Mutex};
 
-/// Storage buffers the kernel binds: the six of the scene (group 0), the accumulation and the
-/// ray counts (group 1).
-pub const STORAGE_BUFFERS: u32 = 8;
+/// Storage buffers the kernel binds: the six of the scene (group 0) and the accumulation
+/// (group 1), one below WebGPU's default of 8 (the last is kept for feature buffers).
+pub const STORAGE_BUFFERS: u32 = 7;
 
 /// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
-/// raised to what the kernel and the largest buffer need. Fails with `TooLarge` when the adapter
-/// cannot hold the `largest` (name, bytes) buffer in one storage binding or one buffer, and with
-/// `Unsupported` when it cannot bind `STORAGE_BUFFERS` storage buffers.
+/// raised to what the kernel and the largest buffer need, and to as much of
+/// `plan::DEFAULT_ACCUMULATION_BYTES` as the adapter allows, so large images need few bands.
+/// Fails with `TooLarge` when the adapter cannot hold the `largest` (name, bytes) buffer in one
+/// storage binding or one buffer, and with `Unsupported` when it cannot bind `STORAGE_BUFFERS`
+/// storage buffers.
 pub fn required_limits(
     adapter: &wgpu::Limits,
     largest: (&'static str, u64),
 ) -> Result<wgpu::Limits, GpuError> {
-    let (buffer, size) = largest;
-    super::upload::check_storage(buffer, size, adapter)?;
+    let (buffer, largest_size) = largest;
+    super::upload::check_storage(buffer, largest_size, adapter)?;
+    let accumulation = super::plan::DEFAULT_ACCUMULATION_BYTES
+        .min(adapter.max_storage_buffer_binding_size)
+        .min(adapter.max_buffer_size);
+    let size = largest_size.max(accumulation);
     if adapter.max_storage_buffers_per_shader_stage < STORAGE_BUFFERS {
         return Err(GpuError::Unsupported(format!(
             "the adapter binds at most {} storage buffers per shader stage, the renderer needs \
@@ -83,8 +89,8 @@ impl Health {
     }
 }
 
-/// A device and its queue on a chosen adapter, with its health watchers.
-#[derive(Debug)]
+/// A device and its queue on a chosen adapter, with its health watchers. Cloning shares them.
+#[derive(Debug, Clone)]
 pub struct Gpu {
     pub info: wgpu::AdapterInfo,
     pub device: wgpu::Device,
@@ -115,6 +121,14 @@ pub async fn open(adapter: &wgpu::Adapter, largest: (&'static str, u64)) -> Resu
         queue,
         health,
     })
+}
+
+/// Blocks (on native backends) until the submitted work is done; a failure is a lost device.
+pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map(|_| ())
+        .map_err(|err| GpuError::DeviceLost(err.to_string()))
 }
 
 /// Runs `work` inside out-of-memory and validation error scopes and turns what they caught

@@ -44,12 +44,9 @@ pub enum GpuError {
         /// The `wgpu::Limits` field that bounds it.
         limit_name: &'static str,
     },
-    /// Mapping the result buffer for reading failed.
+    /// Reading the result back failed, or it does not hold the samples traced.
     #[error("gpu: cannot read the image back: {0}")]
     Readback(String),
-    /// The render was cancelled before all its samples were traced.
-    #[error("gpu: render cancelled")]
-    Cancelled,
 }
 
 impl From<wgpu::Error> for GpuError {

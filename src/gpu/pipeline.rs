@@ -5,8 +5,8 @@
 
 use super::{device::scoped, shader, upload::SceneOnDevice, GpuError};
 
-/// The pipeline and the layouts its bind groups are made against.
-#[derive(Debug)]
+/// The pipeline and the layouts its bind groups are made against. Cloning shares them.
+#[derive(Debug, Clone)]
 pub struct RenderPipeline {
     pub pipeline: wgpu::ComputePipeline,
     pub scene_layout: wgpu::BindGroupLayout,
@@ -45,11 +45,7 @@ pub async fn create(device: &wgpu::Device) -> Result<RenderPipeline, GpuError> {
         });
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
-            entries: &[
-                entry(0, uniform),
-                entry(1, read_write),
-                entry(2, read_write),
-            ],
+            entries: &[entry(0, uniform), entry(1, read_write)],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("render"),

@@ -1,0 +1,137 @@
+//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters, and the
+//! accumulation buffer of per-pixel records for one band of rows, with the staging buffer it is
+//! read back through. Made once per renderer and grown when a request needs a larger band, so
+//! repeated renders allocate nothing. It knows nothing of the scene.
+
+use super::{device::scoped, pipeline::RenderPipeline, GpuError};
+use bytemuck::{Pod, Zeroable};
+
+/// The per-dispatch parameters, twin of `FrameParams` in `shaders/render.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct FrameParams {
+    /// Absolute index of the dispatch's first sample.
+    pub first_sample: u32,
+    /// Samples per pixel in the dispatch.
+    pub sample_count: u32,
+    /// Image coordinates of the rectangle's top-left pixel.
+    pub rect_x: u32,
+    pub rect_y: u32,
+    /// Size of the rectangle in pixels.
+    pub rect_width: u32,
+    pub rect_height: u32,
+    /// Image coordinates of the first pixel the accumulation buffer holds.
+    pub band_x: u32,
+    pub band_y: u32,
+    /// Pixels per row of the accumulation buffer.
+    pub band_width: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
+}
+
+impl FrameParams {
+    /// The paths (pixel samples) the dispatch traces.
+    pub fn paths(&self) -> u64 {
+        u64::from(self.rect_width) * u64::from(self.rect_height) * u64::from(self.sample_count)
+    }
+}
+
+/// One pixel's samples on the device, twin of `AccumulationRecord` in `shaders/render.wgsl`:
+/// `u64` values are (low, high) pairs of `u32` words.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct AccumulationRecord {
+    /// Per channel, the fixed-point sum (`film::fixed`).
+    pub sum: [[u32; 2]; 3],
+    pub rays: [u32; 2],
+    /// Samples added, invalid ones included.
+    pub samples: u32,
+    /// Samples dropped for a NaN, infinite or negative channel.
+    pub invalid: u32,
+    /// BVH walks whose stack overflowed.
+    pub overflows: u32,
+    pub _pad: u32,
+}
+
+/// A (low, high) pair of words as a `u64`.
+pub fn wide(words: [u32; 2]) -> u64 {
+    u64::from(words[0]) | (u64::from(words[1]) << 32)
+}
+
+impl AccumulationRecord {
+    /// The fixed-point sums as `u64`.
+    pub fn sums(&self) -> [u64; 3] {
+        self.sum.map(wide)
+    }
+}
+
+/// Bytes of one pixel's record.
+pub const RECORD_BYTES: u64 = std::mem::size_of::<AccumulationRecord>() as u64;
+
+/// The group 1 resources for bands of up to `capacity` pixels.
+#[derive(Debug)]
+pub struct Frame {
+    /// Pixels the accumulation buffer holds.
+    pub capacity: u64,
+    pub params: wgpu::Buffer,
+    pub accumulation: wgpu::Buffer,
+    /// Mappable copy of the accumulation, for readback.
+    pub staging: wgpu::Buffer,
+    pub group: wgpu::BindGroup,
+}
+
+impl Frame {
+    /// Buffers and bind group for bands of `capacity` pixels.
+    pub async fn new(
+        device: &wgpu::Device,
+        pipeline: &RenderPipeline,
+        capacity: u64,
+    ) -> Result<Frame, GpuError> {
+        let bytes = capacity * RECORD_BYTES;
+        scoped(device, || {
+            let buffer = |label, size, usage| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size,
+                    usage,
+                    mapped_at_creation: false,
+                })
+            };
+            use wgpu::BufferUsages as U;
+            let params = buffer(
+                "frame parameters",
+                std::mem::size_of::<FrameParams>() as u64,
+                U::UNIFORM | U::COPY_DST,
+            );
+            let accumulation = buffer(
+                "accumulation",
+                bytes,
+                U::STORAGE | U::COPY_SRC | U::COPY_DST,
+            );
+            let staging = buffer("readback", bytes, U::MAP_READ | U::COPY_DST);
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("frame"),
+                layout: &pipeline.frame_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: params.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: accumulation.as_entire_binding(),
+                    },
+                ],
+            });
+            Frame {
+                capacity,
+                params,
+                accumulation,
+                staging,
+                group,
+            }
+        })
+        .await
+    }
+}

@@ -1,0 +1,127 @@
+//! `GpuRenderer`: the GPU backend of the facade (the `gpu` feature): a device, the compute
+//! pipeline, the scene uploaded and bound, and the frame buffers, made once, so that each call
+//! (a full render, a preview frame, a shard) only dispatches and reads back. Async at its core
+//! and free of threads; `Renderer::render` blocks on it at the edge. The work is `crate::gpu`.
+
+use super::{Progress, Rendered, Request};
+use crate::gpu::dispatch::{self, Target};
+use crate::gpu::frame::{Frame, RECORD_BYTES};
+use crate::gpu::pipeline::{self, RenderPipeline};
+use crate::gpu::plan::{Budget, Plan};
+use crate::gpu::upload::{self, SceneOnDevice};
+use crate::gpu::{device, Gpu, GpuError};
+use crate::layout::{SceneBuffers, SceneHeader};
+use std::time::Instant;
+
+/// Renders requests of one scene on one device.
+pub struct GpuRenderer {
+    gpu: Gpu,
+    pipeline: RenderPipeline,
+    header: SceneHeader,
+    // Kept alive for the bind group.
+    _scene: SceneOnDevice,
+    scene_group: wgpu::BindGroup,
+    budget: Budget,
+    /// The frame buffers of the largest band rendered so far.
+    frame: Option<Frame>,
+}
+
+impl GpuRenderer {
+    /// Uploads `buffers` to `gpu`'s device and binds them for `pipeline` (both shared: the
+    /// pipeline takes seconds to build on a software adapter, so callers keep one).
+    pub async fn new(
+        gpu: &Gpu,
+        pipeline: &RenderPipeline,
+        buffers: &SceneBuffers,
+        budget: Budget,
+    ) -> Result<GpuRenderer, GpuError> {
+        let device = &gpu.device;
+        let scene = upload::upload(device, buffers)?;
+        let scene_group = device::scoped(device, || {
+            pipeline::scene_bind_group(device, pipeline, &scene)
+        })
+        .await?;
+        Ok(GpuRenderer {
+            gpu: gpu.clone(),
+            pipeline: pipeline.clone(),
+            header: buffers.header,
+            _scene: scene,
+            scene_group,
+            budget,
+            frame: None,
+        })
+    }
+
+    /// Opens a device on `adapter` able to hold `buffers`, builds the pipeline, and uploads the
+    /// scene, with the adapter's default budget.
+    pub async fn open(
+        adapter: &wgpu::Adapter,
+        buffers: &SceneBuffers,
+    ) -> Result<GpuRenderer, GpuError> {
+        let gpu = device::open(adapter, upload::largest_storage(buffers)).await?;
+        let pipeline = pipeline::create(&gpu.device).await?;
+        let budget = Budget::for_adapter(&gpu.info);
+        GpuRenderer::new(&gpu, &pipeline, buffers, budget).await
+    }
+
+    /// The device and adapter rendered on.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// Renders `request`, reporting to `progress`.
+    pub async fn render(
+        &mut self,
+        request: &Request,
+        progress: &Progress,
+    ) -> Result<Rendered, super::RenderError> {
+        request.check(self.header.width, self.header.height)?;
+        let start = Instant::now();
+        let plan = self.plan(request)?;
+        self.grow_frame(plan.band_pixels()).await?;
+        let target = Target {
+            device: &self.gpu.device,
+            queue: &self.gpu.queue,
+            pipeline: &self.pipeline,
+            scene: &self.scene_group,
+            frame: self.frame.as_ref().expect("grown above"),
+        };
+        let out = dispatch::render(&target, &plan, progress).await?;
+        // Errors outside the render's error scopes reach the device's watchers.
+        self.gpu.health.check()?;
+        Ok(Rendered {
+            film: out.film,
+            rays: out.rays,
+            invalid_samples: out.invalid_samples,
+            overflows: out.overflows,
+            cancelled: out.cancelled,
+            elapsed: start.elapsed(),
+        })
+    }
+
+    /// The plan of `request` within the budget and the device's limits.
+    fn plan(&self, request: &Request) -> Result<Plan, GpuError> {
+        let limits = self.gpu.device.limits();
+        let bytes = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size)
+            .min(self.budget.accumulation_bytes);
+        Plan::new(
+            request.region,
+            request.samples.clone(),
+            self.budget.paths_per_dispatch(self.header.max_depth),
+            bytes / RECORD_BYTES,
+            self.budget.pass_paths,
+        )
+    }
+
+    /// Makes the frame buffers hold bands of `pixels` if they hold fewer (or do not exist).
+    async fn grow_frame(&mut self, pixels: u64) -> Result<(), GpuError> {
+        if self.frame.as_ref().is_none_or(|f| f.capacity < pixels) {
+            // The old buffers go first, so both never exist at once.
+            self.frame = None;
+            self.frame = Some(Frame::new(&self.gpu.device, &self.pipeline, pixels).await?);
+        }
+        Ok(())
+    }
+}
