@@ -11,6 +11,9 @@ use raytracer::render::{CpuRenderer, GpuRenderer, Progress, Region, Rendered, Re
 use std::ops::Range;
 use std::sync::OnceLock;
 
+#[path = "support/chain.rs"]
+mod chain;
+
 /// One device and pipeline shared by every test: the megakernel takes seconds to compile on
 /// lavapipe, and wgpu devices may be used from several threads.
 struct Context {
@@ -506,79 +509,16 @@ fn invalid_samples_are_dropped_and_counted_alike_on_both_twins() {
     assert_twins("planes under a negative sky", &cpu.film, &gpu.film);
 }
 
-/// A BVH of one chain of `depth` nodes over a box around the scene, each node with two inner
-/// children: slot 1 the next node (visited first by rays along -z), slot 0 a sibling that waits
-/// on the stack. Every sibling is empty but the one pushed at `leaf_level`, which holds the one
-/// primitive, a sphere of radius 1 at (0, 0, -3) with an emitting material.
-fn chain_scene(depth: u32, leaf_level: u32) -> SceneBuffers {
-    let node = |imask: u8, child_base_idx: u32, meta: [u8; 8]| CwBvhNode {
-        p: glam::Vec3::splat(-1000.0),
-        e: [130; 3],
-        imask,
-        child_base_idx,
-        primitive_base_idx: 0,
-        child_meta: meta,
-        child_min_x: [0; 8],
-        child_max_x: [255; 8],
-        child_min_y: [0; 8],
-        child_max_y: [255; 8],
-        child_min_z: [0; 8],
-        child_max_z: [255; 8],
-    };
-    let inner = [0b001_00000 | 24, 0b001_00000 | 25, 0, 0, 0, 0, 0, 0];
-    let leaf = node(0, 0, [0b001_00000, 0, 0, 0, 0, 0, 0, 0]);
-    let empty = node(0, 0, [0; 8]);
-    let mut nodes = vec![node(0b11, 1, inner)];
-    for level in 0..depth {
-        nodes.push(if level == leaf_level { leaf } else { empty });
-        nodes.push(if level + 1 == depth {
-            empty
-        } else {
-            node(0b11, 2 * level + 3, inner)
-        });
-    }
-    let mut buffers = plane_scene(4, 4, 1, 0, false);
-    buffers.header.ambient = [0.0; 3];
-    buffers.primitives = vec![PrimitiveRecord {
-        kind: SHAPE_SPHERE,
-        material: 2,
-        transform: NONE,
-        light: NONE,
-        data: [[0.0, 0.0, -3.0, 1.0], [0.0; 4], [0.0; 4]],
-    }];
-    buffers.materials.push(MaterialRecord {
-        kind: MATERIAL_DIFFUSE_LIGHT,
-        texture: 0,
-        param: 0.0,
-        _pad: 0,
-    });
-    buffers.camera.origin = [0.0, 0.0, 0.0];
-    buffers.camera.lower_left = [-0.1, -0.1, -1.0];
-    buffers.camera.horizontal = [0.2, 0.0, 0.0];
-    buffers.camera.vertical = [0.0, 0.2, 0.0];
-    buffers.header.primitive_count = 1;
-    buffers.header.bounded_count = 1;
-    buffers.header.node_count = nodes.len() as u32;
-    buffers.bvh_nodes = nodes;
-    buffers
-}
-
 #[test]
 fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
-    // Within the stack the sphere is found; one level deeper its node is dropped: both twins
-    // count one overflow per camera ray and see the sky instead (black).
-    let within = chain_scene(40, 31);
-    let request = full(&within, 0..2);
-    for (buffers, overflows, lit) in [
-        (within.clone(), 16 * 2, true),
-        (chain_scene(40, 32), 16 * 2, false),
-        (chain_scene(32, 0), 0, true),
-    ] {
+    // Within the stack the sphere is found; its node one level deeper is dropped: both twins
+    // count one overflow per camera ray, and see the black sky there instead.
+    for (buffers, per_ray, lit) in chain::overflow_cases() {
+        let request = full(&buffers, 0..2);
         let cpu = cpu_render(&buffers, &request);
         let gpu = gpu_render(&buffers, &request, budget());
-        assert_eq!(cpu.overflows, overflows);
-        assert_eq!(gpu.overflows, overflows, "GPU on {}", adapter_name());
-        // The emitter's radiance is its texture's, 0.5.
+        assert_eq!(cpu.overflows, per_ray * 16 * 2);
+        assert_eq!(gpu.overflows, per_ray * 16 * 2, "GPU on {}", adapter_name());
         let want = if lit { [0.5; 3] } else { [0.0; 3] };
         assert!(
             gpu.film.mean().iter().all(|p| *p == want),

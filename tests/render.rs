@@ -10,6 +10,9 @@ use raytracer::scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "support/chain.rs"]
+mod chain;
+
 fn scenes_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes")
 }
@@ -89,6 +92,22 @@ fn every_scene_renders_valid_radiance_with_no_invalid_sample_and_no_overflow() {
         "only {lit} of {} scenes show any light",
         paths.len()
     );
+}
+
+#[test]
+fn a_bvh_stack_overflow_is_counted_and_drops_only_what_it_must() {
+    // A tree as deep as the stack is walked whole; one deeper counts one overflow per camera
+    // ray, and misses the sphere only where its node is the one dropped.
+    for (buffers, per_ray, lit) in chain::overflow_cases() {
+        let r = render_part(&buffers, 0..3, None, 2);
+        assert_eq!(r.overflows, per_ray * 16 * 3);
+        let want = if lit { [0.5; 3] } else { [0.0; 3] };
+        assert!(
+            r.film.mean().iter().all(|p| *p == want),
+            "{:?}",
+            r.film.mean()[0]
+        );
+    }
 }
 
 #[test]

@@ -35,7 +35,11 @@ pub fn open(options: &Options<'_>, buffers: SceneBuffers) -> anyhow::Result<Rend
              --backend cpu"
         );
     }
-    Ok(Renderer::Cpu(CpuRenderer::new(buffers, options.threads)?))
+    let renderer = CpuRenderer::new(buffers, options.threads)?;
+    if options.verbose {
+        eprintln!("cpu: {} worker threads", renderer.threads());
+    }
+    Ok(Renderer::Cpu(renderer))
 }
 
 #[cfg(feature = "gpu")]

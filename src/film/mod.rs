@@ -37,17 +37,6 @@ impl Film {
         }
     }
 
-    /// A film from its parts (read back from a file, say); None unless both hold one entry per
-    /// pixel of `region`.
-    pub fn from_parts(region: Region, sums: Vec<[u64; 3]>, counts: Vec<u32>) -> Option<Film> {
-        let pixels = region.pixels();
-        (sums.len() as u64 == pixels && counts.len() as u64 == pixels).then_some(Film {
-            region,
-            sums,
-            counts,
-        })
-    }
-
     /// The part of the image the film covers.
     pub fn region(&self) -> Region {
         self.region
@@ -182,12 +171,10 @@ mod tests {
     }
 
     #[test]
-    fn an_empty_film_is_black_and_parts_must_fit_the_region() {
+    fn an_empty_film_is_black() {
         let f = Film::new(Region::full(3, 2));
         assert_eq!(f.mean(), vec![[0.0; 3]; 6]);
         assert_eq!(f.uniform_samples(), Some(0));
-        assert!(Film::from_parts(Region::full(3, 2), vec![[0; 3]; 6], vec![0; 6]).is_some());
-        assert!(Film::from_parts(Region::full(3, 2), vec![[0; 3]; 5], vec![0; 6]).is_none());
         assert_eq!(Film::new(Region::full(0, 0)).uniform_samples(), None);
     }
 }

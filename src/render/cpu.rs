@@ -48,11 +48,6 @@ impl CpuRenderer {
         self.pool.current_num_threads()
     }
 
-    /// The scene rendered.
-    pub fn buffers(&self) -> &SceneBuffers {
-        &self.buffers
-    }
-
     /// Renders `request` with the path tracer, reporting to `progress`.
     pub fn render(&self, request: &Request, progress: &Progress) -> Result<Rendered, RenderError> {
         self.render_with(request, progress, &crate::cpu::trace_sample)
