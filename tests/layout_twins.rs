@@ -238,8 +238,9 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
 #[test]
 fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     // The tracing twins draw their random numbers by the same dimensions, cut paths at the
-    // same depths and offset ray origins by the same amounts; a constant changed on one side
-    // only would trace other paths, which the image diffs would show less plainly than this.
+    // same depths, offset ray origins by the same amounts and turn samples into the same
+    // fixed-point integers; a constant changed on one side only would trace other paths or
+    // sum other numbers, which the image diffs would show less plainly than this.
     use raytracer::cpu::{bvh, integrator, ray, rng};
     use raytracer::film::fixed;
     let integers: &[(&str, u32)] = &[

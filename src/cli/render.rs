@@ -150,21 +150,30 @@ fn handle_interrupts(progress: &Arc<Progress>, saving: &Arc<AtomicBool>) {
 /// Warnings for samples dropped as invalid and for BVH traversals that overflowed: neither
 /// happens in a correct render, and neither may go unnoticed.
 fn report_counts(r: &Rendered) {
+    for warning in count_warnings(r) {
+        eprintln!("warning: {warning}");
+    }
+}
+
+/// The lines of `report_counts`.
+fn count_warnings(r: &Rendered) -> Vec<String> {
+    let mut lines = Vec::new();
     if r.invalid_samples > 0 {
-        eprintln!(
-            "warning: {} samples had a NaN, infinite or negative radiance and were dropped \
-             (added as black)",
+        lines.push(format!(
+            "{} samples had a NaN, infinite or negative radiance and were dropped (added as \
+             black)",
             r.invalid_samples
-        );
+        ));
     }
     if r.overflows > 0 {
-        eprintln!(
-            "warning: {} ray traversals overflowed the BVH stack of {} entries and skipped part \
-             of the tree; geometry may be missing from the image",
+        lines.push(format!(
+            "{} ray traversals overflowed the BVH stack of {} entries and skipped part of the \
+             tree; geometry may be missing from the image",
             r.overflows,
             crate::cpu::bvh::STACK_SIZE
-        );
+        ));
     }
+    lines
 }
 
 /// Applies `--spp`, `--width`, `--height` and `--seed` to the camera.
@@ -302,6 +311,29 @@ mod tests {
         assert_eq!(
             (c.width, c.height, c.aspect_ratio, c.samples),
             (1280, 720, 1.5, 2)
+        );
+    }
+
+    #[test]
+    fn invalid_samples_and_overflows_are_reported_only_when_there_are_any() {
+        let mut r = Rendered {
+            film: crate::film::Film::new(crate::render::Region::full(1, 1)),
+            rays: 0,
+            invalid_samples: 0,
+            overflows: 0,
+            cancelled: false,
+            elapsed: std::time::Duration::ZERO,
+        };
+        assert!(count_warnings(&r).is_empty());
+        (r.invalid_samples, r.overflows) = (3, 7);
+        assert_eq!(
+            count_warnings(&r),
+            [
+                "3 samples had a NaN, infinite or negative radiance and were dropped (added as \
+                 black)",
+                "7 ray traversals overflowed the BVH stack of 32 entries and skipped part of the \
+                 tree; geometry may be missing from the image"
+            ]
         );
     }
 
