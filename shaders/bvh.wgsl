@@ -2,8 +2,13 @@
 // stack, and the scene queries built on it (closest hit, any hit): the twin of
 // src/cpu/bvh.rs and src/cpu/intersect.rs.
 
-// Entries of the traversal stack; obvhs validates that a tree is shallower than this.
+// Entries of the traversal stack. A tree deeper than this overflows it: the walk drops the node
+// group it cannot push and counts one overflow in `bvh_overflows` (the twin of the CPU's
+// per-thread counter), which render.wgsl reads after each sample.
 const BVH_STACK_SIZE: u32 = 32u;
+
+// Walks whose stack overflowed since render.wgsl last cleared it.
+var<private> bvh_overflows: u32;
 
 // Byte `i` (0..8) of a vec2<u32> holding 8 bytes little-endian.
 fn node_byte(v: vec2<u32>, i: u32) -> u32 {
@@ -95,6 +100,7 @@ struct Walk {
     stack_len: u32,
     current: vec2<u32>,
     prims: vec2<u32>,
+    overflowed: bool,
 }
 
 fn start_walk(root: u32, ray: Ray) -> Walk {
@@ -103,6 +109,7 @@ fn start_walk(root: u32, ray: Ray) -> Walk {
     w.stack_len = 0u;
     w.current = vec2<u32>(root, 0x80000000u);
     w.prims = vec2<u32>(0u, 0u);
+    w.overflowed = false;
     return w;
 }
 
@@ -120,9 +127,14 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
             let child_offset = firstLeadingBit(hits_imask);
             (*w).current.y &= ~(1u << child_offset);
             if ((*w).current.y & 0xff000000u) != 0u {
-                // The tree's depth is validated below the stack size when it is built.
-                (*w).stack[min((*w).stack_len, BVH_STACK_SIZE - 1u)] = (*w).current;
-                (*w).stack_len += 1u;
+                if (*w).stack_len < BVH_STACK_SIZE {
+                    (*w).stack[(*w).stack_len] = (*w).current;
+                    (*w).stack_len += 1u;
+                } else if !(*w).overflowed {
+                    // The group's remaining children are dropped: count it, once per walk.
+                    (*w).overflowed = true;
+                    bvh_overflows += 1u;
+                }
             }
             let slot = (child_offset - 24u) ^ ((*w).ray.oct_inv4 & 0xffu);
             let relative = countOneBits(hits_imask & ~(0xffffffffu << slot));
@@ -138,7 +150,7 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
                 return NONE;
             }
             (*w).stack_len -= 1u;
-            (*w).current = (*w).stack[min((*w).stack_len, BVH_STACK_SIZE - 1u)];
+            (*w).current = (*w).stack[(*w).stack_len];
         }
     }
     // Not reached: the loop ends only by returning.
