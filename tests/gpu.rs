@@ -979,3 +979,123 @@ fn a_headless_machine_prints_nothing_on_stderr_but_our_own_lines() {
     };
     assert_eq!(stderr, expected);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Meshes on the GPU twin
+
+#[path = "../tools/models/generate.rs"]
+mod generate;
+
+/// The buffers of scene text `text` whose model files are `files` (names relative to it).
+fn with_models(text: &str, files: &[(&str, Vec<u8>)]) -> SceneBuffers {
+    let mut resolver = raytracer::config::MemoryResolver::new();
+    for (name, bytes) in files {
+        resolver = resolver.with_bytes(format!("dir/{name}"), bytes.clone());
+    }
+    let loaded = raytracer::scene::load_str("dir/scene.cfg", text, &resolver)
+        .unwrap_or_else(|err| panic!("{err}"));
+    flatten(&loaded.scene).unwrap_or_else(|err| panic!("{err}"))
+}
+
+#[test]
+fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_on_the_gpu() {
+    // The GPU twin of tests/mesh.rs's furnace: white Lambertian, mirror and glass icospheres,
+    // flat-shaded, near the origin, far from it and tiny, under a sky of 0.7. Every path
+    // escapes with throughput 1, so every pixel is the sky.
+    let g = generate::icosphere(2);
+    let files = [
+        ("ico.obj", generate::to_obj(&g, None).into_bytes()),
+        ("ico.gltf", generate::to_gltf(&g, None).into_bytes()),
+    ];
+    let materials = [
+        "{ name = \"Lambertian\"; color = { r = 1.0; g = 1.0; b = 1.0; }; }",
+        "{ name = \"Metal\"; color = { r = 1.0; g = 1.0; b = 1.0; }; fuzz = 0.0; }",
+        "{ name = \"Dielectric\"; refIdx = 1.5; }",
+    ];
+    let places = [
+        ((0.3f32, -0.2f32, 0.1f32), 1.0f32),
+        ((1e4, -3e3, 5e3), 1000.0),
+        ((0.5, 0.5, 0.5), 1e-3),
+    ];
+    // Each file with each material and each place once between them (a Latin square): the CPU
+    // furnace covers every combination, this one what the GPU twin could get wrong alone.
+    for (f, file) in ["ico.obj", "ico.gltf"].into_iter().enumerate() {
+        for (m, material) in materials.into_iter().enumerate() {
+            let ((x, y, z), size) = places[(m + f) % 3];
+            {
+                let text = format!(
+                    "camera : {{ resolution = {{ width = 12; height = 12; }}; samples = 4; maxDepth = 64; \
+                       fieldOfView = 40.0; look_from = {{ x = {:?}; y = {:?}; z = {:?}; }}; \
+                       look_at = {{ x = {x:?}; y = {y:?}; z = {z:?}; }}; up = {{ x = 0; y = 1; z = 0; }}; }};\n\
+                     primitives : {{ meshes = ( {{ file = \"{file}\"; shading = \"flat\"; material = {material}; \
+                       transform = ( {{ scale = {size:?}; }}, {{ translate = {{ x = {x:?}; y = {y:?}; z = {z:?}; }}; }} ); }} ); }};\n\
+                     lights : {{ ambient = 0.7; }};\n",
+                    x,
+                    y + 0.5 * size,
+                    z - 4.0 * size
+                );
+                let buffers = with_models(&text, &files);
+                let rendered = gpu_render(&buffers, &full(&buffers, 0..4), budget());
+                assert_eq!((rendered.invalid_samples, rendered.overflows), (0, 0));
+                // The sphere fills much of the view: a path that meets it casts a second ray,
+                // so a sphere missed everywhere (which a furnace cannot tell) shows here.
+                let paths = 12 * 12 * 4;
+                assert!(
+                    rendered.rays > paths + paths / 4,
+                    "{file}: the mesh is not seen"
+                );
+                for (i, p) in rendered.film.mean().iter().enumerate() {
+                    assert!(
+                        p.iter().all(|c| (c - 0.7).abs() < 1e-4),
+                        "{file} {material} at ({x}, {y}, {z}) size {size}, pixel {i}: {p:?} on {}",
+                        adapter_name()
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_every_mesh_feature_with_the_same_seed() {
+    // Smooth and flat shading, texture coordinates, flipped winding, a mirroring instance, an
+    // emissive mesh instanced twice (its triangles in the light table), glass and metal meshes,
+    // and analytic shapes among them, in one scene.
+    let g = generate::icosphere(1);
+    let quad = "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 4/4 3/3 2/2\n";
+    let files = [
+        ("ico.obj", generate::to_obj(&g, None).into_bytes()),
+        ("ico.glb", generate::to_glb(&generate::terrain(6), None)),
+        ("quad.obj", quad.as_bytes().to_vec()),
+    ];
+    let text = "camera : { resolution = { width = 24; height = 24; }; samples = 4; maxDepth = 8; \
+          look_from = { x = 0.5; y = 2.5; z = -6.0; }; look_at = { x = 0; y = 0.3; z = 0; }; \
+          up = { x = 0; y = 1; z = 0; }; fieldOfView = 45.0; };\n\
+        primitives : {\n\
+          planes = ( { axis = \"Y\"; position = -1.0; material = { name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; }; } );\n\
+          spheres = ( { x = 1.8; y = 0.0; z = 1.0; r = 0.5; material = { name = \"Lambertian\"; color = { r = 0.2; g = 0.6; b = 0.3; }; }; } );\n\
+          meshes = (\n\
+            { file = \"ico.obj\"; material = { name = \"Lambertian\"; color = { r = 0.8; g = 0.3; b = 0.2; }; }; \
+              instances = ( { translate = { x = -1.5; }; }, ( { scale = { x = -1.0; y = 1.0; z = 1.0; }; }, { translate = { x = 0.2; z = 1.5; }; } ) ); },\n\
+            { file = \"ico.obj\"; shading = \"flat\"; flipWinding = true; material = { name = \"Dielectric\"; refIdx = 1.5; }; \
+              transform = { scale = 0.6; translate = { x = 0.8; y = -0.3; z = -1.2; }; }; },\n\
+            { file = \"ico.glb\"; material = { name = \"Metal\"; color = { r = 0.9; g = 0.9; b = 0.8; }; fuzz = 0.2; }; \
+              transform = { scale = 0.8; translate = { y = -0.8; z = 2.5; }; }; },\n\
+            { file = \"quad.obj\"; flipWinding = true; material = { name = \"diffuseLight\"; color = { r = 4.0; g = 4.0; b = 4.0; }; }; \
+              instances = ( { translate = { x = -1.0; y = 3.0; }; }, ( { scale = 0.5; }, { rotate = { z = 30.0; }; }, { translate = { x = 1.5; y = 2.5; }; } ) ); }\n\
+          );\n\
+        };\n\
+        lights : { ambient = 0.1; };\n";
+    let buffers = with_models(text, &files);
+    assert!(buffers.lights.len() >= 4, "the emissive quads are lights");
+    let request = full(&buffers, 0..4);
+    let (cpu, gpu) = (
+        cpu_render(&buffers, &request),
+        gpu_render(&buffers, &request, budget()),
+    );
+    assert_twins("mesh features", &cpu.film, &gpu.film);
+    assert_eq!(cpu.rays, gpu.rays, "both twins cast the same rays");
+    for r in [&cpu, &gpu] {
+        assert_eq!((r.invalid_samples, r.overflows), (0, 0));
+    }
+}

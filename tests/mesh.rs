@@ -608,6 +608,19 @@ fn furnace(
     flatten(&load(&text, files).scene).unwrap()
 }
 
+/// Asserts that the furnace's sphere is seen: a path that meets it casts a second ray (a
+/// furnace alone cannot tell a sphere missed everywhere from one that vanishes).
+fn assert_seen(buffers: &SceneBuffers, what: &str) {
+    let h = &buffers.header;
+    let rays: u32 = (0..h.width * h.height)
+        .map(|p| trace_sample(buffers, p % h.width, p / h.width, 0).rays)
+        .sum();
+    assert!(
+        rays > h.width * h.height * 5 / 4,
+        "{what}: the mesh is not seen"
+    );
+}
+
 const WHITE: &str = "{ name = \"Lambertian\"; color = { r = 1.0; g = 1.0; b = 1.0; }; }";
 const MIRROR: &str = "{ name = \"Metal\"; color = { r = 1.0; g = 1.0; b = 1.0; }; fuzz = 0.0; }";
 const GLASS: &str = "{ name = \"Dielectric\"; refIdx = 1.5; }";
@@ -632,6 +645,7 @@ fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_at_every_scale() {
         for material in [WHITE, MIRROR, GLASS] {
             for (at, size) in places {
                 let buffers = furnace(file, "flat", material, at, size, &files);
+                assert_seen(&buffers, &format!("{file} at {at}"));
                 for (pixel, i, r) in samples(&buffers) {
                     assert!(
                         (r - Vec3::splat(0.7)).abs().max_element() < 1e-4,
@@ -661,6 +675,7 @@ fn a_smooth_icosphere_in_a_furnace_creates_no_light_and_its_glass_loses_none() {
             1.0,
             &files,
         );
+        assert_seen(&buffers, material);
         let all = samples(&buffers);
         let mean = all.iter().map(|s| f64::from(s.2.x)).sum::<f64>() / all.len() as f64;
         for (pixel, i, r) in &all {
