@@ -3,6 +3,10 @@
 //! `$OUT_DIR/shader_files.rs`, then parsed and validated with naga, so a broken shader fails
 //! `cargo build` with its own file name and line. It knows nothing of the renderer beyond the
 //! capabilities the device is asked for (none beyond WebGPU's baseline).
+//!
+//! With the `denoise` feature it also records where Open Image Denoise lives (`$OIDN_DIR/lib`,
+//! the directory the `oidn` crate links from) as an rpath of every binary, so that a built
+//! binary finds the library without a library path being set.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -16,6 +20,7 @@ use source_map::FileStart;
 const ASSEMBLED: &str = "render.wgsl";
 
 fn main() {
+    link_denoiser();
     println!("cargo:rerun-if-changed=shaders");
     let dir = Path::new("shaders");
     let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -100,6 +105,34 @@ fn validate(source: &str, files: &[FileStart<'_>]) -> Result<(), String> {
         )
     })?;
     Ok(())
+}
+
+/// With the `denoise` feature: an rpath to `$OIDN_DIR/lib` (made absolute), where the `oidn`
+/// crate found the library to link. Without `OIDN_DIR` the crate asks pkg-config, whose
+/// libraries are on the loader's own path, so no rpath is needed; a missing library fails the
+/// crate's build with its own message.
+fn link_denoiser() {
+    println!("cargo:rerun-if-env-changed=OIDN_DIR");
+    if std::env::var_os("CARGO_FEATURE_DENOISE").is_none() {
+        return;
+    }
+    let Some(dir) = std::env::var_os("OIDN_DIR").filter(|d| !d.is_empty()) else {
+        println!(
+            "cargo:warning=the denoise feature without OIDN_DIR links Open Image Denoise through \
+             pkg-config; `eval \"$(tools/install-oidn)\"` installs it and sets OIDN_DIR"
+        );
+        return;
+    };
+    let lib = PathBuf::from(dir).join("lib");
+    let lib = std::fs::canonicalize(&lib).unwrap_or_else(|err| {
+        panic!(
+            "OIDN_DIR: {} is not a directory ({err}); `eval \"$(tools/install-oidn)\"` installs \
+             Open Image Denoise and sets OIDN_DIR",
+            lib.display()
+        )
+    });
+    println!("cargo:rerun-if-changed={}", lib.display());
+    println!("cargo:rustc-link-arg=-Wl,-rpath,{}", lib.display());
 }
 
 /// The headline `shaders/x.wgsl:LINE:COL: WGSL <stage> error` and the rewritten diagnostic.
