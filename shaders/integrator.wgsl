@@ -26,9 +26,11 @@ fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
 // Sample::rays: an invocation's own counter, for a caller that reports rays per second.
 var<private> rays_traced: u32;
 
-// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index.
+// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
+// sample's feature values are left in `features` (features.wgsl).
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
+    features_begin();
     let key = path_key(header.seed, px, py, sample_index);
     var ray = camera_ray(px, py, key);
     var radiance = vec3<f32>(0.0);
@@ -42,7 +44,11 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let hit = closest_hit(ray, T_FAR);
         if !hit.valid {
             radiance += throughput * header.ambient;
+            features_miss(header.ambient);
             break;
+        }
+        if depth == 0u {
+            features_first_hit(ray.direction, hit.t);
         }
         let prim = primitives[hit.primitive];
         let material = materials[prim.material];
@@ -56,12 +62,19 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                     weight = power_heuristic(prev_pdf, pdf);
                 }
                 radiance += throughput * emitted * weight;
+                features_surface(emitted, hit.normal, ray.direction);
             }
+            // Seen from behind, an emitter is black.
+            features_surface(vec3<f32>(0.0), hit.normal, ray.direction);
             break;
         }
         var albedo = vec3<f32>(1.0);
         if material.texture != NONE {
             albedo = texture_value(material.texture, hit.p);
+        }
+        let specular_surface = is_specular(material);
+        if !specular_surface {
+            features_surface(albedo, hit.normal, ray.direction);
         }
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
@@ -99,6 +112,9 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             break;
         }
         throughput *= s.attenuation;
+        if specular_surface {
+            features_through(s.attenuation);
+        }
         specular = s.specular;
         prev_point = hit.p;
         prev_pdf = s.pdf;

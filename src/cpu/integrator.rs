@@ -4,6 +4,7 @@
 //! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`.
 
 use super::camera::camera_ray;
+use super::features::{is_specular, FeatureTrack};
 use super::intersect::{closest_hit, occluded};
 use super::lights::{light_pdf, pick_light, sample_light};
 use super::material::{lambertian_f, scatter};
@@ -20,7 +21,7 @@ pub const ROULETTE_DEPTH: u32 = 3;
 
 /// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index
 /// `sample`. Deterministic in its arguments and `header.seed`; the radiance is never NaN,
-/// infinite or negative.
+/// infinite or negative. The sample's feature values (`features`) are gathered on the way.
 pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sample {
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
@@ -33,13 +34,18 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let mut specular = true;
     let mut prev_point = ray.origin;
     let mut prev_pdf = 0.0f32;
+    let mut features = FeatureTrack::new();
     for depth in 0..header.max_depth {
         // Counted here, when traced: the ray spawned at the last bounce never is.
         rays += 1;
         let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
             radiance += throughput * Vec3::from(header.ambient);
+            features.miss(Vec3::from(header.ambient));
             break;
         };
+        if depth == 0 {
+            features.first_hit(&buffers.camera, ray.direction, hit.t);
+        }
         let prim = &buffers.primitives[hit.primitive as usize];
         let material = &buffers.materials[prim.material as usize];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
@@ -53,7 +59,10 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                     power_heuristic(prev_pdf, pdf)
                 };
                 radiance += throughput * emitted * weight;
+                features.surface(emitted, hit.normal, ray.direction);
             }
+            // Seen from behind, an emitter is black.
+            features.surface(Vec3::ZERO, hit.normal, ray.direction);
             break;
         }
         let albedo = if material.texture == NONE {
@@ -61,6 +70,10 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         } else {
             texture_value(&buffers.textures[material.texture as usize], hit.p)
         };
+        let specular_surface = is_specular(material);
+        if !specular_surface {
+            features.surface(albedo, hit.normal, ray.direction);
+        }
         let bounce = depth + 1;
         // Light sampling, only where the path may still continue, so that both strategies
         // cover the same path lengths.
@@ -129,6 +142,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             break;
         };
         throughput *= s.attenuation;
+        if specular_surface {
+            features.through(s.attenuation);
+        }
         specular = s.specular;
         prev_point = hit.p;
         prev_pdf = s.pdf;
@@ -153,5 +169,6 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     Sample {
         radiance: valid_radiance(radiance),
         rays,
+        features: features.features,
     }
 }

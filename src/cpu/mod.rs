@@ -5,6 +5,7 @@
 
 pub mod bvh;
 pub mod camera;
+pub mod features;
 pub mod integrator;
 pub mod intersect;
 pub mod lights;
@@ -18,5 +19,6 @@ pub mod shapes;
 pub mod texture;
 pub mod transform;
 
+pub use features::Features;
 pub use integrator::trace_sample;
 pub use sample::Sample;

@@ -1,13 +1,15 @@
 //! One pixel sample's result, and the rule that keeps invalid values off the film.
 
+use super::features::Features;
 use glam::Vec3;
 
-/// The radiance a path carried to the camera, and how many rays it cast (camera, bounce and
-/// shadow rays).
+/// The radiance a path carried to the camera, how many rays it cast (camera, bounce and
+/// shadow rays), and its feature values (first-surface albedo, normal, depth).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sample {
     pub radiance: Vec3,
     pub rays: u32,
+    pub features: Features,
 }
 
 /// Whether an f32 is NaN or ±∞: its exponent bits are all set. Tested on the bits, as the
