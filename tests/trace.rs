@@ -15,6 +15,7 @@ const TRACER_SHADERS: &[&str] = &[
     "bvh",
     "materials",
     "lights",
+    "features",
     "integrator",
 ];
 

@@ -34,7 +34,8 @@ pub struct Features {
 /// Whether a material reflects or transmits only in one direction, so that the feature
 /// values are taken from what it shows rather than from itself.
 pub fn is_specular(material: &MaterialRecord) -> bool {
-    material.kind == MATERIAL_DIELECTRIC || (material.kind == MATERIAL_METAL && material.param == 0.0)
+    material.kind == MATERIAL_DIELECTRIC
+        || (material.kind == MATERIAL_METAL && material.param == 0.0)
 }
 
 /// The features being gathered along one path.
@@ -139,7 +140,11 @@ mod tests {
         // Looking down -z; a ray 60° off the axis travels 2 units to reach depth 1.
         let d = Vec3::new(3f32.sqrt() / 2.0, 0.0, -0.5);
         t.first_hit(&camera(), d, 2.0);
-        assert!((t.features.depth - 1.0).abs() < 1e-6, "{}", t.features.depth);
+        assert!(
+            (t.features.depth - 1.0).abs() < 1e-6,
+            "{}",
+            t.features.depth
+        );
         assert!(t.features.hit);
     }
 
