@@ -4,6 +4,7 @@
 //! `Film` holds per-pixel sums and one sample count; `tonemap` turns mean radiance into 8-bit
 //! sRGB; `output` writes image files atomically by their extension.
 
+pub mod features;
 pub mod layers;
 pub mod output;
 pub mod tonemap;
