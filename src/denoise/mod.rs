@@ -10,6 +10,8 @@
 
 #[cfg(feature = "denoise")]
 mod device;
+#[cfg(feature = "denoise")]
+pub mod library;
 
 use thiserror::Error;
 

@@ -81,7 +81,9 @@ mod with_oidn {
 
     /// A scene-like truth: a left half of albedo 0.8 and a right half of 0.2 (a sharp edge at
     /// x = 32) under light that falls off smoothly from top to bottom, facing +z.
-    fn truth() -> (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<[f32; 3]>) {
+    type Image = Vec<[f32; 3]>;
+
+    fn truth() -> (Image, Image, Image) {
         let mut color = Vec::new();
         let mut albedo = Vec::new();
         for y in 0..H {

@@ -96,7 +96,8 @@ impl FeatureFilm {
         for (p, &n) in self.pixels.iter().zip(counts) {
             let inv = if n == 0 { 0.0 } else { 1.0 / n as f32 };
             out.albedo.push(p.albedo.map(|c| (c * inv).clamp(0.0, 1.0)));
-            out.normal.push(p.normal.map(|c| (c * inv).clamp(-1.0, 1.0)));
+            out.normal
+                .push(p.normal.map(|c| (c * inv).clamp(-1.0, 1.0)));
             out.depth.push(if p.hits == 0 {
                 f32::INFINITY
             } else {
