@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 pub mod check;
+pub mod features;
 pub mod info;
 pub mod parse;
 pub mod render;
