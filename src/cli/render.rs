@@ -2,8 +2,9 @@
 //! it, renders it on the chosen backend and writes the image atomically. Ctrl-C stops after the
 //! current pass and saves the samples so far. It is glue: each step is a library call.
 
+use super::features::{FeatureArgs, Finished, Plan};
 use crate::cpu::render::{render_counted, RenderOptions, Rendered};
-use crate::film::{write_image, OutputFormat};
+use crate::film::{write_layers, OutputFormat};
 use crate::gpu::{self, adapter, device, upload, GpuError};
 use crate::layout::{flatten, SceneBuffers};
 use crate::scene::{self, Camera, MAX_RESOLUTION};
@@ -55,6 +56,8 @@ pub struct RenderArgs {
     /// backend and limits, before rendering.
     #[arg(short, long)]
     pub verbose: bool,
+    #[command(flatten)]
+    pub features: FeatureArgs,
 }
 
 /// The renderer asked for on the command line.
@@ -72,7 +75,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.scene));
-    OutputFormat::from_path(&output)?;
+    let format = OutputFormat::from_path(&output)?;
+    let plan = args.features.prepare(&output, format)?;
 
     // Installed before any work, so that an early Ctrl-C ends the run cleanly too.
     let cancel = Arc::new(AtomicBool::new(false));
@@ -109,7 +113,8 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     };
     let rendered = match choice {
         Choice::Gpu(adapter) => {
-            match render_gpu(&adapter, &buffers, samples, &cancel, args.verbose) {
+            let features = plan.needs_features();
+            match render_gpu(&adapter, &buffers, samples, &cancel, args.verbose, features) {
                 Ok(rendered) => rendered,
                 Err(GpuError::Cancelled) => {
                     anyhow::bail!("interrupted before the first pass finished; nothing written")
@@ -124,6 +129,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
                 threads: args.threads.map(|t| t as usize),
                 progress: true,
                 cancel: Some(cancel),
+                features: plan.needs_features(),
             },
         ),
     };
@@ -131,13 +137,30 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     if rendered.film.samples == 0 {
         anyhow::bail!("interrupted before the first pass finished; nothing written");
     }
-    write_image(&rendered.film, &output)?;
+    let finished = write(&plan, &rendered, &output)?;
     println!("{}", summary(&output, &rendered, samples, backend));
+    if let Some(time) = finished.denoise_time {
+        println!(
+            "denoised with Open Image Denoise in {:.2} s",
+            time.as_secs_f64()
+        );
+    }
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Applies the feature options to the finished render and writes the image (with its layers).
+fn write(plan: &Plan, rendered: &Rendered, output: &Path) -> anyhow::Result<Finished> {
+    let film = &rendered.film;
+    let counts = vec![film.samples; film.sum.len()];
+    let features = rendered.features.as_ref().map(|f| f.means(&counts));
+    let finished = plan.finish(film.mean(), features.as_ref())?;
+    let layers = plan.layers(&finished, features.as_ref());
+    write_layers(&layers, film.width, film.height, output)?;
+    Ok(finished)
 }
 
 /// The scene file's name with `.png`, in the current directory.
@@ -188,6 +211,7 @@ fn render_gpu(
     samples: u32,
     cancel: &AtomicBool,
     verbose: bool,
+    features: bool,
 ) -> Result<Rendered, GpuError> {
     let gpu = pollster::block_on(device::open(adapter, upload::largest_storage(buffers)))?;
     if verbose {
@@ -209,6 +233,7 @@ fn render_gpu(
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: Some(cancel),
         progress: Some(&done),
+        features,
     };
     let pixels = u64::from(buffers.header.width) * u64::from(buffers.header.height);
     // The GPU stage has no threads of its own (it must also run in a browser): the bar is drawn
@@ -226,6 +251,7 @@ fn render_gpu(
         rays: rendered.rays,
         elapsed: start.elapsed(),
         cancelled: rendered.cancelled,
+        features: rendered.features,
     })
 }
 

@@ -7,6 +7,8 @@
 //! the thread count or the order in which tiles finish; the pass size depends on the image size
 //! alone. So one seed gives one film, bit for bit.
 
+use super::Sample;
+use crate::film::features::{FeatureFilm, FeaturePixel};
 use crate::film::Film;
 use crate::layout::SceneBuffers;
 use glam::Vec3;
@@ -36,6 +38,8 @@ pub struct RenderOptions {
     /// Set from elsewhere (a Ctrl-C handler) to stop after the current pass; the film then holds
     /// the samples of the passes completed.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Gather the feature buffers (albedo, normal, depth) too, into `Rendered::features`.
+    pub features: bool,
 }
 
 /// A finished (or cancelled) render and what it cost.
@@ -48,6 +52,8 @@ pub struct Rendered {
     pub elapsed: Duration,
     /// The render stopped early on the cancel flag.
     pub cancelled: bool,
+    /// The feature sums of the same samples, when `RenderOptions::features` asked for them.
+    pub features: Option<FeatureFilm>,
 }
 
 /// Renders the samples `samples` (absolute sample indices) of every pixel with the path tracer.
@@ -61,14 +67,11 @@ pub fn render_counted(
     samples: Range<u32>,
     opts: &RenderOptions,
 ) -> Rendered {
-    render_with(buffers, samples, opts, &|b, x, y, s| {
-        let sample = crate::cpu::trace_sample(b, x, y, s);
-        (sample.radiance, sample.rays)
-    })
+    render_with(buffers, samples, opts, &crate::cpu::trace_sample)
 }
 
-/// The driver over any per-sample function `trace(buffers, x, y, sample) -> (radiance, rays)`,
-/// (x, y) counted from the top-left pixel.
+/// The driver over any per-sample function `trace(buffers, x, y, sample)`, (x, y) counted from
+/// the top-left pixel.
 pub fn render_with(
     buffers: &SceneBuffers,
     samples: Range<u32>,
@@ -78,6 +81,7 @@ pub fn render_with(
     let start = Instant::now();
     let (width, height) = (buffers.header.width, buffers.header.height);
     let mut film = Film::new(width, height);
+    let mut features = opts.features.then(|| FeatureFilm::new(width, height));
     let pixels = width as u64 * height as u64;
     let total = samples.len() as u64;
     let per_pass = (PASS_WORK / pixels.max(1)).clamp(1, u32::MAX as u64) as u32;
@@ -103,19 +107,22 @@ pub fn render_with(
             break;
         }
         let pass = next..samples.end.min(next.saturating_add(per_pass));
-        let sums: Vec<Vec<[f32; 3]>> = pool.install(|| {
+        let sums: Vec<TileSums> = pool.install(|| {
             tiles
                 .par_iter()
                 .map(|tile| {
-                    let (sums, tile_rays) = render_tile(buffers, &film, tile, pass.clone(), trace);
-                    rays.fetch_add(tile_rays, Ordering::Relaxed);
+                    let sums = render_tile(buffers, &film, features.as_ref(), tile, &pass, trace);
+                    rays.fetch_add(sums.rays, Ordering::Relaxed);
                     progress.inc(tile.pixels() * pass.len() as u64);
                     sums
                 })
                 .collect()
         });
         for (tile, sums) in tiles.iter().zip(sums) {
-            tile.scatter(&mut film, &sums);
+            tile.scatter(&mut film, &sums.radiance);
+            if let Some(features) = &mut features {
+                tile.scatter_features(features, &sums.features);
+            }
         }
         film.samples += pass.len() as u32;
         next = pass.end;
@@ -133,12 +140,12 @@ pub fn render_with(
         rays: rays.into_inner(),
         elapsed: start.elapsed(),
         cancelled,
+        features,
     }
 }
 
-/// One sample: `trace(buffers, x, y, sample) -> (radiance, rays traced)`, (x, y) from the
-/// top-left pixel.
-pub type TraceFn = dyn Fn(&SceneBuffers, u32, u32, u32) -> (Vec3, u32) + Sync;
+/// One sample: `trace(buffers, x, y, sample)`, (x, y) from the top-left pixel.
+pub type TraceFn = dyn Fn(&SceneBuffers, u32, u32, u32) -> Sample + Sync;
 
 /// A rectangle of pixels: columns `x0..x1`, rows `y0..y1`.
 #[derive(Debug, Clone, Copy)]
@@ -166,6 +173,22 @@ impl Tile {
             film.sum[i] = *s;
         }
     }
+
+    /// Writes the tile's feature sums (in `each` order) into `features`.
+    fn scatter_features(&self, features: &mut FeatureFilm, sums: &[FeaturePixel]) {
+        for ((x, y), s) in self.each().zip(sums) {
+            let i = features.index(x, y);
+            features.pixels[i] = *s;
+        }
+    }
+}
+
+/// A tile's sums after a pass, in `Tile::each` order: radiance, feature sums (empty when not
+/// gathered), and the rays traced.
+struct TileSums {
+    radiance: Vec<[f32; 3]>,
+    features: Vec<FeaturePixel>,
+    rays: u64,
 }
 
 /// The tiles covering a `width × height` image, row by row.
@@ -184,29 +207,37 @@ fn tiles(width: u32, height: u32) -> Vec<Tile> {
     out
 }
 
-/// The tile's pixel sums after adding the samples `pass` to the film's sums so far, in sample
-/// order; and the rays traced.
+/// The tile's sums after adding the samples `pass` to the film's (and the feature film's, when
+/// gathered) sums so far, in sample order.
 fn render_tile(
     buffers: &SceneBuffers,
     film: &Film,
+    features: Option<&FeatureFilm>,
     tile: &Tile,
-    pass: Range<u32>,
+    pass: &Range<u32>,
     trace: &TraceFn,
-) -> (Vec<[f32; 3]>, u64) {
-    let mut rays = 0u64;
-    let sums = tile
-        .each()
-        .map(|(x, y)| {
-            let mut sum = Vec3::from(film.sum[film.index(x, y)]);
-            for s in pass.clone() {
-                let (radiance, r) = trace(buffers, x, y, s);
-                sum += radiance;
-                rays += r as u64;
+) -> TileSums {
+    let mut out = TileSums {
+        radiance: Vec::with_capacity(tile.pixels() as usize),
+        features: Vec::new(),
+        rays: 0,
+    };
+    for (x, y) in tile.each() {
+        let mut sum = Vec3::from(film.sum[film.index(x, y)]);
+        let mut feature = features.map(|f| f.pixels[f.index(x, y)]);
+        for s in pass.clone() {
+            let sample = trace(buffers, x, y, s);
+            sum += sample.radiance;
+            out.rays += u64::from(sample.rays);
+            if let Some(pixel) = &mut feature {
+                let f = &sample.features;
+                pixel.add(f.albedo.into(), f.normal.into(), f.hit.then_some(f.depth));
             }
-            sum.to_array()
-        })
-        .collect();
-    (sums, rays)
+        }
+        out.radiance.push(sum.to_array());
+        out.features.extend(feature);
+    }
+    out
 }
 
 /// A progress bar over `len` pixel-samples, hidden until `render_with` decides to show it.
@@ -246,14 +277,20 @@ mod tests {
 
     /// A stand-in tracer whose value depends on pixel and sample in a way that makes float
     /// sums order-sensitive (values of very different magnitudes).
-    fn fake(_: &SceneBuffers, x: u32, y: u32, s: u32) -> (Vec3, u32) {
+    fn fake(_: &SceneBuffers, x: u32, y: u32, s: u32) -> Sample {
         let h =
             (x.wrapping_mul(73856093) ^ y.wrapping_mul(19349663) ^ s.wrapping_mul(83492791)) % 1000;
         let v = (h as f32 * 0.37).exp2() * 1e-30;
-        (
-            Vec3::new(v, s as f32 * 0.1, 1.0 / (1.0 + h as f32)),
-            1 + (h % 3),
-        )
+        Sample {
+            radiance: Vec3::new(v, s as f32 * 0.1, 1.0 / (1.0 + h as f32)),
+            rays: 1 + (h % 3),
+            features: crate::cpu::Features {
+                albedo: Vec3::splat(h as f32 / 1000.0),
+                normal: Vec3::new(0.0, v, 1.0),
+                depth: s as f32 * 1e-3 + h as f32,
+                hit: h % 4 != 0,
+            },
+        }
     }
 
     #[test]
@@ -265,6 +302,7 @@ mod tests {
                 3..40,
                 &RenderOptions {
                     threads: Some(threads),
+                    features: true,
                     ..Default::default()
                 },
                 &fake,
@@ -273,6 +311,8 @@ mod tests {
         let (one, many) = (run(1), run(4));
         assert_eq!(one.film.samples, 37);
         assert_eq!(one.rays, many.rays);
+        assert!(one.features.is_some());
+        assert_eq!(one.features, many.features);
         let bits = |f: &Film| {
             f.sum
                 .iter()
@@ -286,17 +326,30 @@ mod tests {
     #[test]
     fn each_pixel_sums_its_samples_in_order() {
         let b = &buffers(20, 3);
-        let r = render_with(b, 5..9, &RenderOptions::default(), &fake);
+        let opts = RenderOptions {
+            features: true,
+            ..Default::default()
+        };
+        let r = render_with(b, 5..9, &opts, &fake);
+        let features = r.features.as_ref().unwrap();
         for (x, y) in [(0, 0), (19, 2), (7, 1)] {
             let mut sum = Vec3::ZERO;
+            let mut pixel = FeaturePixel::default();
             for s in 5..9 {
-                sum += fake(b, x, y, s).0;
+                let sample = fake(b, x, y, s);
+                sum += sample.radiance;
+                let f = sample.features;
+                pixel.add(f.albedo.into(), f.normal.into(), f.hit.then_some(f.depth));
             }
             assert_eq!(r.film.sum[r.film.index(x, y)], sum.to_array());
+            assert_eq!(features.pixels[features.index(x, y)], pixel);
         }
+        let plain = render_with(b, 5..9, &RenderOptions::default(), &fake);
+        assert!(plain.features.is_none());
+        assert_eq!(plain.film, r.film, "gathering features changes no radiance");
         let rays: u64 = (0..20)
             .flat_map(|x| (0..3).map(move |y| (x, y)))
-            .flat_map(|(x, y)| (5..9).map(move |s| fake(b, x, y, s).1 as u64))
+            .flat_map(|(x, y)| (5..9).map(move |s| fake(b, x, y, s).rays as u64))
             .sum();
         assert_eq!(r.rays, rays);
     }
@@ -312,7 +365,11 @@ mod tests {
             if s == 2 {
                 flag.store(true, Ordering::Relaxed);
             }
-            (Vec3::ONE, 1)
+            Sample {
+                radiance: Vec3::ONE,
+                rays: 1,
+                features: Default::default(),
+            }
         };
         let opts = RenderOptions {
             cancel: Some(cancel.clone()),

@@ -9,7 +9,7 @@ pub mod layers;
 pub mod output;
 pub mod tonemap;
 
-pub use output::{write_image, FilmError, OutputFormat};
+pub use output::{write_image, write_layers, FilmError, OutputFormat};
 
 /// Sums of linear radiance samples, one RGB triple per pixel, row-major from the top-left.
 #[derive(Debug, Clone, PartialEq)]

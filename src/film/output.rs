@@ -4,12 +4,13 @@
 //!
 //! - `.png`: 8-bit sRGB, tone mapped by `tonemap` (a clamp);
 //! - `.ppm`: binary P6, 8-bit sRGB, the same bytes as the PNG (the books' format);
-//! - `.exr`: linear f32 RGB, the untouched mean radiance.
+//! - `.exr`: linear f32 RGB, the untouched mean radiance, and any further layers (feature
+//!   buffers) as named channels (`layers`).
 
+use super::layers::{encode_exr, Layer, Values};
 use super::tonemap::to_srgb8_image;
 use super::Film;
 use image::codecs::{
-    openexr::OpenExrEncoder,
     png::PngEncoder,
     pnm::{PnmEncoder, PnmSubtype, SampleEncoding},
 };
@@ -71,6 +72,23 @@ impl OutputFormat {
 /// The image goes to a temporary file beside `path` that is renamed onto it only once complete;
 /// on any error the temporary file is removed and `path` is left as it was.
 pub fn write_image(film: &Film, path: &Path) -> Result<(), FilmError> {
+    let mean = film.mean();
+    let colour = [Layer {
+        name: "",
+        values: Values::Three(["R", "G", "B"], &mean),
+    }];
+    write_layers(&colour, film.width, film.height, path)
+}
+
+/// Writes a `width × height` image to `path` as `write_image` does: `layers[0]` is the colour
+/// (linear radiance, three channels); an EXR holds the further layers too, as named channels,
+/// which the 8-bit formats cannot.
+pub fn write_layers(
+    layers: &[Layer<'_>],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), FilmError> {
     let format = OutputFormat::from_path(path)?;
     let io = |source| FilmError::Io {
         path: path.to_path_buf(),
@@ -91,7 +109,7 @@ pub fn write_image(film: &Film, path: &Path) -> Result<(), FilmError> {
     let temp = builder.tempfile_in(dir).map_err(io)?;
     {
         let mut writer = BufWriter::new(temp.as_file());
-        encode(film, format, &mut writer).map_err(|source| FilmError::Encode {
+        encode(layers, width, height, format, &mut writer).map_err(|source| FilmError::Encode {
             path: path.to_path_buf(),
             source,
         })?;
@@ -102,30 +120,34 @@ pub fn write_image(film: &Film, path: &Path) -> Result<(), FilmError> {
     Ok(())
 }
 
-/// Encodes the film's mean radiance as `format` into `writer`.
+/// Encodes `layers` (the first one the colour) as `format` into `writer`.
 fn encode<W: Write + std::io::Seek>(
-    film: &Film,
+    layers: &[Layer<'_>],
+    w: u32,
+    h: u32,
     format: OutputFormat,
     writer: W,
 ) -> image::ImageResult<()> {
-    let mean = film.mean();
-    let (w, h) = (film.width, film.height);
+    let colour: &[[f32; 3]] = match layers.first().map(|l| l.values) {
+        Some(Values::Three(_, pixels)) => pixels,
+        _ => &[],
+    };
     match format {
         OutputFormat::Png => PngEncoder::new(writer).write_image(
-            &to_srgb8_image(&mean),
+            &to_srgb8_image(colour),
             w,
             h,
             ExtendedColorType::Rgb8,
         ),
         OutputFormat::Ppm => PnmEncoder::new(writer)
             .with_subtype(PnmSubtype::Pixmap(SampleEncoding::Binary))
-            .write_image(&to_srgb8_image(&mean), w, h, ExtendedColorType::Rgb8),
-        OutputFormat::Exr => OpenExrEncoder::new(writer).write_image(
-            bytemuck::cast_slice(&mean),
-            w,
-            h,
-            ExtendedColorType::Rgb32F,
-        ),
+            .write_image(&to_srgb8_image(colour), w, h, ExtendedColorType::Rgb8),
+        OutputFormat::Exr => encode_exr(w, h, layers, writer).map_err(|reason| {
+            image::ImageError::Encoding(image::error::EncodingError::new(
+                image::error::ImageFormatHint::Exact(image::ImageFormat::OpenExr),
+                reason,
+            ))
+        }),
     }
 }
 
