@@ -112,7 +112,6 @@ fn gpu_render(cx: &GpuContext, b: &SceneBuffers, samples: std::ops::Range<u32>) 
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
         progress: None,
-        features: false,
     };
     let start = Instant::now();
     let rendered = pollster::block_on(dispatch::render(
@@ -171,7 +170,6 @@ fn gpu_setup(cx: &GpuContext, b: &SceneBuffers) -> Setup {
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
         progress: None,
-        features: false,
     };
     let rendered = pollster::block_on(dispatch::render(
         &cx.device, &cx.queue, &fresh, &group, &b.header, &options,

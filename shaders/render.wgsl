@@ -17,16 +17,7 @@ struct FrameParams {
     rect_width: u32,    // size of the rectangle in pixels
     rect_height: u32,
     band_y: u32,        // first image row held by `accumulation`
-    features: u32,      // 1: add the samples' feature values to `features`
-}
-
-// The feature sums of one pixel. Must match `FeaturePixel` in src/film/features.rs (a test
-// checks).
-struct FeaturePixel {
-    albedo: vec3<f32>,
-    depth: f32,         // sum over the samples whose camera ray hit anything
-    normal: vec3<f32>,
-    hits: u32,          // samples whose camera ray hit anything
+    _pad: u32,
 }
 
 @group(1) @binding(0) var<uniform> frame: FrameParams;
@@ -36,19 +27,6 @@ struct FeaturePixel {
 // Per pixel of the band, as `accumulation`: the rays its samples cast (camera, bounce and
 // shadow rays), the twin of the CPU's `Sample::rays` summed.
 @group(1) @binding(2) var<storage, read_write> rays: array<u32>;
-// Per pixel of the band, as `accumulation`, when frame.features is 1 (else one unused record):
-// the sums of the samples' feature values (features.wgsl), the twin of the CPU's FeatureFilm.
-@group(1) @binding(3) var<storage, read_write> feature_sums: array<FeaturePixel>;
-
-// Adds the last traced sample's feature values to `sum`, as FeaturePixel::add does.
-fn add_features(sum: ptr<function, FeaturePixel>) {
-    (*sum).albedo += features.albedo;
-    (*sum).normal += features.normal;
-    if features.hit {
-        (*sum).depth += features.depth;
-        (*sum).hits += 1u;
-    }
-}
 
 @compute @workgroup_size(WORKGROUP_SIZE_X, WORKGROUP_SIZE_Y, 1)
 fn render(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -62,21 +40,10 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     // sums round the same way.
     var sum = accumulation[index];
     var ray_count = rays[index];
-    let gather = frame.features != 0u;
-    var feature_sum = FeaturePixel(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0u);
-    if gather {
-        feature_sum = feature_sums[index];
-    }
     for (var i = 0u; i < frame.sample_count; i += 1u) {
         sum += vec4<f32>(trace_sample(px, py, frame.first_sample + i), 1.0);
         ray_count += rays_traced;
-        if gather {
-            add_features(&feature_sum);
-        }
     }
     accumulation[index] = sum;
     rays[index] = ray_count;
-    if gather {
-        feature_sums[index] = feature_sum;
-    }
 }

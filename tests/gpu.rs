@@ -63,7 +63,6 @@ fn gpu_counted(
         accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
         cancel: None,
         progress: None,
-        features: false,
     };
     let rendered = gpu_render(buffers, &options).unwrap_or_else(|err| panic!("{err}"));
     assert!(!rendered.cancelled);
@@ -473,7 +472,6 @@ fn bands_of_rows_give_the_film_of_one_band() {
             accumulation_bytes: 4 * 13 * 16,
             cancel: None,
             progress: Some(&progress),
-            features: false,
         },
     )
     .unwrap();
@@ -491,7 +489,6 @@ fn a_render_cancelled_before_its_first_pass_is_an_error() {
         accumulation_bytes: dispatch::DEFAULT_ACCUMULATION_BYTES,
         cancel: Some(&cancel),
         progress: None,
-        features: false,
     };
     let err = gpu_render(&plane_scene(8, 8, 4, 0, false), &options).unwrap_err();
     assert!(err.starts_with("gpu: render cancelled"), "{err}");

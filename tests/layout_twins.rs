@@ -1,10 +1,9 @@
 //! The record contract between Rust and WGSL: every `#[repr(C)]` record of `layout::records`
-//! (and the frame parameters of `gpu::dispatch`, the feature sums of `film::features`) has the size and field offsets of its WGSL twin
+//! (and the frame parameters of `gpu::dispatch`) has the size and field offsets of its WGSL twin
 //! as naga's layouter computes them, and every constant has a WGSL twin of the same name and
 //! value. No GPU is needed: the assembled shader is parsed with naga.
 
 use naga::proc::Layouter;
-use raytracer::film::features::FeaturePixel;
 use raytracer::gpu::dispatch::{FrameParams, WORKGROUP_SIZE};
 use raytracer::gpu::shader;
 use raytracer::layout::*;
@@ -185,14 +184,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "FrameParams",
         size_of::<FrameParams>(),
         fields!(FrameParams; first_sample, sample_count, rect_x, rect_y, rect_width,
-            rect_height, band_y, features),
-        &[],
-    );
-    check(
-        &wgsl,
-        "FeaturePixel",
-        size_of::<FeaturePixel>(),
-        fields!(FeaturePixel; albedo, depth, normal, hits),
+            rect_height, band_y, _pad),
         &[],
     );
 }

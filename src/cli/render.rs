@@ -102,7 +102,15 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         eprintln!("{}", describe(&buffers));
     }
 
-    let (choice, note) = choose_backend(args.backend, args.adapter.as_deref())?;
+    // The kernel does not gather feature buffers yet: they are rendered on the CPU.
+    if plan.needs_features() && (args.backend == Backend::Gpu || args.adapter.is_some()) {
+        anyhow::bail!("--aov and --denoise render on the CPU for now; drop --backend gpu");
+    }
+    let (choice, note) = if plan.needs_features() {
+        (Choice::Cpu, None)
+    } else {
+        choose_backend(args.backend, args.adapter.as_deref())?
+    };
     if let Some(note) = note {
         eprintln!("note: {note}");
     }
@@ -113,8 +121,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     };
     let rendered = match choice {
         Choice::Gpu(adapter) => {
-            let features = plan.needs_features();
-            match render_gpu(&adapter, &buffers, samples, &cancel, args.verbose, features) {
+            match render_gpu(&adapter, &buffers, samples, &cancel, args.verbose) {
                 Ok(rendered) => rendered,
                 Err(GpuError::Cancelled) => {
                     anyhow::bail!("interrupted before the first pass finished; nothing written")
@@ -211,7 +218,6 @@ fn render_gpu(
     samples: u32,
     cancel: &AtomicBool,
     verbose: bool,
-    features: bool,
 ) -> Result<Rendered, GpuError> {
     let gpu = pollster::block_on(device::open(adapter, upload::largest_storage(buffers)))?;
     if verbose {
@@ -233,7 +239,6 @@ fn render_gpu(
         accumulation_bytes: gpu::DEFAULT_ACCUMULATION_BYTES,
         cancel: Some(cancel),
         progress: Some(&done),
-        features,
     };
     let pixels = u64::from(buffers.header.width) * u64::from(buffers.header.height);
     // The GPU stage has no threads of its own (it must also run in a browser): the bar is drawn
@@ -251,7 +256,7 @@ fn render_gpu(
         rays: rendered.rays,
         elapsed: start.elapsed(),
         cancelled: rendered.cancelled,
-        features: rendered.features,
+        features: None,
     })
 }
 

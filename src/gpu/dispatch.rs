@@ -5,7 +5,6 @@
 //! nothing of the scene beyond its image size.
 
 use super::{device::scoped, pipeline::RenderPipeline, GpuError};
-use crate::film::features::{FeatureFilm, FeaturePixel};
 use crate::film::Film;
 use bytemuck::{Pod, Zeroable};
 use std::ops::Range;
@@ -29,8 +28,7 @@ pub struct FrameParams {
     pub rect_height: u32,
     /// First image row held by the accumulation buffer.
     pub band_y: u32,
-    /// 1 when the kernel adds the samples' feature values to the `features` buffer, else 0.
-    pub features: u32,
+    pub _pad: u32,
 }
 
 /// Invocations per workgroup along x and y (`@workgroup_size` in `shaders/render.wgsl`).
@@ -66,9 +64,6 @@ pub const DEFAULT_ACCUMULATION_BYTES: u64 = 64 << 20;
 
 /// Bytes of accumulation per pixel: a `vec4<f32>`.
 pub const ACCUMULATION_BYTES_PER_PIXEL: u64 = 16;
-
-/// Bytes of feature sums per pixel: a `FeaturePixel`.
-pub const FEATURE_BYTES_PER_PIXEL: u64 = std::mem::size_of::<FeaturePixel>() as u64;
 
 /// Bytes of ray count per pixel: a `u32` (enough for 40 million samples of 100 rays).
 pub const RAY_COUNT_BYTES_PER_PIXEL: u64 = 4;
@@ -159,7 +154,7 @@ impl Plan {
                     rect_width: self.width,
                     rect_height: self.strip_rows.min(band_y + band_rows - rect_y),
                     band_y,
-                    features: 0,
+                    _pad: 0,
                 })
         })
     }
@@ -181,8 +176,6 @@ pub struct RenderOptions<'a> {
     /// Raised after each dispatch by the paths (pixel samples) it traced, for a caller that shows
     /// progress; the total is width x height x the number of samples.
     pub progress: Option<&'a AtomicU64>,
-    /// Gather the feature buffers (albedo, normal, depth) too, into `Rendered::features`.
-    pub features: bool,
 }
 
 /// A finished or cancelled GPU render.
@@ -196,8 +189,6 @@ pub struct Rendered {
     /// stop with a partial film; a larger one, or one cancelled before its first pass ended,
     /// fails with `GpuError::Cancelled` instead, since its bands would hold unequal samples.
     pub cancelled: bool,
-    /// The feature sums of the same samples, when `RenderOptions::features` asked for them.
-    pub features: Option<FeatureFilm>,
 }
 
 /// Renders the image of `header` (already bound as `scene` through group 0) into a film.
@@ -210,15 +201,10 @@ pub async fn render(
     options: &RenderOptions<'_>,
 ) -> Result<Rendered, GpuError> {
     let limits = device.limits();
-    let mut max_accumulation = limits
+    let max_accumulation = limits
         .max_storage_buffer_binding_size
         .min(limits.max_buffer_size)
         .min(options.accumulation_bytes);
-    if options.features {
-        // A band's feature records are twice its accumulation's size: halving the budget keeps
-        // both buffers within it.
-        max_accumulation /= FEATURE_BYTES_PER_PIXEL / ACCUMULATION_BYTES_PER_PIXEL;
-    }
     let plan = Plan::new(
         header.width,
         header.height,
@@ -228,17 +214,7 @@ pub async fn render(
     )?;
     let band_pixels = u64::from(plan.width) * u64::from(plan.band_rows);
     let band_bytes = band_pixels * ACCUMULATION_BYTES_PER_PIXEL;
-    // Without features the kernel never touches its feature binding: one record stands in.
-    let feature_bytes = if options.features {
-        band_pixels * FEATURE_BYTES_PER_PIXEL
-    } else {
-        FEATURE_BYTES_PER_PIXEL
-    };
-    let count_bytes_all = band_pixels * RAY_COUNT_BYTES_PER_PIXEL;
-    let staging_bytes = band_bytes
-        + count_bytes_all.next_multiple_of(FEATURE_BYTES_PER_PIXEL)
-        + if options.features { feature_bytes } else { 0 };
-    let (accumulation, ray_counts, features, staging, params, frame) = scoped(device, || {
+    let (accumulation, ray_counts, staging, params, frame) = scoped(device, || {
         let accumulation = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("accumulation"),
             size: band_bytes,
@@ -256,17 +232,9 @@ pub async fn render(
             mapped_at_creation: false,
         });
         // The accumulation, then the ray counts.
-        let features = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("features"),
-            size: feature_bytes,
-            usage: wgpu::BufferUsages::STORAGE
-                | wgpu::BufferUsages::COPY_SRC
-                | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let staging = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
-            size: staging_bytes,
+            size: band_pixels * (ACCUMULATION_BYTES_PER_PIXEL + RAY_COUNT_BYTES_PER_PIXEL),
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
@@ -292,13 +260,9 @@ pub async fn render(
                     binding: 2,
                     resource: ray_counts.as_entire_binding(),
                 },
-                wgpu::BindGroupEntry {
-                    binding: 3,
-                    resource: features.as_entire_binding(),
-                },
             ],
         });
-        (accumulation, ray_counts, features, staging, params, frame)
+        (accumulation, ray_counts, staging, params, frame)
     })
     .await?;
 
@@ -308,9 +272,6 @@ pub async fn render(
         sum: vec![[0.0; 3]; plan.width as usize * plan.height as usize],
         samples: plan.samples.len() as u32,
     };
-    let mut feature_film = options
-        .features
-        .then(|| FeatureFilm::new(plan.width, plan.height));
     let single_band = plan.band_rows == plan.height;
     let mut cancelled = false;
     let mut rays = 0u64;
@@ -319,15 +280,10 @@ pub async fn render(
             let mut encoder = device.create_command_encoder(&Default::default());
             encoder.clear_buffer(&accumulation, 0, None);
             encoder.clear_buffer(&ray_counts, 0, None);
-            encoder.clear_buffer(&features, 0, None);
             queue.submit([encoder.finish()]);
         })
         .await?;
         for dispatch in plan.dispatches(band) {
-            let dispatch = FrameParams {
-                features: u32::from(options.features),
-                ..dispatch
-            };
             // A pass begins where a group of samples starts over the band's first strip: only
             // there do all the band's pixels hold the same samples.
             let pass_start = dispatch.rect_y == band.0;
@@ -374,49 +330,25 @@ pub async fn render(
         let pixels = u64::from(plan.width) * u64::from(band.1);
         let bytes = pixels * ACCUMULATION_BYTES_PER_PIXEL;
         let count_bytes = pixels * RAY_COUNT_BYTES_PER_PIXEL;
-        // The feature records follow the whole band's counts, rounded up to a record.
-        let features_at = band_bytes + count_bytes_all.next_multiple_of(FEATURE_BYTES_PER_PIXEL);
-        let band_feature_bytes = if options.features {
-            pixels * FEATURE_BYTES_PER_PIXEL
-        } else {
-            0
-        };
         scoped(device, || {
             let mut encoder = device.create_command_encoder(&Default::default());
             encoder.copy_buffer_to_buffer(&accumulation, 0, &staging, 0, bytes);
             // The counts follow the whole band's accumulation (a multiple of 16 bytes, so the
             // copy is aligned).
             encoder.copy_buffer_to_buffer(&ray_counts, 0, &staging, band_bytes, count_bytes);
-            if band_feature_bytes > 0 {
-                encoder.copy_buffer_to_buffer(
-                    &features,
-                    0,
-                    &staging,
-                    features_at,
-                    band_feature_bytes,
-                );
-            }
             queue.submit([encoder.finish()]);
         })
         .await?;
-        let mapped = features_at + band_feature_bytes;
-        map_read(device, &staging, mapped).await?;
+        map_read(device, &staging, band_bytes + count_bytes).await?;
         {
             let view = staging
-                .slice(..mapped)
+                .slice(..band_bytes + count_bytes)
                 .get_mapped_range()
                 .map_err(|err| GpuError::Readback(err.to_string()))?;
-            let start = band.0 as usize * plan.width as usize;
-            if let Some(feature_film) = &mut feature_film {
-                let records: &[FeaturePixel] =
-                    bytemuck::cast_slice(&view[features_at as usize..mapped as usize]);
-                feature_film.pixels[start..start + records.len()].copy_from_slice(records);
-            }
-            let counts: &[u32] = bytemuck::cast_slice(
-                &view[band_bytes as usize..(band_bytes + count_bytes) as usize],
-            );
+            let counts: &[u32] = bytemuck::cast_slice(&view[band_bytes as usize..]);
             rays += counts.iter().map(|&c| u64::from(c)).sum::<u64>();
             let texels: &[[f32; 4]] = bytemuck::cast_slice(&view[..bytes as usize]);
+            let start = band.0 as usize * plan.width as usize;
             for (pixel, texel) in film.sum[start..].iter_mut().zip(texels) {
                 assert_eq!(
                     texel[3], film.samples as f32,
@@ -431,7 +363,6 @@ pub async fn render(
         film,
         rays,
         cancelled,
-        features: feature_film,
     })
 }
 

@@ -49,7 +49,6 @@ pub async fn create(device: &wgpu::Device) -> Result<RenderPipeline, GpuError> {
                 entry(0, uniform),
                 entry(1, read_write),
                 entry(2, read_write),
-                entry(3, read_write),
             ],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
