@@ -56,6 +56,7 @@ fn a_lambertians_albedo_is_its_colour_its_normal_faces_the_camera() {
         for f in pixel {
             assert_eq!(f.albedo, Vec3::new(0.8, 0.3, 0.2));
             assert_eq!(f.normal, Vec3::Z);
+            assert_eq!(f.emission, Vec3::ZERO, "a Lambertian emits nothing");
             assert!(f.hit && (f.depth - 5.0).abs() < 1e-4, "depth {}", f.depth);
         }
     }
@@ -201,9 +202,10 @@ lights : { ambient = 0.25; };"#;
     for f in samples(&b, 2).into_iter().flatten() {
         if !f.hit {
             assert_eq!((f.albedo, f.normal), (Vec3::splat(0.25), Vec3::ZERO));
+            assert_eq!(f.emission, Vec3::splat(0.25), "the sky seen directly");
             continue;
         }
-        assert_eq!(f.albedo, Vec3::splat(0.6));
+        assert_eq!((f.albedo, f.emission), (Vec3::splat(0.6), Vec3::ZERO));
         // Only the faces towards the camera (+x, +y, +z) are seen.
         let face = [Vec3::X, Vec3::Y, Vec3::Z]
             .iter()
@@ -212,4 +214,28 @@ lights : { ambient = 0.25; };"#;
         faces[face] += 1;
     }
     assert!(faces.iter().all(|&n| n > 10), "{faces:?}");
+}
+
+#[test]
+fn an_emitter_seen_directly_is_its_own_albedo_and_emission_but_not_from_behind() {
+    // A light facing the camera (+z) fills the view; seen from behind it is black.
+    let light = r#"primitives : { XYrectangle = ( { x0 = -50.0; x1 = 50.0; y0 = -50.0; y1 = 50.0;
+  k = 0.0; material = { name = "diffuseLight"; color = { r = 4.0; g = 0.5; b = 2.0; }; }; } ); };
+lights : { ambient = 0.0; };"#;
+    let b = buffers(6, Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, light);
+    for f in samples(&b, 2).into_iter().flatten() {
+        assert_eq!(f.emission, Vec3::new(4.0, 0.5, 2.0));
+        assert_eq!((f.albedo, f.normal), (Vec3::new(1.0, 0.5, 1.0), Vec3::Z));
+    }
+    let b = buffers(6, Vec3::new(0.0, 0.0, -5.0), Vec3::ZERO, light);
+    for f in samples(&b, 2).into_iter().flatten() {
+        assert_eq!((f.emission, f.albedo), (Vec3::ZERO, Vec3::ZERO));
+        assert_eq!(f.normal, Vec3::NEG_Z);
+    }
+    // Through a mirror, an emitter's light is no longer the camera ray's own.
+    let b = mirror_room(Vec3::ONE, 0.0);
+    assert!(samples(&b, 1)
+        .iter()
+        .flatten()
+        .all(|f| f.emission == Vec3::ZERO));
 }

@@ -17,7 +17,8 @@ pub struct FeatureArgs {
     /// Also write these feature buffers as named layers of the EXR output, comma-separated:
     /// `albedo` (albedo.R/G/B: the first non-specular surface's colour, seen through mirrors
     /// and glass), `normal` (normal.X/Y/Z: its world-space normal, facing the camera), `depth`
-    /// (depth.Z: distance along the viewing axis, +inf where nothing is hit).
+    /// (depth.Z: distance along the viewing axis, +inf where nothing is hit), `emission`
+    /// (emission.R/G/B: the radiance of lights and sky seen directly).
     #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
     pub aov: Vec<Aov>,
     /// Denoise the image with Intel Open Image Denoise (its RT filter on HDR colour, guided by
@@ -33,6 +34,7 @@ pub enum Aov {
     Albedo,
     Normal,
     Depth,
+    Emission,
 }
 
 /// What the options ask of a render, checked.
@@ -102,6 +104,7 @@ impl Plan {
             color: &color,
             albedo: &features.albedo,
             normal: &features.normal,
+            emission: Some(&features.emission),
         })?;
         Ok(Finished {
             color: denoised,
@@ -145,6 +148,10 @@ impl Plan {
                     name: "depth",
                     values: Values::One("Z", &f.depth),
                 },
+                Aov::Emission => Layer {
+                    name: "emission",
+                    values: Values::Three(RGB, &f.emission),
+                },
             });
         }
         layers
@@ -179,6 +186,7 @@ mod tests {
             albedo: vec![[0.5; 3]],
             normal: vec![[0.0, 1.0, 0.0]],
             depth: vec![2.0],
+            emission: vec![[0.0; 3]],
         };
         let finished = plan.finish(vec![[1.0; 3]], Some(&features)).unwrap();
         let names: Vec<&str> = plan

@@ -11,6 +11,9 @@
 //!   for the background.
 //! - Depth: the first hit's distance along the camera's viewing axis (the "Z" of compositing
 //!   tools), through no mirror; a sample that hits nothing has none.
+//! - Emission: the radiance the camera ray itself brings from the emitter or the background it
+//!   meets (no bounce): the part of the colour that has no noise but the pixel's coverage, which
+//!   the denoiser leaves alone and adds back, so that lights and sky keep their exact values.
 //!
 //! Specular here means a perfect mirror (metal with no fuzz) or glass: a fuzzed metal is a
 //! glossy surface, and its own colour is its albedo. A path that ends still inside a chain of
@@ -29,6 +32,8 @@ pub struct Features {
     pub depth: f32,
     /// Whether the camera ray hit anything.
     pub hit: bool,
+    /// Radiance emitted towards the camera by what the camera ray meets.
+    pub emission: Vec3,
 }
 
 /// Whether a material reflects or transmits only in one direction, so that the feature
@@ -69,6 +74,11 @@ impl FeatureTrack {
         let forward = Vec3::from(camera.v).cross(Vec3::from(camera.u));
         self.features.depth = t * direction.dot(forward);
         self.features.hit = true;
+    }
+
+    /// What the camera ray met emits `radiance` towards the camera.
+    pub fn emitted(&mut self, radiance: Vec3) {
+        self.features.emission = radiance;
     }
 
     /// The path left the scene and sees `background`.

@@ -41,6 +41,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
             radiance += throughput * Vec3::from(header.ambient);
             features.miss(Vec3::from(header.ambient));
+            if depth == 0 {
+                features.emitted(Vec3::from(header.ambient));
+            }
             break;
         };
         if depth == 0 {
@@ -60,6 +63,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                 };
                 radiance += throughput * emitted * weight;
                 features.surface(emitted, hit.normal, ray.direction);
+                if depth == 0 {
+                    features.emitted(emitted);
+                }
             }
             // Seen from behind, an emitter is black.
             features.surface(Vec3::ZERO, hit.normal, ray.direction);

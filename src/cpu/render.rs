@@ -231,7 +231,12 @@ fn render_tile(
             out.rays += u64::from(sample.rays);
             if let Some(pixel) = &mut feature {
                 let f = &sample.features;
-                pixel.add(f.albedo.into(), f.normal.into(), f.hit.then_some(f.depth));
+                pixel.add(
+                    f.albedo.into(),
+                    f.normal.into(),
+                    f.hit.then_some(f.depth),
+                    f.emission.into(),
+                );
             }
         }
         out.radiance.push(sum.to_array());
@@ -289,6 +294,7 @@ mod tests {
                 normal: Vec3::new(0.0, v, 1.0),
                 depth: s as f32 * 1e-3 + h as f32,
                 hit: h % 4 != 0,
+                emission: Vec3::new(v, 0.0, 2.0),
             },
         }
     }
@@ -339,7 +345,12 @@ mod tests {
                 let sample = fake(b, x, y, s);
                 sum += sample.radiance;
                 let f = sample.features;
-                pixel.add(f.albedo.into(), f.normal.into(), f.hit.then_some(f.depth));
+                pixel.add(
+                    f.albedo.into(),
+                    f.normal.into(),
+                    f.hit.then_some(f.depth),
+                    f.emission.into(),
+                );
             }
             assert_eq!(r.film.sum[r.film.index(x, y)], sum.to_array());
             assert_eq!(features.pixels[features.index(x, y)], pixel);

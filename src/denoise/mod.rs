@@ -1,7 +1,11 @@
 //! Denoising of a finished image with Intel Open Image Denoise (OIDN), behind the cargo feature
 //! `denoise` (off by default): OIDN's `RT` filter on HDR colour, guided by the albedo and normal
 //! feature buffers, which OIDN's own filters clean first (its recommended `cleanAux`
-//! prefiltering), on the CPU device.
+//! prefiltering), on the CPU device. The radiance the camera rays bring straight from lights
+//! and the background is noise-free but for coverage: given, it is taken out before filtering
+//! and added back after, so that lights and sky keep their exact values and their energy
+//! (the network, trained on ordinary surfaces, shifts very bright small areas by several
+//! percent).
 //!
 //! It works on plain f32 images (mean radiance, mean albedo, mean normal), never on a film's
 //! sums: a preview denoises the image it displays, while shards merge the untouched sums.
@@ -57,6 +61,8 @@ pub struct Input<'a> {
     pub albedo: &'a [[f32; 3]],
     /// Shading normal (world space), each component in [-1, 1], of any length up to 1.
     pub normal: &'a [[f32; 3]],
+    /// The part of `color` emitted straight towards the camera (no bounce), left as it is.
+    pub emission: Option<&'a [[f32; 3]]>,
 }
 
 impl Input<'_> {
@@ -67,6 +73,7 @@ impl Input<'_> {
             ("the colour image", self.color),
             ("the albedo image", self.albedo),
             ("the normal image", self.normal),
+            ("the emission image", self.emission.unwrap_or(self.color)),
         ] {
             if image.len() != expected {
                 return Err(DenoiseError::Size {
@@ -82,14 +89,18 @@ impl Input<'_> {
     }
 }
 
-/// The images as OIDN requires them: colour finite and not negative, albedo in [0, 1], normal
-/// in [-1, 1]. A value outside (NaN included) is brought to the nearest allowed one (NaN to 0).
+/// The images as OIDN requires them: colour (less the emission) finite and not negative, albedo
+/// in [0, 1], normal in [-1, 1]. A value outside (NaN included) is brought to the nearest
+/// allowed one (NaN to 0).
 fn sanitised(input: &Input<'_>) -> [Vec<[f32; 3]>; 3] {
-    let clamp = |lo: f32, hi: f32| {
-        move |p: &[f32; 3]| p.map(|c| if c.is_nan() { 0.0 } else { c.clamp(lo, hi) })
+    let finite = |c: f32| if c.is_nan() { 0.0 } else { c };
+    let clamp = |lo: f32, hi: f32| move |p: &[f32; 3]| p.map(|c| finite(c).clamp(lo, hi));
+    let scattered = |(i, p): (usize, &[f32; 3])| {
+        let e = input.emission.map_or([0.0; 3], |e| e[i]);
+        [0, 1, 2].map(|c| (finite(p[c]) - finite(e[c])).clamp(0.0, f32::MAX))
     };
     [
-        input.color.iter().map(clamp(0.0, f32::MAX)).collect(),
+        input.color.iter().enumerate().map(scattered).collect(),
         input.albedo.iter().map(clamp(0.0, 1.0)).collect(),
         input.normal.iter().map(clamp(-1.0, 1.0)).collect(),
     ]
@@ -124,13 +135,16 @@ impl Denoiser {
         if color.is_empty() {
             return Ok(color);
         }
-        self.run(
-            color,
-            albedo,
-            normal,
-            input.width as usize,
-            input.height as usize,
-        )
+        let (w, h) = (input.width as usize, input.height as usize);
+        let mut out = self.run(color, albedo, normal, w, h)?;
+        if let Some(emission) = input.emission {
+            for (p, e) in out.iter_mut().zip(emission) {
+                for c in 0..3 {
+                    p[c] += if e[c].is_nan() { 0.0 } else { e[c].max(0.0) };
+                }
+            }
+        }
+        Ok(out)
     }
 
     #[cfg(feature = "denoise")]

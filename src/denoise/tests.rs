@@ -11,6 +11,7 @@ fn input<'a>(w: u32, h: u32, c: &'a [[f32; 3]], a: &'a [[f32; 3]], n: &'a [[f32;
         color: c,
         albedo: a,
         normal: n,
+        emission: None,
     }
 }
 
@@ -44,6 +45,13 @@ fn values_outside_oidns_ranges_are_brought_inside() {
     let n = [[-2.0, 0.5, f32::INFINITY]];
     let [c, a, n] = sanitised(&input(1, 1, &c, &a, &n));
     assert_eq!(c, vec![[0.0, 0.0, 7.5]]);
+    // The emission is taken out of the colour, never below zero.
+    let (colour, emission) = ([[2.0, 1.0, 5.0]], [[0.5, 3.0, f32::NAN]]);
+    let with = Input {
+        emission: Some(&emission),
+        ..input(1, 1, &colour, &colour, &colour)
+    };
+    assert_eq!(sanitised(&with)[0], vec![[1.5, 0.0, 5.0]]);
     assert_eq!(a, vec![[1.0, 0.0, 0.0]]);
     assert_eq!(n, vec![[-1.0, 0.5, 1.0]]);
 }

@@ -1,5 +1,5 @@
 //! The feature film: per-pixel sums of the samples' feature values (first-surface albedo,
-//! shading normal, depth), the auxiliary images a denoiser is guided by and that compositing
+//! shading normal, depth, directly seen emission), the auxiliary images a denoiser is guided by and that compositing
 //! tools read as layers. It knows nothing of how the values were made.
 //!
 //! The sums are plain f32, added in sample order (as the colour's are on both twins), not the
@@ -20,14 +20,24 @@ pub struct FeaturePixel {
     pub normal: [f32; 3],
     /// Samples whose camera ray hit anything.
     pub hits: u32,
+    /// Radiance emitted towards the camera by what the camera rays met.
+    pub emission: [f32; 3],
+    pub _pad: u32,
 }
 
 impl FeaturePixel {
     /// Adds one sample's values; `depth` is None for a camera ray that hit nothing.
-    pub fn add(&mut self, albedo: [f32; 3], normal: [f32; 3], depth: Option<f32>) {
+    pub fn add(
+        &mut self,
+        albedo: [f32; 3],
+        normal: [f32; 3],
+        depth: Option<f32>,
+        emission: [f32; 3],
+    ) {
         for c in 0..3 {
             self.albedo[c] += albedo[c];
             self.normal[c] += normal[c];
+            self.emission[c] += emission[c];
         }
         if let Some(d) = depth {
             self.depth += d;
@@ -40,6 +50,7 @@ impl FeaturePixel {
         for c in 0..3 {
             self.albedo[c] += other.albedo[c];
             self.normal[c] += other.normal[c];
+            self.emission[c] += other.emission[c];
         }
         self.depth += other.depth;
         self.hits = self.hits.saturating_add(other.hits);
@@ -65,6 +76,8 @@ pub struct FeatureImages {
     pub normal: Vec<[f32; 3]>,
     /// Mean depth over the samples that hit anything; +∞ where none did.
     pub depth: Vec<f32>,
+    /// Mean radiance emitted towards the camera by what the camera rays met.
+    pub emission: Vec<[f32; 3]>,
 }
 
 impl FeatureFilm {
@@ -92,6 +105,7 @@ impl FeatureFilm {
             albedo: Vec::with_capacity(counts.len()),
             normal: Vec::with_capacity(counts.len()),
             depth: Vec::with_capacity(counts.len()),
+            emission: Vec::with_capacity(counts.len()),
         };
         for (p, &n) in self.pixels.iter().zip(counts) {
             let inv = if n == 0 { 0.0 } else { 1.0 / n as f32 };
@@ -103,6 +117,7 @@ impl FeatureFilm {
             } else {
                 p.depth / p.hits as f32
             });
+            out.emission.push(p.emission.map(|c| c * inv));
         }
         out
     }
@@ -115,15 +130,21 @@ mod tests {
     #[test]
     fn means_divide_by_the_samples_and_depth_by_the_hits() {
         let mut film = FeatureFilm::new(2, 1);
-        film.pixels[0].add([0.5, 0.25, 1.0], [0.0, 0.0, 1.0], Some(2.0));
-        film.pixels[0].add([0.5, 0.75, 0.0], [0.0, 1.0, 0.0], None);
+        film.pixels[0].add(
+            [0.5, 0.25, 1.0],
+            [0.0, 0.0, 1.0],
+            Some(2.0),
+            [4.0, 0.0, 0.0],
+        );
+        film.pixels[0].add([0.5, 0.75, 0.0], [0.0, 1.0, 0.0], None, [0.0; 3]);
         let mut other = FeaturePixel::default();
-        other.add([1.0, 1.0, 1.0], [1.0, 0.0, 0.0], Some(4.0));
+        other.add([1.0, 1.0, 1.0], [1.0, 0.0, 0.0], Some(4.0), [0.0, 8.0, 0.0]);
         film.pixels[0].merge(&other);
         let m = film.means(&[4, 0]);
         assert_eq!(m.albedo, vec![[0.5, 0.5, 0.5], [0.0; 3]]);
         assert_eq!(m.normal, vec![[0.25, 0.25, 0.25], [0.0; 3]]);
         assert_eq!(m.depth, vec![3.0, f32::INFINITY]);
+        assert_eq!(m.emission, vec![[1.0, 2.0, 0.0], [0.0; 3]]);
         assert_eq!(film.index(1, 0), 1);
     }
 }
