@@ -2,7 +2,6 @@
 //! with its own feature buffers comes much closer to a converged render of the same scene by the
 //! same CPU renderer than the raw 16-sample image does, and keeps its energy; and a binary built
 //! with the feature runs without the library, failing `--denoise` alone with a clear message.
-#![cfg(feature = "denoise")]
 
 use raytracer::config::MemoryResolver;
 use raytracer::cpu::render::{render_counted, RenderOptions};

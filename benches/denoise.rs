@@ -1,0 +1,93 @@
+//! Denoising cost (feature `denoise`): for the format's example scene at 640×360 and 1920×1080,
+//! the CPU render at 16 samples per pixel without and with the feature buffers, and Open Image
+//! Denoise on the result (prefiltering albedo and normal, then the RT filter), each as a ratio
+//! against the plain 16-sample render of the same image measured in the same run.
+//!
+//! Run with `cargo bench --features denoise --bench denoise` (about a minute on two cores).
+
+use raytracer::cpu::render::{render_counted, RenderOptions};
+use raytracer::denoise::{Denoiser, Input};
+use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::scene;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+const SPP: u32 = 16;
+
+/// The example scene at `width × height`.
+fn example(width: u32, height: u32) -> SceneBuffers {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/example.cfg");
+    let mut scene = scene::load_file(&path)
+        .expect("scenes/example.cfg loads")
+        .scene;
+    (scene.camera.width, scene.camera.height) = (width, height);
+    flatten(&scene).expect("the example scene flattens")
+}
+
+fn main() {
+    let denoiser = Denoiser::new().unwrap_or_else(|err| panic!("{err}"));
+    // Loading the library and its networks once, outside the figures.
+    let tiny = vec![[0.5f32; 3]; 16 * 16];
+    let warm = Input {
+        width: 16,
+        height: 16,
+        color: &tiny,
+        albedo: &tiny,
+        normal: &tiny,
+        emission: None,
+    };
+    denoiser
+        .denoise(&warm)
+        .unwrap_or_else(|err| panic!("{err}"));
+    println!(
+        "denoise benchmark: example.cfg, {SPP} spp, {} rayon threads, release build",
+        rayon::current_num_threads()
+    );
+    println!();
+    println!(
+        "{:<12} {:>14} {:>22} {:>14} {:>14} {:>14}",
+        "image", "render 16 spp", "with feature buffers", "× render", "denoise", "× render"
+    );
+    for (width, height) in [(640, 360), (1920, 1080)] {
+        let b = example(width, height);
+        let time = |features: bool| {
+            let options = RenderOptions {
+                features,
+                ..Default::default()
+            };
+            render_counted(&b, 0..SPP, &options)
+        };
+        let plain = time(false).elapsed;
+        let rendered = time(true);
+        let film = &rendered.film;
+        let counts = vec![film.samples; film.sum.len()];
+        let features = rendered
+            .features
+            .as_ref()
+            .expect("asked for")
+            .means(&counts);
+        let color = film.mean();
+        let start = Instant::now();
+        denoiser
+            .denoise(&Input {
+                width,
+                height,
+                color: &color,
+                albedo: &features.albedo,
+                normal: &features.normal,
+                emission: Some(&features.emission),
+            })
+            .unwrap_or_else(|err| panic!("{err}"));
+        let denoise = start.elapsed();
+        let ratio = |d: Duration| d.as_secs_f64() / plain.as_secs_f64();
+        println!(
+            "{:<12} {:>12.2} s {:>20.2} s {:>14.3} {:>12.2} s {:>14.3}",
+            format!("{width}×{height}"),
+            plain.as_secs_f64(),
+            rendered.elapsed.as_secs_f64(),
+            ratio(rendered.elapsed),
+            denoise.as_secs_f64(),
+            ratio(denoise)
+        );
+    }
+}
