@@ -69,14 +69,7 @@ fn main() {
         let color = film.mean();
         let start = Instant::now();
         denoiser
-            .denoise(&Input {
-                width,
-                height,
-                color: &color,
-                albedo: &features.albedo,
-                normal: &features.normal,
-                emission: Some(&features.emission),
-            })
+            .denoise(&Input::new(&color, &features))
             .unwrap_or_else(|err| panic!("{err}"));
         let denoise = start.elapsed();
         let ratio = |d: Duration| d.as_secs_f64() / plain.as_secs_f64();

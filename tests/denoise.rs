@@ -90,14 +90,7 @@ fn a_denoised_16_sample_render_is_much_closer_to_the_converged_one_and_keeps_its
     let (converged, _) = render(&b, 512);
     let denoised = Denoiser::new()
         .expect("the denoise feature's library is installed (tools/install-oidn)")
-        .denoise(&Input {
-            width: b.header.width,
-            height: b.header.height,
-            color: &noisy,
-            albedo: &features.albedo,
-            normal: &features.normal,
-            emission: Some(&features.emission),
-        })
+        .denoise(&Input::new(&noisy, &features))
         .unwrap();
     let (raw, clean) = (mse(&noisy, &converged), mse(&denoised, &converged));
     let drift = mean(&denoised) / mean(&converged) - 1.0;

@@ -98,14 +98,7 @@ impl Plan {
         };
         let features = features.expect("a denoised render gathers feature buffers");
         let start = Instant::now();
-        let denoised = denoiser.denoise(&Input {
-            width: features.width,
-            height: features.height,
-            color: &color,
-            albedo: &features.albedo,
-            normal: &features.normal,
-            emission: Some(&features.emission),
-        })?;
+        let denoised = denoiser.denoise(&Input::new(&color, features))?;
         Ok(Finished {
             color: denoised,
             noisy: Some(color),

@@ -293,7 +293,7 @@ mod tests {
                 albedo: Vec3::splat(h as f32 / 1000.0),
                 normal: Vec3::new(0.0, v, 1.0),
                 depth: s as f32 * 1e-3 + h as f32,
-                hit: h % 4 != 0,
+                hit: !h.is_multiple_of(4),
                 emission: Vec3::new(v, 0.0, 2.0),
             },
         }

@@ -17,6 +17,7 @@ mod device;
 #[cfg(feature = "denoise")]
 pub mod library;
 
+use crate::film::features::FeatureImages;
 use thiserror::Error;
 
 /// How to get a build that denoises, for the messages below.
@@ -65,7 +66,20 @@ pub struct Input<'a> {
     pub emission: Option<&'a [[f32; 3]]>,
 }
 
-impl Input<'_> {
+impl<'a> Input<'a> {
+    /// The input for the mean radiance `color` of an image whose feature buffers' means are
+    /// `features` (what a finished render, or a preview's displayed image, holds).
+    pub fn new(color: &'a [[f32; 3]], features: &'a FeatureImages) -> Input<'a> {
+        Input {
+            width: features.width,
+            height: features.height,
+            color,
+            albedo: &features.albedo,
+            normal: &features.normal,
+            emission: Some(&features.emission),
+        }
+    }
+
     /// The pixel count, once every image is checked to hold it.
     fn pixels(&self) -> Result<usize, DenoiseError> {
         let expected = self.width as usize * self.height as usize;
