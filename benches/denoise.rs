@@ -1,12 +1,13 @@
 //! Denoising cost (feature `denoise`): for the format's example scene at 640×360 and 1920×1080,
 //! the CPU render at 16 samples per pixel without and with the feature buffers, and Open Image
-//! Denoise on the result (prefiltering albedo and normal, then the RT filter), each as a ratio
-//! against the plain 16-sample render of the same image measured in the same run.
+//! Denoise on the result (prefiltering albedo and normal, then the RT filter) at its high quality
+//! (a final image) and its fast one (an interactive preview), each as a ratio against the plain
+//! 16-sample render of the same image measured in the same run.
 //!
 //! Run with `cargo bench --features denoise --bench denoise` (about a minute on two cores).
 
 use raytracer::cpu::render::{render_counted, RenderOptions};
-use raytracer::denoise::{Denoiser, Input};
+use raytracer::denoise::{Denoiser, Input, Quality};
 use raytracer::layout::{flatten, SceneBuffers};
 use raytracer::scene;
 use std::path::Path;
@@ -35,6 +36,7 @@ fn main() {
         albedo: &tiny,
         normal: &tiny,
         emission: None,
+        quality: Default::default(),
     };
     denoiser
         .denoise(&warm)
@@ -45,8 +47,15 @@ fn main() {
     );
     println!();
     println!(
-        "{:<12} {:>14} {:>22} {:>14} {:>14} {:>14}",
-        "image", "render 16 spp", "with feature buffers", "× render", "denoise", "× render"
+        "{:<12} {:>14} {:>22} {:>10} {:>10} {:>10} {:>14} {:>10}",
+        "image",
+        "render 16 spp",
+        "with feature buffers",
+        "× render",
+        "denoise",
+        "× render",
+        "denoise fast",
+        "× render"
     );
     for (width, height) in [(640, 360), (1920, 1080)] {
         let b = example(width, height);
@@ -67,20 +76,29 @@ fn main() {
             .expect("asked for")
             .means(&counts);
         let color = film.mean();
-        let start = Instant::now();
-        denoiser
-            .denoise(&Input::new(&color, &features))
-            .unwrap_or_else(|err| panic!("{err}"));
-        let denoise = start.elapsed();
+        let denoise = |quality: Quality| {
+            let start = Instant::now();
+            let input = Input {
+                quality,
+                ..Input::new(&color, &features)
+            };
+            denoiser
+                .denoise(&input)
+                .unwrap_or_else(|err| panic!("{err}"));
+            start.elapsed()
+        };
+        let (high, fast) = (denoise(Quality::High), denoise(Quality::Fast));
         let ratio = |d: Duration| d.as_secs_f64() / plain.as_secs_f64();
         println!(
-            "{:<12} {:>12.2} s {:>20.2} s {:>14.3} {:>12.2} s {:>14.3}",
+            "{:<12} {:>12.2} s {:>20.2} s {:>10.3} {:>8.2} s {:>10.3} {:>12.2} s {:>10.3}",
             format!("{width}×{height}"),
             plain.as_secs_f64(),
             rendered.elapsed.as_secs_f64(),
             ratio(rendered.elapsed),
-            denoise.as_secs_f64(),
-            ratio(denoise)
+            high.as_secs_f64(),
+            ratio(high),
+            fast.as_secs_f64(),
+            ratio(fast)
         );
     }
 }

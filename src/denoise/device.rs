@@ -8,10 +8,11 @@
 //! images are shared with OIDN in place (host memory is the CPU device's own): no copies.
 
 use super::library::{api, Api};
-use super::DenoiseError;
+use super::{DenoiseError, Quality};
 use oidn::sys::{
     OIDNDevice, OIDNDeviceType_OIDN_DEVICE_TYPE_CPU, OIDNError_OIDN_ERROR_NONE, OIDNFilter,
-    OIDNFormat_OIDN_FORMAT_FLOAT3,
+    OIDNFormat_OIDN_FORMAT_FLOAT3, OIDNQuality_OIDN_QUALITY_BALANCED,
+    OIDNQuality_OIDN_QUALITY_FAST, OIDNQuality_OIDN_QUALITY_HIGH,
 };
 use std::ffi::{c_char, CStr};
 use std::ptr;
@@ -62,10 +63,10 @@ impl Cpu {
         &self,
         aux: Aux,
         image: &mut [[f32; 3]],
-        width: usize,
-        height: usize,
+        (width, height): (usize, usize),
+        quality: Quality,
     ) -> Result<(), DenoiseError> {
-        let filter = self.new_filter()?;
+        let filter = self.new_filter(quality)?;
         let name = match aux {
             Aux::Albedo => c"albedo",
             Aux::Normal => c"normal",
@@ -88,10 +89,10 @@ impl Cpu {
         albedo: &[[f32; 3]],
         normal: &[[f32; 3]],
         out: &mut [[f32; 3]],
-        width: usize,
-        height: usize,
+        (width, height): (usize, usize),
+        quality: Quality,
     ) -> Result<(), DenoiseError> {
-        let filter = self.new_filter()?;
+        let filter = self.new_filter(quality)?;
         // SAFETY: every image holds width × height float3 pixels (checked by the caller) and
         // outlives the filter; OIDN only reads the inputs, though its API takes `*mut`.
         unsafe {
@@ -105,17 +106,25 @@ impl Cpu {
         self.run(&filter)
     }
 
-    /// A new `RT` filter on this device.
-    fn new_filter(&self) -> Result<Filter, DenoiseError> {
+    /// A new `RT` filter of `quality` on this device.
+    fn new_filter(&self, quality: Quality) -> Result<Filter, DenoiseError> {
         // SAFETY: the device is live and committed.
         let handle = unsafe { (self.api.new_filter)(self.device, c"RT".as_ptr()) };
         if handle.is_null() {
             return Err(self.failed("the RT filter could not be created"));
         }
-        Ok(Filter {
+        let filter = Filter {
             api: self.api,
             handle,
-        })
+        };
+        let level = match quality {
+            Quality::High => OIDNQuality_OIDN_QUALITY_HIGH,
+            Quality::Balanced => OIDNQuality_OIDN_QUALITY_BALANCED,
+            Quality::Fast => OIDNQuality_OIDN_QUALITY_FAST,
+        };
+        // SAFETY: the filter is live and not running.
+        unsafe { (self.api.set_int)(filter.handle, c"quality".as_ptr(), level) };
+        Ok(filter)
     }
 
     /// Commits and executes `filter`, then reports the device's error if any.

@@ -9,7 +9,7 @@
 //! directories. `RAYTRACER_OIDN_LIBRARY` names another file to load instead.
 
 use oidn::sys::{OIDNDevice, OIDNDeviceType, OIDNError, OIDNFilter, OIDNFormat};
-use std::ffi::{c_char, c_void};
+use std::ffi::{c_char, c_int, c_void};
 use std::sync::OnceLock;
 
 /// The library's name as the loader searches for it (its soname).
@@ -60,6 +60,7 @@ api! {
         OIDNFilter, *const c_char, *mut c_void, OIDNFormat, usize, usize, usize, usize, usize
     );
     set_bool: oidnSetFilterBool(OIDNFilter, *const c_char, bool);
+    set_int: oidnSetFilterInt(OIDNFilter, *const c_char, c_int);
     commit_filter: oidnCommitFilter(OIDNFilter);
     execute_filter: oidnExecuteFilter(OIDNFilter);
 }

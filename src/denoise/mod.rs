@@ -50,6 +50,16 @@ pub enum DenoiseError {
     Failed { message: String },
 }
 
+/// OIDN's trade of quality for speed: `High` for a final image, `Balanced` or `Fast` for an
+/// interactive preview (OIDN: at most about 2× faster on a CPU, with some loss of detail).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Quality {
+    #[default]
+    High,
+    Balanced,
+    Fast,
+}
+
 /// What the denoiser reads: mean radiance per pixel and the feature buffers of the same pixels,
 /// row-major from the top-left.
 #[derive(Debug, Clone, Copy)]
@@ -64,6 +74,8 @@ pub struct Input<'a> {
     pub normal: &'a [[f32; 3]],
     /// The part of `color` emitted straight towards the camera (no bounce), left as it is.
     pub emission: Option<&'a [[f32; 3]]>,
+    /// How hard the filters work.
+    pub quality: Quality,
 }
 
 impl<'a> Input<'a> {
@@ -77,6 +89,7 @@ impl<'a> Input<'a> {
             albedo: &features.albedo,
             normal: &features.normal,
             emission: Some(&features.emission),
+            quality: Quality::High,
         }
     }
 
@@ -145,12 +158,12 @@ impl Denoiser {
     /// images are prefiltered by OIDN, then the colour is filtered with both as clean guides.
     pub fn denoise(&self, input: &Input<'_>) -> Result<Vec<[f32; 3]>, DenoiseError> {
         input.pixels()?;
-        let [color, albedo, normal] = sanitised(input);
-        if color.is_empty() {
-            return Ok(color);
+        let images = sanitised(input);
+        if images[0].is_empty() {
+            return Ok(Vec::new());
         }
-        let (w, h) = (input.width as usize, input.height as usize);
-        let mut out = self.run(color, albedo, normal, w, h)?;
+        let size = (input.width as usize, input.height as usize);
+        let mut out = self.run(images, size, input.quality)?;
         if let Some(emission) = input.emission {
             for (p, e) in out.iter_mut().zip(emission) {
                 for c in 0..3 {
@@ -161,20 +174,21 @@ impl Denoiser {
         Ok(out)
     }
 
+    /// Prefilters albedo and normal, then filters the colour: `images` are colour, albedo,
+    /// normal, each of `size` pixels.
     #[cfg(feature = "denoise")]
     fn run(
         &self,
-        color: Vec<[f32; 3]>,
-        mut albedo: Vec<[f32; 3]>,
-        mut normal: Vec<[f32; 3]>,
-        width: usize,
-        height: usize,
+        images: [Vec<[f32; 3]>; 3],
+        size: (usize, usize),
+        quality: Quality,
     ) -> Result<Vec<[f32; 3]>, DenoiseError> {
+        let [color, mut albedo, mut normal] = images;
         let cpu = &self.device;
-        cpu.prefilter(device::Aux::Albedo, &mut albedo, width, height)?;
-        cpu.prefilter(device::Aux::Normal, &mut normal, width, height)?;
+        cpu.prefilter(device::Aux::Albedo, &mut albedo, size, quality)?;
+        cpu.prefilter(device::Aux::Normal, &mut normal, size, quality)?;
         let mut out = vec![[0.0f32; 3]; color.len()];
-        cpu.filter(&color, &albedo, &normal, &mut out, width, height)?;
+        cpu.filter(&color, &albedo, &normal, &mut out, size, quality)?;
         // OIDN's HDR output may dip a hair below zero next to black.
         for p in &mut out {
             *p = p.map(|c| if c.is_nan() { 0.0 } else { c.max(0.0) });
@@ -185,11 +199,9 @@ impl Denoiser {
     #[cfg(not(feature = "denoise"))]
     fn run(
         &self,
-        _: Vec<[f32; 3]>,
-        _: Vec<[f32; 3]>,
-        _: Vec<[f32; 3]>,
-        _: usize,
-        _: usize,
+        _: [Vec<[f32; 3]>; 3],
+        _: (usize, usize),
+        _: Quality,
     ) -> Result<Vec<[f32; 3]>, DenoiseError> {
         match self.never {}
     }

@@ -12,6 +12,7 @@ fn input<'a>(w: u32, h: u32, c: &'a [[f32; 3]], a: &'a [[f32; 3]], n: &'a [[f32;
         albedo: a,
         normal: n,
         emission: None,
+        quality: Quality::High,
     }
 }
 
@@ -160,6 +161,19 @@ mod with_oidn {
     }
 
     #[test]
+    fn the_fast_quality_denoises_too() {
+        let (clean, albedo, normal) = truth();
+        let color = noisy(&clean);
+        let fast = Input {
+            quality: Quality::Fast,
+            ..input(W, H, &color, &albedo, &normal)
+        };
+        let out = Denoiser::new().unwrap().denoise(&fast).unwrap();
+        let (before, after) = (mse(&color, &clean), mse(&out, &clean));
+        assert!(after * 20.0 < before, "MSE {before} -> {after}");
+    }
+
+    #[test]
     fn prefiltering_cleans_a_noisy_albedo() {
         let (_, clean, _) = truth();
         // Albedo averaged over few samples of two surfaces is noisy too.
@@ -170,7 +184,8 @@ mod with_oidn {
             .collect();
         let before = mse(&albedo, &clean);
         let cpu = device::Cpu::open().unwrap();
-        cpu.prefilter(device::Aux::Albedo, &mut albedo, W as usize, H as usize)
+        let size = (W as usize, H as usize);
+        cpu.prefilter(device::Aux::Albedo, &mut albedo, size, Quality::High)
             .unwrap();
         let after = mse(&albedo, &clean);
         assert!(after * 5.0 < before, "albedo MSE {before} -> {after}");
