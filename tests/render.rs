@@ -374,3 +374,31 @@ fn scene_warnings_are_printed_with_their_location_and_the_render_goes_on() {
         img.get_pixel(0, 0)
     );
 }
+
+#[test]
+fn feature_options_are_refused_before_rendering_when_they_cannot_be_honoured() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = example();
+    let scene = scene.to_str().unwrap();
+    // AOV layers live in an EXR.
+    let out = raytracer(
+        dir.path(),
+        &["render", scene, "--aov", "depth", "-o", "o.png"],
+    );
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(
+        stderr(&out),
+        "error: o.png: --aov writes layers of an OpenEXR image; name an .exr output\n"
+    );
+    // A build without the feature says how to get a denoiser; with it, tests/denoise.rs
+    // checks a missing library the same way.
+    if !cfg!(feature = "denoise") {
+        let out = raytracer(dir.path(), &["render", scene, "--denoise", "-o", "o.png"]);
+        assert_eq!(out.status.code(), Some(1));
+        let err = stderr(&out);
+        assert!(err.contains("the `denoise` feature is off"), "{err}");
+        assert!(err.contains("tools/install-oidn"), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    assert!(files_in(dir.path()).is_empty());
+}
