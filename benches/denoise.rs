@@ -6,9 +6,9 @@
 //!
 //! Run with `cargo bench --features denoise --bench denoise` (about a minute on two cores).
 
-use raytracer::cpu::render::{render_counted, RenderOptions};
 use raytracer::denoise::{Denoiser, Input, Quality};
 use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::render::{CpuRenderer, Progress, Request};
 use raytracer::scene;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -59,22 +59,25 @@ fn main() {
     );
     for (width, height) in [(640, 360), (1920, 1080)] {
         let b = example(width, height);
+        let renderer = CpuRenderer::new(b.clone(), None).expect("the threads start");
         let time = |features: bool| {
-            let options = RenderOptions {
+            let request = Request {
+                samples: 0..SPP,
                 features,
-                ..Default::default()
+                ..Request::full(&b.header)
             };
-            render_counted(&b, 0..SPP, &options)
+            renderer
+                .render(&request, &Progress::new())
+                .expect("the example scene renders")
         };
         let plain = time(false).elapsed;
         let rendered = time(true);
         let film = &rendered.film;
-        let counts = vec![film.samples; film.sum.len()];
         let features = rendered
             .features
             .as_ref()
             .expect("asked for")
-            .means(&counts);
+            .means(film.counts());
         let color = film.mean();
         let denoise = |quality: Quality| {
             let start = Instant::now();

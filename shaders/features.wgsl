@@ -7,8 +7,9 @@
 struct Features {
     albedo: vec3<f32>,
     normal: vec3<f32>,
-    depth: f32,   // meaningful only where hit
-    hit: bool,    // the camera ray hit anything
+    depth: f32,           // meaningful only where hit
+    hit: bool,            // the camera ray hit anything
+    emission: vec3<f32>,  // radiance emitted towards the camera by what the camera ray meets
 }
 
 // The features being gathered along the current path (the CPU's FeatureTrack): the product of
@@ -25,7 +26,7 @@ fn is_specular(material: MaterialRecord) -> bool {
 fn features_begin() {
     feature_through = vec3<f32>(1.0);
     feature_done = false;
-    features = Features(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false);
+    features = Features(vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false, vec3<f32>(0.0));
 }
 
 // The camera ray (unit direction) hit at distance t.
@@ -34,6 +35,11 @@ fn features_first_hit(direction: vec3<f32>, t: f32) {
     let forward = cross(camera.v, camera.u);
     features.depth = t * dot(direction, forward);
     features.hit = true;
+}
+
+// What the camera ray met emits radiance towards the camera.
+fn features_emitted(radiance: vec3<f32>) {
+    features.emission = radiance;
 }
 
 // The path left the scene and sees background.

@@ -4,30 +4,13 @@
 
 const ROULETTE_DEPTH: u32 = 3u;
 
-// NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
-fn is_not_finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
-}
-
-fn is_bad(x: f32) -> bool {
-    return is_not_finite(x) || x < 0.0;
-}
-
-// The radiance when every channel is finite and not negative, otherwise zero (the sample's
-// contribution is dropped whole).
-fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
-    if is_bad(l.x) || is_bad(l.y) || is_bad(l.z) {
-        return vec3<f32>(0.0);
-    }
-    return l;
-}
-
 // The rays the last call of trace_sample cast (camera, bounce and shadow rays), as the CPU's
 // Sample::rays: an invocation's own counter, for a caller that reports rays per second.
 var<private> rays_traced: u32;
 
 // Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
-// sample's feature values are left in `features` (features.wgsl).
+// radiance is returned as traced: render.wgsl drops and counts an invalid one. The sample's
+// feature values are left in `features` (features.wgsl).
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
     features_begin();
@@ -45,6 +28,9 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         if !hit.valid {
             radiance += throughput * header.ambient;
             features_miss(header.ambient);
+            if depth == 0u {
+                features_emitted(header.ambient);
+            }
             break;
         }
         if depth == 0u {
@@ -63,6 +49,9 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 }
                 radiance += throughput * emitted * weight;
                 features_surface(emitted, hit.normal, ray.direction);
+                if depth == 0u {
+                    features_emitted(emitted);
+                }
             }
             // Seen from behind, an emitter is black.
             features_surface(vec3<f32>(0.0), hit.normal, ray.direction);
@@ -132,5 +121,5 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         ray = Ray(offset_point(hit.p, side), s.direction);
     }
-    return valid_radiance(radiance);
+    return radiance;
 }

@@ -4,25 +4,23 @@
 //! with the feature runs without the library, failing `--denoise` alone with a clear message.
 
 use raytracer::config::MemoryResolver;
-use raytracer::cpu::render::{render_counted, RenderOptions};
 use raytracer::denoise::{Denoiser, Input};
 use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::render::{CpuRenderer, Progress, Request};
 use raytracer::scene;
 use std::path::Path;
 use std::process::Command;
 
 /// Mean radiance and feature means of samples `0..spp`.
 fn render(b: &SceneBuffers, spp: u32) -> (Vec<[f32; 3]>, raytracer::film::features::FeatureImages) {
-    let r = render_counted(
-        b,
-        0..spp,
-        &RenderOptions {
-            features: true,
-            ..Default::default()
-        },
-    );
-    let counts = vec![r.film.samples; r.film.sum.len()];
-    let features = r.features.unwrap().means(&counts);
+    let request = Request {
+        samples: 0..spp,
+        features: true,
+        ..Request::full(&b.header)
+    };
+    let renderer = CpuRenderer::new(b.clone(), None).unwrap();
+    let r = renderer.render(&request, &Progress::new()).unwrap();
+    let features = r.features.unwrap().means(r.film.counts());
     (r.film.mean(), features)
 }
 

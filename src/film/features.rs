@@ -7,6 +7,8 @@
 //! merged bit for bit across shards. Means divide by the pixel's sample count; depth by the
 //! number of samples whose camera ray hit anything.
 
+use super::FilmError;
+use crate::render::Region;
 use bytemuck::{Pod, Zeroable};
 
 /// The sums of one pixel. A GPU record: the twin of `FeaturePixel` in `shaders/render.wgsl`
@@ -57,11 +59,11 @@ impl FeaturePixel {
     }
 }
 
-/// The feature sums of a `width × height` image, row-major from the top-left.
+/// The feature sums of a region of the image, row-major from the region's top-left: the
+/// companion of a `Film` of the same region and samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeatureFilm {
-    pub width: u32,
-    pub height: u32,
+    region: Region,
     pub pixels: Vec<FeaturePixel>,
 }
 
@@ -81,27 +83,53 @@ pub struct FeatureImages {
 }
 
 impl FeatureFilm {
-    /// A film of `width × height` pixels with no samples.
-    pub fn new(width: u32, height: u32) -> FeatureFilm {
+    /// A film of `region` with no samples.
+    pub fn new(region: Region) -> FeatureFilm {
         FeatureFilm {
-            width,
-            height,
-            pixels: vec![FeaturePixel::default(); width as usize * height as usize],
+            region,
+            pixels: vec![FeaturePixel::default(); region.pixels() as usize],
         }
     }
 
-    /// The index in `pixels` of pixel (x, y), y counted from the top row.
+    /// The part of the image the film covers.
+    pub fn region(&self) -> Region {
+        self.region
+    }
+
+    /// The index in `pixels` of pixel (x, y) of the film, counted from the region's top-left.
     pub fn index(&self, x: u32, y: u32) -> usize {
-        debug_assert!(x < self.width && y < self.height);
-        y as usize * self.width as usize + x as usize
+        debug_assert!(x < self.region.width && y < self.region.height);
+        y as usize * self.region.width as usize + x as usize
+    }
+
+    /// Adds `other`'s sums to the pixels it covers; `other`'s region must lie within this
+    /// film's (as `Film::merge`, but in f32: the result depends on the order of merging).
+    pub fn merge(&mut self, other: &FeatureFilm) -> Result<(), FilmError> {
+        if !self.region.contains(&other.region) {
+            return Err(FilmError::NotInside {
+                inner: other.region,
+                outer: self.region,
+            });
+        }
+        let (dx, dy) = (
+            other.region.x - self.region.x,
+            other.region.y - self.region.y,
+        );
+        for y in 0..other.region.height {
+            for x in 0..other.region.width {
+                let to = self.index(x + dx, y + dy);
+                self.pixels[to].merge(&other.pixels[other.index(x, y)]);
+            }
+        }
+        Ok(())
     }
 
     /// The means, for pixels that hold `counts[i]` samples each (the colour film's counts).
     pub fn means(&self, counts: &[u32]) -> FeatureImages {
         assert_eq!(counts.len(), self.pixels.len(), "one count per pixel");
         let mut out = FeatureImages {
-            width: self.width,
-            height: self.height,
+            width: self.region.width,
+            height: self.region.height,
             albedo: Vec::with_capacity(counts.len()),
             normal: Vec::with_capacity(counts.len()),
             depth: Vec::with_capacity(counts.len()),
@@ -129,7 +157,7 @@ mod tests {
 
     #[test]
     fn means_divide_by_the_samples_and_depth_by_the_hits() {
-        let mut film = FeatureFilm::new(2, 1);
+        let mut film = FeatureFilm::new(Region::full(2, 1));
         film.pixels[0].add(
             [0.5, 0.25, 1.0],
             [0.0, 0.0, 1.0],
@@ -146,5 +174,23 @@ mod tests {
         assert_eq!(m.depth, vec![3.0, f32::INFINITY]);
         assert_eq!(m.emission, vec![[1.0, 2.0, 0.0], [0.0; 3]]);
         assert_eq!(film.index(1, 0), 1);
+    }
+
+    #[test]
+    fn a_region_merges_into_the_pixels_it_covers() {
+        let mut whole = FeatureFilm::new(Region::full(3, 2));
+        let part_region = Region {
+            x: 1,
+            y: 1,
+            width: 2,
+            height: 1,
+        };
+        let mut part = FeatureFilm::new(part_region);
+        part.pixels[1].add([0.5; 3], [0.0, 1.0, 0.0], Some(2.0), [0.0; 3]);
+        whole.merge(&part).unwrap();
+        assert_eq!(whole.pixels[whole.index(2, 1)], part.pixels[1]);
+        assert_eq!(whole.pixels.iter().filter(|p| p.hits == 1).count(), 1);
+        let err = part.merge(&whole).unwrap_err();
+        assert!(err.to_string().contains("does not lie within"), "{err}");
     }
 }

@@ -5,8 +5,8 @@
 
 use super::{device::scoped, shader, upload::SceneOnDevice, GpuError};
 
-/// The pipeline and the layouts its bind groups are made against.
-#[derive(Debug)]
+/// The pipeline and the layouts its bind groups are made against. Cloning shares them.
+#[derive(Debug, Clone)]
 pub struct RenderPipeline {
     pub pipeline: wgpu::ComputePipeline,
     pub scene_layout: wgpu::BindGroupLayout,
