@@ -96,7 +96,9 @@ impl Plan {
                 denoise_time: None,
             });
         };
-        let features = features.expect("a denoised render gathers feature buffers");
+        let Some(features) = features else {
+            anyhow::bail!("the render gathered no feature buffers to denoise with");
+        };
         let start = Instant::now();
         let denoised = denoiser.denoise(&Input::new(&color, features))?;
         Ok(Finished {
