@@ -105,21 +105,8 @@ impl FeatureFilm {
     /// Adds `other`'s sums to the pixels it covers; `other`'s region must lie within this
     /// film's (as `Film::merge`, but in f32: the result depends on the order of merging).
     pub fn merge(&mut self, other: &FeatureFilm) -> Result<(), FilmError> {
-        if !self.region.contains(&other.region) {
-            return Err(FilmError::NotInside {
-                inner: other.region,
-                outer: self.region,
-            });
-        }
-        let (dx, dy) = (
-            other.region.x - self.region.x,
-            other.region.y - self.region.y,
-        );
-        for y in 0..other.region.height {
-            for x in 0..other.region.width {
-                let to = self.index(x + dx, y + dy);
-                self.pixels[to].merge(&other.pixels[other.index(x, y)]);
-            }
+        for (from, to) in super::covered(self.region, other.region)? {
+            self.pixels[to].merge(&other.pixels[from]);
         }
         Ok(())
     }

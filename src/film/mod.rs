@@ -83,22 +83,8 @@ impl Film {
     /// Adds `other`'s samples to the pixels it covers: `other`'s region must lie within this
     /// film's. Integer sums make the result independent of how the samples were split.
     pub fn merge(&mut self, other: &Film) -> Result<(), FilmError> {
-        if !self.region.contains(&other.region) {
-            return Err(FilmError::NotInside {
-                inner: other.region,
-                outer: self.region,
-            });
-        }
-        let (dx, dy) = (
-            other.region.x - self.region.x,
-            other.region.y - self.region.y,
-        );
-        for y in 0..other.region.height {
-            for x in 0..other.region.width {
-                let from = other.index(x, y);
-                let to = self.index(x + dx, y + dy);
-                self.add(to, other.sums[from], other.counts[from]);
-            }
+        for (from, to) in covered(self.region, other.region)? {
+            self.add(to, other.sums[from], other.counts[from]);
         }
         Ok(())
     }
@@ -138,6 +124,21 @@ impl Film {
         let pixels = Some(features.pixels.as_mut_slice());
         tiles::tiles_mut(self.region, &mut self.sums, &mut self.counts, pixels, size)
     }
+}
+
+/// The index in `inner`'s pixels and the index in `outer`'s of every pixel of `inner`, row by
+/// row (two films of those regions, merged); an error unless `inner` lies within `outer`.
+pub(crate) fn covered(
+    outer: Region,
+    inner: Region,
+) -> Result<impl Iterator<Item = (usize, usize)>, FilmError> {
+    if !outer.contains(&inner) {
+        return Err(FilmError::NotInside { inner, outer });
+    }
+    let (dx, dy) = ((inner.x - outer.x) as usize, (inner.y - outer.y) as usize);
+    let (iw, ow) = (inner.width as usize, outer.width as usize);
+    Ok((0..inner.height as usize)
+        .flat_map(move |y| (0..iw).map(move |x| (y * iw + x, (y + dy) * ow + x + dx))))
 }
 
 #[cfg(test)]
