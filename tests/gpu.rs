@@ -3,6 +3,7 @@
 //! ones; dispatches stay bounded; and failures carry clear messages. A test that finds no
 //! adapter fails with a message saying how to install lavapipe; none is skipped.
 
+use raytracer::film::features::{FeatureFilm, FeaturePixel};
 use raytracer::film::{fixed, Film};
 use raytracer::gpu::plan::{Budget, Plan, MAX_SAMPLES_PER_DISPATCH};
 use raytracer::gpu::{adapter, device, pipeline, upload, Gpu, GpuError};
@@ -55,6 +56,7 @@ fn full(buffers: &SceneBuffers, samples: Range<u32>) -> Request {
     Request {
         samples,
         region: Region::full(buffers.header.width, buffers.header.height),
+        features: false,
     }
 }
 
@@ -267,8 +269,9 @@ fn cpu_and_gpu_agree_on_the_plane_scene_with_the_same_seed() {
     assert_twins("planes", &cpu, &gpu);
 }
 
-#[test]
-fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
+/// Every scene of `scenes/`, by file name, flattened at 16 pixels wide (the scene's own aspect,
+/// 4 to 32 rows) and 4 samples.
+fn canonical_scenes() -> Vec<(String, SceneBuffers)> {
     let mut paths: Vec<_> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/scenes"))
         .expect("scenes/ is part of the package")
         .map(|entry| entry.expect("scenes/ is readable").path())
@@ -276,17 +279,27 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
         .collect();
     paths.sort();
     assert!(!paths.is_empty(), "scenes/ holds the canonical scenes");
+    paths
+        .iter()
+        .map(|path| {
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let loaded = raytracer::scene::load_file(path).unwrap_or_else(|err| panic!("{err}"));
+            let mut buffers = raytracer::layout::flatten(&loaded.scene)
+                .unwrap_or_else(|err| panic!("{name}: {err}"));
+            // A small image of the scene's own aspect; the camera record is resolution-free.
+            let (w, h) = (buffers.header.width, buffers.header.height);
+            buffers.header.width = 16;
+            buffers.header.height = (16 * h / w).clamp(4, 32);
+            buffers.header.samples = 4;
+            (name, buffers)
+        })
+        .collect()
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
     let mut failures = Vec::new();
-    for path in &paths {
-        let name = path.file_name().unwrap().to_string_lossy();
-        let loaded = raytracer::scene::load_file(path).unwrap_or_else(|err| panic!("{err}"));
-        let mut buffers =
-            raytracer::layout::flatten(&loaded.scene).unwrap_or_else(|err| panic!("{name}: {err}"));
-        // A small image of the scene's own aspect; the camera record is resolution-free.
-        let (w, h) = (buffers.header.width, buffers.header.height);
-        buffers.header.width = 16;
-        buffers.header.height = (16 * h / w).clamp(4, 32);
-        buffers.header.samples = 4;
+    for (name, buffers) in canonical_scenes() {
         let request = full(&buffers, 0..4);
         let (cpu, gpu) = (
             cpu_render(&buffers, &request),
@@ -311,6 +324,103 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Near-identity of the feature sums of `name` on both twins: every value of every pixel's
+/// sums (albedo, normal, depth, hit count, emission) within `1e-6 + 1e-6·|cpu|`, but for the
+/// pixels where a sample grazing an edge went another way (at most 2%, as for the colour). On
+/// lavapipe the sums agree bit for bit on every scene; a hardware GPU's compiler may fuse the
+/// depth's multiply-add, a few ulps.
+fn feature_twins(name: &str, cpu: &FeatureFilm, gpu: &FeatureFilm) -> Result<(), String> {
+    let values = |p: &FeaturePixel| {
+        let mut v = p.albedo.to_vec();
+        v.extend(p.normal);
+        v.extend(p.emission);
+        v.extend([p.depth, p.hits as f32]);
+        v
+    };
+    let (mut within, mut worst) = (0usize, 0f32);
+    for (c, g) in cpu.pixels.iter().zip(&gpu.pixels) {
+        let mut ok = true;
+        for (a, b) in values(c).into_iter().zip(values(g)) {
+            let d = (a - b).abs();
+            worst = worst.max(d / (1.0 + a.abs()));
+            ok &= d <= 1e-6 + 1e-6 * a.abs();
+        }
+        within += usize::from(ok);
+    }
+    let share = within as f64 / cpu.pixels.len() as f64;
+    // Printed on success too (--nocapture): the measures are the report.
+    eprintln!(
+        "{name} features: {:.2}% of pixels within tolerance, worst relative difference \
+         {worst:.3e}, adapter {}",
+        100.0 * share,
+        adapter_name()
+    );
+    if share >= 0.98 {
+        return Ok(());
+    }
+    Err(format!(
+        "{name}: GPU features on {} vs CPU: {:.2}% of pixels within 1e-6 + 1e-6·|cpu| (want \
+         ≥ 98%)",
+        adapter_name(),
+        100.0 * share
+    ))
+}
+
+#[test]
+fn cpu_and_gpu_gather_the_same_feature_buffers_on_every_scene() {
+    let mut failures = Vec::new();
+    for (name, buffers) in canonical_scenes() {
+        let request = Request {
+            features: true,
+            ..full(&buffers, 0..4)
+        };
+        let (cpu, gpu) = (
+            cpu_render(&buffers, &request),
+            gpu_render(&buffers, &request, budget()),
+        );
+        // Gathering features changes no path: the colour is the plain render's, bit for bit.
+        assert_eq!(gpu.film, gpu_film(&buffers, 0..4), "{name}");
+        let (cpu, gpu) = (cpu.features.unwrap(), gpu.features.unwrap());
+        failures.extend(feature_twins(&name, &cpu, &gpu).err());
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn feature_buffers_of_bands_and_regions_are_those_of_one_render() {
+    // Bands of 4 rows read back pass by pass, and a region of the image: the same sums as the
+    // one-band render of the same samples (f32 sums of the same values, within rounding).
+    let buffers = plane_scene(13, 11, 5, 21, true);
+    let request = Request {
+        features: true,
+        ..full(&buffers, 0..5)
+    };
+    let whole = gpu_render(&buffers, &request, budget()).features.unwrap();
+    let banded = gpu_render(&buffers, &request, small_budget(1 << 22, 4 * 13 * 48));
+    feature_twins("bands", &whole, &banded.features.unwrap()).unwrap();
+    let region = Region {
+        x: 3,
+        y: 2,
+        width: 7,
+        height: 5,
+    };
+    let part = Request { region, ..request };
+    let part = gpu_render(&buffers, &part, budget()).features.unwrap();
+    assert_eq!(part.region(), region);
+    let mut merged = FeatureFilm::new(Region::full(13, 11));
+    merged.merge(&part).unwrap();
+    for y in 0..5 {
+        for x in 0..7 {
+            let (a, b) = (
+                part.pixels[part.index(x, y)],
+                whole.pixels[whole.index(x + 3, y + 2)],
+            );
+            assert_eq!(a, b, "pixel ({}, {})", x + 3, y + 2);
+            assert_eq!(merged.pixels[merged.index(x + 3, y + 2)], a);
+        }
+    }
 }
 
 /// Means and standard errors of the image split in `blocks` x `blocks` blocks, over films of
@@ -571,7 +681,12 @@ fn sample_ranges_and_regions_merge_bit_for_bit_on_the_gpu() {
             height,
         };
         for samples in [0..1, 1..6] {
-            let part = gpu_render(&buffers, &Request { samples, region }, budget());
+            let request = Request {
+                samples,
+                region,
+                features: false,
+            };
+            let part = gpu_render(&buffers, &request, budget());
             assert_eq!(part.film.region(), region);
             merged.merge(&part.film).unwrap();
         }
@@ -595,10 +710,19 @@ fn one_renderer_renders_many_requests_without_rebuilding() {
             width: 4,
             height: 3,
         },
+        features: false,
     };
-    for request in [small.clone(), full(&buffers, 0..6), small] {
+    // The frame grows for feature buffers too, and keeps them for the requests after.
+    let with_features = Request {
+        features: true,
+        ..full(&buffers, 0..6)
+    };
+    for request in [small.clone(), with_features, full(&buffers, 0..6), small] {
         let again = pollster::block_on(renderer.render(&request, &Progress::new())).unwrap();
-        assert_eq!(again.film, gpu_render(&buffers, &request, budget()).film);
+        let fresh = gpu_render(&buffers, &request, budget());
+        assert_eq!(again.film, fresh.film);
+        assert_eq!(again.features, fresh.features);
+        assert_eq!(again.features.is_some(), request.features);
     }
 }
 
@@ -691,6 +815,7 @@ fn a_request_outside_the_image_is_refused() {
             width: 5,
             height: 8,
         },
+        features: false,
     };
     let err = gpu_render_with(&buffers, &request, budget(), &Progress::new()).unwrap_err();
     assert!(

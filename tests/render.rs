@@ -38,7 +38,11 @@ fn render_part(
 ) -> Rendered {
     let renderer = CpuRenderer::new(b.clone(), Some(threads)).unwrap();
     let region = region.unwrap_or(Region::full(b.header.width, b.header.height));
-    let request = Request { samples, region };
+    let request = Request {
+        samples,
+        region,
+        features: false,
+    };
     renderer.render(&request, &Progress::new()).unwrap()
 }
 
@@ -626,4 +630,29 @@ fn a_build_without_the_gpu_feature_says_so_when_the_gpu_is_asked_for() {
     // The default backend renders on the CPU.
     let out = render_cli(dir.path(), scene.to_str().unwrap(), &["-o", "o.png"]);
     assert!(out.status.success(), "{}", stderr(&out));
+}
+
+#[test]
+fn feature_options_are_refused_before_rendering_when_they_cannot_be_honoured() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = example();
+    let scene = scene.to_str().unwrap();
+    // AOV layers live in an EXR.
+    let out = raytracer(
+        dir.path(),
+        &["render", scene, "--aov", "depth", "-o", "o.png"],
+    );
+    let message = "o.png: --aov writes layers of an OpenEXR image; name an .exr output";
+    assert_refused(&out, message, dir.path(), &[]);
+    // A build without the feature says how to get a denoiser; with it, tests/denoise.rs
+    // checks a missing library the same way.
+    if !cfg!(feature = "denoise") {
+        let out = raytracer(dir.path(), &["render", scene, "--denoise", "-o", "o.png"]);
+        assert_eq!(out.status.code(), Some(1));
+        let err = stderr(&out);
+        assert!(err.contains("the `denoise` feature is off"), "{err}");
+        assert!(err.contains("tools/install-oidn"), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+    assert!(files_in(dir.path()).is_empty());
 }

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 pub mod backend;
 pub mod check;
+pub mod features;
 pub mod info;
 pub mod output;
 pub mod parse;

@@ -4,13 +4,15 @@
 //! only that a sample is a pure function of the buffers, the pixel and the absolute sample
 //! index. The twin of the kernel's entry point in `shaders/render.wgsl`: per sample, the rays
 //! and BVH overflows are counted, and the radiance is added in fixed point or, if invalid,
-//! dropped and counted (`film::fixed`).
+//! dropped and counted (`film::fixed`). When the request asks for them, each sample's feature
+//! values are added to the feature film in sample order, as the kernel adds them.
 //!
 //! Determinism: the film's sums are integers, so the film is the same bit for bit whatever the
 //! thread count, the pass size, the order in which tiles finish, or how the request is split.
 
 use super::bvh::take_overflows;
 use super::Sample;
+use crate::film::features::{FeatureFilm, FeaturePixel};
 use crate::film::{fixed, Film, TileMut};
 use crate::layout::SceneBuffers;
 use crate::render::{Progress, Rendered, Request};
@@ -70,6 +72,7 @@ pub fn render(
 ) -> Rendered {
     let start = Instant::now();
     let mut film = Film::new(request.region);
+    let mut features = request.features.then(|| FeatureFilm::new(request.region));
     let per_pass = samples_per_pass(request.region.pixels());
     let tally = Tally::default();
     let mut cancelled = false;
@@ -80,7 +83,10 @@ pub fn render(
             break;
         }
         let pass = next..request.samples.end.min(next.saturating_add(per_pass));
-        let tiles = film.tiles_mut(TILE);
+        let tiles = match &mut features {
+            Some(features) => film.tiles_mut_with(features, TILE),
+            None => film.tiles_mut(TILE),
+        };
         pool.install(|| {
             tiles.into_par_iter().for_each(|mut tile| {
                 tally.add(render_tile(buffers, &mut tile, pass.clone(), trace));
@@ -97,6 +103,7 @@ pub fn render(
         overflows: tally.overflows.into_inner(),
         cancelled,
         elapsed: start.elapsed(),
+        features,
     }
 }
 
@@ -110,7 +117,7 @@ fn render_tile(
     let mut counts = Counts::default();
     // Overflows this thread counted outside any sample of this render are not its own.
     take_overflows();
-    tile.for_each(|x, y, sum, count| {
+    tile.for_each_with_features(|x, y, sum, count, mut features| {
         for s in pass.clone() {
             let sample = trace(buffers, x, y, s);
             counts.rays += u64::from(sample.rays);
@@ -118,10 +125,20 @@ fn render_tile(
             if !fixed::add_sample(sum, sample.radiance.to_array()) {
                 counts.invalid += 1;
             }
+            if let Some(pixel) = features.as_deref_mut() {
+                add_features(pixel, &sample.features);
+            }
         }
         *count += pass.len() as u32;
     });
     counts
+}
+
+/// Adds one sample's feature values to a pixel's sums, as `add_features` in
+/// `shaders/render.wgsl` does.
+pub fn add_features(pixel: &mut FeaturePixel, f: &crate::cpu::Features) {
+    let depth = f.hit.then_some(f.depth);
+    pixel.add(f.albedo.into(), f.normal.into(), depth, f.emission.into());
 }
 
 #[cfg(test)]
@@ -150,7 +167,11 @@ mod tests {
     }
 
     fn request(samples: Range<u32>, region: Region) -> Request {
-        Request { samples, region }
+        Request {
+            samples,
+            region,
+            features: true,
+        }
     }
 
     /// A stand-in tracer whose value depends on pixel and sample, with values of very different
@@ -167,6 +188,13 @@ mod tests {
         Sample {
             radiance,
             rays: 1 + (h % 3),
+            features: crate::cpu::Features {
+                albedo: Vec3::splat(h as f32 / 1000.0),
+                normal: Vec3::new(0.0, v, 1.0),
+                depth: s as f32 * 1e-3 + h as f32,
+                hit: !h.is_multiple_of(4),
+                emission: Vec3::new(v, 0.0, 2.0),
+            },
         }
     }
 
@@ -183,6 +211,8 @@ mod tests {
         assert_eq!(one.rays, many.rays);
         assert_eq!(one.invalid_samples, many.invalid_samples);
         assert_eq!(one.film, many.film);
+        assert!(one.features.is_some());
+        assert_eq!(one.features, many.features);
     }
 
     #[test]
@@ -193,17 +223,32 @@ mod tests {
         for y in 0..3 {
             for x in 0..20 {
                 let mut sum = [0u64; 3];
+                let mut pixel = FeaturePixel::default();
                 for s in 5..9 {
                     let sample = fake(b, x, y, s);
                     rays += u64::from(sample.rays);
                     invalid += u64::from(!fixed::add_sample(&mut sum, sample.radiance.into()));
+                    add_features(&mut pixel, &sample.features);
                 }
                 assert_eq!(r.film.sums()[r.film.index(x, y)], sum);
+                let features = r.features.as_ref().unwrap();
+                assert_eq!(
+                    features.pixels[features.index(x, y)],
+                    pixel,
+                    "in sample order"
+                );
             }
         }
         assert_eq!((r.rays, r.invalid_samples), (rays, invalid));
         assert!(invalid > 0, "the fake tracer makes some NaN samples");
         assert!(r.film.counts().iter().all(|&c| c == 4));
+        let plain = Request {
+            features: false,
+            ..request(5..9, Region::full(20, 3))
+        };
+        let plain = run(b, 2, &plain);
+        assert!(plain.features.is_none());
+        assert_eq!(plain.film, r.film, "gathering features changes no radiance");
     }
 
     #[test]
@@ -241,6 +286,7 @@ mod tests {
             Sample {
                 radiance: Vec3::ONE,
                 rays: 1,
+                features: Default::default(),
             }
         };
         let req = request(0..100, Region::full(256, 256));

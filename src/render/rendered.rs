@@ -1,6 +1,7 @@
 //! `Rendered`: what one render call returns, the same for both backends: the film of the
 //! request's region and what making it cost and found. It knows nothing of how it was made.
 
+use crate::film::features::FeatureFilm;
 use crate::film::Film;
 use std::time::Duration;
 
@@ -22,6 +23,8 @@ pub struct Rendered {
     pub cancelled: bool,
     /// Wall-clock time of the render call (not the setup: upload, pipeline, thread pool).
     pub elapsed: Duration,
+    /// The feature sums of the film's samples, when the request asked for them.
+    pub features: Option<FeatureFilm>,
 }
 
 impl Rendered {
