@@ -27,7 +27,7 @@ struct FrameParams {
     band_x: u32,        // image coordinates of the top-left pixel held by `accumulation`
     band_y: u32,
     band_width: u32,    // pixels per row of `accumulation`
-    _pad0: u32,
+    features: u32,      // 1: add the samples' feature values to `feature_sums`
     _pad1: u32,
     _pad2: u32,
 }
@@ -42,9 +42,34 @@ struct AccumulationRecord {
     _pad: u32,
 }
 
+// The feature sums of one pixel. Must match `FeaturePixel` in src/film/features.rs (a test
+// checks).
+struct FeaturePixel {
+    albedo: vec3<f32>,
+    depth: f32,            // sum over the samples whose camera ray hit anything
+    normal: vec3<f32>,
+    hits: u32,             // samples whose camera ray hit anything
+    emission: vec3<f32>,
+    _pad: u32,
+}
+
 @group(1) @binding(0) var<uniform> frame: FrameParams;
 // Per pixel of the band, row-major over `frame.band_width` pixels.
 @group(1) @binding(1) var<storage, read_write> accumulation: array<AccumulationRecord>;
+// Per pixel of the band as `accumulation`, when frame.features is 1 (else one unused record):
+// the sums of the samples' feature values (features.wgsl), the twin of the CPU's FeatureFilm.
+@group(1) @binding(2) var<storage, read_write> feature_sums: array<FeaturePixel>;
+
+// Adds the last traced sample's feature values to `sum`, as add_features in src/cpu/render.rs.
+fn add_features(sum: ptr<function, FeaturePixel>) {
+    (*sum).albedo += features.albedo;
+    (*sum).normal += features.normal;
+    (*sum).emission += features.emission;
+    if features.hit {
+        (*sum).depth += features.depth;
+        (*sum).hits += 1u;
+    }
+}
 
 // NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
 fn is_not_finite(x: f32) -> bool {
@@ -87,6 +112,11 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     let py = frame.rect_y + id.y;
     let index = (py - frame.band_y) * frame.band_width + (px - frame.band_x);
     var record = accumulation[index];
+    let gather = frame.features != 0u;
+    var feature_sum = FeaturePixel(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0u, vec3<f32>(0.0), 0u);
+    if gather {
+        feature_sum = feature_sums[index];
+    }
     for (var i = 0u; i < frame.sample_count; i += 1u) {
         bvh_overflows = 0u;
         let l = trace_sample(px, py, frame.first_sample + i);
@@ -100,6 +130,12 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
             record.sum[2] = add_saturating(record.sum[2], fixed_from_radiance(l.z));
         }
         record.samples += 1u;
+        if gather {
+            add_features(&feature_sum);
+        }
     }
     accumulation[index] = record;
+    if gather {
+        feature_sums[index] = feature_sum;
+    }
 }

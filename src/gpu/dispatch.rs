@@ -23,7 +23,8 @@ pub struct Target<'a> {
     pub frame: &'a Frame,
 }
 
-/// Renders `plan` on `target` (whose frame holds at least a band), reporting to `progress`.
+/// Renders `plan` on `target` (whose frame holds at least a band, and its feature sums when
+/// `features`), reporting to `progress`.
 ///
 /// A region of one band stays on the device across passes and is read back once. A region of
 /// several bands is rendered pass by pass over every band, each band read back and added to the
@@ -32,9 +33,14 @@ pub struct Target<'a> {
 pub async fn render(
     target: &Target<'_>,
     plan: &Plan,
+    features: bool,
     progress: &Progress,
 ) -> Result<Accumulated, GpuError> {
-    let mut out = Accumulated::new(plan.region);
+    assert!(
+        !features || target.frame.feature_capacity >= plan.band_pixels(),
+        "the frame holds the band's feature sums"
+    );
+    let mut out = Accumulated::new(plan.region, features);
     let resident = plan.is_resident();
     let mut done = 0u32;
     if resident {
@@ -50,6 +56,10 @@ pub async fn render(
                 clear(target).await?;
             }
             for params in plan.dispatches(band, pass.clone()) {
+                let params = FrameParams {
+                    features: u32::from(features),
+                    ..params
+                };
                 dispatch(target, &params).await?;
                 progress.add_paths(params.paths());
             }
@@ -89,6 +99,7 @@ async fn clear(target: &Target<'_>) -> Result<(), GpuError> {
     scoped(target.device, || {
         let mut encoder = target.device.create_command_encoder(&Default::default());
         encoder.clear_buffer(&target.frame.accumulation, 0, None);
+        encoder.clear_buffer(&target.frame.features, 0, None);
         target.queue.submit([encoder.finish()]);
     })
     .await
