@@ -18,7 +18,9 @@ pub struct CheckArgs {
 
 /// Runs `raytracer check`.
 pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
-    match scene::load_file(&args.scene) {
+    let models = super::stages::ModelProgress::new();
+    let report = |name: &str, done, total| models.report(name, done, total);
+    match scene::load_file_reporting(&args.scene, &report) {
         Ok(loaded) => {
             eprint!("{}", loaded.rendered_warnings());
             print!(

@@ -12,6 +12,7 @@ pub mod output;
 pub mod parse;
 pub mod progress;
 pub mod render;
+pub mod stages;
 
 /// A GPU path tracer for libconfig scene files.
 #[derive(Debug, Parser)]

@@ -7,6 +7,7 @@ use super::backend::{self, Backend};
 use super::features::{FeatureArgs, Finished, Plan};
 use super::output::{default_output, refuse_inputs};
 use super::progress::with_progress;
+use super::stages::{building, ModelProgress};
 use crate::film::{check_output, write_image, write_layers};
 use crate::layout::{flatten, SceneBuffers};
 use crate::render::{Progress, Rendered, Request, MAX_THREADS};
@@ -83,7 +84,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     let mut scene = loaded.scene;
     apply_overrides(&mut scene.camera, args);
     let start = Instant::now();
-    let buffers = flatten(&scene).with_context(|| format!("{}", args.scene.display()))?;
+    let triangles = scene.meshes.iter().map(|m| m.triangles.len() as u64).sum();
+    let primitives = (scene.objects.len() + scene.instances.len()) as u64;
+    let buffers = building(triangles, primitives, || flatten(&scene))
+        .with_context(|| format!("{}", args.scene.display()))?;
     if args.verbose {
         eprintln!("{}", describe(&buffers, start.elapsed().as_secs_f64()));
     }
@@ -139,7 +143,8 @@ fn write(plan: &Plan, rendered: &Rendered, output: &Path) -> anyhow::Result<Opti
 
 /// Loads the scene file, printing its warnings; its errors are printed and end the run.
 fn load(path: &Path) -> anyhow::Result<LoadedScene> {
-    match scene::load_file(path) {
+    let models = ModelProgress::new();
+    match scene::load_file_reporting(path, &|name, done, total| models.report(name, done, total)) {
         Ok(loaded) => {
             eprint!("{}", loaded.rendered_warnings());
             Ok(loaded)
