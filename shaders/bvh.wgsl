@@ -178,28 +178,28 @@ struct SceneQuery {
     primitive: u32,
 }
 
-// Walks the tree, then the unbounded primitives. With `any_hit`, stops at the first hit.
+// Walks the tree, then the unbounded primitives. With `any_hit`, stops at the first hit. One
+// loop over both, so that the intersection code is inlined once per query (a software
+// adapter compiles every inlined copy).
 fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
     var best = SceneQuery(no_hit(), NONE);
     var t_max = t_max_in;
-    if header.node_count > 0u {
-        var walk = start_walk(0u, ray);
-        loop {
-            let index = walk_next(&walk, t_max);
-            if index == NONE {
+    var walk = start_walk(0u, ray);
+    var walking = header.node_count > 0u;
+    var unbounded = header.bounded_count;
+    loop {
+        var index = NONE;
+        if walking {
+            index = walk_next(&walk, t_max);
+            walking = index != NONE;
+        }
+        if index == NONE {
+            if unbounded >= header.primitive_count {
                 break;
             }
-            let h = intersect_primitive(index, ray, t_max);
-            if h.valid {
-                best = SceneQuery(h, index);
-                t_max = h.t;
-                if any_hit {
-                    return best;
-                }
-            }
+            index = unbounded;
+            unbounded += 1u;
         }
-    }
-    for (var index = header.bounded_count; index < header.primitive_count; index++) {
         let h = intersect_primitive(index, ray, t_max);
         if h.valid {
             best = SceneQuery(h, index);

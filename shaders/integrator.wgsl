@@ -86,12 +86,14 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 if cos_wi > 0.0 && above && ls.pdf > 0.0 && energetic {
                     let origin = offset_point(hit.p, facing);
                     rays_traced += 1u;
-                    var blocked: bool;
+                    // One call, so that the scene query is inlined once here.
+                    var shadow = Ray(origin, ls.target_point - origin);
+                    var shadow_t = 1.0;
                     if ls.infinite {
-                        blocked = occluded(Ray(origin, ls.wi), T_FAR);
-                    } else {
-                        blocked = occluded(Ray(origin, ls.target_point - origin), 1.0);
+                        shadow = Ray(origin, ls.wi);
+                        shadow_t = T_FAR;
                     }
+                    let blocked = occluded(shadow, shadow_t);
                     if !blocked {
                         var weight = 1.0;
                         if !ls.is_delta {

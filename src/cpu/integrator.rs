@@ -116,25 +116,13 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                 if cos > 0.0 && above && ls.pdf > 0.0 && energetic {
                     let origin = offset_point(hit.p, facing);
                     rays += 1;
-                    let blocked = if ls.infinite {
-                        occluded(
-                            buffers,
-                            &Ray {
-                                origin,
-                                direction: ls.wi,
-                            },
-                            T_FAR,
-                        )
+                    // One query, as the twin makes it (to inline the query once there).
+                    let (direction, shadow_t) = if ls.infinite {
+                        (ls.wi, T_FAR)
                     } else {
-                        occluded(
-                            buffers,
-                            &Ray {
-                                origin,
-                                direction: ls.target - origin,
-                            },
-                            1.0,
-                        )
+                        (ls.target - origin, 1.0)
                     };
+                    let blocked = occluded(buffers, &Ray { origin, direction }, shadow_t);
                     if !blocked {
                         let weight = if ls.delta {
                             1.0
