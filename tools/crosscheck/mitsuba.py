@@ -342,7 +342,10 @@ def block_z(ours, theirs, block=8):
     k = len(ours)
     se = np.sqrt(o.var(axis=0, ddof=1) / k + m.var(axis=0, ddof=1) / k)
     d = o.mean(axis=0) - m.mean(axis=0)
-    return np.divide(d, se, out=np.where(d == 0, 0.0, np.inf), where=se > 0)
+    # A block of background alone has no noise in either renderer; there a difference within
+    # the rounding of our fixed-point film (2^-24 per sample) is no difference.
+    same = np.abs(d) <= 2.0**-23
+    return np.divide(d, se, out=np.where(same, 0.0, np.inf), where=se > 0)
 
 
 def main():
