@@ -11,7 +11,9 @@
 //! `cc -lconfig`), which must accept exactly the `ok` files and give the same values, and reject
 //! the `err` files, except where the installed libconfig (1.5 on Debian) predates a 1.7/1.8
 //! feature or where this parser differs on purpose: those files are listed in `LIBCONFIG_SKIPS`
-//! with the reason.
+//! with the reason. The expectations of the files skipped for 1.7/1.8 behaviour are derived
+//! from libconfig 1.8's sources (`lib/scanner.l`, `lib/grammar.y`, `lib/util.c`), as read: the
+//! comment at the top of each such file names the rule.
 
 use raytracer::config::{
     self, parse, Diagnostic, MemoryResolver, ParseOptions, Span, ValueKind, MAX_DEPTH,
@@ -29,16 +31,22 @@ const LIBCONFIG_SKIPS: &[(&str, &str)] = &[
     ("ok/0009_trailing_commas.cfg", "trailing commas arrived in libconfig 1.7; 1.5 rejects them"),
     ("ok/0010_repeated_commas.cfg", "the 1.7 list grammar; 1.5 rejects repeated commas"),
     ("ok/0012_int_promotion.cfg", "1.5 truncates decimals beyond 32 bits; 1.7 promotes them to int64"),
-    ("ok/0015_hex_promotion.cfg", "1.5 truncates hex beyond 32 bits; this parser promotes it to int64"),
+    ("ok/0015_hex_promotion.cfg", "1.5 truncates hex beyond 32 bits; 1.8 promotes it to int64"),
     ("ok/0016_binary_octal.cfg", "0b/0o/0q literals arrived after 1.7; 1.5 rejects them"),
     ("ok/0021_strings_bell_escapes.cfg", "\\a \\b \\v arrived after 1.7; 1.5 keeps the backslash"),
     ("ok/0029_include_relative.cfg", "deliberate: relative includes resolve against the including file, libconfig uses its include dir"),
+    ("ok/0037_comment_at_eof_without_newline.cfg", "1.7 made `#` comments a scanner state that may end at the end of the file; 1.5's rule needs a newline"),
+    ("ok/0038_control_characters_are_whitespace.cfg", "\\a \\b \\v became whitespace after 1.7; 1.5 rejects them"),
+    ("ok/0039_hex_suffix_after_wrap.cfg", "1.5 reads 0xFFFFFFFFL as 4294967295 and has no 0b/0o; 1.8 wraps it to -1 first"),
+    ("ok/0040_include_ends_in_comment.cfg", "1.7 carries the comment state into the including file; 1.5's comment rule needs a newline"),
     ("err/0014_int_overflow.cfg", "1.5 wraps decimals beyond 64 bits; 1.7 rejects them"),
-    ("err/0015_int64_overflow.cfg", "1.5's atoll saturates; this parser rejects integers beyond 64 bits"),
-    ("err/0016_hex_overflow.cfg", "1.5's strtoul saturates; this parser rejects integers beyond 64 bits"),
+    ("err/0015_int64_overflow.cfg", "1.5's atoll saturates; 1.8 rejects integers beyond 64 bits"),
+    ("err/0016_hex_overflow.cfg", "1.5's strtoul saturates; 1.8 reads at most 16 hex digits and rejects the digit after them"),
     ("err/0031_include_unterminated_name.cfg", "deliberate: libconfig silently drops the rest of the file after an unterminated `@include` name"),
     ("err/0034_nesting_limit.cfg", "deliberate: a nesting limit of 256 levels, libconfig has none"),
     ("err/0037_invalid_utf8_escape.cfg", "deliberate: strings must be UTF-8, libconfig keeps any bytes"),
+    ("err/0046_hex_beyond_int64.cfg", "1.5 truncates hex to 32 bits; 1.8's strtoll rejects it beyond 0x7FFFFFFFFFFFFFFF"),
+    ("err/0047_hex_long_beyond_int64.cfg", "1.5 reads 64-bit hex unsigned; 1.8's strtoll rejects it beyond 0x7FFFFFFFFFFFFFFF"),
 ];
 
 fn blessing() -> bool {

@@ -3,9 +3,10 @@
 //! libconfig's scanner switches input buffers when it meets `@include "file"` at the start of a
 //! line, so the included text is spliced in place of the directive, and the scanner's state (in
 //! a string, in a comment) carries from one file into the next. This module reproduces that by
-//! scanning each file with the same three states, only to find the directives; tokens are the
-//! lexer's business. Each directive stays in the text, marked to be skipped, so that errors about
-//! it can point at it. A relative path resolves against the directory of the including file.
+//! scanning each file with the same states (normal, string, line comment, block comment), only
+//! to find the directives; tokens are the lexer's business. Each directive stays in the text,
+//! marked to be skipped, so that errors about it can point at it. A relative path resolves
+//! against the directory of the including file.
 
 use super::diagnostic::Diagnostic;
 use super::resolver::Resolver;
@@ -32,6 +33,7 @@ pub(crate) struct Spliced {
 enum ScanState {
     Normal,
     InString,
+    InLineComment,
     InBlockComment,
 }
 
@@ -120,9 +122,21 @@ impl Splicer<'_> {
                             state = ScanState::InBlockComment;
                             pos += 2;
                         }
-                        b'#' => pos = line_end(bytes, pos),
-                        b'/' if bytes.get(pos + 1) == Some(&b'/') => pos = line_end(bytes, pos),
+                        b'#' => {
+                            state = ScanState::InLineComment;
+                            pos += 1;
+                        }
+                        b'/' if bytes.get(pos + 1) == Some(&b'/') => {
+                            state = ScanState::InLineComment;
+                            pos += 2;
+                        }
                         _ => pos += 1,
+                    }
+                }
+                ScanState::InLineComment => {
+                    pos = line_end(bytes, pos);
+                    if pos < bytes.len() {
+                        state = ScanState::Normal;
                     }
                 }
                 ScanState::InString => match bytes[pos] {

@@ -3,8 +3,9 @@
 //! Each setting is `{"name", "type", "line", "value"}`, aggregates carry `"children"` instead
 //! of `"value"`, elements of arrays and lists have `"name": null`, and the root is the top-level
 //! group with `"name": null` and `"line": 0` (it has no line, as in libconfig). A setting's line
-//! is that of its name, an element's that of its first character. Floats that JSON cannot
-//! represent (infinities) are `null`.
+//! is that of its name, an element's that of its first character. A float that JSON cannot
+//! represent is the string `"inf"` or `"-inf"` (a literal beyond the range of f64, which
+//! libconfig reads as an infinity, as C's `atof` does).
 
 use super::sources::Sources;
 use super::value::{Setting, Value, ValueKind};
@@ -42,13 +43,21 @@ fn node(name: Json, line: u32, value: &Value, sources: &Sources) -> Json {
         }
         ValueKind::Int(i) => ("value", (*i).into()),
         ValueKind::Int64(i) => ("value", (*i).into()),
-        ValueKind::Float(f) => (
-            "value",
-            serde_json::Number::from_f64(*f).map_or(Json::Null, Json::Number),
-        ),
+        ValueKind::Float(f) => ("value", float(*f)),
         ValueKind::Bool(b) => ("value", (*b).into()),
         ValueKind::String(s) | ValueKind::BareWord(s) => ("value", s.clone().into()),
     };
     object.insert(key.into(), content);
     Json::Object(object)
+}
+
+/// A float as JSON: a number when finite, else `"inf"`, `"-inf"` (or `"nan"`, which no literal
+/// gives).
+fn float(f: f64) -> Json {
+    match serde_json::Number::from_f64(f) {
+        Some(n) => Json::Number(n),
+        None if f.is_nan() => "nan".into(),
+        None if f > 0.0 => "inf".into(),
+        None => "-inf".into(),
+    }
 }

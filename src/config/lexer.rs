@@ -1,9 +1,10 @@
 //! The lexer: spliced document text to tokens, following libconfig's flex scanner rule by rule.
 //!
-//! Whitespace is ` \t\n\r\f`; comments are `#` and `//` to the end of the line and `/* */`
-//! (an unterminated block comment runs to the end of the input, which libconfig accepts).
-//! Tokens never run across a segment boundary (an `@include` seam), except strings and block
-//! comments, whose scanner states carry across files in libconfig too. Names, numbers and
+//! Whitespace is ` \t\n\r\f` and, as in libconfig 1.8, the control characters `\a \b \v`;
+//! comments are `#` and `//` to the end of the line (or of the input) and `/* */` (an
+//! unterminated block comment runs to the end of the input, which libconfig accepts). Tokens
+//! never run across a segment boundary (an `@include` seam), except strings and comments, whose
+//! scanner states carry across files in libconfig too. Names, numbers and
 //! punctuation are matched with `nom`; numbers live in `number`.
 
 use super::consumed::consumed;
@@ -67,7 +68,7 @@ impl<'a> Lexer<'a> {
     }
 
     /// Skips whitespace, comments and `@include` directives.
-    fn skip_trivia(&mut self) -> Result<(), Diagnostic> {
+    fn skip_trivia(&mut self) {
         let bytes = self.text.as_bytes();
         loop {
             if let Some(directive) = self.directives.get(self.next_directive) {
@@ -82,42 +83,29 @@ impl<'a> Lexer<'a> {
                 }
             }
             match bytes.get(self.pos) {
-                Some(b' ' | b'\t' | b'\n' | b'\r' | b'\x0c') => self.pos += 1,
-                Some(b'#') => self.skip_line_comment()?,
+                Some(b' ' | b'\t' | b'\n' | b'\r' | b'\x0c' | b'\x07' | b'\x08' | b'\x0b') => {
+                    self.pos += 1
+                }
+                Some(b'#') => self.skip_line_comment(),
                 // `//` and `/*` open comments only when both characters lie in one segment.
                 Some(b'/') if self.segment_end(self.pos) > self.pos + 1 => {
                     match bytes[self.pos + 1] {
-                        b'/' => self.skip_line_comment()?,
+                        b'/' => self.skip_line_comment(),
                         b'*' => self.skip_block_comment(),
-                        _ => return Ok(()),
+                        _ => return,
                     }
                 }
-                _ => return Ok(()),
+                _ => return,
             }
         }
     }
 
-    /// Skips a `#` or `//` comment up to its newline. libconfig's rule for these is
-    /// `(#|\/\/).*$`, and flex's `$` needs a newline: a comment that ends its file without one
-    /// is not a comment to libconfig but a stray `#` or `/`, so it is an error here too.
-    fn skip_line_comment(&mut self) -> Result<(), Diagnostic> {
-        let end = self.segment_end(self.pos);
-        let line = &self.text.as_bytes()[self.pos..end];
-        match line.iter().position(|&b| b == b'\n') {
-            Some(len) => {
-                self.pos += len;
-                Ok(())
-            }
-            None => Err(Diagnostic::error(
-                Self::span(self.pos, self.pos + 1),
-                "comment not ended by a newline",
-            )
-            .with_label("this comment ends its file without a newline")
-            .with_note(
-                "libconfig reads `#` and `//` comments only up to a newline: add one at the end \
-                 of the file",
-            )),
-        }
+    /// Skips a `#` or `//` comment up to its newline. Since libconfig 1.7 such a comment is a
+    /// scanner state, not one match: it may end its file without a newline, and when that file
+    /// was included, it goes on in the including file after the directive, up to a newline.
+    fn skip_line_comment(&mut self) {
+        let rest = &self.text.as_bytes()[self.pos..];
+        self.pos += rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
     }
 
     /// Skips `/* ... */`. The closing `*/` must lie within one segment, as a flex rule cannot
@@ -144,7 +132,7 @@ impl<'a> Lexer<'a> {
 
     /// The next token; `Eof` at the end, again and again.
     pub fn next_token(&mut self) -> Result<Token, Diagnostic> {
-        self.skip_trivia()?;
+        self.skip_trivia();
         let start = self.pos;
         let end = self.segment_end(start);
         let rest = &self.text[start..end];
@@ -196,15 +184,7 @@ impl<'a> Lexer<'a> {
             self.pos += len;
             return match value {
                 Ok(kind) => Ok(Token { kind, span }),
-                Err(NumberError::TooLarge) => Err(Diagnostic::error(
-                    span,
-                    format!("integer `{}` does not fit in 64 bits", &rest[..len]),
-                )
-                .with_label("out of range")
-                .with_note(
-                    "integers range from -9223372036854775808 to 9223372036854775807 \
-                     (hex, binary and octal up to 0xFFFFFFFFFFFFFFFF)",
-                )),
+                Err(err) => Err(number_error(span, &rest[..len], err)),
             };
         }
         let span = Self::span(start, start + first.len_utf8());
@@ -275,6 +255,49 @@ impl<'a> Lexer<'a> {
                 }
             }
         }
+    }
+}
+
+/// The first characters of `text`, with `…` when it is longer, for quoting it in a message.
+pub(crate) fn shortened(text: &str) -> String {
+    const SHOWN: usize = 24;
+    match text.char_indices().nth(SHOWN) {
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+        None => text.to_owned(),
+    }
+}
+
+/// The error for a numeric literal at `span` (with text `text`) that has no value.
+fn number_error(span: Span, text: &str, err: NumberError) -> Diagnostic {
+    let quoted = shortened(text);
+    match err {
+        NumberError::TooLarge => {
+            Diagnostic::error(span, format!("integer `{quoted}` does not fit in 64 bits"))
+                .with_label("out of range")
+                .with_note("integers range from -9223372036854775808 to 9223372036854775807")
+        }
+        NumberError::RadixTooLarge(r) => Diagnostic::error(
+            span,
+            format!("{} literal `{quoted}` does not fit in 64 bits", r.name),
+        )
+        .with_label("out of range")
+        .with_note(
+            "libconfig reads hexadecimal, binary and octal literals as signed 64-bit integers: at \
+             most 0x7FFFFFFFFFFFFFFF (only 0x80000000 to 0xFFFFFFFF wrap, to negative 32-bit ints)",
+        ),
+        NumberError::TooManyDigits(r) => Diagnostic::error(
+            span,
+            format!(
+                "{} literal `{quoted}` has more than {} digits",
+                r.name, r.max_digits
+            ),
+        )
+        .with_label("too many digits")
+        .with_note(format!(
+            "libconfig reads at most {} {} digits, leading zeros included, and the digits after \
+             them as a second number",
+            r.max_digits, r.name
+        )),
     }
 }
 

@@ -5,8 +5,7 @@
 //! name the file, line and column and show the line (`Sources::render`, via
 //! `codespan-reporting`). Deliberate differences from libconfig: a relative `@include` path
 //! resolves against the including file's directory, nesting is limited to `MAX_DEPTH` levels,
-//! a `\xHH` escape must leave the string valid UTF-8, and an integer beyond 64 bits is an error
-//! in every notation.
+//! and a string must be valid UTF-8 (after its `\xHH` escapes).
 //!
 //! This module knows nothing of scenes: what a setting means is the `scene` stage's business.
 

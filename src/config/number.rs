@@ -2,12 +2,22 @@
 //!
 //! libconfig's scanner (flex) takes the longest match among its rules, so `0x1F` is one hex
 //! literal, `1e5` a float, and `1e` the integer `1` followed by the name `e`. The patterns here
-//! are those rules, written with `nom`; the conversions follow the C functions libconfig calls
-//! (`atof`, `strtoll`, `strtoul`), with errors instead of silent wrap-around beyond 64 bits.
+//! are those of libconfig 1.8's `lib/scanner.l`, written with `nom`, and the conversions follow
+//! the C functions it calls (`atof`, and `strtoll` in `libconfig_parse_integer` of
+//! `lib/util.c`):
+//!
+//! - a decimal integer is an int when it fits in 32 bits, an int64 when it fits in 64 (or has
+//!   `L`/`LL`), and an error beyond;
+//! - a hex, binary or octal literal has at most 16, 64 or 21 digits (longer ones stop there, so
+//!   the digits after them are a second token, which no grammar rule accepts) and is read as a
+//!   signed 64-bit integer: beyond `0x7FFFFFFFFFFFFFFF` it is an error; a value from
+//!   `0x80000000` to `0xFFFFFFFF` wraps to a negative 32-bit int, with or without `L`; the
+//!   result is an int64 when it lies outside 32 bits or has `L`/`LL`;
+//! - a float beyond the range of f64 is an infinity, as `atof` returns.
 
 use super::consumed::consumed;
 use super::token::TokenKind;
-use nom::bytes::complete::take_while1;
+use nom::bytes::complete::take_while_m_n;
 use nom::character::complete::{char, digit0, digit1, one_of};
 use nom::combinator::opt;
 use nom::{IResult, Parser};
@@ -18,14 +28,52 @@ enum Pattern {
     Float,
     Integer,
     Integer64,
-    Radix { radix: u32, long: bool },
+    Radix(Radix),
 }
+
+/// A hex, binary or octal literal: `0`, a prefix letter, at most `max_digits` digits, then an
+/// optional `L` or `LL`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Radix {
+    pub radix: u32,
+    pub prefixes: &'static str,
+    pub max_digits: usize,
+    /// How the notation is called in messages.
+    pub name: &'static str,
+}
+
+/// libconfig 1.8's `bin`, `oct` and `hex` rules.
+pub(crate) const RADIXES: [Radix; 3] = [
+    Radix {
+        radix: 2,
+        prefixes: "bB",
+        max_digits: 64,
+        name: "binary",
+    },
+    Radix {
+        radix: 8,
+        prefixes: "oOqQ",
+        max_digits: 21,
+        name: "octal",
+    },
+    Radix {
+        radix: 16,
+        prefixes: "xX",
+        max_digits: 16,
+        name: "hexadecimal",
+    },
+];
 
 /// Why a number could not be converted.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) enum NumberError {
-    /// The literal needs more than 64 bits.
+    /// A decimal integer needs more than 64 bits.
     TooLarge,
+    /// A hex, binary or octal literal exceeds `i64::MAX`.
+    RadixTooLarge(Radix),
+    /// A hex, binary or octal literal of the most digits its rule takes is followed by a
+    /// further digit: libconfig reads that digit as a second number, which is always an error.
+    TooManyDigits(Radix),
 }
 
 type Res<'a> = IResult<&'a str, &'a str>;
@@ -59,27 +107,21 @@ fn integer64(i: &str) -> Res<'_> {
     consumed((sign, digit1, char('L'), opt(char('L')))).parse(i)
 }
 
-/// `0` + one of `prefixes` + digits of `radix`, optionally followed by `L` or `LL` when `long`.
-fn radix<'a>(i: &'a str, prefixes: &'static str, radix: u32, long: bool) -> Res<'a> {
-    let digits = take_while1(move |c: char| c.is_digit(radix));
-    if long {
-        consumed((
-            char('0'),
-            one_of(prefixes),
-            digits,
-            char('L'),
-            opt(char('L')),
-        ))
-        .parse(i)
-    } else {
-        consumed((char('0'), one_of(prefixes), digits)).parse(i)
-    }
+/// `0[prefixes][digits]{1,max_digits}(L(L)?)?`.
+fn radix(i: &str, r: Radix) -> Res<'_> {
+    let digits = take_while_m_n(1, r.max_digits, move |c: char| c.is_digit(r.radix));
+    consumed((
+        char('0'),
+        one_of(r.prefixes),
+        digits,
+        opt((char('L'), opt(char('L')))),
+    ))
+    .parse(i)
 }
 
 /// The longest numeric literal at the start of `i`: its length and value; `None` when no
 /// number pattern matches there.
 pub(crate) fn lex_number(i: &str) -> Option<(usize, Result<TokenKind, NumberError>)> {
-    let radixes = [("xX", 16), ("bB", 2), ("oOqQ", 8)];
     let mut best: Option<(usize, Pattern)> = None;
     fn consider(best: &mut Option<(usize, Pattern)>, result: Res<'_>, pattern: Pattern) {
         if let Ok((_, matched)) = result {
@@ -92,14 +134,8 @@ pub(crate) fn lex_number(i: &str) -> Option<(usize, Result<TokenKind, NumberErro
     // A radix literal is at least three characters, and where one matches, the other patterns
     // match only its leading `0`: so the others are tried only when no radix literal matches.
     if i.starts_with('0') {
-        for (prefixes, r) in radixes {
-            for long in [false, true] {
-                consider(
-                    &mut best,
-                    radix(i, prefixes, r, long),
-                    Pattern::Radix { radix: r, long },
-                );
-            }
+        for r in RADIXES {
+            consider(&mut best, radix(i, r), Pattern::Radix(r));
         }
     }
     if best.is_none() {
@@ -109,6 +145,13 @@ pub(crate) fn lex_number(i: &str) -> Option<(usize, Result<TokenKind, NumberErro
     }
     let (len, pattern) = best?;
     let text = &i[..len];
+    if let Pattern::Radix(r) = pattern {
+        if text.len() == 2 + r.max_digits && i[len..].starts_with(|c: char| c.is_ascii_digit()) {
+            // The run of digits goes on past what the rule takes: say so about all of it.
+            let more = i[len..].bytes().take_while(u8::is_ascii_digit).count();
+            return Some((len + more, Err(NumberError::TooManyDigits(r))));
+        }
+    }
     Some((len, convert(text, pattern)))
 }
 
@@ -127,14 +170,21 @@ fn convert(text: &str, pattern: Pattern) -> Result<TokenKind, NumberError> {
             let value: i64 = digits.parse().map_err(|_| NumberError::TooLarge)?;
             Ok(TokenKind::Int64(value))
         }
-        Pattern::Radix { radix, long } => {
+        Pattern::Radix(r) => {
             let digits = text[2..].trim_end_matches('L');
-            let value = u64::from_str_radix(digits, radix).map_err(|_| NumberError::TooLarge)?;
-            // libconfig stores these bit patterns: up to 32 bits they are an int (so 0xFFFFFFFF
-            // is -1), beyond that, or with `L`, an int64 (so 0xFFFFFFFFFFFFFFFF is -1 too).
-            Ok(match u32::try_from(value) {
-                Ok(bits) if !long => TokenKind::Int(bits as i32),
-                _ => TokenKind::Int64(value as i64),
+            let long = digits.len() < text.len() - 2;
+            // `strtoll`: a signed 64-bit result, out of range beyond it.
+            let value =
+                i64::from_str_radix(digits, r.radix).map_err(|_| NumberError::RadixTooLarge(r))?;
+            // libconfig then takes 0x80000000..=0xFFFFFFFF as the 32-bit int of those bits,
+            // before looking at the suffix: so 0xFFFFFFFF and 0xFFFFFFFFL are both -1.
+            let value = match u32::try_from(value) {
+                Ok(bits) => i64::from(bits as i32),
+                Err(_) => value,
+            };
+            Ok(match i32::try_from(value) {
+                Ok(small) if !long => TokenKind::Int(small),
+                _ => TokenKind::Int64(value),
             })
         }
     }
@@ -207,5 +257,67 @@ mod tests {
             lex_number("9223372036854775808").map(|(_, v)| v),
             Some(Err(NumberError::TooLarge))
         );
+    }
+
+    fn error(i: &str) -> (usize, NumberError) {
+        let (len, value) = lex_number(i).expect("a number");
+        (len, value.expect_err("out of range"))
+    }
+
+    #[test]
+    fn radix_literals_are_signed_64_bit_and_wrap_from_32_bits_as_libconfig_18() {
+        let [bin, _, hex] = RADIXES;
+        // The wrap to a negative int happens before the suffix is looked at.
+        assert_eq!(lex("0xFFFFFFFFL"), (11, TokenKind::Int64(-1)));
+        assert_eq!(lex("0x80000000LL"), (12, TokenKind::Int64(-(1 << 31))));
+        assert_eq!(
+            lex("0x7FFFFFFFL"),
+            (11, TokenKind::Int64(i64::from(i32::MAX)))
+        );
+        assert_eq!(lex("0o37777777777"), (13, TokenKind::Int(-1)));
+        assert_eq!(lex("0x7FFFFFFFFFFFFFFF"), (18, TokenKind::Int64(i64::MAX)));
+        assert_eq!(
+            error("0x8000000000000000"),
+            (18, NumberError::RadixTooLarge(hex))
+        );
+        assert_eq!(
+            error("0xFFFFFFFFFFFFFFFFL"),
+            (19, NumberError::RadixTooLarge(hex))
+        );
+        let ones = format!("0b{}", "1".repeat(64));
+        assert_eq!(error(&ones), (66, NumberError::RadixTooLarge(bin)));
+        let ones = format!("0b{}", "1".repeat(63));
+        assert_eq!(lex(&ones), (65, TokenKind::Int64(i64::MAX)));
+        // 21 octal digits cannot exceed i64::MAX.
+        let sevens = format!("0o{}", "7".repeat(21));
+        assert_eq!(lex(&sevens), (23, TokenKind::Int64(i64::MAX)));
+    }
+
+    #[test]
+    fn radix_literals_stop_at_their_most_digits() {
+        let [bin, oct, hex] = RADIXES;
+        // A digit after the most digits is an error over the whole run.
+        assert_eq!(
+            error("0x00000000000000001;"),
+            (19, NumberError::TooManyDigits(hex))
+        );
+        let long = format!("0b{}23", "0".repeat(64));
+        assert_eq!(error(&long), (68, NumberError::TooManyDigits(bin)));
+        let long = format!("0q{}8", "0".repeat(21));
+        assert_eq!(error(&long), (24, NumberError::TooManyDigits(oct)));
+        // A letter after them starts a name, as in libconfig: the literal ends there.
+        assert_eq!(
+            lex("0x1234567890ABCDEFA"),
+            (18, TokenKind::Int64(0x1234567890ABCDEF))
+        );
+        // With a suffix the literal has ended, and what follows is the grammar's business.
+        assert_eq!(lex("0x0000000000000001L2"), (19, TokenKind::Int64(1)));
+    }
+
+    #[test]
+    fn floats_beyond_f64_are_infinite_as_atof_gives() {
+        assert_eq!(lex("1e400"), (5, TokenKind::Float(f64::INFINITY)));
+        assert_eq!(lex("-1.5e999"), (8, TokenKind::Float(f64::NEG_INFINITY)));
+        assert_eq!(lex("1e-400"), (6, TokenKind::Float(0.0)));
     }
 }

@@ -57,7 +57,8 @@ static void print_setting(const config_setting_t *s) {
     break;
   case CONFIG_TYPE_FLOAT: {
     double f = config_setting_get_float(s);
-    if (isfinite(f)) printf("\"value\":%.17g", f); else printf("\"value\":null");
+    if (isfinite(f)) printf("\"value\":%.17g", f);
+    else printf("\"value\":\"%s\"", isnan(f) ? "nan" : f > 0 ? "inf" : "-inf");
     break;
   }
   case CONFIG_TYPE_STRING:
