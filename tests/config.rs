@@ -45,6 +45,7 @@ const LIBCONFIG_SKIPS: &[(&str, &str)] = &[
     ("err/0031_include_unterminated_name.cfg", "deliberate: libconfig silently drops the rest of the file after an unterminated `@include` name"),
     ("err/0034_nesting_limit.cfg", "deliberate: a nesting limit of 256 levels, libconfig has none"),
     ("err/0037_invalid_utf8_escape.cfg", "deliberate: strings must be UTF-8, libconfig keeps any bytes"),
+    ("err/0050_non_utf8_in_string.cfg", "deliberate: strings must be UTF-8, libconfig keeps any bytes"),
     ("err/0046_hex_beyond_int64.cfg", "1.5 truncates hex to 32 bits; 1.8's strtoll rejects it beyond 0x7FFFFFFFFFFFFFFF"),
     ("err/0047_hex_long_beyond_int64.cfg", "1.5 reads 64-bit hex unsigned; 1.8's strtoll rejects it beyond 0x7FFFFFFFFFFFFFFF"),
 ];
@@ -502,4 +503,114 @@ fn regression_a_bare_word_that_ends_the_input_is_read_whole() {
     );
     let doc = parse_in_memory("a = 1 trailing_name = 2", &[], false).expect("parses");
     assert_eq!(doc.root[1].name, "trailing_name");
+}
+
+#[test]
+fn bytes_that_are_not_utf8_pass_in_comments_of_included_files_and_are_located_elsewhere() {
+    let resolver = MemoryResolver::new()
+        .with_bytes(
+            "dir/comments.cfg",
+            b"# \xE9t\xE9\nb = 2; /* \xFF\n \xFE */\n".to_vec(),
+        )
+        .with_bytes("dir/string.cfg", b"\n  c = \"\xE9\";\n".to_vec());
+    let parse = |text: &[u8]| {
+        config::parse_bytes(
+            "main.cfg",
+            text.to_vec(),
+            &resolver,
+            ParseOptions::default(),
+        )
+    };
+    let doc = parse(b"a = 1; # \x80\n@include \"dir/comments.cfg\"\n").expect("comments pass");
+    let names: Vec<&str> = doc.root.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["a", "b"]);
+    let err = parse(b"a = 1;\n@include \"dir/string.cfg\"\n").expect_err("not in a string");
+    assert_eq!(
+        err.diagnostic.message,
+        "bytes that are not UTF-8 in a string: `\\xE9`"
+    );
+    let loc = err.sources.location(err.diagnostic.span.expect("a span"));
+    assert_eq!(
+        (loc.file.as_str(), loc.line, loc.column),
+        ("dir/string.cfg", 2, 8)
+    );
+    // A block comment left open by an included file goes on, bytes and all, in this one.
+    let resolver = MemoryResolver::new().with_file("open.cfg", "x = 1; /* open");
+    let doc = config::parse_bytes(
+        "main.cfg",
+        b"@include \"open.cfg\"\xFF */ y = 2;\n".to_vec(),
+        &resolver,
+        ParseOptions::default(),
+    )
+    .expect("the comment carries over");
+    assert_eq!(doc.root.len(), 2);
+}
+
+#[test]
+fn a_long_line_is_shown_as_a_window_around_the_place_pointed_at() {
+    let text = format!("a = ({}oops{});\n", "10, ".repeat(500), ", 10".repeat(500));
+    let err = parse_in_memory(&text, &[], false).expect_err("a bare word");
+    // The window: the 80 characters before the word, then 160 from its start.
+    let shown = format!("…{}oops{}…", "10, ".repeat(20), ", 10".repeat(39));
+    assert_eq!(
+        err.render(),
+        format!(
+            "error: expected a value or `)`, found `oops`\n  ┌─ main.cfg:1:2006\n  │\n1 │ {shown}\n  │ {}^^^^ expected a value or `)`\n  │\n  = strings must be quoted: \"oops\"\n\n",
+            " ".repeat(81)
+        )
+    );
+    // Near either end of the line, the window stops there, marked on the other side only.
+    let err = parse_in_memory(&format!("a = 1 2{};\n", " ".repeat(300)), &[], false)
+        .expect_err("two values");
+    let rendered = err.render();
+    let line = rendered.lines().nth(3).expect("the source line");
+    assert_eq!(line, format!("1 │ a = 1 2{}…", " ".repeat(233)));
+    let err = parse_in_memory(&format!("{}a = 1 2;\n", " ".repeat(300)), &[], false)
+        .expect_err("two values");
+    let rendered = err.render();
+    let line = rendered.lines().nth(3).expect("the source line");
+    assert_eq!(line, format!("1 │ …{}a = 1 2;", " ".repeat(232)));
+    assert!(rendered.contains("┌─ main.cfg:1:307\n"), "{rendered}");
+}
+
+#[test]
+fn a_diagnostic_on_a_3_mb_line_renders_in_a_few_hundred_bytes() {
+    let half = "1, ".repeat(500_000);
+    let text = format!("a = ({half}\"x\" \"y\" 5, {half}1);\n");
+    assert!(text.len() > 3_000_000);
+    let err = parse_in_memory(&text, &[], false).expect_err("a missing comma");
+    let rendered = err.render();
+    assert!(rendered.len() < 1000, "{} bytes", rendered.len());
+    assert!(
+        rendered.starts_with("error: expected `,` or `)`, found `5`\n  ┌─ main.cfg:1:1500014\n"),
+        "{rendered}"
+    );
+}
+
+#[test]
+fn texts_are_clipped_and_only_the_first_diagnostics_of_a_list_are_rendered() {
+    let doc = parse_in_memory("a = 1;\n", &[], false).expect("parses");
+    let span = doc.root[0].name_span;
+    let long = Diagnostic::error(span, "m".repeat(5000)).with_note("n".repeat(1001));
+    let rendered = doc.sources.render(&long);
+    assert!(
+        rendered.starts_with(&format!("error: {}…\n", "m".repeat(1000))),
+        "{rendered}"
+    );
+    assert!(rendered.contains(&format!("= {}…\n", "n".repeat(1000))));
+    let mut many: Vec<Diagnostic> = (0..24)
+        .map(|i| Diagnostic::error(span, format!("error {i}")))
+        .collect();
+    many.push(Diagnostic::warning(span, "a warning"));
+    let rendered = doc.sources.render_all(&many);
+    assert_eq!(rendered.matches("\nerror").count() + 1, 20, "{rendered}");
+    assert!(rendered.starts_with("error: error 0\n"));
+    assert!(rendered.contains("error: error 19\n") && !rendered.contains("error 20"));
+    assert!(
+        rendered.ends_with(
+            "note: 4 more errors and 1 more warning not shown (at most 20 are printed)\n\n"
+        ),
+        "{rendered}"
+    );
+    assert!(!doc.sources.render_all(&many[..20]).contains("note:"));
 }

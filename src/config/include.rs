@@ -8,10 +8,12 @@
 //! marked to be skipped, so that errors about it can point at it. A relative path resolves
 //! against the directory of the including file.
 
+use super::decode::{decode, size_in_words, Invalid};
 use super::diagnostic::Diagnostic;
 use super::resolver::Resolver;
 use super::sources::Sources;
 use super::span::Span;
+use super::MAX_INPUT_BYTES;
 
 /// How many files deep `@include` may nest below the top-level file (libconfig's limit).
 pub const MAX_INCLUDE_DEPTH: usize = 10;
@@ -19,13 +21,27 @@ pub const MAX_INCLUDE_DEPTH: usize = 10;
 /// The spliced text of a document.
 #[derive(Debug)]
 pub(crate) struct Spliced {
-    pub text: String,
+    /// The document's text; `None` when it is the top-level file's own text (nothing was
+    /// included), which is then not copied.
+    text: Option<String>,
     pub sources: Sources,
     /// The `@include` directives, in order: the lexer skips them.
     pub directives: Vec<Span>,
-    /// Where each segment starts, ascending: no token other than a string or a block comment
-    /// runs across one, as libconfig's scanner never matches across two input buffers.
+    /// Where each segment starts, ascending: no token other than a string or a comment runs
+    /// across one, as libconfig's scanner never matches across two input buffers.
     pub boundaries: Vec<u32>,
+    /// Where bytes that were not UTF-8 stand (as U+FFFD) in the document text, ascending.
+    pub invalid: Vec<Invalid>,
+}
+
+impl Spliced {
+    /// The document's text: every file, with each include's text in place of its directive.
+    pub fn text(&self) -> &str {
+        match &self.text {
+            Some(text) => text,
+            None => self.sources.file_text(0),
+        }
+    }
 }
 
 /// The scanner state that carries across a file boundary.
@@ -37,36 +53,44 @@ enum ScanState {
     InBlockComment,
 }
 
-/// Splices `text` (named `name`) and everything it includes. On error, the sources read so far
-/// come back with the diagnostic, so that it can be rendered.
+/// Splices `text` (named `name`, with the bytes that were not UTF-8 at `invalid`) and
+/// everything it includes. On error, the sources read so far come back with the diagnostic, so
+/// that it can be rendered.
 pub(crate) fn splice(
     name: &str,
-    text: &str,
+    text: String,
+    invalid: Vec<Invalid>,
     resolver: &dyn Resolver,
 ) -> Result<Spliced, (Diagnostic, Sources)> {
     let mut splicer = Splicer {
         resolver,
-        out: Spliced {
-            text: String::with_capacity(text.len()),
-            sources: Sources::default(),
-            directives: Vec::new(),
-            boundaries: Vec::new(),
-        },
+        sources: Sources::default(),
+        directives: Vec::new(),
+        boundaries: Vec::new(),
+        doc_len: 0,
+        read: text.len(),
+        file_invalid: vec![invalid],
         stack: vec![name.to_owned()],
     };
-    let file = splicer
-        .out
-        .sources
-        .add_file(name.to_owned(), text.to_owned());
-    match splicer.splice_file(file, text) {
-        Ok(_) => Ok(splicer.out),
-        Err(diagnostic) => Err((diagnostic, splicer.out.sources)),
+    let file = splicer.sources.add_file(name.to_owned(), text);
+    let text = splicer.sources.file_text(file).clone();
+    match splicer.splice_file(file, &text) {
+        Ok(_) => Ok(splicer.finish()),
+        Err(diagnostic) => Err((diagnostic, splicer.sources)),
     }
 }
 
 struct Splicer<'r> {
     resolver: &'r dyn Resolver,
-    out: Spliced,
+    sources: Sources,
+    directives: Vec<Span>,
+    boundaries: Vec<u32>,
+    /// The length of the document so far.
+    doc_len: usize,
+    /// The bytes of text of every file read so far, counted against `MAX_INPUT_BYTES`.
+    read: usize,
+    /// Per file, where its bytes were not UTF-8.
+    file_invalid: Vec<Vec<Invalid>>,
     /// The names of the files being spliced, outermost first.
     stack: Vec<String>,
 }
@@ -85,10 +109,10 @@ impl Splicer<'_> {
                 ScanState::Normal => {
                     if at_line_start {
                         if let Some(directive) = match_directive(text, pos) {
-                            self.copy(file, text, copied, pos);
+                            self.copy(file, copied, pos);
                             let directive = directive.map_err(|end| {
-                                let span = self.copy(file, text, pos, end);
-                                self.out.directives.push(span);
+                                let span = self.copy(file, pos, end);
+                                self.directives.push(span);
                                 // Point at the directive's own line, not everything after it.
                                 let line = line_end(bytes, pos) - pos;
                                 let first_line = Span::new(span.start, span.start + line as u32);
@@ -102,8 +126,8 @@ impl Splicer<'_> {
                                          close the name with `\"`",
                                 )
                             })?;
-                            let span = self.copy(file, text, pos, directive.end);
-                            self.out.directives.push(span);
+                            let span = self.copy(file, pos, directive.end);
+                            self.directives.push(span);
                             // The state at the end of the included file carries on into the
                             // rest of this one, as in libconfig: an unterminated comment or
                             // string continues after the directive.
@@ -158,18 +182,51 @@ impl Splicer<'_> {
                 }
             }
         }
-        self.copy(file, text, copied, bytes.len());
+        self.copy(file, copied, bytes.len());
         Ok(state)
     }
 
-    /// Appends `text[from..to]` as a segment of `file` and returns its span in the document.
-    fn copy(&mut self, file: u32, text: &str, from: usize, to: usize) -> Span {
-        let start = self.out.text.len() as u32;
-        self.out.text.push_str(&text[from..to]);
+    /// Appends `file`'s bytes `from..to` to the document as a segment, and returns their span
+    /// in the document. Only the segment is recorded; `finish` copies the text.
+    fn copy(&mut self, file: u32, from: usize, to: usize) -> Span {
+        let start = self.doc_len as u32;
         let len = (to - from) as u32;
-        self.out.boundaries.push(start);
-        self.out.sources.add_segment(start, file, from as u32, len);
+        self.boundaries.push(start);
+        self.sources.add_segment(start, file, from as u32, len);
+        self.doc_len += to - from;
         Span::new(start, start + len)
+    }
+
+    /// The spliced document: its text (copied only when something was included) and where its
+    /// bytes that were not UTF-8 stand in it.
+    fn finish(self) -> Spliced {
+        let sources = self.sources;
+        let text = (sources.file_count() > 1).then(|| {
+            let mut text = String::with_capacity(self.doc_len);
+            for (_, len, file, from) in sources.segments() {
+                let from = from as usize;
+                text.push_str(&sources.file_text(file)[from..from + len as usize]);
+            }
+            text
+        });
+        let mut invalid = Vec::new();
+        for (doc_start, len, file, from) in sources.segments() {
+            let in_file = &self.file_invalid[file as usize];
+            let first = in_file.partition_point(|i| i.at < from);
+            for i in in_file[first..].iter().take_while(|i| i.at < from + len) {
+                invalid.push(Invalid {
+                    at: doc_start + (i.at - from),
+                    ..*i
+                });
+            }
+        }
+        Spliced {
+            text,
+            sources,
+            directives: self.directives,
+            boundaries: self.boundaries,
+            invalid,
+        }
     }
 
     /// Splices the file `path`, included by the directive at `span`; returns the scanner state
@@ -184,7 +241,7 @@ impl Splicer<'_> {
                     self.stack.join(" → ")
                 )));
         }
-        let (name, child) = self
+        let (name, bytes) = self
             .resolver
             .load(path, including.as_deref())
             .map_err(|reason| {
@@ -199,13 +256,21 @@ impl Splicer<'_> {
                 .with_label(format!("`{name}` is already being included"))
                 .with_note(format!("the cycle: {}", chain.join(" → "))));
         }
-        if self.out.text.len() + child.len() > u32::MAX as usize {
+        let (child, invalid) = decode(bytes);
+        if self.read + child.len() > MAX_INPUT_BYTES {
             return Err(Diagnostic::error(span, "document too large")
-                .with_label("this include makes the document larger than 4 GiB"));
+                .with_label("this include takes the document past the input limit")
+                .with_note(format!(
+                    "a document, with every file it includes, holds at most {} of text",
+                    size_in_words(MAX_INPUT_BYTES)
+                )));
         }
-        let file = self.out.sources.add_file(name.clone(), child.clone());
+        self.read += child.len();
+        let file = self.sources.add_file(name.clone(), child);
+        self.file_invalid.push(invalid);
+        let text = self.sources.file_text(file).clone();
         self.stack.push(name);
-        let state = self.splice_file(file, &child)?;
+        let state = self.splice_file(file, &text)?;
         self.stack.pop();
         Ok(state)
     }

@@ -8,6 +8,7 @@
 //! punctuation are matched with `nom`; numbers live in `number`.
 
 use super::consumed::consumed;
+use super::decode::{Invalid, REPLACEMENT_LEN};
 use super::diagnostic::Diagnostic;
 use super::include::Spliced;
 use super::number::{lex_number, NumberError};
@@ -24,6 +25,7 @@ pub(crate) struct Lexer<'a> {
     directives: &'a [Span],
     next_directive: usize,
     boundaries: &'a [u32],
+    invalid: &'a [Invalid],
 }
 
 fn is_name_start(c: char) -> bool {
@@ -42,11 +44,12 @@ fn name(i: &str) -> IResult<&str, &str> {
 impl<'a> Lexer<'a> {
     pub fn new(spliced: &'a Spliced) -> Self {
         Lexer {
-            text: &spliced.text,
+            text: spliced.text(),
             pos: 0,
             directives: &spliced.directives,
             next_directive: 0,
             boundaries: &spliced.boundaries,
+            invalid: &spliced.invalid,
         }
     }
 
@@ -65,6 +68,28 @@ impl<'a> Lexer<'a> {
 
     fn span(start: usize, end: usize) -> Span {
         Span::new(start as u32, end as u32)
+    }
+
+    /// The first run of bytes that were not UTF-8 within `start..end`, if any.
+    fn invalid_in(&self, start: usize, end: usize) -> Option<&'a Invalid> {
+        let first = self.invalid.partition_point(|i| (i.at as usize) < start);
+        self.invalid.get(first).filter(|i| (i.at as usize) < end)
+    }
+
+    /// The error for bytes that are not UTF-8, found at `invalid` in a string or a token.
+    fn not_utf8(invalid: &Invalid, in_string: bool) -> Diagnostic {
+        let at = invalid.at as usize;
+        let what = if in_string { " in a string" } else { "" };
+        Diagnostic::error(
+            Self::span(at, at + REPLACEMENT_LEN as usize),
+            format!("bytes that are not UTF-8{what}: `{}`", invalid.escaped()),
+        )
+        .with_label("not UTF-8")
+        .with_note(if in_string {
+            "strings must be UTF-8 text (write a character as itself, or as UTF-8 `\\x` escapes)"
+        } else {
+            "outside comments, the text must be UTF-8 (a comment may hold any bytes)"
+        })
     }
 
     /// Skips whitespace, comments and `@include` directives.
@@ -187,6 +212,9 @@ impl<'a> Lexer<'a> {
                 Err(err) => Err(number_error(span, &rest[..len], err)),
             };
         }
+        if let Some(invalid) = self.invalid_in(start, start + 1) {
+            return Err(Self::not_utf8(invalid, false));
+        }
         let span = Self::span(start, start + first.len_utf8());
         let mut error = Diagnostic::error(
             span,
@@ -221,6 +249,9 @@ impl<'a> Lexer<'a> {
                     .with_label("this string is never closed"))
                 }
                 Some(b'"') => {
+                    if let Some(invalid) = self.invalid_in(start, pos) {
+                        return Err(Self::not_utf8(invalid, true));
+                    }
                     self.pos = pos + 1;
                     return Ok(Token {
                         kind: TokenKind::Str(value),

@@ -10,6 +10,7 @@
 //! This module knows nothing of scenes: what a setting means is the `scene` stage's business.
 
 mod consumed;
+mod decode;
 mod diagnostic;
 mod error;
 mod grammar;
@@ -29,7 +30,9 @@ pub use grammar::MAX_DEPTH;
 pub use include::MAX_INCLUDE_DEPTH;
 pub use json::to_json;
 pub use resolver::{FsResolver, MemoryResolver, Resolver};
-pub use sources::{Location, Sources};
+pub use sources::{
+    Location, Sources, EXCERPT_LEAD_CHARS, MAX_EXCERPT_CHARS, MAX_SHOWN_DIAGNOSTICS, MAX_TEXT_CHARS,
+};
 pub use span::Span;
 pub use value::{Setting, Value, ValueKind};
 
@@ -50,6 +53,11 @@ pub struct ParseOptions {
     pub bare_words: bool,
 }
 
+/// The most text a document may hold, every file it includes counted (a byte that is not UTF-8
+/// counts as the three of the U+FFFD that stands for it): a larger input is refused, and a file
+/// is never read further than this (`/dev/zero` is refused, not read without end).
+pub const MAX_INPUT_BYTES: usize = 1 << 30;
+
 /// Parses `text`, the content of the file called `name`; `@include`s are loaded through
 /// `resolver`, relative to `name`'s directory.
 pub fn parse(
@@ -58,16 +66,38 @@ pub fn parse(
     resolver: &dyn Resolver,
     opts: ParseOptions,
 ) -> Result<Document, ParseError> {
-    if text.len() > u32::MAX as usize {
-        return Err(ParseError {
-            diagnostic: Diagnostic::error_without_span(format!("`{name}` is larger than 4 GiB")),
-            sources: Sources::default(),
-        });
+    parse_text(name, text.to_owned(), Vec::new(), resolver, opts)
+}
+
+/// Parses `bytes`, the content of the file called `name`, as `parse` does: a sequence that is
+/// not UTF-8 is accepted inside a comment (as libconfig accepts any bytes there) and reported
+/// with its place anywhere else.
+pub fn parse_bytes(
+    name: &str,
+    bytes: Vec<u8>,
+    resolver: &dyn Resolver,
+    opts: ParseOptions,
+) -> Result<Document, ParseError> {
+    let (text, invalid) = decode::decode(bytes);
+    parse_text(name, text, invalid, resolver, opts)
+}
+
+fn parse_text(
+    name: &str,
+    text: String,
+    invalid: Vec<decode::Invalid>,
+    resolver: &dyn Resolver,
+    opts: ParseOptions,
+) -> Result<Document, ParseError> {
+    if text.len() > MAX_INPUT_BYTES {
+        return Err(too_large(name));
     }
     let spliced =
-        include::splice(name, text, resolver).map_err(|(diagnostic, sources)| ParseError {
-            diagnostic,
-            sources,
+        include::splice(name, text, invalid, resolver).map_err(|(diagnostic, sources)| {
+            ParseError {
+                diagnostic,
+                sources,
+            }
         })?;
     match grammar::parse_document(&spliced, opts) {
         Ok(root) => Ok(Document {
@@ -81,22 +111,27 @@ pub fn parse(
     }
 }
 
-/// Reads and parses the file at `path`, with includes read by `FsResolver`.
+/// The error for an input larger than `MAX_INPUT_BYTES`.
+fn too_large(name: &str) -> ParseError {
+    ParseError {
+        diagnostic: Diagnostic::error_without_span(format!(
+            "`{name}` is larger than the input limit of {}",
+            decode::size_in_words(MAX_INPUT_BYTES)
+        )),
+        sources: Sources::default(),
+    }
+}
+
+/// Reads and parses the file at `path`, with includes read by `FsResolver`. A file larger than
+/// `MAX_INPUT_BYTES` is refused without being read past the limit.
 pub fn parse_file(path: &std::path::Path, opts: ParseOptions) -> Result<Document, ParseError> {
     let name = path.to_string_lossy().into_owned();
-    let text = std::fs::read(path)
-        .map_err(|err| format!("cannot read `{name}`: {err}"))
-        .and_then(|bytes| {
-            String::from_utf8(bytes).map_err(|err| {
-                format!(
-                    "`{name}` is not valid UTF-8 (at byte {})",
-                    err.utf8_error().valid_up_to()
-                )
-            })
-        })
-        .map_err(|message| ParseError {
-            diagnostic: Diagnostic::error_without_span(message),
+    let bytes = decode::read_limited(path, MAX_INPUT_BYTES).map_err(|err| match err {
+        decode::ReadError::TooLarge { .. } => too_large(&name),
+        decode::ReadError::Io(err) => ParseError {
+            diagnostic: Diagnostic::error_without_span(format!("cannot read `{name}`: {err}")),
             sources: Sources::default(),
-        })?;
-    parse(&name, &text, &FsResolver, opts)
+        },
+    })?;
+    parse_bytes(&name, bytes, &FsResolver, opts)
 }

@@ -3,17 +3,19 @@
 //!
 //! The parser never touches the filesystem itself; it only asks a resolver.
 
+use super::decode::{read_limited, size_in_words, ReadError};
+use super::MAX_INPUT_BYTES;
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
 /// Finds included files.
 pub trait Resolver {
-    /// The display name and text of the file `path` named by an `@include` in the file
+    /// The display name and bytes of the file `path` named by an `@include` in the file
     /// `including_file` (a display name this resolver returned earlier, or the name given to
     /// `parse`); `None` for the top-level file. `Err` holds the reason, e.g. the OS error.
     /// Two loads that name the same file must return the same display name: include cycles are
-    /// detected by it.
-    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String>;
+    /// detected by it. The bytes need not be UTF-8 (a comment may hold any bytes).
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String>;
 }
 
 /// Reads files from disk. A relative path is taken relative to the directory of the file that
@@ -53,18 +55,16 @@ impl FsResolver {
 }
 
 impl Resolver for FsResolver {
-    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String> {
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String> {
         let resolved = Self::resolve_path(path, including_file);
         let name = resolved.to_string_lossy().into_owned();
-        match std::fs::read(&resolved) {
-            Ok(bytes) => match String::from_utf8(bytes) {
-                Ok(text) => Ok((name, text)),
-                Err(err) => Err(format!(
-                    "`{name}` is not valid UTF-8 (at byte {})",
-                    err.utf8_error().valid_up_to()
-                )),
-            },
-            Err(err) => Err(format!("cannot read `{name}`: {err}")),
+        match read_limited(&resolved, MAX_INPUT_BYTES) {
+            Ok(bytes) => Ok((name, bytes)),
+            Err(ReadError::Io(err)) => Err(format!("cannot read `{name}`: {err}")),
+            Err(ReadError::TooLarge { limit }) => Err(format!(
+                "`{name}` is larger than the input limit of {}",
+                size_in_words(limit)
+            )),
         }
     }
 }
@@ -73,7 +73,7 @@ impl Resolver for FsResolver {
 /// tests of relative includes mean the same thing on disk and in memory.
 #[derive(Debug, Clone, Default)]
 pub struct MemoryResolver {
-    files: HashMap<String, String>,
+    files: HashMap<String, Vec<u8>>,
 }
 
 impl MemoryResolver {
@@ -83,19 +83,24 @@ impl MemoryResolver {
     }
 
     /// Adds (or replaces) the file `name`.
-    pub fn with_file(mut self, name: impl Into<String>, text: impl Into<String>) -> Self {
-        self.files.insert(name.into(), text.into());
+    pub fn with_file(self, name: impl Into<String>, text: impl Into<String>) -> Self {
+        self.with_bytes(name, text.into().into_bytes())
+    }
+
+    /// Adds (or replaces) the file `name` with content that need not be UTF-8.
+    pub fn with_bytes(mut self, name: impl Into<String>, bytes: impl Into<Vec<u8>>) -> Self {
+        self.files.insert(name.into(), bytes.into());
         self
     }
 }
 
 impl Resolver for MemoryResolver {
-    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String> {
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String> {
         let name = FsResolver::resolve_path(path, including_file)
             .to_string_lossy()
             .into_owned();
         match self.files.get(&name) {
-            Some(text) => Ok((name, text.clone())),
+            Some(bytes) => Ok((name, bytes.clone())),
             None => Err(format!("cannot read `{name}`: no such file")),
         }
     }
@@ -127,7 +132,7 @@ mod tests {
         let r = MemoryResolver::new().with_file("dir/b.cfg", "x = 1;\n");
         assert_eq!(
             r.load("b.cfg", Some("dir/a.cfg")),
-            Ok(("dir/b.cfg".to_owned(), "x = 1;\n".to_owned()))
+            Ok(("dir/b.cfg".to_owned(), b"x = 1;\n".to_vec()))
         );
         assert_eq!(
             r.load("c.cfg", Some("dir/a.cfg")),

@@ -8,9 +8,22 @@
 use super::diagnostic::{Diagnostic, Severity};
 use super::span::Span;
 use codespan_reporting::diagnostic as cs;
-use codespan_reporting::files::SimpleFiles;
 use codespan_reporting::term;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+
+/// A source line longer than this many characters is shown as a window of this many characters
+/// around the place a diagnostic points at, marked `…` where it is cut.
+pub const MAX_EXCERPT_CHARS: usize = 240;
+
+/// How many characters of the line before the place pointed at a cut window shows.
+pub const EXCERPT_LEAD_CHARS: usize = 80;
+
+/// A message, label or note longer than this many characters is cut, with `…`.
+pub const MAX_TEXT_CHARS: usize = 1000;
+
+/// At most this many diagnostics of a list are rendered (`Sources::render_all`); a last line
+/// counts the others.
+pub const MAX_SHOWN_DIAGNOSTICS: usize = 20;
 
 /// A 1-based position in the file a piece of text came from. Columns count characters.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -30,9 +43,44 @@ impl std::fmt::Display for Location {
 #[derive(Debug, Clone)]
 struct SourceFile {
     name: String,
-    text: String,
-    /// Byte offset of the start of each line.
-    line_starts: Vec<usize>,
+    text: Arc<String>,
+    /// Byte offset of the start of each line, computed when first needed: a document that
+    /// loads without a diagnostic never needs them.
+    line_starts: OnceLock<Vec<u32>>,
+}
+
+impl SourceFile {
+    fn line_starts(&self) -> &[u32] {
+        self.line_starts.get_or_init(|| {
+            std::iter::once(0)
+                .chain(
+                    self.text
+                        .bytes()
+                        .enumerate()
+                        .filter(|&(_, b)| b == b'\n')
+                        .map(|(i, _)| i as u32 + 1),
+                )
+                .collect()
+        })
+    }
+
+    /// The 0-based index of the line holding byte `at`, and that line's byte range (without
+    /// its newline).
+    fn line_of(&self, at: usize) -> (usize, std::ops::Range<usize>) {
+        let starts = self.line_starts();
+        let index = starts.partition_point(|&s| s as usize <= at) - 1;
+        let start = starts[index] as usize;
+        let end = starts
+            .get(index + 1)
+            .map_or(self.text.len(), |&next| next as usize - 1);
+        (index, start..end)
+    }
+}
+
+/// How many characters `text` holds: its bytes that do not continue a UTF-8 sequence (fast on
+/// long lines).
+fn char_count(text: &str) -> usize {
+    text.bytes().filter(|&b| (b as i8) >= -0x40).count()
 }
 
 /// A run of document text copied from one place of one file.
@@ -55,16 +103,23 @@ pub struct Sources {
 impl Sources {
     /// Adds a file and returns its index.
     pub(crate) fn add_file(&mut self, name: String, text: String) -> u32 {
-        let line_starts = std::iter::once(0)
-            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
-            .collect();
         let files = Arc::make_mut(&mut self.files);
         files.push(SourceFile {
             name,
-            text,
-            line_starts,
+            text: Arc::new(text),
+            line_starts: OnceLock::new(),
         });
         (files.len() - 1) as u32
+    }
+
+    /// The text of file `file`.
+    pub(crate) fn file_text(&self, file: u32) -> &Arc<String> {
+        &self.files[file as usize].text
+    }
+
+    /// How many files were read.
+    pub(crate) fn file_count(&self) -> usize {
+        self.files.len()
     }
 
     /// Records that the document text from `doc_start` on, `len` bytes, is `file`'s text from
@@ -83,6 +138,13 @@ impl Sources {
             file,
             file_start,
         });
+    }
+
+    /// Each segment as (document start, length, file, start in the file), in document order.
+    pub(crate) fn segments(&self) -> impl Iterator<Item = (u32, u32, u32, u32)> + '_ {
+        self.segments
+            .iter()
+            .map(|s| (s.doc_start, s.len, s.file, s.file_start))
     }
 
     /// The names of every file read, the first one first.
@@ -112,8 +174,7 @@ impl Sources {
         let Some((file, range)) = self.resolve(span) else {
             return 1;
         };
-        let source = &self.files[file as usize];
-        source.line_starts.partition_point(|&s| s <= range.start) as u32
+        self.files[file as usize].line_of(range.start).0 as u32 + 1
     }
 
     /// The file, line and column where `span` starts.
@@ -131,38 +192,186 @@ impl Sources {
             };
         };
         let source = &self.files[file as usize];
-        let line_index = source.line_starts.partition_point(|&s| s <= range.start) - 1;
-        let line_start = source.line_starts[line_index];
-        let column = source.text[line_start..range.start].chars().count() + 1;
+        let (line_index, line) = source.line_of(range.start);
         Location {
             file: source.name.clone(),
             line: line_index as u32 + 1,
-            column: column as u32,
+            column: char_count(&source.text[line.start..range.start]) as u32 + 1,
         }
     }
 
     /// `d` as text, without colour: the headline, the `┌─ file:line:col` pointer, the source line
-    /// with a caret under the span and the label, then the notes.
+    /// with a caret under the span and the label, then the notes. Only the first line of a span
+    /// is shown, cut to `MAX_EXCERPT_CHARS` characters around the span when longer, and each
+    /// text is cut to `MAX_TEXT_CHARS`: so a diagnostic's size is bounded whatever the input.
     pub fn render(&self, d: &Diagnostic) -> String {
-        let mut files = SimpleFiles::new();
-        for f in self.files.iter() {
-            files.add(f.name.as_str(), f.text.as_str());
-        }
         let mut out = match d.severity {
             Severity::Error => cs::Diagnostic::error(),
             Severity::Warning => cs::Diagnostic::warning(),
         }
-        .with_message(&d.message)
-        .with_notes(d.notes.clone());
-        if let Some((file, range)) = d.span.and_then(|span| self.resolve(span)) {
-            out = out.with_label(cs::Label::primary(file as usize, range).with_message(&d.label));
+        .with_message(clip(&d.message))
+        .with_notes(d.notes.iter().map(|n| clip(n)).collect());
+        let excerpt = d.span.and_then(|span| self.excerpt(span));
+        if let Some(excerpt) = &excerpt {
+            out = out.with_label(
+                cs::Label::primary((), excerpt.label.clone()).with_message(clip(&d.label)),
+            );
         }
+        let files = Excerpts(excerpt.as_ref());
         let config = term::Config::default();
         term::emit_into_string(&config, &files, &out).unwrap_or_else(|err| {
-            // Rendering fails only when a range lies outside its file, which `resolve` rules
+            // Rendering fails only when a range lies outside its file, which `excerpt` rules
             // out; fall back to the bare message rather than lose the diagnostic.
             debug_assert!(false, "rendering a diagnostic failed: {err}");
-            format!("error: {}\n", d.message)
+            format!("error: {}\n", clip(&d.message))
         })
+    }
+
+    /// The first `MAX_SHOWN_DIAGNOSTICS` of `diagnostics` rendered one after another, then, when
+    /// there are more, a line that counts the errors and warnings left out.
+    pub fn render_all(&self, diagnostics: &[Diagnostic]) -> String {
+        let shown = diagnostics.len().min(MAX_SHOWN_DIAGNOSTICS);
+        let mut out: String = diagnostics[..shown]
+            .iter()
+            .map(|d| self.render(d))
+            .collect();
+        let rest = &diagnostics[shown..];
+        if !rest.is_empty() {
+            let count = |severity| rest.iter().filter(|d| d.severity == severity).count();
+            let counted = |n: usize, what: &str| match n {
+                0 => None,
+                1 => Some(format!("1 more {what}")),
+                n => Some(format!("{n} more {what}s")),
+            };
+            let parts: Vec<String> = [
+                counted(count(Severity::Error), "error"),
+                counted(count(Severity::Warning), "warning"),
+            ]
+            .into_iter()
+            .flatten()
+            .collect();
+            out.push_str(&format!(
+                "note: {} not shown (at most {MAX_SHOWN_DIAGNOSTICS} are printed)\n\n",
+                parts.join(" and ")
+            ));
+        }
+        out
+    }
+
+    /// The line `span` starts on, as shown under a diagnostic: cut to a window around the span
+    /// when long, with the span's range within it (clipped to that line and window).
+    fn excerpt(&self, span: Span) -> Option<Excerpt<'_>> {
+        let (file, range) = self.resolve(span)?;
+        let source = &self.files[file as usize];
+        let (line_index, line) = source.line_of(range.start);
+        let text = &source.text[line.clone()];
+        let (from, to) = (
+            range.start - line.start,
+            range.end.min(line.end) - line.start,
+        );
+        let before = char_count(&text[..from]);
+        let (mut start, mut end) = (0, text.len());
+        if text.len() > MAX_EXCERPT_CHARS {
+            let total = char_count(text);
+            if total > MAX_EXCERPT_CHARS {
+                let first = before
+                    .saturating_sub(EXCERPT_LEAD_CHARS)
+                    .min(total - MAX_EXCERPT_CHARS);
+                start = byte_of_chars(text, first);
+                end = start + byte_of_chars(&text[start..], MAX_EXCERPT_CHARS);
+            }
+        }
+        let lead = if start > 0 { "…" } else { "" };
+        let tail = if end < text.len() { "…" } else { "" };
+        let shown = format!("{lead}{}{tail}\n", &text[start..end]);
+        let clamp = |at: usize| at.clamp(start, end) - start + lead.len();
+        Some(Excerpt {
+            name: &source.name,
+            text: shown,
+            line_number: line_index + 1,
+            first_column: before + 1 - char_count(&text[start..from]),
+            lead: lead.len(),
+            label: clamp(from)..clamp(to.max(from)),
+        })
+    }
+}
+
+/// The byte length of the first `chars` characters of `text` (all of it when shorter).
+fn byte_of_chars(text: &str, chars: usize) -> usize {
+    text.char_indices()
+        .nth(chars)
+        .map_or(text.len(), |(i, _)| i)
+}
+
+/// `text` cut to `MAX_TEXT_CHARS` characters, with `…` when cut.
+fn clip(text: &str) -> String {
+    match text.char_indices().nth(MAX_TEXT_CHARS) {
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+        None => text.to_owned(),
+    }
+}
+
+/// The one line a diagnostic shows, as cut for display.
+struct Excerpt<'s> {
+    name: &'s str,
+    /// The line (or its window, with `…` where cut), ending in a newline.
+    text: String,
+    line_number: usize,
+    /// The file column of the first character after `lead`.
+    first_column: usize,
+    /// The byte length of the leading `…` (0 when the line is shown from its start).
+    lead: usize,
+    /// The span's bytes within `text`.
+    label: std::ops::Range<usize>,
+}
+
+/// The files `codespan-reporting` renders from: at most one excerpt, which reports the line
+/// and column numbers of the real file.
+struct Excerpts<'e, 's>(Option<&'e Excerpt<'s>>);
+
+impl Excerpts<'_, '_> {
+    fn get(&self) -> Result<&Excerpt<'_>, codespan_reporting::files::Error> {
+        self.0.ok_or(codespan_reporting::files::Error::FileMissing)
+    }
+}
+
+impl<'a> codespan_reporting::files::Files<'a> for Excerpts<'_, '_> {
+    type FileId = ();
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, (): ()) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(self.get()?.name)
+    }
+
+    fn source(&'a self, (): ()) -> Result<&'a str, codespan_reporting::files::Error> {
+        Ok(&self.get()?.text)
+    }
+
+    fn line_index(&'a self, (): (), _: usize) -> Result<usize, codespan_reporting::files::Error> {
+        Ok(0)
+    }
+
+    fn line_number(&'a self, (): (), _: usize) -> Result<usize, codespan_reporting::files::Error> {
+        Ok(self.get()?.line_number)
+    }
+
+    fn column_number(
+        &'a self,
+        (): (),
+        _: usize,
+        byte_index: usize,
+    ) -> Result<usize, codespan_reporting::files::Error> {
+        let e = self.get()?;
+        let at = byte_index.clamp(e.lead, e.text.len());
+        Ok(e.first_column + char_count(&e.text[e.lead..at]))
+    }
+
+    fn line_range(
+        &'a self,
+        (): (),
+        _: usize,
+    ) -> Result<std::ops::Range<usize>, codespan_reporting::files::Error> {
+        Ok(0..self.get()?.text.len())
     }
 }

@@ -32,12 +32,10 @@ pub struct LoadedScene {
 }
 
 impl LoadedScene {
-    /// Every warning rendered with its location and source line, one after another.
+    /// The warnings rendered with their locations and source lines, one after another (at
+    /// most `config::MAX_SHOWN_DIAGNOSTICS`, then a line counting the rest).
     pub fn rendered_warnings(&self) -> String {
-        self.warnings
-            .iter()
-            .map(|w| self.sources.render(w))
-            .collect()
+        self.sources.render_all(&self.warnings)
     }
 }
 
@@ -49,11 +47,10 @@ pub struct SceneError {
 }
 
 impl fmt::Display for SceneError {
+    /// The diagnostics rendered (at most `config::MAX_SHOWN_DIAGNOSTICS`, then a line counting
+    /// the rest).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for diagnostic in &self.diagnostics {
-            f.write_str(&self.sources.render(diagnostic))?;
-        }
-        Ok(())
+        f.write_str(&self.sources.render_all(&self.diagnostics))
     }
 }
 
