@@ -3,6 +3,7 @@
 //!
 //! It only reports on the typed scene; it knows nothing of rendering.
 
+use super::output::{eprint, print};
 use crate::scene::{self, Material, Scene, Shape};
 use glam::Vec3;
 use std::fmt::Write as _;
@@ -20,25 +21,21 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
     match scene::load_file(&args.scene) {
         Ok(loaded) => {
-            eprint!("{}", loaded.rendered_warnings());
-            print!(
-                "{}",
-                summary(&args.scene.display().to_string(), &loaded.scene)
-            );
+            eprint(&loaded.rendered_warnings());
+            print(&summary(&args.scene.display().to_string(), &loaded.scene))?;
             Ok(ExitCode::SUCCESS)
         }
         Err(err) => {
-            eprint!("{err}");
             let errors = err
                 .diagnostics
                 .iter()
                 .filter(|d| d.severity == crate::config::Severity::Error)
                 .count();
-            eprintln!(
-                "{}: invalid scene ({errors} error{})",
+            eprint(&format!(
+                "{err}{}: invalid scene ({errors} error{})\n",
                 args.scene.display(),
                 if errors == 1 { "" } else { "s" }
-            );
+            ));
             Ok(ExitCode::from(1))
         }
     }

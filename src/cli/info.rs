@@ -1,7 +1,9 @@
 //! `raytracer info`: every GPU adapter wgpu finds, the one a render would use, and the limits of
 //! that one that bound a scene. Only glue over `gpu::adapter`.
 
+use super::output::print;
 use crate::gpu::adapter;
+use std::fmt::Write as _;
 use std::process::ExitCode;
 
 /// Arguments of `raytracer info`.
@@ -19,7 +21,9 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
     let infos: Vec<wgpu::AdapterInfo> = adapters.iter().map(wgpu::Adapter::get_info).collect();
     let requested = adapter::requested_name(args.adapter.as_deref());
     let chosen = adapter::choose_index(&infos, requested.as_deref());
-    println!("adapters:");
+    // Writing to a String cannot fail, so the results of `writeln!` are discarded.
+    let mut out = String::new();
+    let _ = writeln!(out, "adapters:");
     for (index, info) in infos.iter().enumerate() {
         let mark = if Some(index) == chosen { "*" } else { " " };
         let kind = if adapter::is_software(info) {
@@ -27,15 +31,17 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
         } else {
             "hardware"
         };
-        println!("  {mark} {} [{kind}]", adapter::describe(info));
+        let _ = writeln!(out, "  {mark} {} [{kind}]", adapter::describe(info));
     }
     let Some(index) = chosen else {
+        print(&out)?;
         let found: Vec<String> = infos.iter().map(adapter::describe).collect();
         anyhow::bail!(crate::gpu::no_adapter_message(requested.as_deref(), &found));
     };
     let info = &infos[index];
-    println!("in use: {}", info.name);
-    println!(
+    let _ = writeln!(out, "in use: {}", info.name);
+    let _ = writeln!(
+        out,
         "--backend auto renders on: {}",
         if adapter::auto_uses_gpu(info) {
             "gpu"
@@ -44,23 +50,28 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
         }
     );
     let limits = adapters[index].limits();
-    println!("limits:");
-    println!(
+    let _ = writeln!(out, "limits:");
+    let _ = writeln!(
+        out,
         "  max_storage_buffer_binding_size: {}",
         limits.max_storage_buffer_binding_size
     );
-    println!("  max_buffer_size: {}", limits.max_buffer_size);
-    println!(
+    let _ = writeln!(out, "  max_buffer_size: {}", limits.max_buffer_size);
+    let _ = writeln!(
+        out,
         "  max_storage_buffers_per_shader_stage: {}",
         limits.max_storage_buffers_per_shader_stage
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  max_compute_workgroups_per_dimension: {}",
         limits.max_compute_workgroups_per_dimension
     );
-    println!(
+    let _ = writeln!(
+        out,
         "  max_compute_invocations_per_workgroup: {}",
         limits.max_compute_invocations_per_workgroup
     );
+    print(&out)?;
     Ok(ExitCode::SUCCESS)
 }

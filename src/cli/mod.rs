@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 pub mod check;
 pub mod info;
+pub mod output;
 pub mod parse;
 pub mod render;
 
@@ -29,7 +30,8 @@ pub enum Command {
     Info(info::InfoArgs),
 }
 
-/// Runs one subcommand; any error is printed to stderr and turns into exit code 1.
+/// Runs one subcommand; any error is printed to stderr and turns into exit code 1, except a
+/// stdout closed by its reader, which ends the command quietly with 0 (see `output`).
 pub fn main(cli: Cli) -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render::run(args),
@@ -39,8 +41,9 @@ pub fn main(cli: Cli) -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        Err(err) if err.is::<output::StdoutClosed>() => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            output::eprint(&format!("error: {err:#}\n"));
             ExitCode::from(1)
         }
     }

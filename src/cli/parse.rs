@@ -2,6 +2,7 @@
 //!
 //! Parsing is strict libconfig: bare words are errors here, unlike in scene files.
 
+use super::output::{eprint, print};
 use crate::config::{self, Document, ParseOptions, Value, ValueKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,14 +23,14 @@ pub fn run(args: &ParseArgs) -> anyhow::Result<ExitCode> {
     let doc = match config::parse_file(&args.file, ParseOptions::default()) {
         Ok(doc) => doc,
         Err(err) => {
-            eprint!("{}", err.render());
+            eprint(&err.render());
             return Ok(ExitCode::from(1));
         }
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&config::to_json(&doc))?);
+        print(&(serde_json::to_string_pretty(&config::to_json(&doc))? + "\n"))?;
     } else {
-        print!("{}", tree(&doc));
+        print(&tree(&doc))?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -132,7 +132,7 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("interrupted before the first pass finished; nothing written");
     }
     write_image(&rendered.film, &output)?;
-    println!("{}", summary(&output, &rendered, samples, backend));
+    super::output::print(&(summary(&output, &rendered, samples, backend) + "\n"))?;
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
