@@ -69,7 +69,7 @@ fn main() {
     // Check once that both inputs are what they claim to be before timing them.
     let doc =
         parse("bench.cfg", &cfg, &resolver, ParseOptions::default()).expect("valid libconfig");
-    assert_eq!(doc.root.len(), 2);
+    assert_eq!(doc.root().len(), 2);
     let value: serde_json::Value = serde_json::from_str(&json).expect("valid JSON");
     assert_eq!(
         value["primitives"]["spheres"].as_array().map(Vec::len),

@@ -224,21 +224,24 @@ fn parse_in_memory(
 fn bare_words_parse_in_scene_mode_only() {
     let text = "name = Lambertian;\nflag = TRUE;\nlist = (Metal, \"x\");\narr = [a, b];\n";
     let doc = parse_in_memory(text, &[], true).expect("scene mode accepts bare words");
-    let kinds: Vec<&ValueKind> = doc.root.iter().map(|s| &s.value.kind).collect();
-    assert_eq!(kinds[0], &ValueKind::BareWord("Lambertian".into()));
+    let kinds: Vec<ValueKind> = doc.root().iter().map(|s| s.value.kind).collect();
+    assert_eq!(kinds[0], ValueKind::BareWord("Lambertian"));
     // true and false keep their meaning in every case, even where a bare word could stand.
-    assert_eq!(kinds[1], &ValueKind::Bool(true));
+    assert_eq!(kinds[1], ValueKind::Bool(true));
     let ValueKind::List(list) = kinds[2] else {
         panic!("a list")
     };
-    assert_eq!(list[0].kind, ValueKind::BareWord("Metal".into()));
-    assert_eq!(list[0].type_name(), "bare word");
+    let first = list.first().expect("an element");
+    assert_eq!(first.kind, ValueKind::BareWord("Metal"));
+    assert_eq!(first.type_name(), "bare word");
     let ValueKind::Array(arr) = kinds[3] else {
         panic!("an array")
     };
     assert_eq!(arr.len(), 2);
     // The bare word's span covers exactly the word: line 1, column 8.
-    let loc = doc.sources.location(doc.root[0].value.span);
+    let loc = doc
+        .sources
+        .location(doc.root().get(0).expect("a setting").value.span);
     assert_eq!(
         (loc.file.as_str(), loc.line, loc.column),
         ("main.cfg", 1, 8)
@@ -264,10 +267,12 @@ fn spans_resolve_to_the_file_they_came_from() {
         false,
     )
     .expect("parses");
-    let names: Vec<&str> = doc.root.iter().map(|s| s.name.as_str()).collect();
+    let names: Vec<&str> = doc.root().iter().map(|s| s.name).collect();
     assert_eq!(names, ["a", "b", "c", "z"]);
     let at = |i: usize| {
-        let loc = doc.sources.location(doc.root[i].name_span);
+        let loc = doc
+            .sources
+            .location(doc.root().get(i).expect("a setting").name_span);
         (loc.file, loc.line, loc.column)
     };
     assert_eq!(at(0), ("main.cfg".to_owned(), 1, 1));
@@ -309,7 +314,7 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
 #[test]
 fn diagnostics_render_warnings_and_notes() {
     let doc = parse_in_memory("width = 1280.0;\n", &[], false).expect("parses");
-    let value = &doc.root[0].value;
+    let value = &doc.root().get(0).expect("a setting").value;
     let warning = Diagnostic::warning(value.span, "width should be an int")
         .with_label("a float")
         .with_note("write 1280");
@@ -498,11 +503,11 @@ fn regression_a_bare_word_that_ends_the_input_is_read_whole() {
     // nom 8.0.0's `recognize` cut names short when nothing followed them.
     let doc = parse_in_memory("word = Lambertian", &[], true).expect("parses");
     assert_eq!(
-        doc.root[0].value.kind,
-        ValueKind::BareWord("Lambertian".into())
+        doc.root().get(0).expect("a setting").value.kind,
+        ValueKind::BareWord("Lambertian")
     );
     let doc = parse_in_memory("a = 1 trailing_name = 2", &[], false).expect("parses");
-    assert_eq!(doc.root[1].name, "trailing_name");
+    assert_eq!(doc.root().get(1).expect("a setting").name, "trailing_name");
 }
 
 #[test]
@@ -522,7 +527,7 @@ fn bytes_that_are_not_utf8_pass_in_comments_of_included_files_and_are_located_el
         )
     };
     let doc = parse(b"a = 1; # \x80\n@include \"dir/comments.cfg\"\n").expect("comments pass");
-    let names: Vec<&str> = doc.root.iter().map(|s| s.name.as_str()).collect();
+    let names: Vec<&str> = doc.root().iter().map(|s| s.name).collect();
     assert_eq!(names, ["a", "b"]);
     let err = parse(b"a = 1;\n@include \"dir/string.cfg\"\n").expect_err("not in a string");
     assert_eq!(
@@ -543,7 +548,7 @@ fn bytes_that_are_not_utf8_pass_in_comments_of_included_files_and_are_located_el
         ParseOptions::default(),
     )
     .expect("the comment carries over");
-    assert_eq!(doc.root.len(), 2);
+    assert_eq!(doc.root().len(), 2);
 }
 
 #[test]
@@ -590,7 +595,7 @@ fn a_diagnostic_on_a_3_mb_line_renders_in_a_few_hundred_bytes() {
 #[test]
 fn texts_are_clipped_and_only_the_first_diagnostics_of_a_list_are_rendered() {
     let doc = parse_in_memory("a = 1;\n", &[], false).expect("parses");
-    let span = doc.root[0].name_span;
+    let span = doc.root().get(0).expect("a setting").name_span;
     let long = Diagnostic::error(span, "m".repeat(5000)).with_note("n".repeat(1001));
     let rendered = doc.sources.render(&long);
     assert!(

@@ -38,8 +38,8 @@ pub fn run(args: &ParseArgs) -> anyhow::Result<ExitCode> {
 /// The document as an indented tree, one setting or element per line.
 fn tree(doc: &Document) -> String {
     let mut out = String::new();
-    for setting in &doc.root {
-        node(&mut out, 0, Some(&setting.name), &setting.value);
+    for setting in doc.root() {
+        node(&mut out, 0, Some(setting.name), &setting.value);
     }
     out
 }
@@ -51,14 +51,14 @@ fn node(out: &mut String, depth: usize, name: Option<&str>, value: &Value) {
         ValueKind::Group(settings) => {
             out.push_str(&format!("{indent}{label} group\n"));
             for s in settings {
-                node(out, depth + 1, Some(&s.name), &s.value);
+                node(out, depth + 1, Some(s.name), &s.value);
             }
             return;
         }
         ValueKind::Array(values) | ValueKind::List(values) => {
             out.push_str(&format!("{indent}{label} {}\n", value.type_name()));
             for v in values {
-                node(out, depth + 1, None, v);
+                node(out, depth + 1, None, &v);
             }
             return;
         }

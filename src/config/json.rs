@@ -14,13 +14,17 @@ use serde_json::{json, Map, Value as Json};
 
 /// The JSON form of `doc` (see the module documentation).
 pub fn to_json(doc: &Document) -> Json {
-    let children = doc.root.iter().map(|s| setting(s, &doc.sources)).collect();
+    let children = doc
+        .root()
+        .iter()
+        .map(|s| setting(&s, &doc.sources))
+        .collect();
     json!({"name": null, "type": "group", "line": 0, "children": Json::Array(children)})
 }
 
 fn setting(s: &Setting, sources: &Sources) -> Json {
     node(
-        Json::String(s.name.clone()),
+        Json::String(s.name.to_owned()),
         sources.line(s.name_span),
         &s.value,
         sources,
@@ -36,16 +40,16 @@ fn node(name: Json, line: u32, value: &Value, sources: &Sources) -> Json {
     let (key, content) = match &value.kind {
         ValueKind::Group(settings) => (
             "children",
-            settings.iter().map(|s| setting(s, sources)).collect(),
+            settings.iter().map(|s| setting(&s, sources)).collect(),
         ),
         ValueKind::Array(values) | ValueKind::List(values) => {
-            ("children", values.iter().map(element).collect())
+            ("children", values.iter().map(|v| element(&v)).collect())
         }
         ValueKind::Int(i) => ("value", (*i).into()),
         ValueKind::Int64(i) => ("value", (*i).into()),
         ValueKind::Float(f) => ("value", float(*f)),
         ValueKind::Bool(b) => ("value", (*b).into()),
-        ValueKind::String(s) | ValueKind::BareWord(s) => ("value", s.clone().into()),
+        ValueKind::String(s) | ValueKind::BareWord(s) => ("value", (*s).into()),
     };
     object.insert(key.into(), content);
     Json::Object(object)

@@ -58,6 +58,18 @@ impl<'a> Lexer<'a> {
         &self.text[span.start as usize..span.end as usize]
     }
 
+    /// The length of the document text.
+    pub fn len(&self) -> usize {
+        self.text.len()
+    }
+
+    /// The name that starts at `start`, and its span.
+    pub fn name_at(&self, start: u32) -> (&'a str, Span) {
+        let rest = &self.text[start as usize..];
+        let len = rest.find(|c: char| !is_name_char(c)).unwrap_or(rest.len());
+        (&rest[..len], Span::new(start, start + len as u32))
+    }
+
     /// The end of the segment that contains `pos`: where the current input buffer ends.
     fn segment_end(&self, pos: usize) -> usize {
         let next = self.boundaries.partition_point(|&b| b as usize <= pos);

@@ -22,6 +22,7 @@ mod resolver;
 mod sources;
 mod span;
 mod token;
+mod tree;
 mod value;
 
 pub use diagnostic::{Diagnostic, Severity};
@@ -34,14 +35,21 @@ pub use sources::{
     Location, Sources, EXCERPT_LEAD_CHARS, MAX_EXCERPT_CHARS, MAX_SHOWN_DIAGNOSTICS, MAX_TEXT_CHARS,
 };
 pub use span::Span;
-pub use value::{Setting, Value, ValueKind};
+pub use value::{Setting, Settings, SettingsIter, Value, ValueKind, Values, ValuesIter};
 
-/// A parsed file: its top-level settings, and the files its spans point into.
+/// A parsed file: its values, and the files its spans point into.
 #[derive(Debug, Clone)]
 pub struct Document {
-    /// The settings of the top-level group, in file order.
-    pub root: Vec<Setting>,
+    /// Every value, compactly (`root` and the views of `value` read it).
+    tree: tree::Tree,
     pub sources: Sources,
+}
+
+impl Document {
+    /// The settings of the top-level group, in file order.
+    pub fn root(&self) -> Settings<'_> {
+        Settings::root(self)
+    }
 }
 
 /// How strictly to read.
@@ -100,8 +108,8 @@ fn parse_text(
             }
         })?;
     match grammar::parse_document(&spliced, opts) {
-        Ok(root) => Ok(Document {
-            root,
+        Ok(tree) => Ok(Document {
+            tree,
             sources: spliced.sources,
         }),
         Err(diagnostic) => Err(ParseError {

@@ -122,6 +122,16 @@ impl Sources {
         self.files.len()
     }
 
+    /// The text of the document from `at` to the end of the segment holding it (a name read
+    /// back: no token but a string or comment runs across segments).
+    pub(crate) fn segment_text_from(&self, at: u32) -> &str {
+        let index = self.segments.partition_point(|s| s.doc_start <= at) - 1;
+        let seg = self.segments[index];
+        let from = (seg.file_start + (at - seg.doc_start)) as usize;
+        let to = (seg.file_start + seg.len) as usize;
+        &self.files[seg.file as usize].text[from..to]
+    }
+
     /// Records that the document text from `doc_start` on, `len` bytes, is `file`'s text from
     /// `file_start` on.
     pub(crate) fn add_segment(&mut self, doc_start: u32, file: u32, file_start: u32, len: u32) {

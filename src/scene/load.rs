@@ -101,20 +101,20 @@ pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
     let mut camera_seen = false;
     let mut primitives = primitives::Primitives::default();
     let mut lights = Lights::default();
-    for setting in &doc.root {
-        match setting.name.as_str() {
+    for setting in doc.root() {
+        match setting.name {
             "camera" => {
                 camera_seen = true;
                 camera = camera::camera(&setting.value, &mut d);
             }
             "primitives" => primitives = primitives::primitives(&setting.value, &mut d),
             "lights" => lights = lights::lights(&setting.value, &mut d),
-            _ => group::unknown_key(setting, "the scene", &SECTIONS, &mut d),
+            _ => group::unknown_key(&setting, "the scene", &SECTIONS, &mut d),
         }
     }
     if !camera_seen {
         let at = doc
-            .root
+            .root()
             .first()
             .map_or(config::Span { start: 0, end: 0 }, |s| s.name_span);
         d.push_error(
@@ -172,10 +172,10 @@ fn warn_if_dark(scene: &Scene, doc: &Document, d: &mut Diags) {
                     .any(|l| l.irradiance.max_element() > 0.0)));
     if !lit {
         let at = doc
-            .root
+            .root()
             .iter()
             .find(|s| s.name == "lights")
-            .or(doc.root.first())
+            .or(doc.root().first())
             .map_or(config::Span { start: 0, end: 0 }, |s| s.name_span);
         d.warn(
             at,

@@ -30,16 +30,16 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
         values::vec3(v, d, "`look_from`", None)
     });
     let look_at_value = g.require("look_at", d);
-    let look_at = look_at_value.and_then(|v| values::vec3(v, d, "`look_at`", None));
+    let look_at = look_at_value.and_then(|v| values::vec3(&v, d, "`look_at`", None));
     let up_value = g.require("up", d);
-    let up = up_value.and_then(|v| values::vec3(v, d, "`up`", None));
+    let up = up_value.and_then(|v| values::vec3(&v, d, "`up`", None));
     let vfov_degrees = g
         .opt("fieldOfView", d, |v, d| {
             values::bounded(v, d, "fieldOfView", Bound::Open(0.0, 180.0))
         })
         .unwrap_or(72.0);
     let aspect_value = g.get("aspectRatio");
-    let aspect_ratio = aspect_value.and_then(|v| aspect(v, d));
+    let aspect_ratio = aspect_value.and_then(|v| aspect(&v, d));
     let aperture = g
         .opt("aperture", d, |v, d| {
             values::bounded(v, d, "aperture", Bound::NonNegative)

@@ -22,9 +22,9 @@ pub fn color(v: &Value, d: &mut Diags, key: &str) -> Option<Vec3> {
         .iter()
         .all(|c| matches!(c.kind, ValueKind::Int(_) | ValueKind::Int64(_)));
     if all_integers {
-        let r8 = values::int_in(r, d, "r", 0, 255);
-        let g8 = values::int_in(gr, d, "g", 0, 255);
-        let b8 = values::int_in(b, d, "b", 0, 255);
+        let r8 = values::int_in(&r, d, "r", 0, 255);
+        let g8 = values::int_in(&gr, d, "g", 0, 255);
+        let b8 = values::int_in(&b, d, "b", 0, 255);
         let (r8, g8, b8) = (r8?, g8?, b8?);
         if r8 <= 1 && g8 <= 1 && b8 <= 1 && r8 + g8 + b8 > 0 {
             d.warn(
@@ -38,9 +38,9 @@ pub fn color(v: &Value, d: &mut Diags, key: &str) -> Option<Vec3> {
         }
         return Some(Vec3::new(r8 as f32, g8 as f32, b8 as f32) / 255.0);
     }
-    let r = values::bounded(r, d, "r", Bound::NonNegative);
-    let gr = values::bounded(gr, d, "g", Bound::NonNegative);
-    let b = values::bounded(b, d, "b", Bound::NonNegative);
+    let r = values::bounded(&r, d, "r", Bound::NonNegative);
+    let gr = values::bounded(&gr, d, "g", Bound::NonNegative);
+    let b = values::bounded(&b, d, "b", Bound::NonNegative);
     Some(Vec3::new(r?, gr?, b?))
 }
 

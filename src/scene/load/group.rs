@@ -6,7 +6,7 @@
 use super::diags::Diags;
 use super::suggest;
 use super::values;
-use crate::config::{Setting, Span, Value, ValueKind};
+use crate::config::{Setting, Settings, Span, Value, ValueKind};
 
 /// The settings of one group, with a record of which ones were read.
 pub struct Group<'a> {
@@ -14,20 +14,20 @@ pub struct Group<'a> {
     what: String,
     /// The span of the group's value (its braces), where a missing key is reported.
     span: Span,
-    settings: &'a [Setting],
+    settings: Settings<'a>,
     used: Vec<bool>,
     known: Vec<&'static str>,
 }
 
 impl<'a> Group<'a> {
     /// Reads `value` as a group, or records a type error and returns `None`.
-    pub fn of(value: &'a Value, what: impl Into<String>, d: &mut Diags) -> Option<Self> {
+    pub fn of(value: &Value<'a>, what: impl Into<String>, d: &mut Diags) -> Option<Self> {
         let what = what.into();
         match &value.kind {
             ValueKind::Group(settings) => Some(Group {
                 what,
                 span: value.span,
-                settings,
+                settings: *settings,
                 used: vec![false; settings.len()],
                 known: Vec::new(),
             }),
@@ -71,22 +71,22 @@ impl<'a> Group<'a> {
     }
 
     /// The setting named `key`, if present; either way `key` becomes a known key.
-    pub fn setting(&mut self, key: &'static str) -> Option<&'a Setting> {
+    pub fn setting(&mut self, key: &'static str) -> Option<Setting<'a>> {
         if !self.known.contains(&key) {
             self.known.push(key);
         }
         let index = self.settings.iter().position(|s| s.name == key)?;
         self.used[index] = true;
-        Some(&self.settings[index])
+        self.settings.get(index)
     }
 
     /// The value of `key`, if present.
-    pub fn get(&mut self, key: &'static str) -> Option<&'a Value> {
-        self.setting(key).map(|s| &s.value)
+    pub fn get(&mut self, key: &'static str) -> Option<Value<'a>> {
+        self.setting(key).map(|s| s.value)
     }
 
     /// The value of `key`, or an error at the group saying it is missing.
-    pub fn require(&mut self, key: &'static str, d: &mut Diags) -> Option<&'a Value> {
+    pub fn require(&mut self, key: &'static str, d: &mut Diags) -> Option<Value<'a>> {
         let value = self.get(key);
         if value.is_none() {
             // The caret goes under the opening brace alone: a group can span many lines.
@@ -109,9 +109,9 @@ impl<'a> Group<'a> {
         &mut self,
         key: &'static str,
         d: &mut Diags,
-        read: impl FnOnce(&'a Value, &mut Diags) -> Option<T>,
+        read: impl FnOnce(&Value<'a>, &mut Diags) -> Option<T>,
     ) -> Option<T> {
-        self.get(key).and_then(|v| read(v, d))
+        self.get(key).and_then(|v| read(&v, d))
     }
 
     /// The required value of `key` read by `read`; `None` when missing or unreadable, with the
@@ -120,9 +120,9 @@ impl<'a> Group<'a> {
         &mut self,
         key: &'static str,
         d: &mut Diags,
-        read: impl FnOnce(&'a Value, &mut Diags) -> Option<T>,
+        read: impl FnOnce(&Value<'a>, &mut Diags) -> Option<T>,
     ) -> Option<T> {
-        self.require(key, d).and_then(|v| read(v, d))
+        self.require(key, d).and_then(|v| read(&v, d))
     }
 
     /// Reports every setting of the group that was never asked for, with a suggestion among the
@@ -130,7 +130,7 @@ impl<'a> Group<'a> {
     pub fn finish(self, d: &mut Diags) {
         for (setting, used) in self.settings.iter().zip(&self.used) {
             if !used {
-                unknown_key(setting, &self.what, &self.known, d);
+                unknown_key(&setting, &self.what, &self.known, d);
             }
         }
     }
@@ -143,7 +143,7 @@ pub fn unknown_key(setting: &Setting, what: &str, known: &[&'static str], d: &mu
         format!("unknown key `{}` in {what}", setting.name),
     )
     .with_label("unknown key".to_string());
-    diagnostic = match suggest::closest(&setting.name, known) {
+    diagnostic = match suggest::closest(setting.name, known) {
         Some(close) => diagnostic.with_note(format!("did you mean `{close}`?")),
         None if known.is_empty() => diagnostic.with_note(format!("{what} takes no keys")),
         None => diagnostic.with_note(format!("known keys here: {}", quoted_list(known))),

@@ -26,11 +26,11 @@ pub fn lights(v: &Value, d: &mut Diags) -> Lights {
         Group::of(v, "`lights`", d);
         return out;
     };
-    let mut first_point: Option<&Setting> = None;
-    let mut first_directional: Option<&Setting> = None;
+    let mut first_point: Option<Setting> = None;
+    let mut first_directional: Option<Setting> = None;
     for setting in settings {
         let value = &setting.value;
-        match setting.name.as_str() {
+        match setting.name {
             "ambient" => out.ambient = color::ambient(value, d).unwrap_or(Vec3::ZERO),
             "diffuse" => {
                 out.diffuse =
@@ -38,24 +38,24 @@ pub fn lights(v: &Value, d: &mut Diags) -> Lights {
             }
             "point" | "points" => {
                 once(setting, &mut first_point, "point", d);
-                for entry in entries(value, &setting.name, d) {
-                    out.points.extend(point(entry, d));
+                for entry in entries(value, setting.name, d) {
+                    out.points.extend(point(&entry, d));
                 }
             }
             "directional" | "directionals" => {
                 once(setting, &mut first_directional, "directional", d);
-                for entry in entries(value, &setting.name, d) {
-                    out.directionals.extend(directional(entry, d));
+                for entry in entries(value, setting.name, d) {
+                    out.directionals.extend(directional(&entry, d));
                 }
             }
-            _ => group::unknown_key(setting, "`lights`", &KEYS, d),
+            _ => group::unknown_key(&setting, "`lights`", &KEYS, d),
         }
     }
     out
 }
 
 /// Records an error when a list comes a second time under its other spelling.
-fn once<'a>(setting: &'a Setting, first: &mut Option<&'a Setting>, what: &str, d: &mut Diags) {
+fn once<'a>(setting: Setting<'a>, first: &mut Option<Setting<'a>>, what: &str, d: &mut Diags) {
     match first {
         None => *first = Some(setting),
         Some(first) => d.push_error(
@@ -77,10 +77,10 @@ fn once<'a>(setting: &'a Setting, first: &mut Option<&'a Setting>, what: &str, d
 }
 
 /// The entries of a light list: a list of groups, a single group, or an empty array.
-fn entries<'a>(v: &'a Value, name: &str, d: &mut Diags) -> Vec<&'a Value> {
+fn entries<'a>(v: &Value<'a>, name: &str, d: &mut Diags) -> Vec<Value<'a>> {
     match &v.kind {
         ValueKind::List(items) => items.iter().collect(),
-        ValueKind::Group(_) => vec![v],
+        ValueKind::Group(_) => vec![*v],
         ValueKind::Array(items) if items.is_empty() => Vec::new(),
         _ => {
             d.error(
@@ -184,7 +184,7 @@ fn directional(v: &Value, d: &mut Diags) -> Option<DirectionalLight> {
 /// default white); zero when there is no `intensity`. `material`, if given, must be `none`.
 fn energy(g: &mut Group, d: &mut Diags) -> Option<Vec3> {
     if let Some(m) = g.get("material") {
-        none_material(m, d);
+        none_material(&m, d);
     }
     let intensity_value = g.get("intensity");
     let intensity = g.opt("intensity", d, |v, d| color::quantity(v, d, "intensity"));
@@ -225,7 +225,7 @@ fn none_material(v: &Value, d: &mut Diags) {
         return;
     };
     if let Some(name_value) = g.require("name", d) {
-        if let Some(name) = values::name(name_value, d, "name") {
+        if let Some(name) = values::name(&name_value, d, "name") {
             if !name.eq_ignore_ascii_case("none") {
                 d.push_error(
                     Diagnostic::error(

@@ -21,7 +21,7 @@ const TEXTURES: [&str; 2] = ["solidColor", "checker"];
 /// it read cleanly.
 #[derive(Clone, Copy)]
 pub struct ShapeColor<'a> {
-    pub value: &'a Value,
+    pub value: Value<'a>,
     pub color: Option<Vec3>,
 }
 
@@ -30,10 +30,10 @@ pub struct ShapeColor<'a> {
 pub fn entry_material(g: &mut Group, d: &mut Diags) -> Option<Material> {
     let shape = g.get("color").map(|value| ShapeColor {
         value,
-        color: color::color(value, d, "color"),
+        color: color::color(&value, d, "color"),
     });
     match (g.get("material"), shape) {
-        (Some(m), shape) => material(m, d, shape),
+        (Some(m), shape) => material(&m, d, shape),
         (None, Some(shape)) => shape.color.map(|c| Material::Lambertian {
             albedo: Texture::Solid(c),
         }),
@@ -49,7 +49,7 @@ pub fn entry_material(g: &mut Group, d: &mut Diags) -> Option<Material> {
 pub fn material(v: &Value, d: &mut Diags, shape: Option<ShapeColor>) -> Option<Material> {
     let mut g = Group::of(v, "`material`", d)?;
     let name_value = g.require("name", d)?;
-    let name = values::name(name_value, d, "name")?;
+    let name = values::name(&name_value, d, "name")?;
     let Some(kind) = MATERIALS.iter().find(|m| m.eq_ignore_ascii_case(&name)) else {
         unknown_name(name_value.span, "material", &name, &MATERIALS, d);
         return None;
@@ -102,7 +102,7 @@ fn surface_color(
     kind: &str,
     emitter: bool,
 ) -> Option<Texture> {
-    let given: Vec<(&'static str, &Value)> = ["color", "albedo", "texture"]
+    let given: Vec<(&'static str, Value)> = ["color", "albedo", "texture"]
         .into_iter()
         .filter_map(|key| g.get(key).map(|v| (key, v)))
         .collect();
@@ -123,9 +123,9 @@ fn surface_color(
                 ignored_shape_color(shape, "the material gives its own colour", d);
             }
             if key == "texture" {
-                texture(v, d, emitter)
+                texture(&v, d, emitter)
             } else {
-                surface_solid(v, d, key, emitter).map(Texture::Solid)
+                surface_solid(&v, d, key, emitter).map(Texture::Solid)
             }
         }
         (None, Some(shape)) => shape.color.map(Texture::Solid),
@@ -158,7 +158,7 @@ fn surface_solid(v: &Value, d: &mut Diags, key: &str, emitter: bool) -> Option<V
 fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
     let mut g = Group::of(v, "`texture`", d)?;
     let name_value = g.require("name", d)?;
-    let name = values::name(name_value, d, "name")?;
+    let name = values::name(&name_value, d, "name")?;
     let Some(kind) = TEXTURES.iter().find(|t| t.eq_ignore_ascii_case(&name)) else {
         unknown_name(name_value.span, "texture", &name, &TEXTURES, d);
         return None;

@@ -70,7 +70,7 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
         Group::of(v, "`primitives`", d);
         return out;
     };
-    let mut first_of: HashMap<Kind, &Setting> = HashMap::new();
+    let mut first_of: HashMap<Kind, Setting> = HashMap::new();
     for setting in settings {
         let Some(&(plural, singular, kind)) = LISTS
             .iter()
@@ -80,7 +80,7 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
             let names: Vec<&str> = (LISTS.iter().map(|l| l.0))
                 .chain(LISTS.iter().map(|l| l.1))
                 .collect();
-            group::unknown_key(setting, "`primitives`", &names, d);
+            group::unknown_key(&setting, "`primitives`", &names, d);
             continue;
         };
         if let Some(first) = first_of.get(&kind) {
@@ -100,7 +100,7 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
             first_of.insert(kind, setting);
         }
         for entry_value in entries(&setting.value, plural, d) {
-            if let Some(object) = entry(entry_value, kind, singular, d, &mut out) {
+            if let Some(object) = entry(&entry_value, kind, singular, d, &mut out) {
                 out.objects.push(object);
             }
         }
@@ -109,10 +109,10 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
 }
 
 /// The entries of a list: a list of groups, a single group, or an empty array.
-fn entries<'a>(v: &'a Value, plural: &str, d: &mut Diags) -> Vec<&'a Value> {
+fn entries<'a>(v: &Value<'a>, plural: &str, d: &mut Diags) -> Vec<Value<'a>> {
     match &v.kind {
         ValueKind::List(items) => items.iter().collect(),
-        ValueKind::Group(_) => vec![v],
+        ValueKind::Group(_) => vec![*v],
         ValueKind::Array(items) if items.is_empty() => Vec::new(),
         _ => {
             d.push_error(

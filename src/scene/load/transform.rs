@@ -19,7 +19,7 @@ pub fn transform(v: &Value, d: &mut Diags) -> Option<Vec<Transform>> {
         ValueKind::Group(_) => operations(v, d, &mut ops),
         ValueKind::List(items) => {
             for item in items {
-                operations(item, d, &mut ops);
+                operations(&item, d, &mut ops);
             }
         }
         _ => d.error(
@@ -49,7 +49,7 @@ fn operations(v: &Value, d: &mut Diags, ops: &mut Vec<Transform>) {
     };
     for setting in settings {
         let value = &setting.value;
-        let op = match setting.name.as_str() {
+        let op = match setting.name {
             "translate" => {
                 values::vec3(value, d, "`translate`", Some(0.0)).map(Transform::Translate)
             }
@@ -57,7 +57,7 @@ fn operations(v: &Value, d: &mut Diags, ops: &mut Vec<Transform>) {
             "scale" => scale(value, d).map(Transform::Scale),
             "FlipFace" => flip_face(value, d).map(|()| Transform::FlipFace),
             _ => {
-                group::unknown_key(setting, "`transform`", &OPERATIONS, d);
+                group::unknown_key(&setting, "`transform`", &OPERATIONS, d);
                 None
             }
         };

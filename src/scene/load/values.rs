@@ -154,7 +154,7 @@ pub fn int_in(v: &Value, d: &mut Diags, key: &str, min: u32, max: u32) -> Option
 /// write `name = Lambertian;` where libconfig wants `"Lambertian"`).
 pub fn name(v: &Value, d: &mut Diags, key: &str) -> Option<String> {
     match &v.kind {
-        ValueKind::String(s) => Some(s.clone()),
+        ValueKind::String(s) => Some(s.to_string()),
         ValueKind::BareWord(w) => {
             d.warn(
                 v.span,
@@ -162,7 +162,7 @@ pub fn name(v: &Value, d: &mut Diags, key: &str) -> Option<String> {
                 "a bare word, not a string",
                 format!("libconfig wants a string here: write \"{w}\""),
             );
-            Some(w.clone())
+            Some(w.to_string())
         }
         _ => {
             d.error(
@@ -180,7 +180,7 @@ pub fn name(v: &Value, d: &mut Diags, key: &str) -> Option<String> {
 pub fn vec3(v: &Value, d: &mut Diags, what: &str, default: Option<f32>) -> Option<Vec3> {
     let mut g = Group::of(v, what, d)?;
     let component = |g: &mut Group, key: &'static str, d: &mut Diags| match default {
-        Some(x) => g.get(key).map_or(Some(x), |v| float(v, d)),
+        Some(x) => g.get(key).map_or(Some(x), |v| float(&v, d)),
         None => g.req(key, d, float),
     };
     let x = component(&mut g, "x", d);
