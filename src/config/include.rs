@@ -13,7 +13,6 @@ use super::diagnostic::Diagnostic;
 use super::resolver::Resolver;
 use super::sources::Sources;
 use super::span::Span;
-use super::MAX_INPUT_BYTES;
 
 /// How many files deep `@include` may nest below the top-level file (libconfig's limit).
 pub const MAX_INCLUDE_DEPTH: usize = 10;
@@ -54,16 +53,18 @@ enum ScanState {
 }
 
 /// Splices `text` (named `name`, with the bytes that were not UTF-8 at `invalid`) and
-/// everything it includes. On error, the sources read so far come back with the diagnostic, so
-/// that it can be rendered.
+/// everything it includes, which may come to at most `limit` bytes of text in all. On error,
+/// the sources read so far come back with the diagnostic, so that it can be rendered.
 pub(crate) fn splice(
     name: &str,
     text: String,
     invalid: Vec<Invalid>,
     resolver: &dyn Resolver,
+    limit: usize,
 ) -> Result<Spliced, (Diagnostic, Sources)> {
     let mut splicer = Splicer {
         resolver,
+        limit,
         sources: Sources::default(),
         directives: Vec::new(),
         boundaries: Vec::new(),
@@ -82,12 +83,14 @@ pub(crate) fn splice(
 
 struct Splicer<'r> {
     resolver: &'r dyn Resolver,
+    /// The most text the document may hold.
+    limit: usize,
     sources: Sources,
     directives: Vec<Span>,
     boundaries: Vec<u32>,
     /// The length of the document so far.
     doc_len: usize,
-    /// The bytes of text of every file read so far, counted against `MAX_INPUT_BYTES`.
+    /// The bytes of text of every file read so far, counted against `limit`.
     read: usize,
     /// Per file, where its bytes were not UTF-8.
     file_invalid: Vec<Vec<Invalid>>,
@@ -257,12 +260,12 @@ impl Splicer<'_> {
                 .with_note(format!("the cycle: {}", chain.join(" → "))));
         }
         let (child, invalid) = decode(bytes);
-        if self.read + child.len() > MAX_INPUT_BYTES {
+        if self.read + child.len() > self.limit {
             return Err(Diagnostic::error(span, "document too large")
                 .with_label("this include takes the document past the input limit")
                 .with_note(format!(
                     "a document, with every file it includes, holds at most {} of text",
-                    size_in_words(MAX_INPUT_BYTES)
+                    size_in_words(self.limit)
                 )));
         }
         self.read += child.len();
@@ -323,4 +326,27 @@ fn line_end(bytes: &[u8], pos: usize) -> usize {
         .iter()
         .position(|&b| b == b'\n')
         .map_or(bytes.len(), |i| pos + i)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::MemoryResolver;
+
+    #[test]
+    fn includes_count_against_the_limit_of_the_whole_document() {
+        let resolver = MemoryResolver::new().with_file("b.cfg", "b = 2222222222;\n");
+        let text = "a = 1;\n@include \"b.cfg\"\n@include \"b.cfg\"\n";
+        let spliced = splice("a.cfg", text.into(), Vec::new(), &resolver, 41 + 2 * 16);
+        assert_eq!(spliced.map(|s| s.sources.file_count()).ok(), Some(3));
+        let (diagnostic, sources) =
+            splice("a.cfg", text.into(), Vec::new(), &resolver, 72).expect_err("one byte too many");
+        assert_eq!(diagnostic.message, "document too large");
+        assert_eq!(
+            diagnostic.notes,
+            ["a document, with every file it includes, holds at most 72 bytes of text"]
+        );
+        let at = sources.location(diagnostic.span.expect("at the directive"));
+        assert_eq!((at.line, at.column), (3, 1));
+    }
 }

@@ -61,9 +61,10 @@ pub struct ParseOptions {
     pub bare_words: bool,
 }
 
-/// The most text a document may hold, every file it includes counted (a byte that is not UTF-8
-/// counts as the three of the U+FFFD that stands for it): a larger input is refused, and a file
-/// is never read further than this (`/dev/zero` is refused, not read without end).
+/// The most text a document may hold, every file it includes counted (a run of bytes that are
+/// not UTF-8 counts as the three bytes of the U+FFFD that stands for it): a larger input is
+/// refused, and a file is never read further than this (`/dev/zero` is refused, not read
+/// without end).
 pub const MAX_INPUT_BYTES: usize = 1 << 30;
 
 /// Parses `text`, the content of the file called `name`; `@include`s are loaded through
@@ -100,13 +101,12 @@ fn parse_text(
     if text.len() > MAX_INPUT_BYTES {
         return Err(too_large(name));
     }
-    let spliced =
-        include::splice(name, text, invalid, resolver).map_err(|(diagnostic, sources)| {
-            ParseError {
-                diagnostic,
-                sources,
-            }
-        })?;
+    let spliced = include::splice(name, text, invalid, resolver, MAX_INPUT_BYTES).map_err(
+        |(diagnostic, sources)| ParseError {
+            diagnostic,
+            sources,
+        },
+    )?;
     match grammar::parse_document(&spliced, opts) {
         Ok(tree) => Ok(Document {
             tree,
