@@ -2,7 +2,8 @@
 //! directory, never committed) read the way `raytracer render` reads it, with a counting global
 //! allocator recording the bytes live after each stage and the peak within it.
 //!
-//! Run with `cargo bench --bench memory` (`-- --triangles N` for another size). Figures are
+//! Run with `cargo bench --bench memory` (`-- --triangles N` for another size, `-- --keep PATH`
+//! to leave the generated file at PATH, e.g. to measure a command on it). Figures are
 //! printed per triangle and as multiples of the file's size, so that runs of different sizes
 //! compare; the stages are the value tree (`config::parse_file`), the typed scene
 //! (`scene::load`), and the flattened buffers with the BVH (`layout::flatten`).
@@ -141,6 +142,7 @@ struct Stage {
     added: isize,
     /// `None` for a step that only frees.
     peak: Option<usize>,
+    seconds: f64,
 }
 
 /// The bytes held by the flattened buffers themselves (their lengths, not capacities).
@@ -156,23 +158,29 @@ fn buffer_bytes(b: &SceneBuffers) -> (usize, usize) {
     (records, bytes(&b.bvh_nodes))
 }
 
+/// The value given after `flag` on the command line.
+fn option(flag: &str) -> Option<String> {
+    std::env::args().skip_while(|a| a != flag).nth(1)
+}
+
 fn main() {
-    let triangles = std::env::args()
-        .skip_while(|a| a != "--triangles")
-        .nth(1)
-        .map_or(DEFAULT_TRIANGLES, |n| n.parse().expect("--triangles N"));
+    let triangles =
+        option("--triangles").map_or(DEFAULT_TRIANGLES, |n| n.parse().expect("--triangles N"));
     let dir = tempfile::tempdir().expect("a temporary directory");
-    let path = dir.path().join("triangles.cfg");
+    let path = option("--keep").map_or_else(|| dir.path().join("triangles.cfg"), Into::into);
     let file_size = generate(&path, triangles);
 
     let base = live();
     let mut stages = Vec::new();
+    let mut clock = std::time::Instant::now();
     let mut stage = |name, before: usize, peak: Option<usize>| {
         stages.push(Stage {
             name,
             added: live() as isize - before as isize,
             peak: peak.map(|p| p - base),
+            seconds: clock.elapsed().as_secs_f64(),
         });
+        clock = std::time::Instant::now();
     };
 
     reset_peak();
@@ -210,8 +218,8 @@ fn main() {
     );
     println!();
     println!(
-        "{:<46} {:>12} {:>10} {:>8}   {:>12} {:>10} {:>8}",
-        "stage", "live added", "B/tri", "× file", "peak", "B/tri", "× file"
+        "{:<46} {:>12} {:>10} {:>8}   {:>12} {:>10} {:>8} {:>9}",
+        "stage", "live added", "B/tri", "× file", "peak", "B/tri", "× file", "time"
     );
     for s in &stages {
         let peak = s
@@ -225,11 +233,12 @@ fn main() {
                 )
             });
         println!(
-            "{:<46} {:>10.1}MB {:>10.1} {:>8.2}   {peak}",
+            "{:<46} {:>10.1}MB {:>10.1} {:>8.2}   {peak} {:>8.2}s",
             s.name,
             s.added as f64 / 1e6,
             per_tri(s.added as f64),
             times_file(s.added as f64),
+            s.seconds,
         );
     }
     println!();
