@@ -4,8 +4,9 @@
 //! comments are `#` and `//` to the end of the line (or of the input) and `/* */` (an
 //! unterminated block comment runs to the end of the input, which libconfig accepts). Tokens
 //! never run across a segment boundary (an `@include` seam), except strings and comments, whose
-//! scanner states carry across files in libconfig too. Names, numbers and
-//! punctuation are matched with `nom`; numbers live in `number`.
+//! scanner states carry across files in libconfig too. Names, numbers and punctuation are
+//! matched with `nom`; numbers live in `number`. Bytes that were not UTF-8 (`decode`) are
+//! skipped inside comments and reported anywhere else.
 
 use super::consumed::consumed;
 use super::decode::{Invalid, REPLACEMENT_LEN};

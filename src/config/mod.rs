@@ -1,11 +1,13 @@
 //! The `config` stage: libconfig text to a value tree with source spans.
 //!
-//! A faithful reading of libconfig 1.7/1.8 (see `grammar` for the grammar, `lexer` and
-//! `number` for the tokens, `include` for `@include`), written with `nom`, with errors that
-//! name the file, line and column and show the line (`Sources::render`, via
-//! `codespan-reporting`). Deliberate differences from libconfig: a relative `@include` path
-//! resolves against the including file's directory, nesting is limited to `MAX_DEPTH` levels,
-//! and a string must be valid UTF-8 (after its `\xHH` escapes).
+//! A faithful reading of libconfig 1.8 (1.8.2's `lib/scanner.l`, `lib/grammar.y` and
+//! `lib/util.c`; see `grammar` for the grammar, `lexer` and `number` for the tokens, `include`
+//! for `@include`), written with `nom`, into a compact tree (`tree`, read through the views of
+//! `value`), with errors that name the file, line and column and show the line
+//! (`Sources::render`, via `codespan-reporting`). Deliberate differences from libconfig: a
+//! relative `@include` path resolves against the including file's directory, nesting is limited
+//! to `MAX_DEPTH` levels, a document to `MAX_INPUT_BYTES`, and a string must be valid UTF-8
+//! (after its `\xHH` escapes).
 //!
 //! This module knows nothing of scenes: what a setting means is the `scene` stage's business.
 
