@@ -39,7 +39,7 @@ fn assert_quiet(out: &Output, what: &str) {
 }
 
 #[test]
-fn a_closed_stdout_ends_parse_check_and_info_quietly() {
+fn a_closed_stdout_ends_parse_and_check_quietly() {
     let out = with_closed_stdout(
         raytracer()
             .args(["parse", "--json"])
@@ -53,6 +53,12 @@ fn a_closed_stdout_ends_parse_check_and_info_quietly() {
     let out = with_closed_stdout(raytracer().arg("check").arg(scene("example.cfg")));
     assert_quiet(&out, "check");
     assert!(out.stderr.is_empty());
+}
+
+/// `info` lists GPU adapters, so it exists in builds with the `gpu` feature.
+#[cfg(feature = "gpu")]
+#[test]
+fn a_closed_stdout_ends_info_quietly() {
     // `info` may show what the Vulkan loader prints on stderr, but nothing of its own.
     let out = with_closed_stdout(raytracer().arg("info"));
     assert_quiet(&out, "info");

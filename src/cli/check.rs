@@ -3,7 +3,7 @@
 //!
 //! It only reports on the typed scene; it knows nothing of rendering.
 
-use super::output::{eprint, print};
+use super::print::{eprint, print};
 use crate::scene::{self, Material, Scene, Shape};
 use glam::Vec3;
 use std::fmt::Write as _;

@@ -1,8 +1,12 @@
 //! `raytracer info`: every GPU adapter wgpu finds, the one a render would use, and the limits of
-//! that one that bound a scene. Only glue over `gpu::adapter`.
+//! that one that bound a scene. Only glue over `gpu::adapter`; a build without the `gpu`
+//! feature says it has no GPU renderer.
 
-use super::output::print;
+#[cfg(feature = "gpu")]
+use super::print::print;
+#[cfg(feature = "gpu")]
 use crate::gpu::adapter;
+#[cfg(feature = "gpu")]
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
@@ -15,6 +19,13 @@ pub struct InfoArgs {
 }
 
 /// Runs `raytracer info`.
+#[cfg(not(feature = "gpu"))]
+pub fn run(_: &InfoArgs) -> anyhow::Result<ExitCode> {
+    anyhow::bail!("this build has no GPU renderer (it was built without the `gpu` feature)")
+}
+
+/// Runs `raytracer info`.
+#[cfg(feature = "gpu")]
 pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
     let instance = adapter::instance();
     let adapters = pollster::block_on(adapter::adapters(&instance));

@@ -4,10 +4,13 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+pub mod backend;
 pub mod check;
 pub mod info;
 pub mod output;
 pub mod parse;
+pub mod print;
+pub mod progress;
 pub mod render;
 
 /// A GPU path tracer for libconfig scene files.
@@ -31,7 +34,7 @@ pub enum Command {
 }
 
 /// Runs one subcommand; any error is printed to stderr and turns into exit code 1, except a
-/// stdout closed by its reader, which ends the command quietly with 0 (see `output`).
+/// stdout closed by its reader, which ends the command quietly with 0 (see `print`).
 pub fn main(cli: Cli) -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render::run(args),
@@ -41,9 +44,9 @@ pub fn main(cli: Cli) -> ExitCode {
     };
     match result {
         Ok(code) => code,
-        Err(err) if err.is::<output::StdoutClosed>() => ExitCode::SUCCESS,
+        Err(err) if err.is::<print::StdoutClosed>() => ExitCode::SUCCESS,
         Err(err) => {
-            output::eprint(&format!("error: {err:#}\n"));
+            print::eprint(&format!("error: {err:#}\n"));
             ExitCode::from(1)
         }
     }

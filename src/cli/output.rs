@@ -1,30 +1,67 @@
-//! `output`: how the subcommands print, and what a closed stdout means.
-//!
-//! A reader that goes away early (`raytracer parse f.cfg --json | head`) closes the pipe, and
-//! writing to stdout then fails with "broken pipe". That is no failure of the command: `print`
-//! turns it into `StdoutClosed`, on which `cli::main` ends quietly with exit code 0, as the
-//! reader asked for no more. Diagnostics go to stderr through `eprint`, which drops what a
-//! closed stderr cannot take (there is nowhere left to report it).
+//! Where `render` writes, decided and checked before any work: the default name, and the rule
+//! that the image never replaces the scene file or any file the scene reads (`render scene.png`
+//! with no `-o` would otherwise overwrite a scene file named `scene.png`). Writability itself
+//! is the film's check (`film::output::check_output`).
 
-use std::io::{ErrorKind, Write};
+use crate::config::Sources;
+use std::path::{Path, PathBuf};
 
-/// stdout was closed by its reader.
-#[derive(Debug, thiserror::Error)]
-#[error("stdout was closed")]
-pub struct StdoutClosed;
+/// The scene file's name with `.png`, in the current directory.
+pub fn default_output(scene: &Path) -> PathBuf {
+    let stem = scene.file_stem().unwrap_or(scene.as_os_str());
+    PathBuf::from(stem).with_extension("png")
+}
 
-/// Writes `text` to stdout and flushes it.
-pub fn print(text: &str) -> anyhow::Result<()> {
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Ok(()) => Ok(()),
-        Err(err) if err.kind() == ErrorKind::BrokenPipe => Err(StdoutClosed.into()),
-        Err(err) => Err(anyhow::Error::new(err).context("cannot write to stdout")),
+/// Refuses an output that is one of the files the scene was read from (`sources`, the scene
+/// file first, then every `@include`d file). Only an existing output can be one of them.
+pub fn refuse_inputs(output: &Path, sources: &Sources) -> anyhow::Result<()> {
+    let Ok(written) = std::fs::metadata(output) else {
+        return Ok(());
+    };
+    for (index, name) in sources.file_names().enumerate() {
+        let read = Path::new(name);
+        let same =
+            std::fs::metadata(read).is_ok_and(|meta| same_file(output, &written, read, &meta));
+        if same {
+            let what = if index == 0 {
+                "it is the scene file".to_string()
+            } else {
+                format!("the scene reads it (@include of {name})")
+            };
+            anyhow::bail!(
+                "cannot write {}: {what}; name another output with -o",
+                output.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Whether two existing paths name one file: the same device and inode on Unix (hard links
+/// included), the same canonical path elsewhere.
+fn same_file(a: &Path, a_meta: &std::fs::Metadata, b: &Path, b_meta: &std::fs::Metadata) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let _ = (a, b);
+        a_meta.dev() == b_meta.dev() && a_meta.ino() == b_meta.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (a_meta, b_meta);
+        matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
     }
 }
 
-/// Writes `text` to stderr; a closed or failing stderr is ignored.
-pub fn eprint(text: &str) {
-    let mut err = std::io::stderr().lock();
-    let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_output_is_the_scene_stem_as_png_here() {
+        assert_eq!(
+            default_output(Path::new("scenes/cornell.cfg")),
+            PathBuf::from("cornell.png")
+        );
+    }
 }

@@ -2,7 +2,7 @@
 //!
 //! Parsing is strict libconfig: bare words are errors here, unlike in scene files.
 
-use super::output::{eprint, print};
+use super::print::{eprint, print};
 use crate::config::{self, Document, ParseOptions, Value, ValueKind};
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -2,13 +2,28 @@
 //! child boxes quantised to 8 bits on a per-node grid), the twin of `shaders/bvh.wgsl`. It
 //! yields candidate primitive indices in near-to-far order of the node groups; what a
 //! primitive is, and what a hit means, is the caller's business.
+//!
+//! A traversal whose stack is full drops the node group it cannot push (geometry of that part
+//! of the tree is then missed) and counts one overflow in a per-thread counter, the twin of the
+//! shader's `bvh_overflows`; the render driver reads it after each sample (`take_overflows`).
 
 use super::ray::{safe_inverse, Ray};
 use crate::layout::CwBvhNode;
 use glam::{UVec2, Vec3};
+use std::cell::Cell;
 
-/// Entries of the traversal stack. `obvhs` validates that a tree is shallower than this.
+/// Entries of the traversal stack. A tree deeper than this overflows it (counted, see above).
 pub const STACK_SIZE: usize = 32;
+
+thread_local! {
+    /// Traversals on this thread whose stack overflowed since the last `take_overflows`.
+    static OVERFLOWS: Cell<u32> = const { Cell::new(0) };
+}
+
+/// The traversals on this thread whose stack overflowed since the last call, and a reset.
+pub fn take_overflows() -> u32 {
+    OVERFLOWS.with(|c| c.replace(0))
+}
 
 /// The ray octant as `obvhs` encodes it: for each axis whose direction is not negative, a bit
 /// (X 4, Y 2, Z 1), repeated in every byte. Child slots are visited in the order this XOR
@@ -110,6 +125,7 @@ pub fn traverse(
     let mut t_max = t_max;
     let mut stack = [UVec2::ZERO; STACK_SIZE];
     let mut stack_len = 0usize;
+    let mut overflowed = false;
     // A node group is (first child node index, hit bits in 24..32 | imask in 0..8); a primitive
     // group is (first primitive index, unvisited primitive bits in 0..24).
     let mut current = UVec2::new(0, 0x8000_0000);
@@ -128,9 +144,14 @@ pub fn traverse(
             let child_offset = 31 - hits_imask.leading_zeros();
             current.y &= !(1u32 << child_offset);
             if current.y & 0xff00_0000 != 0 {
-                assert!(stack_len < STACK_SIZE, "the BVH is deeper than its stack");
-                stack[stack_len] = current;
-                stack_len += 1;
+                if stack_len < STACK_SIZE {
+                    stack[stack_len] = current;
+                    stack_len += 1;
+                } else if !overflowed {
+                    // The group's remaining children are dropped: count it, once per walk.
+                    overflowed = true;
+                    OVERFLOWS.with(|c| c.set(c.get().saturating_add(1)));
+                }
             }
             let slot = (child_offset - 24) ^ (node_ray.oct_inv4 & 0xff);
             let relative = (hits_imask & !(0xffff_ffffu32 << slot)).count_ones();
