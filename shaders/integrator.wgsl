@@ -9,9 +9,11 @@ const ROULETTE_DEPTH: u32 = 3u;
 var<private> rays_traced: u32;
 
 // Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
-// radiance is returned as traced: render.wgsl drops and counts an invalid one.
+// radiance is returned as traced: render.wgsl drops and counts an invalid one. The sample's
+// feature values are left in `features` (features.wgsl).
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
+    features_begin();
     let key = path_key(header.seed, px, py, sample_index);
     var ray = camera_ray(px, py, key);
     var radiance = vec3<f32>(0.0);
@@ -25,7 +27,14 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let hit = closest_hit(ray, T_FAR);
         if !hit.valid {
             radiance += throughput * header.ambient;
+            features_miss(header.ambient);
+            if depth == 0u {
+                features_emitted(header.ambient);
+            }
             break;
+        }
+        if depth == 0u {
+            features_first_hit(ray.direction, hit.t);
         }
         let prim = primitives[hit.primitive];
         let material = materials[prim.material];
@@ -39,12 +48,22 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                     weight = power_heuristic(prev_pdf, pdf);
                 }
                 radiance += throughput * emitted * weight;
+                features_surface(emitted, hit.normal, ray.direction);
+                if depth == 0u {
+                    features_emitted(emitted);
+                }
             }
+            // Seen from behind, an emitter is black.
+            features_surface(vec3<f32>(0.0), hit.normal, ray.direction);
             break;
         }
         var albedo = vec3<f32>(1.0);
         if material.texture != NONE {
             albedo = texture_value(material.texture, hit.p);
+        }
+        let specular_surface = is_specular(material);
+        if !specular_surface {
+            features_surface(albedo, hit.normal, ray.direction);
         }
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
@@ -82,6 +101,9 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             break;
         }
         throughput *= s.attenuation;
+        if specular_surface {
+            features_through(s.attenuation);
+        }
         specular = s.specular;
         prev_point = hit.p;
         prev_pdf = s.pdf;

@@ -1,9 +1,11 @@
 //! The record contract between Rust and WGSL: every `#[repr(C)]` record of `layout::records`
-//! (and the frame parameters and accumulation record of `gpu::frame`) has the size and field offsets of its WGSL twin
+//! (and the frame parameters and accumulation record of `gpu::frame`, the feature sums of
+//! `film::features`) has the size and field offsets of its WGSL twin
 //! as naga's layouter computes them, and every constant has a WGSL twin of the same name and
 //! value. No GPU is needed: the assembled shader is parsed with naga.
 
 use naga::proc::Layouter;
+use raytracer::film::features::FeaturePixel;
 use raytracer::gpu::dispatch::WORKGROUP_SIZE;
 use raytracer::gpu::frame::{AccumulationRecord, FrameParams};
 use raytracer::gpu::shader;
@@ -185,7 +187,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "FrameParams",
         size_of::<FrameParams>(),
         fields!(FrameParams; first_sample, sample_count, rect_x, rect_y, rect_width,
-            rect_height, band_x, band_y, band_width, _pad0, _pad1, _pad2),
+            rect_height, band_x, band_y, band_width, features, _pad1, _pad2),
         &[],
     );
     check(
@@ -193,6 +195,13 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "AccumulationRecord",
         size_of::<AccumulationRecord>(),
         fields!(AccumulationRecord; sum, rays, samples, invalid, overflows, _pad),
+        &[],
+    );
+    check(
+        &wgsl,
+        "FeaturePixel",
+        size_of::<FeaturePixel>(),
+        fields!(FeaturePixel; albedo, depth, normal, hits, emission, _pad),
         &[],
     );
 }

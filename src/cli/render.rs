@@ -4,9 +4,10 @@
 //! saves the samples so far. It is glue: each step is a library call.
 
 use super::backend::{self, Backend};
+use super::features::{FeatureArgs, Finished, Plan};
 use super::output::{default_output, refuse_inputs};
 use super::progress::with_progress;
-use crate::film::{check_output, write_image};
+use crate::film::{check_output, write_image, write_layers};
 use crate::layout::{flatten, SceneBuffers};
 use crate::render::{Progress, Rendered, Request, MAX_THREADS};
 use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION};
@@ -58,6 +59,8 @@ pub struct RenderArgs {
     /// backend and limits, before rendering.
     #[arg(short, long)]
     pub verbose: bool,
+    #[command(flatten)]
+    pub features: FeatureArgs,
 }
 
 /// Runs `raytracer render`.
@@ -67,7 +70,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.scene));
-    check_output(&output)?;
+    let format = check_output(&output)?;
+    // Before any rendering too: AOVs need an EXR, a denoiser its library.
+    let plan = args.features.prepare(&output, format)?;
     // Installed before any work, so that an early Ctrl-C ends the run cleanly too.
     let progress = Arc::new(Progress::new());
     let saving = Arc::new(AtomicBool::new(false));
@@ -82,7 +87,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     if args.verbose {
         eprintln!("{}", describe(&buffers, start.elapsed().as_secs_f64()));
     }
-    let request = Request::full(&buffers.header);
+    let request = Request {
+        features: plan.needs_features(),
+        ..Request::full(&buffers.header)
+    };
     let options = backend::Options {
         backend: args.backend,
         adapter: args.adapter.as_deref(),
@@ -99,13 +107,35 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("interrupted before the first pass finished; nothing written");
     }
     saving.store(true, Ordering::Relaxed);
-    write_image(&rendered.film, &output)?;
-    super::print::print(&(summary(&output, &rendered, request.samples.end, name) + "\n"))?;
+    let finished = write(&plan, &rendered, &output)?;
+    let mut report = summary(&output, &rendered, request.samples.end, name) + "\n";
+    if let Some(time) = finished.and_then(|f| f.denoise_time) {
+        report += &format!(
+            "denoised with Open Image Denoise in {:.2} s\n",
+            time.as_secs_f64()
+        );
+    }
+    super::print::print(&report)?;
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Writes the image: the film as it is, or, when the plan asks for feature buffers, the image
+/// the plan makes of the film and its features (denoised, with AOV layers).
+fn write(plan: &Plan, rendered: &Rendered, output: &Path) -> anyhow::Result<Option<Finished>> {
+    let film = &rendered.film;
+    let Some(features) = rendered.features.as_ref().filter(|_| plan.needs_features()) else {
+        write_image(film, output)?;
+        return Ok(None);
+    };
+    let features = features.means(film.counts());
+    let finished = plan.finish(film.mean(), Some(&features))?;
+    let layers = plan.layers(&finished, Some(&features));
+    write_layers(&layers, film.width(), film.height(), output)?;
+    Ok(Some(finished))
 }
 
 /// Loads the scene file, printing its warnings; its errors are printed and end the run.
@@ -321,6 +351,7 @@ mod tests {
             rays: 0,
             invalid_samples: 0,
             overflows: 0,
+            features: None,
             cancelled: false,
             elapsed: std::time::Duration::ZERO,
         };

@@ -5,14 +5,17 @@
 //! `Film` holds a region's sums and counts; `fixed` turns a sample into integers (exact and
 //! order-independent, so films of any split merge bit for bit); `tiles` cuts a film into
 //! disjoint mutable tiles for worker threads; `tonemap` turns mean radiance into 8-bit sRGB;
-//! `output` writes image files atomically by their extension.
+//! `output` writes image files atomically by their extension; `features` holds the feature
+//! buffers' sums and `layers` writes multi-layer OpenEXR.
 
+pub mod features;
 pub mod fixed;
+pub mod layers;
 pub mod output;
 pub mod tiles;
 pub mod tonemap;
 
-pub use output::{check_output, write_image, FilmError, OutputFormat};
+pub use output::{check_output, write_image, write_layers, FilmError, OutputFormat};
 pub use tiles::TileMut;
 
 use crate::render::Region;
@@ -80,22 +83,8 @@ impl Film {
     /// Adds `other`'s samples to the pixels it covers: `other`'s region must lie within this
     /// film's. Integer sums make the result independent of how the samples were split.
     pub fn merge(&mut self, other: &Film) -> Result<(), FilmError> {
-        if !self.region.contains(&other.region) {
-            return Err(FilmError::NotInside {
-                inner: other.region,
-                outer: self.region,
-            });
-        }
-        let (dx, dy) = (
-            other.region.x - self.region.x,
-            other.region.y - self.region.y,
-        );
-        for y in 0..other.region.height {
-            for x in 0..other.region.width {
-                let from = other.index(x, y);
-                let to = self.index(x + dx, y + dy);
-                self.add(to, other.sums[from], other.counts[from]);
-            }
+        for (from, to) in covered(self.region, other.region)? {
+            self.add(to, other.sums[from], other.counts[from]);
         }
         Ok(())
     }
@@ -121,8 +110,35 @@ impl Film {
     /// The film cut into tiles of at most `size × size` pixels, row by row, each a disjoint
     /// mutable view (for worker threads adding to the film in place).
     pub fn tiles_mut(&mut self, size: u32) -> Vec<TileMut<'_>> {
-        tiles::tiles_mut(self.region, &mut self.sums, &mut self.counts, size)
+        tiles::tiles_mut(self.region, &mut self.sums, &mut self.counts, None, size)
     }
+
+    /// `tiles_mut`, each tile also holding its pixels' sums in `features`, a feature film of
+    /// the same region (`TileMut::for_each_with_features`).
+    pub fn tiles_mut_with<'a>(
+        &'a mut self,
+        features: &'a mut features::FeatureFilm,
+        size: u32,
+    ) -> Vec<TileMut<'a>> {
+        assert_eq!(self.region, features.region(), "one region for both films");
+        let pixels = Some(features.pixels.as_mut_slice());
+        tiles::tiles_mut(self.region, &mut self.sums, &mut self.counts, pixels, size)
+    }
+}
+
+/// The index in `inner`'s pixels and the index in `outer`'s of every pixel of `inner`, row by
+/// row (two films of those regions, merged); an error unless `inner` lies within `outer`.
+pub(crate) fn covered(
+    outer: Region,
+    inner: Region,
+) -> Result<impl Iterator<Item = (usize, usize)>, FilmError> {
+    if !outer.contains(&inner) {
+        return Err(FilmError::NotInside { inner, outer });
+    }
+    let (dx, dy) = ((inner.x - outer.x) as usize, (inner.y - outer.y) as usize);
+    let (iw, ow) = (inner.width as usize, outer.width as usize);
+    Ok((0..inner.height as usize)
+        .flat_map(move |y| (0..iw).map(move |x| (y * iw + x, (y + dy) * ow + x + dx))))
 }
 
 #[cfg(test)]

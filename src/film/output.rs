@@ -7,8 +7,10 @@
 //! - `.png`: 8-bit sRGB, tone mapped by `tonemap` (a clamp);
 //! - `.ppm`: binary PPM (P6), 8-bit sRGB, the same bytes as the PNG (the books print the ASCII
 //!   form, P3, which holds the same numbers as text);
-//! - `.exr`: linear f32 RGB, the untouched mean radiance.
+//! - `.exr`: linear f32 RGB, the untouched mean radiance; `write_layers` adds further layers
+//!   (feature buffers) as named channels (`layers`).
 
+use super::layers::{encode_exr, Layer, Values};
 use super::tonemap::to_srgb8;
 use super::Film;
 use crate::render::Region;
@@ -145,6 +147,45 @@ pub fn check_output(path: &Path) -> Result<OutputFormat, FilmError> {
 /// on any error the temporary file is removed and `path` is left as it was.
 pub fn write_image(film: &Film, path: &Path) -> Result<(), FilmError> {
     let format = OutputFormat::from_path(path)?;
+    write_atomically(path, |writer| encode(film, format, writer))
+}
+
+/// Writes a `width × height` image of `layers` to `path` as `write_image` does: `layers[0]` is
+/// the colour (linear radiance, three channels: a denoised image, say); an EXR holds the further
+/// layers too, as named channels, which the 8-bit formats cannot hold.
+pub fn write_layers(
+    layers: &[Layer<'_>],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), FilmError> {
+    let format = OutputFormat::from_path(path)?;
+    let colour: &[[f32; 3]] = match layers.first().map(|l| l.values) {
+        Some(Values::Three(_, pixels)) => pixels,
+        _ => &[],
+    };
+    let srgb8 = || -> Vec<u8> { colour.iter().flat_map(|p| p.map(to_srgb8)).collect() };
+    write_atomically(path, |writer| {
+        let text = |err: image::ImageError| err.to_string();
+        match format {
+            OutputFormat::Png => PngEncoder::new(writer)
+                .write_image(&srgb8(), width, height, ExtendedColorType::Rgb8)
+                .map_err(text),
+            OutputFormat::Ppm => PnmEncoder::new(writer)
+                .with_subtype(PnmSubtype::Pixmap(SampleEncoding::Binary))
+                .write_image(&srgb8(), width, height, ExtendedColorType::Rgb8)
+                .map_err(text),
+            OutputFormat::Exr => encode_exr(width, height, layers, writer),
+        }
+    })
+}
+
+/// Writes what `encode` writes to a temporary file beside `path`, renamed onto it only once
+/// complete; on any error the temporary file is removed and `path` is left as it was.
+fn write_atomically(
+    path: &Path,
+    encode: impl FnOnce(&mut BufWriter<&std::fs::File>) -> Result<(), String>,
+) -> Result<(), FilmError> {
     let io = |err: std::io::Error| FilmError::NotWritable {
         path: path.to_path_buf(),
         reason: reason(&err),
@@ -152,7 +193,7 @@ pub fn write_image(film: &Film, path: &Path) -> Result<(), FilmError> {
     let temp = temporary_beside(path).map_err(io)?;
     {
         let mut writer = BufWriter::new(temp.as_file());
-        encode(film, format, &mut writer).map_err(|reason| FilmError::Encode {
+        encode(&mut writer).map_err(|reason| FilmError::Encode {
             path: path.to_path_buf(),
             reason,
         })?;

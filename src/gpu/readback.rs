@@ -1,11 +1,13 @@
 //! Reading a band's accumulation records back and adding them to the host film: a copy to the
 //! staging buffer, a map, and an exact (integer) add of each record's sums, count and counters.
+//! The band's feature sums, when gathered, are read back the same way and added in f32.
 //! On native backends the map completes inside a poll; in a browser when the page's event loop
 //! runs it. It knows nothing of how the records were filled.
 
 use super::device::{scoped, wait};
-use super::frame::{AccumulationRecord, Frame, RECORD_BYTES};
+use super::frame::{AccumulationRecord, Frame, FEATURE_BYTES, RECORD_BYTES};
 use super::GpuError;
+use crate::film::features::{FeatureFilm, FeaturePixel};
 use crate::film::Film;
 use crate::render::Region;
 use std::sync::{Arc, Mutex};
@@ -20,11 +22,15 @@ pub struct Accumulated {
     pub overflows: u64,
     /// The render stopped between two passes on `Progress::cancel`.
     pub cancelled: bool,
+    /// The feature sums of the same samples, when gathered.
+    pub features: Option<FeatureFilm>,
 }
 
 impl Accumulated {
-    pub fn new(region: Region) -> Accumulated {
+    /// Nothing read back yet, of `region`, with a feature film when `features`.
+    pub fn new(region: Region, features: bool) -> Accumulated {
         Accumulated {
+            features: features.then(|| FeatureFilm::new(region)),
             film: Film::new(region),
             rays: 0,
             invalid_samples: 0,
@@ -60,6 +66,18 @@ impl Accumulated {
         }
         Ok(())
     }
+
+    /// Adds a band's feature sums, from image row `top`, to the feature film.
+    fn add_features(&mut self, top: u32, records: &[FeaturePixel]) {
+        let Some(features) = &mut self.features else {
+            return;
+        };
+        let region = features.region();
+        let first = (top - region.y) as usize * region.width as usize;
+        for (pixel, record) in features.pixels[first..].iter_mut().zip(records) {
+            pixel.merge(record);
+        }
+    }
 }
 
 /// Reads back the band of `rows` rows from image row `top` (of the film's width) and adds it
@@ -72,10 +90,20 @@ pub async fn add_band(
     expected: u32,
     out: &mut Accumulated,
 ) -> Result<(), GpuError> {
-    let bytes = u64::from(out.film.width()) * u64::from(rows) * RECORD_BYTES;
+    let pixels = u64::from(out.film.width()) * u64::from(rows);
+    let bytes = pixels * RECORD_BYTES;
+    let feature_bytes = if out.features.is_some() {
+        pixels * FEATURE_BYTES
+    } else {
+        0
+    };
     scoped(device, || {
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(&frame.accumulation, 0, &frame.staging, 0, bytes);
+        if feature_bytes > 0 {
+            let (from, to) = (&frame.features, &frame.feature_staging);
+            encoder.copy_buffer_to_buffer(from, 0, to, 0, feature_bytes);
+        }
         queue.submit([encoder.finish()]);
     })
     .await?;
@@ -89,7 +117,20 @@ pub async fn add_band(
         out.add(top, bytemuck::cast_slice(&view), expected)
     };
     frame.staging.unmap();
-    added
+    added?;
+    if feature_bytes > 0 {
+        map_read(device, &frame.feature_staging, feature_bytes).await?;
+        {
+            let view = frame
+                .feature_staging
+                .slice(..feature_bytes)
+                .get_mapped_range()
+                .map_err(|err| GpuError::Readback(err.to_string()))?;
+            out.add_features(top, bytemuck::cast_slice(&view));
+        }
+        frame.feature_staging.unmap();
+    }
+    Ok(())
 }
 
 /// The result of `map_async`, delivered to whoever awaits it.

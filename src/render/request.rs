@@ -7,11 +7,13 @@ use crate::layout::SceneHeader;
 use std::ops::Range;
 
 /// Samples `samples` (absolute indices: sample `s` of a pixel is the same wherever and whenever
-/// it is traced) of every pixel of `region`.
+/// it is traced) of every pixel of `region`; with `features`, the feature buffers of the same
+/// samples too (`Rendered::features`).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Request {
     pub samples: Range<u32>,
     pub region: Region,
+    pub features: bool,
 }
 
 impl Request {
@@ -20,6 +22,7 @@ impl Request {
         Request {
             samples: 0..header.samples,
             region: Region::full(header.width, header.height),
+            features: false,
         }
     }
 
