@@ -352,6 +352,7 @@ mod tests {
             overflows: 0,
             cancelled: false,
             elapsed: std::time::Duration::ZERO,
+            features: None,
         };
         assert!(count_warnings(&r).is_empty());
         (r.invalid_samples, r.overflows) = (3, 7);
