@@ -4,9 +4,12 @@
 //! Run with `cargo bench --bench render`. Every figure is also printed as a ratio against a
 //! baseline measured in the same invocation, so that the load and the speed of the machine
 //! cancel out: render rates against a fixed tiny reference scene (one sphere on a plane under
-//! a light) on the same backend and threads, all-core rates against one thread, and each BVH
-//! build against sorting as many random `u64` keys (`sort_unstable`), the core of a PLOC build. Each render is sized to last about a second, and
-//! each build is the best of a few, so the whole run takes a minute or two.
+//! a light) on the same backend and threads, all-core rates against one thread, and each
+//! `flatten` (for a large scene, mostly its BVH build) against sorting as many random `u64` keys
+//! (`sort_unstable`). Two build-only scenes have boxes that tie everywhere (100,000 coincident
+//! spheres, and 100,000 spheres evenly spaced on a line), where a build that merges pairs of
+//! equal cost goes quadratic. Each render is sized to last about a second, and each build is
+//! the best of a few, so the whole run takes a minute or two.
 //!
 //! Backends are columns: `cpu_backend` and `gpu_backend` are functions of the same shape. The
 //! GPU kernel counts its rays as the CPU renderer does (the twins cast the same rays for the
@@ -14,7 +17,7 @@
 //! creation (the backend's shader compilation), and the first-frame latency (upload, pipeline
 //! and one sample per pixel read back), each also against the reference scene's.
 
-use glam::{Affine3A, Vec3};
+use glam::Vec3;
 use raytracer::cpu::render::{render_counted, RenderOptions};
 use raytracer::gpu::{self, adapter, device, dispatch, pipeline, upload};
 use raytracer::layout::{flatten, SceneBuffers};
@@ -203,16 +206,29 @@ fn measure(backend: &Backend, b: &SceneBuffers) -> Option<Rate> {
     })
 }
 
-/// `scene`, flattened `BUILDS` times; the buffers and the best BVH build time.
+/// `scene`, flattened `BUILDS` times; the buffers and the best time of a whole `flatten`
+/// (for a large scene, mostly its BVH build).
 fn build(scene: &Scene) -> (SceneBuffers, Duration) {
     let mut best = Duration::MAX;
     let mut buffers = None;
     for _ in 0..BUILDS {
+        let start = Instant::now();
         let b = flatten(scene).expect("the benchmark scenes flatten");
-        best = best.min(b.bvh_build_time);
+        best = best.min(start.elapsed());
         buffers = Some(b);
     }
     (buffers.expect("BUILDS > 0"), best)
+}
+
+/// Each named scene with its buffers and its best flatten time (`build`).
+fn build_all(scenes: &[(String, Scene)]) -> Vec<(String, SceneBuffers, Duration)> {
+    scenes
+        .iter()
+        .map(|(name, s)| {
+            let (b, t) = build(s);
+            (name.clone(), b, t)
+        })
+        .collect()
 }
 
 fn camera(look_from: Vec3, look_at: Vec3, vfov: f32) -> Camera {
@@ -233,12 +249,7 @@ fn camera(look_from: Vec3, look_at: Vec3, vfov: f32) -> Camera {
 }
 
 fn object(shape: Shape, material: u32) -> Object {
-    Object {
-        shape,
-        material: MaterialId(material),
-        world_from_object: Affine3A::IDENTITY,
-        flip_face: false,
-    }
+    Object::new(shape, MaterialId(material), &[])
 }
 
 /// The materials of the generated scenes: grey diffuse, a light, a coloured diffuse, metal.
@@ -346,6 +357,27 @@ fn grid_scene(n: u32) -> Scene {
     }
 }
 
+/// `n` spheres of radius 0.5 centred at `centre(i)`, under the grid's light: the scenes only
+/// built, never rendered, whose boxes tie (coincident, or evenly spaced on a line).
+fn spheres_scene(n: u32, centre: impl Fn(u32) -> Vec3) -> Scene {
+    let mut objects = vec![ceiling_light(10.0, 40.0)];
+    objects.extend((0..n).map(|i| {
+        object(
+            Shape::Sphere {
+                center: centre(i),
+                radius: 0.5,
+            },
+            2,
+        )
+    }));
+    Scene {
+        camera: camera(Vec3::new(0.0, 5.0, 20.0), Vec3::ZERO, 60.0),
+        objects,
+        materials: materials(),
+        lights: Lights::default(),
+    }
+}
+
 /// The format's example scene, resized to the benchmark's image size.
 fn example_scene() -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/example.cfg");
@@ -408,18 +440,24 @@ fn main() {
     println!();
 
     // Builds first: absolute, and against the example scene's build.
-    let built: Vec<(String, SceneBuffers, Duration)> = scenes
-        .iter()
-        .map(|(name, s)| {
-            let (b, t) = build(s);
-            (name.clone(), b, t)
-        })
-        .collect();
+    let built = build_all(&scenes);
     println!(
         "{:<42} {:>10} {:>12} {:>14}",
-        "BVH build", "bounded", "best of 3", "× key sort"
+        "flatten (BVH build)", "bounded", "best of 3", "× key sort"
     );
-    for (name, b, t) in &built {
+    // Scenes whose boxes tie everywhere: built only (a ray through 100,000 coincident spheres
+    // tests every one of them).
+    let tied = build_all(&[
+        (
+            "coincident (100,000 identical spheres)".to_string(),
+            spheres_scene(100_000, |_| Vec3::new(1.0, 2.0, 3.0)),
+        ),
+        (
+            "line (100,000 spheres 1 apart)".to_string(),
+            spheres_scene(100_000, |i| Vec3::new(i as f32, 0.0, 0.0)),
+        ),
+    ]);
+    for (name, b, t) in built.iter().chain(&tied) {
         let sort = sort_time(b.header.bounded_count as usize)
             .as_secs_f64()
             .max(1e-9);

@@ -8,6 +8,7 @@
 
 use glam::Vec3;
 use raytracer::config::MemoryResolver;
+use raytracer::layout::flatten;
 use raytracer::scene::{
     self, Axis, LoadedScene, Material, MaterialId, SceneError, Shape, Texture, Transform,
 };
@@ -195,6 +196,23 @@ fn every_scene_in_scenes_loads_and_is_lit() {
 }
 
 #[test]
+fn every_scene_that_loads_also_lays_out() {
+    // `check` calls a scene valid when it loads; `render` then lays it out. Whatever the
+    // loader accepts, the layout must accept too.
+    let mut files = scene_files();
+    files.extend(cases("warn"));
+    for path in files {
+        let loaded = scene::load_file(&path).unwrap_or_else(|e| panic!("{}:\n{e}", path.display()));
+        let b = flatten(&loaded.scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            b.bvh_depth <= raytracer::layout::bvh::MAX_BVH_DEPTH,
+            "{}",
+            path.display()
+        );
+    }
+}
+
+#[test]
 fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
     let mut shapes = std::collections::BTreeSet::new();
     let mut materials = std::collections::BTreeSet::new();
@@ -206,7 +224,7 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
         for o in &s.objects {
             shapes.insert(o.shape.list_name());
             flipped |= o.flip_face;
-            transformed |= o.world_from_object != glam::Affine3A::IDENTITY;
+            transformed |= o.world_from_object() != glam::Affine3A::IDENTITY;
         }
         for m in &s.materials {
             let (kind, texture) = match m {
@@ -308,12 +326,12 @@ fn the_example_scene_has_the_values_the_format_writes() {
     // origin lands on the translation.
     let cube = &s.objects[6];
     assert_close(
-        cube.world_from_object.transform_point3(Vec3::ZERO),
+        cube.world_from_object().transform_point3(Vec3::ZERO),
         Vec3::new(265.0, 0.0, 295.0),
     );
     let (s15, c15) = 15f32.to_radians().sin_cos();
     assert_close(
-        cube.world_from_object.transform_point3(Vec3::X),
+        cube.world_from_object().transform_point3(Vec3::X),
         Vec3::new(265.0 + c15, 0.0, 295.0 - s15),
     );
     // The point entries carry no energy: they are importance-sampling targets only.
@@ -356,6 +374,49 @@ fn camera_defaults_are_those_of_the_format() {
     assert_eq!(c.aspect_ratio, 1920.0 / 1080.0);
     assert_eq!((c.aperture, c.focus_distance), (0.0, 10.0));
     assert_eq!((c.max_depth, c.seed), (50, 0));
+}
+
+#[test]
+fn the_documented_maxima_load_and_one_more_is_an_error() {
+    let camera = |samples: u32, depth: u32, side: u32| {
+        format!(
+            "camera : {{ resolution = {{ width = {side}; height = {side}; }}; samples = {samples}; \
+             maxDepth = {depth}; look_from = {{ x = 0; y = 0; z = -5; }}; \
+             look_at = {{ x = 0; y = 0; z = 0; }}; up = {{ x = 0; y = 1; z = 0; }}; }};\n\
+             lights : {{ ambient = 1.0; }};"
+        )
+    };
+    let (s, d, r) = (scene::MAX_SAMPLES, scene::MAX_DEPTH, scene::MAX_RESOLUTION);
+    assert_eq!((s, d, r), (1 << 20, 1024, 16384));
+    let c = load(&camera(s, d, r)).scene.camera;
+    assert_eq!((c.samples, c.max_depth, c.width, c.height), (s, d, r, r));
+    for (text, key) in [
+        (camera(s + 1, d, r), "samples"),
+        (camera(s, d + 1, r), "maxDepth"),
+        (camera(s, d, r + 1), "width"),
+    ] {
+        let err = load_err(&text);
+        assert!(
+            messages(&err)[0].starts_with(&format!("`{key}` must be between 1 and ")),
+            "{:?}",
+            messages(&err)
+        );
+        // The note says why the bound is where it is.
+        assert!(!err.diagnostics[0].notes.is_empty(), "{key}");
+    }
+}
+
+#[test]
+fn a_tiny_up_vector_is_a_direction_like_any_other() {
+    // Its cross product with the view underflows f32; the frame is computed in f64.
+    let text =
+        "camera : { look_from = { x = 0; y = 0; z = -5; }; look_at = { x = 0; y = 0; z = 0; }; \
+                up = { x = 0; y = 1e-30; z = 0; }; };\nlights : { ambient = 1.0; };";
+    let loaded = load(text);
+    let (u, v, w) = loaded.scene.camera.basis().unwrap();
+    assert_eq!((u, v, w), (Vec3::NEG_X, Vec3::Y, Vec3::NEG_Z));
+    let b = flatten(&loaded.scene).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(b.camera.v, [0.0, 1.0, 0.0]);
 }
 
 #[test]
@@ -873,13 +934,17 @@ fn transforms_apply_in_the_order_written() {
     let rotate_then_move =
         transformed("{ rotate = { degree = 90.0; }; translate = { x = 10; y = 0; z = 0; }; }");
     assert_close(
-        rotate_then_move.world_from_object.transform_point3(Vec3::X),
+        rotate_then_move
+            .world_from_object()
+            .transform_point3(Vec3::X),
         Vec3::new(10.0, 0.0, -1.0),
     );
     let move_then_rotate =
         transformed("{ translate = { x = 10; y = 0; z = 0; }; rotate = { degree = 90.0; }; }");
     assert_close(
-        move_then_rotate.world_from_object.transform_point3(Vec3::X),
+        move_then_rotate
+            .world_from_object()
+            .transform_point3(Vec3::X),
         Vec3::new(0.0, 0.0, -11.0),
     );
     assert!(!rotate_then_move.flip_face);
@@ -896,7 +961,7 @@ fn the_world_from_object_matrix_is_transform_compose() {
         Transform::Translate(Vec3::new(0.0, 5.0, 0.0)),
         Transform::FlipFace,
     ]);
-    assert_eq!(o.world_from_object, m);
+    assert_eq!(o.world_from_object(), m);
     assert!(o.flip_face && flip);
 }
 
@@ -904,11 +969,11 @@ fn the_world_from_object_matrix_is_transform_compose() {
 fn missing_components_are_the_identity_of_each_operation() {
     // translate and rotate default to 0 per component, scale to 1: these three do nothing.
     let o = transformed("{ translate = {}; rotate = {}; scale = {}; }");
-    assert_eq!(o.world_from_object, glam::Affine3A::IDENTITY);
+    assert_eq!(o.world_from_object(), glam::Affine3A::IDENTITY);
     // A single number scales uniformly.
     let o = transformed("{ scale = 3; }");
     assert_close(
-        o.world_from_object.transform_point3(Vec3::ONE),
+        o.world_from_object().transform_point3(Vec3::ONE),
         Vec3::splat(3.0),
     );
 }
@@ -918,7 +983,7 @@ fn a_list_of_transform_groups_repeats_operations() {
     // Two 45-degree turns about Y make a quarter turn; a group cannot hold `rotate` twice.
     let o = transformed("( { rotate = { degree = 45.0; }; }, { rotate = { degree = 45.0; }; } )");
     assert_close(
-        o.world_from_object.transform_point3(Vec3::X),
+        o.world_from_object().transform_point3(Vec3::X),
         Vec3::new(0.0, 0.0, -1.0),
     );
     // FlipFace twice flips back.
@@ -929,7 +994,25 @@ fn a_list_of_transform_groups_repeats_operations() {
 #[test]
 fn a_negative_scale_mirrors() {
     let o = transformed("{ scale = { x = -1.0; }; }");
-    assert_close(o.world_from_object.transform_point3(Vec3::X), -Vec3::X);
+    assert_close(o.world_from_object().transform_point3(Vec3::X), -Vec3::X);
+}
+
+#[test]
+fn a_tiny_uniform_scale_loads_and_lays_out() {
+    // Composed to 1e-13 per axis, a determinant of 1e-39 that f32 cannot invert directly; the
+    // map itself is a plain scale, which the renderers invert exactly.
+    let o = transformed("( { scale = 1e-5; }, { scale = 1e-8; } )");
+    assert_close(
+        o.world_from_object().transform_point3(Vec3::X) * 1e13,
+        Vec3::X,
+    );
+    let loaded = load(&with_primitives(&format!(
+        "spheres = ( {{ x = 0; y = 0; z = 0; r = 1; material = {GREY}; \
+         transform = ( {{ scale = 1e-5; }}, {{ scale = 1e-8; }} ); }} );"
+    )));
+    let b = flatten(&loaded.scene).unwrap_or_else(|e| panic!("{e}"));
+    let t = b.transforms[b.primitives[0].transform as usize];
+    assert!((t.object_from_world[0][0] - 1e13).abs() < 1e7, "{t:?}");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1124,6 +1207,7 @@ materials: 6
 lights: ambient (0, 0, 0), diffuse 1
   point: 2 (0 emitting)
   directional: 0 (0 emitting)
+layout: primitives 8 (8 in the BVH), light table 1, BVH nodes 1, BVH depth 1 (traversal stack 32)
 "
     );
 }

@@ -70,7 +70,7 @@ fn tracer_wgsl_files_parse_and_validate_with_naga() {
     }
 }
 
-use glam::{Affine3A, Vec3};
+use glam::Vec3;
 use raytracer::cpu::intersect::{closest_hit, intersect_primitive, Hit};
 use raytracer::cpu::ray::{Ray, T_FAR};
 use raytracer::cpu::trace_sample;
@@ -99,12 +99,7 @@ fn camera(look_from: Vec3, look_at: Vec3, up: Vec3, vfov: f32, size: u32, spp: u
 }
 
 fn object(shape: Shape, material: u32) -> Object {
-    Object {
-        shape,
-        material: MaterialId(material),
-        world_from_object: Affine3A::IDENTITY,
-        flip_face: false,
-    }
+    Object::new(shape, MaterialId(material), &[])
 }
 
 fn placed(shape: Shape, material: u32, ops: &[Transform]) -> Object {

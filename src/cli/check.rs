@@ -1,8 +1,11 @@
 //! `raytracer check SCENE`: loads a scene file, prints its warnings (stderr) and a summary
 //! (stdout), and exits 0 when it is valid, 1 with its errors (stderr) when not.
 //!
-//! It only reports on the typed scene; it knows nothing of rendering.
+//! A valid scene is one `render` accepts: after loading, it is laid out (`layout::flatten`,
+//! the BVH included) as a render would, so that nothing the loader let through is refused
+//! later. It knows nothing of rendering itself.
 
+use crate::layout::{self, SceneBuffers};
 use crate::scene::{self, Material, Scene, Shape};
 use glam::Vec3;
 use std::fmt::Write as _;
@@ -21,9 +24,19 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
     match scene::load_file(&args.scene) {
         Ok(loaded) => {
             eprint!("{}", loaded.rendered_warnings());
+            // The loader checks every bound the layout has; an error here is a gap in it.
+            let buffers = match layout::flatten(&loaded.scene) {
+                Ok(buffers) => buffers,
+                Err(err) => {
+                    eprintln!("error: {err}");
+                    eprintln!("{}: invalid scene (1 error)", args.scene.display());
+                    return Ok(ExitCode::from(1));
+                }
+            };
             print!(
-                "{}",
-                summary(&args.scene.display().to_string(), &loaded.scene)
+                "{}{}",
+                summary(&args.scene.display().to_string(), &loaded.scene),
+                layout_summary(&buffers)
             );
             Ok(ExitCode::SUCCESS)
         }
@@ -135,4 +148,19 @@ pub fn summary(name: &str, scene: &Scene) -> String {
         l.directionals.len()
     );
     out
+}
+
+/// The summary line of the laid-out scene: what the renderers will read.
+pub fn layout_summary(b: &SceneBuffers) -> String {
+    let h = &b.header;
+    format!(
+        "layout: primitives {} ({} in the BVH), light table {}, BVH nodes {}, BVH depth {} \
+         (traversal stack {})\n",
+        h.primitive_count,
+        h.bounded_count,
+        h.light_count,
+        h.node_count,
+        b.bvh_depth,
+        layout::bvh::BVH_STACK_SIZE
+    )
 }

@@ -93,9 +93,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     eprint!("{}", loaded.rendered_warnings());
     let mut scene = loaded.scene;
     apply_overrides(&mut scene.camera, args);
+    let layout_start = std::time::Instant::now();
     let buffers = flatten(&scene).with_context(|| format!("{}", args.scene.display()))?;
     if args.verbose {
-        eprintln!("{}", describe(&buffers));
+        eprintln!("{}", describe(&buffers, layout_start.elapsed()));
     }
 
     let (choice, note) = choose_backend(args.backend, args.adapter.as_deref())?;
@@ -281,16 +282,17 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
     (camera.width, camera.height) = (width, height);
 }
 
-/// A line on what was flattened.
-fn describe(b: &SceneBuffers) -> String {
+/// A line on what was flattened, and how long flattening (mostly the BVH build) took.
+fn describe(b: &SceneBuffers, took: std::time::Duration) -> String {
     let h = &b.header;
     format!(
-        "flattened: {} primitives ({} bounded), {} lights, {} BVH nodes built in {:.3} ms",
+        "flattened: {} primitives ({} bounded), {} lights, {} BVH nodes {} levels deep, in {:.3} ms",
         h.primitive_count,
         h.bounded_count,
         h.light_count,
         h.node_count,
-        b.bvh_build_time.as_secs_f64() * 1e3
+        b.bvh_depth,
+        took.as_secs_f64() * 1e3
     )
 }
 

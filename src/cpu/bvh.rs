@@ -7,8 +7,8 @@ use super::ray::{safe_inverse, Ray};
 use crate::layout::CwBvhNode;
 use glam::{UVec2, Vec3};
 
-/// Entries of the traversal stack. `obvhs` validates that a tree is shallower than this.
-pub const STACK_SIZE: usize = 32;
+/// Entries of the traversal stack: `layout`'s, which never builds a tree deeper than it holds.
+pub const STACK_SIZE: usize = crate::layout::bvh::BVH_STACK_SIZE;
 
 /// The ray octant as `obvhs` encodes it: for each axis whose direction is not negative, a bit
 /// (X 4, Y 2, Z 1), repeated in every byte. Child slots are visited in the order this XOR

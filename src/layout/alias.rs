@@ -1,5 +1,7 @@
 //! Walker's alias method, built by Vose's algorithm: sampling a discrete distribution in O(1)
-//! with one uniform index and one uniform number. It knows nothing of lights.
+//! with one uniform index and one uniform number. It knows nothing of lights; the renderers
+//! sample the table where it lands, in the light records (`cpu::lights::pick_light` and its
+//! WGSL twin).
 
 /// One column of an alias table: keep this index with probability `prob`, else take `alias`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,17 +58,6 @@ pub fn alias_table(weights: &[f64]) -> Vec<AliasEntry> {
     table
 }
 
-/// The index the table gives for a column `u_index` in [0, 1) and a second number `u_keep` in
-/// [0, 1), as both renderers draw it.
-pub fn sample(table: &[AliasEntry], u_index: f32, u_keep: f32) -> usize {
-    let i = ((u_index * table.len() as f32) as usize).min(table.len() - 1);
-    if u_keep < table[i].prob {
-        i
-    } else {
-        table[i].alias as usize
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,19 +85,29 @@ mod tests {
     }
 
     #[test]
-    fn sampling_reproduces_the_pmf() {
-        // 200,000 draws on a stratified grid of (u_index, u_keep): each frequency lies within a
-        // few standard errors (√(p(1-p)/N) ≤ 0.0012) of its probability.
+    fn the_renderers_sampling_reproduces_the_pmf() {
+        // 200,000 draws on a stratified grid of (u_index, u_keep) through the renderer's own
+        // choice of a light: each frequency lies within a few standard errors
+        // (√(p(1-p)/N) ≤ 0.0012) of its probability.
+        use crate::cpu::lights::pick_light;
+        use crate::layout::LightRecord;
         let weights = [5.0, 1.0, 0.25, 3.0, 0.75];
         let total: f64 = weights.iter().sum();
-        let table = alias_table(&weights);
+        let records: Vec<LightRecord> = alias_table(&weights)
+            .into_iter()
+            .map(|e| LightRecord {
+                alias_index: e.alias,
+                alias_prob: e.prob,
+                ..Default::default()
+            })
+            .collect();
         let (a, b) = (1000, 200);
         let mut counts = [0u32; 5];
         for i in 0..a {
             for j in 0..b {
                 let u = (i as f32 + 0.5) / a as f32;
                 let v = (j as f32 + 0.5) / b as f32;
-                counts[sample(&table, u, v)] += 1;
+                counts[pick_light(&records, 5, u, v) as usize] += 1;
             }
         }
         for (c, w) in counts.iter().zip(weights) {
@@ -125,6 +126,5 @@ mod tests {
                 alias: 0
             }]
         );
-        assert_eq!(sample(&t, 0.999, 0.999), 0);
     }
 }

@@ -3,7 +3,6 @@
 
 use super::{CameraRecord, LayoutError};
 use crate::scene::Camera;
-use glam::Vec3;
 
 /// Precomputes the primary-ray frame of `camera`.
 ///
@@ -18,12 +17,7 @@ pub fn camera_record(camera: &Camera) -> Result<CameraRecord, LayoutError> {
     let viewport_height = 2.0 * h;
     let viewport_width = camera.aspect_ratio * viewport_height;
 
-    let w = (camera.look_from - camera.look_at).normalize_or_zero();
-    let u = camera.up.cross(w).normalize_or_zero();
-    if w == Vec3::ZERO || u == Vec3::ZERO {
-        return Err(LayoutError::DegenerateCamera);
-    }
-    let v = w.cross(u);
+    let (u, v, w) = camera.basis().map_err(|_| LayoutError::DegenerateCamera)?;
 
     let origin = camera.look_from;
     let focus = camera.focus_distance;
@@ -46,6 +40,7 @@ pub fn camera_record(camera: &Camera) -> Result<CameraRecord, LayoutError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec3;
 
     fn camera() -> Camera {
         Camera {

@@ -35,4 +35,16 @@ pub enum LayoutError {
     /// it, so no image plane can be set up.
     #[error("layout: the camera is degenerate (look_from = look_at, or up parallel to the view direction)")]
     DegenerateCamera,
+    /// The BVH is deeper than the renderers' traversal stack holds, even rebuilt within the
+    /// limit (which only a scene of more than 2^32 primitives can need).
+    #[error(
+        "layout: the BVH over {primitives} primitives is {depth} levels deep, more than the \
+         {max} the traversal stack holds (a balanced tree needs {balanced} binary levels)"
+    )]
+    BvhTooDeep {
+        depth: u32,
+        max: u32,
+        primitives: usize,
+        balanced: u32,
+    },
 }

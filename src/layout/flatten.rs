@@ -1,157 +1,61 @@
-//! `flatten`: the typed scene to `SceneBuffers`. It places every object's record, bakes
-//! triangles to world space, turns spherical point lights into emissive spheres, orders the
-//! bounded primitives by the BVH and builds the light table. It knows nothing of scene-file
-//! syntax, nor of the renderers that read the buffers.
+//! `flatten`: the typed scene to `SceneBuffers`. It gathers the primitives of every source
+//! (`sources`), builds the BVH over their world-space boxes, then writes each primitive's record
+//! in the BVH's order (baking triangles to world space, adding its transform and its light
+//! entries) and finishes the light table. Each step is a function of its own. It knows nothing
+//! of scene-file syntax, nor of the renderers that read the buffers.
 
 use super::bvh::build_bvh;
 use super::camera::camera_record;
-use super::light_table::build_light_table;
-use super::material::push_material;
-use super::primitive::{pack_shape, world_bounds};
+use super::light_table::LightTable;
+use super::material::{mean_emission, push_material};
+use super::primitive::{pack_shape, Baked};
+use super::sources::Sources;
 use super::transform::transform_record;
 use super::*;
-use crate::scene::{Material, Scene, Shape, Texture};
+use crate::scene::{Scene, Transform};
 use glam::{Affine3A, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
-use std::f32::consts::PI;
 
 /// The most records an index buffer may address: `NONE` is reserved.
 const MAX_INDEX: u32 = NONE - 1;
 
 /// Flattens `scene` into the buffers both renderers read.
 ///
-/// - Each object becomes one primitive; its transform one `TransformRecord`, or `NONE` when it
-///   is the identity. Triangles are baked to world space (`transform` NONE); a mirroring
-///   transform reverses their winding, so their `FLAG_FLIP_FACE` is toggled to keep the front
-///   side where the transformed object-space normal points.
-/// - Each point light of radius r > 0 and non-zero intensity I becomes a sphere primitive with
-///   a `diffuseLight` of radiance `lights.diffuse · I / (π r²)`, which radiates the same power
-///   as the point light it stands for (4π·I = π·L·4πr²).
+/// - Each primitive (`sources`: the scene's objects, then one emissive sphere per spherical
+///   point light) becomes one record; its transform one `TransformRecord`, or `NONE` when it
+///   is the identity. Triangles are baked to world space (`transform` NONE).
+/// - Bounded primitives come first, in the BVH's leaf order; the unbounded ones follow in
+///   source order. Transforms and area lights are numbered in that same order.
 /// - Materials keep the scene's order; emissive spheres' materials follow them.
+///
+/// The scene has been validated by the loader; the errors here are limits of the buffer
+/// format, or scenes built by hand that break the scene model's promises.
 pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let camera = camera_record(&scene.camera)?;
-    let mut materials = Vec::new();
-    let mut textures = Vec::new();
+    let mut materials = Vec::with_capacity(scene.materials.len());
+    let mut textures = Vec::with_capacity(scene.materials.len());
     for material in &scene.materials {
         push_material(&mut materials, &mut textures, material);
     }
-
-    let mut transforms = Vec::new();
-    // Every primitive with its world-space box, None for the unbounded ones.
-    let mut placed: Vec<(PrimitiveRecord, Option<Aabb>)> = Vec::new();
-    for (index, object) in scene.objects.iter().enumerate() {
-        if object.material.0 as usize >= scene.materials.len() {
-            return Err(LayoutError::MissingMaterial {
-                object: index,
-                material: object.material.0,
-                count: scene.materials.len(),
-            });
-        }
-        let m = &object.world_from_object;
-        let mut flip = object.flip_face;
-        let (shape, transform) = match object.shape {
-            Shape::Triangle { a, b, c } => {
-                if transform_record(m).is_none() {
-                    return Err(LayoutError::SingularTransform { object: index });
-                }
-                flip ^= m.matrix3.determinant() < 0.0;
-                let world = |p| m.transform_point3(p);
-                let shape = Shape::Triangle {
-                    a: world(a),
-                    b: world(b),
-                    c: world(c),
-                };
-                (shape, NONE)
-            }
-            ref shape if *m == Affine3A::IDENTITY => (shape.clone(), NONE),
-            ref shape => {
-                let record =
-                    transform_record(m).ok_or(LayoutError::SingularTransform { object: index })?;
-                transforms.push(record);
-                (shape.clone(), (transforms.len() - 1) as u32)
-            }
-        };
-        let (kind, data) = pack_shape(&shape);
-        // A baked triangle is bounded by its world-space vertices, tighter than its
-        // transformed object-space box.
-        let aabb = match shape {
-            Shape::Triangle { .. } => shape
-                .object_bounds()
-                .map(|b| world_bounds(b, &Affine3A::IDENTITY)),
-            _ => object.shape.object_bounds().map(|b| world_bounds(b, m)),
-        };
-        let record = PrimitiveRecord {
-            kind: kind | if flip { FLAG_FLIP_FACE } else { 0 },
-            material: object.material.0,
-            transform,
-            light: NONE,
-            data,
-        };
-        placed.push((record, aabb));
-    }
-
-    for point in &scene.lights.points {
-        if point.radius <= 0.0 || point.intensity == Vec3::ZERO {
-            continue;
-        }
-        let radiance = scene.lights.diffuse * point.intensity / (PI * point.radius * point.radius);
-        let material = push_material(
-            &mut materials,
-            &mut textures,
-            &Material::DiffuseLight {
-                emit: Texture::Solid(radiance),
-            },
-        );
-        let shape = Shape::Sphere {
-            center: point.position,
-            radius: point.radius,
-        };
-        let (kind, data) = pack_shape(&shape);
-        let aabb = shape
-            .object_bounds()
-            .map(|b| world_bounds(b, &Affine3A::IDENTITY));
-        let record = PrimitiveRecord {
-            kind,
-            material,
-            transform: NONE,
-            light: NONE,
-            data,
-        };
-        placed.push((record, aabb));
-    }
-
-    check_count("primitives", placed.len())?;
+    let sources = Sources::new(scene, &mut materials, &mut textures)?;
+    check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;
     check_count("textures", textures.len())?;
-    check_count("transforms", transforms.len())?;
 
-    let (bounded, unbounded): (Vec<_>, Vec<_>) = placed.into_iter().partition(|(_, b)| b.is_some());
-    let boxes: Vec<Aabb> = bounded
-        .iter()
-        .map(|(_, b)| b.expect("partitioned"))
-        .collect();
-    let bvh = build_bvh(&boxes);
-    let mut primitives: Vec<PrimitiveRecord> = bvh
-        .order
-        .iter()
-        .map(|&i| bounded[i as usize].0)
-        .chain(unbounded.iter().map(|(r, _)| *r))
-        .collect();
-
-    let lights = build_light_table(
-        &mut primitives,
-        &transforms,
-        &materials,
-        &textures,
-        &scene.lights,
-        scene_radius(&boxes, scene.camera.look_from),
-    );
+    let (boxes, bounded, unbounded) = world_boxes(&sources);
+    let radius = scene_radius(&boxes, scene.camera.look_from);
+    let bvh = build_bvh(boxes)?;
+    let order = bvh.order.iter().map(|&i| bounded[i as usize]);
+    let placed = place(&sources, order.chain(unbounded), &materials, &textures)?;
+    drop(bounded);
+    check_count("transforms", placed.transforms.len())?;
+    let lights = placed.lights.finish(&scene.lights, radius);
     check_count("lights", lights.len())?;
 
     let header = SceneHeader {
         ambient: scene.lights.ambient.to_array(),
-        primitive_count: primitives.len() as u32,
-        bounded_count: boxes.len() as u32,
+        primitive_count: placed.primitives.len() as u32,
+        bounded_count: bvh.order.len() as u32,
         light_count: lights.len() as u32,
         node_count: bvh.nodes.len() as u32,
         width: scene.camera.width,
@@ -163,14 +67,85 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     Ok(SceneBuffers {
         header,
         camera,
-        primitives,
-        transforms,
+        primitives: placed.primitives,
+        transforms: placed.transforms,
         materials,
         textures,
         lights,
         bvh_nodes: bvh.nodes,
-        bvh_build_time: bvh.build_time,
+        bvh_depth: bvh.depth,
     })
+}
+
+/// The world-space boxes of the bounded primitives, their source indices (box i bounds
+/// primitive `bounded[i]`), and the source indices of the unbounded ones.
+fn world_boxes(sources: &Sources) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
+    let mut boxes = Vec::with_capacity(sources.len());
+    let mut bounded = Vec::with_capacity(sources.len());
+    let mut unbounded = Vec::new();
+    for index in 0..sources.len() {
+        match Baked::of(&sources.get(index)).world_box() {
+            Some(b) => {
+                boxes.push(b);
+                bounded.push(index as u32);
+            }
+            None => unbounded.push(index as u32),
+        }
+    }
+    (boxes, bounded, unbounded)
+}
+
+/// The records written in their final order, with what they refer to.
+struct Placed {
+    primitives: Vec<PrimitiveRecord>,
+    transforms: Vec<TransformRecord>,
+    lights: LightTable,
+}
+
+/// Writes the record of each source primitive in `order` (source indices), its transform
+/// record, and its area-light entries.
+fn place(
+    sources: &Sources,
+    order: impl Iterator<Item = u32>,
+    materials: &[MaterialRecord],
+    textures: &[TextureRecord],
+) -> Result<Placed, LayoutError> {
+    let mut out = Placed {
+        primitives: Vec::with_capacity(sources.len()),
+        transforms: Vec::new(),
+        lights: LightTable::default(),
+    };
+    for index in order {
+        let placement = sources.get(index as usize);
+        let singular = LayoutError::SingularTransform {
+            object: index as usize,
+        };
+        // Triangles are baked and need no inverse, but the scene model promises one for every
+        // transform, so every shape is held to it.
+        let m = &placement.world_from_object;
+        if *m != Affine3A::IDENTITY && Transform::invert(m).is_err() {
+            return Err(singular);
+        }
+        let baked = Baked::of(&placement);
+        let transform = match &baked.world_from_object {
+            None => NONE,
+            Some(m) => {
+                out.transforms.push(transform_record(m).ok_or(singular)?);
+                (out.transforms.len() - 1) as u32
+            }
+        };
+        let position = out.primitives.len() as u32;
+        let radiance = mean_emission(&materials[baked.material as usize], textures);
+        let (kind, data) = pack_shape(&baked.shape);
+        out.primitives.push(PrimitiveRecord {
+            kind: kind | if baked.flip_face { FLAG_FLIP_FACE } else { 0 },
+            material: baked.material,
+            transform,
+            light: out.lights.add_area_light(&baked, position, radiance),
+            data,
+        });
+    }
+    Ok(out)
 }
 
 /// An error when `count` records cannot all be addressed by a `u32` index.
@@ -202,8 +177,10 @@ mod tests {
     use crate::layout::bvh::leaf_primitives;
     use crate::layout::transform::apply_point;
     use crate::scene::{
-        Axis, Camera, DirectionalLight, Lights, MaterialId, Object, PointLight, Transform,
+        Axis, Camera, DirectionalLight, Lights, Material, MaterialId, Object, PointLight, Shape,
+        Texture,
     };
+    use std::f32::consts::PI;
 
     pub(crate) fn camera() -> Camera {
         Camera {
@@ -480,7 +457,7 @@ mod tests {
             0,
             &[],
         );
-        o.world_from_object = Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0));
+        o.transform = Some(Box::new(Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0))));
         assert_eq!(
             flatten(&scene(vec![o])).unwrap_err(),
             LayoutError::SingularTransform { object: 0 }

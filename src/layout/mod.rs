@@ -14,6 +14,8 @@ pub mod light_table;
 pub mod material;
 pub mod primitive;
 pub mod records;
+mod sah;
+pub mod sources;
 pub mod transform;
 
 pub use error::LayoutError;
@@ -34,6 +36,8 @@ pub struct SceneBuffers {
     pub textures: Vec<TextureRecord>,
     pub lights: Vec<LightRecord>,
     pub bvh_nodes: Vec<CwBvhNode>,
-    /// How long building the BVH took.
-    pub bvh_build_time: std::time::Duration,
+    /// Levels of `bvh_nodes` from the root to the deepest node (the root alone is 1; 0 without
+    /// nodes). A traversal holds at most `bvh_depth - 1` stack entries; `flatten` never makes a
+    /// tree deeper than `bvh::MAX_BVH_DEPTH`, so `bvh::BVH_STACK_SIZE` entries always suffice.
+    pub bvh_depth: u32,
 }

@@ -1,10 +1,68 @@
-//! Shape packing: a scene shape as a `PrimitiveRecord`'s kind and `data` lanes (the packing
-//! `records` documents), and its object-space bounds. It knows nothing of BVHs or lights.
+//! One primitive as the renderers store it: a placed shape baked (triangles into world space),
+//! its world-space box, and its `PrimitiveRecord` kind and `data` lanes (the packing `records`
+//! documents). It knows nothing of BVHs or lights.
 
+use super::sources::Placement;
 use super::*;
 use crate::scene::Shape;
 use glam::{Affine3A, Vec3};
 use obvhs::aabb::Aabb;
+
+/// A placed shape in the form the renderers read it: a triangle baked into world space (no
+/// transform; a mirroring transform reverses its winding, so its flip flag is toggled to keep
+/// the front side where the transformed object-space normal points), any other shape in
+/// object space with its map to world space (None for the identity).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Baked {
+    pub shape: Shape,
+    pub world_from_object: Option<Affine3A>,
+    pub flip_face: bool,
+    pub material: u32,
+}
+
+impl Baked {
+    /// `placement` baked.
+    pub fn of(placement: &Placement) -> Baked {
+        let m = &placement.world_from_object;
+        let (shape, world_from_object, mirror) = match placement.shape {
+            Shape::Triangle { a, b, c } => {
+                let world = |p| m.transform_point3(p);
+                let triangle = Shape::Triangle {
+                    a: world(a),
+                    b: world(b),
+                    c: world(c),
+                };
+                (triangle, None, m.matrix3.determinant() < 0.0)
+            }
+            ref shape => (
+                shape.clone(),
+                (*m != Affine3A::IDENTITY).then_some(*m),
+                false,
+            ),
+        };
+        Baked {
+            shape,
+            world_from_object,
+            flip_face: placement.flip_face ^ mirror,
+            material: placement.material,
+        }
+    }
+
+    /// The map from the stored shape's space to world space.
+    pub fn matrix(&self) -> Affine3A {
+        self.world_from_object.unwrap_or(Affine3A::IDENTITY)
+    }
+
+    /// The world-space box, None for the unbounded shapes. A baked triangle is bounded by its
+    /// world-space vertices, tighter than its transformed object-space box.
+    pub fn world_box(&self) -> Option<Aabb> {
+        let bounds = self.shape.object_bounds()?;
+        Some(match &self.world_from_object {
+            None => Aabb::new(bounds.0.into(), bounds.1.into()),
+            Some(m) => world_bounds(bounds, m),
+        })
+    }
+}
 
 /// The `SHAPE_*` kind and the packed `data` lanes of `shape`, in its own space (a triangle's
 /// vertices are packed as given: the caller passes them already in world space).

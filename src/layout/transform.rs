@@ -3,22 +3,16 @@
 //! shapes.
 
 use super::TransformRecord;
+use crate::scene::Transform;
 use glam::{Affine3A, Mat3, Vec3};
 
-/// The record of `world_from_object`, or None when the map has no finite inverse.
+/// The record of `world_from_object`, or None when the renderers cannot invert it
+/// (`Transform::invert`, which the scene loader checks every transform with).
 pub fn transform_record(world_from_object: &Affine3A) -> Option<TransformRecord> {
-    let det = world_from_object.matrix3.determinant();
-    if !det.is_finite() || det == 0.0 {
-        return None;
-    }
-    let object_from_world = world_from_object.inverse();
-    let rows = [rows_of(&object_from_world), rows_of(world_from_object)];
-    if rows.iter().flatten().flatten().any(|x| !x.is_finite()) {
-        return None;
-    }
+    let object_from_world = Transform::invert(world_from_object).ok()?;
     Some(TransformRecord {
-        object_from_world: rows[0],
-        world_from_object: rows[1],
+        object_from_world: rows_of(&object_from_world),
+        world_from_object: rows_of(world_from_object),
     })
 }
 
@@ -67,7 +61,6 @@ pub fn similarity_scale(m: &Mat3) -> Option<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Transform;
 
     #[test]
     fn the_two_matrices_are_inverses() {

@@ -1,7 +1,7 @@
 //! The camera: a thin lens looking from `look_from` to `look_at`, as in "Ray Tracing in One
 //! Weekend" (vertical field of view, aperture is the lens diameter, focus distance).
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// The camera and the render settings that travel with it in a scene file.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,7 +16,8 @@ pub struct Camera {
     pub look_from: Vec3,
     /// Point looked at (`look_at`).
     pub look_at: Vec3,
-    /// Up direction, need not be unit or orthogonal to the view direction (`up`).
+    /// Up direction, need not be unit or orthogonal to the view direction (`up`); any length
+    /// above 0 gives the same image.
     pub up: Vec3,
     /// Vertical field of view in degrees, in (0, 180) (`fieldOfView`, default 72).
     pub vfov_degrees: f32,
@@ -30,4 +31,40 @@ pub struct Camera {
     pub max_depth: u32,
     /// Seed of the counter-based random numbers (`seed`, default 0).
     pub seed: u32,
+}
+
+/// Why a camera has no image frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BasisError {
+    /// `look_from` equals `look_at`: no viewing direction.
+    NoView,
+    /// `up` is the zero vector.
+    NoUp,
+    /// `up` is parallel to the viewing direction (within 10^-6 radians).
+    UpParallel,
+}
+
+impl Camera {
+    /// The camera's orthonormal frame (u rightward, v upward, w backward: from `look_at` toward
+    /// `look_from`), as in "Ray Tracing in One Weekend". Computed in f64 from the f32 inputs,
+    /// so that any `up` and view vector of non-zero length works, however short; the loader
+    /// and `layout` both decide with it.
+    pub fn basis(&self) -> Result<(Vec3, Vec3, Vec3), BasisError> {
+        let view = self.look_from.as_dvec3() - self.look_at.as_dvec3();
+        let up = self.up.as_dvec3();
+        if view == DVec3::ZERO {
+            return Err(BasisError::NoView);
+        }
+        if up == DVec3::ZERO {
+            return Err(BasisError::NoUp);
+        }
+        // Unit vectors first (every f32 vector's length is a normal f64), then the angle.
+        let w = view.normalize();
+        let right = up.normalize().cross(w);
+        if right.length() <= 1e-6 {
+            return Err(BasisError::UpParallel);
+        }
+        let u = right.normalize();
+        Ok((u.as_vec3(), w.cross(u).as_vec3(), w.as_vec3()))
+    }
 }

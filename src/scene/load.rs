@@ -16,8 +16,6 @@ mod suggest;
 mod transform;
 mod values;
 
-pub use camera::MAX_RESOLUTION;
-
 use super::{Lights, Material, Scene};
 use crate::config::{self, Diagnostic, Document, ParseOptions, Resolver, Sources};
 use diags::Diags;

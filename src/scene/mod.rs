@@ -6,19 +6,21 @@
 
 mod camera;
 mod light;
+pub mod limits;
 mod load;
 mod material;
 mod shape;
 mod texture;
 mod transform;
 
-pub use camera::Camera;
+pub use camera::{BasisError, Camera};
 pub use light::{DirectionalLight, Lights, PointLight};
-pub use load::{load, load_file, load_str, LoadedScene, SceneError, MAX_RESOLUTION, SCENE_PARSE};
+pub use limits::{MAX_DEPTH, MAX_RESOLUTION, MAX_SAMPLES};
+pub use load::{load, load_file, load_str, LoadedScene, SceneError, SCENE_PARSE};
 pub use material::{Material, MaterialId};
-pub use shape::{Axis, Object, Shape};
+pub use shape::{rect_point, Axis, Object, Shape};
 pub use texture::Texture;
-pub use transform::Transform;
+pub use transform::{Singular, Transform, MAX_CONDITION};
 
 /// A complete, validated scene, ready to be flattened by `layout`.
 #[derive(Debug, Clone, PartialEq)]

@@ -157,9 +157,11 @@ impl Shape {
 pub struct Object {
     pub shape: Shape,
     pub material: MaterialId,
-    /// The composed transform of the entry's `transform` group (identity when absent): maps
-    /// object-space points to world space. Always invertible.
-    pub world_from_object: Affine3A,
+    /// The composed transform of the entry's `transform` group, mapping object-space points to
+    /// world space; None for the identity. Always invertible in 32-bit floats
+    /// (`Transform::invert`). Boxed: most objects of a large scene (its triangles) have none,
+    /// and an inline matrix would double an object's size.
+    pub transform: Option<Box<Affine3A>>,
     /// `FlipFace` was given: the front side (that a `diffuseLight` emits from) is reversed.
     pub flip_face: bool,
 }
@@ -168,18 +170,37 @@ impl Object {
     /// Places `shape` with `material` under the transform operations `ops`, applied in order.
     pub fn new(shape: Shape, material: MaterialId, ops: &[Transform]) -> Object {
         let (world_from_object, flip_face) = Transform::compose(ops);
+        Object::placed(shape, material, world_from_object, flip_face)
+    }
+
+    /// Places `shape` with `material` under the matrix `world_from_object`.
+    pub fn placed(
+        shape: Shape,
+        material: MaterialId,
+        world_from_object: Affine3A,
+        flip_face: bool,
+    ) -> Object {
         Object {
             shape,
             material,
-            world_from_object,
+            transform: (world_from_object != Affine3A::IDENTITY)
+                .then(|| Box::new(world_from_object)),
             flip_face,
         }
+    }
+
+    /// The map from object space to world space (the identity when there is no transform).
+    pub fn world_from_object(&self) -> Affine3A {
+        self.transform
+            .as_deref()
+            .copied()
+            .unwrap_or(Affine3A::IDENTITY)
     }
 }
 
 /// The point of a rectangle with normal axis `normal` at plane coordinate `k` and in-plane
 /// coordinates (u, v) (XY: u = x, v = y; XZ: u = x, v = z; YZ: u = y, v = z).
-fn rect_point(normal: Axis, u: f32, v: f32, k: f32) -> Vec3 {
+pub fn rect_point(normal: Axis, u: f32, v: f32, k: f32) -> Vec3 {
     match normal {
         Axis::Z => Vec3::new(u, v, k),
         Axis::Y => Vec3::new(u, k, v),
@@ -190,6 +211,22 @@ fn rect_point(normal: Axis, u: f32, v: f32, k: f32) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_object_without_a_transform_is_small_and_maps_by_the_identity() {
+        let o = Object::new(
+            Shape::Sphere {
+                center: Vec3::ZERO,
+                radius: 1.0,
+            },
+            MaterialId(0),
+            &[Transform::Translate(Vec3::ZERO)],
+        );
+        assert!(o.transform.is_none());
+        assert_eq!(o.world_from_object(), Affine3A::IDENTITY);
+        // The scene of a million triangles holds a million of these.
+        assert!(std::mem::size_of::<Object>() <= 56);
+    }
 
     #[test]
     fn bounds_of_closed_shapes_rise_along_y_and_unbounded_shapes_have_none() {

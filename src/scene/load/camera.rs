@@ -4,12 +4,17 @@
 use super::diags::Diags;
 use super::group::Group;
 use super::values::{self, Bound};
-use crate::config::{Value, ValueKind};
-use crate::scene::Camera;
+use crate::config::{Span, Value, ValueKind};
+use crate::scene::{BasisError, Camera};
+use glam::Vec3;
 
-/// The largest accepted image side, in pixels: beyond it a render could not be held in memory
-/// nor in a GPU buffer, and the number is far more likely a typing mistake.
-pub const MAX_RESOLUTION: u32 = 16384;
+use crate::scene::limits::{MAX_DEPTH, MAX_RESOLUTION, MAX_SAMPLES};
+
+/// Why each maximum is what it is, for the note of an error beyond it.
+const SAMPLES_WHY: &str =
+    "more samples than this could saturate a pixel's 64-bit fixed-point sum of radiance";
+const DEPTH_WHY: &str = "Russian roulette ends paths long before this many bounces";
+const RESOLUTION_WHY: &str = "a larger image would not fit in memory or in a GPU's limits";
 
 /// The relative difference between `aspectRatio` and `width / height` above which they are
 /// said to disagree (pixels then are not square).
@@ -23,7 +28,7 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     let (width, height) = g.opt("resolution", d, resolution).unwrap_or((1920, 1080));
     let samples = g
         .opt("samples", d, |v, d| {
-            values::int_in(v, d, "samples", 1, u32::MAX)
+            values::int_up_to(v, d, "samples", 1, MAX_SAMPLES, SAMPLES_WHY)
         })
         .unwrap_or(10);
     let look_from = g.req("look_from", d, |v, d| {
@@ -52,7 +57,7 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
         .unwrap_or(10.0);
     let max_depth = g
         .opt("maxDepth", d, |v, d| {
-            values::int_in(v, d, "maxDepth", 1, u32::MAX)
+            values::int_up_to(v, d, "maxDepth", 1, MAX_DEPTH, DEPTH_WHY)
         })
         .unwrap_or(50);
     let seed = g
@@ -79,7 +84,6 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     }
 
     let (look_from, look_at, up) = (look_from?, look_at?, up?);
-    let view = look_at - look_from;
     // The viewport's half-height at the focus distance, as the renderers will compute it.
     let half_height = (vfov_degrees.to_radians() / 2.0).tan() * focus_distance;
     let half_width = half_height * aspect_ratio.unwrap_or(image_aspect);
@@ -98,24 +102,8 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
             ),
             "out of range",
         );
-    } else if view.length_squared() == 0.0 {
-        d.error(
-            look_at_value.map_or(brace, |v| v.span),
-            "the camera looks at its own position: `look_from` equals `look_at`",
-            "no viewing direction",
-        );
-    } else if let Some(up_value) = up_value {
-        // Parallel within rounding: the cross product is tiny against the lengths it comes from.
-        // It is computed in f64 so that large but finite vectors cannot overflow.
-        let (up64, view64) = (up.as_dvec3(), view.as_dvec3());
-        let cross = up64.cross(view64).length_squared();
-        if cross <= 1e-12 * up64.length_squared() * view64.length_squared() {
-            d.error(
-                up_value.span,
-                "`up` is zero or parallel to the viewing direction",
-                "cannot orient the image",
-            );
-        }
+    } else {
+        basis_errors(look_from, look_at, up, [look_at_value, up_value], brace, d);
     }
     if d.error_count() > errors_before {
         return None;
@@ -136,14 +124,67 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     })
 }
 
+/// Records an error when `look_from`, `look_at` and `up` give no image frame (the test
+/// `layout` makes, `Camera::basis`), at `look_at` or `up` (`values`) or else at `brace`.
+fn basis_errors(
+    look_from: Vec3,
+    look_at: Vec3,
+    up: Vec3,
+    values: [Option<&Value>; 2],
+    brace: Span,
+    d: &mut Diags,
+) {
+    let probe = Camera {
+        look_from,
+        look_at,
+        up,
+        ..PROBE
+    };
+    let at = |v: Option<&Value>| v.map_or(brace, |v| v.span);
+    match probe.basis() {
+        Ok(_) => {}
+        Err(BasisError::NoView) => d.error(
+            at(values[0]),
+            "the camera looks at its own position: `look_from` equals `look_at`",
+            "no viewing direction",
+        ),
+        Err(BasisError::NoUp) => d.error(
+            at(values[1]),
+            "`up` is the zero vector",
+            "no up direction: any non-zero length will do",
+        ),
+        Err(BasisError::UpParallel) => d.error(
+            at(values[1]),
+            "`up` is parallel to the viewing direction (from `look_from` to `look_at`)",
+            "cannot orient the image",
+        ),
+    }
+}
+
+/// A camera whose view is all that `basis_errors` reads.
+const PROBE: Camera = Camera {
+    width: 1,
+    height: 1,
+    samples: 1,
+    look_from: Vec3::ZERO,
+    look_at: Vec3::ZERO,
+    up: Vec3::ZERO,
+    vfov_degrees: 90.0,
+    aspect_ratio: 1.0,
+    aperture: 0.0,
+    focus_distance: 1.0,
+    max_depth: 1,
+    seed: 0,
+};
+
 /// `resolution = { width; height; }`, both integers in [1, MAX_RESOLUTION].
 fn resolution(v: &Value, d: &mut Diags) -> Option<(u32, u32)> {
     let mut g = Group::of(v, "`resolution`", d)?;
     let width = g.req("width", d, |v, d| {
-        values::int_in(v, d, "width", 1, MAX_RESOLUTION)
+        values::int_up_to(v, d, "width", 1, MAX_RESOLUTION, RESOLUTION_WHY)
     });
     let height = g.req("height", d, |v, d| {
-        values::int_in(v, d, "height", 1, MAX_RESOLUTION)
+        values::int_up_to(v, d, "height", 1, MAX_RESOLUTION, RESOLUTION_WHY)
     });
     g.finish(d);
     Some((width?, height?))

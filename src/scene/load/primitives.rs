@@ -7,8 +7,10 @@ use super::material;
 use super::transform;
 use super::values::{self, Bound};
 use crate::config::{Diagnostic, Setting, Value, ValueKind};
-use crate::scene::{Axis, Material, MaterialId, Object, Shape, Texture, Transform};
-use glam::Vec3;
+use crate::scene::{
+    Axis, Material, MaterialId, Object, Shape, Singular, Texture, Transform, MAX_CONDITION,
+};
+use glam::{Affine3A, Vec3};
 use std::collections::HashMap;
 
 /// The kinds of primitive list, each with its plural and singular spelling.
@@ -70,6 +72,10 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
         Group::of(v, "`primitives`", d);
         return out;
     };
+    // Every entry of every list, so that the objects are allocated once (a scene of a million
+    // triangles holds a million objects).
+    let entry_count = settings.iter().map(|s| list_len(&s.value)).sum();
+    out.objects.reserve_exact(entry_count);
     let mut first_of: HashMap<Kind, &Setting> = HashMap::new();
     for setting in settings {
         let Some(&(plural, singular, kind)) = LISTS
@@ -106,6 +112,14 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
         }
     }
     out
+}
+
+/// How many entries the list `v` holds (an upper bound: some may be skipped or wrong).
+fn list_len(v: &Value) -> usize {
+    match &v.kind {
+        ValueKind::List(items) => items.len(),
+        _ => 1,
+    }
 }
 
 /// The entries of a list: a list of groups, a single group, or an empty array.
@@ -145,17 +159,8 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
     let brace = g.brace();
     g.finish(d);
     let (world_from_object, flip_face) = Transform::compose(ops.as_deref().unwrap_or(&[]));
-    if let Some(tv) = transform_value {
-        let det = world_from_object.matrix3.determinant();
-        if ops.is_some()
-            && !(det.is_finite() && det != 0.0 && world_from_object.translation.is_finite())
-        {
-            d.error(
-                tv.span,
-                "the transform is not invertible or out of range",
-                "its matrix has a zero or non-finite determinant",
-            );
-        }
+    if let (Some(tv), Some(_)) = (transform_value, &ops) {
+        invertible(&world_from_object, tv, d);
     }
     if d.error_count() > errors_before {
         return None;
@@ -178,12 +183,44 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
         );
         return None;
     }
-    Some(Object {
+    Some(Object::placed(
         shape,
-        material: out.intern(material),
+        out.intern(material),
         world_from_object,
         flip_face,
-    })
+    ))
+}
+
+/// Records an error at the `transform` value `tv` when the renderers could not invert its
+/// composed matrix (the test `layout` makes, `Transform::invert`).
+fn invertible(world_from_object: &Affine3A, tv: &Value, d: &mut Diags) {
+    let (message, label) = match Transform::invert(world_from_object) {
+        Ok(_) => return,
+        Err(Singular::IllConditioned(c)) if c.is_infinite() => (
+            "the transform is not invertible".to_string(),
+            "its matrix has a zero determinant: a zero scale, or scales whose product \
+             underflows 32-bit floats"
+                .to_string(),
+        ),
+        Err(Singular::IllConditioned(c)) => (
+            format!("the transform is not invertible in 32-bit floats (condition number {c:.2e})"),
+            "it stretches the shape far more in one direction than in another".to_string(),
+        ),
+        Err(Singular::OutOfRange) => (
+            "the transform is out of range: it or its inverse does not fit 32-bit floats"
+                .to_string(),
+            "too large a scale, or too small a one with a large move".to_string(),
+        ),
+    };
+    d.push_error(
+        Diagnostic::error(tv.span, message)
+            .with_label(label)
+            .with_note(format!(
+                "the composed transform's condition number ‖M‖·‖M⁻¹‖ must be at most {:.2e} \
+                 (2^23), and its inverse must fit 32-bit floats",
+                MAX_CONDITION
+            )),
+    );
 }
 
 /// A required coordinate or length.

@@ -9,10 +9,7 @@ use super::group::Group;
 use crate::config::{Value, ValueKind};
 use glam::Vec3;
 
-/// The farthest from the origin, in scene units, that any point of a shape, light or camera
-/// may lie. Beyond it, the squares and sums later stages compute (bounding boxes, their
-/// surface areas, ray distances) would overflow 32-bit floats; no real scene comes near it.
-pub const MAX_COORDINATE: f32 = 1e18;
+pub use crate::scene::limits::MAX_COORDINATE;
 
 /// Whether every component of `v` is finite and within `MAX_COORDINATE` of 0.
 pub fn within_world(v: Vec3) -> bool {
@@ -110,6 +107,29 @@ pub fn bounded(v: &Value, d: &mut Diags, key: &str, bound: Bound) -> Option<f32>
 /// An integer in `[min, max]`; a float is an error even when it has no fraction, as libconfig
 /// types them apart.
 pub fn int_in(v: &Value, d: &mut Diags, key: &str, min: u32, max: u32) -> Option<u32> {
+    int_checked(v, d, key, min, max, None)
+}
+
+/// `int_in` for a key with a documented maximum: beyond it, the error says why (`why`).
+pub fn int_up_to(
+    v: &Value,
+    d: &mut Diags,
+    key: &str,
+    min: u32,
+    max: u32,
+    why: &str,
+) -> Option<u32> {
+    int_checked(v, d, key, min, max, Some(why))
+}
+
+fn int_checked(
+    v: &Value,
+    d: &mut Diags,
+    key: &str,
+    min: u32,
+    max: u32,
+    why: Option<&str>,
+) -> Option<u32> {
     let n: i64 = match v.kind {
         ValueKind::Int(i) => i64::from(i),
         ValueKind::Int64(i) => i,
@@ -139,11 +159,13 @@ pub fn int_in(v: &Value, d: &mut Diags, key: &str, min: u32, max: u32) -> Option
         } else {
             format!("be between {min} and {max}")
         };
-        d.error(
-            v.span,
-            format!("`{key}` must {words}, found {n}"),
-            format!("must {words}"),
-        );
+        let mut diagnostic =
+            crate::config::Diagnostic::error(v.span, format!("`{key}` must {words}, found {n}"))
+                .with_label(format!("must {words}"));
+        if let Some(why) = why.filter(|_| n > i64::from(max)) {
+            diagnostic = diagnostic.with_note(why.to_string());
+        }
+        d.push_error(diagnostic);
         return None;
     }
     // The range check above keeps `n` within `u32`.

@@ -1,0 +1,120 @@
+//! Where the primitives of the flattened scene come from: one function per source (the scene's
+//! objects, then the emissive spheres its spherical point lights become), each giving, for an
+//! index, the primitive as `flatten` places it. `flatten` reads primitives only through
+//! `Sources::get`, twice (once for the BVH's boxes, once for the records in BVH order), so a new
+//! source of primitives is a new range here and nothing else. It knows nothing of records.
+
+use super::material::push_material;
+use super::LayoutError;
+use super::{MaterialRecord, TextureRecord};
+use crate::scene::{Material, Object, PointLight, Scene, Shape, Texture};
+use glam::{Affine3A, Vec3};
+use std::f32::consts::PI;
+
+/// One primitive as placed in the world: its object-space shape, its material (an index into
+/// the flattened materials), the map from object to world space and its front-side flag.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    pub shape: Shape,
+    pub material: u32,
+    pub world_from_object: Affine3A,
+    pub flip_face: bool,
+}
+
+/// Every primitive of a scene, numbered: the scene's objects in order (index i is object i, so
+/// an error can name it), then one emissive sphere per spherical point light with energy.
+pub struct Sources<'s> {
+    objects: &'s [Object],
+    /// The emissive spheres of the point lights, with their materials' indices.
+    light_spheres: Vec<(Shape, u32)>,
+}
+
+impl<'s> Sources<'s> {
+    /// The sources of `scene`, appending the emissive spheres' materials to `materials` and
+    /// `textures` (which already hold the scene's own).
+    pub fn new(
+        scene: &'s Scene,
+        materials: &mut Vec<MaterialRecord>,
+        textures: &mut Vec<TextureRecord>,
+    ) -> Result<Sources<'s>, LayoutError> {
+        check_materials(&scene.objects, scene.materials.len())?;
+        let light_spheres = scene
+            .lights
+            .points
+            .iter()
+            .filter_map(|p| light_sphere(p, scene.lights.diffuse))
+            .map(|(shape, material)| (shape, push_material(materials, textures, &material)))
+            .collect();
+        Ok(Sources {
+            objects: &scene.objects,
+            light_spheres,
+        })
+    }
+
+    /// How many primitives there are.
+    pub fn len(&self) -> usize {
+        self.objects.len() + self.light_spheres.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Primitive `index`: object `index`, or, past the objects, a point light's sphere.
+    pub fn get(&self, index: usize) -> Placement {
+        match self.objects.get(index) {
+            Some(object) => object_placement(object),
+            None => {
+                let (shape, material) = &self.light_spheres[index - self.objects.len()];
+                Placement {
+                    shape: shape.clone(),
+                    material: *material,
+                    world_from_object: Affine3A::IDENTITY,
+                    flip_face: false,
+                }
+            }
+        }
+    }
+}
+
+/// An object as placed: its material index is the scene's.
+fn object_placement(object: &Object) -> Placement {
+    Placement {
+        shape: object.shape.clone(),
+        material: object.material.0,
+        world_from_object: object.world_from_object(),
+        flip_face: object.flip_face,
+    }
+}
+
+/// An error when an object names a material the scene does not have (a scene built by hand:
+/// the loader only makes objects of its own materials).
+fn check_materials(objects: &[Object], count: usize) -> Result<(), LayoutError> {
+    match objects.iter().position(|o| o.material.0 as usize >= count) {
+        Some(object) => Err(LayoutError::MissingMaterial {
+            object,
+            material: objects[object].material.0,
+            count,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The emissive sphere a point light of radius r > 0 and non-zero intensity I becomes: a
+/// `diffuseLight` of radiance `diffuse · I / (π r²)`, which radiates the same power as the point
+/// light it stands for (4π·I = π·L·4πr²). None for a point (radius 0) or a light without energy.
+fn light_sphere(point: &PointLight, diffuse: f32) -> Option<(Shape, Material)> {
+    if point.radius <= 0.0 || point.intensity == Vec3::ZERO {
+        return None;
+    }
+    let radiance = diffuse * point.intensity / (PI * point.radius * point.radius);
+    let shape = Shape::Sphere {
+        center: point.position,
+        radius: point.radius,
+    };
+    let material = Material::DiffuseLight {
+        emit: Texture::Solid(radiance),
+    };
+    Some((shape, material))
+}
