@@ -161,12 +161,14 @@ pub fn depth(nodes: &[CwBvhNode]) -> u32 {
 /// The primitive indices (positions in the reordered array) that the leaves of `nodes`
 /// reference, each as often as it is referenced, in traversal order from the root. Used by
 /// tests to check that every primitive is reachable exactly once.
+#[cfg(test)]
 pub fn leaf_primitives(nodes: &[CwBvhNode]) -> Vec<u32> {
     leaves(nodes).into_iter().map(|(i, _)| i).collect()
 }
 
 /// `leaf_primitives` with the (dequantised, so slightly enlarged) box of the leaf that holds
 /// each primitive.
+#[cfg(test)]
 pub fn leaves(nodes: &[CwBvhNode]) -> Vec<(u32, Aabb)> {
     let mut found = Vec::new();
     if nodes.is_empty() {

@@ -23,21 +23,16 @@ fn rows_of(m: &Affine3A) -> [[f32; 4]; 3] {
     std::array::from_fn(|i| [l.x_axis[i], l.y_axis[i], l.z_axis[i], t[i]])
 }
 
-/// Applies the affine map of `rows` to the point `p`.
+/// Applies the affine map of `rows` to the point `p` (tests read records back with it).
+#[cfg(test)]
 pub fn apply_point(rows: &[[f32; 4]; 3], p: Vec3) -> Vec3 {
     Vec3::from_array(std::array::from_fn(|i| {
         rows[i][0] * p.x + rows[i][1] * p.y + rows[i][2] * p.z + rows[i][3]
     }))
 }
 
-/// Applies the linear part of `rows` to the vector `v`.
-pub fn apply_vector(rows: &[[f32; 4]; 3], v: Vec3) -> Vec3 {
-    Vec3::from_array(std::array::from_fn(|i| {
-        rows[i][0] * v.x + rows[i][1] * v.y + rows[i][2] * v.z
-    }))
-}
-
-/// The linear (3×3) part of `rows`.
+/// The linear (3×3) part of `rows` (tests read records back with it).
+#[cfg(test)]
 pub fn linear_part(rows: &[[f32; 4]; 3]) -> Mat3 {
     Mat3::from_cols(
         Vec3::new(rows[0][0], rows[1][0], rows[2][0]),
