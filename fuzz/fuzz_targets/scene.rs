@@ -1,6 +1,7 @@
 //! Fuzz target: `scene::load_str` on arbitrary UTF-8, with an in-memory resolver offering a
 //! valid camera section to include. Every outcome is used (the summary of a loaded scene, every
-//! diagnostic rendered) so that a panic anywhere in loading or reporting shows.
+//! diagnostic rendered, the layout of a loaded one) so that a panic anywhere in loading,
+//! reporting or flattening shows, and a scene the loader accepts but `layout` refuses fails.
 //!
 //! Seed it with the real scenes so that mutations start from valid structure:
 //! `cargo fuzz run scene fuzz/corpus/scene scenes tests/scene/err tests/scene/warn`.
@@ -30,9 +31,13 @@ fuzz_target!(|data: &[u8]| {
                     "an object's material id is out of the material table"
                 );
                 assert!(
-                    object.world_from_object.matrix3.determinant() != 0.0,
-                    "a loaded transform must be invertible"
+                    scene::Transform::invert(&object.world_from_object()).is_ok(),
+                    "a loaded transform must be invertible in 32-bit floats"
                 );
+            }
+            // Whatever the loader accepts, the layout accepts (what `check` promises `render`).
+            if let Err(err) = raytracer::layout::flatten(&loaded.scene) {
+                panic!("a loaded scene does not lay out: {err}");
             }
         }
         Err(err) => {
