@@ -10,7 +10,7 @@ use super::progress::with_progress;
 use crate::film::{check_output, write_image, write_layers};
 use crate::layout::{flatten, SceneBuffers};
 use crate::render::{Progress, Rendered, Request, MAX_THREADS};
-use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION};
+use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION, MAX_SAMPLES};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,8 +40,8 @@ pub struct RenderArgs {
     /// WGPU_ADAPTER_NAME). With `--backend auto`, asking for an adapter means the GPU.
     #[arg(long, value_name = "NAME")]
     pub adapter: Option<String>,
-    /// Samples per pixel, instead of the scene's `samples`.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Samples per pixel, instead of the scene's `samples` (at most `scene::MAX_SAMPLES`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SAMPLES as i64))]
     pub spp: Option<u32>,
     /// Image width in pixels; given alone, the height follows the scene's width/height ratio.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
@@ -235,12 +235,13 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
 fn describe(b: &SceneBuffers, secs: f64) -> String {
     let h = &b.header;
     format!(
-        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes",
+        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes, {} levels deep",
         secs * 1e3,
         h.primitive_count,
         h.bounded_count,
         h.light_count,
         h.node_count,
+        b.bvh_depth,
     )
 }
 
@@ -371,6 +372,7 @@ mod tests {
     fn zero_sizes_and_samples_are_refused_by_the_parser() {
         for bad in [
             ["--spp", "0"],
+            ["--spp", "1048577"],
             ["--width", "0"],
             ["--height", "20000"],
             ["--threads", "0"],
