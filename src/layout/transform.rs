@@ -3,22 +3,16 @@
 //! shapes.
 
 use super::TransformRecord;
+use crate::scene::Transform;
 use glam::{Affine3A, Mat3, Vec3};
 
-/// The record of `world_from_object`, or None when the map has no finite inverse.
+/// The record of `world_from_object`, or None when the renderers cannot invert it
+/// (`Transform::invert`, which the scene loader checks every transform with).
 pub fn transform_record(world_from_object: &Affine3A) -> Option<TransformRecord> {
-    let det = world_from_object.matrix3.determinant();
-    if !det.is_finite() || det == 0.0 {
-        return None;
-    }
-    let object_from_world = world_from_object.inverse();
-    let rows = [rows_of(&object_from_world), rows_of(world_from_object)];
-    if rows.iter().flatten().flatten().any(|x| !x.is_finite()) {
-        return None;
-    }
+    let object_from_world = Transform::invert(world_from_object).ok()?;
     Some(TransformRecord {
-        object_from_world: rows[0],
-        world_from_object: rows[1],
+        object_from_world: rows_of(&object_from_world),
+        world_from_object: rows_of(world_from_object),
     })
 }
 
@@ -29,21 +23,16 @@ fn rows_of(m: &Affine3A) -> [[f32; 4]; 3] {
     std::array::from_fn(|i| [l.x_axis[i], l.y_axis[i], l.z_axis[i], t[i]])
 }
 
-/// Applies the affine map of `rows` to the point `p`.
+/// Applies the affine map of `rows` to the point `p` (tests read records back with it).
+#[cfg(test)]
 pub fn apply_point(rows: &[[f32; 4]; 3], p: Vec3) -> Vec3 {
     Vec3::from_array(std::array::from_fn(|i| {
         rows[i][0] * p.x + rows[i][1] * p.y + rows[i][2] * p.z + rows[i][3]
     }))
 }
 
-/// Applies the linear part of `rows` to the vector `v`.
-pub fn apply_vector(rows: &[[f32; 4]; 3], v: Vec3) -> Vec3 {
-    Vec3::from_array(std::array::from_fn(|i| {
-        rows[i][0] * v.x + rows[i][1] * v.y + rows[i][2] * v.z
-    }))
-}
-
-/// The linear (3×3) part of `rows`.
+/// The linear (3×3) part of `rows` (tests read records back with it).
+#[cfg(test)]
 pub fn linear_part(rows: &[[f32; 4]; 3]) -> Mat3 {
     Mat3::from_cols(
         Vec3::new(rows[0][0], rows[1][0], rows[2][0]),
@@ -67,7 +56,6 @@ pub fn similarity_scale(m: &Mat3) -> Option<f32> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Transform;
 
     #[test]
     fn the_two_matrices_are_inverses() {
