@@ -10,6 +10,7 @@ pub mod features;
 pub mod info;
 pub mod output;
 pub mod parse;
+pub mod print;
 pub mod progress;
 pub mod render;
 
@@ -33,7 +34,8 @@ pub enum Command {
     Info(info::InfoArgs),
 }
 
-/// Runs one subcommand; any error is printed to stderr and turns into exit code 1.
+/// Runs one subcommand; any error is printed to stderr and turns into exit code 1, except a
+/// stdout closed by its reader, which ends the command quietly with 0 (see `print`).
 pub fn main(cli: Cli) -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render::run(args),
@@ -43,8 +45,9 @@ pub fn main(cli: Cli) -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        Err(err) if err.is::<print::StdoutClosed>() => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            print::eprint(&format!("error: {err:#}\n"));
             ExitCode::from(1)
         }
     }

@@ -2,6 +2,7 @@
 //!
 //! Parsing is strict libconfig: bare words are errors here, unlike in scene files.
 
+use super::print::{eprint, print};
 use crate::config::{self, Document, ParseOptions, Value, ValueKind};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,14 +23,14 @@ pub fn run(args: &ParseArgs) -> anyhow::Result<ExitCode> {
     let doc = match config::parse_file(&args.file, ParseOptions::default()) {
         Ok(doc) => doc,
         Err(err) => {
-            eprint!("{}", err.render());
+            eprint(&err.render());
             return Ok(ExitCode::from(1));
         }
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&config::to_json(&doc))?);
+        print(&(serde_json::to_string_pretty(&config::to_json(&doc))? + "\n"))?;
     } else {
-        print!("{}", tree(&doc));
+        print(&tree(&doc))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -37,8 +38,8 @@ pub fn run(args: &ParseArgs) -> anyhow::Result<ExitCode> {
 /// The document as an indented tree, one setting or element per line.
 fn tree(doc: &Document) -> String {
     let mut out = String::new();
-    for setting in &doc.root {
-        node(&mut out, 0, Some(&setting.name), &setting.value);
+    for setting in doc.root() {
+        node(&mut out, 0, Some(setting.name), &setting.value);
     }
     out
 }
@@ -50,14 +51,14 @@ fn node(out: &mut String, depth: usize, name: Option<&str>, value: &Value) {
         ValueKind::Group(settings) => {
             out.push_str(&format!("{indent}{label} group\n"));
             for s in settings {
-                node(out, depth + 1, Some(&s.name), &s.value);
+                node(out, depth + 1, Some(s.name), &s.value);
             }
             return;
         }
         ValueKind::Array(values) | ValueKind::List(values) => {
             out.push_str(&format!("{indent}{label} {}\n", value.type_name()));
             for v in values {
-                node(out, depth + 1, None, v);
+                node(out, depth + 1, None, &v);
             }
             return;
         }
