@@ -11,7 +11,7 @@ use super::stages::{building, ModelProgress};
 use crate::film::{check_output, write_image, write_layers};
 use crate::layout::{flatten, SceneBuffers};
 use crate::render::{Progress, Rendered, Request, MAX_THREADS};
-use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION};
+use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION, MAX_SAMPLES};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -41,8 +41,8 @@ pub struct RenderArgs {
     /// WGPU_ADAPTER_NAME). With `--backend auto`, asking for an adapter means the GPU.
     #[arg(long, value_name = "NAME")]
     pub adapter: Option<String>,
-    /// Samples per pixel, instead of the scene's `samples`.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Samples per pixel, instead of the scene's `samples` (at most `scene::MAX_SAMPLES`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SAMPLES as i64))]
     pub spp: Option<u32>,
     /// Image width in pixels; given alone, the height follows the scene's width/height ratio.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
@@ -112,13 +112,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     saving.store(true, Ordering::Relaxed);
     let finished = write(&plan, &rendered, &output)?;
-    println!("{}", summary(&output, &rendered, request.samples.end, name));
+    let mut report = summary(&output, &rendered, request.samples.end, name) + "\n";
     if let Some(time) = finished.and_then(|f| f.denoise_time) {
-        println!(
-            "denoised with Open Image Denoise in {:.2} s",
+        report += &format!(
+            "denoised with Open Image Denoise in {:.2} s\n",
             time.as_secs_f64()
         );
     }
+    super::print::print(&report)?;
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
@@ -240,12 +241,13 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
 fn describe(b: &SceneBuffers, secs: f64) -> String {
     let h = &b.header;
     format!(
-        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes",
+        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes, {} levels deep",
         secs * 1e3,
         h.primitive_count,
         h.bounded_count,
         h.light_count,
         h.node_count,
+        b.bvh_depth,
     )
 }
 
@@ -376,6 +378,7 @@ mod tests {
     fn zero_sizes_and_samples_are_refused_by_the_parser() {
         for bad in [
             ["--spp", "0"],
+            ["--spp", "1048577"],
             ["--width", "0"],
             ["--height", "20000"],
             ["--threads", "0"],

@@ -3,17 +3,19 @@
 //!
 //! The parser never touches the filesystem itself; it only asks a resolver.
 
+use super::decode::{read_limited, size_in_words, ReadError};
+use super::MAX_INPUT_BYTES;
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
 /// Finds included files.
 pub trait Resolver {
-    /// The display name and text of the file `path` named by an `@include` in the file
+    /// The display name and bytes of the file `path` named by an `@include` in the file
     /// `including_file` (a display name this resolver returned earlier, or the name given to
     /// `parse`); `None` for the top-level file. `Err` holds the reason, e.g. the OS error.
     /// Two loads that name the same file must return the same display name: include cycles are
-    /// detected by it.
-    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String>;
+    /// detected by it. The bytes need not be UTF-8 (a comment may hold any bytes).
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String>;
 
     /// The display name that `load` and `load_bytes` give the file `path` named from
     /// `including_file`, without reading it.
@@ -23,27 +25,30 @@ pub trait Resolver {
             .into_owned()
     }
 
-    /// The display name and bytes of a binary file (a mesh model, its buffers), named as
-    /// `load` names files, refused when it holds more than `max_bytes`. `Err` holds the
-    /// reason. A resolver that serves no binary files refuses every one.
+    /// The display name and bytes of a file a scene names besides its includes (a mesh
+    /// model, its buffers), named as `load` names files, refused when it holds more than
+    /// `max_bytes` (models have a limit of their own, larger than a scene's). `Err` holds
+    /// the reason.
     fn load_bytes(
         &self,
         path: &str,
         including_file: Option<&str>,
-        max_bytes: u64,
+        max_bytes: usize,
     ) -> Result<(String, Vec<u8>), String> {
-        let _ = max_bytes;
-        let name = FsResolver::resolve_path(path, including_file);
-        Err(format!(
-            "cannot read `{}`: no binary files here",
-            name.display()
-        ))
+        let (name, bytes) = self.load(path, including_file)?;
+        if bytes.len() > max_bytes {
+            return Err(too_large(&name, max_bytes));
+        }
+        Ok((name, bytes))
     }
 }
 
-/// The error for a file of more than `max_bytes`.
-fn too_large(name: &str, max_bytes: u64) -> String {
-    format!("`{name}` is larger than {max_bytes} bytes, the most a model file may hold")
+/// The error for a file of more than `limit` bytes.
+fn too_large(name: &str, limit: usize) -> String {
+    format!(
+        "`{name}` is larger than the limit of {} for a model file",
+        size_in_words(limit)
+    )
 }
 
 /// Reads files from disk. A relative path is taken relative to the directory of the file that
@@ -83,18 +88,16 @@ impl FsResolver {
 }
 
 impl Resolver for FsResolver {
-    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String> {
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String> {
         let resolved = Self::resolve_path(path, including_file);
         let name = resolved.to_string_lossy().into_owned();
-        match std::fs::read(&resolved) {
-            Ok(bytes) => match String::from_utf8(bytes) {
-                Ok(text) => Ok((name, text)),
-                Err(err) => Err(format!(
-                    "`{name}` is not valid UTF-8 (at byte {})",
-                    err.utf8_error().valid_up_to()
-                )),
-            },
-            Err(err) => Err(format!("cannot read `{name}`: {err}")),
+        match read_limited(&resolved, MAX_INPUT_BYTES) {
+            Ok(bytes) => Ok((name, bytes)),
+            Err(ReadError::Io(err)) => Err(format!("cannot read `{name}`: {err}")),
+            Err(ReadError::TooLarge { limit }) => Err(format!(
+                "`{name}` is larger than the input limit of {}",
+                size_in_words(limit)
+            )),
         }
     }
 
@@ -102,26 +105,15 @@ impl Resolver for FsResolver {
         &self,
         path: &str,
         including_file: Option<&str>,
-        max_bytes: u64,
+        max_bytes: usize,
     ) -> Result<(String, Vec<u8>), String> {
-        use std::io::Read;
         let resolved = Self::resolve_path(path, including_file);
         let name = resolved.to_string_lossy().into_owned();
-        let cannot = |err: std::io::Error| format!("cannot read `{name}`: {err}");
-        let file = std::fs::File::open(&resolved).map_err(cannot)?;
-        if file.metadata().map_err(cannot)?.is_dir() {
-            return Err(format!("cannot read `{name}`: it is a directory"));
+        match read_limited(&resolved, max_bytes) {
+            Ok(bytes) => Ok((name, bytes)),
+            Err(ReadError::Io(err)) => Err(format!("cannot read `{name}`: {err}")),
+            Err(ReadError::TooLarge { limit }) => Err(too_large(&name, limit)),
         }
-        // Read at most one byte more than allowed, so that a device or a growing file (whose
-        // reported size says nothing) cannot make the read unbounded.
-        let mut bytes = Vec::new();
-        file.take(max_bytes.saturating_add(1))
-            .read_to_end(&mut bytes)
-            .map_err(cannot)?;
-        if bytes.len() as u64 > max_bytes {
-            return Err(too_large(&name, max_bytes));
-        }
-        Ok((name, bytes))
     }
 }
 
@@ -129,8 +121,7 @@ impl Resolver for FsResolver {
 /// tests of relative includes mean the same thing on disk and in memory.
 #[derive(Debug, Clone, Default)]
 pub struct MemoryResolver {
-    files: HashMap<String, String>,
-    binaries: HashMap<String, Vec<u8>>,
+    files: HashMap<String, Vec<u8>>,
 }
 
 impl MemoryResolver {
@@ -140,48 +131,26 @@ impl MemoryResolver {
     }
 
     /// Adds (or replaces) the file `name`.
-    pub fn with_file(mut self, name: impl Into<String>, text: impl Into<String>) -> Self {
-        self.files.insert(name.into(), text.into());
-        self
+    pub fn with_file(self, name: impl Into<String>, text: impl Into<String>) -> Self {
+        self.with_bytes(name, text.into().into_bytes())
     }
 
-    /// Adds (or replaces) the binary file `name`, served by `load_bytes`; text files added by
-    /// `with_file` are served there too, as their bytes.
+    /// Adds (or replaces) the file `name` with content that need not be UTF-8.
     pub fn with_bytes(mut self, name: impl Into<String>, bytes: impl Into<Vec<u8>>) -> Self {
-        self.binaries.insert(name.into(), bytes.into());
+        self.files.insert(name.into(), bytes.into());
         self
     }
 }
 
 impl Resolver for MemoryResolver {
-    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, String), String> {
+    fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String> {
         let name = FsResolver::resolve_path(path, including_file)
             .to_string_lossy()
             .into_owned();
         match self.files.get(&name) {
-            Some(text) => Ok((name, text.clone())),
+            Some(bytes) => Ok((name, bytes.clone())),
             None => Err(format!("cannot read `{name}`: no such file")),
         }
-    }
-
-    fn load_bytes(
-        &self,
-        path: &str,
-        including_file: Option<&str>,
-        max_bytes: u64,
-    ) -> Result<(String, Vec<u8>), String> {
-        let name = FsResolver::resolve_path(path, including_file)
-            .to_string_lossy()
-            .into_owned();
-        let bytes = match (self.binaries.get(&name), self.files.get(&name)) {
-            (Some(bytes), _) => bytes.clone(),
-            (None, Some(text)) => text.clone().into_bytes(),
-            (None, None) => return Err(format!("cannot read `{name}`: no such file")),
-        };
-        if bytes.len() as u64 > max_bytes {
-            return Err(too_large(&name, max_bytes));
-        }
-        Ok((name, bytes))
     }
 }
 
@@ -207,35 +176,17 @@ mod tests {
     }
 
     #[test]
-    fn memory_resolver_serves_only_its_files() {
-        let r = MemoryResolver::new().with_file("dir/b.cfg", "x = 1;\n");
-        assert_eq!(
-            r.load("b.cfg", Some("dir/a.cfg")),
-            Ok(("dir/b.cfg".to_owned(), "x = 1;\n".to_owned()))
-        );
-        assert_eq!(
-            r.load("c.cfg", Some("dir/a.cfg")),
-            Err("cannot read `dir/c.cfg`: no such file".to_owned())
-        );
-    }
-
-    #[test]
     fn binary_files_resolve_like_includes_and_are_bounded() {
-        let r = MemoryResolver::new()
-            .with_bytes("dir/m/a.bin", vec![1u8, 2, 3])
-            .with_file("dir/b.obj", "v 0 0 0\n");
+        let r = MemoryResolver::new().with_bytes("dir/m/a.bin", vec![1u8, 2, 3]);
         assert_eq!(
             r.load_bytes("m/a.bin", Some("dir/s.cfg"), 3),
             Ok(("dir/m/a.bin".to_owned(), vec![1, 2, 3]))
         );
-        assert_eq!(
-            r.load_bytes("b.obj", Some("dir/s.cfg"), 100),
-            Ok(("dir/b.obj".to_owned(), b"v 0 0 0\n".to_vec()))
-        );
+        assert_eq!(r.name("m/./a.bin", Some("dir/s.cfg")), "dir/m/a.bin");
         assert!(r
             .load_bytes("m/a.bin", Some("dir/s.cfg"), 2)
             .unwrap_err()
-            .contains("larger than 2 bytes"));
+            .contains("larger than the limit of 2 bytes"));
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("x.bin");
         std::fs::write(&path, [7u8; 10]).unwrap();
@@ -246,14 +197,24 @@ mod tests {
         );
         assert!(FsResolver.load_bytes(&p, None, 9).is_err());
         let d = dir.path().to_string_lossy().into_owned();
-        assert!(FsResolver
-            .load_bytes(&d, None, 9)
-            .unwrap_err()
-            .contains("is a directory"));
+        assert!(FsResolver.load_bytes(&d, None, 9).is_err(), "a directory");
         // A device reports no size: the bound still holds.
         assert!(FsResolver
             .load_bytes("/dev/zero", None, 1000)
             .unwrap_err()
-            .contains("larger than 1000"));
+            .contains("larger than the limit of 1000 bytes"));
+    }
+
+    #[test]
+    fn memory_resolver_serves_only_its_files() {
+        let r = MemoryResolver::new().with_file("dir/b.cfg", "x = 1;\n");
+        assert_eq!(
+            r.load("b.cfg", Some("dir/a.cfg")),
+            Ok(("dir/b.cfg".to_owned(), b"x = 1;\n".to_vec()))
+        );
+        assert_eq!(
+            r.load("c.cfg", Some("dir/a.cfg")),
+            Err("cannot read `dir/c.cfg`: no such file".to_owned())
+        );
     }
 }

@@ -1,65 +1,65 @@
 //! Mesh instances as primitives of the top level: one `PrimitiveRecord` of kind `SHAPE_MESH`
 //! per instance, bounded by its mesh's box under its transform, pointing at the mesh's records
-//! in `geometry` and its bottom-level BVH. Two levels: the top-level BVH is built over these
-//! boxes with the analytic shapes'; each leaf that is an instance walks its mesh's tree with the
-//! ray taken to object space.
+//! in `geometry` and its bottom-level BVH; and the light entries of an emissive instance's
+//! triangles. Two levels: the top-level BVH is built over these boxes with the analytic
+//! shapes'; each leaf that is an instance walks its mesh's tree with the ray taken to object
+//! space.
 
-use super::mesh::{MeshBuffers, MeshLayout};
+use super::mesh::{MeshBuffers, MeshLayout, TRIANGLE_RECORDS};
 use super::primitive::world_bounds;
 use super::transform::transform_record;
 use super::*;
-use crate::scene::{MeshInstance, Scene, Shading};
-use glam::Affine3A;
+use crate::scene::{MeshInstance, Scene, Shading, Transform};
+use glam::{Affine3A, Vec3};
 use obvhs::aabb::Aabb;
 
-/// The record of every instance of `scene` (in order) with its world-space box; instances'
-/// transforms are appended to `transforms`. Their BVH roots are relative to the first
-/// bottom-level node until `link_meshes`.
-pub fn place_instances(
+/// The world-space box of `instance`: its mesh's box under its transform.
+pub fn instance_box(instance: &MeshInstance, meshes: &MeshBuffers) -> Aabb {
+    let mesh = &meshes.meshes[instance.mesh.0 as usize];
+    world_bounds(mesh.bounds, &instance.world_from_object)
+}
+
+/// The record of instance `n` of `scene`, its transform appended to `transforms`. Its BVH root
+/// is relative to the first bottom-level node until `link_meshes`; its `light` is NONE.
+pub fn instance_record(
     scene: &Scene,
+    n: usize,
+    instance: &MeshInstance,
     meshes: &MeshBuffers,
     transforms: &mut Vec<TransformRecord>,
-) -> Result<Vec<(PrimitiveRecord, Aabb)>, LayoutError> {
-    scene
-        .instances
-        .iter()
-        .enumerate()
-        .map(|(index, instance)| {
-            let mesh = &meshes.meshes[instance.mesh.0 as usize];
-            let material = instance
-                .material
-                .or(scene.meshes[instance.mesh.0 as usize].material)
-                .filter(|m| (m.0 as usize) < scene.materials.len())
-                .ok_or(LayoutError::MeshWithoutMaterial { instance: index })?;
-            let m = &instance.world_from_object;
-            let transform = if *m == Affine3A::IDENTITY {
-                NONE
-            } else {
-                let record = transform_record(m)
-                    .ok_or(LayoutError::SingularInstanceTransform { instance: index })?;
-                transforms.push(record);
-                (transforms.len() - 1) as u32
-            };
-            let record = PrimitiveRecord {
-                kind: instance_kind(instance, mesh),
-                material: material.0,
-                transform,
-                light: NONE,
-                data: [
-                    [
-                        mesh.root,
-                        mesh.triangles,
-                        mesh.vertices,
-                        mesh.triangle_count,
-                    ]
-                    .map(f32::from_bits),
-                    [0.0; 4],
-                    [0.0; 4],
-                ],
-            };
-            Ok((record, world_bounds(mesh.bounds, m)))
-        })
-        .collect()
+) -> Result<PrimitiveRecord, LayoutError> {
+    let mesh = &meshes.meshes[instance.mesh.0 as usize];
+    let material = instance
+        .material
+        .or(scene.meshes[instance.mesh.0 as usize].material)
+        .filter(|m| (m.0 as usize) < scene.materials.len())
+        .ok_or(LayoutError::MeshWithoutMaterial { instance: n })?;
+    let m = &instance.world_from_object;
+    let transform = if *m == Affine3A::IDENTITY {
+        NONE
+    } else {
+        let singular = LayoutError::SingularInstanceTransform { instance: n };
+        Transform::invert(m).map_err(|_| singular.clone())?;
+        transforms.push(transform_record(m).ok_or(singular)?);
+        (transforms.len() - 1) as u32
+    };
+    Ok(PrimitiveRecord {
+        kind: instance_kind(instance, mesh),
+        material: material.0,
+        transform,
+        light: NONE,
+        data: [
+            [
+                mesh.root,
+                mesh.triangles,
+                mesh.vertices,
+                mesh.triangle_count,
+            ]
+            .map(f32::from_bits),
+            [0.0; 4],
+            [0.0; 4],
+        ],
+    })
 }
 
 /// `SHAPE_MESH` and the instance's flags: smooth only where the mesh has vertex normals.
@@ -78,6 +78,46 @@ fn instance_kind(instance: &MeshInstance, mesh: &MeshLayout) -> u32 {
         kind |= FLAG_FLIP_WINDING;
     }
     kind
+}
+
+/// The light entries of the triangles of the instance whose record is `record`, stored at
+/// `index`, placed by `m`: a TRIANGLE each, in the order of the mesh's BVH leaves, its vertices
+/// in world space and its edges ordered so that `e1 × e2` points to the front side the
+/// renderers see. That side is the object-space `(b - a) × (c - a)` taken to world space by
+/// the inverse transpose, which a mirroring transform turns against the world-space cross
+/// product, and which `flipWinding` and `FlipFace` each reverse.
+pub fn mesh_lights(
+    record: &PrimitiveRecord,
+    index: u32,
+    m: &Affine3A,
+    meshes: &MeshBuffers,
+) -> Vec<LightRecord> {
+    let [_, base, _, count] = record.data[0].map(f32::to_bits);
+    let reversed = (m.matrix3.determinant() < 0.0)
+        ^ (record.kind & FLAG_FLIP_FACE != 0)
+        ^ (record.kind & FLAG_FLIP_WINDING != 0);
+    (0..count)
+        .map(|t| {
+            let vertex = |k: u32| {
+                let v = meshes.geometry[(base + TRIANGLE_RECORDS * t + k) as usize];
+                m.transform_point3(Vec3::new(v[0], v[1], v[2]))
+            };
+            let a = vertex(0);
+            let (mut e1, mut e2) = (vertex(1) - a, vertex(2) - a);
+            if reversed {
+                std::mem::swap(&mut e1, &mut e2);
+            }
+            LightRecord {
+                kind: LIGHT_TRIANGLE,
+                primitive: index,
+                p: a.to_array(),
+                radius_or_area: 0.5 * e1.cross(e2).length(),
+                e1: e1.to_array(),
+                e2: e2.to_array(),
+                ..Default::default()
+            }
+        })
+        .collect()
 }
 
 /// Appends the bottom-level BVHs after the top-level nodes in `nodes`, and moves every

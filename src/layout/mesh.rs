@@ -13,7 +13,7 @@
 //! nothing of instances or lights.
 
 use super::bvh::build_bvh;
-use super::CwBvhNode;
+use super::{CwBvhNode, LayoutError};
 use crate::scene::Mesh;
 use glam::{Vec2, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
@@ -47,18 +47,19 @@ pub struct MeshBuffers {
     pub meshes: Vec<MeshLayout>,
 }
 
-/// Lays out `meshes`: their triangles in BVH order, their vertex records, their BVHs.
-pub fn pack_meshes(meshes: &[Mesh]) -> MeshBuffers {
+/// Lays out `meshes`: their triangles in BVH order, their vertex records, their BVHs (each
+/// within the depth `bvh::build_bvh` allows).
+pub fn pack_meshes(meshes: &[Mesh]) -> Result<MeshBuffers, LayoutError> {
     let mut out = MeshBuffers::default();
     for mesh in meshes {
-        let layout = pack_mesh(mesh, &mut out);
+        let layout = pack_mesh(mesh, &mut out)?;
         out.meshes.push(layout);
     }
-    out
+    Ok(out)
 }
 
 /// Lays out one mesh at the end of `out`.
-fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> MeshLayout {
+fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> Result<MeshLayout, LayoutError> {
     let p = |i: u32| mesh.positions[i as usize];
     let boxes: Vec<Aabb> = mesh
         .triangles
@@ -68,7 +69,7 @@ fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> MeshLayout {
             Aabb::new(Vec3A::from(a.min(b).min(c)), Vec3A::from(a.max(b).max(c)))
         })
         .collect();
-    let bvh = build_bvh(&boxes);
+    let bvh = build_bvh(boxes)?;
     let node_base = out.nodes.len() as u32;
     out.nodes.extend(bvh.nodes.into_iter().map(|mut n| {
         n.child_base_idx += node_base;
@@ -91,7 +92,7 @@ fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> MeshLayout {
             [n.x, n.y, uv.x, uv.y]
         }));
     }
-    MeshLayout {
+    Ok(MeshLayout {
         root: node_base,
         triangles,
         vertices,
@@ -99,7 +100,7 @@ fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> MeshLayout {
         has_normals,
         has_uvs,
         bounds: mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO)),
-    }
+    })
 }
 
 /// Moves bottom-level nodes to start at index `base` of the node array: their child indices
@@ -161,7 +162,7 @@ mod tests {
     #[test]
     fn triangles_are_stored_in_leaf_order_with_their_vertex_indices() {
         let m = mesh();
-        let b = pack_meshes(&[m.clone(), m.clone()]);
+        let b = pack_meshes(&[m.clone(), m.clone()]).unwrap();
         assert_eq!(b.meshes.len(), 2);
         let second = b.meshes[1];
         // Four triangles of three records, then six vertex records, per mesh.
@@ -195,7 +196,7 @@ mod tests {
 
     #[test]
     fn relocating_moves_children_and_roots() {
-        let mut b = pack_meshes(&[mesh()]);
+        let mut b = pack_meshes(&[mesh()]).unwrap();
         let before: Vec<u32> = b.nodes.iter().map(|n| n.child_base_idx).collect();
         relocate(&mut b, 7);
         assert_eq!(b.meshes[0].root, 7);

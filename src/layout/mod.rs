@@ -16,6 +16,8 @@ pub mod material;
 pub mod mesh;
 pub mod primitive;
 pub mod records;
+mod sah;
+pub mod sources;
 pub mod transform;
 
 pub use error::LayoutError;
@@ -40,6 +42,9 @@ pub struct SceneBuffers {
     pub bvh_nodes: Vec<CwBvhNode>,
     /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
     pub geometry: Vec<[f32; 4]>,
-    /// How long building the BVH took.
-    pub bvh_build_time: std::time::Duration,
+    /// Levels of the top-level tree in `bvh_nodes` from the root to the deepest node (the root
+    /// alone is 1; 0 without nodes). A traversal holds at most `bvh_depth - 1` stack entries;
+    /// `flatten` never makes a tree (this one, or a mesh's) deeper than `bvh::MAX_BVH_DEPTH`,
+    /// so `bvh::BVH_STACK_SIZE` entries always suffice.
+    pub bvh_depth: u32,
 }

@@ -6,6 +6,7 @@
 
 mod camera;
 mod light;
+pub mod limits;
 mod load;
 mod material;
 mod mesh;
@@ -14,17 +15,18 @@ mod shape;
 mod texture;
 mod transform;
 
-pub use camera::Camera;
+pub use camera::{BasisError, Camera};
 pub use light::{DirectionalLight, Lights, PointLight};
+pub use limits::{MAX_DEPTH, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{
     load, load_file, load_file_reporting, load_str, load_with, LoadedScene, ModelFiles, SceneError,
-    MAX_RESOLUTION, SCENE_PARSE,
+    SCENE_PARSE,
 };
 pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
-pub use shape::{Axis, Object, Shape};
+pub use shape::{rect_point, Axis, Object, Shape};
 pub use texture::Texture;
-pub use transform::Transform;
+pub use transform::{Singular, Transform, MAX_CONDITION};
 
 /// A complete, validated scene, ready to be flattened by `layout`.
 #[derive(Debug, Clone, PartialEq)]

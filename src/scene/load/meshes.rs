@@ -6,9 +6,10 @@
 
 use super::diags::Diags;
 use super::group::Group;
+use super::material;
+use super::primitives::{invertible, Primitives};
 use super::transform;
 use super::values::{self, MAX_COORDINATE};
-use super::{material, primitives::Primitives};
 use crate::config::{Diagnostic, Resolver, Span, Value, ValueKind};
 use crate::scene::model::{self, ModelError, ReadProgress, MAX_MODEL_BYTES};
 use crate::scene::{MaterialId, MeshId, MeshInstance, Shading, Transform};
@@ -90,12 +91,9 @@ pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, files: ModelFi
         let span = copy_span
             .or(transform_value.map(|t| t.span))
             .unwrap_or(file_span);
-        if !invertible(&world) {
-            d.error(
-                span,
-                "the transform is not invertible or out of range",
-                "its matrix has a zero or non-finite determinant",
-            );
+        let errors = d.error_count();
+        invertible(&world, span, d);
+        if d.error_count() > errors {
             return;
         }
         place(&model_name, &entry, world, flip_face, span, d, out);
@@ -265,8 +263,14 @@ fn place(
         .map(|&(mesh, t)| (model.meshes[mesh], world * t))
         .collect();
     for (id, world_from_object) in placements {
+        // A file's own node transforms may make an invertible placement singular.
+        let errors = d.error_count();
+        invertible(&world_from_object, span, d);
+        if d.error_count() > errors {
+            return;
+        }
         let mesh = &mut out.meshes[id.0 as usize];
-        if !invertible(&world_from_object) || !within_world(mesh, &world_from_object) {
+        if !within_world(mesh, &world_from_object) {
             d.push_error(
                 Diagnostic::error(
                     span,
@@ -320,18 +324,12 @@ fn within_world(mesh: &crate::scene::Mesh, m: &Affine3A) -> bool {
     })
 }
 
-/// Whether a composed transform can be inverted and stays finite.
-fn invertible(m: &Affine3A) -> bool {
-    let det = m.matrix3.determinant();
-    det.is_finite() && det != 0.0 && m.translation.is_finite()
-}
-
 /// `instances = ( { ... }, ... )`: a list of transforms (each a group, or a list of groups),
 /// one copy of the model per transform, each with the span to report it at.
 fn copies(v: &Value, d: &mut Diags) -> Option<Vec<(Vec<Transform>, Option<Span>)>> {
-    let items = match &v.kind {
-        ValueKind::List(items) => items.as_slice(),
-        ValueKind::Array(items) if items.is_empty() => &[],
+    let items: Vec<Value> = match &v.kind {
+        ValueKind::List(items) => items.iter().collect(),
+        ValueKind::Array(items) if items.is_empty() => Vec::new(),
         _ => {
             d.push_error(
                 Diagnostic::error(

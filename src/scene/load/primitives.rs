@@ -7,11 +7,12 @@ use super::material;
 use super::meshes::{mesh_entry, ModelCache, ModelFiles};
 use super::transform;
 use super::values::{self, Bound};
-use crate::config::{Diagnostic, Setting, Value, ValueKind};
+use crate::config::{Diagnostic, Setting, Span, Value, ValueKind};
 use crate::scene::{
-    Axis, Material, MaterialId, Mesh, MeshInstance, Object, Shape, Texture, Transform,
+    Axis, Material, MaterialId, Mesh, MeshInstance, Object, Shape, Singular, Texture, Transform,
+    MAX_CONDITION,
 };
-use glam::Vec3;
+use glam::{Affine3A, Vec3};
 use std::collections::HashMap;
 
 /// The kinds of primitive list, each with its plural and singular spelling.
@@ -81,12 +82,16 @@ pub fn primitives(v: &Value, d: &mut Diags, files: ModelFiles) -> Primitives {
         Group::of(v, "`primitives`", d);
         return out;
     };
-    let mut first_of: HashMap<Option<Kind>, &Setting> = HashMap::new();
+    // Every entry of every list, so that the objects are allocated once (a scene of a million
+    // triangles holds a million objects).
+    let entry_count = settings.iter().map(|s| list_len(&s.value)).sum();
+    out.objects.reserve_exact(entry_count);
+    let mut first_of: HashMap<Option<Kind>, Setting> = HashMap::new();
     for setting in settings {
         if setting.name == MESHES.0 || setting.name == MESHES.1 {
             given_twice(&mut first_of, None, MESHES, setting, d);
             for entry_value in entries(&setting.value, MESHES.0, d) {
-                mesh_entry(entry_value, d, &mut out, files);
+                mesh_entry(&entry_value, d, &mut out, files);
             }
             continue;
         }
@@ -100,12 +105,12 @@ pub fn primitives(v: &Value, d: &mut Diags, files: ModelFiles) -> Primitives {
                 .chain(LISTS.iter().map(|l| l.1))
                 .chain([MESHES.1])
                 .collect();
-            group::unknown_key(setting, "`primitives`", &names, d);
+            group::unknown_key(&setting, "`primitives`", &names, d);
             continue;
         };
         given_twice(&mut first_of, Some(kind), (plural, singular), setting, d);
         for entry_value in entries(&setting.value, plural, d) {
-            if let Some(object) = entry(entry_value, kind, singular, d, &mut out) {
+            if let Some(object) = entry(&entry_value, kind, singular, d, &mut out) {
                 out.objects.push(object);
             }
         }
@@ -114,12 +119,12 @@ pub fn primitives(v: &Value, d: &mut Diags, files: ModelFiles) -> Primitives {
 }
 
 /// Records an error when a list of `kind` (None: `meshes`) was given before, under either of
-/// its `names`.
-fn given_twice<'a>(
-    first_of: &mut HashMap<Option<Kind>, &'a Setting>,
+/// its names.
+fn given_twice<'d>(
+    first_of: &mut HashMap<Option<Kind>, Setting<'d>>,
     kind: Option<Kind>,
     (plural, singular): (&str, &str),
-    setting: &'a Setting,
+    setting: Setting<'d>,
     d: &mut Diags,
 ) {
     if let Some(first) = first_of.get(&kind) {
@@ -140,11 +145,19 @@ fn given_twice<'a>(
     }
 }
 
+/// How many entries the list `v` holds (an upper bound: some may be skipped or wrong).
+fn list_len(v: &Value) -> usize {
+    match &v.kind {
+        ValueKind::List(items) => items.len(),
+        _ => 1,
+    }
+}
+
 /// The entries of a list: a list of groups, a single group, or an empty array.
-fn entries<'a>(v: &'a Value, plural: &str, d: &mut Diags) -> Vec<&'a Value> {
+fn entries<'a>(v: &Value<'a>, plural: &str, d: &mut Diags) -> Vec<Value<'a>> {
     match &v.kind {
         ValueKind::List(items) => items.iter().collect(),
-        ValueKind::Group(_) => vec![v],
+        ValueKind::Group(_) => vec![*v],
         ValueKind::Array(items) if items.is_empty() => Vec::new(),
         _ => {
             d.push_error(
@@ -177,17 +190,8 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
     let brace = g.brace();
     g.finish(d);
     let (world_from_object, flip_face) = Transform::compose(ops.as_deref().unwrap_or(&[]));
-    if let Some(tv) = transform_value {
-        let det = world_from_object.matrix3.determinant();
-        if ops.is_some()
-            && !(det.is_finite() && det != 0.0 && world_from_object.translation.is_finite())
-        {
-            d.error(
-                tv.span,
-                "the transform is not invertible or out of range",
-                "its matrix has a zero or non-finite determinant",
-            );
-        }
+    if let (Some(tv), Some(_)) = (transform_value, &ops) {
+        invertible(&world_from_object, tv.span, d);
     }
     if d.error_count() > errors_before {
         return None;
@@ -210,12 +214,44 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
         );
         return None;
     }
-    Some(Object {
+    Some(Object::placed(
         shape,
-        material: out.intern(material),
+        out.intern(material),
         world_from_object,
         flip_face,
-    })
+    ))
+}
+
+/// Records an error at `span` (a `transform` value) when the renderers could not invert its
+/// composed matrix (the test `layout` makes, `Transform::invert`).
+pub(super) fn invertible(world_from_object: &Affine3A, span: Span, d: &mut Diags) {
+    let (message, label) = match Transform::invert(world_from_object) {
+        Ok(_) => return,
+        Err(Singular::IllConditioned(c)) if c.is_infinite() => (
+            "the transform is not invertible".to_string(),
+            "its matrix has a zero determinant: a zero scale, or scales whose product \
+             underflows 32-bit floats"
+                .to_string(),
+        ),
+        Err(Singular::IllConditioned(c)) => (
+            format!("the transform is not invertible in 32-bit floats (condition number {c:.2e})"),
+            "it stretches the shape far more in one direction than in another".to_string(),
+        ),
+        Err(Singular::OutOfRange) => (
+            "the transform is out of range: it or its inverse does not fit 32-bit floats"
+                .to_string(),
+            "too large a scale, or too small a one with a large move".to_string(),
+        ),
+    };
+    d.push_error(
+        Diagnostic::error(span, message)
+            .with_label(label)
+            .with_note(format!(
+                "the composed transform's condition number ‖M‖·‖M⁻¹‖ must be at most {:.2e} \
+                 (2^23), and its inverse must fit 32-bit floats",
+                MAX_CONDITION
+            )),
+    );
 }
 
 /// A required coordinate or length.

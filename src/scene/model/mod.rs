@@ -21,7 +21,7 @@ use glam::Affine3A;
 pub use clean::is_degenerate;
 
 /// The most bytes a model file (or one of its buffers) may hold.
-pub const MAX_MODEL_BYTES: u64 = 1 << 31;
+pub const MAX_MODEL_BYTES: usize = 1 << 31;
 
 /// Reads a file that a model names, relative to the model file: its display name and bytes.
 pub type ReadFile<'a> = &'a dyn Fn(&str) -> Result<(String, Vec<u8>), String>;
