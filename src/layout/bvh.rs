@@ -263,6 +263,36 @@ mod tests {
     }
 
     #[test]
+    fn the_tree_is_the_same_on_any_number_of_threads() {
+        // 60,000 boxes scattered by a hash: on one thread the whole tree is built in one
+        // loop; on three, the top is split first and the subtrees below it built in parallel
+        // and appended. The nodes and the order must come out the same, byte for byte.
+        let boxes: Vec<Aabb> = (0..60_000u32)
+            .map(|i| {
+                let h = |k: u32| (i.wrapping_mul(2_654_435_761).rotate_left(k) % 1000) as f32;
+                unit_box(h(0) * 0.1, h(11) * 0.1, h(22) * 0.1)
+            })
+            .collect();
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| build_bvh(boxes.clone()).unwrap())
+        };
+        let (one, three) = (on(1), on(3));
+        assert_eq!(one.order, three.order);
+        assert_eq!(
+            bytemuck::cast_slice::<CwBvhNode, u8>(&one.nodes),
+            bytemuck::cast_slice::<CwBvhNode, u8>(&three.nodes)
+        );
+        assert_eq!(one.depth, three.depth);
+        let mut leaves = leaf_primitives(&three.nodes);
+        leaves.sort_unstable();
+        assert_eq!(leaves, (0..60_000).collect::<Vec<u32>>());
+    }
+
+    #[test]
     fn no_boxes_no_nodes() {
         let bvh = build_bvh(Vec::new()).unwrap();
         assert!(bvh.nodes.is_empty() && bvh.order.is_empty());

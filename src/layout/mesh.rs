@@ -17,6 +17,7 @@ use super::{CwBvhNode, LayoutError};
 use crate::scene::Mesh;
 use glam::{Vec2, Vec3, Vec3A};
 use obvhs::aabb::Aabb;
+use rayon::prelude::*;
 
 /// Records per triangle in `geometry`.
 pub const TRIANGLE_RECORDS: u32 = 3;
@@ -63,7 +64,7 @@ fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> Result<MeshLayout, LayoutErr
     let p = |i: u32| mesh.positions[i as usize];
     let boxes: Vec<Aabb> = mesh
         .triangles
-        .iter()
+        .par_iter()
         .map(|t| {
             let (a, b, c) = (p(t[0]), p(t[1]), p(t[2]));
             Aabb::new(Vec3A::from(a.min(b).min(c)), Vec3A::from(a.max(b).max(c)))

@@ -22,15 +22,26 @@
 //!
 //! Each level costs O(n) (one binning pass and one partition pass), and there are at most
 //! `depth_budget` levels, so a build is O(n · budget), near-linear.
+//!
+//! The top of the tree is split on one thread until every node still to split holds at most a
+//! share of the primitives (`grain`); those subtrees, over disjoint ranges of the boxes, are
+//! then built on every thread (rayon) and appended. A node is split the same way whichever
+//! thread splits it, so the tree does not depend on the number of threads.
 
 use glam::{UVec3, Vec3A};
 use obvhs::{aabb::Aabb, bvh2::node::Bvh2Node};
+use rayon::prelude::*;
 
 /// Slabs per axis of the binned SAH.
 const BINS: usize = 16;
 
+/// Subtrees of at most this many primitives are never split across threads: below it, the
+/// cost of a task is less than that of handing it over.
+const PARALLEL_MIN: usize = 1 << 14;
+
 /// A node still to be split: its slot in `nodes`, its primitives (positions `start..end` of the
 /// reordered boxes), its depth (the root is 1), the bounds of its boxes and of their centroids.
+#[derive(Clone, Copy)]
 struct Task {
     node: usize,
     start: usize,
@@ -90,25 +101,60 @@ pub fn build_bvh2(boxes: &mut [Aabb], indices: &mut [u32], depth_budget: u32) ->
     assert_eq!(boxes.len(), indices.len());
     let n = boxes.len();
     let budget = depth_budget.max(ceil_log2(n));
+    // Each thread gets about four subtrees, for balance; one thread builds it all in one loop.
+    let threads = rayon::current_num_threads();
+    let grain = if threads > 1 {
+        (n / (4 * threads)).max(PARALLEL_MIN)
+    } else {
+        0
+    };
+    let root = root_task(boxes);
     let mut items = Items { boxes, indices };
-    let mut scratch = Scratch::new();
     let mut nodes = Vec::with_capacity(2 * n - 1);
-    nodes.push(Bvh2Node::default());
-    let (bounds, centroids) = range_bounds(items.boxes);
-    let mut tasks = vec![Task {
+    let subtrees = grow(&mut items, root, budget, grain, &mut nodes);
+    for (task, sub) in build_subtrees(items, subtrees, budget) {
+        append(&mut nodes, task.node, task.start, sub);
+    }
+    nodes
+}
+
+/// The task of the root over all of `boxes`.
+fn root_task(boxes: &[Aabb]) -> Task {
+    let (bounds, centroids) = range_bounds(boxes);
+    Task {
         node: 0,
         start: 0,
-        end: n,
+        end: boxes.len(),
         depth: 1,
         bounds,
         centroids,
-    }];
+    }
+}
+
+/// Splits `root` and its descendants into `nodes` (the root's node is pushed first) until
+/// the nodes left hold at most `grain` primitives; returns those, unsplit (a `grain` of 0
+/// builds everything here).
+fn grow(
+    items: &mut Items,
+    root: Task,
+    budget: u32,
+    grain: usize,
+    nodes: &mut Vec<Bvh2Node>,
+) -> Vec<Task> {
+    nodes.push(Bvh2Node::default());
+    let mut scratch = Scratch::new();
+    let mut left_over = Vec::new();
+    let mut tasks = vec![root];
     while let Some(task) = tasks.pop() {
         if task.end - task.start == 1 {
             nodes[task.node] = Bvh2Node::new(task.bounds, 1, task.start as u32);
             continue;
         }
-        let (left, right) = split(&mut items, &task, budget, &mut scratch);
+        if task.end - task.start <= grain {
+            left_over.push(task);
+            continue;
+        }
+        let (left, right) = split(items, &task, budget, &mut scratch);
         let first = nodes.len();
         nodes[task.node] = Bvh2Node::new(task.bounds, 0, first as u32);
         nodes.push(Bvh2Node::default());
@@ -122,7 +168,61 @@ pub fn build_bvh2(boxes: &mut [Aabb], indices: &mut [u32], depth_budget: u32) ->
             ..right
         });
     }
-    nodes
+    left_over
+}
+
+/// Builds each of `tasks` (disjoint ranges of `items`) as a tree of its own, on every thread:
+/// its nodes from its root at 0, its leaves' positions relative to its range.
+fn build_subtrees(items: Items, mut tasks: Vec<Task>, budget: u32) -> Vec<(Task, Vec<Bvh2Node>)> {
+    tasks.sort_unstable_by_key(|t| t.start);
+    let (mut boxes, mut indices) = (items.boxes, items.indices);
+    let mut offset = 0;
+    let mut jobs = Vec::with_capacity(tasks.len());
+    for task in tasks {
+        let (_, rest) = std::mem::take(&mut boxes).split_at_mut(task.start - offset);
+        let (range, rest) = rest.split_at_mut(task.end - task.start);
+        boxes = rest;
+        let (_, rest) = std::mem::take(&mut indices).split_at_mut(task.start - offset);
+        let (index_range, rest) = rest.split_at_mut(task.end - task.start);
+        indices = rest;
+        offset = task.end;
+        jobs.push((task, range, index_range));
+    }
+    // The largest first, so that no thread is left with a large one at the end.
+    jobs.sort_unstable_by_key(|(t, _, _)| std::cmp::Reverse(t.end - t.start));
+    jobs.into_par_iter()
+        .map(|(task, boxes, indices)| {
+            let root = Task {
+                node: 0,
+                start: 0,
+                end: boxes.len(),
+                ..task
+            };
+            let mut items = Items { boxes, indices };
+            let mut nodes = Vec::with_capacity(2 * (task.end - task.start) - 1);
+            let rest = grow(&mut items, root, budget, 0, &mut nodes);
+            debug_assert!(rest.is_empty());
+            (task, nodes)
+        })
+        .collect()
+}
+
+/// Appends the subtree `sub` (its root at 0, leaf positions from 0) as the node `slot` of
+/// `nodes`, its leaves' positions moved to start at `start`: the root takes `slot`, node k ≥ 1
+/// goes to the end, so that children stay after their parents and siblings stay adjacent.
+fn append(nodes: &mut Vec<Bvh2Node>, slot: usize, start: usize, sub: Vec<Bvh2Node>) {
+    let base = nodes.len() as u32;
+    let moved = |mut node: Bvh2Node| {
+        if node.prim_count > 0 {
+            node.first_index += start as u32;
+        } else {
+            node.first_index += base - 1;
+        }
+        node
+    };
+    let mut sub = sub.into_iter();
+    nodes[slot] = moved(sub.next().expect("a subtree has a root"));
+    nodes.extend(sub.map(moved));
 }
 
 /// Splits `task`'s primitives in two (reordering its range of `items`) and gives the two
