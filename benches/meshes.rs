@@ -132,19 +132,50 @@ fn load(path: &Path) -> (Scene, Duration) {
 }
 
 /// The best of `BUILDS` times of `f`, and its last result.
-fn best_of<T>(mut f: impl FnMut() -> T) -> (T, Duration) {
-    let mut best = Duration::MAX;
-    let mut out = None;
-    for _ in 0..BUILDS {
-        let start = Instant::now();
-        out = Some(f());
-        best = best.min(start.elapsed());
-    }
-    (out.expect("BUILDS > 0"), best)
+fn best_of<T>(f: impl FnMut() -> T) -> (T, Duration) {
+    let (out, wall, _) = best_of_timed(f);
+    (out, wall)
 }
 
-/// The best of `BUILDS` times to sort `n` pseudo-random `u64` keys: the build's baseline.
-fn sort_time(n: usize) -> Duration {
+/// The best of `BUILDS` wall-clock times of `f` and the best of its processor times (every
+/// thread of the process, from `/proc/self/stat`; zero where that cannot be read), and its
+/// last result. On a machine shared with other work the processor time is the steadier figure.
+fn best_of_timed<T>(mut f: impl FnMut() -> T) -> (T, Duration, Duration) {
+    let (mut wall, mut cpu) = (Duration::MAX, Duration::MAX);
+    let mut out = None;
+    for _ in 0..BUILDS {
+        let (start, cpu_start) = (Instant::now(), process_cpu_time());
+        out = Some(f());
+        wall = wall.min(start.elapsed());
+        cpu = cpu.min(process_cpu_time().saturating_sub(cpu_start));
+    }
+    (out.expect("BUILDS > 0"), wall, cpu)
+}
+
+/// The processor time the process has used (user and system, every thread), in clock ticks
+/// of 10 ms as Linux counts them; zero where `/proc/self/stat` cannot be read.
+fn process_cpu_time() -> Duration {
+    let ticks = std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // The fields after the command name (which is in parentheses and may hold spaces);
+            // utime and stime are the 14th and 15th of the whole line.
+            let rest = s.rsplit_once(')')?.1.to_owned();
+            let f: Vec<u64> = rest
+                .split_whitespace()
+                .skip(11)
+                .take(2)
+                .map(|v| v.parse().ok())
+                .collect::<Option<_>>()?;
+            Some(f.iter().sum::<u64>())
+        })
+        .unwrap_or(0);
+    Duration::from_millis(ticks * 10)
+}
+
+/// The best of `BUILDS` times (wall clock, processor) to sort `n` pseudo-random `u64` keys:
+/// the build's baseline.
+fn sort_time(n: usize) -> (Duration, Duration) {
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     let keys: Vec<u64> = (0..n)
         .map(|_| {
@@ -154,13 +185,24 @@ fn sort_time(n: usize) -> Duration {
             state
         })
         .collect();
-    best_of(|| {
+    let (_, wall) = best_of(|| {
         let mut k = keys.clone();
         k.sort_unstable();
         std::hint::black_box(k.len())
-    })
-    .1
+    });
+    // The processor time over several sorts, the clock's ticks being coarse beside one.
+    let mut copies = vec![keys; SORT_REPEATS];
+    let start = process_cpu_time();
+    for k in &mut copies {
+        k.sort_unstable();
+    }
+    let cpu = process_cpu_time().saturating_sub(start) / SORT_REPEATS as u32;
+    std::hint::black_box(&copies);
+    (wall, cpu)
 }
+
+/// Sorts whose processor time is measured together for the baseline.
+const SORT_REPEATS: usize = 20;
 
 /// Bytes of the scene model's meshes: vertices, normals, texture coordinates, indices.
 fn model_bytes(s: &Scene) -> usize {
@@ -216,7 +258,8 @@ struct Row {
     placed: u64,
     load: Duration,
     build: Duration,
-    mesh_build: Duration,
+    /// The meshes' BVH build (`pack_meshes`): wall clock and processor time.
+    mesh_build: (Duration, Duration),
     model_bytes: usize,
     buffer_bytes: usize,
     /// CPU: (renderer made, first sample per pixel, samples/s, rays/s).
@@ -290,7 +333,7 @@ fn main() {
     for (name, path, stored, placed) in &scenes {
         let (scene, load_time) = load(path);
         let (buffers, build) = best_of(|| flatten(&scene).expect("the scenes flatten"));
-        let (_, mesh_build) = best_of(|| pack_meshes(&scene.meshes));
+        let (_, mesh_build, mesh_build_cpu) = best_of_timed(|| pack_meshes(&scene.meshes));
         loaded.push((
             name.clone(),
             *stored,
@@ -299,7 +342,7 @@ fn main() {
             buffers,
             load_time,
             build,
-            mesh_build,
+            (mesh_build, mesh_build_cpu),
         ));
     }
     #[cfg(feature = "gpu")]
@@ -359,17 +402,33 @@ fn print_tables(rows: &[Row], pipeline: Option<Duration>) {
     let ms = |d: Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
     println!();
     println!(
-        "{:<34} {:>10} {:>12} {:>12} {:>12} {:>11}",
-        "BVH build", "triangles", "meshes' BVH", "× key sort", "flatten", "× key sort"
+        "{:<34} {:>10} {:>12} {:>11} {:>12} {:>11} {:>12} {:>11}",
+        "BVH build",
+        "triangles",
+        "meshes' BVH",
+        "× key sort",
+        "(processor)",
+        "× key sort",
+        "flatten",
+        "× key sort"
     );
     for r in rows.iter().filter(|r| r.stored > 0) {
-        let sort = sort_time(r.stored as usize).as_secs_f64().max(1e-9);
+        let (sort, sort_cpu) = sort_time(r.stored as usize);
+        let sort = sort.as_secs_f64().max(1e-9);
+        let (wall, cpu) = r.mesh_build;
+        let cpu_ratio = if sort_cpu.is_zero() {
+            "-".to_owned()
+        } else {
+            format!("{:.1}", cpu.as_secs_f64() / sort_cpu.as_secs_f64())
+        };
         println!(
-            "{:<34} {:>10} {:>12} {:>12.1} {:>12} {:>11.1}",
+            "{:<34} {:>10} {:>12} {:>11.1} {:>12} {:>11} {:>12} {:>11.1}",
             r.name,
             r.stored,
-            ms(r.mesh_build),
-            r.mesh_build.as_secs_f64() / sort,
+            ms(wall),
+            wall.as_secs_f64() / sort,
+            ms(cpu),
+            cpu_ratio,
             ms(r.build),
             r.build.as_secs_f64() / sort
         );
