@@ -3,8 +3,8 @@
 //! `grep` and `env`), which record how they were called, and an Open Image Denoise already in place
 //! (so `tools/install-oidn` only names it). It installs exactly the missing packages, after an
 //! `apt-get update`, non-interactively, as root directly or else through sudo, refuses without
-//! either, and then runs `cargo test` and the `denoise` tests with `OIDN_DIR` set, or
-//! `cargo test` with its arguments alone.
+//! either, and then runs `cargo test`, the CPU-only build's tests and the `denoise` tests with
+//! `OIDN_DIR` set, or `cargo test` with its arguments alone.
 
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
@@ -110,6 +110,7 @@ const ALL: [&str; 5] = [
 
 /// What the stand-in `cargo` logs for a run without arguments.
 const SUITE: &str = "cargo test (OIDN_DIR=pyoidn/oidn)\n\
+                     cargo test --no-default-features --test cpu_only (OIDN_DIR=pyoidn/oidn)\n\
                      cargo test --features denoise --lib --test denoise --test features (OIDN_DIR=pyoidn/oidn)\n";
 
 #[test]
