@@ -51,7 +51,8 @@ fn ordered_slab(q_min: u32, q_max: u32, negative: bool) -> vec2<f32> {
 }
 
 // The node's hit mask: inner children at bit 24 + (slot ^ octant), leaf primitives in unary
-// at their offsets in bits 0..24.
+// at their offsets in bits 0..24. Every slab is widened by its rounding, gamma_9 (255
+// |adjusted_inv| + |adjusted_origin|), so that no box the exact ray meets is missed.
 fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     let extent = vec3<f32>(
         bitcast<f32>((node.e_imask & 0xffu) << 23u),
@@ -60,6 +61,7 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     );
     let adjusted_inv = extent * ray.inv_direction;
     let adjusted_origin = (node.p - ray.origin) * ray.inv_direction;
+    let slack = gamma(9.0) * (255.0 * abs(adjusted_inv) + abs(adjusted_origin));
     let oct = ray.oct_inv4 & 0xffu;
     var hit_mask = 0u;
     for (var child = 0u; child < 8u; child++) {
@@ -75,8 +77,8 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
         let x = ordered_slab(node_byte(node.child_min_x, child), node_byte(node.child_max_x, child), ray.negative.x);
         let y = ordered_slab(node_byte(node.child_min_y, child), node_byte(node.child_max_y, child), ray.negative.y);
         let z = ordered_slab(node_byte(node.child_min_z, child), node_byte(node.child_max_z, child), ray.negative.z);
-        let t_lo = vec3<f32>(x.x, y.x, z.x) * adjusted_inv + adjusted_origin;
-        let t_hi = vec3<f32>(x.y, y.y, z.y) * adjusted_inv + adjusted_origin;
+        let t_lo = vec3<f32>(x.x, y.x, z.x) * adjusted_inv + adjusted_origin - slack;
+        let t_hi = vec3<f32>(x.y, y.y, z.y) * adjusted_inv + adjusted_origin + slack;
         let t_enter = max(max(max(t_lo.x, t_lo.y), t_lo.z), 0.0);
         let t_exit = min(min(min(t_hi.x, t_hi.y), t_hi.z), t_max);
         if t_enter <= t_exit {
@@ -86,15 +88,16 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     return hit_mask;
 }
 
-// One primitive against a world ray, in its object space.
+// One primitive against a world ray, in its object space (where the transformed origin has
+// an error bound).
 fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
     let prim = primitives[index];
     if prim.transform == NONE {
-        return intersect_shape(prim, ray, t_max);
+        return intersect_shape(prim, ray, vec3<f32>(0.0), t_max);
     }
     let m = transforms[prim.transform].object_from_world;
     let object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
-    return intersect_shape(prim, object_ray, t_max);
+    return intersect_shape(prim, object_ray, object_origin_error(m, ray.origin), t_max);
 }
 
 // The result of a walk: the nearest (or, for an any-hit walk, the first) hit and its primitive.
@@ -175,28 +178,29 @@ struct Hit {
     primitive: u32,
     t: f32,
     p: vec3<f32>,
-    normal: vec3<f32>,  // unit, on the front side (FLAG_FLIP_FACE applied)
+    err: vec3<f32>,     // per-coordinate error bound of p
+    normal: vec3<f32>,  // unit, on the shape's outer side (FLAG_FLIP_FACE not applied)
+    front: bool,        // the ray arrived on the side `normal` points to
     face: u32,
 }
 
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     let q = query_scene(ray, t_max, false);
     if !q.hit.valid {
-        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0u);
+        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, 0u);
     }
     let prim = primitives[q.primitive];
     var p = q.hit.p;
+    var err = q.hit.err;
     var n = q.hit.n;
     if prim.transform != NONE {
         let transform = transforms[prim.transform];
-        p = transform_point(transform.world_from_object, q.hit.p);
+        let w = point_to_world(transform, q.hit.p, q.hit.err);
+        p = w.p;
+        err = w.err;
         n = normal_to_world(transform.object_from_world, q.hit.n);
     }
-    n = n / vec_length(n);
-    if (prim.kind & FLAG_FLIP_FACE) != 0u {
-        n = -n;
-    }
-    return Hit(true, q.primitive, q.hit.t, p, n, q.hit.face);
+    return Hit(true, q.primitive, q.hit.t, p, err, n / vec_length(n), q.hit.front, q.hit.face);
 }
 
 fn occluded(ray: Ray, t_max: f32) -> bool {

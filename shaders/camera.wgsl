@@ -16,7 +16,7 @@ fn camera_ray(px: u32, py: u32, key: u32) -> Ray {
     let lens = disc(random_f32(key, 0u, DIM_LENS_U), random_f32(key, 0u, DIM_LENS_V));
     let offset = camera.u * (camera.lens_radius * lens.x) + camera.v * (camera.lens_radius * lens.y);
     let origin = camera.origin + offset;
-    let target_point = camera.lower_left + camera.horizontal * s + camera.vertical * t;
-    let d = target_point - origin;
+    // Relative to the eye: never the difference of two world positions.
+    let d = camera.to_lower_left + camera.horizontal * s + camera.vertical * t - offset;
     return Ray(origin, d / vec_length(d));
 }

@@ -1,8 +1,11 @@
 // The path tracer: one pixel sample's path, with next-event estimation at every Lambertian
 // vertex, MIS by the power heuristic for area lights, Russian roulette after three bounces and
-// a cut at header.max_depth: the twin of src/cpu/integrator.rs and src/cpu/sample.rs.
+// a cut at header.max_depth: the twin of src/cpu/integrator.rs and src/cpu/sample.rs, function
+// for function (trace_sample, emitted, direct_light, roulette, spawn_ray).
 
 const ROULETTE_DEPTH: u32 = 3u;
+// The highest probability with which Russian roulette lets a path go on (as Mitsuba does).
+const ROULETTE_MAX_SURVIVAL: f32 = 0.95;
 
 // NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
 fn is_not_finite(x: f32) -> bool {
@@ -26,37 +29,34 @@ fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
 // Sample::rays: an invocation's own counter, for a caller that reports rays per second.
 var<private> rays_traced: u32;
 
+// What the path has gathered so far, and what MIS needs of its previous vertex.
+struct Path {
+    radiance: vec3<f32>,
+    throughput: vec3<f32>,
+    specular: bool,         // the previous vertex was specular (or the camera)
+    prev_point: vec3<f32>,
+    prev_pdf: f32,
+}
+
 // Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index.
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
     let key = path_key(header.seed, px, py, sample_index);
     var ray = camera_ray(px, py, key);
-    var radiance = vec3<f32>(0.0);
-    var throughput = vec3<f32>(1.0);
-    var specular = true;
-    var prev_point = ray.origin;
-    var prev_pdf = 0.0;
+    var path = Path(vec3<f32>(0.0), vec3<f32>(1.0), true, ray.origin, 0.0);
     for (var depth = 0u; depth < header.max_depth; depth++) {
         // Counted here, when traced: the ray spawned at the last bounce never is.
         rays_traced += 1u;
         let hit = closest_hit(ray, T_FAR);
         if !hit.valid {
-            radiance += throughput * header.ambient;
+            path.radiance += path.throughput * header.ambient;
             break;
         }
         let prim = primitives[hit.primitive];
         let material = materials[prim.material];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
-            // Emitters emit from the front side only, and do not scatter.
-            if dot(ray.direction, hit.normal) < 0.0 {
-                let emitted = texture_value(material.texture, hit.p);
-                var weight = 1.0;
-                if !specular && prim.light != NONE {
-                    let pdf = light_pdf(prim.light + hit.face, prev_point, hit.p);
-                    weight = power_heuristic(prev_pdf, pdf);
-                }
-                radiance += throughput * emitted * weight;
-            }
+            // Emitters do not scatter.
+            path.radiance += path.throughput * emitted(path, hit);
             break;
         }
         var albedo = vec3<f32>(1.0);
@@ -66,55 +66,95 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
         if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
-            var facing = -hit.normal;
-            if dot(ray.direction, hit.normal) < 0.0 {
-                facing = hit.normal;
-            }
-            let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
-            let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
-            if ls.valid {
-                let cos_wi = dot(ls.wi, facing);
-                let energetic = max_component(ls.radiance) > 0.0;
-                if cos_wi > 0.0 && ls.pdf > 0.0 && energetic {
-                    let origin = offset_point(hit.p, facing);
-                    rays_traced += 1u;
-                    var blocked: bool;
-                    if ls.infinite {
-                        blocked = occluded(Ray(origin, ls.wi), T_FAR);
-                    } else {
-                        blocked = occluded(Ray(origin, ls.target_point - origin), 1.0);
-                    }
-                    if !blocked {
-                        var weight = 1.0;
-                        if !ls.is_delta {
-                            weight = power_heuristic(ls.pdf, cos_wi * FRAC_1_PI);
-                        }
-                        radiance += throughput * (albedo * FRAC_1_PI) * ls.radiance * (cos_wi * weight / ls.pdf);
-                    }
-                }
-            }
+            path.radiance += path.throughput * direct_light(hit, albedo, key, bounce);
         }
-        let s = scatter(material, albedo, ray.direction, hit.normal, key, bounce);
+        let s = scatter(material, albedo, ray.direction, hit.normal, hit.front, key, bounce);
         if !s.valid {
             break;
         }
-        throughput *= s.attenuation;
-        specular = s.specular;
-        prev_point = hit.p;
-        prev_pdf = s.pdf;
+        path.throughput *= s.attenuation;
+        path.specular = s.specular;
+        path.prev_point = hit.p;
+        path.prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
-            let survival = min(max_component(throughput), 1.0);
-            if random_f32(key, bounce, DIM_ROULETTE) >= survival {
+            let survival = roulette(path.throughput, key, bounce);
+            if survival == 0.0 {
                 break;
             }
-            throughput /= survival;
+            path.throughput /= survival;
         }
-        // Leave on the side the new direction goes to.
-        var side = -hit.normal;
-        if dot(s.direction, hit.normal) > 0.0 {
-            side = hit.normal;
-        }
-        ray = Ray(offset_point(hit.p, side), s.direction);
+        ray = spawn_ray(hit, s.direction);
     }
-    return valid_radiance(radiance);
+    return valid_radiance(path.radiance);
+}
+
+// The radiance a path finds when it hits an emitter by itself, weighted against light
+// sampling: from the emitter's front side only (its shape's outer side, the inner one with
+// FLAG_FLIP_FACE), in full after a specular vertex or outside the light table, else with the
+// power heuristic weight.
+fn emitted(path: Path, hit: Hit) -> vec3<f32> {
+    let prim = primitives[hit.primitive];
+    let material = materials[prim.material];
+    if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
+        return vec3<f32>(0.0);
+    }
+    let emission = texture_value(material.texture, hit.p);
+    if path.specular || prim.light == NONE {
+        return emission;
+    }
+    let pdf = light_pdf(prim.light + hit.face, path.prev_point, hit.p);
+    return emission * power_heuristic(path.prev_pdf, pdf);
+}
+
+// Next-event estimation at a Lambertian vertex: one light sampled, its shadow ray traced from
+// the side the path arrived on to a point moved off the light's surface (or to infinity).
+// Returns the contribution before the path's throughput; counts the shadow ray it casts.
+fn direct_light(hit: Hit, albedo: vec3<f32>, key: u32, bounce: u32) -> vec3<f32> {
+    var facing = -hit.normal;
+    if hit.front {
+        facing = hit.normal;
+    }
+    let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
+    let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
+    if !ls.valid {
+        return vec3<f32>(0.0);
+    }
+    let cos_wi = dot(ls.wi, facing);
+    if cos_wi <= 0.0 || ls.pdf <= 0.0 || max_component(ls.radiance) <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    rays_traced += 1u;
+    var blocked: bool;
+    if ls.infinite {
+        let origin = offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi);
+        blocked = occluded(Ray(origin, ls.wi), T_FAR);
+    } else {
+        let shadow = spawn_ray_to(hit.p, hit.err, hit.normal, ls.point, ls.point_err, ls.normal);
+        blocked = occluded(shadow, 1.0 - SHADOW_EPSILON);
+    }
+    if blocked {
+        return vec3<f32>(0.0);
+    }
+    var weight = 1.0;
+    if !ls.is_delta {
+        weight = power_heuristic(ls.pdf, cos_wi * FRAC_1_PI);
+    }
+    return (albedo * FRAC_1_PI) * ls.radiance * (cos_wi * weight / ls.pdf);
+}
+
+// Russian roulette with the numbers of `bounce`: the path goes on with probability
+// min(max throughput, ROULETTE_MAX_SURVIVAL). Returns that probability, by which the caller
+// divides the throughput, or 0 when the path ends.
+fn roulette(throughput: vec3<f32>, key: u32, bounce: u32) -> f32 {
+    let survival = min(max_component(throughput), ROULETTE_MAX_SURVIVAL);
+    if random_f32(key, bounce, DIM_ROULETTE) >= survival {
+        return 0.0;
+    }
+    return survival;
+}
+
+// The ray that leaves the hit in `direction`, its origin moved off the surface by the hit's
+// error bound to the side the direction goes to.
+fn spawn_ray(hit: Hit, direction: vec3<f32>) -> Ray {
+    return Ray(offset_ray_origin(hit.p, hit.err, hit.normal, direction), direction);
 }

@@ -1,5 +1,6 @@
 // Next-event estimation: the alias-table choice of a light, sampling it, and its solid-angle
-// density for MIS: the twin of src/cpu/lights.rs.
+// density for MIS: the twin of src/cpu/lights.rs. A point sampled on an area light's record is
+// moved onto the surface its primitive's intersection sees, with an error bound.
 
 struct LightSample {
     valid: bool,
@@ -7,12 +8,64 @@ struct LightSample {
     radiance: vec3<f32>,
     pdf: f32,          // light choice included; solid angle for area lights
     is_delta: bool,
-    target_point: vec3<f32>,
+    point: vec3<f32>,  // the shadow ray's end: on the light's surface, or the point light
+    point_err: vec3<f32>,
+    normal: vec3<f32>, // the light surface's unit normal at `point`; zero for a point light
     infinite: bool,
 }
 
 fn no_light_sample() -> LightSample {
-    return LightSample(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false, vec3<f32>(0.0), false);
+    return LightSample(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false);
+}
+
+// The point of the rectangle or cuboid face behind entry `index` at the record's point y, set
+// exactly onto the face's plane in object space, with its error bound and unit normal.
+fn on_face(index: u32, y: vec3<f32>) -> SurfacePoint {
+    let light = lights[index];
+    let prim = primitives[light.primitive];
+    var q = y;
+    if prim.transform != NONE {
+        q = transform_point(transforms[prim.transform].object_from_world, y);
+    }
+    var axis = u32(prim.data[1].y);
+    var position = prim.data[1].x;
+    var s = 1.0;
+    if (prim.kind & SHAPE_KIND_MASK) != SHAPE_RECT {
+        // A cuboid: entries follow the faces -X, +X, -Y, +Y, -Z, +Z from `prim.light`.
+        let face = index - prim.light;
+        axis = face / 2u;
+        var corner = prim.data[0];
+        s = -1.0;
+        if face % 2u == 1u {
+            corner = prim.data[1];
+            s = 1.0;
+        }
+        position = corner[axis];
+    }
+    q[axis] = position;
+    let n = axis_vector(axis, s);
+    if prim.transform == NONE {
+        return SurfacePoint(q, n, vec3<f32>(0.0));
+    }
+    let t = transforms[prim.transform];
+    let w = point_to_world(t, q, vec3<f32>(0.0));
+    let nw = normal_to_world(t.object_from_world, n);
+    return SurfacePoint(w.p, nw / vec_length(nw), w.err);
+}
+
+// The point of the sphere light's primitive in the direction of q from its centre.
+fn on_sphere(light: LightRecord, q: vec3<f32>) -> SurfacePoint {
+    let prim = primitives[light.primitive];
+    let center = prim.data[0].xyz;
+    let radius = prim.data[0].w;
+    if prim.transform == NONE {
+        return sphere_point(center, radius, q);
+    }
+    let t = transforms[prim.transform];
+    let s = sphere_point(center, radius, transform_point(t.object_from_world, q));
+    let w = point_to_world(t, s.p, s.err);
+    let nw = normal_to_world(t.object_from_world, s.n);
+    return SurfacePoint(w.p, nw / vec_length(nw), w.err);
 }
 
 fn pick_light(count: u32, u: f32, v: f32) -> u32 {
@@ -80,9 +133,17 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             if pdf <= 0.0 {
                 return no_light_sample();
             }
-            let n = cross(light.e1, light.e2);
-            let to = y - x;
-            return LightSample(true, to / vec_length(to), area_emission(light, y), light.pmf * pdf, false, offset_point(y, n / vec_length(n)), false);
+            var sp: SurfacePoint;
+            if light.kind == LIGHT_TRIANGLE {
+                // World-space vertices: y is on the triangle's plane within its terms' rounding.
+                let err = gamma(5.0) * (abs(p) + abs(light.e1) * s + abs(light.e2) * t);
+                let n = cross(light.e1, light.e2);
+                sp = SurfacePoint(y, n / vec_length(n), err);
+            } else {
+                sp = on_face(index, y);
+            }
+            let to = sp.p - x;
+            return LightSample(true, to / vec_length(to), area_emission(light, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_SPHERE: {
             if (primitives[light.primitive].kind & FLAG_FLIP_FACE) != 0u {
@@ -100,19 +161,17 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             let wi = wl / vec_length(wl);
             let r = light.radius_or_area;
             let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
-            // Projected back onto the sphere, so that a small, far light cannot shadow itself.
-            let toward = x + wi * t - p;
-            let n = toward / vec_length(toward);
-            let y = p + n * r;
-            return LightSample(true, wi, area_emission(light, y), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, offset_point(y, n), false);
+            // Projected onto the sphere, as its intersection's hits are.
+            let sp = on_sphere(light, x + wi * t);
+            return LightSample(true, wi, area_emission(light, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_POINT: {
             let to = p - x;
             let dist2 = dot(to, to);
-            return LightSample(true, to / sqrt(dist2), light.emission / dist2, light.pmf, true, p, false);
+            return LightSample(true, to / sqrt(dist2), light.emission / dist2, light.pmf, true, p, vec3<f32>(0.0), vec3<f32>(0.0), false);
         }
         case LIGHT_DIRECTIONAL: {
-            return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), true);
+            return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), true);
         }
         default: {
             return no_light_sample();

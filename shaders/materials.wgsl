@@ -27,8 +27,10 @@ fn absorbed() -> Scatter {
     return Scatter(false, vec3<f32>(0.0), vec3<f32>(0.0), 0.0, false);
 }
 
+// The mirror reflection of d, arriving on n's side, about n: it leaves on n's side even when
+// rounding gave a grazing d.n the wrong sign.
 fn reflect_about(d: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    return d - n * (2.0 * dot(d, n));
+    return d + n * (2.0 * abs(dot(d, n)));
 }
 
 fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
@@ -42,9 +44,10 @@ fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
     return 0.5 * (rs * rs + rp * rp);
 }
 
-fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: vec3<f32>, key: u32, bounce: u32) -> Scatter {
+// `normal` is the shape's outer normal and `front` says the ray arrived on its side (from the
+// intersection, robustly). A dielectric's medium is the shape's inside whatever FlipFace says.
+fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: vec3<f32>, front: bool, key: u32, bounce: u32) -> Scatter {
     // Two-sided: the normal on the side the ray came from.
-    let front = dot(d, normal) < 0.0;
     var n = -normal;
     if front {
         n = normal;
@@ -75,7 +78,7 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
             if front {
                 ratio = 1.0 / material.param;
             }
-            let cos_i = min(dot(-d, n), 1.0);
+            let cos_i = min(abs(dot(d, n)), 1.0);
             let sin_i = sqrt(max(1.0 - cos_i * cos_i, 0.0));
             var direction: vec3<f32>;
             if ratio * sin_i > 1.0 || fresnel_dielectric(cos_i, ratio) > w {

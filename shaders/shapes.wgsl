@@ -1,30 +1,70 @@
-// Rays off surfaces, transforms, and ray-shape intersection in object space, one routine per
-// shape kind: the twin of src/cpu/ray.rs, src/cpu/transform.rs and src/cpu/shapes/.
+// Rays off surfaces with error bounds, transforms with the error they add, and ray-shape
+// intersection in object space, one routine per shape kind: the twin of src/cpu/ray.rs,
+// src/cpu/transform.rs and src/cpu/shapes/. The error model and every bound's derivation are
+// in the Rust twins' comments; the formulas here are the same, in the same order.
 
-const OFFSET_ORIGIN: f32 = 0.03125;
-const OFFSET_FLOAT_SCALE: f32 = 1.52587890625e-5;
-const OFFSET_INT_SCALE: f32 = 256.0;
 const F32_EPSILON: f32 = 1.1920929e-7;
 // The largest f32 stands for "no bound" (WGSL constants cannot be infinite).
 const T_FAR: f32 = 3.40282347e38;
+// The unit roundoff of f32, 2^-24.
+const UNIT_ROUNDOFF: f32 = 5.9604645e-8;
+// A shadow ray stops this fraction of its length short of its target.
+const SHADOW_EPSILON: f32 = 1.0e-4;
 
-// Wächter and Binder's offset (Ray Tracing Gems ch. 6): a fixed number of ulps per
-// coordinate, a small absolute step near the origin.
-fn offset_coordinate(p: f32, n: f32) -> f32 {
-    let of_i = i32(OFFSET_INT_SCALE * n);
-    var step = of_i;
-    if p < 0.0 {
-        step = -of_i;
-    }
-    let p_i = bitcast<f32>(bitcast<i32>(p) + step);
-    if abs(p) < OFFSET_ORIGIN {
-        return p + OFFSET_FLOAT_SCALE * n;
-    }
-    return p_i;
+// gamma_n = n u / (1 - n u): the relative bound of n rounding units.
+fn gamma(n: f32) -> f32 {
+    return n * UNIT_ROUNDOFF / (1.0 - n * UNIT_ROUNDOFF);
 }
 
-fn offset_point(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
-    return vec3<f32>(offset_coordinate(p.x, n.x), offset_coordinate(p.y, n.y), offset_coordinate(p.z, n.z));
+// The smallest f32 above x, by the bit pattern (infinities and NaN unchanged; +0 and -0 step
+// to the smallest denormal).
+fn next_float_up(x: f32) -> f32 {
+    let bits = bitcast<u32>(x);
+    if (bits & 0x7f800000u) == 0x7f800000u {
+        return x;
+    }
+    if x == 0.0 {
+        return bitcast<f32>(1u);
+    }
+    if x > 0.0 {
+        return bitcast<f32>(bits + 1u);
+    }
+    return bitcast<f32>(bits - 1u);
+}
+
+fn next_float_down(x: f32) -> f32 {
+    return -next_float_up(-x);
+}
+
+// x one float further in the direction of offset's sign (unchanged for a zero offset).
+fn away(x: f32, offset: f32) -> f32 {
+    if offset > 0.0 {
+        return next_float_up(x);
+    }
+    if offset < 0.0 {
+        return next_float_down(x);
+    }
+    return x;
+}
+
+// The origin of a ray leaving the surface point p (error err, unit normal n) in direction w:
+// p moved along n to w's side by |n|.err, each moved coordinate rounded one float further.
+fn offset_ray_origin(p: vec3<f32>, err: vec3<f32>, n: vec3<f32>, w: vec3<f32>) -> vec3<f32> {
+    let d = dot(abs(n), err);
+    var offset = n * d;
+    if dot(w, n) < 0.0 {
+        offset = -offset;
+    }
+    let moved = p + offset;
+    return vec3<f32>(away(moved.x, offset.x), away(moved.y, offset.y), away(moved.z, offset.z));
+}
+
+// The ray from the surface point `start` to the point `end`, both ends moved off their
+// surfaces toward each other; it runs from t = 0 to t = 1.
+fn spawn_ray_to(start: vec3<f32>, start_err: vec3<f32>, start_n: vec3<f32>, end: vec3<f32>, end_err: vec3<f32>, end_n: vec3<f32>) -> Ray {
+    let origin = offset_ray_origin(start, start_err, start_n, end - start);
+    let target_point = offset_ray_origin(end, end_err, end_n, origin - end);
+    return Ray(origin, target_point - origin);
 }
 
 fn safe_inverse(x: f32) -> f32 {
@@ -51,9 +91,41 @@ fn transform_vector(m: array<vec4<f32>, 3>, v: vec3<f32>) -> vec3<f32> {
     return vec3<f32>(dot(m[0].xyz, v), dot(m[1].xyz, v), dot(m[2].xyz, v));
 }
 
+// |M| v + |t| for the non-negative v: the scale of each output coordinate's terms.
+fn abs_point(m: array<vec4<f32>, 3>, v: vec3<f32>) -> vec3<f32> {
+    let h = vec4<f32>(v, 1.0);
+    return vec3<f32>(dot(abs(m[0]), h), dot(abs(m[1]), h), dot(abs(m[2]), h));
+}
+
+fn abs_vector(m: array<vec4<f32>, 3>, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(abs(m[0].xyz), v), dot(abs(m[1].xyz), v), dot(abs(m[2].xyz), v));
+}
+
 // The transpose of object_from_world's 3x3 part: object normals to world.
 fn normal_to_world(m: array<vec4<f32>, 3>, n: vec3<f32>) -> vec3<f32> {
     return m[0].xyz * n.x + m[1].xyz * n.y + m[2].xyz * n.z;
+}
+
+// The error bound of the object-space origin of a world ray mapped by object_from_world.
+fn object_origin_error(m: array<vec4<f32>, 3>, origin: vec3<f32>) -> vec3<f32> {
+    return gamma(5.0) * abs_point(m, abs(origin));
+}
+
+// A world point and its error bound.
+struct WorldPoint {
+    p: vec3<f32>,
+    err: vec3<f32>,
+}
+
+// An object-space point with error bound err in world space: the object error through the
+// linear part, the map's rounding, and the two matrices not being exact inverses.
+fn point_to_world(t: TransformRecord, p: vec3<f32>, err: vec3<f32>) -> WorldPoint {
+    let w = t.world_from_object;
+    let world = transform_point(w, p);
+    let scale = abs_point(w, abs(p) + err);
+    let mismatch = abs_point(w, abs_point(t.object_from_world, scale));
+    let bound = abs_vector(w, err) + gamma(5.0) * scale + gamma(3.0) * mismatch;
+    return WorldPoint(world, bound);
 }
 
 // A hit in object space; `valid` false is a miss.
@@ -62,15 +134,22 @@ struct ShapeHit {
     t: f32,
     p: vec3<f32>,
     n: vec3<f32>,   // toward the front (outward) side, not necessarily unit
+    err: vec3<f32>, // per-coordinate error bound of p
+    front: bool,    // the ray meets the side n points to
     face: u32,      // cuboid face -X, +X, -Y, +Y, -Z, +Z as 0..6; 0 otherwise
 }
 
 fn no_hit() -> ShapeHit {
-    return ShapeHit(false, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), 0u);
+    return ShapeHit(false, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, 0u);
 }
 
 fn in_range(t: f32, t_max: f32) -> bool {
     return t > 0.0 && t < t_max;
+}
+
+// Whether x, computed within `bound` of its exact value, is certainly not zero.
+fn certain(x: f32, bound: f32) -> bool {
+    return abs(x) > bound;
 }
 
 fn axis_vector(axis: u32, s: f32) -> vec3<f32> {
@@ -79,14 +158,26 @@ fn axis_vector(axis: u32, s: f32) -> vec3<f32> {
     return v;
 }
 
-// The roots of a t^2 + 2 half_b t + c = 0, smaller first, without cancellation; .z is 1 when
-// there are real roots.
-fn solve_quadratic(a: f32, half_b: f32, c: f32) -> vec3<f32> {
-    return quadratic_roots(a, half_b, c, half_b * half_b - a * c);
+// What a quadric routine knows of the signs of c (the implicit function at the origin) and
+// half_b (its slope along the ray).
+struct Signs {
+    c: bool,
+    half_b: bool,
 }
 
-// The same given the quarter discriminant disc = half_b^2 - a c, computed by the caller.
-fn quadratic_roots(a: f32, half_b: f32, c: f32, disc: f32) -> vec3<f32> {
+// Whether root i of the sorted pair (t0 the smaller) is met from the front (outer) side.
+fn quadric_front(signs: Signs, c: f32, half_b: f32, i: u32, t0: f32) -> bool {
+    var outside = half_b > 0.0;
+    if signs.c {
+        outside = c > 0.0;
+    }
+    return outside != (i == 1u && t0 > 0.0);
+}
+
+// The usable roots of a t^2 + 2 half_b t + c = 0 given its quarter discriminant, smaller
+// first, without cancellation; .z is 1 when there are real roots. A root that cannot be told
+// from a crossing at the origin itself is -1: c/q without c's sign, q/a too without half_b's.
+fn quadratic_roots(a: f32, half_b: f32, c: f32, disc: f32, signs: Signs) -> vec3<f32> {
     if disc < 0.0 || a == 0.0 {
         return vec3<f32>(0.0, 0.0, 0.0);
     }
@@ -98,48 +189,79 @@ fn quadratic_roots(a: f32, half_b: f32, c: f32, disc: f32) -> vec3<f32> {
     if q == 0.0 {
         return vec3<f32>(0.0, 0.0, 1.0);
     }
-    let t0 = q / a;
-    let t1 = c / q;
+    var t0 = -1.0;
+    if signs.c || signs.half_b {
+        t0 = q / a;
+    }
+    var t1 = -1.0;
+    if signs.c {
+        t1 = c / q;
+    }
     if t0 < t1 {
         return vec3<f32>(t0, t1, 1.0);
     }
     return vec3<f32>(t1, t0, 1.0);
 }
 
-fn intersect_sphere(center: vec3<f32>, radius: f32, ray: Ray, t_max: f32) -> ShapeHit {
+// A point of a shape with its normal and error bound.
+struct SurfacePoint {
+    p: vec3<f32>,
+    n: vec3<f32>,
+    err: vec3<f32>,
+}
+
+// The point of the sphere (center, radius) in the direction of q from its centre.
+fn sphere_point(center: vec3<f32>, radius: f32, q: vec3<f32>) -> SurfacePoint {
+    let v = q - center;
+    let n = v / vec_length(v);
+    let p = center + n * radius;
+    let err = gamma(2.0) * abs(center) + gamma(20.0) * radius * abs(n);
+    return SurfacePoint(p, n, err);
+}
+
+fn intersect_sphere(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
     let oc = ray.origin - center;
-    let a = dot(ray.direction, ray.direction);
-    let half_b = dot(oc, ray.direction);
+    let d = ray.direction;
+    let a = dot(d, d);
+    let half_b = dot(oc, d);
     let c = dot(oc, oc) - radius * radius;
     // The discriminant a (r^2 - |l|^2) from the closest approach l (Ray Tracing Gems ch. 7).
-    let l = oc - ray.direction * (half_b / a);
-    let roots = quadratic_roots(a, half_b, c, a * (radius * radius - dot(l, l)));
+    let l = oc - d * (half_b / a);
+    let disc = a * (radius * radius - dot(l, l));
+    let c_err = gamma(7.0) * (dot(oc, oc) + radius * radius) + 2.0 * dot(abs(oc), e);
+    let b_err = gamma(5.0) * dot(abs(oc), abs(d)) + dot(abs(d), e);
+    let signs = Signs(certain(c, c_err), certain(half_b, b_err));
+    let roots = quadratic_roots(a, half_b, c, disc, signs);
     if roots.z == 0.0 {
         return no_hit();
     }
     var t = roots.x;
+    var i = 0u;
     if !in_range(roots.x, t_max) {
         if !in_range(roots.y, t_max) {
             return no_hit();
         }
         t = roots.y;
+        i = 1u;
     }
-    let r = ray_at(ray, t) - center;
-    let n = r / vec_length(r);
-    return ShapeHit(true, t, center + n * radius, n, 0u);
+    let s = sphere_point(center, radius, ray_at(ray, t));
+    return ShapeHit(true, t, s.p, s.n, s.err, quadric_front(signs, c, half_b, i, roots.x), 0u);
 }
 
-fn intersect_plane(axis: u32, position: f32, ray: Ray, t_max: f32) -> ShapeHit {
-    if ray.direction[axis] == 0.0 {
+// The root and side of a plane of coordinate k along axis a: kept only when the origin is
+// certainly off the plane.
+fn intersect_plane(axis: u32, position: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let gap = position - ray.origin[axis];
+    if ray.direction[axis] == 0.0 || !certain(gap, e[axis]) {
         return no_hit();
     }
-    let t = (position - ray.origin[axis]) / ray.direction[axis];
+    let t = gap / ray.direction[axis];
     if !in_range(t, t_max) {
         return no_hit();
     }
     var p = ray_at(ray, t);
     p[axis] = position;
-    return ShapeHit(true, t, p, axis_vector(axis, 1.0), 0u);
+    return ShapeHit(true, t, p, axis_vector(axis, 1.0), vec3<f32>(0.0), gap < 0.0, 0u);
 }
 
 // The in-plane axes (u, v) of a rectangle of normal `axis`: YZ, XZ, XY.
@@ -153,36 +275,71 @@ fn rect_axes(axis: u32) -> vec2<u32> {
     return vec2<u32>(0u, 1u);
 }
 
-fn intersect_rect(bounds: vec4<f32>, k: f32, axis: u32, ray: Ray, t_max: f32) -> ShapeHit {
-    if ray.direction[axis] == 0.0 {
+// The 2-D cross product (K - o) x d in the plane of axes i and j, for the line where axis i is
+// ki and axis j is kj, the lower axis first: the same float whichever axis is the caller's.
+fn edge_function(ray: Ray, i: u32, ki: f32, j: u32, kj: f32) -> f32 {
+    var lo = i;
+    var k_lo = ki;
+    var hi = j;
+    var k_hi = kj;
+    if j < i {
+        lo = j;
+        k_lo = kj;
+        hi = i;
+        k_hi = ki;
+    }
+    return (k_lo - ray.origin[lo]) * ray.direction[hi] - (k_hi - ray.origin[hi]) * ray.direction[lo];
+}
+
+// (u - edge) sign(d_a) as a sign: the edge function of a rectangle's edge, oriented for its
+// plane (axis a at k).
+fn rect_side(ray: Ray, a: u32, k: f32, other: u32, edge: f32, s: f32) -> f32 {
+    let f = edge_function(ray, a, k, other, edge);
+    if a < other {
+        return f * s;
+    }
+    return -f * s;
+}
+
+// The rectangle, with its bounds tested watertight by edge functions.
+fn intersect_rect(bounds: vec4<f32>, k: f32, axis: u32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let gap = k - ray.origin[axis];
+    if ray.direction[axis] == 0.0 || !certain(gap, e[axis]) {
         return no_hit();
     }
-    let t = (k - ray.origin[axis]) / ray.direction[axis];
+    let t = gap / ray.direction[axis];
     if !in_range(t, t_max) {
         return no_hit();
     }
-    var p = ray_at(ray, t);
     let uv = rect_axes(axis);
-    if p[uv.x] < bounds.x || p[uv.x] > bounds.y || p[uv.y] < bounds.z || p[uv.y] > bounds.w {
+    let s = sign(ray.direction[axis]);
+    if rect_side(ray, axis, k, uv.x, bounds.x, s) < 0.0 || rect_side(ray, axis, k, uv.x, bounds.y, s) > 0.0 || rect_side(ray, axis, k, uv.y, bounds.z, s) < 0.0 || rect_side(ray, axis, k, uv.y, bounds.w, s) > 0.0 {
         return no_hit();
     }
+    var p = ray_at(ray, t);
     p[axis] = k;
-    return ShapeHit(true, t, p, axis_vector(axis, 1.0), 0u);
+    return ShapeHit(true, t, p, axis_vector(axis, 1.0), vec3<f32>(0.0), gap < 0.0, 0u);
 }
 
-// The side of the vertical cylinder through `center`, roots kept with y in [y_min, y_max].
-fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, t_max: f32, y_min: f32, y_max: f32) -> ShapeHit {
+// The side of the vertical cylinder through `center`, roots kept with y in y_range.
+fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32, y_range: vec2<f32>) -> ShapeHit {
     let ox = ray.origin.x - center.x;
     let oz = ray.origin.z - center.z;
-    let a = ray.direction.x * ray.direction.x + ray.direction.z * ray.direction.z;
-    let half_b = ox * ray.direction.x + oz * ray.direction.z;
+    let dx = ray.direction.x;
+    let dz = ray.direction.z;
+    let a = dx * dx + dz * dz;
+    let half_b = ox * dx + oz * dz;
     let c = ox * ox + oz * oz - radius * radius;
     if a == 0.0 {
         return no_hit();
     }
-    let lx = ox - ray.direction.x * (half_b / a);
-    let lz = oz - ray.direction.z * (half_b / a);
-    let roots = quadratic_roots(a, half_b, c, a * (radius * radius - (lx * lx + lz * lz)));
+    let lx = ox - dx * (half_b / a);
+    let lz = oz - dz * (half_b / a);
+    let disc = a * (radius * radius - (lx * lx + lz * lz));
+    let c_err = gamma(7.0) * (ox * ox + oz * oz + radius * radius) + 2.0 * (abs(ox) * e.x + abs(oz) * e.z);
+    let b_err = gamma(5.0) * (abs(ox * dx) + abs(oz * dz)) + abs(dx) * e.x + abs(dz) * e.z;
+    let signs = Signs(certain(c, c_err), certain(half_b, b_err));
+    let roots = quadratic_roots(a, half_b, c, disc, signs);
     if roots.z == 0.0 {
         return no_hit();
     }
@@ -192,24 +349,27 @@ fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, t_max: f32,
             continue;
         }
         let p = ray_at(ray, t);
-        if p.y < y_min || p.y > y_max {
+        if p.y < y_range.x || p.y > y_range.y {
             continue;
         }
         let rx = p.x - center.x;
         let rz = p.z - center.z;
         let len = sqrt(rx * rx + rz * rz);
         let n = vec3<f32>(rx / len, 0.0, rz / len);
-        return ShapeHit(true, t, vec3<f32>(center.x + n.x * radius, p.y, center.z + n.z * radius), n, 0u);
+        let err = vec3<f32>(gamma(2.0) * abs(center.x) + gamma(20.0) * radius * abs(n.x), 0.0, gamma(2.0) * abs(center.z) + gamma(20.0) * radius * abs(n.z));
+        let q = vec3<f32>(center.x + n.x * radius, p.y, center.z + n.z * radius);
+        return ShapeHit(true, t, q, n, err, quadric_front(signs, c, half_b, i, roots.x), 0u);
     }
     return no_hit();
 }
 
 // The horizontal disc of `radius` at `center`, facing s * Y.
-fn intersect_cap(center: vec3<f32>, radius: f32, s: f32, ray: Ray, t_max: f32) -> ShapeHit {
-    if ray.direction.y == 0.0 {
+fn intersect_cap(center: vec3<f32>, radius: f32, s: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let gap = center.y - ray.origin.y;
+    if ray.direction.y == 0.0 || !certain(gap, e.y) {
         return no_hit();
     }
-    let t = (center.y - ray.origin.y) / ray.direction.y;
+    let t = gap / ray.direction.y;
     if !in_range(t, t_max) {
         return no_hit();
     }
@@ -219,7 +379,7 @@ fn intersect_cap(center: vec3<f32>, radius: f32, s: f32, ray: Ray, t_max: f32) -
     if dx * dx + dz * dz > radius * radius {
         return no_hit();
     }
-    return ShapeHit(true, t, vec3<f32>(p.x, center.y, p.z), vec3<f32>(0.0, s, 0.0), 0u);
+    return ShapeHit(true, t, vec3<f32>(p.x, center.y, p.z), vec3<f32>(0.0, s, 0.0), vec3<f32>(0.0), gap * s < 0.0, 0u);
 }
 
 fn nearer(a: ShapeHit, b: ShapeHit) -> ShapeHit {
@@ -242,42 +402,66 @@ fn hit_t_or(h: ShapeHit, t_max: f32) -> f32 {
     return t_max;
 }
 
-fn intersect_cylinder(center: vec3<f32>, radius: f32, ray: Ray, t_max: f32) -> ShapeHit {
-    return intersect_cylinder_side(center, radius, ray, t_max, -T_FAR, T_FAR);
+fn intersect_cylinder(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    return intersect_cylinder_side(center, radius, ray, e, t_max, vec2<f32>(-T_FAR, T_FAR));
 }
 
-fn intersect_limited_cylinder(center: vec3<f32>, radius: f32, height: f32, ray: Ray, t_max: f32) -> ShapeHit {
+fn intersect_limited_cylinder(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
     let top = center.y + height;
-    let side = intersect_cylinder_side(center, radius, ray, t_max, center.y, top);
+    let side = intersect_cylinder_side(center, radius, ray, e, t_max, vec2<f32>(center.y, top));
     let t_side = hit_t_or(side, t_max);
-    let base = intersect_cap(center, radius, -1.0, ray, t_side);
+    let base = intersect_cap(center, radius, -1.0, ray, e, t_side);
     let t_base = hit_t_or(base, t_side);
-    let top_cap = intersect_cap(vec3<f32>(center.x, top, center.z), radius, 1.0, ray, t_base);
+    let top_cap = intersect_cap(vec3<f32>(center.x, top, center.z), radius, 1.0, ray, e, t_base);
     return nearer(nearer(side, base), top_cap);
 }
 
-// The side of the double cone x^2 + z^2 = k^2 y^2 about the apex `height` above `center`.
-fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, t_max: f32, y_min: f32, y_max: f32) -> ShapeHit {
+// The cone's point at the height of p in its direction from the axis, with its error bound;
+// n.x is 1 when it exists, 0 on the axis, where the direction is undefined (the caller
+// computes the normal).
+fn cone_project(center: vec3<f32>, k: f32, apex_y: f32, p: vec3<f32>) -> SurfacePoint {
+    let rx = p.x - center.x;
+    let rz = p.z - center.z;
+    let len = sqrt(rx * rx + rz * rz);
+    if len == 0.0 {
+        return SurfacePoint(p, vec3<f32>(0.0), vec3<f32>(0.0));
+    }
+    let s = k * abs(p.y - apex_y) / len;
+    let sx = rx * s;
+    let sz = rz * s;
+    let err = vec3<f32>(gamma(2.0) * abs(center.x) + gamma(22.0) * abs(sx), 0.0, gamma(2.0) * abs(center.z) + gamma(22.0) * abs(sz));
+    return SurfacePoint(vec3<f32>(center.x + sx, p.y, center.z + sz), vec3<f32>(1.0, 0.0, 0.0), err);
+}
+
+// The side of the double cone x^2 + z^2 = k^2 y^2 about the apex `height` above `center`,
+// with the cancellation-free discriminant k^2 ((ox dy - oy dx)^2 + (oy dz - oz dy)^2) -
+// (ox dz - oz dx)^2.
+fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32, y_range: vec2<f32>) -> ShapeHit {
     let k = radius / height;
     let k2 = k * k;
     let apex_y = center.y + height;
-    let ox = ray.origin.x - center.x;
-    let oy = ray.origin.y - apex_y;
-    let oz = ray.origin.z - center.z;
+    let o = vec3<f32>(ray.origin.x - center.x, ray.origin.y - apex_y, ray.origin.z - center.z);
     let d = ray.direction;
     let a = d.x * d.x + d.z * d.z - k2 * d.y * d.y;
-    let half_b = ox * d.x + oz * d.z - k2 * oy * d.y;
-    let c = ox * ox + oz * oz - k2 * oy * oy;
+    let half_b = o.x * d.x + o.z * d.z - k2 * o.y * d.y;
+    let c = o.x * o.x + o.z * o.z - k2 * o.y * o.y;
+    let c_err = gamma(7.0) * (o.x * o.x + o.z * o.z + k2 * o.y * o.y) + 2.0 * (abs(o.x) * e.x + abs(o.z) * e.z + k2 * abs(o.y) * e.y);
+    let b_err = gamma(5.0) * (abs(o.x * d.x) + abs(o.z * d.z) + k2 * abs(o.y * d.y)) + (abs(d.x) * e.x + abs(d.z) * e.z + k2 * abs(d.y) * e.y);
+    let signs = Signs(certain(c, c_err), certain(half_b, b_err));
     var roots: vec2<f32>;
     if a == 0.0 {
         // Parallel to a generating line: one crossing, where the equation is linear.
-        if half_b == 0.0 {
+        if half_b == 0.0 || !signs.c {
             return no_hit();
         }
         let t = -c / (2.0 * half_b);
         roots = vec2<f32>(t, t);
     } else {
-        let q = solve_quadratic(a, half_b, c);
+        let xy = o.x * d.y - o.y * d.x;
+        let yz = o.y * d.z - o.z * d.y;
+        let xz = o.x * d.z - o.z * d.x;
+        let disc = k2 * (xy * xy + yz * yz) - xz * xz;
+        let q = quadratic_roots(a, half_b, c, disc, signs);
         if q.z == 0.0 {
             return no_hit();
         }
@@ -289,32 +473,41 @@ fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, t_
             continue;
         }
         let p = ray_at(ray, t);
-        if p.y < y_min || p.y > y_max {
+        if p.y < y_range.x || p.y > y_range.y {
             continue;
         }
-        let rx = p.x - center.x;
-        let rz = p.z - center.z;
-        if rx * rx + rz * rz == 0.0 {
+        let s = cone_project(center, k, apex_y, p);
+        if s.n.x == 0.0 {
             continue;
         }
-        let n = vec3<f32>(rx, -k2 * (p.y - apex_y), rz);
-        return ShapeHit(true, t, p, n / vec_length(n), 0u);
+        let n = vec3<f32>(s.p.x - center.x, -k2 * (s.p.y - apex_y), s.p.z - center.z);
+        return ShapeHit(true, t, s.p, n / vec_length(n), s.err, quadric_front(signs, c, half_b, i, roots.x), 0u);
     }
     return no_hit();
 }
 
-fn intersect_cone(center: vec3<f32>, radius: f32, height: f32, ray: Ray, t_max: f32) -> ShapeHit {
-    return intersect_cone_side(center, radius, height, ray, t_max, -T_FAR, T_FAR);
+fn intersect_cone(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    return intersect_cone_side(center, radius, height, ray, e, t_max, vec2<f32>(-T_FAR, T_FAR));
 }
 
-fn intersect_limited_cone(center: vec3<f32>, radius: f32, height: f32, ray: Ray, t_max: f32) -> ShapeHit {
-    let side = intersect_cone_side(center, radius, height, ray, t_max, center.y, center.y + height);
+fn intersect_limited_cone(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let side = intersect_cone_side(center, radius, height, ray, e, t_max, vec2<f32>(center.y, center.y + height));
     let t_side = hit_t_or(side, t_max);
-    let base = intersect_cap(center, radius, -1.0, ray, t_side);
+    let base = intersect_cap(center, radius, -1.0, ray, e, t_side);
     return nearer(side, base);
 }
 
-fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, t_max: f32) -> ShapeHit {
+// One slab's root numerator: face - o, or 0 when the origin lies on that face within its
+// error.
+fn slab_gap(face: f32, o: f32, e: f32) -> f32 {
+    let g = face - o;
+    if certain(g, e) {
+        return g;
+    }
+    return 0.0;
+}
+
+fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
     var t_near = -T_FAR;
     var t_far = T_FAR;
     var face_near = 0u;
@@ -329,8 +522,8 @@ fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, t_max: f32
             continue;
         }
         let inv = 1.0 / d;
-        var t0 = (box_min[axis] - o) * inv;
-        var t1 = (box_max[axis] - o) * inv;
+        var t0 = slab_gap(box_min[axis], o, e[axis]) * inv;
+        var t1 = slab_gap(box_max[axis], o, e[axis]) * inv;
         var f0 = 2u * axis;
         var f1 = 2u * axis + 1u;
         if t0 > t1 {
@@ -353,14 +546,17 @@ fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, t_max: f32
     if t_near > t_far {
         return no_hit();
     }
+    // Entering (from outside, the front) or leaving (from inside).
     var t = t_near;
     var face = face_near;
+    var front = true;
     if !in_range(t_near, t_max) {
         if !in_range(t_far, t_max) {
             return no_hit();
         }
         t = t_far;
         face = face_far;
+        front = false;
     }
     let axis = face / 2u;
     let is_max = face % 2u == 1u;
@@ -372,72 +568,130 @@ fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, t_max: f32
     } else {
         p[axis] = box_min[axis];
     }
-    return ShapeHit(true, t, p, axis_vector(axis, s), face);
+    return ShapeHit(true, t, p, axis_vector(axis, s), vec3<f32>(0.0), front, face);
 }
 
-// Möller-Trumbore; degenerate triangles and parallel rays never hit.
-fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, t_max: f32) -> ShapeHit {
-    let e1 = b - a;
-    let e2 = c - a;
-    let n = cross(e1, e2);
+// The ray-space axes (kx, ky, kz) of a direction: kz that of its largest |component|, the
+// other two cyclically after it, swapped when d_kz < 0.
+fn ray_axes(d: vec3<f32>) -> vec3<u32> {
+    let m = abs(d);
+    var kz = 2u;
+    if m.x > m.y {
+        if m.x > m.z {
+            kz = 0u;
+        }
+    } else if m.y > m.z {
+        kz = 1u;
+    }
+    let kx = (kz + 1u) % 3u;
+    let ky = (kx + 1u) % 3u;
+    if d[kz] < 0.0 {
+        return vec3<u32>(ky, kx, kz);
+    }
+    return vec3<u32>(kx, ky, kz);
+}
+
+// Whether p comes before q in lexicographic (x, y, z) order.
+fn before(p: vec3<f32>, q: vec3<f32>) -> bool {
+    return p.x < q.x || (p.x == q.x && (p.y < q.y || (p.y == q.y && p.z < q.z)));
+}
+
+// The 2-D edge function of the sheared vertices sp, sq of the edge p -> q, evaluated with the
+// vertex of the smaller coordinates first (negated when that is q).
+fn triangle_edge(p: vec3<f32>, sp: vec3<f32>, q: vec3<f32>, sq: vec3<f32>) -> f32 {
+    if before(p, q) {
+        return sp.x * sq.y - sp.y * sq.x;
+    }
+    return -(sq.x * sp.y - sq.y * sp.x);
+}
+
+// A vertex relative to the origin, in ray space, sheared in x and y.
+fn shear_vertex(v: vec3<f32>, ray: Ray, k: vec3<u32>, sx: f32, sy: f32) -> vec3<f32> {
+    let r = v - ray.origin;
+    return vec3<f32>(r[k.x] + sx * r[k.z], r[k.y] + sy * r[k.z], r[k.z]);
+}
+
+// The watertight test of Woop, Benthin and Wald (2013); degenerate triangles and rays in the
+// triangle's plane never hit.
+fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let n = cross(b - a, c - a);
     if dot(n, n) == 0.0 {
         return no_hit();
     }
-    let pv = cross(ray.direction, e2);
-    let det = dot(e1, pv);
+    let d = ray.direction;
+    let k = ray_axes(d);
+    let dz = d[k.z];
+    let sx = -d[k.x] / dz;
+    let sy = -d[k.y] / dz;
+    let sz = 1.0 / dz;
+    let pa = shear_vertex(a, ray, k, sx, sy);
+    let pb = shear_vertex(b, ray, k, sx, sy);
+    let pc = shear_vertex(c, ray, k, sx, sy);
+    let e0 = triangle_edge(b, pb, c, pc);
+    let e1 = triangle_edge(c, pc, a, pa);
+    let e2 = triangle_edge(a, pa, b, pb);
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return no_hit();
+    }
+    let det = e0 + e1 + e2;
     if det == 0.0 {
         return no_hit();
     }
-    let inv_det = 1.0 / det;
-    let tv = ray.origin - a;
-    let u = dot(tv, pv) * inv_det;
-    if !(u >= 0.0 && u <= 1.0) {
+    let t = sz * (e0 * pa.z + e1 * pb.z + e2 * pc.z) / det;
+    let max_x = max(max(abs(pa.x), abs(pb.x)), abs(pc.x));
+    let max_y = max(max(abs(pa.y), abs(pb.y)), abs(pc.y));
+    let max_z = max(max(abs(pa.z), abs(pb.z)), abs(pc.z));
+    let max_e = max(max(abs(e0), abs(e1)), abs(e2));
+    let origin_err = max(max(e.x, e.y), e.z);
+    let dz_err = gamma(1.0) * max_z + origin_err;
+    let dx_err = gamma(10.0) * (max_x + max_z) + 2.0 * origin_err;
+    let dy_err = gamma(10.0) * (max_y + max_z) + 2.0 * origin_err;
+    let de = 2.0 * (gamma(2.0) * max_x * max_y + max_y * dx_err + max_x * dy_err);
+    let dt_num = 3.0 * (gamma(3.0) * max_e * max_z + de * max_z + max_e * dz_err);
+    let dt = abs(dt_num * sz / det) + abs(t) * (gamma(13.0) + 3.0 * de / abs(det));
+    if !(t > dt && in_range(t, t_max)) {
         return no_hit();
     }
-    let qv = cross(tv, e1);
-    let v = dot(ray.direction, qv) * inv_det;
-    if v < 0.0 || u + v > 1.0 {
-        return no_hit();
-    }
-    let t = dot(e2, qv) * inv_det;
-    if !in_range(t, t_max) {
-        return no_hit();
-    }
-    return ShapeHit(true, t, a + e1 * u + e2 * v, n / vec_length(n), 0u);
+    let b0 = e0 / det;
+    let b1 = e1 / det;
+    let b2 = e2 / det;
+    let p = a * b0 + b * b1 + c * b2;
+    let err = gamma(11.0) * (abs(a * b0) + abs(b * b1) + abs(c * b2));
+    return ShapeHit(true, t, p, n / vec_length(n), err, det < 0.0, 0u);
 }
 
-// One primitive's shape against an object-space ray.
-fn intersect_shape(prim: PrimitiveRecord, ray: Ray, t_max: f32) -> ShapeHit {
+// One primitive's shape against an object-space ray whose origin has the error bound e.
+fn intersect_shape(prim: PrimitiveRecord, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
     let d0 = prim.data[0];
     let d1 = prim.data[1];
     let d2 = prim.data[2];
     switch prim.kind & SHAPE_KIND_MASK {
         case SHAPE_SPHERE: {
-            return intersect_sphere(d0.xyz, d0.w, ray, t_max);
+            return intersect_sphere(d0.xyz, d0.w, ray, e, t_max);
         }
         case SHAPE_PLANE: {
-            return intersect_plane(u32(d0.x), d0.y, ray, t_max);
+            return intersect_plane(u32(d0.x), d0.y, ray, e, t_max);
         }
         case SHAPE_CYLINDER: {
-            return intersect_cylinder(d0.xyz, d0.w, ray, t_max);
+            return intersect_cylinder(d0.xyz, d0.w, ray, e, t_max);
         }
         case SHAPE_LIMITED_CYLINDER: {
-            return intersect_limited_cylinder(d0.xyz, d0.w, d1.x, ray, t_max);
+            return intersect_limited_cylinder(d0.xyz, d0.w, d1.x, ray, e, t_max);
         }
         case SHAPE_CONE: {
-            return intersect_cone(d0.xyz, d0.w, d1.x, ray, t_max);
+            return intersect_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
         }
         case SHAPE_LIMITED_CONE: {
-            return intersect_limited_cone(d0.xyz, d0.w, d1.x, ray, t_max);
+            return intersect_limited_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
         }
         case SHAPE_CUBOID: {
-            return intersect_cuboid(d0.xyz, d1.xyz, ray, t_max);
+            return intersect_cuboid(d0.xyz, d1.xyz, ray, e, t_max);
         }
         case SHAPE_RECT: {
-            return intersect_rect(d0, d1.x, u32(d1.y), ray, t_max);
+            return intersect_rect(d0, d1.x, u32(d1.y), ray, e, t_max);
         }
         case SHAPE_TRIANGLE: {
-            return intersect_triangle(d0.xyz, d1.xyz, d2.xyz, ray, t_max);
+            return intersect_triangle(d0.xyz, d1.xyz, d2.xyz, ray, e, t_max);
         }
         default: {
             return no_hit();

@@ -45,7 +45,7 @@ struct SceneHeader {
 struct CameraRecord {
     origin: vec3<f32>,
     lens_radius: f32,
-    lower_left: vec3<f32>,
+    to_lower_left: vec3<f32>,   // from `origin` to the viewport's lower-left corner
     _pad0: f32,
     horizontal: vec3<f32>,
     _pad1: f32,

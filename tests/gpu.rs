@@ -3,6 +3,11 @@
 //! ones; dispatches stay bounded; and failures carry clear messages. A test that finds no
 //! adapter fails with a message saying how to install lavapipe; none is skipped.
 
+#[path = "support/furnace.rs"]
+mod furnace;
+#[path = "support/lit_floor.rs"]
+mod lit_floor;
+
 use raytracer::film::Film;
 use raytracer::gpu::dispatch::{self, Plan, RenderOptions};
 use raytracer::gpu::{adapter, device, pipeline, upload, GpuError};
@@ -174,7 +179,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         camera: CameraRecord {
             origin: [0.0, 1.0, 0.0],
             lens_radius: 0.0,
-            lower_left: [-1.0, 0.0, -1.0],
+            to_lower_left: [-1.0, -1.0, -1.0],
             horizontal: [2.0, 0.0, 0.0],
             vertical: [0.0, 2.0, 0.0],
             u: [1.0, 0.0, 0.0],
@@ -213,6 +218,8 @@ fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
 struct Diff {
     /// Mean over pixels and channels of |gpu − cpu| of the pixel means.
     mean_abs: f64,
+    /// Largest |gpu − cpu| / max(1, |cpu|) over pixels and channels.
+    max_rel: f64,
     /// Fraction of pixels whose every channel is within the tolerance.
     within: f64,
     /// Mean over pixels and channels of the CPU image, for scale.
@@ -223,12 +230,14 @@ struct Diff {
 fn diff(cpu: &Film, gpu: &Film) -> Diff {
     let (cpu, gpu) = (cpu.mean(), gpu.mean());
     let mut abs = 0.0;
+    let mut max_rel = 0.0f64;
     let mut within = 0;
     let mut total = 0.0;
     for (c, g) in cpu.iter().zip(&gpu) {
         let mut ok = true;
         for k in 0..3 {
             let d = (f64::from(g[k]) - f64::from(c[k])).abs();
+            max_rel = max_rel.max(d / f64::from(c[k]).abs().max(1.0));
             abs += d;
             total += f64::from(c[k]);
             ok &= d <= 1e-3 + 1e-3 * f64::from(c[k]).abs();
@@ -238,6 +247,7 @@ fn diff(cpu: &Film, gpu: &Film) -> Diff {
     let n = cpu.len() as f64;
     Diff {
         mean_abs: abs / (3.0 * n),
+        max_rel,
         within: within as f64 / n,
         cpu_mean: total / (3.0 * n),
     }
@@ -254,20 +264,37 @@ fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
 fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
     let d = diff(cpu, gpu);
     let adapter = &context().info.name;
-    // Identical paths differ only by rounding: the GPU compiler may fuse a·b + c or reorder a
-    // sum where Rust does not, about 1e-7 relative per operation, grown over a path's bounces to
-    // well under 1e-3 (hence the per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an
-    // edge may be sent another way by such a rounding and change its pixel by a whole sample's
-    // worth: 2% of the pixels may differ for that reason, and the mean absolute difference may
-    // be at most 1% of the image's mean.
     // Printed on success too (shown with --nocapture): the measures are the report.
     eprintln!(
-        "{name}: {:.2}% of pixels within tolerance, mean absolute difference {:.3e}, image mean \
-         {:.3e}, adapter {adapter}",
+        "{name}: {:.2}% of pixels within 1e-3, mean absolute difference {:.3e}, largest \
+         {:.3e}, image mean {:.3e}, adapter {adapter}",
         100.0 * d.within,
         d.mean_abs,
+        d.max_rel,
         d.cpu_mean
     );
+    if software_adapter() {
+        // A software adapter (lavapipe) computes as the CPU does, bar a few operations WGSL
+        // rounds differently (division and square root within 2.5 ulp, the transcendental
+        // functions): on every scene of the suite no channel of any pixel differed by more
+        // than 1.8e-7 (relative, at least 1 absolute), and every path cast the same rays. So
+        // every pixel must be within 1e-6: a path sent another way in a rarely hit shape
+        // changes its pixel by a whole sample's worth, thousands of times that.
+        if d.max_rel <= SOFTWARE_TOLERANCE {
+            return Ok(());
+        }
+        return Err(format!(
+            "{name}: GPU on {adapter} vs CPU: a pixel differs by {:.3e} (relative, at least 1 \
+             absolute; want ≤ {SOFTWARE_TOLERANCE:e}), mean absolute difference {:.3e}",
+            d.max_rel, d.mean_abs
+        ));
+    }
+    // A hardware GPU may fuse a·b + c or reorder a sum where Rust does not, about 1e-7
+    // relative per operation, grown over a path's bounces to well under 1e-3 (hence the
+    // per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an edge may be sent another
+    // way by such a rounding and change its pixel by a whole sample's worth: 2% of the pixels
+    // may differ for that reason, and the mean absolute difference may be at most 1% of the
+    // image's mean.
     if d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3) {
         return Ok(());
     }
@@ -278,6 +305,16 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
         d.mean_abs,
         d.cpu_mean
     ))
+}
+
+/// The largest difference a software adapter may show in a pixel of the same samples, relative
+/// to the CPU's value (at least 1 absolute); see `twins`.
+const SOFTWARE_TOLERANCE: f64 = 1e-6;
+
+/// Whether the adapter is a software one (lavapipe, llvmpipe, WARP): it runs the kernel on the
+/// CPU, with the CPU's rounding, so the twins must agree to the last few bits.
+fn software_adapter() -> bool {
+    context().info.device_type == wgpu::DeviceType::Cpu
 }
 
 #[test]
@@ -311,11 +348,134 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
         let (cpu, cpu_rays) = cpu_counted(&buffers, 0..4);
         let (gpu, gpu_rays) = gpu_counted(&buffers, 0..4, dispatch::DEFAULT_PATHS_PER_DISPATCH);
         failures.extend(twins(&name, &cpu, &gpu).err());
-        // The twins trace the same paths, so they cast the same rays; a path that f32 rounding
-        // sends another way may change the count by a few rays, hence 0.5%.
+        // The twins trace the same paths, so they cast the same rays: exactly on a software
+        // adapter (as observed on every scene); on a GPU, where a path that f32 rounding sends
+        // another way may change the count by a few rays, within 0.5%.
         eprintln!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}");
-        if cpu_rays.abs_diff(gpu_rays) as f64 > 0.005 * cpu_rays as f64 {
+        let slack = if software_adapter() { 0.0 } else { 0.005 };
+        if cpu_rays.abs_diff(gpu_rays) as f64 > slack * cpu_rays as f64 {
             failures.push(format!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The CPU and GPU films of every sample of `scene`, and a failure if they are not twins.
+fn both_films(name: &str, scene: &raytracer::scene::Scene) -> (Film, Film, Option<String>) {
+    let buffers = raytracer::layout::flatten(scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let samples = 0..buffers.header.samples;
+    let cpu = cpu_film(&buffers, samples.clone());
+    let gpu = gpu_film(&buffers, samples, dispatch::DEFAULT_PATHS_PER_DISPATCH);
+    let failure = twins(name, &cpu, &gpu).err();
+    (cpu, gpu, failure)
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
+    // The furnace of tests/trace.rs on the GPU (see `furnace`), in white Lambertian, at every
+    // size and position, seen from 50 sizes (cones from 500 too), and the book's ground sphere:
+    // every GPU pixel of a shape whose paths leave after one bounce is the background exactly
+    // (each of its samples is: they are not negative and their mean is their common value),
+    // and every film is the CPU's twin, whose samples tests/trace.rs checks one by one.
+    let l = furnace::AMBIENT;
+    let mut failures = Vec::new();
+    let mut check = |name: String, scene: raytracer::scene::Scene, single_bounce: bool| {
+        let (_, gpu, failure) = both_films(&name, &scene);
+        failures.extend(failure);
+        if single_bounce {
+            let mean = gpu.mean();
+            if let Some(p) = mean
+                .iter()
+                .find(|p| p.iter().any(|&c| (c - l).abs() > 1e-6 * l))
+            {
+                failures.push(format!("{name}: a GPU pixel is {p:?}, the background {l}"));
+            }
+        }
+    };
+    for size in furnace::SIZES {
+        for far in [false, true] {
+            let at = furnace::centre(size, far);
+            for shape in furnace::shapes(size, at) {
+                let cone = shape.name.contains("cone");
+                for distance in [50.0, 500.0].into_iter().take(1 + cone as usize) {
+                    let camera = furnace::camera(at, size, distance * size, 4, 2);
+                    let material = furnace::materials()[0].clone();
+                    let scene = furnace::furnace(camera, shape.objects.clone(), material);
+                    let name = format!("{} of size {size:e} at {at} from {distance}", shape.name);
+                    check(name, scene, shape.single_bounce);
+                }
+            }
+        }
+    }
+    for r in [1000.0, 10000.0] {
+        for (mi, material) in furnace::materials().into_iter().enumerate() {
+            let scene = furnace::book_ground(r, 8, 2, material);
+            check(
+                format!("ground sphere of radius {r}, material {mi}"),
+                scene,
+                mi < 2,
+            );
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn a_scene_renders_on_the_gpu_as_on_the_cpu_moved_and_scaled() {
+    // tests/trace.rs shows that the Cornell box with its two turned boxes renders the same as
+    // written, moved by 1e5 and scaled by 1e-3 and 1e4; here the GPU renders each placement as
+    // the CPU does.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cornell_boxes.cfg");
+    let mut base = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    (base.camera.width, base.camera.height, base.camera.samples) = (16, 16, 4);
+    let failures: Vec<String> = furnace::placements()
+        .into_iter()
+        .filter_map(|(name, scale, shift)| {
+            both_films(name, &furnace::moved(base.clone(), scale, shift)).2
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_lit_floor_meets_its_closed_form_on_the_gpu() {
+    // The lit floors of tests/trace.rs (point, directional, square and sphere emitters over a
+    // plane and over the ground sphere of radius 1000) on the GPU: the film is the CPU's twin,
+    // and its mean meets the closed form within four standard errors (those of the CPU's
+    // samples, which are the same samples) plus the closed form's slack.
+    let mut failures = Vec::new();
+    for ground in lit_floor::GROUNDS {
+        for case in lit_floor::closed_forms(ground, 64) {
+            let (cpu, gpu, failure) = both_films(&case.name, &case.scene);
+            failures.extend(failure);
+            let mean = |film: &Film| {
+                let m = film.mean();
+                m.iter().map(|p| f64::from(p[0])).sum::<f64>() / m.len() as f64
+            };
+            let buffers = raytracer::layout::flatten(&case.scene).unwrap();
+            let (w, h) = (buffers.header.width, buffers.header.height);
+            let (mut sum2, mut n) = (0.0f64, 0.0f64);
+            for py in 0..h {
+                for px in 0..w {
+                    for i in 0..cpu.samples {
+                        let r =
+                            f64::from(raytracer::cpu::trace_sample(&buffers, px, py, i).radiance.x);
+                        sum2 += r * r;
+                        n += 1.0;
+                    }
+                }
+            }
+            let m = mean(&gpu);
+            let var = (sum2 / n - mean(&cpu).powi(2)).max(0.0) * n / (n - 1.0);
+            let bound = 4.0 * (var / n).sqrt() + case.slack * case.expected;
+            if (m - case.expected).abs() > bound {
+                failures.push(format!(
+                    "{}: GPU mean {m}, expected {} within {bound}",
+                    case.name, case.expected
+                ));
+            }
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

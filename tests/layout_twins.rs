@@ -128,7 +128,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "CameraRecord",
         size_of::<CameraRecord>(),
-        fields!(CameraRecord; origin, lens_radius, lower_left, _pad0, horizontal, _pad1,
+        fields!(CameraRecord; origin, lens_radius, to_lower_left, _pad0, horizontal, _pad1,
             vertical, _pad2, u, _pad3, v, _pad4),
         &[],
     );
@@ -230,8 +230,9 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
 #[test]
 fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     // The tracing twins draw their random numbers by the same dimensions, cut paths at the
-    // same depths and offset ray origins by the same amounts; a constant changed on one side
-    // only would trace other paths, which the image diffs would show less plainly than this.
+    // same depths and survival, and bound their rounding errors with the same unit roundoff
+    // and shadow-ray margin; a constant changed on one side only would trace other paths,
+    // which the image diffs would show less plainly than this.
     use raytracer::cpu::{bvh, integrator, ray, rng};
     let integers: &[(&str, u32)] = &[
         ("DIMS_PER_BOUNCE", rng::DIMS_PER_BOUNCE),
@@ -252,9 +253,9 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     ];
     let floats: &[(&str, f32)] = &[
         ("T_FAR", ray::T_FAR),
-        ("OFFSET_ORIGIN", ray::OFFSET_ORIGIN),
-        ("OFFSET_FLOAT_SCALE", ray::OFFSET_FLOAT_SCALE),
-        ("OFFSET_INT_SCALE", ray::OFFSET_INT_SCALE),
+        ("UNIT_ROUNDOFF", ray::UNIT_ROUNDOFF),
+        ("SHADOW_EPSILON", ray::SHADOW_EPSILON),
+        ("ROULETTE_MAX_SURVIVAL", integrator::ROULETTE_MAX_SURVIVAL),
     ];
     let wgsl = Wgsl::parse();
     let (ints, fl) = (wgsl.constants(), wgsl.float_constants());

@@ -70,7 +70,13 @@ fn tracer_wgsl_files_parse_and_validate_with_naga() {
     }
 }
 
+#[path = "support/furnace.rs"]
+mod furnace;
+#[path = "support/lit_floor.rs"]
+mod lit_floor;
+
 use glam::{Affine3A, Vec3};
+use raytracer::cpu::integrator::{ROULETTE_DEPTH, ROULETTE_MAX_SURVIVAL};
 use raytracer::cpu::intersect::{closest_hit, intersect_primitive, Hit};
 use raytracer::cpu::ray::{Ray, T_FAR};
 use raytracer::cpu::trace_sample;
@@ -196,99 +202,138 @@ fn closed_lambertian_sphere_around_a_point_light_has_the_radiosity_closed_form()
     }
 }
 
+/// What a furnace render showed: its samples, how many saw the background directly or after
+/// one bounce, and the first sample that broke the furnace's rule, if any.
+struct Furnace {
+    samples: u64,
+    mean: f64,
+    se: f64,
+    broken: Option<String>,
+}
+
+/// Traces every sample of a furnace scene (background `furnace::AMBIENT`, lossless materials)
+/// and checks each against what a path can bring back. A path of n rays met Russian roulette
+/// at its last max(0, n - 4) scattering events (roulette starts after `ROULETTE_DEPTH` bounces)
+/// and each survival divides its throughput by `ROULETTE_MAX_SURVIVAL`, the throughput being
+/// 1 otherwise; so a sample is either background / 0.95^max(0, n - 4), or 0 from a path that
+/// roulette ended (n ≥ 4). With `single_bounce` (a Lambertian or mirror surface that cannot
+/// see itself) every path must also leave after at most one bounce (n ≤ 2): a path that met its
+/// own surface again shows there, however little energy it lost.
+fn furnace_render(buffers: &SceneBuffers, single_bounce: bool) -> Furnace {
+    let h = &buffers.header;
+    let l = furnace::AMBIENT;
+    let (mut n, mut sum, mut sum2) = (0u64, 0.0f64, 0.0f64);
+    let mut broken = None;
+    for py in 0..h.height {
+        for px in 0..h.width {
+            for i in 0..h.samples {
+                let sample = trace_sample(buffers, px, py, i);
+                let (r, rays) = (sample.radiance, sample.rays);
+                let survivals = rays.saturating_sub(ROULETTE_DEPTH + 1) as i32;
+                let expected = l / ROULETTE_MAX_SURVIVAL.powi(survivals);
+                let grey = r.x == r.y && r.y == r.z;
+                let ok = grey
+                    && if single_bounce {
+                        rays <= 2 && (r.x - l).abs() <= 1e-6 * l
+                    } else {
+                        (r.x == 0.0 && rays > ROULETTE_DEPTH)
+                            || (r.x - expected).abs() <= 1e-4 * expected
+                    };
+                if !ok && broken.is_none() {
+                    broken = Some(format!(
+                        "pixel ({px}, {py}) sample {i}: radiance {r} after {rays} rays"
+                    ));
+                }
+                n += 1;
+                sum += f64::from(r.x);
+                sum2 += f64::from(r.x) * f64::from(r.x);
+            }
+        }
+    }
+    let mean = sum / n as f64;
+    let var = (sum2 / n as f64 - mean * mean).max(0.0) * n as f64 / (n as f64 - 1.0);
+    Furnace {
+        samples: n,
+        mean,
+        se: (var / n as f64).sqrt(),
+        broken,
+    }
+}
+
+/// Checks one furnace scene: every sample by `furnace_render`'s rule, and the mean (which
+/// paths ended by roulette lower, and their survivors raise) within four standard errors of
+/// the background.
+fn furnace_failure(name: &str, scene: &Scene, single_bounce: bool) -> Option<String> {
+    let buffers = flatten(scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let f = furnace_render(&buffers, single_bounce);
+    let l = f64::from(furnace::AMBIENT);
+    if let Some(b) = f.broken {
+        return Some(format!("{name}: {b}"));
+    }
+    if (f.mean - l).abs() > 4.0 * f.se + 1e-6 {
+        return Some(format!(
+            "{name}: mean {} ± {} over {} samples, background {l}",
+            f.mean, f.se, f.samples
+        ));
+    }
+    None
+}
+
 #[test]
-fn convex_objects_that_conserve_energy_vanish_under_uniform_ambient_light() {
-    // Under a uniform background L, a convex object that scatters every ray without loss
-    // (white Lambertian, white perfect mirror, clear glass) sends back exactly L whatever
-    // direction the ray leaves in: each path escapes with throughput 1. So every sample, not
-    // just the mean, is L; a path that re-hit its own surface through a poor offset, or lost
-    // energy, would show. Glass paths are cut at depth 64, which none reaches: a ray inside a
-    // sphere meets the surface at its entry angle every time (reflecting with the Fresnel R, and
-    // R^64 is nothing), and one inside a box reflects totally off the faces beside its entry
-    // face and leaves through the opposite one, or back through its entry face, at its entry
-    // angle.
-    let ambient = 0.7f32;
-    let materials = [
-        lambertian(1.0),
-        Material::Metal {
-            albedo: grey(1.0),
-            fuzz: 0.0,
-        },
-        Material::Dielectric { ref_idx: 1.5 },
-    ];
-    // Each shape with its transform, the point the camera looks at and the camera's distance:
-    // the last two test the offset at large and small magnitudes.
-    let shapes = [
-        (
-            Shape::Sphere {
-                center: Vec3::new(0.3, -0.2, 0.1),
-                radius: 1.0,
-            },
-            vec![],
-            Vec3::ZERO,
-            1.0,
-        ),
-        (
-            Shape::Cuboid {
-                min: Vec3::splat(-1.0),
-                max: Vec3::splat(1.0),
-            },
-            vec![Transform::Rotate(Vec3::new(20.0, 30.0, 0.0))],
-            Vec3::ZERO,
-            1.0,
-        ),
-        (
-            Shape::Sphere {
-                center: Vec3::ZERO,
-                radius: 1.0,
-            },
-            vec![
-                Transform::Scale(Vec3::new(1.5, 1.0, 0.7)),
-                Transform::Translate(Vec3::new(100.0, 0.0, 0.0)),
-            ],
-            Vec3::new(100.0, 0.0, 0.0),
-            1.0,
-        ),
-        (
-            Shape::Sphere {
-                center: Vec3::new(1e4, -3e3, 5e3),
-                radius: 1000.0,
-            },
-            vec![],
-            Vec3::new(1e4, -3e3, 5e3),
-            1000.0,
-        ),
-        (
-            Shape::Sphere {
-                center: Vec3::new(0.5, 0.5, 0.5),
-                radius: 1e-3,
-            },
-            vec![],
-            Vec3::new(0.5, 0.5, 0.5),
-            1e-3,
-        ),
-    ];
-    for (mi, material) in materials.iter().enumerate() {
-        for (si, (shape, ops, at, size)) in shapes.iter().enumerate() {
-            let eye = *at + Vec3::new(0.0, 0.5, -4.0) * *size;
-            let cam = camera(eye, *at, Vec3::Y, 40.0, 12, 4);
-            let objects = vec![placed(shape.clone(), 0, ops)];
-            let s = scene(cam, objects, vec![material.clone()], no_lights(ambient));
-            let buffers = flatten(&s).unwrap();
-            let h = &buffers.header;
-            for py in 0..h.height {
-                for px in 0..h.width {
-                    for i in 0..h.samples {
-                        let r = trace_sample(&buffers, px, py, i).radiance;
-                        assert!(
-                            (r - Vec3::splat(ambient)).abs().max_element() < 1e-4,
-                            "material {mi}, shape {si}, pixel ({px}, {py}) sample {i}: {r}"
+fn every_primitive_kind_vanishes_in_a_furnace_at_every_scale_and_distance() {
+    // Under a uniform background, a surface that scatters every ray without loss sends the
+    // background back whatever direction a path leaves in (see `furnace_render`). Every kind,
+    // plain and transformed, at radii and sizes 1e-3 to 1e5, centred near the origin and 1e4
+    // sizes away from it, seen from 4, 50 and 500 sizes away, in white Lambertian, white mirror
+    // and clear glass. A spawned ray that meets its own surface again (an offset smaller than
+    // the hit point's error) shows as a path that does not leave after one bounce.
+    let mut failures = Vec::new();
+    let mut cases = 0;
+    for size in furnace::SIZES {
+        for far in [false, true] {
+            let at = furnace::centre(size, far);
+            for shape in furnace::shapes(size, at) {
+                for distance in furnace::VIEWS {
+                    for (mi, material) in furnace::materials().into_iter().enumerate() {
+                        let camera = furnace::camera(at, size, distance * size, 6, 2);
+                        let single = shape.single_bounce && mi < 2;
+                        let scene = furnace::furnace(camera, shape.objects.clone(), material);
+                        let name = format!(
+                            "{} of size {size:e} at {at}, seen from {distance} sizes, material {mi}",
+                            shape.name
                         );
+                        failures.extend(furnace_failure(&name, &scene, single));
+                        cases += 1;
                     }
                 }
             }
         }
     }
+    assert!(cases > 900, "{cases} cases");
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} furnace cases fail:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn the_books_ground_sphere_vanishes_in_a_furnace() {
+    // The final scene of "Ray Tracing in One Weekend": a ground sphere of radius 1000 centred at
+    // (0, -1000, 0) seen from (13, 2, 3). The hit point's error grows with |centre| + r (about
+    // 1e-4 here), far beyond an offset that follows the point's own small coordinates; such an
+    // offset left a quarter of the bounce rays inside the sphere, and the floor at 0.53 of 0.7.
+    // At r = 10000 the same gave black bands.
+    let mut failures = Vec::new();
+    for r in [1000.0, 10000.0, 1e5] {
+        for (mi, material) in furnace::materials().into_iter().enumerate() {
+            let scene = furnace::book_ground(r, 16, 4, material);
+            let name = format!("ground sphere of radius {r}, material {mi}");
+            failures.extend(furnace_failure(&name, &scene, mi < 2));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 #[test]
@@ -317,186 +362,32 @@ fn inside_an_emitting_sphere_the_camera_sees_its_radiance() {
     );
 }
 
-/// A Lambertian floor (y = 0) of albedo 0.5 seen at its origin through a narrow camera from
-/// the side (so nothing above the floor hides it), with `emitters` added.
-fn lit_floor(
-    emitters: Vec<Object>,
-    materials_after: Vec<Material>,
-    lights: Lights,
-    spp: u32,
-) -> Scene {
-    let cam = camera(Vec3::new(4.0, 1.0, 0.3), Vec3::ZERO, Vec3::Y, 0.2, 4, spp);
-    let mut objects = vec![object(
-        Shape::Plane {
-            axis: Axis::Y,
-            position: 0.0,
-        },
-        0,
-    )];
-    objects.extend(emitters);
-    let mut materials = vec![lambertian(0.5)];
-    materials.extend(materials_after);
-    scene(cam, objects, materials, lights)
-}
-
-/// Irradiance at a point on the axis of a parallel square emitter of half side s at height h,
-/// radiance Le: four times the corner form factor of a rectangle (Howell's catalogue, C-11):
-/// E = 4·Le·(A / √(1 + A²))·atan(A / √(1 + A²)) with A = s / h; as A → ∞ it tends to π·Le.
-fn square_irradiance(le: f64, s: f64, h: f64) -> f64 {
-    let a = s / h;
-    let k = a / (1.0 + a * a).sqrt();
-    4.0 * le * k * k.atan()
-}
-
-fn no_energy() -> Lights {
-    no_lights(0.0)
-}
-
 #[test]
-fn floor_under_a_point_light_has_radiance_albedo_over_pi_times_irradiance() {
-    // A point light of intensity I at height h above the seen point: E = I / h², and a
-    // Lambertian floor of albedo a returns L = a/π·E. The point light is sampled exactly (a
-    // delta), so only the pixel's footprint (a 0.2° view, cos³ of a milliradian) departs from
-    // the point formula.
-    let (i, h) = (3.0f32, 2.0f32);
-    let lights = Lights {
-        points: vec![PointLight {
-            position: Vec3::new(0.0, h, 0.0),
-            radius: 0.0,
-            intensity: Vec3::splat(i),
-        }],
-        ..Lights::default()
-    };
-    let s = lit_floor(vec![], vec![], lights, 4);
-    let buffers = flatten(&s).unwrap();
-    let expected = 0.5 / std::f64::consts::PI * (i / (h * h)) as f64;
-    assert_close("point light", red_stats(&buffers), expected, 4.0, 1e-3);
-    // Every path casts three rays: the camera ray, the shadow ray, and the bounce that
-    // escapes.
-    for i in 0..4 {
-        assert_eq!(trace_sample(&buffers, 1, 2, i).rays, 3);
-    }
-}
-
-#[test]
-fn floor_under_a_directional_light_has_radiance_albedo_over_pi_times_irradiance() {
-    // A directional light of irradiance E arriving at 60° from the normal: E·cos 60° on the
-    // floor, L = a/π·E/2.
-    let e = 1.5f32;
-    let lights = Lights {
-        directionals: vec![DirectionalLight {
-            direction: Vec3::new(3f32.sqrt() / 2.0, -0.5, 0.0),
-            irradiance: Vec3::splat(e),
-        }],
-        ..Lights::default()
-    };
-    let s = lit_floor(vec![], vec![], lights, 4);
-    let expected = 0.5 / std::f64::consts::PI * (e * 0.5) as f64;
-    assert_close(
-        "directional",
-        red_stats(&flatten(&s).unwrap()),
-        expected,
-        4.0,
-        1e-4,
-    );
-}
-
-/// A square emitter of half side 1 facing down at height 2, as a flipped XZ rectangle, as two
-/// triangles wound to face down, or as the bottom face of a cuboid.
-fn square_emitters(form: usize) -> Vec<Object> {
-    match form {
-        0 => vec![placed(
-            Shape::Rect {
-                normal: Axis::Y,
-                u0: -1.0,
-                u1: 1.0,
-                v0: -1.0,
-                v1: 1.0,
-                k: 2.0,
-            },
-            1,
-            &[Transform::FlipFace],
-        )],
-        1 => {
-            let p = |x: f32, z: f32| Vec3::new(x, 2.0, z);
-            // (b - a) × (c - a) = (+X) × (+Z) = -Y: facing down.
-            vec![
-                object(
-                    Shape::Triangle {
-                        a: p(-1.0, -1.0),
-                        b: p(1.0, -1.0),
-                        c: p(1.0, 1.0),
-                    },
-                    1,
-                ),
-                object(
-                    Shape::Triangle {
-                        a: p(-1.0, -1.0),
-                        b: p(1.0, 1.0),
-                        c: p(-1.0, 1.0),
-                    },
-                    1,
-                ),
-            ]
+fn every_lit_floor_meets_its_closed_form_on_a_plane_and_on_the_ground_sphere() {
+    // The lit floors of `lit_floor::closed_forms` (point, directional, square and sphere
+    // emitters): L = a/π·E, over the plane and over the ground sphere of radius 1000, whose hit
+    // points' errors (about 1e-4) once left shadow and bounce rays inside it.
+    for ground in lit_floor::GROUNDS {
+        for case in lit_floor::closed_forms(ground, 256) {
+            let buffers = flatten(&case.scene).unwrap();
+            assert_close(
+                &case.name,
+                red_stats(&buffers),
+                case.expected,
+                4.0,
+                case.slack,
+            );
+            if case.name.starts_with("point") {
+                // Every path casts three rays: the camera ray, the shadow ray, and the bounce
+                // that escapes.
+                for i in 0..4 {
+                    assert_eq!(trace_sample(&buffers, 1, 2, i).rays, 3, "{}", case.name);
+                }
+            } else if !case.name.starts_with("directional") {
+                assert!(buffers.header.light_count > 0, "{}", case.name);
+            }
         }
-        _ => vec![object(
-            Shape::Cuboid {
-                min: Vec3::new(-1.0, 2.0, -1.0),
-                max: Vec3::new(1.0, 3.0, 1.0),
-            },
-            1,
-        )],
     }
-}
-
-#[test]
-fn floor_under_a_square_emitter_matches_the_form_factor_closed_form() {
-    // Radiance Le = 2 from a 2×2 square at height 2 (A = 1/2): L = a/π·E with E from
-    // `square_irradiance`, through light sampling with MIS for each area-light kind.
-    let le = 2.0f32;
-    let expected = 0.5 / std::f64::consts::PI * square_irradiance(le as f64, 1.0, 2.0);
-    for form in 0..3 {
-        let s = lit_floor(
-            square_emitters(form),
-            vec![Material::DiffuseLight { emit: grey(le) }],
-            no_energy(),
-            256,
-        );
-        let buffers = flatten(&s).unwrap();
-        assert!(buffers.header.light_count > 0);
-        assert_close(
-            &format!("square form {form}"),
-            red_stats(&buffers),
-            expected,
-            4.0,
-            2e-3,
-        );
-    }
-}
-
-#[test]
-fn floor_under_a_sphere_emitter_matches_the_closed_form() {
-    // A sphere of radius r and radiance Le, centred at height h, seen from a point whose
-    // normal points at its centre: E = π·Le·(r/h)² (the projected solid angle of the cap
-    // sin²α = r²/h²), so L = a·Le·(r/h)².
-    let (le, r, h) = (4.0f32, 0.5f32, 2.0f32);
-    let sphere = object(
-        Shape::Sphere {
-            center: Vec3::new(0.0, h, 0.0),
-            radius: r,
-        },
-        1,
-    );
-    let s = lit_floor(
-        vec![sphere],
-        vec![Material::DiffuseLight { emit: grey(le) }],
-        no_energy(),
-        256,
-    );
-    let buffers = flatten(&s).unwrap();
-    assert!(buffers.header.light_count > 0);
-    let expected = (0.5 * le * (r / h) * (r / h)) as f64;
-    assert_close("sphere light", red_stats(&buffers), expected, 4.0, 2e-3);
 }
 
 /// The same buffers with the light table emptied: every emitter is then reached by BSDF
@@ -517,27 +408,45 @@ fn light_sampling_with_mis_and_bsdf_sampling_alone_agree() {
     // lit floor also has the closed form of the square emitter, which both must meet, and the
     // MIS estimator must be the less noisy one.
     let le = 2.0f32;
-    let expected = 0.5 / std::f64::consts::PI * square_irradiance(le as f64, 1.0, 2.0);
-    let s = lit_floor(
-        square_emitters(0),
-        vec![Material::DiffuseLight { emit: grey(le) }],
-        no_energy(),
-        512,
-    );
-    let with_mis = flatten(&s).unwrap();
-    let alone = bsdf_only(with_mis.clone());
-    let a = red_stats(&with_mis);
-    let b = red_stats(&alone);
-    assert_close("NEE + MIS", a, expected, 4.0, 2e-3);
-    assert_close("BSDF alone", b, expected, 4.0, 2e-3);
-    let joint = (a.1 * a.1 + b.1 * b.1).sqrt();
-    assert!((a.0 - b.0).abs() <= 4.0 * joint, "{a:?} vs {b:?}");
-    assert!(
-        a.1 < b.1,
-        "MIS standard error {} not below BSDF's {}",
-        a.1,
-        b.1
-    );
+    let expected = 0.5 / std::f64::consts::PI * lit_floor::square_irradiance(le as f64, 1.0, 2.0);
+    for ground in lit_floor::GROUNDS {
+        let s = lit_floor::lit_floor(
+            ground,
+            lit_floor::square_emitters(0),
+            vec![Material::DiffuseLight { emit: grey(le) }],
+            no_lights(0.0),
+            512,
+        );
+        let with_mis = flatten(&s).unwrap();
+        let alone = bsdf_only(with_mis.clone());
+        let a = red_stats(&with_mis);
+        let b = red_stats(&alone);
+        assert_close(
+            &format!("NEE + MIS over {ground:?}"),
+            a,
+            expected,
+            4.0,
+            2e-3,
+        );
+        assert_close(
+            &format!("BSDF alone over {ground:?}"),
+            b,
+            expected,
+            4.0,
+            2e-3,
+        );
+        let joint = (a.1 * a.1 + b.1 * b.1).sqrt();
+        assert!(
+            (a.0 - b.0).abs() <= 4.0 * joint,
+            "{ground:?}: {a:?} vs {b:?}"
+        );
+        assert!(
+            a.1 < b.1,
+            "{ground:?}: MIS standard error {} not below BSDF's {}",
+            a.1,
+            b.1
+        );
+    }
 }
 
 /// The closest hit of a world ray against one object (Lambertian), through the flattened
@@ -654,14 +563,15 @@ fn spheres_are_hit_at_known_points_under_transforms() {
         let h = hit_one(tiny.clone(), Vec3::new(offset, 0.0, 0.0), Vec3::Z);
         assert_eq!(h.is_some(), hits, "passing {offset} from the centre: {h:?}");
     }
-    // FlipFace reverses the front normal, not the hit.
+    // FlipFace changes neither the hit nor its geometric normal, which stays on the shape's
+    // outer side: only an emitter reads the flag, to know its front.
     let mut flipped = object(unit, 0);
     flipped.flip_face = true;
     check_hit(
         "flipped",
         hit_one(flipped, Vec3::new(-5.0, 0.0, 0.0), Vec3::X),
         4.0,
-        Vec3::X,
+        -Vec3::X,
     );
 }
 
@@ -1226,30 +1136,543 @@ fn an_emitter_shines_from_its_front_side_only() {
 }
 
 #[test]
-fn a_small_far_sphere_light_is_not_shadowed_by_itself() {
-    // The sphere emitter of the floor test shrunk and raised (r = 0.05 at h = 200, and
-    // r/h = 2.5e-4): E = π·Le·(r/h)², so L = a·Le·(r/h)². A sampled point left a little inside
-    // the sphere by rounding would block its own shadow ray and darken the floor.
-    let (r, h) = (0.05f32, 200.0f32);
-    let le = 1.0 / ((r / h) * (r / h));
-    let sphere = object(
-        Shape::Sphere {
-            center: Vec3::new(0.0, h, 0.0),
-            radius: r,
+fn large_tilted_triangles_under_a_directional_light_are_lit_everywhere() {
+    // Two triangles with corners 1000 sizes out, tilted by 1°, under a directional light and
+    // no background: every sample is the light's direct contribution a/π·E·cos θ exactly (its
+    // bounce escapes into black). A shadow ray that met the triangle it leaves (the hit point's
+    // error grows with the corners' 1000, the old offset with the point's own coordinates)
+    // showed as dark wedges, up to 23% dark.
+    let direction = Vec3::new(0.3, -1.0, 0.2);
+    let normal = Affine3A::from_rotation_x(1f32.to_radians()).transform_vector3(Vec3::Y);
+    let expected = 0.5 / PI * normal.dot(-direction.normalize());
+    let mut failures = Vec::new();
+    for size in furnace::SIZES {
+        for far in [false, true] {
+            let at = furnace::centre(size, far);
+            let shape = furnace::shapes(size, at)
+                .pop()
+                .expect("the big triangles come last");
+            for distance in furnace::VIEWS {
+                let cam = furnace::camera(at, size, distance * size, 6, 2);
+                let lights = Lights {
+                    directionals: vec![DirectionalLight {
+                        direction,
+                        irradiance: Vec3::ONE,
+                    }],
+                    ..Lights::default()
+                };
+                let s = scene(cam, shape.objects.clone(), vec![lambertian(0.5)], lights);
+                let buffers = flatten(&s).unwrap();
+                let h = &buffers.header;
+                for (px, py, i) in (0..h.width * h.height * h.samples).map(|k| {
+                    (
+                        k % h.width,
+                        k / h.width % h.height,
+                        k / (h.width * h.height),
+                    )
+                }) {
+                    let r = trace_sample(&buffers, px, py, i).radiance.x;
+                    if (r - expected).abs() > 1e-5 * expected {
+                        failures.push(format!(
+                            "size {size:e} at {at} from {distance} sizes, pixel ({px}, {py}) \
+                             sample {i}: {r}, expected {expected}"
+                        ));
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// A sphere of `level` subdivisions of the icosahedron (20·4^level triangles) of radius `r`
+/// about `c`: a closed surface whose triangles share every edge and vertex exactly.
+fn icosphere(level: u32, r: f32, c: Vec3) -> Vec<[Vec3; 3]> {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut vertices: Vec<Vec3> = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
+    .collect();
+    let mut faces: Vec<[usize; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..level {
+        let mut midpoints = std::collections::HashMap::new();
+        let mut mid = |a: usize, b: usize, vs: &mut Vec<Vec3>| {
+            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                vs.push(((vs[a] + vs[b]) / 2.0).normalize());
+                vs.len() - 1
+            })
+        };
+        let mut next = Vec::new();
+        for f in &faces {
+            let ab = mid(f[0], f[1], &mut vertices);
+            let bc = mid(f[1], f[2], &mut vertices);
+            let ca = mid(f[2], f[0], &mut vertices);
+            next.extend([[f[0], ab, ca], [f[1], bc, ab], [f[2], ca, bc], [ab, bc, ca]]);
+        }
+        faces = next;
+    }
+    faces
+        .iter()
+        .map(|f| f.map(|i| c + vertices[i] * r))
+        .collect()
+}
+
+#[test]
+fn no_ray_slips_between_the_triangles_of_a_closed_mesh() {
+    // A closed mesh of 5120 triangles, near the origin and far from it. Rays aimed exactly at
+    // every shared vertex and edge midpoint (the worst case: the ray crosses the surface within
+    // rounding of an edge that two triangles test separately) must hit, from inside, and from
+    // outside must hit the near side first. The Möller-Trumbore test let about 5 camera rays
+    // per million slip between the triangles of a closed 80k-triangle mesh; rays through
+    // vertices, which lie on the faces of the BVH's boxes, also slipped past boxes that the
+    // node test's rounding missed.
+    for (r, c) in [
+        (1.0f32, Vec3::new(0.3, -0.1, 0.2)),
+        (100.0, Vec3::new(3000.0, -1000.0, 2000.0)),
+    ] {
+        let triangles = icosphere(4, r, c);
+        let objects = triangles
+            .iter()
+            .map(|&[a, b, cc]| object(Shape::Triangle { a, b, c: cc }, 0))
+            .collect();
+        let cam = camera(c - Vec3::Z * 5.0 * r, c, Vec3::Y, 40.0, 1, 1);
+        let buffers = flatten(&scene(cam, objects, vec![lambertian(0.5)], no_lights(0.0))).unwrap();
+        let mut targets: Vec<Vec3> = Vec::new();
+        for [a, b, cc] in &triangles {
+            targets.extend([*a, (*a + *b) * 0.5, (*b + *cc) * 0.5, (*cc + *a) * 0.5]);
+        }
+        let inside = c + Vec3::new(0.1, -0.2, 0.05) * r;
+        let mut escaped = 0;
+        let mut slipped = 0;
+        for (k, &target) in targets.iter().enumerate() {
+            let d = (target - inside).normalize();
+            if closest_hit(
+                &buffers,
+                &Ray {
+                    origin: inside,
+                    direction: d,
+                },
+                T_FAR,
+            )
+            .is_none()
+            {
+                escaped += 1;
+            }
+            // From outside, from a direction that varies with the target.
+            let tilt = Vec3::new((k % 7) as f32 - 3.0, (k % 5) as f32 - 2.0, 4.0) * 0.1;
+            let from = c + ((target - c).normalize() + tilt).normalize() * (3.0 * r);
+            let d = (target - from).normalize();
+            match closest_hit(
+                &buffers,
+                &Ray {
+                    origin: from,
+                    direction: d,
+                },
+                T_FAR,
+            ) {
+                Some(h) if (h.p - c).dot(d) < 0.0 => {}
+                _ => slipped += 1,
+            }
+        }
+        assert_eq!(
+            (escaped, slipped),
+            (0, 0),
+            "radius {r} at {c}: of {} rays at vertices and edges, {escaped} escape from inside \
+             and {slipped} slip through from outside",
+            targets.len()
+        );
+    }
+}
+
+/// A closed room of six rectangles (a cube of half side `s` about the origin), turned and
+/// moved as a whole by `ops`, each rectangle with its own copy of the transform.
+fn room(s: f32, ops: &[Transform]) -> Vec<Object> {
+    let rect = |normal, k| Shape::Rect {
+        normal,
+        u0: -s,
+        u1: s,
+        v0: -s,
+        v1: s,
+        k,
+    };
+    [Axis::X, Axis::Y, Axis::Z]
+        .into_iter()
+        .flat_map(|axis| [rect(axis, -s), rect(axis, s)])
+        .map(|shape| placed(shape, 0, ops))
+        .collect()
+}
+
+#[test]
+fn a_turned_room_of_six_rectangles_lets_no_light_in() {
+    // A white room closed by six rectangles that share their edges, as is and turned and moved,
+    // under a bright background: inside, nothing may see the background. Bounce rays used to
+    // leak out (about 4e-5 of the paths in the turned rooms), through the seams and from
+    // origins offset too little. Rays from inside aimed at the edges must all hit.
+    use raytracer::cpu::rng::{path_key, random_f32};
+    const EDGE_RAYS: u32 = 20_000;
+    for (rotation, scale) in [
+        (Vec3::ZERO, 1.0f32),
+        (Vec3::new(20.0, 30.0, 10.0), 1.0),
+        (Vec3::new(45.0, 45.0, 0.0), 277.5),
+    ] {
+        let ops = [
+            Transform::Rotate(rotation),
+            Transform::Translate(Vec3::new(3.0, 2.0, 1.0) * scale),
+        ];
+        let m = Transform::compose(&ops).0;
+        let mut cam = camera(
+            m.transform_point3(Vec3::new(0.2, 0.1, -0.5) * scale),
+            m.transform_point3(Vec3::new(0.0, 0.0, 1.0) * scale),
+            m.transform_vector3(Vec3::Y),
+            100.0,
+            16,
+            32,
+        );
+        cam.max_depth = 16;
+        let s = scene(
+            cam,
+            room(scale, &ops),
+            vec![lambertian(0.9)],
+            no_lights(1.0),
+        );
+        let buffers = flatten(&s).unwrap();
+        let h = &buffers.header;
+        let mut leaks = 0;
+        for py in 0..h.height {
+            for px in 0..h.width {
+                for i in 0..h.samples {
+                    leaks += (trace_sample(&buffers, px, py, i).radiance != Vec3::ZERO) as u32;
+                }
+            }
+        }
+        // Rays from random points inside at random points of the cube's twelve edges: each
+        // meets the surface within rounding of a seam, where two rectangles decide apart. The
+        // bounds test on the computed hit point let 6e-4 of them through.
+        let mut escaped = 0;
+        for i in 0..EDGE_RAYS {
+            let key = path_key(9, i, 0, 0);
+            let r = |d: u32| random_f32(key, 0, d);
+            let inside = Vec3::new(r(0), r(1), r(2)) * 1.6 - 0.8;
+            let (f, a, b) = (
+                r(3) * 2.0 - 1.0,
+                (i & 1) as f32 * 2.0 - 1.0,
+                (i & 2) as f32 - 1.0,
+            );
+            let q = match i / 4 % 3 {
+                0 => Vec3::new(f, a, b),
+                1 => Vec3::new(a, f, b),
+                _ => Vec3::new(a, b, f),
+            };
+            let origin = m.transform_point3(inside * scale);
+            let direction = (m.transform_point3(q * scale) - origin).normalize();
+            escaped += closest_hit(&buffers, &Ray { origin, direction }, T_FAR).is_none() as u32;
+        }
+        assert_eq!(
+            (leaks, escaped),
+            (0, 0),
+            "room turned by {rotation} at scale {scale}: {leaks} paths see the outside, {escaped} \
+             of {EDGE_RAYS} rays at its edges escape"
+        );
+    }
+}
+
+/// The paired block comparison of two renders of the same samples: for each block of
+/// `block`×`block` pixels, the mean of the per-sample differences and its standard error.
+/// Renders of one seed trace the same paths, so their differences are rounding, save the rare
+/// path that rounding sends another way, which is unbiased noise: a real difference between
+/// the images shows as a block whose mean difference is many standard errors from zero.
+fn paired_blocks(a: &SceneBuffers, b: &SceneBuffers, block: u32) -> Vec<(f64, f64, f64)> {
+    let h = &a.header;
+    let mut out = Vec::new();
+    for by in (0..h.height).step_by(block as usize) {
+        for bx in (0..h.width).step_by(block as usize) {
+            let (mut n, mut sum, mut sum2, mut level) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for py in by..(by + block).min(h.height) {
+                for px in bx..(bx + block).min(h.width) {
+                    for i in 0..h.samples {
+                        let x = trace_sample(a, px, py, i).radiance;
+                        let y = trace_sample(b, px, py, i).radiance;
+                        let d = f64::from((x - y).element_sum()) / 3.0;
+                        n += 1.0;
+                        sum += d;
+                        sum2 += d * d;
+                        level += f64::from(x.element_sum()) / 3.0;
+                    }
+                }
+            }
+            let mean = sum / n;
+            let var = (sum2 / n - mean * mean).max(0.0) * n / (n - 1.0);
+            out.push((mean, (var / n).sqrt(), level / n));
+        }
+    }
+    out
+}
+
+#[test]
+fn a_scene_renders_the_same_moved_by_1e5_and_scaled_by_1e_minus_3_and_1e4() {
+    // The Cornell box with two turned boxes (rectangles, cuboids under transforms, an area
+    // light), rendered as written, translated by 1e5, and scaled by 1e-3 and by 1e4, camera
+    // included, with one seed: the images must agree block for block within noise (and 1e-4 of
+    // the block's level, the scene's own rounding: moved by 1e5 its corners lie on a grid of
+    // 1/128, 1.4e-5 of the box). Scaled by
+    // 1e4 and moved by 1e5 the old camera rendered in 9-pixel blocks with the walls shifted, and
+    // moved by 1e5 alone the old offsets left blocks 7% off.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cornell_boxes.cfg");
+    let mut base = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    (base.camera.width, base.camera.height, base.camera.samples) = (24, 24, 16);
+    let reference = flatten(&base).unwrap();
+    let mut failures = Vec::new();
+    for (name, scale, shift) in furnace::placements().into_iter().skip(1) {
+        let moved = flatten(&furnace::moved(base.clone(), scale, shift)).unwrap();
+        for (k, (d, se, level)) in paired_blocks(&reference, &moved, 6).into_iter().enumerate() {
+            if d.abs() > 4.0 * se + 1e-4 * level {
+                failures.push(format!(
+                    "{name}: block {k} differs by {d:.3e} ± {se:.3e} (level {level:.3e})"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn a_pinhole_cameras_rays_depend_neither_on_its_focus_distance_nor_on_its_position() {
+    // The direction of a camera ray is built relative to the eye, so moving the camera (and
+    // its view) by 1e5, or focusing at 1 or 8e6 instead of 10, leaves every direction within a
+    // few rounding errors. Built from world positions, as the books do, the direction of a
+    // camera at 1e5 kept only a few bits: the image fell into blocks of pixels with one
+    // direction, unless the focus distance happened to be large.
+    use raytracer::cpu::camera::camera_ray;
+    use raytracer::cpu::rng::path_key;
+    // Positions that every shift below keeps exactly, so that the view is the same one.
+    let eye = Vec3::new(2.0, 1.0, -3.0);
+    let at = Vec3::new(0.25, 0.125, 0.0);
+    let directions = |shift: Vec3, focus: f32| {
+        let mut cam = camera(eye + shift, at + shift, Vec3::Y, 40.0, 16, 1);
+        cam.focus_distance = focus;
+        let s = scene(cam, vec![], vec![lambertian(0.5)], no_lights(1.0));
+        let b = flatten(&s).unwrap();
+        (0..256)
+            .map(|k| {
+                let (px, py) = (k % 16, k / 16);
+                camera_ray(&b.camera, &b.header, px, py, path_key(1, px, py, 0)).direction
+            })
+            .collect::<Vec<Vec3>>()
+    };
+    let reference = directions(Vec3::ZERO, 10.0);
+    for (shift, focus) in [
+        (Vec3::ZERO, 1.0),
+        (Vec3::ZERO, 8e6),
+        (Vec3::splat(1e5), 10.0),
+        (Vec3::new(-1e6, 3e5, 2e6), 10.0),
+    ] {
+        let worst = directions(shift, focus)
+            .iter()
+            .zip(&reference)
+            .map(|(d, r)| (*d - *r).length())
+            .fold(0.0, f32::max);
+        assert!(
+            worst < 1e-6,
+            "camera moved by {shift}, focused at {focus}: directions off by up to {worst}"
+        );
+    }
+}
+
+#[test]
+fn a_shadow_ray_leaves_both_its_surfaces_however_short() {
+    // Points a thousandth of the light's size in front of a turned, far emitter: the shadow
+    // ray is so short that stopping it 1e-4 of its length before the light is far less than
+    // the light point's rounding (its coordinates are in the thousands), so only moving the
+    // ray's end off the light's surface by that point's error bound keeps the light from
+    // shadowing itself. The ray's start leaves its own surface the same way.
+    use raytracer::cpu::intersect::occluded;
+    use raytracer::cpu::lights::sample_light;
+    use raytracer::cpu::ray::{spawn_ray_to, SHADOW_EPSILON};
+    let ops = [
+        Transform::Rotate(Vec3::new(30.0, 20.0, 10.0)),
+        Transform::Translate(Vec3::new(1000.0, 2000.0, -500.0)),
+    ];
+    let m = Transform::compose(&ops).0;
+    let light = placed(
+        Shape::Rect {
+            normal: Axis::Z,
+            u0: -0.5,
+            u1: 0.5,
+            v0: -0.5,
+            v1: 0.5,
+            k: 0.0,
         },
+        0,
+        &ops,
+    );
+    let cam = camera(
+        m.transform_point3(Vec3::Z * 3.0),
+        m.transform_point3(Vec3::ZERO),
+        Vec3::Y,
+        40.0,
+        1,
         1,
     );
-    let s = lit_floor(
-        vec![sphere],
-        vec![Material::DiffuseLight { emit: grey(le) }],
-        no_energy(),
-        64,
+    let s = scene(
+        cam,
+        vec![light],
+        vec![Material::DiffuseLight { emit: grey(1.0) }],
+        no_lights(0.0),
     );
-    assert_close(
-        "small far sphere",
-        red_stats(&flatten(&s).unwrap()),
-        0.5,
-        4.0,
-        2e-3,
+    let buffers = flatten(&s).unwrap();
+    assert_eq!(buffers.header.light_count, 1);
+    let n = m.transform_vector3(Vec3::Z).normalize();
+    let mut blocked = 0;
+    for k in 0..400u32 {
+        let (u, v) = ((k % 20) as f32 / 20.0 - 0.45, (k / 20) as f32 / 20.0 - 0.45);
+        let x = m.transform_point3(Vec3::new(u * 0.8, v * 0.8, 1e-3));
+        let ls = sample_light(&buffers, 0, x, (k % 7) as f32 / 7.0, (k % 11) as f32 / 11.0)
+            .expect("the light faces the point");
+        let ray = spawn_ray_to(x, Vec3::ZERO, n, ls.point, ls.point_err, ls.normal);
+        blocked += occluded(&buffers, &ray, 1.0 - SHADOW_EPSILON) as u32;
+    }
+    assert_eq!(
+        blocked, 0,
+        "{blocked} of 400 shadow rays blocked by the light itself"
     );
+}
+
+#[test]
+fn flip_face_turns_an_emitter_but_leaves_glass_glass() {
+    // FlipFace reverses the side a diffuseLight emits from, and nothing else: a glass sphere
+    // with FlipFace renders bit for bit as one without (it used to become an air bubble in
+    // glass, refracting the other way).
+    let cam = camera(Vec3::new(0.0, 1.0, -4.0), Vec3::ZERO, Vec3::Y, 40.0, 12, 4);
+    let lights = Lights {
+        points: vec![PointLight {
+            position: Vec3::new(2.0, 4.0, -2.0),
+            radius: 0.0,
+            intensity: Vec3::splat(20.0),
+        }],
+        ambient: Vec3::splat(0.3),
+        ..Lights::default()
+    };
+    let render = |flip: bool| {
+        let mut glass = object(
+            Shape::Sphere {
+                center: Vec3::ZERO,
+                radius: 1.0,
+            },
+            0,
+        );
+        glass.flip_face = flip;
+        let floor = object(
+            Shape::Plane {
+                axis: Axis::Y,
+                position: -1.0,
+            },
+            1,
+        );
+        let materials = vec![
+            Material::Dielectric { ref_idx: 1.5 },
+            Material::Lambertian {
+                albedo: Texture::Checker {
+                    even: Vec3::splat(0.8),
+                    odd: Vec3::splat(0.1),
+                    scale: 0.5,
+                },
+            },
+        ];
+        let b = flatten(&scene(
+            cam.clone(),
+            vec![glass, floor],
+            materials,
+            lights.clone(),
+        ))
+        .unwrap();
+        (0..12 * 12 * 4)
+            .map(|k| {
+                trace_sample(&b, k % 12, k / 12 % 12, k / 144)
+                    .radiance
+                    .to_array()
+            })
+            .collect::<Vec<_>>()
+    };
+    let (flipped, plain) = (render(true), render(false));
+    let differ = flipped.iter().zip(&plain).filter(|(a, b)| a != b).count();
+    assert_eq!(
+        differ,
+        0,
+        "{differ} of {} samples differ with FlipFace",
+        plain.len()
+    );
+}
+
+#[test]
+fn a_closed_white_room_ends_its_paths() {
+    // Inside a closed box of white Lambertian walls a path's throughput stays 1 forever; with
+    // Russian roulette's survival at most 0.95 it still ends, after 1/0.05 = 20 bounces past
+    // the roulette depth on average, instead of running to maxDepth (here ten thousand). The room
+    // is closed: no sample may see the background.
+    let mut cam = camera(Vec3::new(0.1, 0.2, -0.3), Vec3::Z, Vec3::Y, 90.0, 8, 8);
+    cam.max_depth = 10_000;
+    let room = object(
+        Shape::Cuboid {
+            min: Vec3::splat(-1.0),
+            max: Vec3::splat(1.0),
+        },
+        0,
+    );
+    let b = flatten(&scene(
+        cam,
+        vec![room],
+        vec![lambertian(1.0)],
+        no_lights(1.0),
+    ))
+    .unwrap();
+    let samples: Vec<_> = (0..8 * 8 * 8)
+        .map(|k| trace_sample(&b, k % 8, k / 8 % 8, k / 64))
+        .collect();
+    assert!(samples.iter().all(|s| s.radiance == Vec3::ZERO));
+    let mean = samples.iter().map(|s| f64::from(s.rays)).sum::<f64>() / samples.len() as f64;
+    let longest = samples.iter().map(|s| s.rays).max().unwrap();
+    // Rays: ROULETTE_DEPTH + 1 before the first roulette, then a geometric number of mean 20.
+    let expected = f64::from(ROULETTE_DEPTH + 1) + 1.0 / (1.0 - f64::from(ROULETTE_MAX_SURVIVAL));
+    assert!(
+        (mean - expected).abs() < 3.0,
+        "mean {mean} rays per path, expected {expected}"
+    );
+    assert!(longest < 400, "a path of {longest} rays");
 }

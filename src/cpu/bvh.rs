@@ -3,7 +3,7 @@
 //! yields candidate primitive indices in near-to-far order of the node groups; what a
 //! primitive is, and what a hit means, is the caller's business.
 
-use super::ray::{safe_inverse, Ray};
+use super::ray::{gamma, safe_inverse, Ray};
 use crate::layout::CwBvhNode;
 use glam::{UVec2, Vec3};
 
@@ -42,6 +42,13 @@ impl NodeRay {
 /// The hit mask of a node: for each child box the ray meets within (0, t_max), its bits. An
 /// inner child sets bit 24 + (slot ^ octant) (so the highest bit is the nearest child); a leaf
 /// sets its primitives' bits, in unary, at its primitive offset in bits 0..24.
+///
+/// Conservative: every slab is widened by its rounding (in the error model of `ray`): the
+/// reciprocal of the direction is 5 units, `adjusted_origin` 2 more, `adjusted_inv` exact (a
+/// power of two times the reciprocal); a slab's t, q·adjusted_inv + adjusted_origin with
+/// q ≤ 255, one product and one sum more: within γ₈·(255·|adjusted_inv| + |adjusted_origin|)
+/// of the exact ray's, γ₉ with the spare unit. Without it a ray through a mesh vertex, which
+/// lies on the faces of its boxes, could miss them and slip through the mesh.
 pub fn intersect_node(node: &CwBvhNode, ray: &NodeRay, t_max: f32) -> u32 {
     let extent = Vec3::new(
         f32::from_bits((node.e[0] as u32) << 23),
@@ -50,6 +57,7 @@ pub fn intersect_node(node: &CwBvhNode, ray: &NodeRay, t_max: f32) -> u32 {
     );
     let adjusted_inv = extent * ray.inv_direction;
     let adjusted_origin = (node.p - ray.origin) * ray.inv_direction;
+    let slack = gamma(9.0) * (255.0 * adjusted_inv.abs() + adjusted_origin.abs());
     let oct = ray.oct_inv4 & 0xff;
     let mut hit_mask = 0u32;
     for child in 0..8 {
@@ -73,8 +81,8 @@ pub fn intersect_node(node: &CwBvhNode, ray: &NodeRay, t_max: f32) -> u32 {
             node.child_max_z[child],
             ray.negative[2],
         );
-        let t_lo = Vec3::new(lo_x, lo_y, lo_z) * adjusted_inv + adjusted_origin;
-        let t_hi = Vec3::new(hi_x, hi_y, hi_z) * adjusted_inv + adjusted_origin;
+        let t_lo = Vec3::new(lo_x, lo_y, lo_z) * adjusted_inv + adjusted_origin - slack;
+        let t_hi = Vec3::new(hi_x, hi_y, hi_z) * adjusted_inv + adjusted_origin + slack;
         let t_enter = t_lo.x.max(t_lo.y).max(t_lo.z).max(0.0);
         let t_exit = t_hi.x.min(t_hi.y).min(t_hi.z).min(t_max);
         if t_enter <= t_exit {

@@ -1,5 +1,11 @@
 //! Primary rays of the thin-lens camera (`CameraRecord`): a jittered point within the pixel, a
 //! uniform point on the lens. Knows nothing of the scene beyond the camera and image size.
+//!
+//! The direction is built relative to the eye (the record's corner is relative to it), never as
+//! the difference of two world positions: for a camera far from the world's origin that
+//! difference keeps only the high bits of the direction, and the image falls into blocks of
+//! pixels that share one direction. For a pinhole the direction is then a function of the
+//! viewport's shape alone, whatever the focus distance that scales it.
 
 use super::ray::Ray;
 use super::rng::{random_f32, DIM_LENS_U, DIM_LENS_V, DIM_PIXEL_X, DIM_PIXEL_Y};
@@ -21,10 +27,10 @@ pub fn camera_ray(camera: &CameraRecord, header: &SceneHeader, px: u32, py: u32,
     let offset = Vec3::from(camera.u) * (camera.lens_radius * dx)
         + Vec3::from(camera.v) * (camera.lens_radius * dy);
     let origin = Vec3::from(camera.origin) + offset;
-    let target = Vec3::from(camera.lower_left)
+    let d = Vec3::from(camera.to_lower_left)
         + Vec3::from(camera.horizontal) * s
-        + Vec3::from(camera.vertical) * t;
-    let d = target - origin;
+        + Vec3::from(camera.vertical) * t
+        - offset;
     Ray {
         origin,
         direction: d / d.length(),

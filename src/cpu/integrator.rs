@@ -1,13 +1,16 @@
 //! The path tracer: one pixel sample's path from the camera, with next-event estimation at
 //! every Lambertian vertex and multiple importance sampling (power heuristic) against BSDF
 //! sampling for area lights, Russian roulette after three bounces, and a cut at
-//! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`.
+//! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`, function for function:
+//! `trace_sample` walks the path, `emitted` weighs the light a path finds by itself,
+//! `direct_light` samples a light, `roulette` decides whether the path goes on, and
+//! `spawn_ray` starts the next segment off the surface.
 
 use super::camera::camera_ray;
-use super::intersect::{closest_hit, occluded};
+use super::intersect::{closest_hit, occluded, Hit};
 use super::lights::{light_pdf, pick_light, sample_light};
 use super::material::{lambertian_f, scatter};
-use super::ray::{offset_point, Ray, T_FAR};
+use super::ray::{offset_ray_origin, spawn_ray_to, Ray, SHADOW_EPSILON, T_FAR};
 use super::rng::*;
 use super::sample::{valid_radiance, Sample};
 use super::sampling::power_heuristic;
@@ -18,6 +21,23 @@ use glam::Vec3;
 /// Bounces after which Russian roulette may end a path.
 pub const ROULETTE_DEPTH: u32 = 3;
 
+/// The highest probability with which Russian roulette lets a path go on (as Mitsuba's
+/// integrators do): a path of throughput 1, as in a closed white room, still ends after about
+/// 1 / (1 - 0.95) = 20 more bounces instead of running to `maxDepth`.
+pub const ROULETTE_MAX_SURVIVAL: f32 = 0.95;
+
+/// What the path has gathered so far, and what MIS needs of its previous vertex.
+struct Path {
+    radiance: Vec3,
+    throughput: Vec3,
+    /// The previous vertex was specular (or the camera): emission found now counts in full.
+    specular: bool,
+    /// The previous vertex's point and the solid-angle density of the direction it sampled.
+    prev_point: Vec3,
+    prev_pdf: f32,
+    rays: u32,
+}
+
 /// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index
 /// `sample`. Deterministic in its arguments and `header.seed`; the radiance is never NaN,
 /// infinite or negative.
@@ -25,35 +45,26 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
     let mut ray = camera_ray(&buffers.camera, header, px, py, key);
-    let mut rays = 0u32;
-    let mut radiance = Vec3::ZERO;
-    let mut throughput = Vec3::ONE;
-    // The previous vertex: whether it was specular (or the camera), its point and the
-    // solid-angle density of the direction it sampled, for MIS on an emitter hit.
-    let mut specular = true;
-    let mut prev_point = ray.origin;
-    let mut prev_pdf = 0.0f32;
+    let mut path = Path {
+        radiance: Vec3::ZERO,
+        throughput: Vec3::ONE,
+        specular: true,
+        prev_point: ray.origin,
+        prev_pdf: 0.0,
+        rays: 0,
+    };
     for depth in 0..header.max_depth {
         // Counted here, when traced: the ray spawned at the last bounce never is.
-        rays += 1;
+        path.rays += 1;
         let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
-            radiance += throughput * Vec3::from(header.ambient);
+            path.radiance += path.throughput * Vec3::from(header.ambient);
             break;
         };
         let prim = &buffers.primitives[hit.primitive as usize];
         let material = &buffers.materials[prim.material as usize];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
-            // Emitters emit from the front side only, and do not scatter.
-            if ray.direction.dot(hit.normal) < 0.0 {
-                let emitted = texture_value(&buffers.textures[material.texture as usize], hit.p);
-                let weight = if specular || prim.light == NONE {
-                    1.0
-                } else {
-                    let pdf = light_pdf(buffers, prim.light + hit.face, prev_point, hit.p);
-                    power_heuristic(prev_pdf, pdf)
-                };
-                radiance += throughput * emitted * weight;
-            }
+            // Emitters do not scatter.
+            path.radiance += path.throughput * emitted(buffers, &path, &hit);
             break;
         }
         let albedo = if material.texture == NONE {
@@ -68,90 +79,138 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             && header.light_count > 0
             && bounce < header.max_depth
         {
-            let facing = if ray.direction.dot(hit.normal) < 0.0 {
-                hit.normal
-            } else {
-                -hit.normal
-            };
-            let index = pick_light(
-                &buffers.lights,
-                header.light_count,
-                random_f32(key, bounce, DIM_LIGHT_PICK),
-                random_f32(key, bounce, DIM_LIGHT_ALIAS),
-            );
-            let sampled = sample_light(
-                buffers,
-                index,
-                hit.p,
-                random_f32(key, bounce, DIM_LIGHT_U),
-                random_f32(key, bounce, DIM_LIGHT_V),
-            );
-            if let Some(ls) = sampled {
-                let cos = ls.wi.dot(facing);
-                let energetic = ls.radiance.max_element() > 0.0;
-                if cos > 0.0 && ls.pdf > 0.0 && energetic {
-                    let origin = offset_point(hit.p, facing);
-                    rays += 1;
-                    let blocked = if ls.infinite {
-                        occluded(
-                            buffers,
-                            &Ray {
-                                origin,
-                                direction: ls.wi,
-                            },
-                            T_FAR,
-                        )
-                    } else {
-                        occluded(
-                            buffers,
-                            &Ray {
-                                origin,
-                                direction: ls.target - origin,
-                            },
-                            1.0,
-                        )
-                    };
-                    if !blocked {
-                        let weight = if ls.delta {
-                            1.0
-                        } else {
-                            power_heuristic(ls.pdf, cos * std::f32::consts::FRAC_1_PI)
-                        };
-                        radiance += throughput
-                            * lambertian_f(albedo)
-                            * ls.radiance
-                            * (cos * weight / ls.pdf);
-                    }
-                }
-            }
+            let (light, rays) = direct_light(buffers, &hit, albedo, key, bounce);
+            path.radiance += path.throughput * light;
+            path.rays += rays;
         }
-        let Some(s) = scatter(material, albedo, ray.direction, hit.normal, key, bounce) else {
+        let Some(s) = scatter(
+            material,
+            albedo,
+            ray.direction,
+            hit.normal,
+            hit.front,
+            key,
+            bounce,
+        ) else {
             break;
         };
-        throughput *= s.attenuation;
-        specular = s.specular;
-        prev_point = hit.p;
-        prev_pdf = s.pdf;
+        path.throughput *= s.attenuation;
+        path.specular = s.specular;
+        path.prev_point = hit.p;
+        path.prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
-            let survival = throughput.max_element().min(1.0);
-            if random_f32(key, bounce, DIM_ROULETTE) >= survival {
+            let survival = roulette(path.throughput, key, bounce);
+            if survival == 0.0 {
                 break;
             }
-            throughput /= survival;
+            path.throughput /= survival;
         }
-        // Leave on the side the new direction goes to.
-        let side = if s.direction.dot(hit.normal) > 0.0 {
-            hit.normal
-        } else {
-            -hit.normal
-        };
-        ray = Ray {
-            origin: offset_point(hit.p, side),
-            direction: s.direction,
-        };
+        ray = spawn_ray(&hit, s.direction);
     }
     Sample {
-        radiance: valid_radiance(radiance),
-        rays,
+        radiance: valid_radiance(path.radiance),
+        rays: path.rays,
+    }
+}
+
+/// The radiance a path finds when it hits an emitter by itself, weighted against light
+/// sampling: an emitter emits from its front side only (its shape's outer side, or the inner
+/// one with `FLAG_FLIP_FACE`), in full after a specular vertex or when it is not in the light
+/// table, else with the power heuristic weight of the BSDF's density against the light's.
+fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> Vec3 {
+    let prim = &buffers.primitives[hit.primitive as usize];
+    let material = &buffers.materials[prim.material as usize];
+    if hit.front == (prim.kind & FLAG_FLIP_FACE != 0) {
+        return Vec3::ZERO;
+    }
+    let emission = texture_value(&buffers.textures[material.texture as usize], hit.p);
+    if path.specular || prim.light == NONE {
+        return emission;
+    }
+    let pdf = light_pdf(buffers, prim.light + hit.face, path.prev_point, hit.p);
+    emission * power_heuristic(path.prev_pdf, pdf)
+}
+
+/// Next-event estimation at a Lambertian vertex: one light chosen by the alias table and
+/// sampled, its shadow ray traced from the side of the surface the path arrived on to a point
+/// moved off the light's surface (for a directional light, out to infinity). Returns the
+/// contribution (before the path's throughput) and the rays cast (0 or 1).
+fn direct_light(
+    buffers: &SceneBuffers,
+    hit: &Hit,
+    albedo: Vec3,
+    key: u32,
+    bounce: u32,
+) -> (Vec3, u32) {
+    let facing = if hit.front { hit.normal } else { -hit.normal };
+    let index = pick_light(
+        &buffers.lights,
+        buffers.header.light_count,
+        random_f32(key, bounce, DIM_LIGHT_PICK),
+        random_f32(key, bounce, DIM_LIGHT_ALIAS),
+    );
+    let sampled = sample_light(
+        buffers,
+        index,
+        hit.p,
+        random_f32(key, bounce, DIM_LIGHT_U),
+        random_f32(key, bounce, DIM_LIGHT_V),
+    );
+    let Some(ls) = sampled else {
+        return (Vec3::ZERO, 0);
+    };
+    let cos = ls.wi.dot(facing);
+    if cos <= 0.0 || ls.pdf <= 0.0 || ls.radiance.max_element() <= 0.0 {
+        return (Vec3::ZERO, 0);
+    }
+    let blocked = if ls.infinite {
+        let origin = offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi);
+        let shadow = Ray {
+            origin,
+            direction: ls.wi,
+        };
+        occluded(buffers, &shadow, T_FAR)
+    } else {
+        let shadow = spawn_ray_to(
+            hit.p,
+            hit.err,
+            hit.normal,
+            ls.point,
+            ls.point_err,
+            ls.normal,
+        );
+        occluded(buffers, &shadow, 1.0 - SHADOW_EPSILON)
+    };
+    if blocked {
+        return (Vec3::ZERO, 1);
+    }
+    let weight = if ls.delta {
+        1.0
+    } else {
+        power_heuristic(ls.pdf, cos * std::f32::consts::FRAC_1_PI)
+    };
+    (
+        lambertian_f(albedo) * ls.radiance * (cos * weight / ls.pdf),
+        1,
+    )
+}
+
+/// Russian roulette with the numbers of `bounce`: the path goes on with probability
+/// min(max throughput, `ROULETTE_MAX_SURVIVAL`). Returns that probability, by which the caller
+/// divides the throughput so the estimate stays unbiased, or 0 when the path ends.
+fn roulette(throughput: Vec3, key: u32, bounce: u32) -> f32 {
+    let survival = throughput.max_element().min(ROULETTE_MAX_SURVIVAL);
+    if random_f32(key, bounce, DIM_ROULETTE) >= survival {
+        return 0.0;
+    }
+    survival
+}
+
+/// The ray that leaves the hit in `direction`: its origin moved off the surface, by the hit's
+/// error bound, to the side the direction goes to.
+fn spawn_ray(hit: &Hit, direction: Vec3) -> Ray {
+    Ray {
+        origin: offset_ray_origin(hit.p, hit.err, hit.normal, direction),
+        direction,
     }
 }

@@ -5,8 +5,8 @@
 use super::bvh::traverse;
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
-use super::transform::{normal_to_world, ray_to_object, transform_point};
-use crate::layout::{SceneBuffers, FLAG_FLIP_FACE, NONE};
+use super::transform::{normal_to_world, point_to_world, ray_to_object};
+use crate::layout::{SceneBuffers, NONE};
 use glam::Vec3;
 
 /// The closest hit of a world ray.
@@ -18,9 +18,14 @@ pub struct Hit {
     pub t: f32,
     /// World-space point.
     pub p: Vec3,
-    /// Unit world-space geometric normal on the primitive's front side (`FLAG_FLIP_FACE`
-    /// already applied).
+    /// Per-coordinate error bound of `p`: the box `p ± err` holds a point of the surface.
+    pub err: Vec3,
+    /// Unit world-space geometric normal on the shape's outer side: the side its own geometry
+    /// calls outward, whatever `FLAG_FLIP_FACE` says (the flag matters to emitters only).
     pub normal: Vec3,
+    /// The ray arrived on the side `normal` points to (decided by the intersection routine
+    /// from the ray's origin, not from the sign of d·normal: see `ShapeHit::front`).
+    pub front: bool,
     /// The cuboid face hit (0..6), 0 for other shapes.
     pub face: u32,
 }
@@ -34,15 +39,16 @@ pub fn intersect_primitive(
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[index as usize];
     if prim.transform == NONE {
-        intersect_shape(prim, ray, t_max)
+        intersect_shape(prim, ray, Vec3::ZERO, t_max)
     } else {
-        let object_ray = ray_to_object(&buffers.transforms[prim.transform as usize], ray);
-        intersect_shape(prim, &object_ray, t_max)
+        let (object_ray, origin_err) =
+            ray_to_object(&buffers.transforms[prim.transform as usize], ray);
+        intersect_shape(prim, &object_ray, origin_err, t_max)
     }
 }
 
-/// The nearest primitive the ray meets within (0, t_max), with its world-space point and
-/// front normal.
+/// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
+/// bound and normal.
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
     let mut best: Option<(u32, ShapeHit)> = None;
     let mut t_best = t_max;
@@ -64,26 +70,20 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     }
     let (index, h) = best?;
     let prim = &buffers.primitives[index as usize];
-    let (p, n) = if prim.transform == NONE {
-        (h.p, h.n)
+    let (p, err, n) = if prim.transform == NONE {
+        (h.p, h.err, h.n)
     } else {
         let transform = &buffers.transforms[prim.transform as usize];
-        (
-            transform_point(&transform.world_from_object, h.p),
-            normal_to_world(transform, h.n),
-        )
-    };
-    let n = n / n.length();
-    let normal = if prim.kind & FLAG_FLIP_FACE != 0 {
-        -n
-    } else {
-        n
+        let (p, err) = point_to_world(transform, h.p, h.err);
+        (p, err, normal_to_world(transform, h.n))
     };
     Some(Hit {
         primitive: index,
         t: h.t,
         p,
-        normal,
+        err,
+        normal: n / n.length(),
+        front: h.front,
         face: h.face,
     })
 }

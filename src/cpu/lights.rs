@@ -1,10 +1,17 @@
 //! Next-event estimation: choosing a light by the alias table, sampling a point or direction on
 //! it, and the solid-angle density of that sampling for multiple importance sampling. Area
 //! lights emit their primitive's material texture from their front side only.
+//!
+//! A point sampled on an area light's record is moved onto the surface its primitive's
+//! intersection sees, with an error bound, as a hit point is: the shadow ray can then leave
+//! that surface as robustly as a bounce ray leaves a hit (the record's corners and edges went
+//! through other roundings than the primitive's transform).
 
-use super::ray::offset_point;
+use super::ray::gamma;
 use super::sampling::to_world;
+use super::shapes::{axis_vector, sphere_point};
 use super::texture::texture_value;
+use super::transform::{normal_to_world, point_to_world, transform_point};
 use crate::layout::*;
 use glam::Vec3;
 use std::f32::consts::PI;
@@ -22,9 +29,14 @@ pub struct LightSample {
     pub pdf: f32,
     /// Whether the light is a point or directional light (no MIS).
     pub delta: bool,
-    /// The end of the shadow ray (already moved off an area light's surface), unless
-    /// `infinite`.
-    pub target: Vec3,
+    /// The end of the shadow ray, unless `infinite`: the sampled point on the light's surface,
+    /// or the point light's position.
+    pub point: Vec3,
+    /// The error bound of `point` (zero for a point light).
+    pub point_err: Vec3,
+    /// The unit normal of the light's surface at `point` (zero for a point light), to move the
+    /// shadow ray's end off that surface.
+    pub normal: Vec3,
     /// The shadow ray is unbounded (a directional light).
     pub infinite: bool,
 }
@@ -103,14 +115,25 @@ pub fn sample_light(
             if pdf <= 0.0 {
                 return None;
             }
-            let n = Vec3::from(light.e1).cross(Vec3::from(light.e2));
-            let to = y - x;
+            let (point, point_err, normal) = if light.kind == LIGHT_TRIANGLE {
+                // World-space vertices: y is a point of the triangle's plane within γ₃ of its
+                // terms (two sums and a product), and the record's edges were rounded once.
+                let (e1, e2) = (Vec3::from(light.e1), Vec3::from(light.e2));
+                let err = gamma(5.0) * (p.abs() + e1.abs() * s + e2.abs() * t);
+                let n = e1.cross(e2);
+                (y, err, n / n.length())
+            } else {
+                on_face(buffers, index, y)
+            };
+            let to = point - x;
             Some(LightSample {
                 wi: to / to.length(),
-                radiance: area_emission(buffers, light, y),
+                radiance: area_emission(buffers, light, point),
                 pdf: light.pmf * pdf,
                 delta: false,
-                target: offset_point(y, n / n.length()),
+                point,
+                point_err,
+                normal,
                 infinite: false,
             })
         }
@@ -129,17 +152,17 @@ pub fn sample_light(
             // The nearer intersection of the sampled direction with the sphere.
             let r = light.radius_or_area;
             let t = dist * cos - (r * r - dist * dist * sin * sin).max(0.0).sqrt();
-            // Projected back onto the sphere, as its intersection is: for a small, far sphere
-            // the distance above cancels, and a point left inside would shadow itself.
-            let toward = x + wi * t - p;
-            let n = toward / toward.length();
-            let y = p + n * r;
+            // Projected onto the sphere, as its intersection's hits are: for a small, far sphere
+            // the distance above cancels.
+            let (point, point_err, normal) = on_sphere(buffers, light, x + wi * t);
             Some(LightSample {
                 wi,
-                radiance: area_emission(buffers, light, y),
+                radiance: area_emission(buffers, light, point),
                 pdf: light.pmf / (2.0 * PI * one_minus_cos_max),
                 delta: false,
-                target: offset_point(y, n),
+                point,
+                point_err,
+                normal,
                 infinite: false,
             })
         }
@@ -151,7 +174,9 @@ pub fn sample_light(
                 radiance: Vec3::from(light.emission) / dist2,
                 pdf: light.pmf,
                 delta: true,
-                target: p,
+                point: p,
+                point_err: Vec3::ZERO,
+                normal: Vec3::ZERO,
                 infinite: false,
             })
         }
@@ -160,11 +185,64 @@ pub fn sample_light(
             radiance: Vec3::from(light.emission),
             pdf: light.pmf,
             delta: true,
-            target: Vec3::ZERO,
+            point: Vec3::ZERO,
+            point_err: Vec3::ZERO,
+            normal: Vec3::ZERO,
             infinite: true,
         }),
         _ => unreachable!("layout writes only the LIGHT_* kinds"),
     }
+}
+
+/// The point of the rectangle or cuboid face behind entry `index` (a PARALLELOGRAM) at the
+/// record's point `y`, its error bound and unit normal: in object space the face is a plane
+/// of one axis, so the point is set onto it exactly there (no error), and the transform adds
+/// its own error on the way back (`point_to_world`).
+fn on_face(buffers: &SceneBuffers, index: u32, y: Vec3) -> (Vec3, Vec3, Vec3) {
+    let light = &buffers.lights[index as usize];
+    let prim = &buffers.primitives[light.primitive as usize];
+    let transform = (prim.transform != NONE).then(|| &buffers.transforms[prim.transform as usize]);
+    let mut q = transform.map_or(y, |t| transform_point(&t.object_from_world, y));
+    let d = prim.data;
+    let (axis, position, sign) = if prim.kind & SHAPE_KIND_MASK == SHAPE_RECT {
+        (d[1][1] as u32, d[1][0], 1.0)
+    } else {
+        // A cuboid: entries follow the faces -X, +X, -Y, +Y, -Z, +Z from `prim.light`.
+        let face = index - prim.light;
+        let axis = face / 2;
+        let corner = if face % 2 == 1 { d[1] } else { d[0] };
+        (
+            axis,
+            corner[axis as usize],
+            if face % 2 == 1 { 1.0 } else { -1.0 },
+        )
+    };
+    q[axis as usize] = position;
+    let n = axis_vector(axis, sign);
+    match transform {
+        None => (q, Vec3::ZERO, n),
+        Some(t) => {
+            let (p, err) = point_to_world(t, q, Vec3::ZERO);
+            let n = normal_to_world(t, n);
+            (p, err, n / n.length())
+        }
+    }
+}
+
+/// The point of the sphere light `light`'s primitive in the direction of `q` from its centre,
+/// its error bound and unit normal (`sphere_point`, in object space).
+fn on_sphere(buffers: &SceneBuffers, light: &LightRecord, q: Vec3) -> (Vec3, Vec3, Vec3) {
+    let prim = &buffers.primitives[light.primitive as usize];
+    let (center, radius) = (Vec3::from_slice(&prim.data[0][..3]), prim.data[0][3]);
+    if prim.transform == NONE {
+        let (p, n, err) = sphere_point(center, radius, q);
+        return (p, err, n);
+    }
+    let t = &buffers.transforms[prim.transform as usize];
+    let (p, n, err) = sphere_point(center, radius, transform_point(&t.object_from_world, q));
+    let (p, err) = point_to_world(t, p, err);
+    let n = normal_to_world(t, n);
+    (p, err, n / n.length())
 }
 
 /// The density with which `sample_light` (light choice included) would have produced the point

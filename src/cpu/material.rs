@@ -27,9 +27,10 @@ pub fn lambertian_f(albedo: Vec3) -> Vec3 {
     albedo * FRAC_1_PI
 }
 
-/// Mirror reflection of `d` about `n`.
+/// Mirror reflection of `d`, arriving on the side `n` points to, about `n`: d + 2·|d·n|·n,
+/// which leaves on n's side even when rounding gave a grazing d·n the wrong sign.
 pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
-    d - n * (2.0 * d.dot(n))
+    d + n * (2.0 * d.dot(n).abs())
 }
 
 /// The Fresnel reflectance of unpolarised light at a smooth dielectric boundary, for the cosine
@@ -48,19 +49,24 @@ pub fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
     0.5 * (rs * rs + rp * rp)
 }
 
-/// Samples the material at a point whose front normal is `normal`, hit by the unit direction
-/// `d`, with the numbers of `bounce`. None when the path is absorbed (a fuzzed metal ray below
-/// the surface).
+/// Samples the material at a point whose geometric normal is `normal` (on the shape's outer
+/// side), hit by the unit direction `d` on the outer side when `front`, with the numbers of
+/// `bounce`. None when the path is absorbed (a fuzzed metal ray below the surface). A
+/// dielectric's medium is the shape's inside, the side `normal` points away from: `FlipFace`,
+/// which only turns an emitter's front, does not turn glass into an air bubble.
+///
+/// `front` comes from the intersection, robustly; for a grazing ray d·n may have the other
+/// sign, so the formulas below use |d·n| for the incident cosine.
 pub fn scatter(
     material: &MaterialRecord,
     albedo: Vec3,
     d: Vec3,
     normal: Vec3,
+    front: bool,
     key: u32,
     bounce: u32,
 ) -> Option<Scatter> {
     // Two-sided: the normal on the side the ray came from.
-    let front = d.dot(normal) < 0.0;
     let n = if front { normal } else { -normal };
     let u = random_f32(key, bounce, DIM_BSDF_U);
     let v = random_f32(key, bounce, DIM_BSDF_V);
@@ -99,7 +105,7 @@ pub fn scatter(
             } else {
                 material.param
             };
-            let cos = (-d).dot(n).min(1.0);
+            let cos = d.dot(n).abs().min(1.0);
             let sin = (1.0 - cos * cos).max(0.0).sqrt();
             let direction = if ratio * sin > 1.0 || fresnel_dielectric(cos, ratio) > w {
                 reflect(d, n)
@@ -137,7 +143,7 @@ mod tests {
     /// Scatters with the numbers of many paths, returning every outcome.
     fn outcomes(m: &MaterialRecord, d: Vec3, n: Vec3) -> Vec<Option<Scatter>> {
         (0..256)
-            .map(|i| scatter(m, Vec3::ONE, d, n, path_key(3, i, 0, 0), 1))
+            .map(|i| scatter(m, Vec3::ONE, d, n, d.dot(n) < 0.0, path_key(3, i, 0, 0), 1))
             .collect()
     }
 

@@ -11,7 +11,8 @@ use glam::Vec3;
 /// width / height), not from `width / height`: the scene warns when the two disagree, and the
 /// image is then stretched, as in the books. With vertical field of view θ, `h = tan(θ/2)`, the
 /// viewport is `2h` high and `aspect_ratio · 2h` wide at distance 1; the image plane sits at the
-/// focus distance, so that the lens (radius `aperture / 2`) keeps that plane sharp.
+/// focus distance, so that the lens (radius `aperture / 2`) keeps that plane sharp. The corner is
+/// stored relative to the eye (`CameraRecord::to_lower_left`).
 pub fn camera_record(camera: &Camera) -> Result<CameraRecord, LayoutError> {
     let theta = camera.vfov_degrees.to_radians();
     let h = (theta / 2.0).tan();
@@ -29,12 +30,14 @@ pub fn camera_record(camera: &Camera) -> Result<CameraRecord, LayoutError> {
     let focus = camera.focus_distance;
     let horizontal = focus * viewport_width * u;
     let vertical = focus * viewport_height * v;
-    let lower_left = origin - horizontal / 2.0 - vertical / 2.0 - focus * w;
+    // Relative to the origin: adding the origin here and subtracting it again for every ray,
+    // as the books do, loses the direction's low bits to the origin's magnitude.
+    let to_lower_left = -horizontal / 2.0 - vertical / 2.0 - focus * w;
 
     Ok(CameraRecord {
         origin: origin.to_array(),
         lens_radius: camera.aperture / 2.0,
-        lower_left: lower_left.to_array(),
+        to_lower_left: to_lower_left.to_array(),
         horizontal: horizontal.to_array(),
         vertical: vertical.to_array(),
         u: u.to_array(),
@@ -74,9 +77,9 @@ mod tests {
         assert!(close(c.horizontal, [20.0, 0.0, 0.0]), "{:?}", c.horizontal);
         assert!(close(c.vertical, [0.0, 10.0, 0.0]), "{:?}", c.vertical);
         assert!(
-            close(c.lower_left, [-10.0, -5.0, 0.0]),
+            close(c.to_lower_left, [-10.0, -5.0, -5.0]),
             "{:?}",
-            c.lower_left
+            c.to_lower_left
         );
         assert!(close(c.u, [1.0, 0.0, 0.0]));
         assert!(close(c.v, [0.0, 1.0, 0.0]));
@@ -91,7 +94,8 @@ mod tests {
         cam.up = Vec3::new(0.1, 1.0, 0.0);
         cam.focus_distance = (cam.look_from - cam.look_at).length();
         let c = camera_record(&cam).unwrap();
-        let centre = Vec3::from(c.lower_left)
+        let centre = Vec3::from(c.origin)
+            + Vec3::from(c.to_lower_left)
             + 0.5 * Vec3::from(c.horizontal)
             + 0.5 * Vec3::from(c.vertical);
         assert!((centre - cam.look_at).length() < 1e-4, "{centre}");

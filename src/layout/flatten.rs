@@ -22,8 +22,9 @@ const MAX_INDEX: u32 = NONE - 1;
 ///
 /// - Each object becomes one primitive; its transform one `TransformRecord`, or `NONE` when it
 ///   is the identity. Triangles are baked to world space (`transform` NONE); a mirroring
-///   transform reverses their winding, so their `FLAG_FLIP_FACE` is toggled to keep the front
-///   side where the transformed object-space normal points.
+///   transform reverses their winding, so two of their vertices are swapped to keep the front
+///   side where the transformed object-space normal points (`FLAG_FLIP_FACE` stays the scene's
+///   `FlipFace` alone).
 /// - Each point light of radius r > 0 and non-zero intensity I becomes a sphere primitive with
 ///   a `diffuseLight` of radiance `lights.diffuse · I / (π r²)`, which radiates the same power
 ///   as the point light it stands for (4π·I = π·L·4πr²).
@@ -48,14 +49,18 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
             });
         }
         let m = &object.world_from_object;
-        let mut flip = object.flip_face;
+        let flip = object.flip_face;
         let (shape, transform) = match object.shape {
             Shape::Triangle { a, b, c } => {
                 if transform_record(m).is_none() {
                     return Err(LayoutError::SingularTransform { object: index });
                 }
-                flip ^= m.matrix3.determinant() < 0.0;
                 let world = |p| m.transform_point3(p);
+                let (b, c) = if m.matrix3.determinant() < 0.0 {
+                    (c, b)
+                } else {
+                    (b, c)
+                };
                 let shape = Shape::Triangle {
                     a: world(a),
                     b: world(b),
@@ -366,7 +371,7 @@ mod tests {
     }
 
     #[test]
-    fn triangles_are_baked_and_a_mirror_toggles_their_flip_flag() {
+    fn triangles_are_baked_and_a_mirror_reverses_their_winding() {
         let tri = Shape::Triangle {
             a: Vec3::ZERO,
             b: Vec3::X,
@@ -397,15 +402,22 @@ mod tests {
         let moved = b.primitives.iter().find(|p| p.data[0][2] == 5.0).unwrap();
         assert_eq!(moved.kind, SHAPE_TRIANGLE);
         assert_eq!(moved.data[1], [1.0, 0.0, 5.0, 0.0]);
-        let mirrored: Vec<u32> = b
+        // Mirrored in x, (0,0,0), (1,0,0), (0,1,0) becomes (0,0,0), (-1,0,0), (0,1,0), wound
+        // the other way round; swapping the last two keeps the front at +z, where the mirrored
+        // object-space normal points. The flag stays the scene's FlipFace.
+        let mirrored: Vec<&PrimitiveRecord> = b
             .primitives
             .iter()
-            .filter(|p| p.data[1][0] == -1.0)
-            .map(|p| p.kind)
+            .filter(|p| p.data[2][0] == -1.0)
             .collect();
         assert_eq!(mirrored.len(), 2);
-        assert!(mirrored.contains(&(SHAPE_TRIANGLE | FLAG_FLIP_FACE)));
-        assert!(mirrored.contains(&SHAPE_TRIANGLE));
+        for p in &mirrored {
+            let v = |i: usize| Vec3::new(p.data[i][0], p.data[i][1], p.data[i][2]);
+            assert_eq!((v(1) - v(0)).cross(v(2) - v(0)), Vec3::Z);
+        }
+        let mut kinds: Vec<u32> = mirrored.iter().map(|p| p.kind).collect();
+        kinds.sort_unstable();
+        assert_eq!(kinds, [SHAPE_TRIANGLE, SHAPE_TRIANGLE | FLAG_FLIP_FACE]);
     }
 
     #[test]

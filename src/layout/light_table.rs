@@ -218,7 +218,7 @@ fn area_lights(
             ]
         }
         SHAPE_TRIANGLE => {
-            // Triangles are in world space already, with any mirroring folded into the flag.
+            // Triangles are in world space already, with any mirroring folded into their winding.
             let (a, mut e1, mut e2) = (v(0), v(1) - v(0), v(2) - v(0));
             if flip {
                 std::mem::swap(&mut e1, &mut e2);

@@ -73,17 +73,20 @@ pub struct SceneHeader {
     pub seed: u32,
 }
 
-/// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend": a primary ray for
-/// film coordinates (s, t) in [0, 1]² (s rightward, t upward) starts at `origin + lens_radius·
-/// (u·dx + v·dy)` for a point (dx, dy) on the unit disc and aims at
-/// `lower_left + s·horizontal + t·vertical`. A WGSL uniform.
+/// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend" but relative to its
+/// origin: a primary ray for film coordinates (s, t) in [0, 1]² (s rightward, t upward) starts
+/// at `origin + lens` with `lens = lens_radius·(u·dx + v·dy)` for a point (dx, dy) on the unit
+/// disc, and its direction is `to_lower_left + s·horizontal + t·vertical - lens`. No camera-ray
+/// direction is ever the difference of two world positions, so it keeps its precision however
+/// far the camera is from the origin. A WGSL uniform.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct CameraRecord {
     pub origin: [f32; 3],
     /// Half the aperture.
     pub lens_radius: f32,
-    pub lower_left: [f32; 3],
+    /// From `origin` to the lower-left corner of the viewport on the focus plane.
+    pub to_lower_left: [f32; 3],
     pub _pad0: f32,
     pub horizontal: [f32; 3],
     pub _pad1: f32,

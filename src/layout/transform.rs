@@ -6,12 +6,16 @@ use super::TransformRecord;
 use glam::{Affine3A, Mat3, Vec3};
 
 /// The record of `world_from_object`, or None when the map has no finite inverse.
+///
+/// The inverse is computed in f64 and rounded once, so that each entry of `object_from_world`
+/// is within one rounding of the exact inverse of the f32 `world_from_object`: the renderers'
+/// error bounds for a transformed hit point count on that (`cpu::transform::point_to_world`).
 pub fn transform_record(world_from_object: &Affine3A) -> Option<TransformRecord> {
     let det = world_from_object.matrix3.determinant();
     if !det.is_finite() || det == 0.0 {
         return None;
     }
-    let object_from_world = world_from_object.inverse();
+    let object_from_world = world_from_object.as_daffine3().inverse().as_affine3a();
     let rows = [rows_of(&object_from_world), rows_of(world_from_object)];
     if rows.iter().flatten().flatten().any(|x| !x.is_finite()) {
         return None;

@@ -1,14 +1,20 @@
 //! The axis-aligned box, in its object space; knows nothing of transforms, materials or the
 //! BVH.
 
-use super::{axis_vector, in_range, ShapeHit};
+use super::{axis_vector, certain, in_range, ShapeHit};
 use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
 /// The box between `min` and `max`, by slabs: the entry face from outside, the exit face from
 /// inside. Faces are numbered -X, +X, -Y, +Y, -Z, +Z (0..6) and face outward. A ray parallel
 /// to a slab misses unless its origin lies within that slab (no 0·∞ is ever formed).
-pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, t_max: f32) -> Option<ShapeHit> {
+///
+/// Each face's root (face - o)/d has the sign of face - o, certain when |face - o| > e on that
+/// axis (see `intersect_plane`); a face the origin lies on within its error gets the root 0, so
+/// that a ray spawned on a face neither hits it again nor loses the slab it starts in. The box
+/// is one interval over three slabs, so its own edges leave no gap whatever the rounding. The
+/// hit's face coordinate is set exactly: its error is zero.
+pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) -> Option<ShapeHit> {
     let mut t_near = -T_FAR;
     let mut t_far = T_FAR;
     let mut face_near = 0u32;
@@ -23,8 +29,16 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, t_max: f32) -> Option<S
             continue;
         }
         let inv = 1.0 / d;
-        let mut t0 = (min[axis] - o) * inv;
-        let mut t1 = (max[axis] - o) * inv;
+        let gap = |face: f32| {
+            let g = face - o;
+            if certain(g, e[axis]) {
+                g
+            } else {
+                0.0
+            }
+        };
+        let mut t0 = gap(min[axis]) * inv;
+        let mut t1 = gap(max[axis]) * inv;
         let mut f0 = 2 * axis as u32;
         let mut f1 = 2 * axis as u32 + 1;
         if t0 > t1 {
@@ -43,10 +57,11 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, t_max: f32) -> Option<S
     if t_near > t_far {
         return None;
     }
-    let (t, face) = if in_range(t_near, t_max) {
-        (t_near, face_near)
+    // Entering (from outside, the front) or leaving (from inside).
+    let (t, face, front) = if in_range(t_near, t_max) {
+        (t_near, face_near, true)
     } else if in_range(t_far, t_max) {
-        (t_far, face_far)
+        (t_far, face_far, false)
     } else {
         return None;
     };
@@ -62,6 +77,8 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, t_max: f32) -> Option<S
         t,
         p,
         n: axis_vector(axis, if is_max { 1.0 } else { -1.0 }),
+        err: Vec3::ZERO,
+        front,
         face,
     })
 }

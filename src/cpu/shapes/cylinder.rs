@@ -1,36 +1,53 @@
 //! Cylinders about a vertical (Y) axis: infinite, and limited (closed by two caps).
 //! In object space; knows nothing of transforms, materials or the BVH.
 
-use super::{in_range, quadratic_roots, ShapeHit};
-use crate::cpu::ray::{Ray, T_FAR};
+use super::{certain, in_range, quadratic_roots, quadric_front, ShapeHit, Signs};
+use crate::cpu::ray::{gamma, Ray, T_FAR};
 use glam::Vec3;
 
 /// The side of the infinite cylinder of `radius` about the vertical line through `center`,
 /// nearest root first, each root kept only when its y lies in [y_min, y_max]. The front side is
 /// outward.
+///
+/// The sphere's equation in x and z alone (see `intersect_sphere`): a = dx² + dz²,
+/// b = ox·dx + oz·dz, c₀ = ox² + oz² - r², the discriminant a·(r² - |l|²) from the closest
+/// approach l of the ray's projection to the axis. Signs, as for the sphere with two terms
+/// fewer: c₀ within γ₇·(ox² + oz² + r²) + 2·(|ox|·ex + |oz|·ez), b within γ₅·(|ox·dx| +
+/// |oz·dz|) + |dx|·ex + |dz|·ez.
+///
+/// The hit is moved radially onto the side: (c + r·n) in x and z, its own y kept (every y is on
+/// the infinite side, so y has no error). Error, as `sphere_point` in two dimensions (two units
+/// fewer in the length, which the bound keeps as spare): γ₂·|c| + γ₂₀·r·|n| in x and z, 0 in y.
 fn intersect_side(
     center: Vec3,
     radius: f32,
     ray: &Ray,
+    e: Vec3,
     t_max: f32,
-    y_min: f32,
-    y_max: f32,
+    (y_min, y_max): (f32, f32),
 ) -> Option<ShapeHit> {
     let ox = ray.origin.x - center.x;
     let oz = ray.origin.z - center.z;
-    let a = ray.direction.x * ray.direction.x + ray.direction.z * ray.direction.z;
-    let half_b = ox * ray.direction.x + oz * ray.direction.z;
+    let (dx, dz) = (ray.direction.x, ray.direction.z);
+    let a = dx * dx + dz * dz;
+    let half_b = ox * dx + oz * dz;
     let c = ox * ox + oz * oz - radius * radius;
-    // A ray parallel to the axis (a = 0) has no root. The discriminant comes from the closest
-    // approach (lx, lz) of the ray's projection to the axis, as for the sphere.
+    // A ray parallel to the axis (a = 0) has no root.
     if a == 0.0 {
         return None;
     }
-    let lx = ox - ray.direction.x * (half_b / a);
-    let lz = oz - ray.direction.z * (half_b / a);
+    let lx = ox - dx * (half_b / a);
+    let lz = oz - dz * (half_b / a);
     let disc = a * (radius * radius - (lx * lx + lz * lz));
-    let (t0, t1) = quadratic_roots(a, half_b, c, disc)?;
-    for t in [t0, t1] {
+    let c_err = gamma(7.0) * (ox * ox + oz * oz + radius * radius)
+        + 2.0 * (ox.abs() * e.x + oz.abs() * e.z);
+    let b_err = gamma(5.0) * ((ox * dx).abs() + (oz * dz).abs()) + dx.abs() * e.x + dz.abs() * e.z;
+    let signs = Signs {
+        c: certain(c, c_err),
+        half_b: certain(half_b, b_err),
+    };
+    let (t0, t1) = quadratic_roots(a, half_b, c, disc, signs)?;
+    for (i, t) in [t0, t1].into_iter().enumerate() {
         if !in_range(t, t_max) {
             continue;
         }
@@ -38,15 +55,21 @@ fn intersect_side(
         if p.y < y_min || p.y > y_max {
             continue;
         }
-        // Project radially back onto the side.
         let rx = p.x - center.x;
         let rz = p.z - center.z;
         let len = (rx * rx + rz * rz).sqrt();
         let n = Vec3::new(rx / len, 0.0, rz / len);
+        let err = Vec3::new(
+            gamma(2.0) * center.x.abs() + gamma(20.0) * radius * n.x.abs(),
+            0.0,
+            gamma(2.0) * center.z.abs() + gamma(20.0) * radius * n.z.abs(),
+        );
         return Some(ShapeHit {
             t,
             p: Vec3::new(center.x + n.x * radius, p.y, center.z + n.z * radius),
             n,
+            err,
+            front: quadric_front(signs, c, half_b, i, t0),
             face: 0,
         });
     }
@@ -55,17 +78,23 @@ fn intersect_side(
 
 /// The disc of `radius` centred on `center` in the horizontal plane y = `center.y`, facing
 /// `sign`·Y. A ray parallel to it never hits it; its rim is inside.
+///
+/// As for a plane (see `intersect_plane`): the root is kept only when the origin is certainly
+/// off the disc's plane, |cy - oy| > ey, on whose side the ray meets it, and the hit lies on
+/// the plane exactly (no error).
 pub fn intersect_cap(
     center: Vec3,
     radius: f32,
     sign: f32,
     ray: &Ray,
+    e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    if ray.direction.y == 0.0 {
+    let gap = center.y - ray.origin.y;
+    if ray.direction.y == 0.0 || !certain(gap, e.y) {
         return None;
     }
-    let t = (center.y - ray.origin.y) / ray.direction.y;
+    let t = gap / ray.direction.y;
     if !in_range(t, t_max) {
         return None;
     }
@@ -79,6 +108,8 @@ pub fn intersect_cap(
         t,
         p: Vec3::new(p.x, center.y, p.z),
         n: Vec3::new(0.0, sign, 0.0),
+        err: Vec3::ZERO,
+        front: gap * sign < 0.0,
         face: 0,
     })
 }
@@ -94,8 +125,14 @@ pub fn nearer(a: Option<ShapeHit>, b: Option<ShapeHit>) -> Option<ShapeHit> {
 
 /// The infinite cylinder of `radius` about the vertical line through `center` (its y is
 /// irrelevant); the front side is outward.
-pub fn intersect_cylinder(center: Vec3, radius: f32, ray: &Ray, t_max: f32) -> Option<ShapeHit> {
-    intersect_side(center, radius, ray, t_max, -T_FAR, T_FAR)
+pub fn intersect_cylinder(
+    center: Vec3,
+    radius: f32,
+    ray: &Ray,
+    e: Vec3,
+    t_max: f32,
+) -> Option<ShapeHit> {
+    intersect_side(center, radius, ray, e, t_max, (-T_FAR, T_FAR))
 }
 
 /// The closed cylinder: base disc at `center`, top disc `height` above; front side outward.
@@ -104,13 +141,21 @@ pub fn intersect_limited_cylinder(
     radius: f32,
     height: f32,
     ray: &Ray,
+    e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
     let top = center.y + height;
-    let side = intersect_side(center, radius, ray, t_max, center.y, top);
+    let side = intersect_side(center, radius, ray, e, t_max, (center.y, top));
     let t_side = side.map_or(t_max, |h| h.t);
-    let base = intersect_cap(center, radius, -1.0, ray, t_side);
+    let base = intersect_cap(center, radius, -1.0, ray, e, t_side);
     let t_base = base.map_or(t_side, |h| h.t);
-    let top_cap = intersect_cap(Vec3::new(center.x, top, center.z), radius, 1.0, ray, t_base);
+    let top_cap = intersect_cap(
+        Vec3::new(center.x, top, center.z),
+        radius,
+        1.0,
+        ray,
+        e,
+        t_base,
+    );
     nearer(nearer(side, base), top_cap)
 }
