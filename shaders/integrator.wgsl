@@ -7,24 +7,6 @@ const ROULETTE_DEPTH: u32 = 3u;
 // The highest probability with which Russian roulette lets a path go on (as Mitsuba does).
 const ROULETTE_MAX_SURVIVAL: f32 = 0.95;
 
-// NaN or infinity: all exponent bits set (tested on the bits, which no compiler folds away).
-fn is_not_finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
-}
-
-fn is_bad(x: f32) -> bool {
-    return is_not_finite(x) || x < 0.0;
-}
-
-// The radiance when every channel is finite and not negative, otherwise zero (the sample's
-// contribution is dropped whole).
-fn valid_radiance(l: vec3<f32>) -> vec3<f32> {
-    if is_bad(l.x) || is_bad(l.y) || is_bad(l.z) {
-        return vec3<f32>(0.0);
-    }
-    return l;
-}
-
 // The rays the last call of trace_sample cast (camera, bounce and shadow rays), as the CPU's
 // Sample::rays: an invocation's own counter, for a caller that reports rays per second.
 var<private> rays_traced: u32;
@@ -38,7 +20,8 @@ struct Path {
     prev_pdf: f32,
 }
 
-// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index.
+// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
+// radiance is returned as traced: render.wgsl drops and counts an invalid one.
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
     let key = path_key(header.seed, px, py, sample_index);
@@ -85,7 +68,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         ray = spawn_ray(hit, s.direction);
     }
-    return valid_radiance(path.radiance);
+    return path.radiance;
 }
 
 // The radiance a path finds when it hits an emitter by itself, weighted against light
