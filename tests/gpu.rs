@@ -364,11 +364,13 @@ fn both_films(name: &str, scene: &raytracer::scene::Scene) -> (Film, Film, Optio
 
 #[test]
 fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
-    // The furnace of tests/trace.rs on the GPU (see `furnace`), in white Lambertian, at every
-    // size and position, seen from 50 sizes (cones from 500 too), and the book's ground sphere:
-    // every GPU pixel of a shape whose paths leave after one bounce is the background exactly
-    // (each of its samples is: they are not negative and their mean is their common value),
-    // and every film is the CPU's twin, whose samples tests/trace.rs checks one by one.
+    // The furnace of tests/trace.rs (see `furnace`) on the GPU, in white Lambertian: every kind
+    // at size 1e3 ten million units from the origin, seen from 50 sizes (the closed cones from
+    // 500 too), and the book's ground sphere in the three materials. Every GPU pixel of a shape
+    // whose paths leave after one bounce is the background exactly (each of its samples is:
+    // they are not negative and their mean is their common value), and every film is the CPU's
+    // twin, whose samples tests/trace.rs checks one by one at every size. (Few cases: lavapipe
+    // compiles a shader variant for each new scene, about a second each on two cores.)
     let l = furnace::AMBIENT;
     let mut failures = Vec::new();
     let mut check = |name: String, scene: raytracer::scene::Scene, single_bounce: bool| {
@@ -384,30 +386,25 @@ fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
             }
         }
     };
-    for size in furnace::SIZES {
-        for far in [false, true] {
-            let at = furnace::centre(size, far);
-            for shape in furnace::shapes(size, at) {
-                let cone = shape.name.contains("cone");
-                for distance in [50.0, 500.0].into_iter().take(1 + cone as usize) {
-                    let camera = furnace::camera(at, size, distance * size, 4, 2);
-                    let material = furnace::materials()[0].clone();
-                    let scene = furnace::furnace(camera, shape.objects.clone(), material);
-                    let name = format!("{} of size {size:e} at {at} from {distance}", shape.name);
-                    check(name, scene, shape.single_bounce);
-                }
-            }
+    let size = 1e3;
+    let at = furnace::centre(size, true);
+    for shape in furnace::shapes(size, at) {
+        let closed_cone = shape.name.contains("limited cone");
+        for distance in [50.0, 500.0].into_iter().take(1 + closed_cone as usize) {
+            let camera = furnace::camera(at, size, distance * size, 4, 2);
+            let material = furnace::materials()[0].clone();
+            let scene = furnace::furnace(camera, shape.objects.clone(), material);
+            let name = format!("{} of size {size:e} at {at} from {distance}", shape.name);
+            check(name, scene, shape.single_bounce);
         }
     }
-    for r in [1000.0, 10000.0] {
-        for (mi, material) in furnace::materials().into_iter().enumerate() {
-            let scene = furnace::book_ground(r, 8, 2, material);
-            check(
-                format!("ground sphere of radius {r}, material {mi}"),
-                scene,
-                mi < 2,
-            );
-        }
+    for (mi, material) in furnace::materials().into_iter().enumerate() {
+        let scene = furnace::book_ground(1000.0, 8, 2, material);
+        check(
+            format!("book's ground sphere, material {mi}"),
+            scene,
+            mi < 2,
+        );
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
@@ -433,12 +430,13 @@ fn a_scene_renders_on_the_gpu_as_on_the_cpu_moved_and_scaled() {
 
 #[test]
 fn every_lit_floor_meets_its_closed_form_on_the_gpu() {
-    // The lit floors of tests/trace.rs (point, directional, square and sphere emitters over a
-    // plane and over the ground sphere of radius 1000) on the GPU: the film is the CPU's twin,
-    // and its mean meets the closed form within four standard errors (those of the CPU's
-    // samples, which are the same samples) plus the closed form's slack.
+    // The lit floors of tests/trace.rs (point, directional, square and sphere emitters) over
+    // the ground sphere of radius 1000 on the GPU (the plane's are the other tests' scenes): the
+    // film is the CPU's twin, and its mean meets the closed form within four standard errors
+    // (those of the CPU's samples, which are the same samples) plus the closed form's slack.
     let mut failures = Vec::new();
-    for ground in lit_floor::GROUNDS {
+    {
+        let ground = lit_floor::Ground::Sphere;
         for case in lit_floor::closed_forms(ground, 64) {
             let (cpu, gpu, failure) = both_films(&case.name, &case.scene);
             failures.extend(failure);

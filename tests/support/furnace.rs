@@ -94,6 +94,15 @@ pub fn shapes(s: f32, c: Vec3) -> Vec<FurnaceShape> {
             true,
         ),
         one(
+            "ground sphere (radius 1e4 sizes, its top at the centre)",
+            Shape::Sphere {
+                center: up(1e4 * s),
+                radius: 1e4 * s,
+            },
+            &[],
+            true,
+        ),
+        one(
             "ellipsoid (scaled, turned sphere)",
             Shape::Sphere {
                 center: Vec3::ZERO,
