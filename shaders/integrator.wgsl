@@ -21,9 +21,11 @@ struct Path {
 }
 
 // Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
-// radiance is returned as traced: render.wgsl drops and counts an invalid one.
+// radiance is returned as traced: render.wgsl drops and counts an invalid one. The sample's
+// feature values are left in `features` (features.wgsl).
 fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     rays_traced = 0u;
+    features_begin();
     let key = path_key(header.seed, px, py, sample_index);
     var ray = camera_ray(px, py, key);
     var path = Path(vec3<f32>(0.0), vec3<f32>(1.0), true, ray.origin, 0.0);
@@ -33,18 +35,34 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let hit = closest_hit(ray, T_FAR);
         if !hit.valid {
             path.radiance += path.throughput * header.ambient;
+            features_miss(header.ambient);
+            if depth == 0u {
+                features_emitted(header.ambient);
+            }
             break;
+        }
+        if depth == 0u {
+            features_first_hit(ray.direction, hit.t);
         }
         let prim = primitives[hit.primitive];
         let material = materials[prim.material];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
-            // Emitters do not scatter.
-            path.radiance += path.throughput * emitted(path, hit);
+            // Emitters do not scatter; seen from behind, one is black.
+            let e = emitted(path, hit);
+            path.radiance += path.throughput * e.xyz * e.w;
+            features_surface(e.xyz, hit.normal, ray.direction);
+            if depth == 0u {
+                features_emitted(e.xyz);
+            }
             break;
         }
         var albedo = vec3<f32>(1.0);
         if material.texture != NONE {
             albedo = texture_value(material.texture, hit.p);
+        }
+        let specular_surface = is_specular(material);
+        if !specular_surface {
+            features_surface(albedo, hit.normal, ray.direction);
         }
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
@@ -56,6 +74,9 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             break;
         }
         path.throughput *= s.attenuation;
+        if specular_surface {
+            features_through(s.attenuation);
+        }
         path.specular = s.specular;
         path.prev_point = hit.p;
         path.prev_pdf = s.pdf;
@@ -71,22 +92,22 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     return path.radiance;
 }
 
-// The radiance a path finds when it hits an emitter by itself, weighted against light
-// sampling: from the emitter's front side only (its shape's outer side, the inner one with
-// FLAG_FLIP_FACE), in full after a specular vertex or outside the light table, else with the
-// power heuristic weight.
-fn emitted(path: Path, hit: Hit) -> vec3<f32> {
+// The radiance a path finds when it hits an emitter by itself (.xyz) and its weight against
+// light sampling (.w): from the emitter's front side only (its shape's outer side, the inner
+// one with FLAG_FLIP_FACE), in full after a specular vertex or outside the light table, else
+// with the power heuristic weight.
+fn emitted(path: Path, hit: Hit) -> vec4<f32> {
     let prim = primitives[hit.primitive];
     let material = materials[prim.material];
     if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
-        return vec3<f32>(0.0);
+        return vec4<f32>(0.0);
     }
     let emission = texture_value(material.texture, hit.p);
     if path.specular || prim.light == NONE {
-        return emission;
+        return vec4<f32>(emission, 1.0);
     }
     let pdf = light_pdf(prim.light + hit.face, path.prev_point, hit.p);
-    return emission * power_heuristic(path.prev_pdf, pdf);
+    return vec4<f32>(emission, power_heuristic(path.prev_pdf, pdf));
 }
 
 // Next-event estimation at a Lambertian vertex: one light sampled, its shadow ray traced from

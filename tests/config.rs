@@ -11,7 +11,9 @@
 //! `cc -lconfig`), which must accept exactly the `ok` files and give the same values, and reject
 //! the `err` files, except where the installed libconfig (1.5 on Debian) predates a 1.7/1.8
 //! feature or where this parser differs on purpose: those files are listed in `LIBCONFIG_SKIPS`
-//! with the reason.
+//! with the reason. The expectations of the files skipped for 1.7/1.8 behaviour are derived
+//! from libconfig 1.8's sources (`lib/scanner.l`, `lib/grammar.y`, `lib/util.c`), as read: the
+//! comment at the top of each such file names the rule.
 
 use raytracer::config::{
     self, parse, Diagnostic, MemoryResolver, ParseOptions, Span, ValueKind, MAX_DEPTH,
@@ -29,16 +31,23 @@ const LIBCONFIG_SKIPS: &[(&str, &str)] = &[
     ("ok/0009_trailing_commas.cfg", "trailing commas arrived in libconfig 1.7; 1.5 rejects them"),
     ("ok/0010_repeated_commas.cfg", "the 1.7 list grammar; 1.5 rejects repeated commas"),
     ("ok/0012_int_promotion.cfg", "1.5 truncates decimals beyond 32 bits; 1.7 promotes them to int64"),
-    ("ok/0015_hex_promotion.cfg", "1.5 truncates hex beyond 32 bits; this parser promotes it to int64"),
+    ("ok/0015_hex_promotion.cfg", "1.5 truncates hex beyond 32 bits; 1.8 promotes it to int64"),
     ("ok/0016_binary_octal.cfg", "0b/0o/0q literals arrived after 1.7; 1.5 rejects them"),
     ("ok/0021_strings_bell_escapes.cfg", "\\a \\b \\v arrived after 1.7; 1.5 keeps the backslash"),
     ("ok/0029_include_relative.cfg", "deliberate: relative includes resolve against the including file, libconfig uses its include dir"),
+    ("ok/0037_comment_at_eof_without_newline.cfg", "1.7 made `#` comments a scanner state that may end at the end of the file; 1.5's rule needs a newline"),
+    ("ok/0038_control_characters_are_whitespace.cfg", "\\a \\b \\v became whitespace after 1.7; 1.5 rejects them"),
+    ("ok/0039_hex_suffix_after_wrap.cfg", "1.5 reads 0xFFFFFFFFL as 4294967295 and has no 0b/0o; 1.8 wraps it to -1 first"),
+    ("ok/0040_include_ends_in_comment.cfg", "1.7 carries the comment state into the including file; 1.5's comment rule needs a newline"),
     ("err/0014_int_overflow.cfg", "1.5 wraps decimals beyond 64 bits; 1.7 rejects them"),
-    ("err/0015_int64_overflow.cfg", "1.5's atoll saturates; this parser rejects integers beyond 64 bits"),
-    ("err/0016_hex_overflow.cfg", "1.5's strtoul saturates; this parser rejects integers beyond 64 bits"),
+    ("err/0015_int64_overflow.cfg", "1.5's atoll saturates; 1.8 rejects integers beyond 64 bits"),
+    ("err/0016_hex_overflow.cfg", "1.5's strtoul saturates; 1.8 reads at most 16 hex digits and rejects the digit after them"),
     ("err/0031_include_unterminated_name.cfg", "deliberate: libconfig silently drops the rest of the file after an unterminated `@include` name"),
     ("err/0034_nesting_limit.cfg", "deliberate: a nesting limit of 256 levels, libconfig has none"),
     ("err/0037_invalid_utf8_escape.cfg", "deliberate: strings must be UTF-8, libconfig keeps any bytes"),
+    ("err/0050_non_utf8_in_string.cfg", "deliberate: strings must be UTF-8, libconfig keeps any bytes"),
+    ("err/0046_hex_beyond_int64.cfg", "1.5 truncates hex to 32 bits; 1.8's strtoll rejects it beyond 0x7FFFFFFFFFFFFFFF"),
+    ("err/0047_hex_long_beyond_int64.cfg", "1.5 reads 64-bit hex unsigned; 1.8's strtoll rejects it beyond 0x7FFFFFFFFFFFFFFF"),
 ];
 
 fn blessing() -> bool {
@@ -215,21 +224,24 @@ fn parse_in_memory(
 fn bare_words_parse_in_scene_mode_only() {
     let text = "name = Lambertian;\nflag = TRUE;\nlist = (Metal, \"x\");\narr = [a, b];\n";
     let doc = parse_in_memory(text, &[], true).expect("scene mode accepts bare words");
-    let kinds: Vec<&ValueKind> = doc.root.iter().map(|s| &s.value.kind).collect();
-    assert_eq!(kinds[0], &ValueKind::BareWord("Lambertian".into()));
+    let kinds: Vec<ValueKind> = doc.root().iter().map(|s| s.value.kind).collect();
+    assert_eq!(kinds[0], ValueKind::BareWord("Lambertian"));
     // true and false keep their meaning in every case, even where a bare word could stand.
-    assert_eq!(kinds[1], &ValueKind::Bool(true));
+    assert_eq!(kinds[1], ValueKind::Bool(true));
     let ValueKind::List(list) = kinds[2] else {
         panic!("a list")
     };
-    assert_eq!(list[0].kind, ValueKind::BareWord("Metal".into()));
-    assert_eq!(list[0].type_name(), "bare word");
+    let first = list.first().expect("an element");
+    assert_eq!(first.kind, ValueKind::BareWord("Metal"));
+    assert_eq!(first.type_name(), "bare word");
     let ValueKind::Array(arr) = kinds[3] else {
         panic!("an array")
     };
     assert_eq!(arr.len(), 2);
     // The bare word's span covers exactly the word: line 1, column 8.
-    let loc = doc.sources.location(doc.root[0].value.span);
+    let loc = doc
+        .sources
+        .location(doc.root().get(0).expect("a setting").value.span);
     assert_eq!(
         (loc.file.as_str(), loc.line, loc.column),
         ("main.cfg", 1, 8)
@@ -255,10 +267,12 @@ fn spans_resolve_to_the_file_they_came_from() {
         false,
     )
     .expect("parses");
-    let names: Vec<&str> = doc.root.iter().map(|s| s.name.as_str()).collect();
+    let names: Vec<&str> = doc.root().iter().map(|s| s.name).collect();
     assert_eq!(names, ["a", "b", "c", "z"]);
     let at = |i: usize| {
-        let loc = doc.sources.location(doc.root[i].name_span);
+        let loc = doc
+            .sources
+            .location(doc.root().get(i).expect("a setting").name_span);
         (loc.file, loc.line, loc.column)
     };
     assert_eq!(at(0), ("main.cfg".to_owned(), 1, 1));
@@ -300,7 +314,7 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
 #[test]
 fn diagnostics_render_warnings_and_notes() {
     let doc = parse_in_memory("width = 1280.0;\n", &[], false).expect("parses");
-    let value = &doc.root[0].value;
+    let value = &doc.root().get(0).expect("a setting").value;
     let warning = Diagnostic::warning(value.span, "width should be an int")
         .with_label("a float")
         .with_note("write 1280");
@@ -489,9 +503,119 @@ fn regression_a_bare_word_that_ends_the_input_is_read_whole() {
     // nom 8.0.0's `recognize` cut names short when nothing followed them.
     let doc = parse_in_memory("word = Lambertian", &[], true).expect("parses");
     assert_eq!(
-        doc.root[0].value.kind,
-        ValueKind::BareWord("Lambertian".into())
+        doc.root().get(0).expect("a setting").value.kind,
+        ValueKind::BareWord("Lambertian")
     );
     let doc = parse_in_memory("a = 1 trailing_name = 2", &[], false).expect("parses");
-    assert_eq!(doc.root[1].name, "trailing_name");
+    assert_eq!(doc.root().get(1).expect("a setting").name, "trailing_name");
+}
+
+#[test]
+fn bytes_that_are_not_utf8_pass_in_comments_of_included_files_and_are_located_elsewhere() {
+    let resolver = MemoryResolver::new()
+        .with_bytes(
+            "dir/comments.cfg",
+            b"# \xE9t\xE9\nb = 2; /* \xFF\n \xFE */\n".to_vec(),
+        )
+        .with_bytes("dir/string.cfg", b"\n  c = \"\xE9\";\n".to_vec());
+    let parse = |text: &[u8]| {
+        config::parse_bytes(
+            "main.cfg",
+            text.to_vec(),
+            &resolver,
+            ParseOptions::default(),
+        )
+    };
+    let doc = parse(b"a = 1; # \x80\n@include \"dir/comments.cfg\"\n").expect("comments pass");
+    let names: Vec<&str> = doc.root().iter().map(|s| s.name).collect();
+    assert_eq!(names, ["a", "b"]);
+    let err = parse(b"a = 1;\n@include \"dir/string.cfg\"\n").expect_err("not in a string");
+    assert_eq!(
+        err.diagnostic.message,
+        "bytes that are not UTF-8 in a string: `\\xE9`"
+    );
+    let loc = err.sources.location(err.diagnostic.span.expect("a span"));
+    assert_eq!(
+        (loc.file.as_str(), loc.line, loc.column),
+        ("dir/string.cfg", 2, 8)
+    );
+    // A block comment left open by an included file goes on, bytes and all, in this one.
+    let resolver = MemoryResolver::new().with_file("open.cfg", "x = 1; /* open");
+    let doc = config::parse_bytes(
+        "main.cfg",
+        b"@include \"open.cfg\"\xFF */ y = 2;\n".to_vec(),
+        &resolver,
+        ParseOptions::default(),
+    )
+    .expect("the comment carries over");
+    assert_eq!(doc.root().len(), 2);
+}
+
+#[test]
+fn a_long_line_is_shown_as_a_window_around_the_place_pointed_at() {
+    let text = format!("a = ({}oops{});\n", "10, ".repeat(500), ", 10".repeat(500));
+    let err = parse_in_memory(&text, &[], false).expect_err("a bare word");
+    // The window: the 80 characters before the word, then 160 from its start.
+    let shown = format!("…{}oops{}…", "10, ".repeat(20), ", 10".repeat(39));
+    assert_eq!(
+        err.render(),
+        format!(
+            "error: expected a value or `)`, found `oops`\n  ┌─ main.cfg:1:2006\n  │\n1 │ {shown}\n  │ {}^^^^ expected a value or `)`\n  │\n  = strings must be quoted: \"oops\"\n\n",
+            " ".repeat(81)
+        )
+    );
+    // Near either end of the line, the window stops there, marked on the other side only.
+    let err = parse_in_memory(&format!("a = 1 2{};\n", " ".repeat(300)), &[], false)
+        .expect_err("two values");
+    let rendered = err.render();
+    let line = rendered.lines().nth(3).expect("the source line");
+    assert_eq!(line, format!("1 │ a = 1 2{}…", " ".repeat(233)));
+    let err = parse_in_memory(&format!("{}a = 1 2;\n", " ".repeat(300)), &[], false)
+        .expect_err("two values");
+    let rendered = err.render();
+    let line = rendered.lines().nth(3).expect("the source line");
+    assert_eq!(line, format!("1 │ …{}a = 1 2;", " ".repeat(232)));
+    assert!(rendered.contains("┌─ main.cfg:1:307\n"), "{rendered}");
+}
+
+#[test]
+fn a_diagnostic_on_a_3_mb_line_renders_in_a_few_hundred_bytes() {
+    let half = "1, ".repeat(500_000);
+    let text = format!("a = ({half}\"x\" \"y\" 5, {half}1);\n");
+    assert!(text.len() > 3_000_000);
+    let err = parse_in_memory(&text, &[], false).expect_err("a missing comma");
+    let rendered = err.render();
+    assert!(rendered.len() < 1000, "{} bytes", rendered.len());
+    assert!(
+        rendered.starts_with("error: expected `,` or `)`, found `5`\n  ┌─ main.cfg:1:1500014\n"),
+        "{rendered}"
+    );
+}
+
+#[test]
+fn texts_are_clipped_and_only_the_first_diagnostics_of_a_list_are_rendered() {
+    let doc = parse_in_memory("a = 1;\n", &[], false).expect("parses");
+    let span = doc.root().get(0).expect("a setting").name_span;
+    let long = Diagnostic::error(span, "m".repeat(5000)).with_note("n".repeat(1001));
+    let rendered = doc.sources.render(&long);
+    assert!(
+        rendered.starts_with(&format!("error: {}…\n", "m".repeat(1000))),
+        "{rendered}"
+    );
+    assert!(rendered.contains(&format!("= {}…\n", "n".repeat(1000))));
+    let mut many: Vec<Diagnostic> = (0..24)
+        .map(|i| Diagnostic::error(span, format!("error {i}")))
+        .collect();
+    many.push(Diagnostic::warning(span, "a warning"));
+    let rendered = doc.sources.render_all(&many);
+    assert_eq!(rendered.matches("\nerror").count() + 1, 20, "{rendered}");
+    assert!(rendered.starts_with("error: error 0\n"));
+    assert!(rendered.contains("error: error 19\n") && !rendered.contains("error 20"));
+    assert!(
+        rendered.ends_with(
+            "note: 4 more errors and 1 more warning not shown (at most 20 are printed)\n\n"
+        ),
+        "{rendered}"
+    );
+    assert!(!doc.sources.render_all(&many[..20]).contains("note:"));
 }

@@ -15,6 +15,7 @@ const TRACER_SHADERS: &[&str] = &[
     "bvh",
     "materials",
     "lights",
+    "features",
     "integrator",
 ];
 
@@ -105,12 +106,7 @@ fn camera(look_from: Vec3, look_at: Vec3, up: Vec3, vfov: f32, size: u32, spp: u
 }
 
 fn object(shape: Shape, material: u32) -> Object {
-    Object {
-        shape,
-        material: MaterialId(material),
-        world_from_object: Affine3A::IDENTITY,
-        flip_face: false,
-    }
+    Object::new(shape, MaterialId(material), &[])
 }
 
 fn placed(shape: Shape, material: u32, ops: &[Transform]) -> Object {

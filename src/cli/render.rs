@@ -4,12 +4,13 @@
 //! saves the samples so far. It is glue: each step is a library call.
 
 use super::backend::{self, Backend};
+use super::features::{FeatureArgs, Finished, Plan};
 use super::output::{default_output, refuse_inputs};
 use super::progress::with_progress;
-use crate::film::{check_output, write_image};
+use crate::film::{check_output, write_image, write_layers};
 use crate::layout::{flatten, SceneBuffers};
 use crate::render::{Progress, Rendered, Request, MAX_THREADS};
-use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION};
+use crate::scene::{self, Camera, LoadedScene, MAX_RESOLUTION, MAX_SAMPLES};
 use anyhow::Context;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -39,8 +40,8 @@ pub struct RenderArgs {
     /// WGPU_ADAPTER_NAME). With `--backend auto`, asking for an adapter means the GPU.
     #[arg(long, value_name = "NAME")]
     pub adapter: Option<String>,
-    /// Samples per pixel, instead of the scene's `samples`.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    /// Samples per pixel, instead of the scene's `samples` (at most `scene::MAX_SAMPLES`).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_SAMPLES as i64))]
     pub spp: Option<u32>,
     /// Image width in pixels; given alone, the height follows the scene's width/height ratio.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=MAX_RESOLUTION as i64))]
@@ -58,6 +59,8 @@ pub struct RenderArgs {
     /// backend and limits, before rendering.
     #[arg(short, long)]
     pub verbose: bool,
+    #[command(flatten)]
+    pub features: FeatureArgs,
 }
 
 /// Runs `raytracer render`.
@@ -67,7 +70,9 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         .output
         .clone()
         .unwrap_or_else(|| default_output(&args.scene));
-    check_output(&output)?;
+    let format = check_output(&output)?;
+    // Before any rendering too: AOVs need an EXR, a denoiser its library.
+    let plan = args.features.prepare(&output, format)?;
     // Installed before any work, so that an early Ctrl-C ends the run cleanly too.
     let progress = Arc::new(Progress::new());
     let saving = Arc::new(AtomicBool::new(false));
@@ -82,7 +87,10 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     if args.verbose {
         eprintln!("{}", describe(&buffers, start.elapsed().as_secs_f64()));
     }
-    let request = Request::full(&buffers.header);
+    let request = Request {
+        features: plan.needs_features(),
+        ..Request::full(&buffers.header)
+    };
     let options = backend::Options {
         backend: args.backend,
         adapter: args.adapter.as_deref(),
@@ -99,13 +107,35 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
         anyhow::bail!("interrupted before the first pass finished; nothing written");
     }
     saving.store(true, Ordering::Relaxed);
-    write_image(&rendered.film, &output)?;
-    println!("{}", summary(&output, &rendered, request.samples.end, name));
+    let finished = write(&plan, &rendered, &output)?;
+    let mut report = summary(&output, &rendered, request.samples.end, name) + "\n";
+    if let Some(time) = finished.and_then(|f| f.denoise_time) {
+        report += &format!(
+            "denoised with Open Image Denoise in {:.2} s\n",
+            time.as_secs_f64()
+        );
+    }
+    super::print::print(&report)?;
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Writes the image: the film as it is, or, when the plan asks for feature buffers, the image
+/// the plan makes of the film and its features (denoised, with AOV layers).
+fn write(plan: &Plan, rendered: &Rendered, output: &Path) -> anyhow::Result<Option<Finished>> {
+    let film = &rendered.film;
+    let Some(features) = rendered.features.as_ref().filter(|_| plan.needs_features()) else {
+        write_image(film, output)?;
+        return Ok(None);
+    };
+    let features = features.means(film.counts());
+    let finished = plan.finish(film.mean(), Some(&features))?;
+    let layers = plan.layers(&finished, Some(&features));
+    write_layers(&layers, film.width(), film.height(), output)?;
+    Ok(Some(finished))
 }
 
 /// Loads the scene file, printing its warnings; its errors are printed and end the run.
@@ -206,12 +236,13 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
 fn describe(b: &SceneBuffers, secs: f64) -> String {
     let h = &b.header;
     format!(
-        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes",
+        "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes, {} levels deep",
         secs * 1e3,
         h.primitive_count,
         h.bounded_count,
         h.light_count,
         h.node_count,
+        b.bvh_depth,
     )
 }
 
@@ -323,6 +354,7 @@ mod tests {
             overflows: 0,
             cancelled: false,
             elapsed: std::time::Duration::ZERO,
+            features: None,
         };
         assert!(count_warnings(&r).is_empty());
         (r.invalid_samples, r.overflows) = (3, 7);
@@ -341,6 +373,7 @@ mod tests {
     fn zero_sizes_and_samples_are_refused_by_the_parser() {
         for bad in [
             ["--spp", "0"],
+            ["--spp", "1048577"],
             ["--width", "0"],
             ["--height", "20000"],
             ["--threads", "0"],

@@ -12,8 +12,9 @@ use crate::layout::CwBvhNode;
 use glam::{UVec2, Vec3};
 use std::cell::Cell;
 
-/// Entries of the traversal stack. A tree deeper than this overflows it (counted, see above).
-pub const STACK_SIZE: usize = 32;
+/// Entries of the traversal stack: `layout`'s, which never builds a tree deeper than it holds
+/// (`SceneBuffers::bvh_depth`); a hand-made deeper one overflows it (counted, see above).
+pub const STACK_SIZE: usize = crate::layout::bvh::BVH_STACK_SIZE;
 
 thread_local! {
     /// Traversals on this thread whose stack overflowed since the last `take_overflows`.

@@ -7,6 +7,7 @@
 //! `spawn_ray` starts the next segment off the surface.
 
 use super::camera::camera_ray;
+use super::features::{is_specular, FeatureTrack};
 use super::intersect::{closest_hit, occluded, Hit};
 use super::lights::{light_pdf, pick_light, sample_light};
 use super::material::{lambertian_f, scatter};
@@ -41,6 +42,7 @@ struct Path {
 /// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index
 /// `sample`. Deterministic in its arguments and `header.seed`. The radiance is returned as
 /// traced: a NaN, infinite or negative one is dropped and counted by the caller (`film::fixed`).
+/// The sample's feature values (`features`) are gathered on the way.
 pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sample {
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
@@ -53,18 +55,31 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         prev_pdf: 0.0,
         rays: 0,
     };
+    let mut features = FeatureTrack::new();
     for depth in 0..header.max_depth {
         // Counted here, when traced: the ray spawned at the last bounce never is.
         path.rays += 1;
         let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
             path.radiance += path.throughput * Vec3::from(header.ambient);
+            features.miss(Vec3::from(header.ambient));
+            if depth == 0 {
+                features.emitted(Vec3::from(header.ambient));
+            }
             break;
         };
+        if depth == 0 {
+            features.first_hit(&buffers.camera, ray.direction, hit.t);
+        }
         let prim = &buffers.primitives[hit.primitive as usize];
         let material = &buffers.materials[prim.material as usize];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
-            // Emitters do not scatter.
-            path.radiance += path.throughput * emitted(buffers, &path, &hit);
+            // Emitters do not scatter; seen from behind, one is black.
+            let (emission, weight) = emitted(buffers, &path, &hit);
+            path.radiance += path.throughput * emission * weight;
+            features.surface(emission, hit.normal, ray.direction);
+            if depth == 0 {
+                features.emitted(emission);
+            }
             break;
         }
         let albedo = if material.texture == NONE {
@@ -72,6 +87,10 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         } else {
             texture_value(&buffers.textures[material.texture as usize], hit.p)
         };
+        let specular_surface = is_specular(material);
+        if !specular_surface {
+            features.surface(albedo, hit.normal, ray.direction);
+        }
         let bounce = depth + 1;
         // Light sampling, only where the path may still continue, so that both strategies
         // cover the same path lengths.
@@ -95,6 +114,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             break;
         };
         path.throughput *= s.attenuation;
+        if specular_surface {
+            features.through(s.attenuation);
+        }
         path.specular = s.specular;
         path.prev_point = hit.p;
         path.prev_pdf = s.pdf;
@@ -110,25 +132,26 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
     Sample {
         radiance: path.radiance,
         rays: path.rays,
+        features: features.features,
     }
 }
 
-/// The radiance a path finds when it hits an emitter by itself, weighted against light
+/// The radiance a path finds when it hits an emitter by itself, and its weight against light
 /// sampling: an emitter emits from its front side only (its shape's outer side, or the inner
 /// one with `FLAG_FLIP_FACE`), in full after a specular vertex or when it is not in the light
 /// table, else with the power heuristic weight of the BSDF's density against the light's.
-fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> Vec3 {
+fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
     let prim = &buffers.primitives[hit.primitive as usize];
     let material = &buffers.materials[prim.material as usize];
     if hit.front == (prim.kind & FLAG_FLIP_FACE != 0) {
-        return Vec3::ZERO;
+        return (Vec3::ZERO, 0.0);
     }
     let emission = texture_value(&buffers.textures[material.texture as usize], hit.p);
     if path.specular || prim.light == NONE {
-        return emission;
+        return (emission, 1.0);
     }
     let pdf = light_pdf(buffers, prim.light + hit.face, path.prev_point, hit.p);
-    emission * power_heuristic(path.prev_pdf, pdf)
+    (emission, power_heuristic(path.prev_pdf, pdf))
 }
 
 /// Next-event estimation at a Lambertian vertex: one light chosen by the alias table and

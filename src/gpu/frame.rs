@@ -1,9 +1,11 @@
-//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters, and the
-//! accumulation buffer of per-pixel records for one band of rows, with the staging buffer it is
-//! read back through. Made once per renderer and grown when a request needs a larger band, so
+//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters, the
+//! accumulation buffer of per-pixel records for one band of rows, and the feature sums of the
+//! same pixels (`film::features::FeaturePixel`) when asked for, each with the staging buffer it
+//! is read back through. Made once per renderer and grown when a request needs a larger band, so
 //! repeated renders allocate nothing. It knows nothing of the scene.
 
 use super::{device::scoped, pipeline::RenderPipeline, GpuError};
+use crate::film::features::FeaturePixel;
 use bytemuck::{Pod, Zeroable};
 
 /// The per-dispatch parameters, twin of `FrameParams` in `shaders/render.wgsl`.
@@ -25,7 +27,8 @@ pub struct FrameParams {
     pub band_y: u32,
     /// Pixels per row of the accumulation buffer.
     pub band_width: u32,
-    pub _pad0: u32,
+    /// 1 when the kernel adds the samples' feature values to the feature buffer, else 0.
+    pub features: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
@@ -69,6 +72,11 @@ impl AccumulationRecord {
 /// Bytes of one pixel's record.
 pub const RECORD_BYTES: u64 = std::mem::size_of::<AccumulationRecord>() as u64;
 
+/// Bytes of one pixel's feature sums. No more than an accumulation record, so a band that the
+/// accumulation limit allows fits the feature buffer too.
+pub const FEATURE_BYTES: u64 = std::mem::size_of::<FeaturePixel>() as u64;
+const _: () = assert!(FEATURE_BYTES <= RECORD_BYTES);
+
 /// The group 1 resources for bands of up to `capacity` pixels.
 #[derive(Debug)]
 pub struct Frame {
@@ -78,17 +86,27 @@ pub struct Frame {
     pub accumulation: wgpu::Buffer,
     /// Mappable copy of the accumulation, for readback.
     pub staging: wgpu::Buffer,
+    /// Pixels the feature buffer holds: `capacity` when made for feature buffers, else 1 (an
+    /// unused record, as a binding cannot be empty).
+    pub feature_capacity: u64,
+    pub features: wgpu::Buffer,
+    /// Mappable copy of the feature buffer.
+    pub feature_staging: wgpu::Buffer,
     pub group: wgpu::BindGroup,
 }
 
 impl Frame {
-    /// Buffers and bind group for bands of `capacity` pixels.
+    /// Buffers and bind group for bands of `capacity` pixels, with feature sums for all of
+    /// them when `features`.
     pub async fn new(
         device: &wgpu::Device,
         pipeline: &RenderPipeline,
         capacity: u64,
+        features: bool,
     ) -> Result<Frame, GpuError> {
         let bytes = capacity * RECORD_BYTES;
+        let feature_capacity = if features { capacity } else { 1 };
+        let feature_bytes = feature_capacity * FEATURE_BYTES;
         scoped(device, || {
             let buffer = |label, size, usage| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -110,6 +128,13 @@ impl Frame {
                 U::STORAGE | U::COPY_SRC | U::COPY_DST,
             );
             let staging = buffer("readback", bytes, U::MAP_READ | U::COPY_DST);
+            let feature_buffer = buffer(
+                "features",
+                feature_bytes,
+                U::STORAGE | U::COPY_SRC | U::COPY_DST,
+            );
+            let feature_staging =
+                buffer("feature readback", feature_bytes, U::MAP_READ | U::COPY_DST);
             let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("frame"),
                 layout: &pipeline.frame_layout,
@@ -122,6 +147,10 @@ impl Frame {
                         binding: 1,
                         resource: accumulation.as_entire_binding(),
                     },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: feature_buffer.as_entire_binding(),
+                    },
                 ],
             });
             Frame {
@@ -129,6 +158,9 @@ impl Frame {
                 params,
                 accumulation,
                 staging,
+                feature_capacity,
+                features: feature_buffer,
+                feature_staging,
                 group,
             }
         })

@@ -78,7 +78,8 @@ impl GpuRenderer {
         request.check(self.header.width, self.header.height)?;
         let start = Instant::now();
         let plan = self.plan(request)?;
-        self.grow_frame(plan.band_pixels()).await?;
+        self.grow_frame(plan.band_pixels(), request.features)
+            .await?;
         let target = Target {
             device: &self.gpu.device,
             queue: &self.gpu.queue,
@@ -86,7 +87,7 @@ impl GpuRenderer {
             scene: &self.scene_group,
             frame: self.frame.as_ref().expect("grown above"),
         };
-        let out = dispatch::render(&target, &plan, progress).await?;
+        let out = dispatch::render(&target, &plan, request.features, progress).await?;
         // Errors outside the render's error scopes reach the device's watchers.
         self.gpu.health.check()?;
         Ok(Rendered {
@@ -96,6 +97,7 @@ impl GpuRenderer {
             overflows: out.overflows,
             cancelled: out.cancelled,
             elapsed: start.elapsed(),
+            features: out.features,
         })
     }
 
@@ -115,12 +117,17 @@ impl GpuRenderer {
         )
     }
 
-    /// Makes the frame buffers hold bands of `pixels` if they hold fewer (or do not exist).
-    async fn grow_frame(&mut self, pixels: u64) -> Result<(), GpuError> {
-        if self.frame.as_ref().is_none_or(|f| f.capacity < pixels) {
+    /// Makes the frame buffers hold bands of `pixels` (and their feature sums, when
+    /// `features`) if they hold fewer (or do not exist).
+    async fn grow_frame(&mut self, pixels: u64, features: bool) -> Result<(), GpuError> {
+        let small = |f: &Frame| f.capacity < pixels || (features && f.feature_capacity < pixels);
+        if self.frame.as_ref().is_none_or(small) {
             // The old buffers go first, so both never exist at once.
+            let capacity = self.frame.as_ref().map_or(0, |f| f.capacity).max(pixels);
+            let features = features || self.frame.as_ref().is_some_and(|f| f.feature_capacity > 1);
             self.frame = None;
-            self.frame = Some(Frame::new(&self.gpu.device, &self.pipeline, pixels).await?);
+            let frame = Frame::new(&self.gpu.device, &self.pipeline, capacity, features).await?;
+            self.frame = Some(frame);
         }
         Ok(())
     }

@@ -305,7 +305,12 @@ pub fn book_ground(r: f32, pixels: u32, spp: u32, material: Material) -> Scene {
 pub fn moved(mut scene: Scene, scale: f32, shift: Vec3) -> Scene {
     let m = Affine3A::from_translation(shift) * Affine3A::from_scale(Vec3::splat(scale));
     for o in &mut scene.objects {
-        o.world_from_object = m * o.world_from_object;
+        *o = Object::placed(
+            o.shape.clone(),
+            o.material,
+            m * o.world_from_object(),
+            o.flip_face,
+        );
     }
     let c = &mut scene.camera;
     c.look_from = m.transform_point3(c.look_from);
