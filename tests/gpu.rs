@@ -524,11 +524,7 @@ fn a_scene_renders_on_the_gpu_as_on_the_cpu_moved_and_scaled() {
     // tests/trace.rs shows that the Cornell box with its two turned boxes renders the same as
     // written, moved by 1e5 and scaled by 1e-3 and 1e4; here the GPU renders each placement as
     // the CPU does.
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cornell_boxes.cfg");
-    let mut base = raytracer::scene::load_file(std::path::Path::new(path))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .scene;
-    (base.camera.width, base.camera.height, base.camera.samples) = (16, 16, 4);
+    let base = furnace::cornell_boxes(16, 4);
     let failures: Vec<String> = furnace::placements()
         .into_iter()
         .filter_map(|(name, scale, shift)| {

@@ -1445,14 +1445,10 @@ fn a_scene_renders_the_same_moved_by_1e5_and_scaled_by_1e_minus_3_and_1e4() {
     // light), rendered as written, translated by 1e5, and scaled by 1e-3 and by 1e4, camera
     // included, with one seed: the images must agree block for block within noise (and 1e-4 of
     // the block's level, the scene's own rounding: moved by 1e5 its corners lie on a grid of
-    // 1/128, 1.4e-5 of the box). Scaled by
-    // 1e4 and moved by 1e5 the old camera rendered in 9-pixel blocks with the walls shifted, and
-    // moved by 1e5 alone the old offsets left blocks 7% off.
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cornell_boxes.cfg");
-    let mut base = raytracer::scene::load_file(std::path::Path::new(path))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .scene;
-    (base.camera.width, base.camera.height, base.camera.samples) = (24, 24, 16);
+    // 1/128, 1.4e-5 of the box). Scaled by 1e4 and moved by 1e5 the old camera rendered in
+    // 9-pixel blocks with the walls shifted, and moved by 1e5 alone the old offsets left blocks
+    // 7% off.
+    let base = furnace::cornell_boxes(24, 16);
     let reference = flatten(&base).unwrap();
     let mut failures = Vec::new();
     for (name, scale, shift) in furnace::placements().into_iter().skip(1) {

@@ -327,6 +327,21 @@ pub fn moved(mut scene: Scene, scale: f32, shift: Vec3) -> Scene {
     scene
 }
 
+/// `scenes/cornell_boxes.cfg` (the second book's Cornell box with its two turned boxes) at
+/// `pixels`×`pixels` and `spp` samples: the scene the scale-invariance tests move and scale.
+pub fn cornell_boxes(pixels: u32, spp: u32) -> Scene {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/cornell_boxes.cfg");
+    let mut scene = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
+    (
+        scene.camera.width,
+        scene.camera.height,
+        scene.camera.samples,
+    ) = (pixels, pixels, spp);
+    scene
+}
+
 /// The placements the scale-invariance test renders one scene at: as written, moved by 10⁵,
 /// and scaled by 10⁻³ and by 10⁴ (camera included).
 pub fn placements() -> [(&'static str, f32, Vec3); 4] {
