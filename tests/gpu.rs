@@ -3,6 +3,10 @@
 //! ones; dispatches stay bounded; and failures carry clear messages. A test that finds no
 //! adapter fails with a message saying how to install lavapipe; none is skipped.
 
+#[path = "support/closed.rs"]
+mod closed;
+#[path = "support/flip_glass.rs"]
+mod flip_glass;
 #[path = "support/furnace.rs"]
 mod furnace;
 #[path = "support/lit_floor.rs"]
@@ -257,16 +261,21 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
     if software_adapter() {
         // A software adapter (lavapipe) computes as the CPU does, bar a few operations WGSL
         // rounds differently (division and square root within 2.5 ulp, the transcendental
-        // functions): on every scene of the suite no channel of any pixel differed by more
-        // than 1.8e-7 (relative, at least 1 absolute), and every path cast the same rays. So
-        // every pixel must be within 1e-6: a path sent another way in a rarely hit shape
-        // changes its pixel by a whole sample's worth, thousands of times that.
-        if d.max_rel <= SOFTWARE_TOLERANCE {
+        // functions): over the 128 comparisons of this file (every scene of `scenes/`, the
+        // furnaces, the closed surfaces, the moved and scaled box, the lit floors) no channel
+        // of any pixel differed by more than 1.79e-7 (relative, at least 1 absolute) and the
+        // mean absolute difference of no image exceeded 9.8e-9, and every path cast the same
+        // rays. So every pixel must be within 5e-7 and the mean within 5e-8 (relative, at
+        // least 1 absolute): a path sent another way in a rarely hit shape changes its pixel by
+        // a whole sample's worth, and the mean by that over the pixel count, far more.
+        let mean_rel = d.mean_abs / d.cpu_mean.abs().max(1.0);
+        if d.max_rel <= SOFTWARE_TOLERANCE && mean_rel <= SOFTWARE_MEAN_TOLERANCE {
             return Ok(());
         }
         return Err(format!(
             "{name}: GPU on {adapter} vs CPU: a pixel differs by {:.3e} (relative, at least 1 \
-             absolute; want ≤ {SOFTWARE_TOLERANCE:e}), mean absolute difference {:.3e}",
+             absolute; want ≤ {SOFTWARE_TOLERANCE:e}), mean absolute difference {:.3e} (want \
+             ≤ {SOFTWARE_MEAN_TOLERANCE:e}·max(1, mean))",
             d.max_rel, d.mean_abs
         ));
     }
@@ -290,7 +299,11 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
 
 /// The largest difference a software adapter may show in a pixel of the same samples, relative
 /// to the CPU's value (at least 1 absolute); see `twins`.
-const SOFTWARE_TOLERANCE: f64 = 1e-6;
+const SOFTWARE_TOLERANCE: f64 = 5e-7;
+
+/// The largest mean absolute difference a software adapter may show over an image of the same
+/// samples, relative to the CPU image's mean (at least 1 absolute); see `twins`.
+const SOFTWARE_MEAN_TOLERANCE: f64 = 5e-8;
 
 /// Whether the adapter is a software one (lavapipe, llvmpipe, WARP): it runs the kernel on the
 /// CPU, with the CPU's rounding, so the twins must agree to the last few bits.
@@ -472,18 +485,17 @@ fn both_films(name: &str, scene: &raytracer::scene::Scene) -> (Film, Film, Optio
     (cpu, gpu, failure)
 }
 
-#[test]
-fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
-    // The furnace of tests/trace.rs (see `furnace`) on the GPU, in white Lambertian: every kind
-    // at size 1e3 ten million units from the origin, seen from 50 sizes (the closed cones from
-    // 500 too), and the book's ground sphere in the three materials. Every GPU pixel of a shape
-    // whose paths leave after one bounce is the background exactly (each of its samples is:
-    // they are not negative and their mean is their common value), and every film is the CPU's
-    // twin, whose samples tests/trace.rs checks one by one at every size. (Few cases: lavapipe
-    // compiles a shader variant for each new scene, about a second each on two cores.)
+/// The failures of GPU furnace renders of `cases` (name, scene, whether its paths leave after
+/// one bounce): every film must be the CPU's twin, whose samples tests/trace.rs checks one by
+/// one at every size, and every GPU pixel of a case whose paths leave after one bounce must be
+/// the background exactly (each of its samples is: they are not negative and their mean is
+/// their common value).
+fn gpu_furnace_failures(
+    cases: impl IntoIterator<Item = (String, raytracer::scene::Scene, bool)>,
+) -> Vec<String> {
     let l = furnace::AMBIENT;
     let mut failures = Vec::new();
-    let mut check = |name: String, scene: raytracer::scene::Scene, single_bounce: bool| {
+    for (name, scene, single_bounce) in cases {
         let (_, gpu, failure) = both_films(&name, &scene);
         failures.extend(failure);
         if single_bounce {
@@ -495,28 +507,120 @@ fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
                 failures.push(format!("{name}: a GPU pixel is {p:?}, the background {l}"));
             }
         }
-    };
-    let size = 1e3;
-    let at = furnace::centre(size, true);
+    }
+    failures
+}
+
+/// The furnace cases of every primitive kind of `size` centred near the origin or far from it,
+/// in white Lambertian, seen from each of `distances` sizes away (the closed cones from 500
+/// too), at 4×4 pixels and 2 samples.
+fn furnace_cases(
+    size: f32,
+    far: bool,
+    distances: &[f32],
+) -> Vec<(String, raytracer::scene::Scene, bool)> {
+    let at = furnace::centre(size, far);
+    let mut cases = Vec::new();
     for shape in furnace::shapes(size, at) {
         let closed_cone = shape.name.contains("limited cone");
-        for distance in [50.0, 500.0].into_iter().take(1 + closed_cone as usize) {
+        let extra = if closed_cone { &[500.0][..] } else { &[] };
+        for &distance in distances.iter().chain(extra) {
             let camera = furnace::camera(at, size, distance * size, 4, 2);
             let material = furnace::materials()[0].clone();
             let scene = furnace::furnace(camera, shape.objects.clone(), material);
             let name = format!("{} of size {size:e} at {at} from {distance}", shape.name);
-            check(name, scene, shape.single_bounce);
+            cases.push((name, scene, shape.single_bounce));
         }
     }
+    cases
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
+    // The furnace of tests/trace.rs (see `furnace`) on the GPU, in white Lambertian: every kind
+    // at size 1e3 ten million units from the origin, seen from 50 sizes (the closed cones from
+    // 500 too), and the book's ground sphere in the three materials (see
+    // `gpu_furnace_failures`). (Few cases per test: lavapipe compiles a shader variant for
+    // each new scene, about half a second each on two cores.)
+    let mut cases = furnace_cases(1e3, true, &[50.0]);
     for (mi, material) in furnace::materials().into_iter().enumerate() {
         let scene = furnace::book_ground(1000.0, 8, 2, material);
-        check(
+        cases.push((
             format!("book's ground sphere, material {mi}"),
             scene,
             mi < 2,
-        );
+        ));
+    }
+    let failures = gpu_furnace_failures(cases);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu_small_and_large_near_and_far() {
+    // The same furnace at the extremes of tests/trace.rs's sizes: 1e-3 and 1e5, each centred
+    // near the origin (a fraction of its size away) and 1e4 sizes from it, seen from 50 sizes
+    // (the closed cones from 500 too), and the book's ground sphere at radii 1e4 and 1e5.
+    let mut cases = Vec::new();
+    for size in [1e-3, 1e5] {
+        for far in [false, true] {
+            cases.extend(furnace_cases(size, far, &[50.0]));
+        }
+    }
+    for r in [1e4, 1e5] {
+        let scene = furnace::book_ground(r, 8, 2, furnace::materials()[0].clone());
+        cases.push((format!("book's ground sphere of radius {r:e}"), scene, true));
+    }
+    let failures = gpu_furnace_failures(cases);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn closed_surfaces_let_no_light_in_on_the_gpu() {
+    // tests/trace.rs aims rays at the seams of a closed mesh and of a room of six rectangles;
+    // here the GPU renders both from inside under a bright background (white Lambertian 0.9,
+    // no light): every pixel must be black, and every film the CPU's twin. A ray slipping
+    // between two triangles (not watertight) or through a seam, or a spawned ray starting
+    // outside, would show as a pixel that sees the background.
+    let mut cases = Vec::new();
+    for (rotation, scale) in closed::ROOMS {
+        let (scene, _) = closed::inside_room(rotation, scale, 8, 4);
+        cases.push((format!("room turned by {rotation} at scale {scale}"), scene));
+    }
+    for (r, c) in [
+        (1.0f32, glam::Vec3::new(0.3, -0.1, 0.2)),
+        (100.0, glam::Vec3::new(3000.0, -1000.0, 2000.0)),
+    ] {
+        let scene = closed::inside_icosphere(4, r, c, 8, 4);
+        cases.push((format!("icosphere of radius {r} at {c}"), scene));
+    }
+    let mut failures = Vec::new();
+    for (name, scene) in cases {
+        let (_, gpu, failure) = both_films(&name, &scene);
+        failures.extend(failure);
+        let lit = gpu
+            .mean()
+            .iter()
+            .filter(|p| p.iter().any(|&c| c != 0.0))
+            .count();
+        if lit > 0 {
+            failures.push(format!("{name}: {lit} GPU pixels see the outside"));
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn flip_face_leaves_glass_glass_on_the_gpu() {
+    // As tests/trace.rs shows on the CPU: a flipped glass sphere renders bit for bit as one
+    // without FlipFace, and both films are the CPU's twins.
+    let (_, flipped, failure) = both_films("flipped glass", &flip_glass::scene(true, 8, 4));
+    let (_, plain, plain_failure) = both_films("glass", &flip_glass::scene(false, 8, 4));
+    let failures: Vec<String> = failure.into_iter().chain(plain_failure).collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(
+        flipped == plain,
+        "FlipFace changes a glass sphere on the GPU"
+    );
 }
 
 #[test]

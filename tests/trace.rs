@@ -71,6 +71,10 @@ fn tracer_wgsl_files_parse_and_validate_with_naga() {
     }
 }
 
+#[path = "support/closed.rs"]
+mod closed;
+#[path = "support/flip_glass.rs"]
+mod flip_glass;
 #[path = "support/furnace.rs"]
 mod furnace;
 #[path = "support/lit_floor.rs"]
@@ -1182,72 +1186,6 @@ fn large_tilted_triangles_under_a_directional_light_are_lit_everywhere() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// A sphere of `level` subdivisions of the icosahedron (20·4^level triangles) of radius `r`
-/// about `c`: a closed surface whose triangles share every edge and vertex exactly.
-fn icosphere(level: u32, r: f32, c: Vec3) -> Vec<[Vec3; 3]> {
-    let t = (1.0 + 5f32.sqrt()) / 2.0;
-    let mut vertices: Vec<Vec3> = [
-        (-1.0, t, 0.0),
-        (1.0, t, 0.0),
-        (-1.0, -t, 0.0),
-        (1.0, -t, 0.0),
-        (0.0, -1.0, t),
-        (0.0, 1.0, t),
-        (0.0, -1.0, -t),
-        (0.0, 1.0, -t),
-        (t, 0.0, -1.0),
-        (t, 0.0, 1.0),
-        (-t, 0.0, -1.0),
-        (-t, 0.0, 1.0),
-    ]
-    .iter()
-    .map(|&(x, y, z)| Vec3::new(x, y, z).normalize())
-    .collect();
-    let mut faces: Vec<[usize; 3]> = vec![
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    for _ in 0..level {
-        let mut midpoints = std::collections::HashMap::new();
-        let mut mid = |a: usize, b: usize, vs: &mut Vec<Vec3>| {
-            *midpoints.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                vs.push(((vs[a] + vs[b]) / 2.0).normalize());
-                vs.len() - 1
-            })
-        };
-        let mut next = Vec::new();
-        for f in &faces {
-            let ab = mid(f[0], f[1], &mut vertices);
-            let bc = mid(f[1], f[2], &mut vertices);
-            let ca = mid(f[2], f[0], &mut vertices);
-            next.extend([[f[0], ab, ca], [f[1], bc, ab], [f[2], ca, bc], [ab, bc, ca]]);
-        }
-        faces = next;
-    }
-    faces
-        .iter()
-        .map(|f| f.map(|i| c + vertices[i] * r))
-        .collect()
-}
-
 #[test]
 fn no_ray_slips_between_the_triangles_of_a_closed_mesh() {
     // A closed mesh of 5120 triangles, near the origin and far from it. Rays aimed exactly at
@@ -1261,7 +1199,7 @@ fn no_ray_slips_between_the_triangles_of_a_closed_mesh() {
         (1.0f32, Vec3::new(0.3, -0.1, 0.2)),
         (100.0, Vec3::new(3000.0, -1000.0, 2000.0)),
     ] {
-        let triangles = icosphere(4, r, c);
+        let triangles = closed::icosphere(4, r, c);
         let objects = triangles
             .iter()
             .map(|&[a, b, cc]| object(Shape::Triangle { a, b, c: cc }, 0))
@@ -1315,24 +1253,6 @@ fn no_ray_slips_between_the_triangles_of_a_closed_mesh() {
     }
 }
 
-/// A closed room of six rectangles (a cube of half side `s` about the origin), turned and
-/// moved as a whole by `ops`, each rectangle with its own copy of the transform.
-fn room(s: f32, ops: &[Transform]) -> Vec<Object> {
-    let rect = |normal, k| Shape::Rect {
-        normal,
-        u0: -s,
-        u1: s,
-        v0: -s,
-        v1: s,
-        k,
-    };
-    [Axis::X, Axis::Y, Axis::Z]
-        .into_iter()
-        .flat_map(|axis| [rect(axis, -s), rect(axis, s)])
-        .map(|shape| placed(shape, 0, ops))
-        .collect()
-}
-
 #[test]
 fn a_turned_room_of_six_rectangles_lets_no_light_in() {
     // A white room closed by six rectangles that share their edges, as is and turned and moved,
@@ -1341,31 +1261,8 @@ fn a_turned_room_of_six_rectangles_lets_no_light_in() {
     // origins offset too little. Rays from inside aimed at the edges must all hit.
     use raytracer::cpu::rng::{path_key, random_f32};
     const EDGE_RAYS: u32 = 20_000;
-    for (rotation, scale) in [
-        (Vec3::ZERO, 1.0f32),
-        (Vec3::new(20.0, 30.0, 10.0), 1.0),
-        (Vec3::new(45.0, 45.0, 0.0), 277.5),
-    ] {
-        let ops = [
-            Transform::Rotate(rotation),
-            Transform::Translate(Vec3::new(3.0, 2.0, 1.0) * scale),
-        ];
-        let m = Transform::compose(&ops).0;
-        let mut cam = camera(
-            m.transform_point3(Vec3::new(0.2, 0.1, -0.5) * scale),
-            m.transform_point3(Vec3::new(0.0, 0.0, 1.0) * scale),
-            m.transform_vector3(Vec3::Y),
-            100.0,
-            16,
-            32,
-        );
-        cam.max_depth = 16;
-        let s = scene(
-            cam,
-            room(scale, &ops),
-            vec![lambertian(0.9)],
-            no_lights(1.0),
-        );
+    for (rotation, scale) in closed::ROOMS {
+        let (s, m) = closed::inside_room(rotation, scale, 16, 32);
         let buffers = flatten(&s).unwrap();
         let h = &buffers.header;
         let mut leaks = 0;
@@ -1568,52 +1465,11 @@ fn a_shadow_ray_leaves_both_its_surfaces_however_short() {
 
 #[test]
 fn flip_face_turns_an_emitter_but_leaves_glass_glass() {
-    // FlipFace reverses the side a diffuseLight emits from, and nothing else: a glass sphere
-    // with FlipFace renders bit for bit as one without (it used to become an air bubble in
-    // glass, refracting the other way).
-    let cam = camera(Vec3::new(0.0, 1.0, -4.0), Vec3::ZERO, Vec3::Y, 40.0, 12, 4);
-    let lights = Lights {
-        points: vec![PointLight {
-            position: Vec3::new(2.0, 4.0, -2.0),
-            radius: 0.0,
-            intensity: Vec3::splat(20.0),
-        }],
-        ambient: Vec3::splat(0.3),
-        ..Lights::default()
-    };
+    // FlipFace reverses the side a diffuseLight emits from (`an_emitter_shines_from_its_front_
+    // side_only`), and nothing else: a glass sphere with FlipFace renders bit for bit as one
+    // without (it used to become an air bubble in glass, refracting the other way).
     let render = |flip: bool| {
-        let mut glass = object(
-            Shape::Sphere {
-                center: Vec3::ZERO,
-                radius: 1.0,
-            },
-            0,
-        );
-        glass.flip_face = flip;
-        let floor = object(
-            Shape::Plane {
-                axis: Axis::Y,
-                position: -1.0,
-            },
-            1,
-        );
-        let materials = vec![
-            Material::Dielectric { ref_idx: 1.5 },
-            Material::Lambertian {
-                albedo: Texture::Checker {
-                    even: Vec3::splat(0.8),
-                    odd: Vec3::splat(0.1),
-                    scale: 0.5,
-                },
-            },
-        ];
-        let b = flatten(&scene(
-            cam.clone(),
-            vec![glass, floor],
-            materials,
-            lights.clone(),
-        ))
-        .unwrap();
+        let b = flatten(&flip_glass::scene(flip, 12, 4)).unwrap();
         (0..12 * 12 * 4)
             .map(|k| {
                 trace_sample(&b, k % 12, k / 12 % 12, k / 144)
