@@ -9,9 +9,10 @@ use glam::{Affine3A, Vec3};
 use obvhs::aabb::Aabb;
 
 /// A placed shape in the form the renderers read it: a triangle baked into world space (no
-/// transform; a mirroring transform reverses its winding, so its flip flag is toggled to keep
-/// the front side where the transformed object-space normal points), any other shape in
-/// object space with its map to world space (None for the identity).
+/// transform; a mirroring transform reverses its winding, so two of its vertices are swapped to
+/// keep the front side, and the inside a dielectric fills, where the transformed object-space
+/// normal points), any other shape in object space with its map to world space (None for the
+/// identity). `flip_face` is the scene's `FlipFace` alone.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Baked {
     pub shape: Shape,
@@ -24,26 +25,27 @@ impl Baked {
     /// `placement` baked.
     pub fn of(placement: &Placement) -> Baked {
         let m = &placement.world_from_object;
-        let (shape, world_from_object, mirror) = match placement.shape {
+        let (shape, world_from_object) = match placement.shape {
             Shape::Triangle { a, b, c } => {
                 let world = |p| m.transform_point3(p);
+                let (b, c) = if m.matrix3.determinant() < 0.0 {
+                    (c, b)
+                } else {
+                    (b, c)
+                };
                 let triangle = Shape::Triangle {
                     a: world(a),
                     b: world(b),
                     c: world(c),
                 };
-                (triangle, None, m.matrix3.determinant() < 0.0)
+                (triangle, None)
             }
-            ref shape => (
-                shape.clone(),
-                (*m != Affine3A::IDENTITY).then_some(*m),
-                false,
-            ),
+            ref shape => (shape.clone(), (*m != Affine3A::IDENTITY).then_some(*m)),
         };
         Baked {
             shape,
             world_from_object,
-            flip_face: placement.flip_face ^ mirror,
+            flip_face: placement.flip_face,
             material: placement.material,
         }
     }

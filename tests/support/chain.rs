@@ -61,7 +61,7 @@ pub fn chain_scene(depth: u32, leaf_level: u32) -> SceneBuffers {
             ..Default::default()
         },
         camera: CameraRecord {
-            lower_left: [-0.1, -0.1, -1.0],
+            to_lower_left: [-0.1, -0.1, -1.0],
             horizontal: [0.2, 0.0, 0.0],
             vertical: [0.0, 0.2, 0.0],
             u: [1.0, 0.0, 0.0],
