@@ -56,7 +56,8 @@ fn ordered_slab(q_min: u32, q_max: u32, negative: bool) -> vec2<f32> {
 }
 
 // The node's hit mask: inner children at bit 24 + (slot ^ octant), leaf primitives in unary
-// at their offsets in bits 0..24.
+// at their offsets in bits 0..24. Every slab is widened by its rounding, gamma_9 (255
+// |adjusted_inv| + |adjusted_origin|), so that no box the exact ray meets is missed.
 fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     let extent = vec3<f32>(
         bitcast<f32>((node.e_imask & 0xffu) << 23u),
@@ -65,6 +66,7 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     );
     let adjusted_inv = extent * ray.inv_direction;
     let adjusted_origin = (node.p - ray.origin) * ray.inv_direction;
+    let slack = gamma(9.0) * (255.0 * abs(adjusted_inv) + abs(adjusted_origin));
     let oct = ray.oct_inv4 & 0xffu;
     var hit_mask = 0u;
     for (var child = 0u; child < 8u; child++) {
@@ -80,8 +82,8 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
         let x = ordered_slab(node_byte(node.child_min_x, child), node_byte(node.child_max_x, child), ray.negative.x);
         let y = ordered_slab(node_byte(node.child_min_y, child), node_byte(node.child_max_y, child), ray.negative.y);
         let z = ordered_slab(node_byte(node.child_min_z, child), node_byte(node.child_max_z, child), ray.negative.z);
-        let t_lo = vec3<f32>(x.x, y.x, z.x) * adjusted_inv + adjusted_origin;
-        let t_hi = vec3<f32>(x.y, y.y, z.y) * adjusted_inv + adjusted_origin;
+        let t_lo = vec3<f32>(x.x, y.x, z.x) * adjusted_inv + adjusted_origin - slack;
+        let t_hi = vec3<f32>(x.y, y.y, z.y) * adjusted_inv + adjusted_origin + slack;
         let t_enter = max(max(max(t_lo.x, t_lo.y), t_lo.z), 0.0);
         let t_exit = min(min(min(t_hi.x, t_hi.y), t_hi.z), t_max);
         if t_enter <= t_exit {
@@ -157,19 +159,21 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
     return NONE;
 }
 
-// One primitive against a world ray, in its object space; a mesh instance walks its mesh's
-// own tree.
+// One primitive against a world ray, in its object space (where the transformed origin has
+// an error bound); a mesh instance walks its mesh's own tree.
 fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
     let prim = primitives[index];
     var object_ray = ray;
+    var origin_err = vec3<f32>(0.0);
     if prim.transform != NONE {
         let m = transforms[prim.transform].object_from_world;
         object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
+        origin_err = object_origin_error(m, ray.origin);
     }
     if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return intersect_mesh(prim, object_ray, t_max);
+        return intersect_mesh(prim, object_ray, origin_err, t_max);
     }
-    return intersect_shape(prim, object_ray, t_max);
+    return intersect_shape(prim, object_ray, origin_err, t_max);
 }
 
 // The result of a walk: the nearest (or, for an any-hit walk, the first) hit and its primitive.
@@ -218,7 +222,9 @@ struct Hit {
     primitive: u32,
     t: f32,
     p: vec3<f32>,
-    normal: vec3<f32>,          // unit, on the front side (FLAG_FLIP_FACE applied)
+    err: vec3<f32>,             // per-coordinate error bound of p
+    normal: vec3<f32>,          // unit, on the shape's outer side (FLAG_FLIP_FACE not applied)
+    front: bool,                // the ray arrived on the side `normal` points to
     shading_normal: vec3<f32>,  // unit, on the side of `normal`: a smooth mesh's, else `normal`
     uv: vec2<f32>,              // a mesh's texture coordinates, else zero
     material: u32,
@@ -228,7 +234,7 @@ struct Hit {
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     let q = query_scene(ray, t_max, false);
     if !q.hit.valid {
-        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
+        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     }
     let prim = primitives[q.primitive];
     var shading = q.hit.n;
@@ -239,11 +245,14 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
         uv = surface.uv;
     }
     var p = q.hit.p;
+    var err = q.hit.err;
     var n = q.hit.n;
     var s = shading;
     if prim.transform != NONE {
         let transform = transforms[prim.transform];
-        p = transform_point(transform.world_from_object, q.hit.p);
+        let w = point_to_world(transform, q.hit.p, q.hit.err);
+        p = w.p;
+        err = w.err;
         n = normal_to_world(transform.object_from_world, q.hit.n);
         s = normal_to_world(transform.object_from_world, shading);
     }
@@ -253,11 +262,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     if dot(s, n) < 0.0 {
         s = -s;
     }
-    if (prim.kind & FLAG_FLIP_FACE) != 0u {
-        n = -n;
-        s = -s;
-    }
-    return Hit(true, q.primitive, q.hit.t, p, n, s, uv, prim.material, q.hit.face);
+    return Hit(true, q.primitive, q.hit.t, p, err, n, q.hit.front, s, uv, prim.material, q.hit.face);
 }
 
 fn occluded(ray: Ray, t_max: f32) -> bool {

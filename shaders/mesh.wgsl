@@ -9,10 +9,11 @@ fn mesh_words(prim: PrimitiveRecord) -> vec4<u32> {
     return bitcast<vec4<u32>>(prim.data[0]);
 }
 
-// The nearest triangle of a mesh instance that the object-space ray meets within (0, t_max):
-// its `face` is the triangle's index (in BVH order), its normal (b - a) x (c - a) (negated
-// under FLAG_FLIP_WINDING).
-fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, t_max_in: f32) -> ShapeHit {
+// The nearest triangle of a mesh instance that the object-space ray (its origin within
+// origin_err) meets within (0, t_max), by the watertight test of the triangles list, with its
+// error bound: its `face` is the triangle's index (in BVH order), its normal (b - a) x (c - a)
+// and its side (both reversed under FLAG_FLIP_WINDING).
+fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32) -> ShapeHit {
     let words = mesh_words(prim);
     var best = no_hit();
     var t_max = t_max_in;
@@ -23,7 +24,7 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, t_max_in: f32) -> ShapeHit {
             break;
         }
         let r = words.y + 3u * index;
-        let h = intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, t_max);
+        let h = intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, origin_err, t_max);
         if h.valid {
             best = h;
             best.face = index;
@@ -32,6 +33,7 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, t_max_in: f32) -> ShapeHit {
     }
     if best.valid && (prim.kind & FLAG_FLIP_WINDING) != 0u {
         best.n = -best.n;
+        best.front = !best.front;
     }
     return best;
 }

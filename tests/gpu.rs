@@ -3,6 +3,15 @@
 //! ones; dispatches stay bounded; and failures carry clear messages. A test that finds no
 //! adapter fails with a message saying how to install lavapipe; none is skipped.
 
+#[path = "support/closed.rs"]
+mod closed;
+#[path = "support/flip_glass.rs"]
+mod flip_glass;
+#[path = "support/furnace.rs"]
+mod furnace;
+#[path = "support/lit_floor.rs"]
+mod lit_floor;
+
 use raytracer::film::features::{FeatureFilm, FeaturePixel};
 use raytracer::film::{fixed, Film};
 use raytracer::gpu::plan::{Budget, Plan, MAX_SAMPLES_PER_DISPATCH};
@@ -151,7 +160,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         camera: CameraRecord {
             origin: [0.0, 1.0, 0.0],
             lens_radius: 0.0,
-            lower_left: [-1.0, 0.0, -1.0],
+            to_lower_left: [-1.0, -1.0, -1.0],
             horizontal: [2.0, 0.0, 0.0],
             vertical: [0.0, 2.0, 0.0],
             u: [1.0, 0.0, 0.0],
@@ -189,6 +198,8 @@ fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
 struct Diff {
     /// Mean over pixels and channels of |gpu − cpu| of the pixel means.
     mean_abs: f64,
+    /// Largest |gpu − cpu| / max(1, |cpu|) over pixels and channels.
+    max_rel: f64,
     /// Fraction of pixels whose every channel is within the tolerance.
     within: f64,
     /// Mean over pixels and channels of the CPU image, for scale.
@@ -199,12 +210,14 @@ struct Diff {
 fn diff(cpu: &Film, gpu: &Film) -> Diff {
     let (cpu, gpu) = (cpu.mean(), gpu.mean());
     let mut abs = 0.0;
+    let mut max_rel = 0.0f64;
     let mut within = 0;
     let mut total = 0.0;
     for (c, g) in cpu.iter().zip(&gpu) {
         let mut ok = true;
         for k in 0..3 {
             let d = (f64::from(g[k]) - f64::from(c[k])).abs();
+            max_rel = max_rel.max(d / f64::from(c[k]).abs().max(1.0));
             abs += d;
             total += f64::from(c[k]);
             ok &= d <= 1e-3 + 1e-3 * f64::from(c[k]).abs();
@@ -214,6 +227,7 @@ fn diff(cpu: &Film, gpu: &Film) -> Diff {
     let n = cpu.len() as f64;
     Diff {
         mean_abs: abs / (3.0 * n),
+        max_rel,
         within: within as f64 / n,
         cpu_mean: total / (3.0 * n),
     }
@@ -230,20 +244,42 @@ fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
 fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
     let d = diff(cpu, gpu);
     let adapter = adapter_name();
-    // Identical paths differ only by rounding: the GPU compiler may fuse a·b + c or reorder a
-    // sum where Rust does not, about 1e-7 relative per operation, grown over a path's bounces to
-    // well under 1e-3 (hence the per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an
-    // edge may be sent another way by such a rounding and change its pixel by a whole sample's
-    // worth: 2% of the pixels may differ for that reason, and the mean absolute difference may
-    // be at most 1% of the image's mean.
     // Printed on success too (shown with --nocapture): the measures are the report.
     eprintln!(
-        "{name}: {:.2}% of pixels within tolerance, mean absolute difference {:.3e}, image mean \
-         {:.3e}, adapter {adapter}",
+        "{name}: {:.2}% of pixels within 1e-3, mean absolute difference {:.3e}, largest \
+         {:.3e}, image mean {:.3e}, adapter {adapter}",
         100.0 * d.within,
         d.mean_abs,
+        d.max_rel,
         d.cpu_mean
     );
+    if software_adapter() {
+        // A software adapter (lavapipe) computes as the CPU does, bar a few operations WGSL
+        // rounds differently (division and square root within 2.5 ulp, the transcendental
+        // functions): over the 128 comparisons of this file (every scene of `scenes/`, the
+        // furnaces, the closed surfaces, the moved and scaled box, the lit floors) no channel
+        // of any pixel differed by more than 1.79e-7 (relative, at least 1 absolute) and the
+        // mean absolute difference of no image exceeded 9.8e-9, and every path cast the same
+        // rays. So every pixel must be within 5e-7 and the mean within 5e-8 (relative, at
+        // least 1 absolute): a path sent another way in a rarely hit shape changes its pixel by
+        // a whole sample's worth, and the mean by that over the pixel count, far more.
+        let mean_rel = d.mean_abs / d.cpu_mean.abs().max(1.0);
+        if d.max_rel <= SOFTWARE_TOLERANCE && mean_rel <= SOFTWARE_MEAN_TOLERANCE {
+            return Ok(());
+        }
+        return Err(format!(
+            "{name}: GPU on {adapter} vs CPU: a pixel differs by {:.3e} (relative, at least 1 \
+             absolute; want ≤ {SOFTWARE_TOLERANCE:e}), mean absolute difference {:.3e} (want \
+             ≤ {SOFTWARE_MEAN_TOLERANCE:e}·max(1, mean))",
+            d.max_rel, d.mean_abs
+        ));
+    }
+    // A hardware GPU may fuse a·b + c or reorder a sum where Rust does not, about 1e-7
+    // relative per operation, grown over a path's bounces to well under 1e-3 (hence the
+    // per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an edge may be sent another
+    // way by such a rounding and change its pixel by a whole sample's worth: 2% of the pixels
+    // may differ for that reason, and the mean absolute difference may be at most 1% of the
+    // image's mean.
     if d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3) {
         return Ok(());
     }
@@ -254,6 +290,20 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
         d.mean_abs,
         d.cpu_mean
     ))
+}
+
+/// The largest difference a software adapter may show in a pixel of the same samples, relative
+/// to the CPU's value (at least 1 absolute); see `twins`.
+const SOFTWARE_TOLERANCE: f64 = 5e-7;
+
+/// The largest mean absolute difference a software adapter may show over an image of the same
+/// samples, relative to the CPU image's mean (at least 1 absolute); see `twins`.
+const SOFTWARE_MEAN_TOLERANCE: f64 = 5e-8;
+
+/// Whether the adapter is a software one (lavapipe, llvmpipe, WARP): it runs the kernel on the
+/// CPU, with the CPU's rounding, so the twins must agree to the last few bits.
+fn software_adapter() -> bool {
+    context().gpu.info.device_type == wgpu::DeviceType::Cpu
 }
 
 #[test]
@@ -311,10 +361,12 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             }
         }
         let (cpu_rays, gpu_rays) = (cpu.rays, gpu.rays);
-        // The twins trace the same paths, so they cast the same rays; a path that f32 rounding
-        // sends another way may change the count by a few rays, hence 0.5%.
+        // The twins trace the same paths, so they cast the same rays: exactly on a software
+        // adapter (as observed on every scene); on a GPU, where a path that f32 rounding sends
+        // another way may change the count by a few rays, within 0.5%.
         eprintln!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}");
-        if cpu_rays.abs_diff(gpu_rays) as f64 > 0.005 * cpu_rays as f64 {
+        let slack = if software_adapter() { 0.0 } else { 0.005 };
+        if cpu_rays.abs_diff(gpu_rays) as f64 > slack * cpu_rays as f64 {
             failures.push(format!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}"));
         }
     }
@@ -416,6 +468,212 @@ fn feature_buffers_of_bands_and_regions_are_those_of_one_render() {
             assert_eq!(merged.pixels[merged.index(x + 3, y + 2)], a);
         }
     }
+}
+
+/// The CPU and GPU films of every sample of `scene`, and a failure if they are not twins.
+fn both_films(name: &str, scene: &raytracer::scene::Scene) -> (Film, Film, Option<String>) {
+    let buffers = raytracer::layout::flatten(scene).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let samples = 0..buffers.header.samples;
+    let cpu = cpu_film(&buffers, samples.clone());
+    let gpu = gpu_film(&buffers, samples);
+    let failure = twins(name, &cpu, &gpu).err();
+    (cpu, gpu, failure)
+}
+
+/// The failures of GPU furnace renders of `cases` (name, scene, whether its paths leave after
+/// one bounce): every film must be the CPU's twin, whose samples tests/trace.rs checks one by
+/// one at every size, and every GPU pixel of a case whose paths leave after one bounce must be
+/// the background exactly (each of its samples is: they are not negative and their mean is
+/// their common value).
+fn gpu_furnace_failures(
+    cases: impl IntoIterator<Item = (String, raytracer::scene::Scene, bool)>,
+) -> Vec<String> {
+    let l = furnace::AMBIENT;
+    let mut failures = Vec::new();
+    for (name, scene, single_bounce) in cases {
+        let (_, gpu, failure) = both_films(&name, &scene);
+        failures.extend(failure);
+        if single_bounce {
+            let mean = gpu.mean();
+            if let Some(p) = mean
+                .iter()
+                .find(|p| p.iter().any(|&c| (c - l).abs() > 1e-6 * l))
+            {
+                failures.push(format!("{name}: a GPU pixel is {p:?}, the background {l}"));
+            }
+        }
+    }
+    failures
+}
+
+/// The furnace cases of every primitive kind of `size` centred near the origin or far from it,
+/// in white Lambertian, seen from each of `distances` sizes away (the closed cones from 500
+/// too), at 4×4 pixels and 2 samples.
+fn furnace_cases(
+    size: f32,
+    far: bool,
+    distances: &[f32],
+) -> Vec<(String, raytracer::scene::Scene, bool)> {
+    let at = furnace::centre(size, far);
+    let mut cases = Vec::new();
+    for shape in furnace::shapes(size, at) {
+        let closed_cone = shape.name.contains("limited cone");
+        let extra = if closed_cone { &[500.0][..] } else { &[] };
+        for &distance in distances.iter().chain(extra) {
+            let camera = furnace::camera(at, size, distance * size, 4, 2);
+            let material = furnace::materials()[0].clone();
+            let scene = furnace::furnace(camera, shape.objects.clone(), material);
+            let name = format!("{} of size {size:e} at {at} from {distance}", shape.name);
+            cases.push((name, scene, shape.single_bounce));
+        }
+    }
+    cases
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu() {
+    // The furnace of tests/trace.rs (see `furnace`) on the GPU, in white Lambertian: every kind
+    // at size 1e3 ten million units from the origin, seen from 50 sizes (the closed cones from
+    // 500 too), and the book's ground sphere in the three materials (see
+    // `gpu_furnace_failures`). (Few cases per test: lavapipe compiles a shader variant for
+    // each new scene, about half a second each on two cores.)
+    let mut cases = furnace_cases(1e3, true, &[50.0]);
+    for (mi, material) in furnace::materials().into_iter().enumerate() {
+        let scene = furnace::book_ground(1000.0, 8, 2, material);
+        cases.push((
+            format!("book's ground sphere, material {mi}"),
+            scene,
+            mi < 2,
+        ));
+    }
+    let failures = gpu_furnace_failures(cases);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu_small_and_large_near_and_far() {
+    // The same furnace at the extremes of tests/trace.rs's sizes: 1e-3 and 1e5, each centred
+    // near the origin (a fraction of its size away) and 1e4 sizes from it, seen from 50 sizes
+    // (the closed cones from 500 too), and the book's ground sphere at radii 1e4 and 1e5.
+    let mut cases = Vec::new();
+    for size in [1e-3, 1e5] {
+        for far in [false, true] {
+            cases.extend(furnace_cases(size, far, &[50.0]));
+        }
+    }
+    for r in [1e4, 1e5] {
+        let scene = furnace::book_ground(r, 8, 2, furnace::materials()[0].clone());
+        cases.push((format!("book's ground sphere of radius {r:e}"), scene, true));
+    }
+    let failures = gpu_furnace_failures(cases);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn closed_surfaces_let_no_light_in_on_the_gpu() {
+    // tests/trace.rs aims rays at the seams of a closed mesh and of a room of six rectangles;
+    // here the GPU renders both from inside under a bright background (white Lambertian 0.9,
+    // no light): every pixel must be black, and every film the CPU's twin. A ray slipping
+    // between two triangles (not watertight) or through a seam, or a spawned ray starting
+    // outside, would show as a pixel that sees the background.
+    let mut cases = Vec::new();
+    for (rotation, scale) in closed::ROOMS {
+        let (scene, _) = closed::inside_room(rotation, scale, 8, 4);
+        cases.push((format!("room turned by {rotation} at scale {scale}"), scene));
+    }
+    for (r, c) in [
+        (1.0f32, glam::Vec3::new(0.3, -0.1, 0.2)),
+        (100.0, glam::Vec3::new(3000.0, -1000.0, 2000.0)),
+    ] {
+        let scene = closed::inside_icosphere(4, r, c, 8, 4);
+        cases.push((format!("icosphere of radius {r} at {c}"), scene));
+    }
+    let mut failures = Vec::new();
+    for (name, scene) in cases {
+        let (_, gpu, failure) = both_films(&name, &scene);
+        failures.extend(failure);
+        let lit = gpu
+            .mean()
+            .iter()
+            .filter(|p| p.iter().any(|&c| c != 0.0))
+            .count();
+        if lit > 0 {
+            failures.push(format!("{name}: {lit} GPU pixels see the outside"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn flip_face_leaves_glass_glass_on_the_gpu() {
+    // As tests/trace.rs shows on the CPU: a flipped glass sphere renders bit for bit as one
+    // without FlipFace, and both films are the CPU's twins.
+    let (_, flipped, failure) = both_films("flipped glass", &flip_glass::scene(true, 8, 4));
+    let (_, plain, plain_failure) = both_films("glass", &flip_glass::scene(false, 8, 4));
+    let failures: Vec<String> = failure.into_iter().chain(plain_failure).collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(
+        flipped == plain,
+        "FlipFace changes a glass sphere on the GPU"
+    );
+}
+
+#[test]
+fn a_scene_renders_on_the_gpu_as_on_the_cpu_moved_and_scaled() {
+    // tests/trace.rs shows that the Cornell box with its two turned boxes renders the same as
+    // written, moved by 1e5 and scaled by 1e-3 and 1e4; here the GPU renders each placement as
+    // the CPU does.
+    let base = furnace::cornell_boxes(16, 4);
+    let failures: Vec<String> = furnace::placements()
+        .into_iter()
+        .filter_map(|(name, scale, shift)| {
+            both_films(name, &furnace::moved(base.clone(), scale, shift)).2
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_lit_floor_meets_its_closed_form_on_the_gpu() {
+    // The lit floors of tests/trace.rs (point, directional, square and sphere emitters) over
+    // the ground sphere of radius 1000 on the GPU (the plane's are the other tests' scenes): the
+    // film is the CPU's twin, and its mean meets the closed form within four standard errors
+    // (those of the CPU's samples, which are the same samples) plus the closed form's slack.
+    let mut failures = Vec::new();
+    {
+        let ground = lit_floor::Ground::Sphere;
+        for case in lit_floor::closed_forms(ground, 64) {
+            let (cpu, gpu, failure) = both_films(&case.name, &case.scene);
+            failures.extend(failure);
+            let mean = |film: &Film| {
+                let m = film.mean();
+                m.iter().map(|p| f64::from(p[0])).sum::<f64>() / m.len() as f64
+            };
+            let buffers = raytracer::layout::flatten(&case.scene).unwrap();
+            let (w, h) = (buffers.header.width, buffers.header.height);
+            let (mut sum2, mut n) = (0.0f64, 0.0f64);
+            for py in 0..h {
+                for px in 0..w {
+                    for i in 0..buffers.header.samples {
+                        let r =
+                            f64::from(raytracer::cpu::trace_sample(&buffers, px, py, i).radiance.x);
+                        sum2 += r * r;
+                        n += 1.0;
+                    }
+                }
+            }
+            let m = mean(&gpu);
+            let var = (sum2 / n - mean(&cpu).powi(2)).max(0.0) * n / (n - 1.0);
+            let bound = 4.0 * (var / n).sqrt() + case.slack * case.expected;
+            if (m - case.expected).abs() > bound {
+                failures.push(format!(
+                    "{}: GPU mean {m}, expected {} within {bound}",
+                    case.name, case.expected
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// Means and standard errors of the image split in `blocks` x `blocks` blocks, over films of
@@ -1126,7 +1384,9 @@ fn with_models(text: &str, files: &[(&str, Vec<u8>)]) -> SceneBuffers {
 fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_on_the_gpu() {
     // The GPU twin of tests/mesh.rs's furnace: white Lambertian, mirror and glass icospheres,
     // flat-shaded, near the origin, far from it and tiny, under a sky of 0.7. Every path
-    // escapes with throughput 1, so every pixel is the sky.
+    // escapes with throughput 1: the white and mirror meshes, left after one bounce, give the
+    // sky in every pixel; the glass, whose paths meet Russian roulette inside, gives the CPU's
+    // film, whose samples tests/mesh.rs checks one by one.
     let g = generate::icosphere(2);
     let files = [
         ("ico.obj", generate::to_obj(&g, None).into_bytes()),
@@ -1161,6 +1421,7 @@ fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_on_the_gpu() {
                 );
                 let buffers = with_models(&text, &files);
                 let rendered = gpu_render(&buffers, &full(&buffers, 0..4), budget());
+                let name = format!("{file} {material} at ({x}, {y}, {z}) size {size}");
                 assert_eq!((rendered.invalid_samples, rendered.overflows), (0, 0));
                 // The sphere fills much of the view: a path that meets it casts a second ray,
                 // so a sphere missed everywhere (which a furnace cannot tell) shows here.
@@ -1169,10 +1430,15 @@ fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_on_the_gpu() {
                     rendered.rays > paths + paths / 4,
                     "{file}: the mesh is not seen"
                 );
+                if m == 2 {
+                    twins(&name, &cpu_film(&buffers, 0..4), &rendered.film)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    continue;
+                }
                 for (i, p) in rendered.film.mean().iter().enumerate() {
                     assert!(
                         p.iter().all(|c| (c - 0.7).abs() < 1e-4),
-                        "{file} {material} at ({x}, {y}, {z}) size {size}, pixel {i}: {p:?} on {}",
+                        "{name}, pixel {i}: {p:?} on {}",
                         adapter_name()
                     );
                 }

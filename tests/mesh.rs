@@ -380,6 +380,7 @@ fn broken_binary_gltf_is_an_error_naming_the_file_never_a_panic() {
 // ---------------------------------------------------------------------------------------------
 // Geometry on the CPU twin
 
+use raytracer::cpu::integrator::{ROULETTE_DEPTH, ROULETTE_MAX_SURVIVAL};
 use raytracer::cpu::intersect::{closest_hit, Hit};
 use raytracer::cpu::ray::{Ray, T_FAR};
 use raytracer::cpu::trace_sample;
@@ -572,17 +573,47 @@ fn mesh_triangles_are_hit_at_known_points_normals_and_uvs_under_transforms_and_i
 }
 
 /// Every sample of every pixel of `buffers`, as (pixel, sample, radiance).
-fn samples(buffers: &SceneBuffers) -> Vec<((u32, u32), u32, Vec3)> {
+fn samples(buffers: &SceneBuffers) -> Vec<((u32, u32), u32, Vec3, u32)> {
     let h = &buffers.header;
     let mut out = Vec::new();
     for py in 0..h.height {
         for px in 0..h.width {
             for i in 0..h.samples {
-                out.push(((px, py), i, trace_sample(buffers, px, py, i).radiance));
+                let s = trace_sample(buffers, px, py, i);
+                out.push(((px, py), i, s.radiance, s.rays));
             }
         }
     }
     out
+}
+
+/// What a lossless path of `rays` rays brings back from the furnace's sky of 0.7: the sky
+/// divided by `ROULETTE_MAX_SURVIVAL` once per Russian roulette it survived (one at each
+/// scattering after `ROULETTE_DEPTH` bounces).
+fn furnace_value(rays: u32) -> f32 {
+    let survivals = rays.saturating_sub(ROULETTE_DEPTH + 1) as i32;
+    0.7 / ROULETTE_MAX_SURVIVAL.powi(survivals)
+}
+
+/// Whether a sample of a lossless furnace is what a path of its rays brings back: the sky
+/// after its survivals, or 0 from a path that roulette ended.
+fn lossless(r: Vec3, rays: u32) -> bool {
+    let expected = furnace_value(rays);
+    r.x == r.y
+        && r.y == r.z
+        && ((r.x == 0.0 && rays > ROULETTE_DEPTH) || (r.x - expected).abs() <= 1e-4 * expected)
+}
+
+/// The mean of the samples' red channel and its standard error.
+fn mean_and_error(all: &[((u32, u32), u32, Vec3, u32)]) -> (f64, f64) {
+    let n = all.len() as f64;
+    let mean = all.iter().map(|s| f64::from(s.2.x)).sum::<f64>() / n;
+    let var = all
+        .iter()
+        .map(|s| (f64::from(s.2.x) - mean).powi(2))
+        .sum::<f64>()
+        / (n - 1.0);
+    (mean, (var / n).sqrt())
 }
 
 /// The scene of the icosphere `file` (with `shading`) under `material`, scaled by `size` and
@@ -629,8 +660,10 @@ const GLASS: &str = "{ name = \"Dielectric\"; refIdx = 1.5; }";
 fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_at_every_scale() {
     // A closed convex mesh that scatters without loss (white Lambertian, white mirror, clear
     // glass), flat-shaded, under a uniform sky: every path escapes with throughput 1, so every
-    // sample is the sky. A ray slipping between two triangles, or re-hitting the surface it
-    // leaves, would show as a darker sample.
+    // sample is the sky (glass, whose inside reflects, after Russian roulette's survivals; see
+    // `lossless`). The white and mirror meshes, convex, are left after one bounce: a ray
+    // re-hitting the surface it leaves shows there, and a ray slipping between two triangles
+    // as a sample of the wrong value.
     let g = icosphere(2);
     let files = [
         ("ico.obj", to_obj(&g, None).into_bytes()),
@@ -646,12 +679,23 @@ fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_at_every_scale() {
             for (at, size) in places {
                 let buffers = furnace(file, "flat", material, at, size, &files);
                 assert_seen(&buffers, &format!("{file} at {at}"));
-                for (pixel, i, r) in samples(&buffers) {
+                let all = samples(&buffers);
+                for &(pixel, i, r, rays) in &all {
+                    let ok = if material == GLASS {
+                        lossless(r, rays)
+                    } else {
+                        rays <= 2 && (r - Vec3::splat(0.7)).abs().max_element() < 1e-4
+                    };
                     assert!(
-                        (r - Vec3::splat(0.7)).abs().max_element() < 1e-4,
-                        "{file} {material} at {at} size {size}, pixel {pixel:?} sample {i}: {r}"
+                        ok,
+                        "{file} {material} at {at} size {size}, pixel {pixel:?} sample {i}: {r} after {rays} rays"
                     );
                 }
+                let (mean, se) = mean_and_error(&all);
+                assert!(
+                    (mean - 0.7).abs() <= 4.0 * se + 1e-6,
+                    "{file} {material} at {at} size {size}: mean {mean} ± {se}"
+                );
             }
         }
     }
@@ -663,7 +707,7 @@ fn a_smooth_icosphere_in_a_furnace_creates_no_light_and_its_glass_loses_none() {
     // would leave below the triangle itself is absorbed (there is nothing it could see but the
     // mesh's inside), so a white Lambertian or mirror may lose a little light near the
     // silhouette but never gain any. Glass loses none: whatever normal it turns about, every
-    // path leaves with throughput 1.
+    // path leaves with throughput 1 (after Russian roulette's survivals, see `lossless`).
     let g = icosphere(2);
     let files = [("ico.obj", to_obj(&g, None).into_bytes())];
     for material in [WHITE, MIRROR, GLASS] {
@@ -677,20 +721,27 @@ fn a_smooth_icosphere_in_a_furnace_creates_no_light_and_its_glass_loses_none() {
         );
         assert_seen(&buffers, material);
         let all = samples(&buffers);
-        let mean = all.iter().map(|s| f64::from(s.2.x)).sum::<f64>() / all.len() as f64;
-        for (pixel, i, r) in &all {
+        let (mean, se) = mean_and_error(&all);
+        for &(pixel, i, r, rays) in &all {
             assert!(
-                r.max_element() <= 0.7 + 1e-4,
-                "{material}: pixel {pixel:?} sample {i}: {r}"
+                r.max_element() <= furnace_value(rays) * (1.0 + 1e-4),
+                "{material}: pixel {pixel:?} sample {i}: {r} after {rays} rays"
             );
             if material == GLASS {
                 assert!(
-                    (r - Vec3::splat(0.7)).abs().max_element() < 1e-4,
-                    "glass: {pixel:?} {i}: {r}"
+                    lossless(r, rays),
+                    "glass: {pixel:?} {i}: {r} after {rays} rays"
                 );
             }
         }
-        assert!(mean > 0.99 * 0.7, "{material}: mean {mean}");
+        if material == GLASS {
+            assert!(
+                (mean - 0.7).abs() <= 4.0 * se + 1e-6,
+                "glass: mean {mean} ± {se}"
+            );
+        } else {
+            assert!(mean > 0.99 * 0.7, "{material}: mean {mean}");
+        }
     }
 }
 
@@ -698,7 +749,7 @@ fn a_smooth_icosphere_in_a_furnace_creates_no_light_and_its_glass_loses_none() {
 fn image(buffers: &SceneBuffers) -> Vec<Vec3> {
     let h = &buffers.header;
     let mut out = vec![Vec3::ZERO; (h.width * h.height) as usize];
-    for ((px, py), _, r) in samples(buffers) {
+    for ((px, py), _, r, _) in samples(buffers) {
         out[(py * h.width + px) as usize] += r;
     }
     out

@@ -7,8 +7,8 @@ use super::bvh::traverse;
 use super::mesh::{intersect_mesh, mesh_surface};
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
-use super::transform::{normal_to_world, ray_to_object, transform_point};
-use crate::layout::{SceneBuffers, FLAG_FLIP_FACE, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
+use super::transform::{normal_to_world, point_to_world, ray_to_object};
+use crate::layout::{SceneBuffers, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
 use glam::{Vec2, Vec3};
 
 /// The closest hit of a world ray.
@@ -20,9 +20,14 @@ pub struct Hit {
     pub t: f32,
     /// World-space point.
     pub p: Vec3,
-    /// Unit world-space geometric normal on the primitive's front side (`FLAG_FLIP_FACE`
-    /// already applied).
+    /// Per-coordinate error bound of `p`: the box `p ± err` holds a point of the surface.
+    pub err: Vec3,
+    /// Unit world-space geometric normal on the shape's outer side: the side its own geometry
+    /// calls outward, whatever `FLAG_FLIP_FACE` says (the flag matters to emitters only).
     pub normal: Vec3,
+    /// The ray arrived on the side `normal` points to (decided by the intersection routine
+    /// from the ray's origin, not from the sign of d·normal: see `ShapeHit::front`).
+    pub front: bool,
     /// Unit world-space shading normal, on the side of `normal`: interpolated from a smooth
     /// mesh's vertex normals, else `normal` itself.
     pub shading_normal: Vec3,
@@ -43,20 +48,20 @@ pub fn intersect_primitive(
     t_max: f32,
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[index as usize];
-    let object_ray = if prim.transform == NONE {
-        *ray
+    let (object_ray, origin_err) = if prim.transform == NONE {
+        (*ray, Vec3::ZERO)
     } else {
         ray_to_object(&buffers.transforms[prim.transform as usize], ray)
     };
     if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
-        intersect_mesh(buffers, prim, &object_ray, t_max)
+        intersect_mesh(buffers, prim, &object_ray, origin_err, t_max)
     } else {
-        intersect_shape(prim, &object_ray, t_max)
+        intersect_shape(prim, &object_ray, origin_err, t_max)
     }
 }
 
-/// The nearest primitive the ray meets within (0, t_max), with its world-space point and
-/// front normal.
+/// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
+/// bound and normal.
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
     let mut best: Option<(u32, ShapeHit)> = None;
     let mut t_best = t_max;
@@ -83,12 +88,14 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     } else {
         (h.n, Vec2::ZERO)
     };
-    let (p, n, s) = if prim.transform == NONE {
-        (h.p, h.n, shading)
+    let (p, err, n, s) = if prim.transform == NONE {
+        (h.p, h.err, h.n, shading)
     } else {
         let transform = &buffers.transforms[prim.transform as usize];
+        let (p, err) = point_to_world(transform, h.p, h.err);
         (
-            transform_point(&transform.world_from_object, h.p),
+            p,
+            err,
             normal_to_world(transform, h.n),
             normal_to_world(transform, shading),
         )
@@ -97,15 +104,14 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     // The shading normal on the geometric normal's side (a file's vertex normals may disagree
     // with its winding).
     let s = s / s.length();
-    let s = if s.dot(n) < 0.0 { -s } else { s };
-    let flip = prim.kind & FLAG_FLIP_FACE != 0;
-    let (normal, shading_normal) = if flip { (-n, -s) } else { (n, s) };
     Some(Hit {
         primitive: index,
         t: h.t,
         p,
-        normal,
-        shading_normal,
+        err,
+        normal: n,
+        front: h.front,
+        shading_normal: if s.dot(n) < 0.0 { -s } else { s },
         uv,
         material: prim.material,
         face: h.face,

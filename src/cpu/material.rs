@@ -27,9 +27,10 @@ pub fn lambertian_f(albedo: Vec3) -> Vec3 {
     albedo * FRAC_1_PI
 }
 
-/// Mirror reflection of `d` about `n`.
+/// Mirror reflection of `d`, arriving on the side `n` points to, about `n`: d + 2·|d·n|·n,
+/// which leaves on n's side even when rounding gave a grazing d·n the wrong sign.
 pub fn reflect(d: Vec3, n: Vec3) -> Vec3 {
-    d - n * (2.0 * d.dot(n))
+    d + n * (2.0 * d.dot(n).abs())
 }
 
 /// The Fresnel reflectance of unpolarised light at a smooth dielectric boundary, for the cosine
@@ -48,21 +49,26 @@ pub fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
     0.5 * (rs * rs + rp * rp)
 }
 
-/// Samples the material at a point whose front geometric and shading normals are `normals`
-/// (the same for every shape but a smooth mesh), hit by the unit direction `d`, with the
-/// numbers of `bounce`. The BSDF is the shading normal's; a reflection that would leave below
-/// the surface itself is absorbed. None when the path is absorbed (a fuzzed metal ray below
-/// the surface).
+/// Samples the material at a point whose geometric and shading normals are `normals` (on the
+/// shape's outer side; the same for every shape but a smooth mesh), hit by the unit direction
+/// `d` on the outer side when `front`, with the numbers of `bounce`. The BSDF is the shading
+/// normal's; a reflection that would leave below the surface itself is absorbed. None when the
+/// path is absorbed (a fuzzed metal ray below the surface). A dielectric's medium is the
+/// shape's inside, the side the normals point away from: `FlipFace`, which only turns an
+/// emitter's front, does not turn glass into an air bubble.
+///
+/// `front` comes from the intersection, robustly; for a grazing ray d·n may have the other
+/// sign, so the formulas below use |d·n| for the incident cosine.
 pub fn scatter(
     material: &MaterialRecord,
     albedo: Vec3,
     d: Vec3,
     normals: (Vec3, Vec3),
+    front: bool,
     key: u32,
     bounce: u32,
 ) -> Option<Scatter> {
-    // Two-sided: the normals on the side the ray came from (the geometric one decides it).
-    let front = d.dot(normals.0) < 0.0;
+    // Two-sided: the normals on the side the ray came from.
     let (geometric, n) = if front {
         normals
     } else {
@@ -105,7 +111,7 @@ pub fn scatter(
             } else {
                 material.param
             };
-            let cos = (-d).dot(n).clamp(0.0, 1.0);
+            let cos = d.dot(n).abs().min(1.0);
             let sin = (1.0 - cos * cos).max(0.0).sqrt();
             let direction = if ratio * sin > 1.0 || fresnel_dielectric(cos, ratio) > w {
                 reflect(d, n)
@@ -143,7 +149,17 @@ mod tests {
     /// Scatters with the numbers of many paths, returning every outcome.
     fn outcomes(m: &MaterialRecord, d: Vec3, n: Vec3) -> Vec<Option<Scatter>> {
         (0..256)
-            .map(|i| scatter(m, Vec3::ONE, d, (n, n), path_key(3, i, 0, 0), 1))
+            .map(|i| {
+                scatter(
+                    m,
+                    Vec3::ONE,
+                    d,
+                    (n, n),
+                    d.dot(n) < 0.0,
+                    path_key(3, i, 0, 0),
+                    1,
+                )
+            })
             .collect()
     }
 

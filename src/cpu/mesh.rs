@@ -27,20 +27,22 @@ fn triangle(buffers: &SceneBuffers, base: u32, triangle: u32) -> ([Vec3; 3], [u3
     )
 }
 
-/// The nearest triangle of a mesh instance that the object-space `ray` meets within
-/// (0, t_max): its `face` is the triangle's index (in BVH order), its normal `(b - a) × (c - a)`
-/// (negated under `FLAG_FLIP_WINDING`).
+/// The nearest triangle of a mesh instance that the object-space `ray` (whose origin has the
+/// error bound `origin_err`) meets within (0, t_max), by the watertight test of the
+/// `triangles` list, with its error bound: its `face` is the triangle's index (in BVH order),
+/// its normal `(b - a) × (c - a)` and its side (both reversed under `FLAG_FLIP_WINDING`).
 pub fn intersect_mesh(
     buffers: &SceneBuffers,
     prim: &PrimitiveRecord,
     ray: &Ray,
+    origin_err: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
     let [root, base, _, _] = mesh_words(prim);
     let mut best: Option<ShapeHit> = None;
     traverse_from(&buffers.bvh_nodes, root, ray, t_max, |index, t| {
         let ([a, b, c], _) = triangle(buffers, base, index);
-        if let Some(h) = intersect_triangle(a, b, c, ray, t) {
+        if let Some(h) = intersect_triangle(a, b, c, ray, origin_err, t) {
             best = Some(ShapeHit { face: index, ..h });
             return Some(h.t);
         }
@@ -49,6 +51,7 @@ pub fn intersect_mesh(
     best.map(|mut h| {
         if prim.kind & FLAG_FLIP_WINDING != 0 {
             h.n = -h.n;
+            h.front = !h.front;
         }
         h
     })
