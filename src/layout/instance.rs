@@ -5,6 +5,7 @@
 //! shapes'; each leaf that is an instance walks its mesh's tree with the ray taken to object
 //! space.
 
+use super::light_table::triangle_light;
 use super::mesh::{MeshBuffers, MeshLayout, TRIANGLE_RECORDS};
 use super::primitive::world_bounds;
 use super::transform::transform_record;
@@ -102,20 +103,7 @@ pub fn mesh_lights(
                 let v = meshes.geometry[(base + TRIANGLE_RECORDS * t + k) as usize];
                 m.transform_point3(Vec3::new(v[0], v[1], v[2]))
             };
-            let a = vertex(0);
-            let (mut e1, mut e2) = (vertex(1) - a, vertex(2) - a);
-            if reversed {
-                std::mem::swap(&mut e1, &mut e2);
-            }
-            LightRecord {
-                kind: LIGHT_TRIANGLE,
-                primitive: index,
-                p: a.to_array(),
-                radius_or_area: 0.5 * e1.cross(e2).length(),
-                e1: e1.to_array(),
-                e2: e2.to_array(),
-                ..Default::default()
-            }
+            triangle_light(index, vertex(0), vertex(1), vertex(2), reversed)
         })
         .collect()
 }

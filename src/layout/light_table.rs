@@ -204,19 +204,7 @@ fn area_lights(baked: &Baked, index: u32) -> Vec<LightRecord> {
         }
         Shape::Triangle { a, b, c } => {
             // Triangles are in world space already, with any mirroring folded into their winding.
-            let (mut e1, mut e2) = (b - a, c - a);
-            if flip {
-                std::mem::swap(&mut e1, &mut e2);
-            }
-            vec![LightRecord {
-                kind: LIGHT_TRIANGLE,
-                primitive: index,
-                p: a.to_array(),
-                radius_or_area: 0.5 * e1.cross(e2).length(),
-                e1: e1.to_array(),
-                e2: e2.to_array(),
-                ..Default::default()
-            }]
+            vec![triangle_light(index, a, b, c, flip)]
         }
         Shape::Sphere { center, radius } if !flip => {
             match similarity_scale(&Mat3::from(m.matrix3)) {
@@ -237,6 +225,24 @@ fn area_lights(baked: &Baked, index: u32) -> Vec<LightRecord> {
 /// The world-space parallelogram of the object-space one `p + s·e1 + t·e2` under `m`, its
 /// edges swapped when the front side turns: by a mirroring transform (which turns e1 × e2
 /// against the inverse-transpose normal) or by `FlipFace`.
+/// The light entry of the world-space triangle `a`, `b`, `c` of primitive `index`, emitting
+/// toward (b - a) × (c - a), or away from it when `reversed` (its edges swapped).
+pub fn triangle_light(index: u32, a: Vec3, b: Vec3, c: Vec3, reversed: bool) -> LightRecord {
+    let (mut e1, mut e2) = (b - a, c - a);
+    if reversed {
+        std::mem::swap(&mut e1, &mut e2);
+    }
+    LightRecord {
+        kind: LIGHT_TRIANGLE,
+        primitive: index,
+        p: a.to_array(),
+        radius_or_area: 0.5 * e1.cross(e2).length(),
+        e1: e1.to_array(),
+        e2: e2.to_array(),
+        ..Default::default()
+    }
+}
+
 fn parallelogram(m: &Affine3A, flip: bool, index: u32, p: Vec3, e1: Vec3, e2: Vec3) -> LightRecord {
     let mirrored = m.matrix3.determinant() < 0.0;
     let (p, mut e1, mut e2) = (
