@@ -135,8 +135,9 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             }
             var sp: SurfacePoint;
             if light.kind == LIGHT_TRIANGLE {
-                // World-space vertices: y is on the triangle's plane within its terms' rounding.
-                let err = gamma(5.0) * (abs(p) + abs(light.e1) * s + abs(light.e2) * t);
+                // World-space vertices: y is on the triangle's plane within its terms' rounding;
+                // a mesh triangle's vertices were placed by a transform, within point_err.
+                let err = gamma(5.0) * (abs(p) + abs(light.e1) * s + abs(light.e2) * t) + vec3<f32>(light.point_err);
                 let n = cross(light.e1, light.e2);
                 sp = SurfacePoint(y, n / vec_length(n), err);
             } else {

@@ -95,7 +95,7 @@ struct LightRecord {
     e1: vec3<f32>,
     pmf: f32,
     e2: vec3<f32>,
-    _pad0: f32,
+    point_err: f32,
     emission: vec3<f32>,
     _pad1: f32,
 }

@@ -11,6 +11,8 @@ mod flip_glass;
 mod furnace;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
+#[path = "support/tilted_light.rs"]
+mod tilted_light;
 
 use raytracer::film::features::{FeatureFilm, FeaturePixel};
 use raytracer::film::{fixed, Film};
@@ -1445,6 +1447,45 @@ fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_on_the_gpu() {
             }
         }
     }
+}
+
+/// The mean of an image's red channel over its pixels, and its standard error (the pixels
+/// see the same point, each the mean of the same number of samples).
+fn red_mean(film: &Film) -> (f64, f64) {
+    let reds: Vec<f64> = film.mean().iter().map(|p| f64::from(p[0])).collect();
+    let n = reds.len() as f64;
+    let mean = reds.iter().sum::<f64>() / n;
+    let var = reds.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+#[test]
+fn an_emissive_mesh_far_from_its_files_origin_lights_as_one_near_it_on_the_gpu() {
+    // tests/mesh.rs's check on the GPU twin: a shadow ray toward a point sampled on the light
+    // entries of a mesh written 1e5 from its file's origin (placement rounding about 1e-2,
+    // `point_err`) must not meet the light's own surface. The far scene's paths differ from
+    // the CPU's bit for bit (object-space coordinates of 1e5, where WGSL's divisions round
+    // otherwise, move its hits by whole floats), so the GPU's image is compared with the near
+    // scene's by their means.
+    let floor = "material = { name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; };";
+    let render = |offset: f32| {
+        let (text, files) = tilted_light::scene(offset, floor);
+        let buffers = with_models(&text, &files);
+        assert!(
+            offset == 0.0 || buffers.lights.iter().all(|l| l.point_err > 1e-3),
+            "the far square's entries carry its placement's rounding"
+        );
+        let rendered = gpu_render(&buffers, &full(&buffers, 0..256), budget());
+        red_mean(&rendered.film)
+    };
+    let (near, far) = (render(0.0), render(1e5));
+    let se = (near.1 * near.1 + far.1 * far.1).sqrt();
+    assert!(near.0 > 0.05, "the floor is lit: {near:?}");
+    assert!(
+        (near.0 - far.0).abs() <= 4.0 * se,
+        "written near its origin {near:?}, far from it {far:?}, on {}",
+        adapter_name()
+    );
 }
 
 #[test]

@@ -161,7 +161,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "LightRecord",
         size_of::<LightRecord>(),
         fields!(LightRecord; kind, primitive, alias_index, alias_prob, p, radius_or_area, e1, pmf, e2,
-            _pad0, emission, _pad1),
+            point_err, emission, _pad1),
         &[],
     );
     // The WGSL twin of obvhs's node reads its byte arrays as u32 lanes: `e` ([u8; 3]) and

@@ -4,6 +4,8 @@
 
 #[path = "../tools/models/generate.rs"]
 mod generate;
+#[path = "support/tilted_light.rs"]
+mod tilted_light;
 
 use generate::*;
 use glam::{Affine3A, Vec3};
@@ -854,6 +856,30 @@ fn an_emissive_mesh_lights_a_floor_by_the_closed_form_through_its_light_table_en
     assert!(
         se < se_alone,
         "light sampling must be the less noisy: {se} vs {se_alone}"
+    );
+}
+
+/// The tilted square light of `support/tilted_light.rs` over a floor, its OBJ written at
+/// `offset` from the file's origin.
+fn floor_under_a_tilted_mesh_light(offset: f32) -> SceneBuffers {
+    let (text, files) = tilted_light::scene(offset, GREY);
+    flatten(&load(&text, &files).scene).unwrap()
+}
+
+#[test]
+fn an_emissive_mesh_far_from_its_files_origin_lights_as_one_near_it() {
+    // The same tilted square light, written about its file's origin and written 1e5 away from
+    // it and moved back: its light entries' vertices then carry the rounding of that transform
+    // (about 1e-2), far more than the error of a point sampled on them. The shadow ray toward
+    // a sampled point must still not meet the light's own surface, as the intersection sees
+    // it, before its end: the floor is as bright either way.
+    let near = red_stats(&floor_under_a_tilted_mesh_light(0.0));
+    let far = red_stats(&floor_under_a_tilted_mesh_light(1e5));
+    let se = (near.1 * near.1 + far.1 * far.1).sqrt();
+    assert!(near.0 > 0.05, "the floor is lit: {near:?}");
+    assert!(
+        (near.0 - far.0).abs() <= 4.0 * se,
+        "written near its origin {near:?}, far from it {far:?}"
     );
 }
 

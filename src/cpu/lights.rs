@@ -117,9 +117,11 @@ pub fn sample_light(
             }
             let (point, point_err, normal) = if light.kind == LIGHT_TRIANGLE {
                 // World-space vertices: y is a point of the triangle's plane within γ₃ of its
-                // terms (two sums and a product), and the record's edges were rounded once.
+                // terms (two sums and a product), and the record's edges were rounded once;
+                // a mesh triangle's vertices were placed by a transform, within `point_err`.
                 let (e1, e2) = (Vec3::from(light.e1), Vec3::from(light.e2));
-                let err = gamma(5.0) * (p.abs() + e1.abs() * s + e2.abs() * t);
+                let err = gamma(5.0) * (p.abs() + e1.abs() * s + e2.abs() * t)
+                    + Vec3::splat(light.point_err);
                 let n = e1.cross(e2);
                 (y, err, n / n.length())
             } else {

@@ -97,16 +97,32 @@ pub fn mesh_lights(
     let reversed = (m.matrix3.determinant() < 0.0)
         ^ (record.kind & FLAG_FLIP_FACE != 0)
         ^ (record.kind & FLAG_FLIP_WINDING != 0);
+    let abs = m.matrix3.abs();
+    let reach = Vec3::from(m.translation).abs();
     (0..count)
         .map(|t| {
-            let vertex = |k: u32| {
+            let object = |k: u32| {
                 let v = meshes.geometry[(base + TRIANGLE_RECORDS * t + k) as usize];
-                m.transform_point3(Vec3::new(v[0], v[1], v[2]))
+                Vec3::new(v[0], v[1], v[2])
             };
-            triangle_light(index, vertex(0), vertex(1), vertex(2), reversed)
+            let vertex = |k: u32| m.transform_point3(object(k));
+            // Each world coordinate is three products and three sums of the transform's
+            // terms: within γ₅ (with the spare unit) of their absolute sum.
+            let err = (0..3)
+                .map(|k| (abs * object(k).abs() + reach).max_element())
+                .fold(0.0f32, f32::max)
+                * PLACEMENT_ROUNDING;
+            LightRecord {
+                point_err: err,
+                ..triangle_light(index, vertex(0), vertex(1), vertex(2), reversed)
+            }
         })
         .collect()
 }
+
+/// γ₅ = 5u / (1 - 5u), u = 2⁻²⁴: the relative rounding of a transformed coordinate (three
+/// products and three sums, and a spare unit), as `cpu::ray::gamma(5.0)` counts it.
+const PLACEMENT_ROUNDING: f32 = 5.0 * 5.960_464_5e-8 / (1.0 - 5.0 * 5.960_464_5e-8);
 
 /// Appends the bottom-level BVHs after the top-level nodes in `nodes`, and moves every
 /// instance's root to match.

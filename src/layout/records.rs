@@ -191,7 +191,11 @@ pub struct LightRecord {
     pub pmf: f32,
     /// Second edge.
     pub e2: [f32; 3],
-    pub _pad0: f32,
+    /// TRIANGLE: a bound, per coordinate, of how far the record's points may lie from the
+    /// surface the renderers intersect, beyond the rounding of sampling them: for a mesh
+    /// triangle, the rounding of the instance's transform that placed its vertices in world
+    /// space (the intersection sees the object-space triangle); 0 otherwise.
+    pub point_err: f32,
     /// POINT: intensity (W/sr); DIRECTIONAL: irradiance (W/m²); both already scaled by
     /// `lights.diffuse`. Zero for area lights.
     pub emission: [f32; 3],
