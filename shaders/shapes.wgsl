@@ -5,8 +5,9 @@ const OFFSET_ORIGIN: f32 = 0.03125;
 const OFFSET_FLOAT_SCALE: f32 = 1.52587890625e-5;
 const OFFSET_INT_SCALE: f32 = 256.0;
 const F32_EPSILON: f32 = 1.1920929e-7;
-// The largest f32 stands for "no bound" (WGSL constants cannot be infinite).
-const T_FAR: f32 = 3.40282347e38;
+// The largest f32 stands for "no bound" (WGSL constants cannot be infinite), written exactly
+// in hexadecimal: a decimal literal above it (3.40282347e38) is refused by Tint.
+const T_FAR: f32 = 0x1.fffffep+127f;
 
 // Wächter and Binder's offset (Ray Tracing Gems ch. 6): a fixed number of ulps per
 // coordinate, a small absolute step near the origin.

@@ -16,5 +16,11 @@ pub mod film;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod layout;
+#[cfg(feature = "gpu")]
+pub mod live;
 pub mod render;
 pub mod scene;
+#[cfg(feature = "gpu")]
+pub mod serve;
+#[cfg(feature = "gpu")]
+pub mod view;

@@ -28,8 +28,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
             let buffers = match layout::flatten(&loaded.scene) {
                 Ok(buffers) => buffers,
                 Err(err) => {
-                    eprintln!("error: {err}");
-                    eprintln!("{}: invalid scene (1 error)", args.scene.display());
+                    eprint!("{}", err.report(&args.scene.display().to_string()));
                     return Ok(ExitCode::from(1));
                 }
             };
@@ -41,17 +40,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Err(err) => {
-            eprint!("{err}");
-            let errors = err
-                .diagnostics
-                .iter()
-                .filter(|d| d.severity == crate::config::Severity::Error)
-                .count();
-            eprintln!(
-                "{}: invalid scene ({errors} error{})",
-                args.scene.display(),
-                if errors == 1 { "" } else { "s" }
-            );
+            eprint!("{}", err.report(&args.scene.display().to_string()));
             Ok(ExitCode::from(1))
         }
     }

@@ -8,10 +8,16 @@ pub mod backend;
 pub mod check;
 pub mod features;
 pub mod info;
+#[cfg(feature = "gpu")]
+pub mod live_args;
 pub mod output;
 pub mod parse;
 pub mod progress;
 pub mod render;
+#[cfg(feature = "gpu")]
+pub mod serve;
+#[cfg(feature = "gpu")]
+pub mod view;
 
 /// A GPU path tracer for libconfig scene files.
 #[derive(Debug, Parser)]
@@ -31,6 +37,12 @@ pub enum Command {
     Parse(parse::ParseArgs),
     /// Name the GPU adapters found, the one that would be used, and its limits.
     Info(info::InfoArgs),
+    /// Show the scene in a window, rendering progressively and reloading on every save.
+    #[cfg(feature = "gpu")]
+    View(view::ViewArgs),
+    /// Serve a page that renders the scene in the browser's WebGPU, reloading on every save.
+    #[cfg(feature = "gpu")]
+    Serve(serve::ServeArgs),
 }
 
 /// Runs one subcommand; any error is printed to stderr and turns into exit code 1.
@@ -40,6 +52,10 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Parse(args) => parse::run(args),
         Command::Info(args) => info::run(args),
+        #[cfg(feature = "gpu")]
+        Command::View(args) => view::run(args),
+        #[cfg(feature = "gpu")]
+        Command::Serve(args) => serve::run(args),
     };
     match result {
         Ok(code) => code,

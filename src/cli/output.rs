@@ -4,6 +4,7 @@
 //! is the film's check (`film::output::check_output`).
 
 use crate::config::Sources;
+use crate::film::output::same_file;
 use std::path::{Path, PathBuf};
 
 /// The scene file's name with `.png`, in the current directory.
@@ -15,14 +16,8 @@ pub fn default_output(scene: &Path) -> PathBuf {
 /// Refuses an output that is one of the files the scene was read from (`sources`, the scene
 /// file first, then every `@include`d file). Only an existing output can be one of them.
 pub fn refuse_inputs(output: &Path, sources: &Sources) -> anyhow::Result<()> {
-    let Ok(written) = std::fs::metadata(output) else {
-        return Ok(());
-    };
     for (index, name) in sources.file_names().enumerate() {
-        let read = Path::new(name);
-        let same =
-            std::fs::metadata(read).is_ok_and(|meta| same_file(output, &written, read, &meta));
-        if same {
+        if same_file(output, Path::new(name)) {
             let what = if index == 0 {
                 "it is the scene file".to_string()
             } else {
@@ -35,22 +30,6 @@ pub fn refuse_inputs(output: &Path, sources: &Sources) -> anyhow::Result<()> {
         }
     }
     Ok(())
-}
-
-/// Whether two existing paths name one file: the same device and inode on Unix (hard links
-/// included), the same canonical path elsewhere.
-fn same_file(a: &Path, a_meta: &std::fs::Metadata, b: &Path, b_meta: &std::fs::Metadata) -> bool {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        let _ = (a, b);
-        a_meta.dev() == b_meta.dev() && a_meta.ino() == b_meta.ino()
-    }
-    #[cfg(not(unix))]
-    {
-        let _ = (a_meta, b_meta);
-        matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
-    }
 }
 
 #[cfg(test)]

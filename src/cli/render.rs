@@ -218,17 +218,7 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
     if let Some(seed) = args.seed {
         camera.seed = seed;
     }
-    let (w, h) = (camera.width as f64, camera.height as f64);
-    let keep = |x: f64| (x.round() as u32).clamp(1, MAX_RESOLUTION);
-    let (width, height) = match (args.width, args.height) {
-        (None, None) => return,
-        (Some(width), Some(height)) => (width, height),
-        (Some(width), None) => (width, keep(width as f64 * h / w)),
-        (None, Some(height)) => (keep(height as f64 * w / h), height),
-    };
-    let pixel_aspect = camera.aspect_ratio as f64 / (w / h);
-    camera.aspect_ratio = (pixel_aspect * width as f64 / height as f64) as f32;
-    (camera.width, camera.height) = (width, height);
+    camera.resize(args.width, args.height, MAX_RESOLUTION);
 }
 
 /// A line on what was flattened, and how long it took.

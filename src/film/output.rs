@@ -141,6 +141,25 @@ pub fn check_output(path: &Path) -> Result<OutputFormat, FilmError> {
     Ok(format)
 }
 
+/// Whether two paths name one existing file: the same device and inode on Unix (hard links
+/// included), the same canonical path elsewhere. (An image must never replace a file a scene
+/// was read from.)
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let (Ok(a_meta), Ok(b_meta)) = (std::fs::metadata(a), std::fs::metadata(b)) else {
+        return false;
+    };
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        a_meta.dev() == b_meta.dev() && a_meta.ino() == b_meta.ino()
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (a_meta, b_meta);
+        matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+    }
+}
+
 /// Writes the mean radiance of `film` to `path`, in the format its extension names.
 ///
 /// The image goes to a temporary file beside `path` that is renamed onto it only once complete;

@@ -13,12 +13,81 @@ pub struct RenderPipeline {
     pub frame_layout: wgpu::BindGroupLayout,
 }
 
-fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
+/// How a buffer is bound.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BindingKind {
+    Uniform,
+    /// `var<storage, read>`.
+    Storage,
+    /// `var<storage, read_write>`.
+    StorageReadWrite,
+}
+
+impl BindingKind {
+    /// The name a browser page reads (`serve`'s layout description).
+    pub fn name(self) -> &'static str {
+        match self {
+            BindingKind::Uniform => "uniform",
+            BindingKind::Storage => "read-only-storage",
+            BindingKind::StorageReadWrite => "storage",
+        }
+    }
+
+    fn ty(self) -> wgpu::BufferBindingType {
+        match self {
+            BindingKind::Uniform => wgpu::BufferBindingType::Uniform,
+            BindingKind::Storage => wgpu::BufferBindingType::Storage { read_only: true },
+            BindingKind::StorageReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+        }
+    }
+}
+
+/// One buffer binding of the kernel: its group, number, WGSL name and kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Binding {
+    pub group: u32,
+    pub binding: u32,
+    pub name: &'static str,
+    pub kind: BindingKind,
+}
+
+const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind) -> Binding {
+    Binding {
+        group,
         binding,
+        name,
+        kind,
+    }
+}
+
+/// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
+/// `upload::STORAGE_NAMES` order. The pipeline's layout is made from this table, and `serve`
+/// describes it to the page, so both follow the kernel alike.
+pub const SCENE_BINDINGS: [Binding; 8] = [
+    binding(0, 0, "header", BindingKind::Uniform),
+    binding(0, 1, "camera", BindingKind::Uniform),
+    binding(0, 2, "primitives", BindingKind::Storage),
+    binding(0, 3, "transforms", BindingKind::Storage),
+    binding(0, 4, "materials", BindingKind::Storage),
+    binding(0, 5, "textures", BindingKind::Storage),
+    binding(0, 6, "lights", BindingKind::Storage),
+    binding(0, 7, "bvh_nodes", BindingKind::Storage),
+];
+
+/// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
+/// feature sums.
+pub const FRAME_BINDINGS: [Binding; 3] = [
+    binding(1, 0, "frame", BindingKind::Uniform),
+    binding(1, 1, "accumulation", BindingKind::StorageReadWrite),
+    binding(1, 2, "feature_sums", BindingKind::StorageReadWrite),
+];
+
+fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding: b.binding,
         visibility: wgpu::ShaderStages::COMPUTE,
         ty: wgpu::BindingType::Buffer {
-            ty,
+            ty: b.kind.ty(),
             has_dynamic_offset: false,
             min_binding_size: None,
         },
@@ -29,27 +98,15 @@ fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntr
 /// Builds the pipeline; the backend's shader compilation happens here (seconds on lavapipe).
 pub async fn create(device: &wgpu::Device) -> Result<RenderPipeline, GpuError> {
     let created = scoped(device, || {
-        let uniform = wgpu::BufferBindingType::Uniform;
-        let read = wgpu::BufferBindingType::Storage { read_only: true };
-        let read_write = wgpu::BufferBindingType::Storage { read_only: false };
-        // Group 0 follows shaders/bindings.wgsl: header, camera, then the six storage buffers.
-        let scene_entries: Vec<_> = [uniform, uniform]
-            .into_iter()
-            .chain([read; 6])
-            .enumerate()
-            .map(|(binding, ty)| entry(binding as u32, ty))
-            .collect();
+        let scene_entries: Vec<_> = SCENE_BINDINGS.iter().map(entry).collect();
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("scene"),
             entries: &scene_entries,
         });
+        let frame_entries: Vec<_> = FRAME_BINDINGS.iter().map(entry).collect();
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
-            entries: &[
-                entry(0, uniform),
-                entry(1, read_write),
-                entry(2, read_write),
-            ],
+            entries: &frame_entries,
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("render"),

@@ -107,7 +107,8 @@ pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevi
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
             contents,
-            usage: wgpu::BufferUsages::UNIFORM,
+            // COPY_DST: a preview rewrites them when its camera moves (`write_view`).
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         })
     };
     let header = uniform("header", bytemuck::bytes_of(&scene.header));
@@ -128,4 +129,16 @@ pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevi
         camera,
         storage,
     })
+}
+
+/// Rewrites the header and camera uniforms of an uploaded scene: a preview's new camera or
+/// image size over the same scene (the header's counts must be those uploaded).
+pub fn write_view(
+    queue: &wgpu::Queue,
+    scene: &SceneOnDevice,
+    header: &crate::layout::SceneHeader,
+    camera: &crate::layout::CameraRecord,
+) {
+    queue.write_buffer(&scene.header, 0, bytemuck::bytes_of(header));
+    queue.write_buffer(&scene.camera, 0, bytemuck::bytes_of(camera));
 }

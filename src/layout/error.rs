@@ -48,3 +48,11 @@ pub enum LayoutError {
         balanced: u32,
     },
 }
+
+impl LayoutError {
+    /// What `raytracer check` prints for the scene file `file` that loaded but could not be
+    /// laid out.
+    pub fn report(&self, file: &str) -> String {
+        format!("error: {self}\n{file}: invalid scene (1 error)\n")
+    }
+}

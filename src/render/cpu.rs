@@ -3,7 +3,7 @@
 //! The work itself is `crate::cpu::render`.
 
 use super::{Progress, RenderError, Rendered, Request};
-use crate::layout::SceneBuffers;
+use crate::layout::{CameraRecord, SceneBuffers, SceneHeader};
 use std::sync::Arc;
 
 /// The most worker threads a CPU renderer runs. More than any machine has cores; the bound
@@ -46,6 +46,14 @@ impl CpuRenderer {
     /// The worker threads.
     pub fn threads(&self) -> usize {
         self.pool.current_num_threads()
+    }
+
+    /// Renders the same scene from another camera or at another image size from now on (an
+    /// interactive preview). The buffers are copied only if someone else shares them.
+    pub fn set_view(&mut self, header: &SceneHeader, camera: &CameraRecord) {
+        let buffers = Arc::make_mut(&mut self.buffers);
+        buffers.header = *header;
+        buffers.camera = *camera;
     }
 
     /// Renders `request` with the path tracer, reporting to `progress`.

@@ -10,7 +10,7 @@ use crate::gpu::pipeline::{self, RenderPipeline};
 use crate::gpu::plan::{Budget, Plan};
 use crate::gpu::upload::{self, SceneOnDevice};
 use crate::gpu::{device, Gpu, GpuError};
-use crate::layout::{SceneBuffers, SceneHeader};
+use crate::layout::{CameraRecord, SceneBuffers, SceneHeader};
 use std::time::Instant;
 
 /// Renders requests of one scene on one device.
@@ -18,8 +18,7 @@ pub struct GpuRenderer {
     gpu: Gpu,
     pipeline: RenderPipeline,
     header: SceneHeader,
-    // Kept alive for the bind group.
-    _scene: SceneOnDevice,
+    scene: SceneOnDevice,
     scene_group: wgpu::BindGroup,
     budget: Budget,
     /// The frame buffers of the largest band rendered so far.
@@ -45,7 +44,7 @@ impl GpuRenderer {
             gpu: gpu.clone(),
             pipeline: pipeline.clone(),
             header: buffers.header,
-            _scene: scene,
+            scene,
             scene_group,
             budget,
             frame: None,
@@ -67,6 +66,23 @@ impl GpuRenderer {
     /// The device and adapter rendered on.
     pub fn gpu(&self) -> &Gpu {
         &self.gpu
+    }
+
+    /// Renders the same scene from another camera or at another image size from now on (an
+    /// interactive preview): only the two uniforms are rewritten. `header` must be the
+    /// scene's own but for its size, samples and seed.
+    pub fn set_view(&mut self, header: &SceneHeader, camera: &CameraRecord) {
+        debug_assert_eq!(
+            (header.primitive_count, header.light_count, header.node_count),
+            (
+                self.header.primitive_count,
+                self.header.light_count,
+                self.header.node_count
+            ),
+            "the view of the scene uploaded"
+        );
+        upload::write_view(&self.gpu.queue, &self.scene, header, camera);
+        self.header = *header;
     }
 
     /// Renders `request`, reporting to `progress`.

@@ -49,6 +49,15 @@ impl Renderer {
         }
     }
 
+    /// Renders another camera or image size of the same scene from now on.
+    pub fn set_view(&mut self, header: &crate::layout::SceneHeader, camera: &crate::layout::CameraRecord) {
+        match self {
+            Renderer::Cpu(cpu) => cpu.set_view(header, camera),
+            #[cfg(feature = "gpu")]
+            Renderer::Gpu(gpu) => gpu.set_view(header, camera),
+        }
+    }
+
     /// "CPU" or "GPU", for messages.
     pub fn backend(&self) -> &'static str {
         match self {

@@ -45,6 +45,25 @@ pub enum BasisError {
 }
 
 impl Camera {
+    /// Resizes the image to `width × height` keeping the shape of the file's pixels: the
+    /// viewport's `aspect_ratio` is scaled by the change of the image's width/height, so square
+    /// pixels stay square (and a file whose `aspectRatio` stretches its image stretches the new
+    /// one alike). Either given alone keeps the width/height ratio, rounded to whole pixels
+    /// within 1 and `max`.
+    pub fn resize(&mut self, width: Option<u32>, height: Option<u32>, max: u32) {
+        let (w, h) = (self.width as f64, self.height as f64);
+        let keep = |x: f64| (x.round() as u32).clamp(1, max);
+        let (width, height) = match (width, height) {
+            (None, None) => return,
+            (Some(width), Some(height)) => (width, height),
+            (Some(width), None) => (width, keep(width as f64 * h / w)),
+            (None, Some(height)) => (keep(height as f64 * w / h), height),
+        };
+        let pixel_aspect = self.aspect_ratio as f64 / (w / h);
+        self.aspect_ratio = (pixel_aspect * width as f64 / height as f64) as f32;
+        (self.width, self.height) = (width, height);
+    }
+
     /// The camera's orthonormal frame (u rightward, v upward, w backward: from `look_at` toward
     /// `look_from`), as in "Ray Tracing in One Weekend". Computed in f64 from the f32 inputs,
     /// so that any `up` and view vector of non-zero length works, however short; the loader

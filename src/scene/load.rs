@@ -55,6 +55,24 @@ impl fmt::Display for SceneError {
     }
 }
 
+impl SceneError {
+    /// The errors among the diagnostics.
+    pub fn error_count(&self) -> usize {
+        self.diagnostics
+            .iter()
+            .filter(|d| d.severity == config::Severity::Error)
+            .count()
+    }
+
+    /// What `raytracer check` prints for the scene file `file` that did not load: every
+    /// diagnostic, then the line `FILE: invalid scene (N errors)`.
+    pub fn report(&self, file: &str) -> String {
+        let errors = self.error_count();
+        let plural = if errors == 1 { "" } else { "s" };
+        format!("{self}{file}: invalid scene ({errors} error{plural})\n")
+    }
+}
+
 impl fmt::Debug for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         fmt::Display::fmt(self, f)

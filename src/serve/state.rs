@@ -1,0 +1,180 @@
+//! The scene the server serves, as the reloader leaves it: a generation that grows with every
+//! load, the last scene that loaded (its buffers as one blob of the bytes the native renderer
+//! uploads, and its camera), and the diagnostic when the latest load failed. Event streams wait
+//! on it for the next generation.
+
+use crate::gpu::pipeline::SCENE_BINDINGS;
+use crate::gpu::upload::storage_bytes;
+use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
+use crate::live::{Loaded, Ready};
+use crate::scene::{Camera, MAX_RESOLUTION};
+use serde_json::{json, Value};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::Duration;
+
+/// A scene that loaded, ready to send.
+#[derive(Debug)]
+pub struct Good {
+    /// The generation it was loaded in.
+    pub generation: u64,
+    pub camera: Camera,
+    pub header: SceneHeader,
+    /// Every group-0 buffer in binding order, each as uploaded (empty ones padded).
+    pub blob: Vec<u8>,
+    /// (offset, size) of each binding's bytes in `blob`.
+    pub parts: Vec<(usize, usize)>,
+}
+
+impl Good {
+    fn new(generation: u64, ready: &Ready) -> Good {
+        let (blob, parts) = blob(&ready.buffers);
+        Good {
+            generation,
+            camera: ready.scene.camera.clone(),
+            header: ready.buffers.header,
+            blob,
+            parts,
+        }
+    }
+
+    /// The scene's camera moved to `view`.
+    pub fn camera(&self, view: &View) -> Camera {
+        let mut camera = self.camera.clone();
+        camera.look_from = view.from.into();
+        camera.look_at = view.at.into();
+        camera.up = view.up.into();
+        camera.vfov_degrees = view.vfov;
+        camera.resize(Some(view.width), Some(view.height), MAX_RESOLUTION);
+        camera
+    }
+
+    /// The header and camera records of this scene seen from `view`, as bytes.
+    pub fn view_bytes(&self, view: &View) -> Result<Vec<u8>, String> {
+        let camera = self.camera(view);
+        let record: CameraRecord =
+            layout::camera::camera_record(&camera).map_err(|err| err.to_string())?;
+        let header = SceneHeader {
+            width: camera.width,
+            height: camera.height,
+            ..self.header
+        };
+        let mut bytes = bytemuck::bytes_of(&header).to_vec();
+        bytes.extend_from_slice(bytemuck::bytes_of(&record));
+        Ok(bytes)
+    }
+}
+
+/// A camera the page asks for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct View {
+    pub from: [f32; 3],
+    pub at: [f32; 3],
+    pub up: [f32; 3],
+    pub vfov: f32,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// The group-0 buffers of `buffers` in binding order as one blob, and each one's place in it.
+fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>) {
+    let mut parts = vec![
+        bytemuck::bytes_of(&buffers.header).to_vec(),
+        bytemuck::bytes_of(&buffers.camera).to_vec(),
+    ];
+    parts.extend(storage_bytes(buffers));
+    assert_eq!(parts.len(), SCENE_BINDINGS.len(), "one part per binding");
+    let mut blob = Vec::with_capacity(parts.iter().map(Vec::len).sum());
+    let mut places = Vec::new();
+    for part in parts {
+        places.push((blob.len(), part.len()));
+        blob.extend_from_slice(&part);
+    }
+    (blob, places)
+}
+
+/// The state behind the lock.
+#[derive(Debug, Default)]
+pub struct Current {
+    pub generation: u64,
+    pub good: Option<Arc<Good>>,
+    /// The report of the latest load when it failed.
+    pub broken: Option<String>,
+    pub warnings: String,
+}
+
+impl Current {
+    /// What `/api/scene` answers.
+    pub fn describe(&self, name: &str) -> Value {
+        let image = self.good.as_ref().map(|g| {
+            let c = &g.camera;
+            let buffers: Vec<Value> = SCENE_BINDINGS
+                .iter()
+                .zip(&g.parts)
+                .map(|(b, (offset, size))| {
+                    json!({ "name": b.name, "binding": b.binding, "offset": offset, "size": size })
+                })
+                .collect();
+            json!({
+                "generation": g.generation,
+                "width": g.header.width,
+                "height": g.header.height,
+                "samples": g.header.samples,
+                "maxDepth": g.header.max_depth,
+                "camera": {
+                    "lookFrom": c.look_from.to_array(),
+                    "lookAt": c.look_at.to_array(),
+                    "up": c.up.to_array(),
+                    "fieldOfView": c.vfov_degrees,
+                },
+                "buffers": buffers,
+            })
+        });
+        json!({
+            "name": name,
+            "generation": self.generation,
+            "ok": self.broken.is_none(),
+            "diagnostic": self.broken,
+            "warnings": self.warnings,
+            "image": image,
+        })
+    }
+}
+
+/// The shared state and its change signal.
+#[derive(Debug, Default)]
+pub struct Live {
+    current: Mutex<Current>,
+    changed: Condvar,
+}
+
+impl Live {
+    /// The state after `loaded`, which becomes the next generation.
+    pub fn publish(&self, loaded: &Loaded) {
+        let mut current = self.lock();
+        current.generation += 1;
+        match &loaded.outcome {
+            Ok(ready) => {
+                current.good = Some(Arc::new(Good::new(current.generation, ready)));
+                current.broken = None;
+                current.warnings = ready.warnings.clone();
+            }
+            Err(broken) => current.broken = Some(broken.report.clone()),
+        }
+        drop(current);
+        self.changed.notify_all();
+    }
+
+    pub fn lock(&self) -> std::sync::MutexGuard<'_, Current> {
+        self.current.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Waits at most `timeout` for a generation after `seen`; the generation then.
+    pub fn wait_after(&self, seen: u64, timeout: Duration) -> u64 {
+        let current = self.lock();
+        let (current, _) = self
+            .changed
+            .wait_timeout_while(current, timeout, |c| c.generation <= seen)
+            .unwrap_or_else(|p| p.into_inner());
+        current.generation
+    }
+}
