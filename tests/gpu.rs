@@ -14,6 +14,8 @@ use std::sync::OnceLock;
 
 #[path = "support/chain.rs"]
 mod chain;
+#[path = "support/twins.rs"]
+mod twins;
 
 /// One device and pipeline shared by every test: the megakernel takes seconds to compile on
 /// lavapipe, and wgpu devices may be used from several threads.
@@ -190,40 +192,6 @@ fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
     }
 }
 
-/// Per-pixel comparison of two films of the same samples.
-struct Diff {
-    /// Mean over pixels and channels of |gpu − cpu| of the pixel means.
-    mean_abs: f64,
-    /// Fraction of pixels whose every channel is within the tolerance.
-    within: f64,
-    /// Mean over pixels and channels of the CPU image, for scale.
-    cpu_mean: f64,
-}
-
-/// The measures of a CPU-vs-GPU film comparison; `twins` says why its tolerance is what it is.
-fn diff(cpu: &Film, gpu: &Film) -> Diff {
-    let (cpu, gpu) = (cpu.mean(), gpu.mean());
-    let mut abs = 0.0;
-    let mut within = 0;
-    let mut total = 0.0;
-    for (c, g) in cpu.iter().zip(&gpu) {
-        let mut ok = true;
-        for k in 0..3 {
-            let d = (f64::from(g[k]) - f64::from(c[k])).abs();
-            abs += d;
-            total += f64::from(c[k]);
-            ok &= d <= 1e-3 + 1e-3 * f64::from(c[k]).abs();
-        }
-        within += usize::from(ok);
-    }
-    let n = cpu.len() as f64;
-    Diff {
-        mean_abs: abs / (3.0 * n),
-        within: within as f64 / n,
-        cpu_mean: total / (3.0 * n),
-    }
-}
-
 /// Asserts near-identity of the two films of `name`, stating the measures and the adapter.
 fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
     if let Err(message) = twins(name, cpu, gpu) {
@@ -231,34 +199,9 @@ fn assert_twins(name: &str, cpu: &Film, gpu: &Film) {
     }
 }
 
-/// Near-identity of the two films of `name`, or a message stating the measures and the adapter.
+/// Near-identity of the two films of `name` (`twins::agree`), on the adapter of the tests.
 fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
-    let d = diff(cpu, gpu);
-    let adapter = adapter_name();
-    // Identical paths differ only by rounding: the GPU compiler may fuse a·b + c or reorder a
-    // sum where Rust does not, about 1e-7 relative per operation, grown over a path's bounces to
-    // well under 1e-3 (hence the per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an
-    // edge may be sent another way by such a rounding and change its pixel by a whole sample's
-    // worth: 2% of the pixels may differ for that reason, and the mean absolute difference may
-    // be at most 1% of the image's mean.
-    // Printed on success too (shown with --nocapture): the measures are the report.
-    eprintln!(
-        "{name}: {:.2}% of pixels within tolerance, mean absolute difference {:.3e}, image mean \
-         {:.3e}, adapter {adapter}",
-        100.0 * d.within,
-        d.mean_abs,
-        d.cpu_mean
-    );
-    if d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3) {
-        return Ok(());
-    }
-    Err(format!(
-        "{name}: GPU on {adapter} vs CPU: {:.2}% of pixels within 1e-3 + 1e-3·|cpu| (want \
-         ≥ 98%), mean absolute difference {:.3e} (want ≤ 1% of the mean {:.3e})",
-        100.0 * d.within,
-        d.mean_abs,
-        d.cpu_mean
-    ))
+    twins::agree(name, cpu, gpu, &format!("GPU on {}", adapter_name()))
 }
 
 #[test]
