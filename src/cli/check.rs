@@ -5,6 +5,7 @@
 //! the BVH included) as a render would, so that nothing the loader let through is refused
 //! later. It knows nothing of rendering itself.
 
+use super::print::{eprint, print};
 use crate::layout::{self, SceneBuffers};
 use crate::scene::{self, Material, Scene, Shape};
 use glam::Vec3;
@@ -23,24 +24,24 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
     match scene::load_file(&args.scene) {
         Ok(loaded) => {
-            eprint!("{}", loaded.rendered_warnings());
+            eprint(&loaded.rendered_warnings());
             // The loader checks every bound the layout has; an error here is a gap in it.
             let buffers = match layout::flatten(&loaded.scene) {
                 Ok(buffers) => buffers,
                 Err(err) => {
-                    eprint!("{}", err.report(&args.scene.display().to_string()));
+                    eprint(&err.report(&args.scene.display().to_string()));
                     return Ok(ExitCode::from(1));
                 }
             };
-            print!(
+            print(&format!(
                 "{}{}",
                 summary(&args.scene.display().to_string(), &loaded.scene),
                 layout_summary(&buffers)
-            );
+            ))?;
             Ok(ExitCode::SUCCESS)
         }
         Err(err) => {
-            eprint!("{}", err.report(&args.scene.display().to_string()));
+            eprint(&err.report(&args.scene.display().to_string()));
             Ok(ExitCode::from(1))
         }
     }

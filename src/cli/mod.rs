@@ -12,6 +12,7 @@ pub mod info;
 pub mod live_args;
 pub mod output;
 pub mod parse;
+pub mod print;
 pub mod progress;
 pub mod render;
 #[cfg(feature = "gpu")]
@@ -45,7 +46,8 @@ pub enum Command {
     Serve(serve::ServeArgs),
 }
 
-/// Runs one subcommand; any error is printed to stderr and turns into exit code 1.
+/// Runs one subcommand; any error is printed to stderr and turns into exit code 1, except a
+/// stdout closed by its reader, which ends the command quietly with 0 (see `print`).
 pub fn main(cli: Cli) -> ExitCode {
     let result = match &cli.command {
         Command::Render(args) => render::run(args),
@@ -59,8 +61,9 @@ pub fn main(cli: Cli) -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        Err(err) if err.is::<print::StdoutClosed>() => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            print::eprint(&format!("error: {err:#}\n"));
             ExitCode::from(1)
         }
     }

@@ -1,12 +1,15 @@
 //! The lexer: spliced document text to tokens, following libconfig's flex scanner rule by rule.
 //!
-//! Whitespace is ` \t\n\r\f`; comments are `#` and `//` to the end of the line and `/* */`
-//! (an unterminated block comment runs to the end of the input, which libconfig accepts).
-//! Tokens never run across a segment boundary (an `@include` seam), except strings and block
-//! comments, whose scanner states carry across files in libconfig too. Names, numbers and
-//! punctuation are matched with `nom`; numbers live in `number`.
+//! Whitespace is ` \t\n\r\f` and, as in libconfig 1.8, the control characters `\a \b \v`;
+//! comments are `#` and `//` to the end of the line (or of the input) and `/* */` (an
+//! unterminated block comment runs to the end of the input, which libconfig accepts). Tokens
+//! never run across a segment boundary (an `@include` seam), except strings and comments, whose
+//! scanner states carry across files in libconfig too. Names, numbers and punctuation are
+//! matched with `nom`; numbers live in `number`. Bytes that were not UTF-8 (`decode`) are
+//! skipped inside comments and reported anywhere else.
 
 use super::consumed::consumed;
+use super::decode::{Invalid, REPLACEMENT_LEN};
 use super::diagnostic::Diagnostic;
 use super::include::Spliced;
 use super::number::{lex_number, NumberError};
@@ -23,6 +26,7 @@ pub(crate) struct Lexer<'a> {
     directives: &'a [Span],
     next_directive: usize,
     boundaries: &'a [u32],
+    invalid: &'a [Invalid],
 }
 
 fn is_name_start(c: char) -> bool {
@@ -41,17 +45,30 @@ fn name(i: &str) -> IResult<&str, &str> {
 impl<'a> Lexer<'a> {
     pub fn new(spliced: &'a Spliced) -> Self {
         Lexer {
-            text: &spliced.text,
+            text: spliced.text(),
             pos: 0,
             directives: &spliced.directives,
             next_directive: 0,
             boundaries: &spliced.boundaries,
+            invalid: &spliced.invalid,
         }
     }
 
     /// The text of `span`.
     pub fn slice(&self, span: Span) -> &'a str {
         &self.text[span.start as usize..span.end as usize]
+    }
+
+    /// The length of the document text.
+    pub fn len(&self) -> usize {
+        self.text.len()
+    }
+
+    /// The name that starts at `start`, and its span.
+    pub fn name_at(&self, start: u32) -> (&'a str, Span) {
+        let rest = &self.text[start as usize..];
+        let len = rest.find(|c: char| !is_name_char(c)).unwrap_or(rest.len());
+        (&rest[..len], Span::new(start, start + len as u32))
     }
 
     /// The end of the segment that contains `pos`: where the current input buffer ends.
@@ -66,8 +83,30 @@ impl<'a> Lexer<'a> {
         Span::new(start as u32, end as u32)
     }
 
+    /// The first run of bytes that were not UTF-8 within `start..end`, if any.
+    fn invalid_in(&self, start: usize, end: usize) -> Option<&'a Invalid> {
+        let first = self.invalid.partition_point(|i| (i.at as usize) < start);
+        self.invalid.get(first).filter(|i| (i.at as usize) < end)
+    }
+
+    /// The error for bytes that are not UTF-8, found at `invalid` in a string or a token.
+    fn not_utf8(invalid: &Invalid, in_string: bool) -> Diagnostic {
+        let at = invalid.at as usize;
+        let what = if in_string { " in a string" } else { "" };
+        Diagnostic::error(
+            Self::span(at, at + REPLACEMENT_LEN as usize),
+            format!("bytes that are not UTF-8{what}: `{}`", invalid.escaped()),
+        )
+        .with_label("not UTF-8")
+        .with_note(if in_string {
+            "strings must be UTF-8 text (write a character as itself, or as UTF-8 `\\x` escapes)"
+        } else {
+            "outside comments, the text must be UTF-8 (a comment may hold any bytes)"
+        })
+    }
+
     /// Skips whitespace, comments and `@include` directives.
-    fn skip_trivia(&mut self) -> Result<(), Diagnostic> {
+    fn skip_trivia(&mut self) {
         let bytes = self.text.as_bytes();
         loop {
             if let Some(directive) = self.directives.get(self.next_directive) {
@@ -82,42 +121,29 @@ impl<'a> Lexer<'a> {
                 }
             }
             match bytes.get(self.pos) {
-                Some(b' ' | b'\t' | b'\n' | b'\r' | b'\x0c') => self.pos += 1,
-                Some(b'#') => self.skip_line_comment()?,
+                Some(b' ' | b'\t' | b'\n' | b'\r' | b'\x0c' | b'\x07' | b'\x08' | b'\x0b') => {
+                    self.pos += 1
+                }
+                Some(b'#') => self.skip_line_comment(),
                 // `//` and `/*` open comments only when both characters lie in one segment.
                 Some(b'/') if self.segment_end(self.pos) > self.pos + 1 => {
                     match bytes[self.pos + 1] {
-                        b'/' => self.skip_line_comment()?,
+                        b'/' => self.skip_line_comment(),
                         b'*' => self.skip_block_comment(),
-                        _ => return Ok(()),
+                        _ => return,
                     }
                 }
-                _ => return Ok(()),
+                _ => return,
             }
         }
     }
 
-    /// Skips a `#` or `//` comment up to its newline. libconfig's rule for these is
-    /// `(#|\/\/).*$`, and flex's `$` needs a newline: a comment that ends its file without one
-    /// is not a comment to libconfig but a stray `#` or `/`, so it is an error here too.
-    fn skip_line_comment(&mut self) -> Result<(), Diagnostic> {
-        let end = self.segment_end(self.pos);
-        let line = &self.text.as_bytes()[self.pos..end];
-        match line.iter().position(|&b| b == b'\n') {
-            Some(len) => {
-                self.pos += len;
-                Ok(())
-            }
-            None => Err(Diagnostic::error(
-                Self::span(self.pos, self.pos + 1),
-                "comment not ended by a newline",
-            )
-            .with_label("this comment ends its file without a newline")
-            .with_note(
-                "libconfig reads `#` and `//` comments only up to a newline: add one at the end \
-                 of the file",
-            )),
-        }
+    /// Skips a `#` or `//` comment up to its newline. Since libconfig 1.7 such a comment is a
+    /// scanner state, not one match: it may end its file without a newline, and when that file
+    /// was included, it goes on in the including file after the directive, up to a newline.
+    fn skip_line_comment(&mut self) {
+        let rest = &self.text.as_bytes()[self.pos..];
+        self.pos += rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
     }
 
     /// Skips `/* ... */`. The closing `*/` must lie within one segment, as a flex rule cannot
@@ -144,7 +170,7 @@ impl<'a> Lexer<'a> {
 
     /// The next token; `Eof` at the end, again and again.
     pub fn next_token(&mut self) -> Result<Token, Diagnostic> {
-        self.skip_trivia()?;
+        self.skip_trivia();
         let start = self.pos;
         let end = self.segment_end(start);
         let rest = &self.text[start..end];
@@ -196,16 +222,11 @@ impl<'a> Lexer<'a> {
             self.pos += len;
             return match value {
                 Ok(kind) => Ok(Token { kind, span }),
-                Err(NumberError::TooLarge) => Err(Diagnostic::error(
-                    span,
-                    format!("integer `{}` does not fit in 64 bits", &rest[..len]),
-                )
-                .with_label("out of range")
-                .with_note(
-                    "integers range from -9223372036854775808 to 9223372036854775807 \
-                     (hex, binary and octal up to 0xFFFFFFFFFFFFFFFF)",
-                )),
+                Err(err) => Err(number_error(span, &rest[..len], err)),
             };
+        }
+        if let Some(invalid) = self.invalid_in(start, start + 1) {
+            return Err(Self::not_utf8(invalid, false));
         }
         let span = Self::span(start, start + first.len_utf8());
         let mut error = Diagnostic::error(
@@ -241,6 +262,9 @@ impl<'a> Lexer<'a> {
                     .with_label("this string is never closed"))
                 }
                 Some(b'"') => {
+                    if let Some(invalid) = self.invalid_in(start, pos) {
+                        return Err(Self::not_utf8(invalid, true));
+                    }
                     self.pos = pos + 1;
                     return Ok(Token {
                         kind: TokenKind::Str(value),
@@ -275,6 +299,49 @@ impl<'a> Lexer<'a> {
                 }
             }
         }
+    }
+}
+
+/// The first characters of `text`, with `…` when it is longer, for quoting it in a message.
+pub(crate) fn shortened(text: &str) -> String {
+    const SHOWN: usize = 24;
+    match text.char_indices().nth(SHOWN) {
+        Some((cut, _)) => format!("{}…", &text[..cut]),
+        None => text.to_owned(),
+    }
+}
+
+/// The error for a numeric literal at `span` (with text `text`) that has no value.
+fn number_error(span: Span, text: &str, err: NumberError) -> Diagnostic {
+    let quoted = shortened(text);
+    match err {
+        NumberError::TooLarge => {
+            Diagnostic::error(span, format!("integer `{quoted}` does not fit in 64 bits"))
+                .with_label("out of range")
+                .with_note("integers range from -9223372036854775808 to 9223372036854775807")
+        }
+        NumberError::RadixTooLarge(r) => Diagnostic::error(
+            span,
+            format!("{} literal `{quoted}` does not fit in 64 bits", r.name),
+        )
+        .with_label("out of range")
+        .with_note(
+            "libconfig reads hexadecimal, binary and octal literals as signed 64-bit integers: at \
+             most 0x7FFFFFFFFFFFFFFF (only 0x80000000 to 0xFFFFFFFF wrap, to negative 32-bit ints)",
+        ),
+        NumberError::TooManyDigits(r) => Diagnostic::error(
+            span,
+            format!(
+                "{} literal `{quoted}` has more than {} digits",
+                r.name, r.max_digits
+            ),
+        )
+        .with_label("too many digits")
+        .with_note(format!(
+            "libconfig reads at most {} {} digits, leading zeros included, and the digits after \
+             them as a second number",
+            r.max_digits, r.name
+        )),
     }
 }
 

@@ -30,12 +30,10 @@ pub struct LoadedScene {
 }
 
 impl LoadedScene {
-    /// Every warning rendered with its location and source line, one after another.
+    /// The warnings rendered with their locations and source lines, one after another (at
+    /// most `config::MAX_SHOWN_DIAGNOSTICS`, then a line counting the rest).
     pub fn rendered_warnings(&self) -> String {
-        self.warnings
-            .iter()
-            .map(|w| self.sources.render(w))
-            .collect()
+        self.sources.render_all(&self.warnings)
     }
 }
 
@@ -47,11 +45,10 @@ pub struct SceneError {
 }
 
 impl fmt::Display for SceneError {
+    /// The diagnostics rendered (at most `config::MAX_SHOWN_DIAGNOSTICS`, then a line counting
+    /// the rest).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for diagnostic in &self.diagnostics {
-            f.write_str(&self.sources.render(diagnostic))?;
-        }
-        Ok(())
+        f.write_str(&self.sources.render_all(&self.diagnostics))
     }
 }
 
@@ -120,20 +117,20 @@ pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
     let mut camera_seen = false;
     let mut primitives = primitives::Primitives::default();
     let mut lights = Lights::default();
-    for setting in &doc.root {
-        match setting.name.as_str() {
+    for setting in doc.root() {
+        match setting.name {
             "camera" => {
                 camera_seen = true;
                 camera = camera::camera(&setting.value, &mut d);
             }
             "primitives" => primitives = primitives::primitives(&setting.value, &mut d),
             "lights" => lights = lights::lights(&setting.value, &mut d),
-            _ => group::unknown_key(setting, "the scene", &SECTIONS, &mut d),
+            _ => group::unknown_key(&setting, "the scene", &SECTIONS, &mut d),
         }
     }
     if !camera_seen {
         let at = doc
-            .root
+            .root()
             .first()
             .map_or(config::Span { start: 0, end: 0 }, |s| s.name_span);
         d.push_error(
@@ -191,10 +188,10 @@ fn warn_if_dark(scene: &Scene, doc: &Document, d: &mut Diags) {
                     .any(|l| l.irradiance.max_element() > 0.0)));
     if !lit {
         let at = doc
-            .root
+            .root()
             .iter()
             .find(|s| s.name == "lights")
-            .or(doc.root.first())
+            .or(doc.root().first())
             .map_or(config::Span { start: 0, end: 0 }, |s| s.name_span);
         d.warn(
             at,
