@@ -49,7 +49,10 @@ pub fn run(args: &ServeArgs) -> anyhow::Result<ExitCode> {
     } else {
         address.to_string()
     };
-    println!("serving {} at http://{host}/ (Ctrl-C stops)", args.scene.display());
+    println!(
+        "serving {} at http://{host}/ (Ctrl-C stops)",
+        args.scene.display()
+    );
     use std::io::Write as _;
     let _ = std::io::stdout().flush();
     server.run();

@@ -102,7 +102,11 @@ mod tests {
              y = 1.0; z = 0.0; }; };\n",
         )
         .unwrap();
-        std::fs::write(&scene, "@include \"camera.cfg\"\nlights = { ambient = 0.5; };\n").unwrap();
+        std::fs::write(
+            &scene,
+            "@include \"camera.cfg\"\nlights = { ambient = 0.5; };\n",
+        )
+        .unwrap();
         let overrides = Overrides {
             width: Some(16),
             ..Default::default()
@@ -112,14 +116,24 @@ mod tests {
         assert_eq!(loaded.files[0], scene);
         assert!(loaded.files[1].ends_with("camera.cfg"));
         let ready = loaded.outcome.expect("loads");
-        assert_eq!((ready.buffers.header.width, ready.buffers.header.height), (16, 8));
+        assert_eq!(
+            (ready.buffers.header.width, ready.buffers.header.height),
+            (16, 8)
+        );
 
-        std::fs::write(&scene, "@include \"camera.cfg\"\nlights = { ambient = ; };\n").unwrap();
+        std::fs::write(
+            &scene,
+            "@include \"camera.cfg\"\nlights = { ambient = ; };\n",
+        )
+        .unwrap();
         let loaded = load(&scene, &overrides);
         let name = scene.display().to_string();
         let report = loaded.outcome.expect_err("broken").report;
         assert!(report.contains(&format!("{name}:2:")), "{report}");
-        assert!(report.ends_with(&format!("{name}: invalid scene (1 error)\n")), "{report}");
+        assert!(
+            report.ends_with(&format!("{name}: invalid scene (1 error)\n")),
+            "{report}"
+        );
         assert_eq!(loaded.files.len(), 2);
     }
 }

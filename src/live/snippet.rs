@@ -52,7 +52,10 @@ mod tests {
             max_depth: 12,
             seed: 4,
         };
-        let text = format!("{}lights = {{ ambient = 0.5; }};\n", camera_snippet(&camera));
+        let text = format!(
+            "{}lights = {{ ambient = 0.5; }};\n",
+            camera_snippet(&camera)
+        );
         let loaded = crate::scene::load_str("snippet.cfg", &text, &FsResolver)
             .unwrap_or_else(|err| panic!("{err}\n{text}"));
         assert_eq!(loaded.scene.camera, camera);

@@ -168,7 +168,10 @@ mod tests {
         let temp = dir.path().join("a.cfg.tmp");
         std::fs::write(&temp, "x = 3;").unwrap();
         std::fs::rename(&temp, &file).unwrap();
-        assert!(changes.recv_timeout(wait).is_ok(), "a rename over it is seen");
+        assert!(
+            changes.recv_timeout(wait).is_ok(),
+            "a rename over it is seen"
+        );
         while changes.recv_timeout(Duration::from_millis(100)).is_ok() {}
         watcher.watch(std::slice::from_ref(&file), true).unwrap();
         std::fs::write(dir.path().join("other.txt"), "w").unwrap();
@@ -177,6 +180,9 @@ mod tests {
             "a write elsewhere is no change, even while broken"
         );
         std::fs::write(dir.path().join("new.cfg"), "w").unwrap();
-        assert!(changes.recv_timeout(wait).is_ok(), "a file appears while broken");
+        assert!(
+            changes.recv_timeout(wait).is_ok(),
+            "a file appears while broken"
+        );
     }
 }

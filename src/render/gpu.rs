@@ -73,7 +73,11 @@ impl GpuRenderer {
     /// scene's own but for its size, samples and seed.
     pub fn set_view(&mut self, header: &SceneHeader, camera: &CameraRecord) {
         debug_assert_eq!(
-            (header.primitive_count, header.light_count, header.node_count),
+            (
+                header.primitive_count,
+                header.light_count,
+                header.node_count
+            ),
             (
                 self.header.primitive_count,
                 self.header.light_count,

@@ -50,7 +50,11 @@ impl Renderer {
     }
 
     /// Renders another camera or image size of the same scene from now on.
-    pub fn set_view(&mut self, header: &crate::layout::SceneHeader, camera: &crate::layout::CameraRecord) {
+    pub fn set_view(
+        &mut self,
+        header: &crate::layout::SceneHeader,
+        camera: &crate::layout::CameraRecord,
+    ) {
         match self {
             Renderer::Cpu(cpu) => cpu.set_view(header, camera),
             #[cfg(feature = "gpu")]

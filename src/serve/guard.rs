@@ -34,7 +34,11 @@ impl Guard {
         if name.eq_ignore_ascii_case("localhost") {
             return true;
         }
-        let Ok(ip) = name.trim_start_matches('[').trim_end_matches(']').parse::<IpAddr>() else {
+        let Ok(ip) = name
+            .trim_start_matches('[')
+            .trim_end_matches(']')
+            .parse::<IpAddr>()
+        else {
             return false;
         };
         let bracketed = name.starts_with('[') && name.ends_with(']');
@@ -42,9 +46,7 @@ impl Guard {
             return false;
         }
         let listening = self.address.ip();
-        ip == listening
-            || ip.is_loopback()
-            || (!listening.is_loopback() && !ip.is_unspecified())
+        ip == listening || ip.is_loopback() || (!listening.is_loopback() && !ip.is_unspecified())
     }
 
     /// Whether an `Origin` header value is this server's own (`http://` and a `Host` it
@@ -75,7 +77,12 @@ mod tests {
     #[test]
     fn only_loopback_names_with_the_port_pass_on_a_loopback_server() {
         let g = Guard::new("127.0.0.1:8080".parse().unwrap());
-        for ok in ["127.0.0.1:8080", "localhost:8080", "LOCALHOST:8080", "[::1]:8080"] {
+        for ok in [
+            "127.0.0.1:8080",
+            "localhost:8080",
+            "LOCALHOST:8080",
+            "[::1]:8080",
+        ] {
             assert!(g.host_ok(ok), "{ok}");
         }
         for refused in [

@@ -114,7 +114,11 @@ pub fn read_request(stream: &mut impl Read, max_body: usize) -> Result<Request, 
 
 /// Reads what is there (at most up to `limit` bytes in `buffer`); false at the end of the
 /// stream. A timeout is a 408.
-fn read_some(stream: &mut impl Read, buffer: &mut Vec<u8>, limit: usize) -> Result<bool, HttpError> {
+fn read_some(
+    stream: &mut impl Read,
+    buffer: &mut Vec<u8>,
+    limit: usize,
+) -> Result<bool, HttpError> {
     let mut chunk = [0u8; 4096];
     let room = limit.saturating_sub(buffer.len()).clamp(1, chunk.len());
     loop {
@@ -150,7 +154,9 @@ fn parse_head(head: &[u8]) -> Result<Request, HttpError> {
     let mut lines = text.split("\r\n");
     let line = lines.next().unwrap_or("");
     if !line.bytes().all(|b| (0x21..0x7f).contains(&b) || b == b' ') {
-        return Err(bad("the request line holds a control or non-ASCII character"));
+        return Err(bad(
+            "the request line holds a control or non-ASCII character",
+        ));
     }
     let parts: Vec<&str> = line.split(' ').collect();
     let [method, target, version] = parts[..] else {
@@ -166,7 +172,10 @@ fn parse_head(head: &[u8]) -> Result<Request, HttpError> {
         _ => return Err(bad("the method is not a token")),
     };
     if version != "HTTP/1.1" && version != "HTTP/1.0" {
-        return Err(HttpError::Status(505, "only HTTP/1.0 and HTTP/1.1 are served"));
+        return Err(HttpError::Status(
+            505,
+            "only HTTP/1.0 and HTTP/1.1 are served",
+        ));
     }
     if !target.starts_with('/') || target.len() > MAX_TARGET {
         return Err(bad("the request target is not an absolute path"));
@@ -200,7 +209,10 @@ fn content_length(request: &Request) -> Result<usize, HttpError> {
     if request.header("transfer-encoding").is_some() {
         return Err(HttpError::Status(501, "transfer encodings are not served"));
     }
-    let mut lengths = request.headers.iter().filter(|(n, _)| n == "content-length");
+    let mut lengths = request
+        .headers
+        .iter()
+        .filter(|(n, _)| n == "content-length");
     let length = match (lengths.next(), lengths.next()) {
         (None, _) => return Ok(0),
         (Some((_, value)), None) => value,
@@ -209,7 +221,9 @@ fn content_length(request: &Request) -> Result<usize, HttpError> {
     if length.is_empty() || length.len() > 12 || !length.bytes().all(|b| b.is_ascii_digit()) {
         return Err(bad("Content-Length is not a number"));
     }
-    length.parse().map_err(|_| bad("Content-Length is not a number"))
+    length
+        .parse()
+        .map_err(|_| bad("Content-Length is not a number"))
 }
 
 /// `a=1&b=x%2Cy` as pairs, values percent-decoded (to UTF-8; anything else is a 400).
@@ -231,8 +245,11 @@ fn decode(text: &str) -> Result<String, HttpError> {
     while i < bytes.len() {
         match bytes[i] {
             b'%' => {
-                let hex = text.get(i + 1..i + 3).ok_or(bad("a broken percent escape"))?;
-                let byte = u8::from_str_radix(hex, 16).map_err(|_| bad("a broken percent escape"))?;
+                let hex = text
+                    .get(i + 1..i + 3)
+                    .ok_or(bad("a broken percent escape"))?;
+                let byte =
+                    u8::from_str_radix(hex, 16).map_err(|_| bad("a broken percent escape"))?;
                 out.push(byte);
                 i += 3;
             }
@@ -301,7 +318,12 @@ pub fn reason(status: u16) -> &'static str {
 }
 
 /// The status line and headers every response carries (the connection closes after it).
-pub fn head(status: u16, content_type: &str, length: Option<usize>, extra: &[(&str, String)]) -> String {
+pub fn head(
+    status: u16,
+    content_type: &str,
+    length: Option<usize>,
+    extra: &[(&str, String)],
+) -> String {
     let mut head = format!(
         "HTTP/1.1 {status} {}\r\nContent-Type: {content_type}\r\nCache-Control: no-store\r\n\
          X-Content-Type-Options: nosniff\r\nReferrer-Policy: no-referrer\r\n\
@@ -319,7 +341,11 @@ pub fn head(status: u16, content_type: &str, length: Option<usize>, extra: &[(&s
 }
 
 /// Writes `response` (without its body for a HEAD request).
-pub fn write_response(stream: &mut impl Write, response: &Response, with_body: bool) -> io::Result<()> {
+pub fn write_response(
+    stream: &mut impl Write,
+    response: &Response,
+    with_body: bool,
+) -> io::Result<()> {
     let head = head(
         response.status,
         response.content_type,
@@ -343,8 +369,10 @@ mod tests {
 
     #[test]
     fn a_request_is_parsed_with_its_query_and_headers() {
-        let r = read(b"GET /api/view?from=1%2C2,3&w=4 HTTP/1.1\r\nHost: 127.0.0.1:80\r\nX-A:  b \r\n\r\n")
-            .unwrap();
+        let r = read(
+            b"GET /api/view?from=1%2C2,3&w=4 HTTP/1.1\r\nHost: 127.0.0.1:80\r\nX-A:  b \r\n\r\n",
+        )
+        .unwrap();
         assert_eq!((r.method, r.path.as_str()), (Method::Get, "/api/view"));
         assert_eq!(r.param("from"), Some("1,2,3"));
         assert_eq!(r.param("w"), Some("4"));
@@ -360,7 +388,11 @@ mod tests {
             Err(HttpError::Status(code, _)) => code,
             other => panic!("{other:?}"),
         };
-        assert_eq!(status(b"GET / HTTP/1.1\r\nHost: h\r\n"), 400, "no blank line");
+        assert_eq!(
+            status(b"GET / HTTP/1.1\r\nHost: h\r\n"),
+            400,
+            "no blank line"
+        );
         assert_eq!(status(b"GET /\r\n\r\n"), 400);
         assert_eq!(status(b"GET  / HTTP/1.1\r\n\r\n"), 400);
         assert_eq!(status(b"get / HTTP/1.1\r\n\r\n"), 400);
@@ -373,12 +405,27 @@ mod tests {
         assert_eq!(status(b"GET /?a=%zz HTTP/1.1\r\n\r\n"), 400);
         let long = format!("GET /{} HTTP/1.1\r\n\r\n", "a".repeat(MAX_HEAD));
         assert_eq!(status(long.as_bytes()), 431);
-        let many = format!("GET / HTTP/1.1\r\n{}\r\n", "A: b\r\n".repeat(MAX_HEADERS + 1));
+        let many = format!(
+            "GET / HTTP/1.1\r\n{}\r\n",
+            "A: b\r\n".repeat(MAX_HEADERS + 1)
+        );
         assert_eq!(status(many.as_bytes()), 431);
-        assert_eq!(status(b"POST / HTTP/1.1\r\nContent-Length: 2000\r\n\r\n"), 413);
-        assert_eq!(status(b"POST / HTTP/1.1\r\nContent-Length: -1\r\n\r\n"), 400);
-        assert_eq!(status(b"POST / HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n"), 501);
-        assert_eq!(status(b"POST / HTTP/1.1\r\nContent-Length: 5\r\n\r\nab"), 400);
+        assert_eq!(
+            status(b"POST / HTTP/1.1\r\nContent-Length: 2000\r\n\r\n"),
+            413
+        );
+        assert_eq!(
+            status(b"POST / HTTP/1.1\r\nContent-Length: -1\r\n\r\n"),
+            400
+        );
+        assert_eq!(
+            status(b"POST / HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\n"),
+            501
+        );
+        assert_eq!(
+            status(b"POST / HTTP/1.1\r\nContent-Length: 5\r\n\r\nab"),
+            400
+        );
         assert_eq!(read(b""), Err(HttpError::Gone));
     }
 }

@@ -138,8 +138,11 @@ impl Server {
                 let _ = http::write_response(&mut stream, &busy, true);
                 continue;
             }
-            let (app, connections, streams) =
-                (self.app.clone(), self.connections.clone(), self.streams.clone());
+            let (app, connections, streams) = (
+                self.app.clone(),
+                self.connections.clone(),
+                self.streams.clone(),
+            );
             let spawned = std::thread::Builder::new()
                 .name("serve".into())
                 .spawn(move || {
@@ -188,7 +191,10 @@ fn events(app: &App, stream: &mut TcpStream) -> std::io::Result<()> {
     let head = http::head(200, "text/event-stream", None, &[]);
     stream.write_all(head.as_bytes())?;
     let mut seen = app.live.lock().generation;
-    write!(stream, "retry: 500\nevent: scene\ndata: {{\"generation\":{seen}}}\n\n")?;
+    write!(
+        stream,
+        "retry: 500\nevent: scene\ndata: {{\"generation\":{seen}}}\n\n"
+    )?;
     stream.flush()?;
     loop {
         let now = app.live.wait_after(seen, KEEPALIVE);

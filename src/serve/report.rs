@@ -29,11 +29,14 @@ impl Reports {
     /// Saves one report: `fields` (short names and values only) and `body`.
     pub fn save(&self, fields: &[(String, String)], body: &[u8]) -> Result<u64, String> {
         let short = |s: &str| s.len() <= 64 && !s.is_empty();
-        let name_ok = |s: &str| short(s) && s.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
+        let name_ok =
+            |s: &str| short(s) && s.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
         let mut map = Map::new();
         for (name, value) in fields {
             if !name_ok(name) || value.len() > 256 {
-                return Err(format!("a report field is not a short name and value: {name:?}"));
+                return Err(format!(
+                    "a report field is not a short name and value: {name:?}"
+                ));
             }
             map.insert(name.clone(), Value::String(value.clone()));
         }

@@ -56,7 +56,11 @@ pub fn handle(app: &App, request: &Request) -> Reply {
         return Reply::Response(Response::text(404, "not found"));
     };
     if !allowed.contains(&request.method) {
-        let allow = if allowed.contains(&Method::Post) { "POST" } else { "GET, HEAD" };
+        let allow = if allowed.contains(&Method::Post) {
+            "POST"
+        } else {
+            "GET, HEAD"
+        };
         return Reply::Response(
             Response::text(405, "method not allowed").with_header("Allow", allow),
         );
@@ -65,7 +69,9 @@ pub fn handle(app: &App, request: &Request) -> Reply {
         "/" => Response::new(200, "text/html; charset=utf-8", INDEX_HTML)
             .with_header("Content-Security-Policy", CSP),
         "/app.js" => Response::new(200, "text/javascript; charset=utf-8", APP_JS),
-        "/kernel.wgsl" => Response::new(200, "text/plain; charset=utf-8", crate::gpu::shader::SOURCE),
+        "/kernel.wgsl" => {
+            Response::new(200, "text/plain; charset=utf-8", crate::gpu::shader::SOURCE)
+        }
         "/api/layout" => json(&describe::layout()),
         "/api/scene" => json(&app.live.lock().describe(&app.name)),
         "/api/buffers" => buffers(app, request),
@@ -88,9 +94,10 @@ fn admit(guard: &Guard, request: &Request) -> Result<(), Response> {
         Some(origin) if !guard.origin_ok(origin) => {
             Err(Response::text(403, "the Origin is not this server"))
         }
-        None if request.method == Method::Post => {
-            Err(Response::text(403, "a POST must come from the server's own page"))
-        }
+        None if request.method == Method::Post => Err(Response::text(
+            403,
+            "a POST must come from the server's own page",
+        )),
         _ => Ok(()),
     }
 }
@@ -132,7 +139,13 @@ fn view(app: &App, request: &Request) -> Response {
         Some(view) => view,
         None => return Response::text(400, "give from, at, up (x,y,z), fov and width, height"),
     };
-    let Some(good) = app.live.lock().good.clone().filter(|g| g.generation == wanted) else {
+    let Some(good) = app
+        .live
+        .lock()
+        .good
+        .clone()
+        .filter(|g| g.generation == wanted)
+    else {
         return Response::text(409, "that scene is no longer served; fetch /api/scene");
     };
     if request.param("format") == Some("snippet") {

@@ -110,9 +110,14 @@ pub fn run(options: Options) -> Result<(), ViewError> {
     let first = live::load(&options.scene, &options.overrides);
     let proxy = event_loop.create_proxy();
     let reload_proxy = proxy.clone();
-    live::spawn_reloader(options.scene.clone(), options.overrides, &first, move |l, at| {
-        let _ = reload_proxy.send_event(Event::Loaded(Box::new(l), at));
-    })
+    live::spawn_reloader(
+        options.scene.clone(),
+        options.overrides,
+        &first,
+        move |l, at| {
+            let _ = reload_proxy.send_event(Event::Loaded(Box::new(l), at));
+        },
+    )
     .map_err(|e| err(&e))?;
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
         Box::new(event_loop.owned_display_handle()),
@@ -147,11 +152,15 @@ pub fn run(options: Options) -> Result<(), ViewError> {
 impl App {
     /// The image size: the camera's (which follows the window), else a default.
     fn size(&self) -> (u32, u32) {
-        self.camera.as_ref().map_or((640, 360), |c| (c.width, c.height))
+        self.camera
+            .as_ref()
+            .map_or((640, 360), |c| (c.width, c.height))
     }
 
     fn target(&self) -> u32 {
-        self.ready.as_ref().map_or(1, |r| r.buffers.header.samples.max(1))
+        self.ready
+            .as_ref()
+            .map_or(1, |r| r.buffers.header.samples.max(1))
     }
 
     /// A new load: a good one becomes the scene (keeping the user's camera unless the file's
@@ -176,7 +185,9 @@ impl App {
                 if !same_home {
                     if let (Some(open), Some(old)) = (&self.open, &self.home) {
                         if (old.width, old.height) != (home.width, home.height) {
-                            let _ = open.window.request_inner_size(PhysicalSize::new(home.width, home.height));
+                            let _ = open
+                                .window
+                                .request_inner_size(PhysicalSize::new(home.width, home.height));
                         }
                     }
                     self.camera = Some(home.clone());
@@ -205,7 +216,8 @@ impl App {
         };
         self.epoch += 1;
         let (epoch, paused, target) = (self.epoch, self.paused, self.target());
-        let keep = (self.image.film.width(), self.image.film.height()) == (header.width, header.height);
+        let keep =
+            (self.image.film.width(), self.image.film.height()) == (header.width, header.height);
         let mut image = Image::new(header.width, header.height, FEATURES);
         if keep {
             // The old pixels stay until the new bands cover them.
@@ -246,18 +258,31 @@ impl App {
         let attributes = Window::default_attributes()
             .with_title(self.name())
             .with_inner_size(PhysicalSize::new(width, height));
-        let window = Arc::new(event_loop.create_window(attributes).map_err(|e| e.to_string())?);
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| e.to_string())?,
+        );
         let surface = self
             .instance
             .create_surface(window.clone())
             .map_err(|e| e.to_string())?;
         let adapter = self.choose_adapter(&surface)?;
         let limits = adapter.limits();
-        let largest = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
-        let gpu = pollster::block_on(device::open(&adapter, ("scene", largest))).map_err(|e| e.to_string())?;
+        let largest = limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size);
+        let gpu = pollster::block_on(device::open(&adapter, ("scene", largest)))
+            .map_err(|e| e.to_string())?;
         let size = window.inner_size();
         let (w, h) = (size.width.max(1), size.height.max(1));
-        let display = Display::new(&gpu, &adapter, surface, (w, h), self.options.snapshots.is_some())?;
+        let display = Display::new(
+            &gpu,
+            &adapter,
+            surface,
+            (w, h),
+            self.options.snapshots.is_some(),
+        )?;
         let use_gpu = self
             .options
             .gpu
@@ -296,10 +321,11 @@ impl App {
 
     /// The adapter that can present to `surface`: `--adapter`'s, else the best.
     fn choose_adapter(&self, surface: &wgpu::Surface<'_>) -> Result<wgpu::Adapter, String> {
-        let mut adapters: Vec<wgpu::Adapter> = pollster::block_on(adapter::adapters(&self.instance))
-            .into_iter()
-            .filter(|a| a.is_surface_supported(surface))
-            .collect();
+        let mut adapters: Vec<wgpu::Adapter> =
+            pollster::block_on(adapter::adapters(&self.instance))
+                .into_iter()
+                .filter(|a| a.is_surface_supported(surface))
+                .collect();
         let infos: Vec<_> = adapters.iter().map(wgpu::Adapter::get_info).collect();
         let name = adapter::requested_name(self.options.adapter.as_deref());
         match adapter::choose_index(&infos, name.as_deref()) {
@@ -324,7 +350,9 @@ impl App {
                     .map_err(|e| e.to_string());
             }
             if kernel.is_none() {
-                kernel = Some(pollster::block_on(pipeline::create(&gpu.device)).map_err(|e| e.to_string())?);
+                kernel = Some(
+                    pollster::block_on(pipeline::create(&gpu.device)).map_err(|e| e.to_string())?,
+                );
             }
             let kernel = kernel.as_ref().expect("made above");
             let budget = Budget::for_adapter(&gpu.info);
@@ -406,7 +434,9 @@ impl App {
         let Some(features) = &self.image.features else {
             return;
         };
-        let denoiser = self.denoiser.get_or_insert_with(|| Denoiser::new().map_err(|e| e.to_string()));
+        let denoiser = self
+            .denoiser
+            .get_or_insert_with(|| Denoiser::new().map_err(|e| e.to_string()));
         let Ok(denoiser) = denoiser else {
             return;
         };
@@ -468,7 +498,10 @@ impl App {
     }
 
     fn update_title(&mut self, now: bool) {
-        if !now && self.title_at.elapsed() < Duration::from_millis(200) && self.image.spp < self.target() {
+        if !now
+            && self.title_at.elapsed() < Duration::from_millis(200)
+            && self.image.spp < self.target()
+        {
             return;
         }
         self.title_at = Instant::now();
@@ -499,11 +532,19 @@ impl App {
     }
 
     fn write_snapshot(&mut self, state: &str, frame: &Captured) {
-        let Some(dir) = &self.options.snapshots else { return };
+        let Some(dir) = &self.options.snapshots else {
+            return;
+        };
         let n = self.snapshots;
         self.snapshots += 1;
         let png = dir.join(format!("{n:04}.png"));
-        let saved = image::save_buffer(&png, &frame.rgb, frame.width, frame.height, image::ColorType::Rgb8);
+        let saved = image::save_buffer(
+            &png,
+            &frame.rgb,
+            frame.width,
+            frame.height,
+            image::ColorType::Rgb8,
+        );
         let meta = serde_json::json!({
             "state": state,
             "generation": self.generation,
@@ -576,7 +617,11 @@ impl App {
     }
 
     fn save_image(&self) {
-        let denoised = self.image.denoised.as_deref().filter(|_| self.show_denoised);
+        let denoised = self
+            .image
+            .denoised
+            .as_deref()
+            .filter(|_| self.show_denoised);
         match save::save_image(&self.options.base, &self.files, &self.image.film, denoised) {
             Ok(paths) => {
                 let names: Vec<_> = paths.iter().map(|p| p.display().to_string()).collect();
@@ -650,7 +695,9 @@ impl ApplicationHandler<Event> for App {
             WindowEvent::RedrawRequested => self.redraw(),
             WindowEvent::ModifiersChanged(m) => self.modifiers = m.state(),
             WindowEvent::KeyboardInput { event, .. } => {
-                if let (ElementState::Pressed, PhysicalKey::Code(code)) = (event.state, event.physical_key) {
+                if let (ElementState::Pressed, PhysicalKey::Code(code)) =
+                    (event.state, event.physical_key)
+                {
                     self.key(event_loop, code);
                 }
             }

@@ -35,7 +35,12 @@ fn turn(offset: Vec3, up: Vec3, yaw: f32, pitch: f32) -> Vec3 {
 /// Orbits the eye around the point looked at by a mouse motion of (dx, dy) pixels.
 pub fn orbit(camera: &mut Camera, dx: f32, dy: f32) {
     let offset = camera.look_from - camera.look_at;
-    let turned = turn(offset, camera.up, -dx * TURN_PER_PIXEL, -dy * TURN_PER_PIXEL);
+    let turned = turn(
+        offset,
+        camera.up,
+        -dx * TURN_PER_PIXEL,
+        -dy * TURN_PER_PIXEL,
+    );
     camera.look_from = camera.look_at + turned;
 }
 

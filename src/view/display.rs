@@ -51,8 +51,18 @@ impl Display {
             .formats
             .iter()
             .copied()
-            .find(|f| matches!(f, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm))
-            .ok_or_else(|| format!("the surface offers no 8-bit plain format: {:?}", caps.formats))?;
+            .find(|f| {
+                matches!(
+                    f,
+                    wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
+                )
+            })
+            .ok_or_else(|| {
+                format!(
+                    "the surface offers no 8-bit plain format: {:?}",
+                    caps.formats
+                )
+            })?;
         let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
         if capture {
             if !caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
@@ -93,7 +103,12 @@ impl Display {
     }
 
     /// Shows `rgba` (the image's size); with `capture`, returns the frame as presented.
-    pub fn show(&mut self, gpu: &Gpu, rgba: &[u8], capture: bool) -> Result<Option<Captured>, String> {
+    pub fn show(
+        &mut self,
+        gpu: &Gpu,
+        rgba: &[u8],
+        capture: bool,
+    ) -> Result<Option<Captured>, String> {
         let (width, height) = (self.config.width, self.config.height);
         gpu.queue.write_texture(
             self.texture.as_image_copy(),
@@ -170,7 +185,11 @@ impl Display {
 }
 
 /// Copies `texture` into a new mappable buffer; the buffer and its row pitch.
-fn copy_out(gpu: &Gpu, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) -> (wgpu::Buffer, u32) {
+fn copy_out(
+    gpu: &Gpu,
+    encoder: &mut wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+) -> (wgpu::Buffer, u32) {
     let size = texture.size();
     let row_bytes = (4 * size.width).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {

@@ -80,7 +80,10 @@ mod tests {
         let rows = panel_rows(text, h);
         assert_eq!(rows, 20..40, "two lines want 28 rows, half the image is 20");
         let row = |y: u32| &rgba[(4 * w * y) as usize..(4 * w * (y + 1)) as usize];
-        assert!(row(19).iter().all(|&c| c == 100), "above the panel untouched");
+        assert!(
+            row(19).iter().all(|&c| c == 100),
+            "above the panel untouched"
+        );
         assert!(row(30).iter().any(|&c| c == TEXT[0]), "text drawn");
         assert_ne!(glyph('┌'), glyph('?'), "box drawing has glyphs");
     }

@@ -13,8 +13,14 @@ use std::path::{Path, PathBuf};
 fn target(base: &Path, ext: &str, inputs: &[PathBuf]) -> Result<PathBuf, String> {
     let path = base.with_extension(ext);
     match inputs.iter().position(|input| same_file(&path, input)) {
-        Some(0) => Err(format!("cannot write {}: it is the scene file", path.display())),
-        Some(_) => Err(format!("cannot write {}: the scene reads it", path.display())),
+        Some(0) => Err(format!(
+            "cannot write {}: it is the scene file",
+            path.display()
+        )),
+        Some(_) => Err(format!(
+            "cannot write {}: the scene reads it",
+            path.display()
+        )),
         None => Ok(path),
     }
 }
@@ -47,7 +53,11 @@ pub fn save_image(
 }
 
 /// Writes the camera as a scene snippet; returns its path and text.
-pub fn save_camera(base: &Path, inputs: &[PathBuf], camera: &Camera) -> Result<(PathBuf, String), String> {
+pub fn save_camera(
+    base: &Path,
+    inputs: &[PathBuf],
+    camera: &Camera,
+) -> Result<(PathBuf, String), String> {
     let path = target(base, "camera.cfg", inputs)?;
     let text = crate::live::camera_snippet(camera);
     let dir = match path.parent() {
@@ -76,7 +86,12 @@ mod tests {
         std::fs::write(&scene, "not an image").unwrap();
         let mut film = Film::new(Region::full(2, 1));
         film.add(0, [1 << 24; 3], 1);
-        let refused = save_image(&dir.path().join("s"), std::slice::from_ref(&scene), &film, None);
+        let refused = save_image(
+            &dir.path().join("s"),
+            std::slice::from_ref(&scene),
+            &film,
+            None,
+        );
         assert_eq!(
             refused.unwrap_err(),
             format!("cannot write {}: it is the scene file", scene.display())

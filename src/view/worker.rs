@@ -60,7 +60,10 @@ impl Shared {
         let epoch = job.epoch;
         change(&mut job);
         if job.epoch != epoch {
-            self.progress.lock().unwrap_or_else(|p| p.into_inner()).cancel();
+            self.progress
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .cancel();
         }
         drop(job);
         self.changed.notify_all();
@@ -174,7 +177,8 @@ fn render_band(
         cursor.pass = (cursor.paths / pixels).clamp(1, u64::from(job.target - cursor.done)) as u32;
     }
     let samples = cursor.pass;
-    let rows = (cursor.paths / (width * u64::from(samples))).clamp(1, u64::from(cursor.height - cursor.row)) as u32;
+    let rows = (cursor.paths / (width * u64::from(samples)))
+        .clamp(1, u64::from(cursor.height - cursor.row)) as u32;
     let request = Request {
         samples: cursor.done..cursor.done + samples,
         region: Region {
@@ -186,7 +190,9 @@ fn render_band(
         features: job.features,
     };
     let start = Instant::now();
-    let rendered = renderer.render(&request, progress).map_err(|err| err.to_string())?;
+    let rendered = renderer
+        .render(&request, progress)
+        .map_err(|err| err.to_string())?;
     if rendered.cancelled {
         return Ok(None);
     }
