@@ -1,0 +1,481 @@
+//! `raytracer serve` as a client sees it: over raw TCP, it serves its page, its script and the
+//! current scene's buffers and nothing else (no path from a request names a file), answers only
+//! requests that name it by its loopback address and port, refuses malformed and oversized
+//! requests with their status and keeps serving, and binds beyond loopback only when told, with
+//! a warning. The browser's side (the page rendering in headless Chromium) is `tests/browser.rs`.
+
+#[path = "support/live.rs"]
+mod live;
+
+use live::{binary, wait_for, Running};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::path::PathBuf;
+use std::process::Stdio;
+use std::time::Duration;
+
+/// A running server on a copy of the example scene.
+struct Served {
+    running: Running,
+    port: u16,
+    scene: PathBuf,
+    _dir: tempfile::TempDir,
+}
+
+/// Starts `raytracer serve` on a free port with `extra` arguments.
+fn serve(extra: &[&str]) -> Served {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("example.cfg");
+    std::fs::copy("scenes/example.cfg", &scene).unwrap();
+    let mut command = binary();
+    command
+        .args([
+            "serve",
+            scene.to_str().unwrap(),
+            "--port",
+            "0",
+            "--width",
+            "16",
+        ])
+        .args(extra)
+        .stdout(Stdio::piped());
+    let mut running = Running::start(command);
+    let mut line = String::new();
+    let stdout = running.child.stdout.take().unwrap();
+    BufReader::new(stdout).read_line(&mut line).unwrap();
+    // "serving FILE at http://ADDRESS:PORT/ (Ctrl-C stops)"
+    let port = line
+        .rsplit_once("http://")
+        .and_then(|(_, rest)| rest.split_once('/'))
+        .and_then(|(address, _)| address.rsplit_once(':'))
+        .and_then(|(_, port)| port.parse().ok())
+        .unwrap_or_else(|| panic!("no address in {line:?}; stderr:\n{}", running.stderr()));
+    Served {
+        running,
+        port,
+        scene,
+        _dir: dir,
+    }
+}
+
+/// A response as read off the wire.
+#[derive(Debug)]
+struct Answer {
+    status: u16,
+    head: String,
+    body: Vec<u8>,
+}
+
+impl Answer {
+    fn text(&self) -> String {
+        String::from_utf8_lossy(&self.body).into_owned()
+    }
+}
+
+/// Sends `request` as it is to `address` and reads the whole answer.
+fn exchange_at(address: SocketAddr, request: &[u8]) -> Answer {
+    let mut stream = TcpStream::connect(address).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(20)))
+        .unwrap();
+    stream.write_all(request).unwrap();
+    let mut bytes = Vec::new();
+    let _ = stream.read_to_end(&mut bytes);
+    let end = bytes
+        .windows(4)
+        .position(|w| w == b"\r\n\r\n")
+        .unwrap_or_else(|| panic!("no response head in {:?}", String::from_utf8_lossy(&bytes)));
+    let head = String::from_utf8_lossy(&bytes[..end]).into_owned();
+    let status = head
+        .split(' ')
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no status in {head:?}"));
+    Answer {
+        status,
+        head,
+        body: bytes[end + 4..].to_vec(),
+    }
+}
+
+impl Served {
+    fn address(&self) -> SocketAddr {
+        SocketAddr::from(([127, 0, 0, 1], self.port))
+    }
+
+    fn host(&self) -> String {
+        format!("127.0.0.1:{}", self.port)
+    }
+
+    fn exchange(&self, request: &[u8]) -> Answer {
+        exchange_at(self.address(), request)
+    }
+
+    /// GET `target` with the server's own Host.
+    fn get(&self, target: &str) -> Answer {
+        let request = format!("GET {target} HTTP/1.1\r\nHost: {}\r\n\r\n", self.host());
+        self.exchange(request.as_bytes())
+    }
+
+    /// The page is still served and the process still runs.
+    fn assert_serving(&mut self) {
+        self.running.assert_running("serve");
+        let page = self.get("/");
+        assert_eq!(page.status, 200, "{page:?}");
+        assert_eq!(page.text(), raytracer::serve::INDEX_HTML);
+    }
+}
+
+#[test]
+fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
+    let served = serve(&[]);
+    let page = served.get("/");
+    assert_eq!(page.status, 200);
+    assert!(
+        page.head.contains("Content-Type: text/html"),
+        "{}",
+        page.head
+    );
+    assert!(
+        page.head
+            .contains("Content-Security-Policy: default-src 'none'"),
+        "{}",
+        page.head
+    );
+    assert_eq!(page.text(), raytracer::serve::INDEX_HTML);
+    let script = served.get("/app.js");
+    assert_eq!(
+        (script.status, script.text()),
+        (200, raytracer::serve::APP_JS.to_string())
+    );
+    let kernel = served.get("/kernel.wgsl");
+    assert_eq!(kernel.text(), raytracer::gpu::shader::SOURCE);
+
+    let scene: serde_json::Value = serde_json::from_slice(&served.get("/api/scene").body).unwrap();
+    assert_eq!(scene["ok"], true, "{scene}");
+    assert_eq!(scene["name"], "example");
+    let image = &scene["image"];
+    assert_eq!(
+        (image["width"].as_u64(), image["height"].as_u64()),
+        (Some(16), Some(9))
+    );
+    let generation = image["generation"].as_u64().unwrap();
+    let buffers = served.get(&format!("/api/buffers?generation={generation}"));
+    assert_eq!(buffers.status, 200);
+    // The bytes are the native renderer's: header, camera and each storage buffer in order.
+    let native = raytracer::live::load(
+        &served.scene,
+        &raytracer::live::Overrides {
+            width: Some(16),
+            ..Default::default()
+        },
+    )
+    .outcome
+    .unwrap();
+    let mut expected = bytemuck::bytes_of(&native.buffers.header).to_vec();
+    expected.extend_from_slice(bytemuck::bytes_of(&native.buffers.camera));
+    for part in raytracer::gpu::upload::storage_bytes(&native.buffers) {
+        expected.extend_from_slice(&part);
+    }
+    assert_eq!(
+        buffers.body, expected,
+        "the served buffers are the uploaded bytes"
+    );
+    let stale = served.get(&format!("/api/buffers?generation={}", generation + 1));
+    assert_eq!(stale.status, 409);
+}
+
+#[test]
+fn no_path_of_a_request_names_a_file() {
+    let mut served = serve(&[]);
+    let scene_text = std::fs::read_to_string(&served.scene).unwrap();
+    let absolute = served.scene.display().to_string();
+    let targets = [
+        "/../Cargo.toml".to_string(),
+        "/..%2fCargo.toml".into(),
+        "/%2e%2e/%2e%2e/%2e%2e/etc/passwd".into(),
+        "/../../../../../../etc/passwd".into(),
+        "//etc/passwd".into(),
+        "/etc/passwd".into(),
+        "/app.js/../../Cargo.toml".into(),
+        "/./app.js".into(),
+        "/app.js/".into(),
+        "/APP.JS".into(),
+        "/index.html".into(),
+        "/example.cfg".into(),
+        format!("/{}", absolute.trim_start_matches('/')),
+        format!("/..{absolute}"),
+        "/src/serve/page/app.js".into(),
+        "/api/../app.js".into(),
+        "/api/buffers/../../Cargo.toml".into(),
+        "/%00".into(),
+        "/\\..\\Cargo.toml".into(),
+    ];
+    for target in &targets {
+        let answer = served.get(target);
+        assert!(
+            answer.status == 404 || answer.status == 400,
+            "{target}: {} {}",
+            answer.status,
+            answer.text()
+        );
+        let text = answer.text();
+        assert!(
+            !text.contains("root:") && !text.contains("[package]"),
+            "{target}: {text}"
+        );
+        assert!(
+            !text.contains(&scene_text[..40]),
+            "{target} served the scene file"
+        );
+    }
+    // A target that is not a path at all.
+    for target in [
+        "../Cargo.toml",
+        "*",
+        "http://127.0.0.1/etc/passwd",
+        "Cargo.toml",
+    ] {
+        assert_eq!(served.get(target).status, 400, "{target}");
+    }
+    served.assert_serving();
+}
+
+#[test]
+fn only_requests_naming_the_server_itself_are_answered() {
+    let mut served = serve(&[]);
+    let port = served.port;
+    let with_host = |host: &str| format!("GET / HTTP/1.1\r\nHost: {host}\r\n\r\n");
+    for host in [
+        format!("evil.example:{port}"),
+        format!("127.0.0.1.nip.io:{port}"),
+        format!("localhost.evil.example:{port}"),
+        format!("127.0.0.1:{}", port.wrapping_add(1)),
+        "127.0.0.1".into(),
+        format!("10.0.0.1:{port}"),
+        format!("0.0.0.0:{port}"),
+    ] {
+        let answer = served.exchange(with_host(&host).as_bytes());
+        assert_eq!(answer.status, 403, "Host {host}: {}", answer.text());
+        assert!(
+            answer.text().contains("the Host is not this server"),
+            "{}",
+            answer.text()
+        );
+    }
+    for host in [format!("localhost:{port}"), format!("[::1]:{port}")] {
+        assert_eq!(
+            served.exchange(with_host(&host).as_bytes()).status,
+            200,
+            "{host}"
+        );
+    }
+    let none = served.exchange(b"GET / HTTP/1.1\r\n\r\n");
+    assert_eq!(
+        (none.status, none.text()),
+        (400, "the request has no Host\n".into())
+    );
+    let two = format!(
+        "GET / HTTP/1.1\r\nHost: {0}\r\nHost: {0}\r\n\r\n",
+        served.host()
+    );
+    assert_eq!(served.exchange(two.as_bytes()).status, 403);
+
+    // The event stream: a foreign Origin is refused, the page's own is streamed to.
+    let events = |origin: &str| {
+        let request = format!(
+            "GET /api/events HTTP/1.1\r\nHost: {}\r\nOrigin: {origin}\r\n\r\n",
+            served.host()
+        );
+        served.exchange(request.as_bytes())
+    };
+    for origin in [
+        "http://evil.example".to_string(),
+        format!("http://evil.example:{port}"),
+        format!("https://127.0.0.1:{port}"),
+        "null".into(),
+    ] {
+        let answer = events(&origin);
+        assert_eq!(answer.status, 403, "Origin {origin}");
+        assert!(answer.text().contains("the Origin is not this server"));
+    }
+    let mut stream = TcpStream::connect(served.address()).unwrap();
+    let own = format!(
+        "GET /api/events HTTP/1.1\r\nHost: {0}\r\nOrigin: http://{0}\r\n\r\n",
+        served.host()
+    );
+    stream.write_all(own.as_bytes()).unwrap();
+    stream
+        .set_read_timeout(Some(Duration::from_secs(10)))
+        .unwrap();
+    let mut first = vec![0u8; 4096];
+    let n = stream.read(&mut first).unwrap();
+    let first = String::from_utf8_lossy(&first[..n]);
+    assert!(first.starts_with("HTTP/1.1 200"), "{first}");
+    assert!(first.contains("text/event-stream"), "{first}");
+
+    // A POST must come from the page; reports are closed unless the server keeps them.
+    let post = format!(
+        "POST /api/report HTTP/1.1\r\nHost: {}\r\nContent-Length: 0\r\n\r\n",
+        served.host()
+    );
+    assert_eq!(served.exchange(post.as_bytes()).status, 403);
+    let own_post = format!(
+        "POST /api/report HTTP/1.1\r\nHost: {0}\r\nOrigin: http://{0}\r\nContent-Length: 0\r\n\r\n",
+        served.host()
+    );
+    assert_eq!(served.exchange(own_post.as_bytes()).status, 404);
+    served.assert_serving();
+}
+
+#[test]
+fn malformed_oversized_and_slow_requests_are_refused_and_serving_goes_on() {
+    let mut served = serve(&[]);
+    let host = served.host();
+    let cases: Vec<(Vec<u8>, u16)> = vec![
+        (b"HELLO\r\n\r\n".to_vec(), 400),
+        (b"GET / HTTP/1.1 extra\r\n\r\n".to_vec(), 400),
+        (b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n".to_vec(), 405),
+        (
+            format!("GET / HTTP/2\r\nHost: {host}\r\n\r\n").into_bytes(),
+            505,
+        ),
+        (
+            format!("DELETE / HTTP/1.1\r\nHost: {host}\r\n\r\n").into_bytes(),
+            405,
+        ),
+        (
+            format!("POST / HTTP/1.1\r\nHost: {host}\r\nOrigin: http://{host}\r\n\r\n")
+                .into_bytes(),
+            405,
+        ),
+        (
+            format!("GET /\u{e9} HTTP/1.1\r\nHost: {host}\r\n\r\n").into_bytes(),
+            400,
+        ),
+        (
+            format!("GET /?a=%ff HTTP/1.1\r\nHost: {host}\r\n\r\n").into_bytes(),
+            400,
+        ),
+        (
+            format!(
+                "GET / HTTP/1.1\r\nHost: {host}\r\nX-Big: {}\r\n\r\n",
+                "a".repeat(20_000)
+            )
+            .into_bytes(),
+            431,
+        ),
+        (
+            format!(
+                "GET / HTTP/1.1\r\nHost: {host}\r\n{}\r\n",
+                "X-A: b\r\n".repeat(100)
+            )
+            .into_bytes(),
+            431,
+        ),
+        (
+            format!("GET /{} HTTP/1.1\r\nHost: {host}\r\n\r\n", "a".repeat(5000)).into_bytes(),
+            400,
+        ),
+        (
+            format!("GET / HTTP/1.1\r\nHost: {host}\r\nContent-Length: 99999999999\r\n\r\n")
+                .into_bytes(),
+            413,
+        ),
+        (
+            format!(
+                "GET / HTTP/1.1\r\nHost: {host}\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n"
+            )
+            .into_bytes(),
+            501,
+        ),
+        (
+            format!(
+                "GET / HTTP/1.1\r\nHost: {host}\r\nContent-Length: 1\r\nContent-Length: 1\r\n\r\nx"
+            )
+            .into_bytes(),
+            400,
+        ),
+        (b"GET / HTTP/1.1\r\nHost: a\r\n".to_vec(), 400),
+        (
+            b"\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03\r\n\r\n".to_vec(),
+            400,
+        ),
+    ];
+    for (request, want) in &cases {
+        let mut stream = TcpStream::connect(served.address()).unwrap();
+        stream.write_all(request).unwrap();
+        // The client says it is done, as a truncated request would.
+        stream.shutdown(std::net::Shutdown::Write).unwrap();
+        stream
+            .set_read_timeout(Some(Duration::from_secs(20)))
+            .unwrap();
+        let mut bytes = Vec::new();
+        let _ = stream.read_to_end(&mut bytes);
+        let text = String::from_utf8_lossy(&bytes);
+        let status: u16 = text
+            .split(' ')
+            .nth(1)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0);
+        assert_eq!(
+            status,
+            *want,
+            "{:?}: {text}",
+            String::from_utf8_lossy(&request[..request.len().min(60)])
+        );
+    }
+    // A client that opens a connection and says nothing does not hold up the others, and is
+    // answered 408 after the read timeout.
+    let mut silent = TcpStream::connect(served.address()).unwrap();
+    served.assert_serving();
+    silent
+        .set_read_timeout(Some(Duration::from_secs(30)))
+        .unwrap();
+    let mut bytes = Vec::new();
+    let _ = silent.read_to_end(&mut bytes);
+    assert!(
+        String::from_utf8_lossy(&bytes).starts_with("HTTP/1.1 408"),
+        "{bytes:?}"
+    );
+    served.assert_serving();
+}
+
+#[test]
+fn it_binds_loopback_only_unless_told_and_then_warns() {
+    // 127.0.0.2 is this machine too, but not the address a loopback server listens on.
+    let mut local = serve(&[]);
+    assert!(TcpStream::connect(("127.0.0.2", local.port)).is_err());
+    local.assert_serving();
+    assert!(
+        !local.running.stderr().contains("warning"),
+        "{}",
+        local.running.stderr()
+    );
+
+    let mut open = serve(&["--listen", "0.0.0.0"]);
+    let collected = open.running.stderr.clone();
+    let stderr = wait_for(
+        &mut open.running,
+        "serve --listen",
+        Duration::from_secs(10),
+        || {
+            let text = collected.lock().unwrap().clone();
+            text.contains("warning").then_some(text)
+        },
+    );
+    assert!(
+        stderr.contains("warning: listening on 0.0.0.0, beyond this machine's loopback"),
+        "{stderr}"
+    );
+    let other = SocketAddr::from(([127, 0, 0, 2], open.port));
+    let host = format!("127.0.0.2:{}", open.port);
+    let answer = exchange_at(
+        other,
+        format!("GET / HTTP/1.1\r\nHost: {host}\r\n\r\n").as_bytes(),
+    );
+    assert_eq!(answer.status, 200);
+    // Even then, a name is not accepted as the Host (it could be rebound).
+    let named = format!("GET / HTTP/1.1\r\nHost: myhost.lan:{}\r\n\r\n", open.port);
+    assert_eq!(exchange_at(other, named.as_bytes()).status, 403);
+}
