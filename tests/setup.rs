@@ -128,7 +128,13 @@ fn with_everything_installed_it_only_runs_the_tests() {
 
 #[test]
 fn as_root_it_installs_the_missing_packages_without_sudo() {
-    let installed = ["mesa-vulkan-drivers", "binutils", "python3-pip", "xvfb", "chromium"];
+    let installed = [
+        "mesa-vulkan-drivers",
+        "binutils",
+        "python3-pip",
+        "xvfb",
+        "chromium",
+    ];
     let (out, log) = Stubs::new(&installed, 0, true).run(&[]);
     assert!(out.status.success(), "{out:?}");
     assert_eq!(
