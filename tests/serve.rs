@@ -479,3 +479,87 @@ fn it_binds_loopback_only_unless_told_and_then_warns() {
     let named = format!("GET / HTTP/1.1\r\nHost: myhost.lan:{}\r\n\r\n", open.port);
     assert_eq!(exchange_at(other, named.as_bytes()).status, 403);
 }
+
+/// What the page is told of the kernel (`/api/layout`) is the kernel's own interface, read
+/// from the WGSL by naga: every binding with its group, number, name and address space, and the
+/// frame parameters' fields in order.
+#[test]
+fn the_layout_the_page_gets_is_the_kernels() {
+    let served = serve(&[]);
+    let layout: serde_json::Value =
+        serde_json::from_slice(&served.get("/api/layout").body).unwrap();
+    let module = naga::front::wgsl::parse_str(raytracer::gpu::shader::SOURCE).unwrap();
+    let mut kernel: Vec<(u64, u64, String, &str)> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, var)| {
+            let binding = var.binding.as_ref()?;
+            let kind = match var.space {
+                naga::AddressSpace::Uniform => "uniform",
+                naga::AddressSpace::Storage { access }
+                    if access.contains(naga::StorageAccess::STORE) =>
+                {
+                    "storage"
+                }
+                naga::AddressSpace::Storage { .. } => "read-only-storage",
+                _ => return None,
+            };
+            let name = var.name.clone().unwrap_or_default();
+            Some((
+                u64::from(binding.group),
+                u64::from(binding.binding),
+                name,
+                kind,
+            ))
+        })
+        .collect();
+    kernel.sort();
+    let mut told: Vec<(u64, u64, String, &str)> = layout["bindings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| {
+            (
+                b["group"].as_u64().unwrap(),
+                b["binding"].as_u64().unwrap(),
+                b["name"].as_str().unwrap().to_string(),
+                b["type"].as_str().unwrap(),
+            )
+        })
+        .collect();
+    told.sort();
+    assert_eq!(told, kernel);
+    let storage = kernel.iter().filter(|b| b.3 != "uniform").count();
+    assert!(
+        storage <= 8,
+        "WebGPU's default is 8 storage buffers a stage, the kernel binds {storage}"
+    );
+    assert_eq!(layout["limits"]["maxStorageBuffersPerShaderStage"], storage);
+
+    let params = module
+        .types
+        .iter()
+        .find(|(_, ty)| ty.name.as_deref() == Some("FrameParams"))
+        .map(|(_, ty)| ty.inner.clone())
+        .unwrap();
+    let naga::TypeInner::Struct { members, .. } = params else {
+        panic!("FrameParams is a struct")
+    };
+    let kernel_fields: Vec<(String, u64)> = members
+        .iter()
+        .map(|m| (m.name.clone().unwrap(), u64::from(m.offset)))
+        .collect();
+    let told_fields: Vec<(String, u64)> = layout["frameParams"]["fields"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            (
+                f["name"].as_str().unwrap().to_string(),
+                f["offset"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(told_fields, kernel_fields);
+    assert_eq!(layout["entryPoint"], module.entry_points[0].name);
+}
