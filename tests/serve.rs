@@ -563,3 +563,17 @@ fn the_layout_the_page_gets_is_the_kernels() {
     assert_eq!(told_fields, kernel_fields);
     assert_eq!(layout["entryPoint"], module.entry_points[0].name);
 }
+
+#[test]
+fn help_names_the_flags_and_hides_the_tests_one() {
+    let out = binary().args(["serve", "--help"]).output().unwrap();
+    assert!(out.status.success());
+    let help = String::from_utf8(out.stdout).unwrap();
+    for flag in [
+        "--port", "--listen", "--spp", "--width", "--height", "--seed",
+    ] {
+        assert!(help.contains(flag), "{flag} in {help}");
+    }
+    assert!(help.contains("127.0.0.1"), "{help}");
+    assert!(!help.contains("--report-dir"), "{help}");
+}

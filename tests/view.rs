@@ -268,3 +268,27 @@ fn with_only_a_software_adapter_the_window_renders_on_the_cpu() {
     drop(window);
     drop(display);
 }
+
+#[test]
+fn help_lists_every_key_and_the_flags() {
+    let out = binary().args(["view", "--help"]).output().unwrap();
+    assert!(out.status.success());
+    let help = String::from_utf8(out.stdout).unwrap();
+    assert!(help.contains(raytracer::view::keys::HELP), "{help}");
+    for flag in [
+        "--output",
+        "--backend",
+        "--adapter",
+        "--threads",
+        "--spp",
+        "--width",
+        "--height",
+        "--seed",
+    ] {
+        assert!(help.contains(flag), "{flag} in {help}");
+    }
+    assert!(
+        !help.contains("--snapshots"),
+        "the tests' flag stays hidden"
+    );
+}
