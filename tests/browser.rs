@@ -28,6 +28,11 @@ const SPP: u32 = 4;
 /// Compiling the megakernel in SwiftShader takes most of this, on a loaded 2-core machine.
 const FIRST_IMAGE: Duration = Duration::from_secs(240);
 const NEXT_IMAGE: Duration = Duration::from_secs(90);
+/// Whether SwiftShader is held to the tolerance of software adapters that round as the CPU
+/// does (`twins::agree`): it is not, as its compiler rounds as a GPU's may (on the example at
+/// 32×18, 4 samples: the largest difference 7.4e-5 relative, the mean 7.2e-7 against an image
+/// mean of 7.2e-2, every pixel within 1e-3), so it gets the hardware GPUs' tolerance.
+const SWIFTSHADER_ROUNDS_AS_THE_CPU: bool = false;
 
 /// The flags with which headless Chromium gives a page WebGPU on SwiftShader.
 fn chromium(url: &str, profile: &Path) -> Command {
@@ -201,6 +206,7 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         &cpu,
         &page,
         "WebGPU on SwiftShader in Chromium",
+        SWIFTSHADER_ROUNDS_AS_THE_CPU,
     )
     .unwrap_or_else(|message| panic!("{message}"));
 
@@ -219,6 +225,7 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         &edited,
         &film_of(&second),
         "the page after the save",
+        SWIFTSHADER_ROUNDS_AS_THE_CPU,
     )
     .unwrap_or_else(|message| panic!("{message}"));
     assert_ne!(first.body, second.body, "the save changed the image");

@@ -131,7 +131,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "CameraRecord",
         size_of::<CameraRecord>(),
-        fields!(CameraRecord; origin, lens_radius, lower_left, _pad0, horizontal, _pad1,
+        fields!(CameraRecord; origin, lens_radius, to_lower_left, _pad0, horizontal, _pad1,
             vertical, _pad2, u, _pad3, v, _pad4),
         &[],
     );
@@ -247,9 +247,10 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
 #[test]
 fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     // The tracing twins draw their random numbers by the same dimensions, cut paths at the
-    // same depths, offset ray origins by the same amounts and turn samples into the same
-    // fixed-point integers; a constant changed on one side only would trace other paths or
-    // sum other numbers, which the image diffs would show less plainly than this.
+    // same depths and survival, bound their rounding errors with the same unit roundoff and
+    // shadow-ray margin, and turn samples into the same fixed-point integers; a constant changed
+    // on one side only would trace other paths or sum other numbers, which the image diffs
+    // would show less plainly than this.
     use raytracer::cpu::{bvh, integrator, ray, rng};
     use raytracer::film::fixed;
     let integers: &[(&str, u32)] = &[
@@ -271,9 +272,9 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     ];
     let floats: &[(&str, f32)] = &[
         ("T_FAR", ray::T_FAR),
-        ("OFFSET_ORIGIN", ray::OFFSET_ORIGIN),
-        ("OFFSET_FLOAT_SCALE", ray::OFFSET_FLOAT_SCALE),
-        ("OFFSET_INT_SCALE", ray::OFFSET_INT_SCALE),
+        ("UNIT_ROUNDOFF", ray::UNIT_ROUNDOFF),
+        ("SHADOW_EPSILON", ray::SHADOW_EPSILON),
+        ("ROULETTE_MAX_SURVIVAL", integrator::ROULETTE_MAX_SURVIVAL),
         ("FIXED_SCALE", fixed::FIXED_SCALE),
         ("MAX_SAMPLE_RADIANCE", fixed::MAX_SAMPLE_RADIANCE),
     ];

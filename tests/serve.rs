@@ -404,9 +404,10 @@ fn malformed_oversized_and_slow_requests_are_refused_and_serving_goes_on() {
     ];
     for (request, want) in &cases {
         let mut stream = TcpStream::connect(served.address()).unwrap();
-        stream.write_all(request).unwrap();
+        // The server may answer and close before reading all of a request it refuses.
+        let _ = stream.write_all(request);
         // The client says it is done, as a truncated request would.
-        stream.shutdown(std::net::Shutdown::Write).unwrap();
+        let _ = stream.shutdown(std::net::Shutdown::Write);
         stream
             .set_read_timeout(Some(Duration::from_secs(20)))
             .unwrap();

@@ -184,7 +184,7 @@ fn area_lights(baked: &Baked, index: u32) -> Vec<LightRecord> {
             ]
         }
         Shape::Triangle { a, b, c } => {
-            // Triangles are in world space already, with any mirroring folded into the flag.
+            // Triangles are in world space already, with any mirroring folded into their winding.
             let (mut e1, mut e2) = (b - a, c - a);
             if flip {
                 std::mem::swap(&mut e1, &mut e2);

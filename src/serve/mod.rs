@@ -36,6 +36,9 @@ pub const MAX_CONNECTIONS: usize = 32;
 pub const MAX_STREAMS: usize = 8;
 /// The largest report a page may post (a 1024 × 1024 image's records).
 pub const MAX_REPORT: usize = 64 << 20;
+/// The most bytes, and the longest time, a refused request's connection is drained.
+const LINGER_BYTES: usize = 256 * 1024;
+const LINGER_TIME: Duration = Duration::from_secs(1);
 /// An idle event stream sends a comment this often, so a closed page is noticed.
 const KEEPALIVE: Duration = Duration::from_secs(10);
 
@@ -165,6 +168,7 @@ fn serve_connection(app: &App, streams: &AtomicUsize, mut stream: TcpStream) {
         Err(HttpError::Gone) => return,
         Err(HttpError::Status(status, message)) => {
             let _ = http::write_response(&mut stream, &Response::text(status, message), true);
+            linger(&mut stream);
             return;
         }
     };
@@ -181,6 +185,23 @@ fn serve_connection(app: &App, streams: &AtomicUsize, mut stream: TcpStream) {
                 let _ = events(app, &mut stream);
             }
             streams.fetch_sub(1, Ordering::AcqRel);
+        }
+    }
+}
+
+/// Closes a refused request's connection so that the client reads the answer: the rest of what
+/// it sent (at most `LINGER_BYTES`, for at most `LINGER_TIME`) is read and dropped first, as
+/// closing with unread bytes would reset the connection and lose the answer on the way.
+fn linger(stream: &mut TcpStream) {
+    let _ = stream.shutdown(std::net::Shutdown::Write);
+    let _ = stream.set_read_timeout(Some(LINGER_TIME));
+    let start = std::time::Instant::now();
+    let mut drained = 0;
+    let mut chunk = [0u8; 4096];
+    while drained < LINGER_BYTES && start.elapsed() < LINGER_TIME {
+        match std::io::Read::read(stream, &mut chunk) {
+            Ok(0) | Err(_) => break,
+            Ok(n) => drained += n,
         }
     }
 }
