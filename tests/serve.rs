@@ -479,6 +479,8 @@ fn it_binds_loopback_only_unless_told_and_then_warns() {
     // Even then, a name is not accepted as the Host (it could be rebound).
     let named = format!("GET / HTTP/1.1\r\nHost: myhost.lan:{}\r\n\r\n", open.port);
     assert_eq!(exchange_at(other, named.as_bytes()).status, 403);
+    let unspecified = format!("GET / HTTP/1.1\r\nHost: 0.0.0.0:{}\r\n\r\n", open.port);
+    assert_eq!(exchange_at(other, unspecified.as_bytes()).status, 403);
 }
 
 /// What the page is told of the kernel (`/api/layout`) is the kernel's own interface, read

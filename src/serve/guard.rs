@@ -45,8 +45,12 @@ impl Guard {
         if ip.is_ipv6() != bracketed {
             return false;
         }
+        // 0.0.0.0 or [::] names no host, even on a server listening on every interface.
+        if ip.is_unspecified() {
+            return false;
+        }
         let listening = self.address.ip();
-        ip == listening || ip.is_loopback() || (!listening.is_loopback() && !ip.is_unspecified())
+        ip == listening || ip.is_loopback() || !listening.is_loopback()
     }
 
     /// Whether an `Origin` header value is this server's own (`http://` and a `Host` it
