@@ -1,0 +1,112 @@
+//! The CPU-vs-GPU image comparison every twin test uses (the native kernel in `tests/gpu.rs`,
+//! the browser's in `tests/browser.rs`): two films of the same samples, near-identical up to f32
+//! rounding, the closer on a software adapter that rounds as the CPU does.
+#![allow(dead_code)]
+
+use raytracer::film::Film;
+
+/// Per-pixel comparison of two films of the same samples.
+pub struct Diff {
+    /// Mean over pixels and channels of |gpu − cpu| of the pixel means.
+    pub mean_abs: f64,
+    /// Largest |gpu − cpu| / max(1, |cpu|) over pixels and channels.
+    pub max_rel: f64,
+    /// Fraction of pixels whose every channel is within the tolerance.
+    pub within: f64,
+    /// Mean over pixels and channels of the CPU image, for scale.
+    pub cpu_mean: f64,
+}
+
+/// The measures of a CPU-vs-GPU film comparison; `agree` says why its tolerance is what it is.
+pub fn diff(cpu: &Film, gpu: &Film) -> Diff {
+    let (cpu, gpu) = (cpu.mean(), gpu.mean());
+    let mut abs = 0.0;
+    let mut max_rel = 0.0f64;
+    let mut within = 0;
+    let mut total = 0.0;
+    for (c, g) in cpu.iter().zip(&gpu) {
+        let mut ok = true;
+        for k in 0..3 {
+            let d = (f64::from(g[k]) - f64::from(c[k])).abs();
+            max_rel = max_rel.max(d / f64::from(c[k]).abs().max(1.0));
+            abs += d;
+            total += f64::from(c[k]);
+            ok &= d <= 1e-3 + 1e-3 * f64::from(c[k]).abs();
+        }
+        within += usize::from(ok);
+    }
+    let n = cpu.len() as f64;
+    Diff {
+        mean_abs: abs / (3.0 * n),
+        max_rel,
+        within: within as f64 / n,
+        cpu_mean: total / (3.0 * n),
+    }
+}
+
+/// The largest difference a software adapter may show in a pixel of the same samples, relative
+/// to the CPU's value (at least 1 absolute); see `agree`.
+pub const SOFTWARE_TOLERANCE: f64 = 5e-7;
+
+/// The largest mean absolute difference a software adapter may show over an image of the same
+/// samples, relative to the CPU image's mean (at least 1 absolute); see `agree`.
+pub const SOFTWARE_MEAN_TOLERANCE: f64 = 5e-8;
+
+/// Near-identity of the two films of `name`, the second rendered by `other` (named for the
+/// message; `software` when it computes as the CPU does), or a message stating the measures.
+pub fn agree(
+    name: &str,
+    cpu: &Film,
+    gpu: &Film,
+    other: &str,
+    software: bool,
+) -> Result<(), String> {
+    assert_eq!(cpu.region(), gpu.region(), "{name}: films of one region");
+    let d = diff(cpu, gpu);
+    // Printed on success too (shown with --nocapture): the measures are the report.
+    eprintln!(
+        "{name}: {:.2}% of pixels within 1e-3, mean absolute difference {:.3e}, largest \
+         {:.3e}, image mean {:.3e}, {other}",
+        100.0 * d.within,
+        d.mean_abs,
+        d.max_rel,
+        d.cpu_mean
+    );
+    if software {
+        // A software adapter (lavapipe) computes as the CPU does, bar a few operations WGSL
+        // rounds differently (division and square root within 2.5 ulp, the transcendental
+        // functions): over the 128 comparisons of tests/gpu.rs (every scene of `scenes/`, the
+        // furnaces, the closed surfaces, the moved and scaled box, the lit floors) no channel
+        // of any pixel differed by more than 1.79e-7 (relative, at least 1 absolute) and the
+        // mean absolute difference of no image exceeded 9.8e-9, and every path cast the same
+        // rays. So every pixel must be within 5e-7 and the mean within 5e-8 (relative, at
+        // least 1 absolute): a path sent another way in a rarely hit shape changes its pixel by
+        // a whole sample's worth, and the mean by that over the pixel count, far more.
+        let mean_rel = d.mean_abs / d.cpu_mean.abs().max(1.0);
+        if d.max_rel <= SOFTWARE_TOLERANCE && mean_rel <= SOFTWARE_MEAN_TOLERANCE {
+            return Ok(());
+        }
+        return Err(format!(
+            "{name}: {other} vs CPU: a pixel differs by {:.3e} (relative, at least 1 absolute; \
+             want ≤ {SOFTWARE_TOLERANCE:e}), mean absolute difference {:.3e} (want \
+             ≤ {SOFTWARE_MEAN_TOLERANCE:e}·max(1, mean))",
+            d.max_rel, d.mean_abs
+        ));
+    }
+    // A hardware GPU may fuse a·b + c or reorder a sum where Rust does not, about 1e-7
+    // relative per operation, grown over a path's bounces to well under 1e-3 (hence the
+    // per-channel tolerance 1e-3 + 1e-3·|cpu|). A path that grazes an edge may be sent another
+    // way by such a rounding and change its pixel by a whole sample's worth: 2% of the pixels
+    // may differ for that reason, and the mean absolute difference may be at most 1% of the
+    // image's mean.
+    if d.within >= 0.98 && d.mean_abs <= 0.01 * d.cpu_mean.max(1e-3) {
+        return Ok(());
+    }
+    Err(format!(
+        "{name}: {other} vs CPU: {:.2}% of pixels within 1e-3 + 1e-3·|cpu| (want ≥ 98%), mean \
+         absolute difference {:.3e} (want ≤ 1% of the mean {:.3e})",
+        100.0 * d.within,
+        d.mean_abs,
+        d.cpu_mean
+    ))
+}
