@@ -4,8 +4,9 @@
 // in the Rust twins' comments; the formulas here are the same, in the same order.
 
 const F32_EPSILON: f32 = 1.1920929e-7;
-// The largest f32 stands for "no bound" (WGSL constants cannot be infinite).
-const T_FAR: f32 = 3.40282347e38;
+// The largest f32 stands for "no bound" (WGSL constants cannot be infinite), written exactly
+// in hexadecimal: a decimal literal above it (3.40282347e38) is refused by Tint.
+const T_FAR: f32 = 0x1.fffffep+127f;
 // The unit roundoff of f32, 2^-24.
 const UNIT_ROUNDOFF: f32 = 5.9604645e-8;
 // A shadow ray stops this fraction of its length short of its target.

@@ -31,10 +31,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
             let buffers = match layout::flatten(&loaded.scene) {
                 Ok(buffers) => buffers,
                 Err(err) => {
-                    eprint(&format!(
-                        "error: {err}\n{}: invalid scene (1 error)\n",
-                        args.scene.display()
-                    ));
+                    eprint(&err.report(&args.scene.display().to_string()));
                     return Ok(ExitCode::from(1));
                 }
             };
@@ -46,16 +43,7 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Err(err) => {
-            let errors = err
-                .diagnostics
-                .iter()
-                .filter(|d| d.severity == crate::config::Severity::Error)
-                .count();
-            eprint(&format!(
-                "{err}{}: invalid scene ({errors} error{})\n",
-                args.scene.display(),
-                if errors == 1 { "" } else { "s" }
-            ));
+            eprint(&err.report(&args.scene.display().to_string()));
             Ok(ExitCode::from(1))
         }
     }
