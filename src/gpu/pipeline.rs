@@ -69,9 +69,9 @@ pub const SCENE_BINDINGS: [Binding; 8] = [
     binding(0, 2, "primitives", BindingKind::Storage),
     binding(0, 3, "transforms", BindingKind::Storage),
     binding(0, 4, "materials", BindingKind::Storage),
-    binding(0, 5, "textures", BindingKind::Storage),
-    binding(0, 6, "lights", BindingKind::Storage),
-    binding(0, 7, "bvh_nodes", BindingKind::Storage),
+    binding(0, 5, "lights", BindingKind::Storage),
+    binding(0, 6, "bvh_nodes", BindingKind::Storage),
+    binding(0, 7, "geometry", BindingKind::Storage),
 ];
 
 /// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
