@@ -100,7 +100,7 @@ impl Stubs {
     }
 }
 
-const ALL: [&str; 7] = [
+const ALL: [&str; 8] = [
     "mesa-vulkan-drivers",
     "libconfig-dev",
     "gcc",
@@ -108,6 +108,7 @@ const ALL: [&str; 7] = [
     "python3-pip",
     "xvfb",
     "chromium",
+    "xdotool",
 ];
 
 /// What the stand-in `cargo` logs for a run without arguments.
@@ -135,6 +136,7 @@ fn as_root_it_installs_the_missing_packages_without_sudo() {
         "python3-pip",
         "xvfb",
         "chromium",
+        "xdotool",
     ];
     let (out, log) = Stubs::new(&installed, 0, true).run(&[]);
     assert!(out.status.success(), "{out:?}");
@@ -168,7 +170,7 @@ fn as_a_user_without_sudo_it_stops_and_says_why() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&out.stderr),
-        "tools/test: installing mesa-vulkan-drivers libconfig-dev gcc binutils python3-pip xvfb chromium needs root, and there is no sudo\n"
+        "tools/test: installing mesa-vulkan-drivers libconfig-dev gcc binutils python3-pip xvfb chromium xdotool needs root, and there is no sudo\n"
     );
     assert_eq!(log, "", "nothing is installed and no test runs");
 }

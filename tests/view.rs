@@ -12,7 +12,11 @@ mod live;
 use live::{binary, cpu_film, edit, numbered, wait_for, Running};
 use raytracer::film::tonemap::to_srgb8;
 use raytracer::film::Film;
-use raytracer::live::Overrides;
+use raytracer::layout::camera::camera_record;
+use raytracer::live::{Overrides, Ready};
+use raytracer::render::{CpuRenderer, Progress, Region, Request};
+use raytracer::scene::{Camera, MAX_RESOLUTION};
+use raytracer::view::{dolly, fly, look, orbit, zoom};
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -77,6 +81,13 @@ fn which(program: &str) -> Option<PathBuf> {
 /// The window on `display` for a copy of the example scene in `dir`, writing its frames to
 /// `dir/frames`; the window, the scene's path and the frames' directory.
 fn open_window(display: &Xvfb, dir: &Path, backend: &str) -> (Running, PathBuf, PathBuf) {
+    let (mut command, scene, frames) = view_command(display, dir, backend);
+    command.stdout(Stdio::null());
+    (Running::start(command), scene, frames)
+}
+
+/// The command of `open_window`, its stdout left to the caller, with the scene and frames.
+fn view_command(display: &Xvfb, dir: &Path, backend: &str) -> (Command, PathBuf, PathBuf) {
     let scene = dir.join("example.cfg");
     std::fs::copy("scenes/example.cfg", &scene).unwrap();
     let frames = dir.join("frames");
@@ -90,9 +101,8 @@ fn open_window(display: &Xvfb, dir: &Path, backend: &str) -> (Running, PathBuf, 
         .arg("--output")
         .arg(dir.join("saved"))
         .env("DISPLAY", &display.display)
-        .env_remove("WAYLAND_DISPLAY")
-        .stdout(Stdio::null());
-    (Running::start(command), scene, frames)
+        .env_remove("WAYLAND_DISPLAY");
+    (command, scene, frames)
 }
 
 /// A frame the window presented: its state, generation and RGB pixels.
@@ -291,4 +301,378 @@ fn help_lists_every_key_and_the_flags() {
         !help.contains("--snapshots"),
         "the tests' flag stays hidden"
     );
+}
+
+// The window's keys, mouse and resizing, sent through the X server's XTEST extension by
+// `xdotool` as a user's would be. The window renders on the CPU (drawn through lavapipe), so
+// each frame is exactly the CPU image of the camera the test moves in step, with the same
+// functions the window calls.
+
+/// `xdotool` on `display` with `args`: its output, and whether it succeeded.
+fn xdotool(display: &Xvfb, args: &[&str]) -> (bool, String) {
+    if which("xdotool").is_none() {
+        panic!("no `xdotool` to drive the window: install it (`apt-get install xdotool`, as tools/test does)");
+    }
+    let out = Command::new("xdotool")
+        .args(args)
+        .env("DISPLAY", &display.display)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    (out.status.success(), text)
+}
+
+/// The scene as the window loads it, to render on the CPU from any camera.
+struct Twin {
+    ready: Ready,
+}
+
+impl Twin {
+    fn load(scene: &Path) -> Twin {
+        let loaded = raytracer::live::load(scene, &overrides());
+        let ready = loaded
+            .outcome
+            .unwrap_or_else(|broken| panic!("{}", broken.report));
+        Twin { ready }
+    }
+
+    fn home(&self) -> Camera {
+        self.ready.scene.camera.clone()
+    }
+
+    /// The CPU film of the scene seen from `camera`, samples `[0, spp)`.
+    fn film(&self, camera: &Camera) -> Film {
+        let mut buffers = self.ready.buffers.clone();
+        buffers.camera = camera_record(camera).unwrap();
+        buffers.header.width = camera.width;
+        buffers.header.height = camera.height;
+        let samples = buffers.header.samples;
+        let region = Region::full(camera.width, camera.height);
+        let renderer = CpuRenderer::new(buffers, Some(2)).unwrap();
+        let request = Request {
+            samples: 0..samples,
+            region,
+            features: false,
+        };
+        renderer.render(&request, &Progress::new()).unwrap().film
+    }
+}
+
+/// A window driven by the test: the display, the window, its id, where it writes, and the
+/// camera it should show.
+struct Session {
+    window: Running,
+    id: String,
+    dir: PathBuf,
+    frames: PathBuf,
+    seen: usize,
+    twin: Twin,
+    camera: Camera,
+    display: Xvfb,
+    _temp: tempfile::TempDir,
+}
+
+impl Session {
+    /// A window on the CPU backend over a new display, once it shows its first image (checked).
+    fn open() -> Session {
+        let display = xvfb();
+        let temp = tempfile::tempdir().unwrap();
+        let dir = temp.path().to_path_buf();
+        let (mut command, scene, frames) = view_command(&display, &dir, "cpu");
+        command.stdout(std::fs::File::create(dir.join("stdout")).unwrap());
+        let mut window = Running::start(command);
+        let id = wait_for(&mut window, "the window on the display", NEXT_FRAME, || {
+            let (found, ids) = xdotool(&display, &["search", "--name", "^example\\.cfg"]);
+            found
+                .then(|| ids.lines().next().map(str::to_string))
+                .flatten()
+        });
+        let twin = Twin::load(&scene);
+        let camera = twin.home();
+        let mut session = Session {
+            window,
+            id,
+            dir,
+            frames,
+            seen: 0,
+            twin,
+            camera,
+            display,
+            _temp: temp,
+        };
+        session.expect("the first image", |_| {});
+        // The pointer rests inside the window, which has the keyboard's focus.
+        session.xdo(&["mousemove", "--window", &session.id.clone(), "5", "5"]);
+        session.xdo(&["windowfocus", "--sync", &session.id.clone()]);
+        session
+    }
+
+    fn xdo(&self, args: &[&str]) {
+        let (ok, _) = xdotool(&self.display, args);
+        assert!(ok, "xdotool {args:?} failed");
+    }
+
+    /// Sends `input` (xdotool's commands, `WIN` standing for the window's id), moves the
+    /// test's camera by `change`, and checks the next image is the CPU image of that camera.
+    fn send(&mut self, name: &str, input: &[&str], change: impl FnOnce(&mut Camera)) {
+        let id = self.id.clone();
+        let args: Vec<&str> = input
+            .iter()
+            .map(|&a| if a == "WIN" { id.as_str() } else { a })
+            .collect();
+        self.xdo(&args);
+        self.expect(name, change);
+    }
+
+    /// Moves the test's camera by `change`; the next finished frame is its CPU image.
+    fn expect(&mut self, name: &str, change: impl FnOnce(&mut Camera)) -> Frame {
+        change(&mut self.camera);
+        let (frame, seen) = next_frame(
+            &mut self.window,
+            &self.frames,
+            self.seen,
+            NEXT_FRAME,
+            done(1),
+        );
+        self.seen = seen;
+        let expected = shown(&self.twin.film(&self.camera));
+        assert_eq!(
+            (frame.width, frame.height),
+            (self.camera.width, self.camera.height),
+            "{name}: the frame's size"
+        );
+        let differ = frame
+            .rgb
+            .chunks(3)
+            .zip(expected.chunks(3))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            differ,
+            0,
+            "{name}: pixels unlike the CPU image of {:?}; the window's stderr:\n{}",
+            self.camera,
+            self.window.stderr()
+        );
+        frame
+    }
+
+    /// How many frames the window has written.
+    fn written(&self) -> usize {
+        numbered(&self.frames).len()
+    }
+}
+
+#[test]
+fn every_camera_key_moves_the_camera_as_help_says() {
+    let mut s = Session::open();
+    s.send("W", &["key", "w"], |c| fly(c, 1.0, 0.0, 0.0, false));
+    s.send("S", &["key", "s"], |c| fly(c, -1.0, 0.0, 0.0, false));
+    s.send("A", &["key", "a"], |c| fly(c, 0.0, -1.0, 0.0, false));
+    s.send("D", &["key", "d"], |c| fly(c, 0.0, 1.0, 0.0, false));
+    s.send("Q", &["key", "q"], |c| fly(c, 0.0, 0.0, -1.0, false));
+    s.send("E", &["key", "e"], |c| fly(c, 0.0, 0.0, 1.0, false));
+    s.send("shift+W", &["key", "shift+w"], |c| {
+        fly(c, 1.0, 0.0, 0.0, true)
+    });
+    s.send("shift+D", &["key", "shift+d"], |c| {
+        fly(c, 0.0, 1.0, 0.0, true)
+    });
+    s.send("W after shift", &["key", "w"], |c| {
+        fly(c, 1.0, 0.0, 0.0, false)
+    });
+    s.send("[", &["key", "bracketleft"], |c| zoom(c, 1.0 / 1.1));
+    s.send("]", &["key", "bracketright"], |c| zoom(c, 1.1));
+    s.send("]", &["key", "bracketright"], |c| zoom(c, 1.1));
+    let home = s.twin.home();
+    s.send("R", &["key", "r"], |c| *c = home);
+    s.xdo(&["key", "Escape"]);
+    assert_exits_cleanly(&mut s.window);
+}
+
+#[test]
+fn dragging_orbits_or_looks_and_the_wheel_moves_in_and_out() {
+    let mut s = Session::open();
+    let drag = |button: &'static str, from: [&'static str; 2], to: [&'static str; 2]| {
+        [
+            "mousemove",
+            "--window",
+            "WIN",
+            from[0],
+            from[1],
+            "mousedown",
+            button,
+            "mousemove",
+            "--window",
+            "WIN",
+            to[0],
+            to[1],
+            "mouseup",
+            button,
+        ]
+    };
+    s.send("left drag", &drag("1", ["20", "20"], ["50", "30"]), |c| {
+        orbit(c, 30.0, 10.0)
+    });
+    s.send(
+        "left drag back",
+        &drag("1", ["50", "30"], ["40", "10"]),
+        |c| orbit(c, -10.0, -20.0),
+    );
+    s.send("right drag", &drag("3", ["40", "10"], ["30", "25"]), |c| {
+        look(c, -10.0, 15.0)
+    });
+    let mut shifted = vec!["keydown", "shift"];
+    shifted.extend(drag("1", ["30", "25"], ["60", "20"]));
+    shifted.extend(["keyup", "shift"]);
+    s.send("shift+left drag", &shifted, |c| look(c, 30.0, -5.0));
+    // A wheel without scroll axes (as XTEST's) is buttons 4 and 5, which winit turns into a
+    // line's step on the press and another on the release: a click is two steps.
+    let twice = |c: &mut Camera, steps: f32| {
+        dolly(c, steps);
+        dolly(c, steps);
+    };
+    s.send("wheel up", &["click", "4"], |c| twice(c, 1.0));
+    s.send("wheel down", &["click", "5"], |c| twice(c, -1.0));
+    s.send("wheel down", &["click", "5"], |c| twice(c, -1.0));
+    // Motion without a button moves nothing: the next change is only the key's.
+    s.xdo(&["mousemove", "--window", &s.id.clone(), "70", "40"]);
+    s.send("W after a plain motion", &["key", "w"], |c| {
+        fly(c, 1.0, 0.0, 0.0, false)
+    });
+}
+
+#[test]
+fn resizing_the_window_renders_at_its_new_size() {
+    let mut s = Session::open();
+    s.send(
+        "narrower and taller",
+        &["windowsize", "WIN", "64", "48"],
+        |c| c.resize(Some(64), Some(48), MAX_RESOLUTION),
+    );
+    s.send("W at the new size", &["key", "w"], |c| {
+        fly(c, 1.0, 0.0, 0.0, false)
+    });
+    s.send("wider", &["windowsize", "WIN", "120", "40"], |c| {
+        c.resize(Some(120), Some(40), MAX_RESOLUTION)
+    });
+    // R brings the file's camera back at the window's size.
+    let home = s.twin.home();
+    s.send("R at the new size", &["key", "r"], |c| {
+        *c = home;
+        c.resize(Some(120), Some(40), MAX_RESOLUTION);
+    });
+}
+
+/// The title of the window `id` (samples, rate, backend, state).
+fn title_of(display: &Xvfb, id: &str) -> String {
+    let (ok, title) = xdotool(display, &["getwindowname", id]);
+    assert!(ok, "the window's title");
+    title.trim_end().to_string()
+}
+
+/// What the window in `dir` printed on stdout so far.
+fn printed(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("stdout")).unwrap()
+}
+
+/// Waits for the window to exit on its own; it must exit with status 0.
+fn assert_exits_cleanly(window: &mut Running) {
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = window.child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            start.elapsed() < NEXT_FRAME,
+            "the window is still open; its stderr:\n{}",
+            window.stderr()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(status.success(), "{status}; stderr:\n{}", window.stderr());
+}
+
+#[test]
+fn the_keys_pause_save_print_and_quit() {
+    let mut s = Session::open();
+    let id = s.id.clone();
+
+    // Space pauses: a move shows nothing new until Space resumes, then its image.
+    s.xdo(&["key", "space"]);
+    let title = wait_for(&mut s.window, "the paused title", NEXT_FRAME, || {
+        Some(title_of(&s.display, &s.id)).filter(|t| t.ends_with(", paused"))
+    });
+    assert!(title.starts_with("example.cfg: "), "{title}");
+    let written = s.written();
+    s.xdo(&["key", "w"]);
+    std::thread::sleep(Duration::from_secs(1));
+    assert_eq!(s.written(), written, "nothing renders while paused");
+    s.send("Space again", &["key", "space"], |c| {
+        fly(c, 1.0, 0.0, 0.0, false)
+    });
+    let title = title_of(&s.display, &s.id);
+    assert!(
+        title.contains(&format!(": {SPP}/{SPP} spp, ")) && title.ends_with(", done"),
+        "{title}"
+    );
+
+    // P saves what the window shows: the PNG is the frame, the EXR the CPU film's mean.
+    s.xdo(&["key", "p"]);
+    let (png, exr) = (s.dir.join("saved.png"), s.dir.join("saved.exr"));
+    let stdout = wait_for(&mut s.window, "the save", NEXT_FRAME, || {
+        Some(printed(&s.dir)).filter(|t| t.contains("saved "))
+    });
+    assert!(
+        stdout.contains(&format!(
+            "saved {} and {} ({SPP} spp)\n",
+            png.display(),
+            exr.display()
+        )),
+        "{stdout}"
+    );
+    let film = s.twin.film(&s.camera);
+    let saved = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(saved.dimensions(), (film.width(), film.height()));
+    assert!(
+        saved.into_raw() == shown(&film),
+        "the PNG is the image shown"
+    );
+    let linear = image::open(&exr).unwrap().to_rgb32f().into_raw();
+    let mean: Vec<f32> = film.mean().iter().flatten().copied().collect();
+    assert!(linear == mean, "the EXR is the film's mean radiance");
+
+    // C writes the camera moved by W, which the scene file reads back as that camera.
+    s.xdo(&["key", "c"]);
+    let snippet = s.dir.join("saved.camera.cfg");
+    let text = raytracer::live::camera_snippet(&s.camera);
+    wait_for(&mut s.window, "the camera snippet", NEXT_FRAME, || {
+        printed(&s.dir)
+            .contains(&format!("wrote {}:\n{text}", snippet.display()))
+            .then_some(())
+    });
+    assert_eq!(std::fs::read_to_string(&snippet).unwrap(), text);
+
+    // H prints the keys; N says there is no denoiser in this build.
+    s.xdo(&["key", "h"]);
+    wait_for(&mut s.window, "the keys on stdout", NEXT_FRAME, || {
+        printed(&s.dir)
+            .contains(raytracer::view::keys::HELP)
+            .then_some(())
+    });
+    #[cfg(not(feature = "denoise"))]
+    {
+        s.xdo(&["key", "n"]);
+        let collected = s.window.stderr.clone();
+        wait_for(&mut s.window, "the denoiser's absence", NEXT_FRAME, || {
+            let text = collected.lock().unwrap().clone();
+            text.contains("view: no denoiser: ").then_some(())
+        });
+    }
+
+    // Esc quits with status 0; the window is gone from the display.
+    s.xdo(&["key", "Escape"]);
+    assert_exits_cleanly(&mut s.window);
+    let (found, _) = xdotool(&s.display, &["search", "--name", "^example\\.cfg"]);
+    assert!(!found, "no window {id} is left");
 }

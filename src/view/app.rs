@@ -595,7 +595,10 @@ impl App {
             KeyCode::KeyP => self.save_image(),
             KeyCode::KeyC => self.save_camera(),
             KeyCode::KeyN => {
-                if self.image.denoised.is_none() {
+                if !FEATURES {
+                    let err = crate::denoise::DenoiseError::NotBuilt;
+                    eprintln!("view: no denoiser: {err}");
+                } else if self.image.denoised.is_none() {
                     self.denoise();
                     if let Some(Err(err)) = &self.denoiser {
                         eprintln!("view: no denoiser: {err}");

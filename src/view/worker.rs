@@ -106,9 +106,10 @@ pub fn run(
     loop {
         let (job, progress) = {
             let mut job = shared.job.lock().unwrap_or_else(|p| p.into_inner());
+            // Paused, nothing renders, not even a change's first band (Space holds the
+            // image); otherwise a change or an unfinished accumulation goes on.
             while !job.quit
-                && job.epoch == cursor.epoch
-                && (job.paused || cursor.done >= job.target)
+                && (job.paused || (job.epoch == cursor.epoch && cursor.done >= job.target))
             {
                 job = shared.changed.wait(job).unwrap_or_else(|p| p.into_inner());
             }
