@@ -44,6 +44,9 @@ fn xvfb() -> Xvfb {
             "1",
             "-nolisten",
             "tcp",
+            // Not reset when the last client leaves: each xdotool call is a client that
+            // comes and goes, and a window connecting during a reset would find no server.
+            "-noreset",
             "-screen",
             "0",
             "640x480x24",
