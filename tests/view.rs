@@ -609,8 +609,20 @@ fn the_keys_pause_save_print_and_quit() {
     assert!(title.starts_with("example.cfg: "), "{title}");
     let written = s.written();
     s.xdo(&["key", "w"]);
-    std::thread::sleep(Duration::from_secs(1));
-    assert_eq!(s.written(), written, "nothing renders while paused");
+    std::thread::sleep(Duration::from_millis(500));
+    // P while paused saves the moved camera's image as it stands: not one sample yet.
+    s.xdo(&["key", "p"]);
+    let (png, exr) = (s.dir.join("saved.png"), s.dir.join("saved.exr"));
+    let saved = format!("saved {} and {}", png.display(), exr.display());
+    let stdout = wait_for(&mut s.window, "the paused save", NEXT_FRAME, || {
+        Some(printed(&s.dir)).filter(|t| t.contains("saved "))
+    });
+    assert_eq!(
+        stdout,
+        format!("{saved} (0 spp)\n"),
+        "nothing renders while paused"
+    );
+    assert_eq!(s.written(), written, "no frame while paused");
     s.send("Space again", &["key", "space"], |c| {
         fly(c, 1.0, 0.0, 0.0, false)
     });
@@ -622,18 +634,11 @@ fn the_keys_pause_save_print_and_quit() {
 
     // P saves what the window shows: the PNG is the frame, the EXR the CPU film's mean.
     s.xdo(&["key", "p"]);
-    let (png, exr) = (s.dir.join("saved.png"), s.dir.join("saved.exr"));
-    let stdout = wait_for(&mut s.window, "the save", NEXT_FRAME, || {
-        Some(printed(&s.dir)).filter(|t| t.contains("saved "))
+    wait_for(&mut s.window, "the save", NEXT_FRAME, || {
+        printed(&s.dir)
+            .contains(&format!("{saved} ({SPP} spp)\n"))
+            .then_some(())
     });
-    assert!(
-        stdout.contains(&format!(
-            "saved {} and {} ({SPP} spp)\n",
-            png.display(),
-            exr.display()
-        )),
-        "{stdout}"
-    );
     let film = s.twin.film(&s.camera);
     let saved = image::open(&png).unwrap().to_rgb8();
     assert_eq!(saved.dimensions(), (film.width(), film.height()));

@@ -10,7 +10,7 @@ Keys and mouse (any change of the camera restarts the accumulation):
   Q E                    fly down, up
   [ ]                    narrower, wider field of view
   R                      back to the scene file's camera
-  Space                  pause or resume the accumulation
+  Space                  pause or resume the accumulation (a move while paused waits too)
   P                      save the image: BASE.png (8-bit sRGB) and BASE.exr (linear)
   C                      write the camera as a scene snippet: BASE.camera.cfg (also printed)
   N                      show the image denoised or not (cargo feature `denoise`; also done
