@@ -202,11 +202,7 @@ fn the_window_on_lavapipe_shows_the_cpu_image_and_follows_every_save() {
         &first,
         &cpu_film(&scene, &overrides()),
     );
-    assert!(
-        window.stderr().contains("view: rendering on the GPU"),
-        "{}",
-        window.stderr()
-    );
+    stderr_line(&mut window, "view: rendering on the GPU");
 
     edit(&scene, "r = 0.65;", "r = 0.1;");
     let (second, seen) = next_frame(&mut window, &frames, seen, NEXT_FRAME, done(2));
@@ -252,17 +248,22 @@ fn the_window_on_lavapipe_shows_the_cpu_image_and_follows_every_save() {
     drop(display);
 }
 
+/// Waits for the window's stderr to hold `text`: it is read on a thread of its own, which on a
+/// loaded machine may lag behind the frames.
+fn stderr_line(window: &mut Running, text: &str) {
+    let collected = window.stderr.clone();
+    wait_for(window, text, NEXT_FRAME, || {
+        collected.lock().unwrap().contains(text).then_some(())
+    });
+}
+
 #[test]
 fn with_only_a_software_adapter_the_window_renders_on_the_cpu() {
     let display = xvfb();
     let dir = tempfile::tempdir().unwrap();
     let (mut window, scene, frames) = open_window(&display, dir.path(), "auto");
     let (frame, _) = next_frame(&mut window, &frames, 0, FIRST_FRAME, done(1));
-    assert!(
-        window.stderr().contains("view: rendering on the CPU"),
-        "{}",
-        window.stderr()
-    );
+    stderr_line(&mut window, "view: rendering on the CPU");
     // The CPU renders the same film whatever its tiles: the frame is the CPU image exactly.
     assert_eq!(frame.rgb, shown(&cpu_film(&scene, &overrides())));
     drop(window);
