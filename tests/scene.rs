@@ -451,6 +451,78 @@ fn camera_reads_every_key() {
 }
 
 #[test]
+fn a_still_camera_has_one_frame_and_keyframes_become_tracks() {
+    let c = load(&format!("{CAMERA}lights : {{ ambient = 1.0; }};"))
+        .scene
+        .camera;
+    assert_eq!(c.path, scene::CameraPath::STILL);
+    let c = load(&CAMERA.replace(
+        "};\n",
+        "keyframes = ( { frame = 2; look_from = { x = 1; y = 0; z = -5; }; fieldOfView = 30; },
+                       { frame = 6; look_from = { x = 3; y = 0; z = -5; }; aperture = 0.5; } );
+         };\nlights : { ambient = 1.0; };\n",
+    ))
+    .scene
+    .camera;
+    // Without `frames`, the animation ends at its last keyframe.
+    assert_eq!(c.path.frames, 7);
+    let scene::Motion::Keyframes(tracks) = &c.path.motion else {
+        panic!("keyframes expected: {:?}", c.path)
+    };
+    assert_eq!(
+        tracks.look_from.keys,
+        [
+            (2, Vec3::new(1.0, 0.0, -5.0)),
+            (6, Vec3::new(3.0, 0.0, -5.0))
+        ]
+    );
+    assert_eq!(
+        (tracks.vfov_degrees.keys.as_slice(), tracks.up.keys.len()),
+        (&[(2, 30.0)][..], 0)
+    );
+    assert_eq!(c.at_frame(4).look_from, Vec3::new(2.0, 0.0, -5.0));
+    assert_eq!(
+        c.at_frame(0).look_from,
+        Vec3::new(1.0, 0.0, -5.0),
+        "held before the first"
+    );
+    assert_eq!(
+        (c.at_frame(4).aperture, c.at_frame(3).vfov_degrees),
+        (0.5, 30.0)
+    );
+}
+
+#[test]
+fn an_orbit_turns_about_look_at_by_default_a_full_turn() {
+    let c = load(&CAMERA.replace(
+        "};\n",
+        "frames = 8; orbit = { }; };\nlights : { ambient = 1.0; };\n",
+    ))
+    .scene
+    .camera;
+    assert_eq!(c.path.frames, 8);
+    assert_eq!(
+        c.path.motion,
+        scene::Motion::Orbit {
+            degrees: 360.0,
+            center: Vec3::ZERO
+        }
+    );
+    // A quarter turn counter-clockwise seen from above: the eye at -z moves to -x.
+    assert_close(c.at_frame(2).look_from, Vec3::new(-5.0, 0.0, 0.0));
+    let c = load(&CAMERA.replace(
+        "};\n",
+        "frames = 4; orbit = { degrees = -90; center = { x = 0; y = 0; z = -4; }; }; };\n\
+         lights : { ambient = 1.0; };\n",
+    ))
+    .scene
+    .camera;
+    // A quarter turn the other way (clockwise) about a centre one unit before the eye.
+    assert_close(c.at_frame(4).look_from, Vec3::new(1.0, 0.0, -4.0));
+    assert_close(c.at_frame(4).look_at, Vec3::new(-4.0, 0.0, -4.0));
+}
+
+#[test]
 fn aspect_ratio_may_be_a_single_number() {
     let c = load(&CAMERA.replace(
         "};\n",

@@ -96,6 +96,7 @@ fn camera(look_from: Vec3, look_at: Vec3, up: Vec3, vfov: f32, size: u32, spp: u
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        path: raytracer::scene::CameraPath::STILL,
     }
 }
 

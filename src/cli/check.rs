@@ -74,6 +74,26 @@ fn vec(v: Vec3) -> String {
     format!("({}, {}, {})", v.x, v.y, v.z)
 }
 
+/// The line on an animation's frames and camera motion; None for a still.
+fn animation(path: &scene::CameraPath) -> Option<String> {
+    let frames = path.frames;
+    let motion = match &path.motion {
+        scene::Motion::Still if frames == 1 => return None,
+        scene::Motion::Still => "a still camera".to_string(),
+        scene::Motion::Orbit { degrees, center } => {
+            format!(
+                "an orbit of {degrees}° about the vertical through {}",
+                vec(*center)
+            )
+        }
+        scene::Motion::Keyframes(t) => format!("{} keyframes", t.keyframes()),
+    };
+    Some(format!(
+        "animation: {frames} frames (0 to {}), {motion}",
+        frames - 1
+    ))
+}
+
 /// The summary printed for a valid scene: camera, counts per primitive kind, materials by
 /// kind, lights by kind. Kinds with no entries are left out.
 pub fn summary(name: &str, scene: &Scene) -> String {
@@ -102,6 +122,9 @@ pub fn summary(name: &str, scene: &Scene) -> String {
         vec(c.look_at),
         vec(c.up)
     );
+    if let Some(line) = animation(&c.path) {
+        let _ = writeln!(out, "  {line}");
+    }
     let _ = writeln!(out, "primitives: {}", scene.objects.len());
     for kind in Shape::LIST_NAMES {
         let n = scene

@@ -296,6 +296,7 @@ mod tests {
             focus_distance: 1.0,
             max_depth: 50,
             seed: 0,
+            path: crate::scene::CameraPath::STILL,
         }
     }
 

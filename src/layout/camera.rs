@@ -56,6 +56,7 @@ mod tests {
             focus_distance: 5.0,
             max_depth: 10,
             seed: 0,
+            path: crate::scene::CameraPath::STILL,
         }
     }
 

@@ -196,6 +196,7 @@ mod tests {
             focus_distance: 10.0,
             max_depth: 8,
             seed: 3,
+            path: crate::scene::CameraPath::STILL,
         }
     }
 

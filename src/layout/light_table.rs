@@ -268,6 +268,7 @@ mod tests {
                 focus_distance: 10.0,
                 max_depth: 4,
                 seed: 0,
+                path: crate::scene::CameraPath::STILL,
             },
             objects,
             materials: vec![

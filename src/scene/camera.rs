@@ -1,6 +1,7 @@
 //! The camera: a thin lens looking from `look_from` to `look_at`, as in "Ray Tracing in One
 //! Weekend" (vertical field of view, aperture is the lens diameter, focus distance).
 
+use super::CameraPath;
 use glam::{DVec3, Vec3};
 
 /// The camera and the render settings that travel with it in a scene file.
@@ -31,6 +32,10 @@ pub struct Camera {
     pub max_depth: u32,
     /// Seed of the counter-based random numbers (`seed`, default 0).
     pub seed: u32,
+    /// The frames of an animation and the camera's motion across them (`frames`, `orbit`,
+    /// `keyframes`); `CameraPath::STILL` for a still image. The fields above are the camera
+    /// as written; `at_frame` gives the camera of one frame.
+    pub path: CameraPath,
 }
 
 /// Why a camera has no image frame.

@@ -27,3 +27,8 @@ pub const MAX_DEPTH: u32 = 1024;
 /// may lie. Beyond it, the squares and sums later stages compute (bounding boxes, their
 /// surface areas, ray distances) would overflow 32-bit floats; no real scene comes near it.
 pub const MAX_COORDINATE: f32 = 1e18;
+
+/// The most frames an animation may have: 2^20 = 1,048,576, twelve hours at 24 frames a
+/// second. The loader checks the camera of every frame, so this bounds its work; a larger
+/// number is more likely a typing mistake than an animation.
+pub const MAX_FRAMES: u32 = 1 << 20;

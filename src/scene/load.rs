@@ -11,6 +11,7 @@ mod diags;
 mod group;
 mod lights;
 mod material;
+mod path;
 mod primitives;
 mod suggest;
 mod transform;

@@ -9,15 +9,17 @@ mod light;
 pub mod limits;
 mod load;
 mod material;
+mod path;
 mod shape;
 mod texture;
 mod transform;
 
 pub use camera::{BasisError, Camera};
 pub use light::{DirectionalLight, Lights, PointLight};
-pub use limits::{MAX_DEPTH, MAX_RESOLUTION, MAX_SAMPLES};
+pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{load, load_file, load_str, LoadedScene, SceneError, SCENE_PARSE};
 pub use material::{Material, MaterialId};
+pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Shape};
 pub use texture::Texture;
 pub use transform::{Singular, Transform, MAX_CONDITION};

@@ -5,7 +5,7 @@ use super::diags::Diags;
 use super::group::Group;
 use super::values::{self, Bound};
 use crate::config::{Span, Value, ValueKind};
-use crate::scene::{BasisError, Camera};
+use crate::scene::{BasisError, Camera, CameraPath};
 use glam::Vec3;
 
 use crate::scene::limits::{MAX_DEPTH, MAX_RESOLUTION, MAX_SAMPLES};
@@ -63,6 +63,7 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     let seed = g
         .opt("seed", d, |v, d| values::int_in(v, d, "seed", 0, u32::MAX))
         .unwrap_or(0);
+    let path = super::path::path(&mut g, look_at, d);
     let brace = g.brace();
     g.finish(d);
 
@@ -108,7 +109,8 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     if d.error_count() > errors_before {
         return None;
     }
-    Some(Camera {
+    let path = path?;
+    let camera = Camera {
         width,
         height,
         samples,
@@ -121,7 +123,12 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
         focus_distance,
         max_depth,
         seed,
-    })
+        path: path.path,
+    };
+    match path.at {
+        Some(at) if !super::path::check_frames(&camera, at, d) => None,
+        _ => Some(camera),
+    }
 }
 
 /// Records an error when `look_from`, `look_at` and `up` give no image frame (the test
@@ -175,6 +182,7 @@ const PROBE: Camera = Camera {
     focus_distance: 1.0,
     max_depth: 1,
     seed: 0,
+    path: CameraPath::STILL,
 };
 
 /// `resolution = { width; height; }`, both integers in [1, MAX_RESOLUTION].
