@@ -5,7 +5,8 @@
 //! `layout` (structure-of-arrays `bytemuck` buffers and an `obvhs` BVH) → `cpu` | `gpu`
 //! (renderers over the same buffers, behind the facade `render`) → `film` (fixed-point
 //! accumulation, tone mapping, image files); `denoise` cleans a finished image with Intel Open
-//! Image Denoise (feature `denoise`). The `gpu` feature (on by default) brings the GPU renderer
+//! Image Denoise (feature `denoise`); `shard` splits a render into partial renders (sample
+//! ranges, regions, frames) written as exact sums and merges them bit for bit. The `gpu` feature (on by default) brings the GPU renderer
 //! and wgpu; without it the crate renders on the CPU and links no GPU code.
 
 pub mod cli;
@@ -18,3 +19,4 @@ pub mod gpu;
 pub mod layout;
 pub mod render;
 pub mod scene;
+pub mod shard;

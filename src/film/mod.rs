@@ -40,6 +40,18 @@ impl Film {
         }
     }
 
+    /// A film of `region` holding `sums` and `counts` (one per pixel, row-major, as `sums()`
+    /// and `counts()` give them: a film read back from a file); None when their lengths are not
+    /// the region's pixels.
+    pub fn from_parts(region: Region, sums: Vec<[u64; 3]>, counts: Vec<u32>) -> Option<Film> {
+        let pixels = region.pixels();
+        (sums.len() as u64 == pixels && counts.len() as u64 == pixels).then_some(Film {
+            region,
+            sums,
+            counts,
+        })
+    }
+
     /// The part of the image the film covers.
     pub fn region(&self) -> Region {
         self.region

@@ -44,6 +44,9 @@ pub enum FilmError {
     /// The encoder refused the image.
     #[error("film: cannot encode {path}: {reason}")]
     Encode { path: PathBuf, reason: String },
+    /// A file appeared at the path while a write that must not replace one was under way.
+    #[error("film: cannot write {path}: another file took its place while it was written")]
+    Taken { path: PathBuf },
     /// A film merged into one whose region does not contain it.
     #[error("film: the region {inner} does not lie within {outer}")]
     NotInside { inner: Region, outer: Region },
@@ -69,7 +72,7 @@ impl OutputFormat {
 
 /// An I/O error as a short reason: the operating system's words without the path a wrapper may
 /// add (a temporary file's name means nothing to the user) or the error number.
-fn reason(err: &std::io::Error) -> String {
+pub(crate) fn reason(err: &std::io::Error) -> String {
     let inner = err
         .get_ref()
         .and_then(|e| e.source())
@@ -186,6 +189,16 @@ fn write_atomically(
     path: &Path,
     encode: impl FnOnce(&mut BufWriter<&std::fs::File>) -> Result<(), String>,
 ) -> Result<(), FilmError> {
+    write_atomically_with(path, true, encode)
+}
+
+/// `write_atomically`, or with `replace` false, a write that fails (`FilmError::Taken`, nothing
+/// written) when a file exists at `path` by the time the write is complete.
+pub(crate) fn write_atomically_with(
+    path: &Path,
+    replace: bool,
+    encode: impl FnOnce(&mut BufWriter<&std::fs::File>) -> Result<(), String>,
+) -> Result<(), FilmError> {
     let io = |err: std::io::Error| FilmError::NotWritable {
         path: path.to_path_buf(),
         reason: reason(&err),
@@ -200,7 +213,17 @@ fn write_atomically(
         writer.flush().map_err(io)?;
     }
     temp.as_file().sync_all().map_err(io)?;
-    temp.persist(path).map_err(|e| io(e.error))?;
+    if replace {
+        temp.persist(path).map_err(|e| io(e.error))?;
+    } else {
+        temp.persist_noclobber(path)
+            .map_err(|e| match e.error.kind() {
+                std::io::ErrorKind::AlreadyExists => FilmError::Taken {
+                    path: path.to_path_buf(),
+                },
+                _ => io(e.error),
+            })?;
+    }
     Ok(())
 }
 
