@@ -6,12 +6,15 @@ use std::process::ExitCode;
 
 pub mod backend;
 pub mod check;
+pub mod checkpoint;
 pub mod features;
 pub mod info;
+pub mod merge;
 pub mod output;
 pub mod parse;
 pub mod progress;
 pub mod render;
+pub mod shard;
 
 /// A GPU path tracer for libconfig scene files.
 #[derive(Debug, Parser)]
@@ -24,13 +27,16 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render a scene file to an image (.png, .ppm or .exr by the output's extension).
-    Render(render::RenderArgs),
+    Render(Box<render::RenderArgs>),
     /// Load and validate a scene file, print a summary and its warnings.
     Check(check::CheckArgs),
     /// Parse a libconfig file and print its value tree.
     Parse(parse::ParseArgs),
     /// Name the GPU adapters found, the one that would be used, and its limits.
     Info(info::InfoArgs),
+    /// Merge partial renders (render --samples, --region, --shard-from-env) into one image,
+    /// exactly: the image one render of all their samples makes.
+    Merge(merge::MergeArgs),
 }
 
 /// Runs one subcommand; any error is printed to stderr and turns into exit code 1.
@@ -40,6 +46,7 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Parse(args) => parse::run(args),
         Command::Info(args) => info::run(args),
+        Command::Merge(args) => merge::run(args),
     };
     match result {
         Ok(code) => code,

@@ -7,6 +7,7 @@ use super::backend::{self, Backend};
 use super::features::{FeatureArgs, Finished, Plan};
 use super::output::{default_output, refuse_inputs};
 use super::progress::with_progress;
+use super::shard::ShardArgs;
 use crate::film::{check_output, write_image, write_layers};
 use crate::layout::{flatten, SceneBuffers};
 use crate::render::{Progress, Rendered, Request, MAX_THREADS};
@@ -20,10 +21,10 @@ use std::time::Instant;
 
 /// Exit code of a render stopped by Ctrl-C (its image holds the samples completed), as a shell
 /// reports a process ended by SIGINT.
-const EXIT_INTERRUPTED: u8 = 130;
+pub(super) const EXIT_INTERRUPTED: u8 = 130;
 
 /// Arguments of `raytracer render`.
-#[derive(Debug, clap::Args)]
+#[derive(Debug, Clone, clap::Args)]
 pub struct RenderArgs {
     /// The scene file to render.
     pub scene: PathBuf,
@@ -61,10 +62,16 @@ pub struct RenderArgs {
     pub verbose: bool,
     #[command(flatten)]
     pub features: FeatureArgs,
+    #[command(flatten)]
+    pub shard: ShardArgs,
 }
 
 /// Runs `raytracer render`.
 pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
+    // Sample ranges, regions, frames, resuming and checkpoints: partial renders and their files.
+    if args.shard.is_asked_for(args.output.as_deref()) {
+        return super::shard::run(args);
+    }
     // The output is checked before any work, so a typo costs nothing.
     let output = args
         .output
@@ -124,7 +131,11 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
 
 /// Writes the image: the film as it is, or, when the plan asks for feature buffers, the image
 /// the plan makes of the film and its features (denoised, with AOV layers).
-fn write(plan: &Plan, rendered: &Rendered, output: &Path) -> anyhow::Result<Option<Finished>> {
+pub(super) fn write(
+    plan: &Plan,
+    rendered: &Rendered,
+    output: &Path,
+) -> anyhow::Result<Option<Finished>> {
     let film = &rendered.film;
     let Some(features) = rendered.features.as_ref().filter(|_| plan.needs_features()) else {
         write_image(film, output)?;
@@ -138,7 +149,7 @@ fn write(plan: &Plan, rendered: &Rendered, output: &Path) -> anyhow::Result<Opti
 }
 
 /// Loads the scene file, printing its warnings; its errors are printed and end the run.
-fn load(path: &Path) -> anyhow::Result<LoadedScene> {
+pub(super) fn load(path: &Path) -> anyhow::Result<LoadedScene> {
     match scene::load_file(path) {
         Ok(loaded) => {
             eprint!("{}", loaded.rendered_warnings());
@@ -153,7 +164,7 @@ fn load(path: &Path) -> anyhow::Result<LoadedScene> {
 
 /// Ctrl-C: the first cancels the render at the end of the current pass (the samples so far
 /// are saved); a second, while still rendering, ends the process without writing anything.
-fn handle_interrupts(progress: &Arc<Progress>, saving: &Arc<AtomicBool>) {
+pub(super) fn handle_interrupts(progress: &Arc<Progress>, saving: &Arc<AtomicBool>) {
     let (progress, saving) = (progress.clone(), saving.clone());
     let handler = move || {
         if saving.load(Ordering::Relaxed) {
@@ -178,7 +189,7 @@ fn handle_interrupts(progress: &Arc<Progress>, saving: &Arc<AtomicBool>) {
 
 /// Warnings for samples dropped as invalid and for BVH traversals that overflowed: neither
 /// happens in a correct render, and neither may go unnoticed.
-fn report_counts(r: &Rendered) {
+pub(super) fn report_counts(r: &Rendered) {
     for warning in count_warnings(r) {
         eprintln!("warning: {warning}");
     }
@@ -211,7 +222,7 @@ fn count_warnings(r: &Rendered) -> Vec<String> {
 /// the change of the image's width/height, so square pixels stay square (and a file whose
 /// `aspectRatio` stretches its image stretches the new one alike). Given alone, `--width` or
 /// `--height` keeps the file's width/height ratio, rounded to whole pixels.
-fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
+pub(super) fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
     if let Some(spp) = args.spp {
         camera.samples = spp;
     }
@@ -232,7 +243,7 @@ fn apply_overrides(camera: &mut Camera, args: &RenderArgs) {
 }
 
 /// A line on what was flattened, and how long it took.
-fn describe(b: &SceneBuffers, secs: f64) -> String {
+pub(super) fn describe(b: &SceneBuffers, secs: f64) -> String {
     let h = &b.header;
     format!(
         "flattened in {:.3} ms: {} primitives ({} bounded), {} lights, {} BVH nodes, {} levels deep",
@@ -246,7 +257,7 @@ fn describe(b: &SceneBuffers, secs: f64) -> String {
 }
 
 /// The closing line: what was written, and how fast.
-fn summary(output: &Path, r: &Rendered, requested: u32, backend: &str) -> String {
+pub(super) fn summary(output: &Path, r: &Rendered, requested: u32, backend: &str) -> String {
     let f = &r.film;
     let secs = r.elapsed.as_secs_f64().max(1e-9);
     let pixel_samples = f.width() as f64 * f.height() as f64 * r.samples() as f64;

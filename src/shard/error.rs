@@ -124,7 +124,7 @@ pub enum MergeError {
     #[error("merge: no parts given")]
     NoParts,
     #[error("merge: {0}")]
-    Part(#[from] PartialError),
+    Part(PartialError),
     #[error("merge: {} and {} are parts of different renders: {why}", part.display(), first.display())]
     Mismatch {
         part: PathBuf,
@@ -153,5 +153,18 @@ pub enum MergeError {
     #[error("merge: the parts do not cover the image: {0}; --allow-partial writes the image of the samples there are")]
     Incomplete(String),
     #[error("merge: {0}")]
-    Film(#[from] FilmError),
+    Film(FilmError),
+}
+
+// By hand, not `#[from]`: the message already holds the cause's, so it is not a `source` too.
+impl From<PartialError> for MergeError {
+    fn from(err: PartialError) -> MergeError {
+        MergeError::Part(err)
+    }
+}
+
+impl From<FilmError> for MergeError {
+    fn from(err: FilmError) -> MergeError {
+        MergeError::Film(err)
+    }
 }

@@ -217,11 +217,14 @@ impl PartialMeta {
             return Some(why);
         }
         if self.spp != other.spp {
-            return Some(format!("{} and {} samples per pixel", other.spp, self.spp));
+            return Some(format!(
+                "it has {} samples per pixel, this render {}",
+                other.spp, self.spp
+            ));
         }
         if self.region != other.region || self.requested != other.requested {
             return Some(format!(
-                "samples {} of {} and samples {} of {}",
+                "it is samples {} of {}, this render samples {} of {}",
                 format_samples(&other.requested),
                 other.region,
                 format_samples(&self.requested),
