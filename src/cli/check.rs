@@ -5,6 +5,7 @@
 //! the BVH included) as a render would, so that nothing the loader let through is refused
 //! later. It knows nothing of rendering itself.
 
+use super::print::{eprint, print};
 use crate::layout::{self, SceneBuffers};
 use crate::scene::{self, Material, Scene, Shape};
 use glam::Vec3;
@@ -23,35 +24,36 @@ pub struct CheckArgs {
 pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
     match scene::load_file(&args.scene) {
         Ok(loaded) => {
-            eprint!("{}", loaded.rendered_warnings());
+            eprint(&loaded.rendered_warnings());
             // The loader checks every bound the layout has; an error here is a gap in it.
             let buffers = match layout::flatten(&loaded.scene) {
                 Ok(buffers) => buffers,
                 Err(err) => {
-                    eprintln!("error: {err}");
-                    eprintln!("{}: invalid scene (1 error)", args.scene.display());
+                    eprint(&format!(
+                        "error: {err}\n{}: invalid scene (1 error)\n",
+                        args.scene.display()
+                    ));
                     return Ok(ExitCode::from(1));
                 }
             };
-            print!(
+            print(&format!(
                 "{}{}",
                 summary(&args.scene.display().to_string(), &loaded.scene),
                 layout_summary(&buffers)
-            );
+            ))?;
             Ok(ExitCode::SUCCESS)
         }
         Err(err) => {
-            eprint!("{err}");
             let errors = err
                 .diagnostics
                 .iter()
                 .filter(|d| d.severity == crate::config::Severity::Error)
                 .count();
-            eprintln!(
-                "{}: invalid scene ({errors} error{})",
+            eprint(&format!(
+                "{err}{}: invalid scene ({errors} error{})\n",
                 args.scene.display(),
                 if errors == 1 { "" } else { "s" }
-            );
+            ));
             Ok(ExitCode::from(1))
         }
     }

@@ -115,13 +115,14 @@ pub fn run(args: &RenderArgs) -> anyhow::Result<ExitCode> {
     }
     saving.store(true, Ordering::Relaxed);
     let finished = write(&plan, &rendered, &output)?;
-    println!("{}", summary(&output, &rendered, request.samples.end, name));
+    let mut report = summary(&output, &rendered, request.samples.end, name) + "\n";
     if let Some(time) = finished.and_then(|f| f.denoise_time) {
-        println!(
-            "denoised with Open Image Denoise in {:.2} s",
+        report += &format!(
+            "denoised with Open Image Denoise in {:.2} s\n",
             time.as_secs_f64()
         );
     }
+    super::print::print(&report)?;
     Ok(if rendered.cancelled {
         ExitCode::from(EXIT_INTERRUPTED)
     } else {

@@ -366,7 +366,7 @@ pub(crate) mod tests {
         assert!(a
             .other_shard(&next)
             .unwrap()
-            .starts_with("samples 60..100 of 56×48"));
+            .starts_with("it is samples 60..100 of 56×48"));
         let seed = PartialMeta {
             seed: 4,
             ..a.clone()

@@ -26,13 +26,13 @@ pub fn path(g: &mut Group, look_at: Option<Vec3>, d: &mut Diags) -> Option<Read>
     let errors_before = d.error_count();
     let frames_value = g.get("frames");
     let frames =
-        frames_value.and_then(|v| values::int_up_to(v, d, "frames", 1, MAX_FRAMES, FRAMES_WHY));
+        frames_value.and_then(|v| values::int_up_to(&v, d, "frames", 1, MAX_FRAMES, FRAMES_WHY));
     let orbit_setting = g.setting("orbit");
-    let orbit_value = orbit_setting.map(|s| &s.value);
-    let orbit = orbit_value.and_then(|v| orbit(v, look_at.unwrap_or(Vec3::ZERO), d));
+    let orbit_value = orbit_setting.map(|s| s.value);
+    let orbit = orbit_value.and_then(|v| orbit(&v, look_at.unwrap_or(Vec3::ZERO), d));
     let keys_setting = g.setting("keyframes");
-    let keys_value = keys_setting.map(|s| &s.value);
-    let keys = keys_value.and_then(|v| keyframes(v, d));
+    let keys_value = keys_setting.map(|s| s.value);
+    let keys = keys_value.and_then(|v| keyframes(&v, d));
     if let (Some(_), Some(k)) = (orbit_value, keys_setting) {
         d.error(
             k.name_span,
@@ -102,10 +102,10 @@ pub fn path(g: &mut Group, look_at: Option<Vec3>, d: &mut Diags) -> Option<Read>
 /// vertical through `look_at` by default.
 fn orbit(v: &Value, look_at: Vec3, d: &mut Diags) -> Option<Motion> {
     let mut g = Group::of(v, "`orbit`", d)?;
-    let degrees = g.get("degrees").map(|v| values::float(v, d));
+    let degrees = g.get("degrees").map(|v| values::float(&v, d));
     let center = g
         .get("center")
-        .map(|v| values::vec3(v, d, "`center`", None));
+        .map(|v| values::vec3(&v, d, "`center`", None));
     g.finish(d);
     Some(Motion::Orbit {
         degrees: degrees.unwrap_or(Some(360.0))?,
@@ -116,9 +116,9 @@ fn orbit(v: &Value, look_at: Vec3, d: &mut Diags) -> Option<Motion> {
 /// `keyframes = ( { frame = 0; look_from = ...; }, ... )`: the tracks, the last keyframe's
 /// frame and where it is written.
 fn keyframes(v: &Value, d: &mut Diags) -> Option<(Tracks, u32, Span)> {
-    let items: Vec<&Value> = match &v.kind {
+    let items: Vec<Value> = match &v.kind {
         ValueKind::List(items) if !items.is_empty() => items.iter().collect(),
-        ValueKind::Group(_) => vec![v],
+        ValueKind::Group(_) => vec![*v],
         _ => {
             d.push_error(
                 Diagnostic::error(
@@ -142,7 +142,7 @@ fn keyframes(v: &Value, d: &mut Diags) -> Option<(Tracks, u32, Span)> {
     let mut last: Option<(u32, Span)> = None;
     let mut ok = true;
     for item in items {
-        match keyframe(item, &mut tracks, d) {
+        match keyframe(&item, &mut tracks, d) {
             Some((frame, span)) => {
                 if let Some((before, _)) = last.filter(|&(before, _)| frame <= before) {
                     d.push_error(
@@ -180,13 +180,13 @@ fn keyframe(v: &Value, tracks: &mut Tracks, d: &mut Diags) -> Option<(u32, Span)
     let errors_before = d.error_count();
     let mut g = Group::of(v, "a keyframe", d)?;
     let frame_value = g.require("frame", d);
-    let frame = frame_value.and_then(|v| values::int_in(v, d, "frame", 0, MAX_FRAMES - 1));
+    let frame = frame_value.and_then(|v| values::int_in(&v, d, "frame", 0, MAX_FRAMES - 1));
     let vector = |g: &mut Group, key: &'static str, d: &mut Diags| {
         g.get(key)
-            .map(|v| values::vec3(v, d, &format!("`{key}`"), None))
+            .map(|v| values::vec3(&v, d, &format!("`{key}`"), None))
     };
     let number = |g: &mut Group, key: &'static str, bound: Bound, d: &mut Diags| {
-        g.get(key).map(|v| values::bounded(v, d, key, bound))
+        g.get(key).map(|v| values::bounded(&v, d, key, bound))
     };
     let look_from = vector(&mut g, "look_from", d);
     let look_at = vector(&mut g, "look_at", d);

@@ -76,7 +76,7 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
     // triangles holds a million objects).
     let entry_count = settings.iter().map(|s| list_len(&s.value)).sum();
     out.objects.reserve_exact(entry_count);
-    let mut first_of: HashMap<Kind, &Setting> = HashMap::new();
+    let mut first_of: HashMap<Kind, Setting> = HashMap::new();
     for setting in settings {
         let Some(&(plural, singular, kind)) = LISTS
             .iter()
@@ -86,7 +86,7 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
             let names: Vec<&str> = (LISTS.iter().map(|l| l.0))
                 .chain(LISTS.iter().map(|l| l.1))
                 .collect();
-            group::unknown_key(setting, "`primitives`", &names, d);
+            group::unknown_key(&setting, "`primitives`", &names, d);
             continue;
         };
         if let Some(first) = first_of.get(&kind) {
@@ -106,7 +106,7 @@ pub fn primitives(v: &Value, d: &mut Diags) -> Primitives {
             first_of.insert(kind, setting);
         }
         for entry_value in entries(&setting.value, plural, d) {
-            if let Some(object) = entry(entry_value, kind, singular, d, &mut out) {
+            if let Some(object) = entry(&entry_value, kind, singular, d, &mut out) {
                 out.objects.push(object);
             }
         }
@@ -123,10 +123,10 @@ fn list_len(v: &Value) -> usize {
 }
 
 /// The entries of a list: a list of groups, a single group, or an empty array.
-fn entries<'a>(v: &'a Value, plural: &str, d: &mut Diags) -> Vec<&'a Value> {
+fn entries<'a>(v: &Value<'a>, plural: &str, d: &mut Diags) -> Vec<Value<'a>> {
     match &v.kind {
         ValueKind::List(items) => items.iter().collect(),
-        ValueKind::Group(_) => vec![v],
+        ValueKind::Group(_) => vec![*v],
         ValueKind::Array(items) if items.is_empty() => Vec::new(),
         _ => {
             d.push_error(
@@ -160,7 +160,7 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
     g.finish(d);
     let (world_from_object, flip_face) = Transform::compose(ops.as_deref().unwrap_or(&[]));
     if let (Some(tv), Some(_)) = (transform_value, &ops) {
-        invertible(&world_from_object, tv, d);
+        invertible(&world_from_object, &tv, d);
     }
     if d.error_count() > errors_before {
         return None;
