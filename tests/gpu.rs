@@ -1109,3 +1109,68 @@ fn a_headless_machine_prints_nothing_on_stderr_but_our_own_lines() {
     };
     assert_eq!(stderr, expected);
 }
+
+/// The pixels of an EXR image as the bits of their 32-bit floats.
+fn exr_bits(path: &std::path::Path) -> Vec<u32> {
+    let img = image::open(path).unwrap().to_rgb32f();
+    img.as_raw().iter().map(|c| c.to_bits()).collect()
+}
+
+#[test]
+fn gpu_shards_merge_into_the_gpu_one_shot_render_and_mixed_backends_are_noted() {
+    let _ = adapter_name();
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/example.cfg");
+    let base = [
+        "render", scene, "--width", "16", "--height", "12", "--spp", "6",
+    ];
+    let run = |more: &[&str]| {
+        let out = raytracer(d, &[&base[..], more].concat());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&["--backend", "gpu", "-o", "one.exr"]);
+    run(&["--backend", "gpu", "--shard", "0/2", "-o", "s0.exr"]);
+    run(&[
+        "--backend",
+        "gpu",
+        "--region",
+        "0,0,16,5",
+        "--shard",
+        "1/2",
+        "-o",
+        "s2a.exr",
+    ]);
+    run(&[
+        "--backend",
+        "gpu",
+        "--region",
+        "0,5,16,7",
+        "--shard",
+        "1/2",
+        "-o",
+        "s2b.exr",
+    ]);
+    let merge = raytracer(d, &["merge", "s0.exr", "s2a.exr", "s2b.exr", "-o", "m.exr"]);
+    assert!(
+        merge.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merge.stderr)
+    );
+    assert_eq!(exr_bits(&d.join("m.exr")), exr_bits(&d.join("one.exr")));
+    // A CPU shard in a GPU render merges (the image is correct), with a note that it is then
+    // the one-shot render of neither backend bit for bit.
+    run(&["--backend", "cpu", "--shard", "0/2", "-o", "c0.exr"]);
+    let mixed = raytracer(d, &["merge", "c0.exr", "s2a.exr", "s2b.exr", "-o", "x.exr"]);
+    let stderr = String::from_utf8_lossy(&mixed.stderr);
+    assert!(mixed.status.success(), "{stderr}");
+    let note = format!(
+        "note: the parts were rendered on CPU and GPU {}: ",
+        adapter_name()
+    );
+    assert!(stderr.contains(&note), "{stderr}");
+}

@@ -6,7 +6,7 @@
 
 use crate::film::features::FeatureFilm;
 use crate::render::{Progress, Renderer, Request};
-use crate::shard::meta::PartialMeta;
+use crate::shard::meta::{PartialMeta, BACKENDS_SEPARATOR};
 use crate::shard::partial::{looks_partial, read_meta};
 use crate::shard::range::format_samples;
 use crate::shard::Partial;
@@ -94,8 +94,11 @@ pub fn continue_from(
     );
     owner.ids.push(resumed.meta.render_id.clone());
     let mut rendered_on = resumed.meta.rendered_on.clone();
-    if !rendered_on.split(", ").any(|b| b == meta.rendered_on) {
-        rendered_on = format!("{rendered_on}, {}", meta.rendered_on);
+    if !rendered_on
+        .split(BACKENDS_SEPARATOR)
+        .any(|b| b == meta.rendered_on)
+    {
+        rendered_on = format!("{rendered_on}{BACKENDS_SEPARATOR}{}", meta.rendered_on);
     }
     Ok(Partial {
         meta: PartialMeta {

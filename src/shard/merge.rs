@@ -4,7 +4,7 @@
 //! film, which is the one-shot render's film bit for bit when the parts cover the image.
 
 use super::cover::{self, Missing, Piece};
-use super::meta::PartialMeta;
+use super::meta::{PartialMeta, BACKENDS_SEPARATOR};
 use super::partial::{read_meta, Partial};
 use super::range::format_samples;
 use super::{MergeError, PartialError, Problem};
@@ -104,7 +104,10 @@ impl Plan {
         let spp = parts.iter().map(|p| p.meta.spp).max().unwrap_or(0);
         let missing = cover::missing(width, height, spp, &pieces);
         let mut rendered_on: Vec<String> = Vec::new();
-        for backend in parts.iter().flat_map(|p| p.meta.rendered_on.split(", ")) {
+        for backend in parts
+            .iter()
+            .flat_map(|p| p.meta.rendered_on.split(BACKENDS_SEPARATOR))
+        {
             if !rendered_on.iter().any(|b| b == backend) {
                 rendered_on.push(backend.to_string());
             }

@@ -16,6 +16,9 @@ pub const FORMAT: u32 = 1;
 /// The renderer's version, recorded in every partial: samples are the same only within one.
 pub const RENDERER: &str = concat!("raytracer ", env!("CARGO_PKG_VERSION"));
 
+/// Between the backends of `PartialMeta::rendered_on`.
+pub const BACKENDS_SEPARATOR: &str = "; ";
+
 /// The metadata of a partial render.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct PartialMeta {
@@ -40,7 +43,8 @@ pub struct PartialMeta {
     /// Made once per render and kept by its resumptions: two renders writing one file are told
     /// apart by it.
     pub render_id: String,
-    /// The backends whose samples it holds: "CPU", or the GPU adapter's name, comma-separated.
+    /// The backends whose samples it holds: "CPU", or "GPU " and the adapter's name, separated
+    /// by `BACKENDS_SEPARATOR` (adapter names hold commas: "llvmpipe (LLVM 15.0.6, 256 bits)").
     pub rendered_on: String,
     /// The scene file's name, for people.
     pub scene: String,
