@@ -501,3 +501,43 @@ fn frames_split_among_tasks_merge_into_each_frames_one_shot_render() {
         "--frame 8 is past the scene's 8 frames (0 to 7)",
     );
 }
+
+#[test]
+fn a_kubernetes_index_renders_its_shard_and_the_manifest_counts_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = example_args("8");
+    let render = |index: &str, count: Option<&str>, name: &str| {
+        let mut args = with(&base, &["--shard-from-env", "-o", name]);
+        args.extend(count.map(|c| ["--shard-count", c]).into_iter().flatten());
+        let mut command = Command::new(env!("CARGO_BIN_EXE_raytracer"));
+        command
+            .current_dir(d)
+            .args(&args)
+            .env("JOB_COMPLETION_INDEX", index);
+        command.env_remove("SLURM_ARRAY_TASK_ID").output().unwrap()
+    };
+    for index in ["0", "1"] {
+        let out = render(index, Some("2"), &format!("k{index}.exr"));
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    assert_eq!(held(&d.join("k1.exr")), 4..8);
+    ok(d, &with(&base, &["-o", "one.exr"]));
+    ok(d, &["merge", "k0.exr", "k1.exr", "-o", "m.exr"]);
+    assert_eq!(exr_bits(&d.join("m.exr")), exr_bits(&d.join("one.exr")));
+    let out = render("0", None, "none.exr");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("pass --shard-count N, the Job's .spec.completions"));
+
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/k8s/render-job.yaml");
+    let text = std::fs::read_to_string(manifest).unwrap();
+    let value = |key: &str| {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(key))
+            .unwrap();
+        line.trim_start()[key.len()..].trim().to_string()
+    };
+    assert_eq!(value("completions:"), value("- --shard-count="));
+    assert_eq!(value("completionMode:"), "Indexed");
+}
