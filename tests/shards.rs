@@ -541,3 +541,55 @@ fn a_kubernetes_index_renders_its_shard_and_the_manifest_counts_agree() {
     assert_eq!(value("completions:"), value("- --shard-count="));
     assert_eq!(value("completionMode:"), "Indexed");
 }
+
+#[test]
+fn a_second_render_into_a_running_renders_output_is_caught_at_the_next_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = example_args("3000");
+    let args = with(
+        &base,
+        &[
+            "--samples",
+            "0..3000",
+            "--checkpoint-every",
+            "100ms",
+            "-o",
+            "p.exr",
+        ],
+    );
+    let spawn = || {
+        Command::new(env!("CARGO_BIN_EXE_raytracer"))
+            .current_dir(d)
+            .args(&args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    // The same task submitted twice: the second continues the first's checkpoint, and the
+    // first, finding the file is no longer its own, stops rather than overwrite it.
+    let mut first = spawn();
+    let start = Instant::now();
+    while !d.join("p.exr").exists() {
+        assert!(
+            first.try_wait().unwrap().is_none(),
+            "the render ended before a checkpoint"
+        );
+        assert!(start.elapsed() < Duration::from_secs(60), "no checkpoint");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let second = spawn().wait_with_output().unwrap();
+    assert!(second.status.success(), "{}", stderr(&second));
+    let first = first.wait_with_output().unwrap();
+    let err = stderr(&first);
+    assert_eq!(first.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("p.exr was written by another render (samples 0..")
+            && err.contains(
+                "while this one ran: two renders share this output path; nothing written"
+            ),
+        "{err}"
+    );
+    assert_eq!(held(&d.join("p.exr")), 0..3000);
+}
