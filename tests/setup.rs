@@ -100,12 +100,14 @@ impl Stubs {
     }
 }
 
-const ALL: [&str; 5] = [
+const ALL: [&str; 7] = [
     "mesa-vulkan-drivers",
     "libconfig-dev",
     "gcc",
     "binutils",
     "python3-pip",
+    "slurm-wlm",
+    "munge",
 ];
 
 /// What the stand-in `cargo` logs for a run without arguments.
@@ -126,13 +128,18 @@ fn with_everything_installed_it_only_runs_the_tests() {
 
 #[test]
 fn as_root_it_installs_the_missing_packages_without_sudo() {
-    let installed = ["mesa-vulkan-drivers", "binutils", "python3-pip"];
+    let installed = [
+        "mesa-vulkan-drivers",
+        "binutils",
+        "python3-pip",
+        "slurm-wlm",
+    ];
     let (out, log) = Stubs::new(&installed, 0, true).run(&[]);
     assert!(out.status.success(), "{out:?}");
     assert_eq!(
         log,
         "apt-get DEBIAN_FRONTEND= update -qq\n\
-         apt-get DEBIAN_FRONTEND=noninteractive install -y -qq libconfig-dev gcc\n"
+         apt-get DEBIAN_FRONTEND=noninteractive install -y -qq libconfig-dev gcc munge\n"
             .to_owned()
             + SUITE
     );
@@ -159,7 +166,8 @@ fn as_a_user_without_sudo_it_stops_and_says_why() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&out.stderr),
-        "tools/test: installing mesa-vulkan-drivers libconfig-dev gcc binutils python3-pip needs root, and there is no sudo\n"
+        "tools/test: installing mesa-vulkan-drivers libconfig-dev gcc binutils python3-pip \
+         slurm-wlm munge needs root, and there is no sudo\n"
     );
     assert_eq!(log, "", "nothing is installed and no test runs");
 }
