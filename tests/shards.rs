@@ -314,35 +314,42 @@ fn two_renders_given_one_output_are_told_apart() {
     );
     assert_eq!(std::fs::read(d.join("part.exr")).unwrap(), before);
     // Ranges, regions and outputs that cannot be honoured are refused before any work.
-    refused(
-        d,
-        &with(&base, &["--samples", "4..9", "-o", "x.exr"]),
-        "--samples 4..9 reaches past the render's 8 samples per pixel",
-    );
-    refused(
-        d,
-        &with(&base, &["--region", "20,0,5,16", "-o", "x.exr"]),
-        "--region 5×16 at (20, 0) is not part of the 24x16 image",
-    );
-    refused(d, &with(&base, &["--samples", "0..4", "-o", "x.png"]), "x.png: a partial render (samples 0..4 of 8 over the pixels 24×16 at (0, 0)) is written as OpenEXR");
-    refused(
-        d,
-        &with(
-            &base,
-            &["--samples", "0..4", "--shard", "0/2", "-o", "x.exr"],
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["--samples", "4..9"],
+            "--samples 4..9 reaches past the render's 8 samples per pixel",
         ),
-        "--samples and a shard both choose the samples: give one",
-    );
+        (
+            &["--region", "20,0,5,16"],
+            "--region 5×16 at (20, 0) is not part of the 24x16 image",
+        ),
+        (
+            &["--samples", "0..4", "--shard", "0/2"],
+            "--samples and a shard both choose the samples: give one",
+        ),
+        (
+            &["--shard", "0/9"],
+            "9 shards of 8 samples per pixel: give at least one sample per shard",
+        ),
+        (
+            &["--frame", "1"],
+            "--frame 1 is past the scene's 1 frame (0 to 0)",
+        ),
+    ];
+    for (options, message) in cases {
+        refused(
+            d,
+            &with(&base, &[options, &["-o", "x.exr"]].concat()),
+            message,
+        );
+    }
+    refused(d, &with(&base, &["--samples", "0..4", "-o", "x.png"]), "x.png: a partial render (samples 0..4 of 8 over the pixels 24×16 at (0, 0)) is written as OpenEXR");
+    let parse = "shard 2 of 2 does not exist: shards are numbered 0 to 1";
     refused_with(
         2,
         d,
         &with(&base, &["--shard", "2/2", "-o", "x.exr"]),
-        "shard 2 of 2 does not exist: shards are numbered 0 to 1",
-    );
-    refused(
-        d,
-        &with(&base, &["--shard", "0/9", "-o", "x.exr"]),
-        "9 shards of 8 samples per pixel: give at least one sample per shard",
+        parse,
     );
 }
 
