@@ -84,9 +84,29 @@ impl Stubs {
         std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).expect("chmod");
     }
 
-    /// Runs `tools/test` with `args` and returns its output and the stand-ins' log.
+    /// Runs `tools/test` with `args` and returns its output and the stand-ins' log. It runs
+    /// from a copy of `tools/` whose `test-cpu-only` (which builds and renders) is a stand-in
+    /// too.
     fn run(&self, args: &[&str]) -> (Output, String) {
-        let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/test");
+        let tools = self.dir.path().join("repo/tools");
+        std::fs::create_dir_all(&tools).expect("a tools directory");
+        for tool in ["test", "install-oidn"] {
+            let real = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tools")
+                .join(tool);
+            std::fs::copy(real, tools.join(tool)).expect("a copy of the script");
+        }
+        let log = self.log_path();
+        let cpu_only = format!(
+            "#!/bin/bash
+echo tools/test-cpu-only >> {}
+",
+            log.display()
+        );
+        std::fs::write(tools.join("test-cpu-only"), cpu_only).expect("write a stub");
+        let mode = std::fs::Permissions::from_mode(0o755);
+        std::fs::set_permissions(tools.join("test-cpu-only"), mode).expect("chmod");
+        let script = tools.join("test");
         let out = Command::new("/bin/bash")
             .arg(script)
             .args(args)
@@ -112,6 +132,7 @@ const ALL: [&str; 7] = [
 
 /// What the stand-in `cargo` logs for a run without arguments.
 const SUITE: &str = "cargo test (OIDN_DIR=pyoidn/oidn)\n\
+                     tools/test-cpu-only\n\
                      cargo test --features denoise --lib --test denoise --test features (OIDN_DIR=pyoidn/oidn)\n";
 
 #[test]

@@ -267,7 +267,7 @@ fn submit(cluster: &Cluster, image: &str, args: &[&str]) -> (Child, String) {
         .args(args)
         .env("SLURM_CONF", cluster.conf())
         .env("RAYTRACER", env!("CARGO_BIN_EXE_raytracer"))
-        .env("CHECKPOINT", "300ms")
+        .env("CHECKPOINT", "100ms")
         .env("IMAGE", image)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -326,9 +326,9 @@ fn a_still_with_a_requeued_task_merges_into_the_one_shot_render(cluster: &Cluste
     let work = tempfile::tempdir().unwrap();
     let scene = repo().join("scenes/example.cfg");
     let scene = scene.to_str().unwrap();
-    // Four tasks of 800 samples of 32×18 pixels: each runs for seconds on one thread, long
-    // enough to be requeued after its first checkpoint and before its end.
-    let size = ["--width", "32", "--height", "18", "--spp", "3200"];
+    // Four tasks of 1200 samples of 32×18 pixels: each runs for seconds on one thread, long
+    // enough to be requeued after its first checkpoint (100 ms in) and before its end.
+    let size = ["--width", "32", "--height", "18", "--spp", "4800"];
     let render = ["--backend", "cpu", "--threads", "1"];
     let one = work.path().join("one.exr");
     let mut args = vec!["render", scene, "-o", one.to_str().unwrap()];
@@ -342,7 +342,11 @@ fn a_still_with_a_requeued_task_merges_into_the_one_shot_render(cluster: &Cluste
     let (child, array) = submit(cluster, "merged.exr", &args);
     let task = format!("{array}_1");
     let part = out.join("still-0001.partial.exr");
-    wait_until(JOB_LIMIT, "task 1's first checkpoint", || part.exists());
+    let start = Instant::now();
+    while !part.exists() {
+        assert!(start.elapsed() < JOB_LIMIT, "no checkpoint of task 1");
+        std::thread::sleep(Duration::from_millis(5));
+    }
     assert_eq!(cluster.state(&task), "RUNNING", "task 1 ended too soon");
     cluster.run("scontrol", &["requeue", &task]);
     // A requeued job waits two minutes before it may start again; the test does not.
@@ -358,7 +362,8 @@ fn a_still_with_a_requeued_task_merges_into_the_one_shot_render(cluster: &Cluste
     let log = std::fs::read_to_string(out.join(format!("slurm-{array}_1.out"))).unwrap();
     assert!(
         log.contains("continuing ")
-            && log.contains("still-0001.partial.exr: it holds samples 800.."),
+            && log.contains("still-0001.partial.exr: it holds samples 1200..")
+            && !log.contains("it holds samples 1200..2400 of"),
         "task 1 did not continue from its checkpoint:\n{log}"
     );
     let merged = exr_bits(&out.join("merged.exr"));
