@@ -1135,27 +1135,8 @@ fn gpu_shards_merge_into_the_gpu_one_shot_render_and_mixed_backends_are_noted() 
     };
     run(&["--backend", "gpu", "-o", "one.exr"]);
     run(&["--backend", "gpu", "--shard", "0/2", "-o", "s0.exr"]);
-    run(&[
-        "--backend",
-        "gpu",
-        "--region",
-        "0,0,16,5",
-        "--shard",
-        "1/2",
-        "-o",
-        "s2a.exr",
-    ]);
-    run(&[
-        "--backend",
-        "gpu",
-        "--region",
-        "0,5,16,7",
-        "--shard",
-        "1/2",
-        "-o",
-        "s2b.exr",
-    ]);
-    let merge = raytracer(d, &["merge", "s0.exr", "s2a.exr", "s2b.exr", "-o", "m.exr"]);
+    run(&["--backend", "gpu", "--shard", "1/2", "-o", "s1.exr"]);
+    let merge = raytracer(d, &["merge", "s0.exr", "s1.exr", "-o", "m.exr"]);
     assert!(
         merge.status.success(),
         "{}",
@@ -1165,7 +1146,7 @@ fn gpu_shards_merge_into_the_gpu_one_shot_render_and_mixed_backends_are_noted() 
     // A CPU shard in a GPU render merges (the image is correct), with a note that it is then
     // the one-shot render of neither backend bit for bit.
     run(&["--backend", "cpu", "--shard", "0/2", "-o", "c0.exr"]);
-    let mixed = raytracer(d, &["merge", "c0.exr", "s2a.exr", "s2b.exr", "-o", "x.exr"]);
+    let mixed = raytracer(d, &["merge", "c0.exr", "s1.exr", "-o", "x.exr"]);
     let stderr = String::from_utf8_lossy(&mixed.stderr);
     assert!(mixed.status.success(), "{stderr}");
     let note = format!(

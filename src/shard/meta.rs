@@ -8,6 +8,7 @@ use super::hash::SceneHash;
 use super::range::{format_samples, parse_samples};
 use super::Problem;
 use crate::render::Region;
+use crate::scene::limits::MAX_RESOLUTION;
 use std::ops::Range;
 
 /// The version of the partial-file format this renderer writes and reads.
@@ -155,10 +156,18 @@ impl PartialMeta {
         Ok((meta, checksum))
     }
 
-    /// The promises between the fields: the region inside the image, the samples held a start
-    /// of those asked for, and those within the render's samples per pixel.
+    /// The promises between the fields: an image no larger than a render's, the region inside
+    /// it, the samples held a start of those asked for, and those within the render's samples
+    /// per pixel.
     fn check(&self) -> Result<(), Problem> {
         let inconsistent = |why: String| Err(Problem::Inconsistent(why));
+        // No render is larger, so a file's header cannot make a reader allocate without bound.
+        if self.width > MAX_RESOLUTION || self.height > MAX_RESOLUTION {
+            return inconsistent(format!(
+                "its {}x{} image is larger than any render ({MAX_RESOLUTION} pixels a side at most)",
+                self.width, self.height
+            ));
+        }
         if !Region::full(self.width, self.height).contains(&self.region) || self.region.is_empty() {
             return inconsistent(format!(
                 "its region {} is not part of its {}x{} image",
@@ -344,6 +353,11 @@ pub(crate) mod tests {
         assert_eq!(
             err(&|a| a[7].1 = "8,0,57,48".to_string()),
             "its metadata are inconsistent: its region 57×48 at (8, 0) is not part of its 64x48 image"
+        );
+        assert_eq!(
+            err(&|a| a[5].1 = "16385x48".to_string()),
+            "its metadata are inconsistent: its 16385x48 image is larger than any render (16384 \
+             pixels a side at most)"
         );
         assert_eq!(
             err(&|a| a[9].1 = "11..30".to_string()),
