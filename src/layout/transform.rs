@@ -7,7 +7,10 @@ use crate::scene::Transform;
 use glam::{Affine3A, Mat3, Vec3};
 
 /// The record of `world_from_object`, or None when the renderers cannot invert it
-/// (`Transform::invert`, which the scene loader checks every transform with).
+/// (`Transform::invert`, which the scene loader checks every transform with). The inverse is
+/// computed in f64 and rounded once, so each entry of `object_from_world` is within one rounding
+/// of the exact inverse of the f32 `world_from_object`: the renderers' error bounds for a
+/// transformed hit point count on that (`cpu::transform::point_to_world`).
 pub fn transform_record(world_from_object: &Affine3A) -> Option<TransformRecord> {
     let object_from_world = Transform::invert(world_from_object).ok()?;
     Some(TransformRecord {
