@@ -17,6 +17,12 @@ pub mod film;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod layout;
+#[cfg(feature = "gpu")]
+pub mod live;
 pub mod render;
 pub mod scene;
+#[cfg(feature = "gpu")]
+pub mod serve;
 pub mod shard;
+#[cfg(feature = "gpu")]
+pub mod view;

@@ -9,13 +9,19 @@ pub mod check;
 pub mod checkpoint;
 pub mod features;
 pub mod info;
+#[cfg(feature = "gpu")]
+pub mod live_args;
 pub mod merge;
 pub mod output;
 pub mod parse;
 pub mod print;
 pub mod progress;
 pub mod render;
+#[cfg(feature = "gpu")]
+pub mod serve;
 pub mod shard;
+#[cfg(feature = "gpu")]
+pub mod view;
 
 /// A GPU path tracer for libconfig scene files.
 #[derive(Debug, Parser)]
@@ -38,6 +44,12 @@ pub enum Command {
     /// Merge partial renders (render --samples, --region, --shard-from-env) into one image,
     /// exactly: the image one render of all their samples makes.
     Merge(merge::MergeArgs),
+    /// Show the scene in a window, rendering progressively and reloading on every save.
+    #[cfg(feature = "gpu")]
+    View(view::ViewArgs),
+    /// Serve a page that renders the scene in the browser's WebGPU, reloading on every save.
+    #[cfg(feature = "gpu")]
+    Serve(serve::ServeArgs),
 }
 
 /// Runs one subcommand; any error is printed to stderr and turns into exit code 1, except a
@@ -49,6 +61,10 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Parse(args) => parse::run(args),
         Command::Info(args) => info::run(args),
         Command::Merge(args) => merge::run(args),
+        #[cfg(feature = "gpu")]
+        Command::View(args) => view::run(args),
+        #[cfg(feature = "gpu")]
+        Command::Serve(args) => serve::run(args),
     };
     match result {
         Ok(code) => code,
