@@ -100,12 +100,14 @@ impl Stubs {
     }
 }
 
-const ALL: [&str; 8] = [
+const ALL: [&str; 10] = [
     "mesa-vulkan-drivers",
     "libconfig-dev",
     "gcc",
     "binutils",
     "python3-pip",
+    "slurm-wlm",
+    "munge",
     "xvfb",
     "chromium",
     "xdotool",
@@ -134,6 +136,7 @@ fn as_root_it_installs_the_missing_packages_without_sudo() {
         "mesa-vulkan-drivers",
         "binutils",
         "python3-pip",
+        "slurm-wlm",
         "xvfb",
         "chromium",
         "xdotool",
@@ -143,7 +146,7 @@ fn as_root_it_installs_the_missing_packages_without_sudo() {
     assert_eq!(
         log,
         "apt-get DEBIAN_FRONTEND= update -qq\n\
-         apt-get DEBIAN_FRONTEND=noninteractive install -y -qq libconfig-dev gcc\n"
+         apt-get DEBIAN_FRONTEND=noninteractive install -y -qq libconfig-dev gcc munge\n"
             .to_owned()
             + SUITE
     );
@@ -170,7 +173,8 @@ fn as_a_user_without_sudo_it_stops_and_says_why() {
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         String::from_utf8_lossy(&out.stderr),
-        "tools/test: installing mesa-vulkan-drivers libconfig-dev gcc binutils python3-pip xvfb chromium xdotool needs root, and there is no sudo\n"
+        "tools/test: installing mesa-vulkan-drivers libconfig-dev gcc binutils python3-pip \
+         slurm-wlm munge xvfb chromium xdotool needs root, and there is no sudo\n"
     );
     assert_eq!(log, "", "nothing is installed and no test runs");
 }

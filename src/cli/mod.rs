@@ -6,10 +6,12 @@ use std::process::ExitCode;
 
 pub mod backend;
 pub mod check;
+pub mod checkpoint;
 pub mod features;
 pub mod info;
 #[cfg(feature = "gpu")]
 pub mod live_args;
+pub mod merge;
 pub mod output;
 pub mod parse;
 pub mod print;
@@ -17,6 +19,7 @@ pub mod progress;
 pub mod render;
 #[cfg(feature = "gpu")]
 pub mod serve;
+pub mod shard;
 #[cfg(feature = "gpu")]
 pub mod view;
 
@@ -31,13 +34,16 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render a scene file to an image (.png, .ppm or .exr by the output's extension).
-    Render(render::RenderArgs),
+    Render(Box<render::RenderArgs>),
     /// Load and validate a scene file, print a summary and its warnings.
     Check(check::CheckArgs),
     /// Parse a libconfig file and print its value tree.
     Parse(parse::ParseArgs),
     /// Name the GPU adapters found, the one that would be used, and its limits.
     Info(info::InfoArgs),
+    /// Merge partial renders (render --samples, --region, --shard-from-env) into one image,
+    /// exactly: the image one render of all their samples makes.
+    Merge(merge::MergeArgs),
     /// Show the scene in a window, rendering progressively and reloading on every save.
     #[cfg(feature = "gpu")]
     View(view::ViewArgs),
@@ -54,6 +60,7 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Parse(args) => parse::run(args),
         Command::Info(args) => info::run(args),
+        Command::Merge(args) => merge::run(args),
         #[cfg(feature = "gpu")]
         Command::View(args) => view::run(args),
         #[cfg(feature = "gpu")]

@@ -51,6 +51,7 @@ mod tests {
             focus_distance: 7.0,
             max_depth: 12,
             seed: 4,
+            path: crate::scene::CameraPath::STILL,
         };
         let text = format!(
             "{}lights = {{ ambient = 0.5; }};\n",

@@ -59,6 +59,7 @@ pub fn lit_floor(
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        path: raytracer::scene::CameraPath::STILL,
     };
     let floor = match ground {
         Ground::Plane => Shape::Plane {
