@@ -404,6 +404,7 @@ fn camera(eye: Vec3, at: Vec3, size: u32, spp: u32, vfov: f32) -> Camera {
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        path: raytracer::scene::CameraPath::STILL,
     }
 }
 

@@ -12,6 +12,7 @@ mod group;
 mod lights;
 mod material;
 mod meshes;
+mod path;
 mod primitives;
 mod suggest;
 mod transform;

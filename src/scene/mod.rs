@@ -11,19 +11,21 @@ mod load;
 mod material;
 mod mesh;
 pub mod model;
+mod path;
 mod shape;
 mod texture;
 mod transform;
 
 pub use camera::{BasisError, Camera};
 pub use light::{DirectionalLight, Lights, PointLight};
-pub use limits::{MAX_DEPTH, MAX_RESOLUTION, MAX_SAMPLES};
+pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{
     load, load_file, load_file_reporting, load_str, load_with, LoadedScene, ModelFiles, SceneError,
     SCENE_PARSE,
 };
 pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
+pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Shape};
 pub use texture::Texture;
 pub use transform::{Singular, Transform, MAX_CONDITION};
