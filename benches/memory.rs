@@ -153,7 +153,7 @@ fn buffer_bytes(b: &SceneBuffers) -> (usize, usize) {
     let records = bytes(&b.primitives)
         + bytes(&b.transforms)
         + bytes(&b.materials)
-        + bytes(&b.textures)
+        + bytes(&b.geometry)
         + bytes(&b.lights);
     (records, bytes(&b.bvh_nodes))
 }

@@ -309,6 +309,8 @@ fn reference_scene() -> Scene {
         ],
         materials: materials(),
         lights: Lights::default(),
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 
@@ -352,6 +354,8 @@ fn grid_scene(n: u32) -> Scene {
         objects,
         materials: materials(),
         lights: Lights::default(),
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 
@@ -373,6 +377,8 @@ fn spheres_scene(n: u32, centre: impl Fn(u32) -> Vec3) -> Scene {
         objects,
         materials: materials(),
         lights: Lights::default(),
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 

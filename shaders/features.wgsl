@@ -52,12 +52,13 @@ fn features_miss(background: vec3<f32>) {
 
 // The path met a non-specular surface (or an emitter) of colour albedo and front normal normal,
 // coming along direction.
-fn features_surface(albedo: vec3<f32>, normal: vec3<f32>, direction: vec3<f32>) {
+// `normal` (geometric) tells the side the path came from; `shading` is recorded.
+fn features_surface(albedo: vec3<f32>, normal: vec3<f32>, shading: vec3<f32>, direction: vec3<f32>) {
     if !feature_done {
         features.albedo = clamp(feature_through * albedo, vec3<f32>(0.0), vec3<f32>(1.0));
-        var n = -normal;
+        var n = -shading;
         if dot(direction, normal) < 0.0 {
-            n = normal;
+            n = shading;
         }
         features.normal = n;
         feature_done = true;

@@ -44,13 +44,12 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         if depth == 0u {
             features_first_hit(ray.direction, hit.t);
         }
-        let prim = primitives[hit.primitive];
-        let material = materials[prim.material];
+        let material = materials[hit.material];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters do not scatter; seen from behind, one is black.
             let e = emitted(path, hit);
             path.radiance += path.throughput * e.xyz * e.w;
-            features_surface(e.xyz, hit.normal, ray.direction);
+            features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
             if depth == 0u {
                 features_emitted(e.xyz);
             }
@@ -58,18 +57,18 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         var albedo = vec3<f32>(1.0);
         if material.texture != NONE {
-            albedo = texture_value(material.texture, hit.p);
+            albedo = texture_value(material, hit.p);
         }
         let specular_surface = is_specular(material);
         if !specular_surface {
-            features_surface(albedo, hit.normal, ray.direction);
+            features_surface(albedo, hit.normal, hit.shading_normal, ray.direction);
         }
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
         if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
             path.radiance += path.throughput * direct_light(hit, albedo, key, bounce);
         }
-        let s = scatter(material, albedo, ray.direction, hit.normal, hit.front, key, bounce);
+        let s = scatter(material, albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);
         if !s.valid {
             break;
         }
@@ -98,11 +97,11 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
 // with the power heuristic weight.
 fn emitted(path: Path, hit: Hit) -> vec4<f32> {
     let prim = primitives[hit.primitive];
-    let material = materials[prim.material];
+    let material = materials[hit.material];
     if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
         return vec4<f32>(0.0);
     }
-    let emission = texture_value(material.texture, hit.p);
+    let emission = texture_value(material, hit.p);
     if path.specular || prim.light == NONE {
         return vec4<f32>(emission, 1.0);
     }
@@ -111,32 +110,38 @@ fn emitted(path: Path, hit: Hit) -> vec4<f32> {
 }
 
 // Next-event estimation at a Lambertian vertex: one light sampled, its shadow ray traced from
-// the side the path arrived on to a point moved off the light's surface (or to infinity).
+// the side the path arrived on to a point moved off the light's surface (or to infinity). The
+// BSDF's cosine is the shading normal's; the light must also be above the surface itself.
 // Returns the contribution before the path's throughput; counts the shadow ray it casts.
 fn direct_light(hit: Hit, albedo: vec3<f32>, key: u32, bounce: u32) -> vec3<f32> {
     var facing = -hit.normal;
+    var facing_shading = -hit.shading_normal;
     if hit.front {
         facing = hit.normal;
+        facing_shading = hit.shading_normal;
     }
     let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
     let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
     if !ls.valid {
         return vec3<f32>(0.0);
     }
-    let cos_wi = dot(ls.wi, facing);
-    if cos_wi <= 0.0 || ls.pdf <= 0.0 || max_component(ls.radiance) <= 0.0 {
+    let cos_wi = dot(ls.wi, facing_shading);
+    let above = dot(ls.wi, facing) > 0.0;
+    if cos_wi <= 0.0 || !above || ls.pdf <= 0.0 || max_component(ls.radiance) <= 0.0 {
         return vec3<f32>(0.0);
     }
     rays_traced += 1u;
-    var blocked: bool;
+    // One call, so that the scene query is inlined once here.
+    var shadow: Ray;
+    var shadow_t: f32;
     if ls.infinite {
-        let origin = offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi);
-        blocked = occluded(Ray(origin, ls.wi), T_FAR);
+        shadow = Ray(offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi), ls.wi);
+        shadow_t = T_FAR;
     } else {
-        let shadow = spawn_ray_to(hit.p, hit.err, hit.normal, ls.point, ls.point_err, ls.normal);
-        blocked = occluded(shadow, 1.0 - SHADOW_EPSILON);
+        shadow = spawn_ray_to(hit.p, hit.err, hit.normal, ls.point, ls.point_err, ls.normal);
+        shadow_t = 1.0 - SHADOW_EPSILON;
     }
-    if blocked {
+    if occluded(shadow, shadow_t) {
         return vec3<f32>(0.0);
     }
     var weight = 1.0;

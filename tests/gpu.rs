@@ -11,6 +11,8 @@ mod flip_glass;
 mod furnace;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
+#[path = "support/tilted_light.rs"]
+mod tilted_light;
 
 use raytracer::film::features::{FeatureFilm, FeaturePixel};
 use raytracer::film::{fixed, Film};
@@ -123,17 +125,13 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         light: NONE,
         data: [[axis, position, 0.0, 0.0], [0.0; 4], [0.0; 4]],
     };
-    let lambertian = |texture: u32| MaterialRecord {
-        kind: MATERIAL_LAMBERTIAN,
-        texture,
-        param: 0.0,
-        _pad: 0,
-    };
-    let solid = |albedo: f32| TextureRecord {
+    let lambertian = |albedo: f32| MaterialRecord {
         even: [albedo; 3],
-        kind: TEXTURE_SOLID,
+        kind: MATERIAL_LAMBERTIAN,
         odd: [albedo; 3],
+        texture: TEXTURE_SOLID,
         scale: 1.0,
+        ..MaterialRecord::default()
     };
     let mut primitives = vec![plane(1.0, 0.0, 0)];
     let mut lights = Vec::new();
@@ -175,8 +173,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
         },
         primitives,
         lights,
-        materials: vec![lambertian(0), lambertian(1)],
-        textures: vec![solid(0.5), solid(0.7)],
+        materials: vec![lambertian(0.5), lambertian(0.7)],
         ..Default::default()
     }
 }
@@ -1280,6 +1277,173 @@ fn a_headless_machine_prints_nothing_on_stderr_but_our_own_lines() {
         )
     };
     assert_eq!(stderr, expected);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Meshes on the GPU twin
+
+#[path = "../tools/models/generate.rs"]
+mod generate;
+
+/// The buffers of scene text `text` whose model files are `files` (names relative to it).
+fn with_models(text: &str, files: &[(&str, Vec<u8>)]) -> SceneBuffers {
+    let mut resolver = raytracer::config::MemoryResolver::new();
+    for (name, bytes) in files {
+        resolver = resolver.with_bytes(format!("dir/{name}"), bytes.clone());
+    }
+    let loaded = raytracer::scene::load_str("dir/scene.cfg", text, &resolver)
+        .unwrap_or_else(|err| panic!("{err}"));
+    flatten(&loaded.scene).unwrap_or_else(|err| panic!("{err}"))
+}
+
+#[test]
+fn a_closed_icosphere_from_obj_and_gltf_vanishes_in_a_furnace_on_the_gpu() {
+    // The GPU twin of tests/mesh.rs's furnace: white Lambertian, mirror and glass icospheres,
+    // flat-shaded, near the origin, far from it and tiny, under a sky of 0.7. Every path
+    // escapes with throughput 1: the white and mirror meshes, left after one bounce, give the
+    // sky in every pixel; the glass, whose paths meet Russian roulette inside, gives the CPU's
+    // film, whose samples tests/mesh.rs checks one by one.
+    let g = generate::icosphere(2);
+    let files = [
+        ("ico.obj", generate::to_obj(&g, None).into_bytes()),
+        ("ico.gltf", generate::to_gltf(&g, None).into_bytes()),
+    ];
+    let materials = [
+        "{ name = \"Lambertian\"; color = { r = 1.0; g = 1.0; b = 1.0; }; }",
+        "{ name = \"Metal\"; color = { r = 1.0; g = 1.0; b = 1.0; }; fuzz = 0.0; }",
+        "{ name = \"Dielectric\"; refIdx = 1.5; }",
+    ];
+    let places = [
+        ((0.3f32, -0.2f32, 0.1f32), 1.0f32),
+        ((1e4, -3e3, 5e3), 1000.0),
+        ((0.5, 0.5, 0.5), 1e-3),
+    ];
+    // Each file with each material and each place once between them (a Latin square): the CPU
+    // furnace covers every combination, this one what the GPU twin could get wrong alone.
+    for (f, file) in ["ico.obj", "ico.gltf"].into_iter().enumerate() {
+        for (m, material) in materials.into_iter().enumerate() {
+            let ((x, y, z), size) = places[(m + f) % 3];
+            {
+                let text = format!(
+                    "camera : {{ resolution = {{ width = 12; height = 12; }}; samples = 4; maxDepth = 64; \
+                       fieldOfView = 40.0; look_from = {{ x = {:?}; y = {:?}; z = {:?}; }}; \
+                       look_at = {{ x = {x:?}; y = {y:?}; z = {z:?}; }}; up = {{ x = 0; y = 1; z = 0; }}; }};\n\
+                     primitives : {{ meshes = ( {{ file = \"{file}\"; shading = \"flat\"; material = {material}; \
+                       transform = ( {{ scale = {size:?}; }}, {{ translate = {{ x = {x:?}; y = {y:?}; z = {z:?}; }}; }} ); }} ); }};\n\
+                     lights : {{ ambient = 0.7; }};\n",
+                    x,
+                    y + 0.5 * size,
+                    z - 4.0 * size
+                );
+                let buffers = with_models(&text, &files);
+                let rendered = gpu_render(&buffers, &full(&buffers, 0..4), budget());
+                let name = format!("{file} {material} at ({x}, {y}, {z}) size {size}");
+                assert_eq!((rendered.invalid_samples, rendered.overflows), (0, 0));
+                // The sphere fills much of the view: a path that meets it casts a second ray,
+                // so a sphere missed everywhere (which a furnace cannot tell) shows here.
+                let paths = 12 * 12 * 4;
+                assert!(
+                    rendered.rays > paths + paths / 4,
+                    "{file}: the mesh is not seen"
+                );
+                if m == 2 {
+                    twins(&name, &cpu_film(&buffers, 0..4), &rendered.film)
+                        .unwrap_or_else(|e| panic!("{e}"));
+                    continue;
+                }
+                for (i, p) in rendered.film.mean().iter().enumerate() {
+                    assert!(
+                        p.iter().all(|c| (c - 0.7).abs() < 1e-4),
+                        "{name}, pixel {i}: {p:?} on {}",
+                        adapter_name()
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The mean of an image's red channel over its pixels, and its standard error (the pixels
+/// see the same point, each the mean of the same number of samples).
+fn red_mean(film: &Film) -> (f64, f64) {
+    let reds: Vec<f64> = film.mean().iter().map(|p| f64::from(p[0])).collect();
+    let n = reds.len() as f64;
+    let mean = reds.iter().sum::<f64>() / n;
+    let var = reds.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, (var / n).sqrt())
+}
+
+#[test]
+fn an_emissive_mesh_far_from_its_files_origin_lights_as_one_near_it_on_the_gpu() {
+    // tests/mesh.rs's check on the GPU twin: a shadow ray toward a point sampled on the light
+    // entries of a mesh written 1e5 from its file's origin (placement rounding about 1e-2,
+    // `point_err`) must not meet the light's own surface. The far scene's paths differ from
+    // the CPU's bit for bit (object-space coordinates of 1e5, where WGSL's divisions round
+    // otherwise, move its hits by whole floats), so the GPU's image is compared with the near
+    // scene's by their means.
+    let floor = "material = { name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; };";
+    let render = |offset: f32| {
+        let (text, files) = tilted_light::scene(offset, floor);
+        let buffers = with_models(&text, &files);
+        assert!(
+            offset == 0.0 || buffers.lights.iter().all(|l| l.point_err > 1e-3),
+            "the far square's entries carry its placement's rounding"
+        );
+        let rendered = gpu_render(&buffers, &full(&buffers, 0..256), budget());
+        red_mean(&rendered.film)
+    };
+    let (near, far) = (render(0.0), render(1e5));
+    let se = (near.1 * near.1 + far.1 * far.1).sqrt();
+    assert!(near.0 > 0.05, "the floor is lit: {near:?}");
+    assert!(
+        (near.0 - far.0).abs() <= 4.0 * se,
+        "written near its origin {near:?}, far from it {far:?}, on {}",
+        adapter_name()
+    );
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_every_mesh_feature_with_the_same_seed() {
+    // Smooth and flat shading, texture coordinates, flipped winding, a mirroring instance, an
+    // emissive mesh instanced twice (its triangles in the light table), glass and metal meshes,
+    // and analytic shapes among them, in one scene.
+    let g = generate::icosphere(1);
+    let quad = "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 4/4 3/3 2/2\n";
+    let files = [
+        ("ico.obj", generate::to_obj(&g, None).into_bytes()),
+        ("ico.glb", generate::to_glb(&generate::terrain(6), None)),
+        ("quad.obj", quad.as_bytes().to_vec()),
+    ];
+    let text = "camera : { resolution = { width = 24; height = 24; }; samples = 4; maxDepth = 8; \
+          look_from = { x = 0.5; y = 2.5; z = -6.0; }; look_at = { x = 0; y = 0.3; z = 0; }; \
+          up = { x = 0; y = 1; z = 0; }; fieldOfView = 45.0; };\n\
+        primitives : {\n\
+          planes = ( { axis = \"Y\"; position = -1.0; material = { name = \"Lambertian\"; color = { r = 0.5; g = 0.5; b = 0.5; }; }; } );\n\
+          spheres = ( { x = 1.8; y = 0.0; z = 1.0; r = 0.5; material = { name = \"Lambertian\"; color = { r = 0.2; g = 0.6; b = 0.3; }; }; } );\n\
+          meshes = (\n\
+            { file = \"ico.obj\"; material = { name = \"Lambertian\"; color = { r = 0.8; g = 0.3; b = 0.2; }; }; \
+              instances = ( { translate = { x = -1.5; }; }, ( { scale = { x = -1.0; y = 1.0; z = 1.0; }; }, { translate = { x = 0.2; z = 1.5; }; } ) ); },\n\
+            { file = \"ico.obj\"; shading = \"flat\"; flipWinding = true; material = { name = \"Dielectric\"; refIdx = 1.5; }; \
+              transform = { scale = 0.6; translate = { x = 0.8; y = -0.3; z = -1.2; }; }; },\n\
+            { file = \"ico.glb\"; material = { name = \"Metal\"; color = { r = 0.9; g = 0.9; b = 0.8; }; fuzz = 0.2; }; \
+              transform = { scale = 0.8; translate = { y = -0.8; z = 2.5; }; }; },\n\
+            { file = \"quad.obj\"; flipWinding = true; material = { name = \"diffuseLight\"; color = { r = 4.0; g = 4.0; b = 4.0; }; }; \
+              instances = ( { translate = { x = -1.0; y = 3.0; }; }, ( { scale = 0.5; }, { rotate = { z = 30.0; }; }, { translate = { x = 1.5; y = 2.5; }; } ) ); }\n\
+          );\n\
+        };\n\
+        lights : { ambient = 0.1; };\n";
+    let buffers = with_models(text, &files);
+    assert!(buffers.lights.len() >= 4, "the emissive quads are lights");
+    let request = full(&buffers, 0..4);
+    let (cpu, gpu) = (
+        cpu_render(&buffers, &request),
+        gpu_render(&buffers, &request, budget()),
+    );
+    assert_twins("mesh features", &cpu.film, &gpu.film);
+    assert_eq!(cpu.rays, gpu.rays, "both twins cast the same rays");
+    for r in [&cpu, &gpu] {
+        assert_eq!((r.invalid_samples, r.overflows), (0, 0));
+    }
 }
 
 /// The pixels of an EXR image as the bits of their 32-bit floats.

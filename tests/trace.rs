@@ -13,6 +13,7 @@ const TRACER_SHADERS: &[&str] = &[
     "camera",
     "shapes",
     "bvh",
+    "mesh",
     "materials",
     "lights",
     "features",
@@ -132,6 +133,8 @@ fn scene(camera: Camera, objects: Vec<Object>, materials: Vec<Material>, lights:
         objects,
         materials,
         lights,
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 

@@ -22,7 +22,9 @@ pub struct CheckArgs {
 
 /// Runs `raytracer check`.
 pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
-    match scene::load_file(&args.scene) {
+    let models = super::stages::ModelProgress::new();
+    let report = |name: &str, done, total| models.report(name, done, total);
+    match scene::load_file_reporting(&args.scene, &report) {
         Ok(loaded) => {
             eprint(&loaded.rendered_warnings());
             // The loader checks every bound the layout has; an error here is a gap in it.
@@ -125,6 +127,17 @@ pub fn summary(name: &str, scene: &Scene) -> String {
         if n > 0 {
             let _ = writeln!(out, "  {kind}: {n}");
         }
+    }
+    if !scene.instances.is_empty() {
+        let triangles = |m: &crate::scene::MeshId| scene.meshes[m.0 as usize].triangles.len();
+        let stored: usize = scene.meshes.iter().map(|m| m.triangles.len()).sum();
+        let placed: usize = scene.instances.iter().map(|i| triangles(&i.mesh)).sum();
+        let _ = writeln!(
+            out,
+            "meshes: {} stored ({stored} triangles), {} instances ({placed} triangles placed)",
+            scene.meshes.len(),
+            scene.instances.len()
+        );
     }
     let _ = writeln!(out, "materials: {}", scene.materials.len());
     for kind in MATERIAL_KINDS {

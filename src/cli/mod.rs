@@ -20,6 +20,7 @@ pub mod render;
 #[cfg(feature = "gpu")]
 pub mod serve;
 pub mod shard;
+pub mod stages;
 #[cfg(feature = "gpu")]
 pub mod view;
 

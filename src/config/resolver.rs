@@ -16,6 +16,39 @@ pub trait Resolver {
     /// Two loads that name the same file must return the same display name: include cycles are
     /// detected by it. The bytes need not be UTF-8 (a comment may hold any bytes).
     fn load(&self, path: &str, including_file: Option<&str>) -> Result<(String, Vec<u8>), String>;
+
+    /// The display name that `load` and `load_bytes` give the file `path` named from
+    /// `including_file`, without reading it.
+    fn name(&self, path: &str, including_file: Option<&str>) -> String {
+        FsResolver::resolve_path(path, including_file)
+            .to_string_lossy()
+            .into_owned()
+    }
+
+    /// The display name and bytes of a file a scene names besides its includes (a mesh
+    /// model, its buffers), named as `load` names files, refused when it holds more than
+    /// `max_bytes` (models have a limit of their own, larger than a scene's). `Err` holds
+    /// the reason.
+    fn load_bytes(
+        &self,
+        path: &str,
+        including_file: Option<&str>,
+        max_bytes: usize,
+    ) -> Result<(String, Vec<u8>), String> {
+        let (name, bytes) = self.load(path, including_file)?;
+        if bytes.len() > max_bytes {
+            return Err(too_large(&name, max_bytes));
+        }
+        Ok((name, bytes))
+    }
+}
+
+/// The error for a file of more than `limit` bytes.
+fn too_large(name: &str, limit: usize) -> String {
+    format!(
+        "`{name}` is larger than the limit of {} for a model file",
+        size_in_words(limit)
+    )
 }
 
 /// Reads files from disk. A relative path is taken relative to the directory of the file that
@@ -65,6 +98,21 @@ impl Resolver for FsResolver {
                 "`{name}` is larger than the input limit of {}",
                 size_in_words(limit)
             )),
+        }
+    }
+
+    fn load_bytes(
+        &self,
+        path: &str,
+        including_file: Option<&str>,
+        max_bytes: usize,
+    ) -> Result<(String, Vec<u8>), String> {
+        let resolved = Self::resolve_path(path, including_file);
+        let name = resolved.to_string_lossy().into_owned();
+        match read_limited(&resolved, max_bytes) {
+            Ok(bytes) => Ok((name, bytes)),
+            Err(ReadError::Io(err)) => Err(format!("cannot read `{name}`: {err}")),
+            Err(ReadError::TooLarge { limit }) => Err(too_large(&name, limit)),
         }
     }
 }
@@ -125,6 +173,36 @@ mod tests {
         assert_eq!(resolve("b.cfg", None), "b.cfg");
         // A `..` that climbs out of a relative path stays, as nothing is known above it.
         assert_eq!(resolve("../b.cfg", Some("a.cfg")), "../b.cfg");
+    }
+
+    #[test]
+    fn binary_files_resolve_like_includes_and_are_bounded() {
+        let r = MemoryResolver::new().with_bytes("dir/m/a.bin", vec![1u8, 2, 3]);
+        assert_eq!(
+            r.load_bytes("m/a.bin", Some("dir/s.cfg"), 3),
+            Ok(("dir/m/a.bin".to_owned(), vec![1, 2, 3]))
+        );
+        assert_eq!(r.name("m/./a.bin", Some("dir/s.cfg")), "dir/m/a.bin");
+        assert!(r
+            .load_bytes("m/a.bin", Some("dir/s.cfg"), 2)
+            .unwrap_err()
+            .contains("larger than the limit of 2 bytes"));
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.bin");
+        std::fs::write(&path, [7u8; 10]).unwrap();
+        let p = path.to_string_lossy().into_owned();
+        assert_eq!(
+            FsResolver.load_bytes(&p, None, 10).unwrap().1,
+            vec![7u8; 10]
+        );
+        assert!(FsResolver.load_bytes(&p, None, 9).is_err());
+        let d = dir.path().to_string_lossy().into_owned();
+        assert!(FsResolver.load_bytes(&d, None, 9).is_err(), "a directory");
+        // A device reports no size: the bound still holds.
+        assert!(FsResolver
+            .load_bytes("/dev/zero", None, 1000)
+            .unwrap_err()
+            .contains("larger than the limit of 1000 bytes"));
     }
 
     #[test]

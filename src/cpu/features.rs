@@ -7,8 +7,8 @@
 //!   the mirrors and glass the path went through to reach it. An emitter counts as a surface
 //!   whose albedo is its emitted colour, and the background as one whose albedo is the
 //!   background colour, each clamped to [0, 1].
-//! - Normal: the world-space unit normal of that surface, on the side the path came from; zero
-//!   for the background.
+//! - Normal: the world-space unit shading normal of that surface (a smooth mesh's interpolated
+//!   one), on the side the path came from; zero for the background.
 //! - Depth: the first hit's distance along the camera's viewing axis (the "Z" of compositing
 //!   tools), through no mirror; a sample that hits nothing has none.
 //! - Emission: the radiance the camera ray itself brings from the emitter or the background it
@@ -91,13 +91,15 @@ impl FeatureTrack {
 
     /// The path met a non-specular surface (or an emitter) of colour `albedo` and front normal
     /// `normal`, coming along `direction`.
-    pub fn surface(&mut self, albedo: Vec3, normal: Vec3, direction: Vec3) {
+    /// `normals` are the surface's geometric normal, which tells the side the path came from,
+    /// and its shading normal, which is recorded (the same but on a smooth mesh).
+    pub fn surface(&mut self, albedo: Vec3, normals: (Vec3, Vec3), direction: Vec3) {
         if !self.done {
             self.features.albedo = (self.through * albedo).clamp(Vec3::ZERO, Vec3::ONE);
-            self.features.normal = if direction.dot(normal) < 0.0 {
-                normal
+            self.features.normal = if direction.dot(normals.0) < 0.0 {
+                normals.1
             } else {
-                -normal
+                -normals.1
             };
             self.done = true;
         }
@@ -125,9 +127,9 @@ mod tests {
     fn the_first_surface_after_mirrors_gives_albedo_times_their_colours() {
         let mut t = FeatureTrack::new();
         t.through(Vec3::new(0.5, 1.0, 1.0));
-        t.surface(Vec3::new(0.8, 0.6, 2.0), Vec3::Z, Vec3::NEG_Z);
+        t.surface(Vec3::new(0.8, 0.6, 2.0), (Vec3::Z, Vec3::Z), Vec3::NEG_Z);
         // Later surfaces change nothing.
-        t.surface(Vec3::ONE, Vec3::X, Vec3::NEG_X);
+        t.surface(Vec3::ONE, (Vec3::X, Vec3::X), Vec3::NEG_X);
         t.miss(Vec3::ONE);
         assert_eq!(t.features.albedo, Vec3::new(0.4, 0.6, 1.0));
         assert_eq!(t.features.normal, Vec3::Z);
@@ -136,7 +138,7 @@ mod tests {
     #[test]
     fn the_normal_faces_the_path_and_the_background_has_none() {
         let mut t = FeatureTrack::new();
-        t.surface(Vec3::ONE, Vec3::Z, Vec3::Z);
+        t.surface(Vec3::ONE, (Vec3::Z, Vec3::Z), Vec3::Z);
         assert_eq!(t.features.normal, Vec3::NEG_Z);
         let mut t = FeatureTrack::new();
         t.miss(Vec3::new(0.5, 3.0, 0.0));

@@ -70,13 +70,12 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         if depth == 0 {
             features.first_hit(&buffers.camera, ray.direction, hit.t);
         }
-        let prim = &buffers.primitives[hit.primitive as usize];
-        let material = &buffers.materials[prim.material as usize];
+        let material = &buffers.materials[hit.material as usize];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters do not scatter; seen from behind, one is black.
             let (emission, weight) = emitted(buffers, &path, &hit);
             path.radiance += path.throughput * emission * weight;
-            features.surface(emission, hit.normal, ray.direction);
+            features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
             if depth == 0 {
                 features.emitted(emission);
             }
@@ -85,11 +84,11 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         let albedo = if material.texture == NONE {
             Vec3::ONE
         } else {
-            texture_value(&buffers.textures[material.texture as usize], hit.p)
+            texture_value(material, hit.p)
         };
         let specular_surface = is_specular(material);
         if !specular_surface {
-            features.surface(albedo, hit.normal, ray.direction);
+            features.surface(albedo, (hit.normal, hit.shading_normal), ray.direction);
         }
         let bounce = depth + 1;
         // Light sampling, only where the path may still continue, so that both strategies
@@ -106,7 +105,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             material,
             albedo,
             ray.direction,
-            hit.normal,
+            (hit.normal, hit.shading_normal),
             hit.front,
             key,
             bounce,
@@ -142,11 +141,11 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
 /// table, else with the power heuristic weight of the BSDF's density against the light's.
 fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
     let prim = &buffers.primitives[hit.primitive as usize];
-    let material = &buffers.materials[prim.material as usize];
+    let material = &buffers.materials[hit.material as usize];
     if hit.front == (prim.kind & FLAG_FLIP_FACE != 0) {
         return (Vec3::ZERO, 0.0);
     }
-    let emission = texture_value(&buffers.textures[material.texture as usize], hit.p);
+    let emission = texture_value(material, hit.p);
     if path.specular || prim.light == NONE {
         return (emission, 1.0);
     }
@@ -156,8 +155,11 @@ fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
 
 /// Next-event estimation at a Lambertian vertex: one light chosen by the alias table and
 /// sampled, its shadow ray traced from the side of the surface the path arrived on to a point
-/// moved off the light's surface (for a directional light, out to infinity). Returns the
-/// contribution (before the path's throughput) and the rays cast (0 or 1).
+/// moved off the light's surface (for a directional light, out to infinity). The BSDF's cosine
+/// is the shading normal's; the light must also be above the surface itself, where the shadow
+/// ray starts. One scene query either way, as the twin makes it (so that the kernel inlines the
+/// query once). Returns the contribution (before the path's throughput) and the rays cast (0 or
+/// 1).
 fn direct_light(
     buffers: &SceneBuffers,
     hit: &Hit,
@@ -165,7 +167,11 @@ fn direct_light(
     key: u32,
     bounce: u32,
 ) -> (Vec3, u32) {
-    let facing = if hit.front { hit.normal } else { -hit.normal };
+    let (facing, facing_shading) = if hit.front {
+        (hit.normal, hit.shading_normal)
+    } else {
+        (-hit.normal, -hit.shading_normal)
+    };
     let index = pick_light(
         &buffers.lights,
         buffers.header.light_count,
@@ -182,17 +188,18 @@ fn direct_light(
     let Some(ls) = sampled else {
         return (Vec3::ZERO, 0);
     };
-    let cos = ls.wi.dot(facing);
-    if cos <= 0.0 || ls.pdf <= 0.0 || ls.radiance.max_element() <= 0.0 {
+    let cos = ls.wi.dot(facing_shading);
+    let above = ls.wi.dot(facing) > 0.0;
+    if cos <= 0.0 || !above || ls.pdf <= 0.0 || ls.radiance.max_element() <= 0.0 {
         return (Vec3::ZERO, 0);
     }
-    let blocked = if ls.infinite {
+    let (shadow, shadow_t) = if ls.infinite {
         let origin = offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi);
         let shadow = Ray {
             origin,
             direction: ls.wi,
         };
-        occluded(buffers, &shadow, T_FAR)
+        (shadow, T_FAR)
     } else {
         let shadow = spawn_ray_to(
             hit.p,
@@ -202,9 +209,9 @@ fn direct_light(
             ls.point_err,
             ls.normal,
         );
-        occluded(buffers, &shadow, 1.0 - SHADOW_EPSILON)
+        (shadow, 1.0 - SHADOW_EPSILON)
     };
-    if blocked {
+    if occluded(buffers, &shadow, shadow_t) {
         return (Vec3::ZERO, 1);
     }
     let weight = if ls.delta {

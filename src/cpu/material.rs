@@ -49,11 +49,13 @@ pub fn fresnel_dielectric(cos_i: f32, ratio: f32) -> f32 {
     0.5 * (rs * rs + rp * rp)
 }
 
-/// Samples the material at a point whose geometric normal is `normal` (on the shape's outer
-/// side), hit by the unit direction `d` on the outer side when `front`, with the numbers of
-/// `bounce`. None when the path is absorbed (a fuzzed metal ray below the surface). A
-/// dielectric's medium is the shape's inside, the side `normal` points away from: `FlipFace`,
-/// which only turns an emitter's front, does not turn glass into an air bubble.
+/// Samples the material at a point whose geometric and shading normals are `normals` (on the
+/// shape's outer side; the same for every shape but a smooth mesh), hit by the unit direction
+/// `d` on the outer side when `front`, with the numbers of `bounce`. The BSDF is the shading
+/// normal's; a reflection that would leave below the surface itself is absorbed. None when the
+/// path is absorbed (a fuzzed metal ray below the surface). A dielectric's medium is the
+/// shape's inside, the side the normals point away from: `FlipFace`, which only turns an
+/// emitter's front, does not turn glass into an air bubble.
 ///
 /// `front` comes from the intersection, robustly; for a grazing ray d·n may have the other
 /// sign, so the formulas below use |d·n| for the incident cosine.
@@ -61,13 +63,17 @@ pub fn scatter(
     material: &MaterialRecord,
     albedo: Vec3,
     d: Vec3,
-    normal: Vec3,
+    normals: (Vec3, Vec3),
     front: bool,
     key: u32,
     bounce: u32,
 ) -> Option<Scatter> {
-    // Two-sided: the normal on the side the ray came from.
-    let n = if front { normal } else { -normal };
+    // Two-sided: the normals on the side the ray came from.
+    let (geometric, n) = if front {
+        normals
+    } else {
+        (-normals.0, -normals.1)
+    };
     let u = random_f32(key, bounce, DIM_BSDF_U);
     let v = random_f32(key, bounce, DIM_BSDF_V);
     let w = random_f32(key, bounce, DIM_BSDF_W);
@@ -75,7 +81,7 @@ pub fn scatter(
         MATERIAL_LAMBERTIAN => {
             let wi = cosine_hemisphere(n, u, v);
             let cos = wi.dot(n);
-            if cos <= 0.0 {
+            if cos <= 0.0 || wi.dot(geometric) <= 0.0 {
                 return None;
             }
             Some(Scatter {
@@ -88,7 +94,7 @@ pub fn scatter(
         MATERIAL_METAL => {
             let r = reflect(d, n);
             let s = r / r.length() + unit_ball(u, v, w) * material.param;
-            if s.dot(n) <= 0.0 {
+            if s.dot(n) <= 0.0 || s.dot(geometric) <= 0.0 {
                 return None;
             }
             Some(Scatter {
@@ -136,14 +142,24 @@ mod tests {
             kind: MATERIAL_DIELECTRIC,
             texture: NONE,
             param: ior,
-            _pad: 0,
+            ..MaterialRecord::default()
         }
     }
 
     /// Scatters with the numbers of many paths, returning every outcome.
     fn outcomes(m: &MaterialRecord, d: Vec3, n: Vec3) -> Vec<Option<Scatter>> {
         (0..256)
-            .map(|i| scatter(m, Vec3::ONE, d, n, d.dot(n) < 0.0, path_key(3, i, 0, 0), 1))
+            .map(|i| {
+                scatter(
+                    m,
+                    Vec3::ONE,
+                    d,
+                    (n, n),
+                    d.dot(n) < 0.0,
+                    path_key(3, i, 0, 0),
+                    1,
+                )
+            })
             .collect()
     }
 
@@ -223,9 +239,8 @@ mod tests {
         // is 2/3; over 256 samples its standard error is about 0.015.
         let m = MaterialRecord {
             kind: MATERIAL_LAMBERTIAN,
-            texture: 0,
             param: 0.0,
-            _pad: 0,
+            ..MaterialRecord::default()
         };
         let cosines: Vec<f32> = outcomes(&m, Vec3::new(0.3, 1.0, 0.0).normalize(), Vec3::Y)
             .into_iter()
@@ -244,9 +259,8 @@ mod tests {
     fn fuzzed_metal_scatters_near_the_mirror_direction_or_is_absorbed() {
         let m = MaterialRecord {
             kind: MATERIAL_METAL,
-            texture: 0,
             param: 0.3,
-            _pad: 0,
+            ..MaterialRecord::default()
         };
         let d = Vec3::new(1.0, -1.0, 0.0).normalize();
         let mirror = reflect(d, Vec3::Y);

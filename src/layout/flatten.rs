@@ -1,13 +1,16 @@
-//! `flatten`: the typed scene to `SceneBuffers`. It gathers the primitives of every source
-//! (`sources`), builds the BVH over their world-space boxes, then writes each primitive's record
-//! in the BVH's order (baking triangles to world space, adding its transform and its light
-//! entries) and finishes the light table. Each step is a function of its own. It knows nothing
+//! `flatten`: the typed scene to `SceneBuffers`. It lays out the meshes (`mesh`: their
+//! triangles and their own BVHs), gathers the primitives of every source (`sources`), builds the
+//! top-level BVH over their world-space boxes, then writes each primitive's record in the BVH's
+//! order (baking triangles to world space, adding its transform and its light entries), links
+//! the instances to their meshes' BVHs (`instance`) and finishes the light table. Each step is a function of its own. It knows nothing
 //! of scene-file syntax, nor of the renderers that read the buffers.
 
 use super::bvh::build_bvh;
 use super::camera::camera_record;
-use super::light_table::LightTable;
+use super::instance::{instance_box, instance_record, link_meshes, mesh_lights};
+use super::light_table::{LightTable, MAX_MESH_LIGHTS};
 use super::material::{mean_emission, push_material};
+use super::mesh::{pack_meshes, MeshBuffers};
 use super::primitive::{pack_shape, Baked};
 use super::sources::Sources;
 use super::transform::transform_record;
@@ -22,8 +25,10 @@ const MAX_INDEX: u32 = NONE - 1;
 /// Flattens `scene` into the buffers both renderers read.
 ///
 /// - Each primitive (`sources`: the scene's objects, then one emissive sphere per spherical
-///   point light) becomes one record; its transform one `TransformRecord`, or `NONE` when it
-///   is the identity. Triangles are baked to world space (`transform` NONE).
+///   point light, then the mesh instances) becomes one record; its transform one
+///   `TransformRecord`, or `NONE` when it is the identity. Triangles are baked to world space
+///   (`transform` NONE); a mesh is stored once, in its own space, however many instances
+///   place it.
 /// - Bounded primitives come first, in the BVH's leaf order; the unbounded ones follow in
 ///   source order. Transforms and area lights are numbered in that same order.
 /// - Materials keep the scene's order; emissive spheres' materials follow them.
@@ -33,31 +38,35 @@ const MAX_INDEX: u32 = NONE - 1;
 pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let camera = camera_record(&scene.camera)?;
     let mut materials = Vec::with_capacity(scene.materials.len());
-    let mut textures = Vec::with_capacity(scene.materials.len());
     for material in &scene.materials {
-        push_material(&mut materials, &mut textures, material);
+        push_material(&mut materials, material);
     }
-    let sources = Sources::new(scene, &mut materials, &mut textures)?;
+    let sources = Sources::new(scene, &mut materials)?;
     check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;
-    check_count("textures", textures.len())?;
+    let mut meshes = pack_meshes(&scene.meshes)?;
+    check_count("geometry records", meshes.geometry.len())?;
 
-    let (boxes, bounded, unbounded) = world_boxes(&sources);
+    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes);
     let radius = scene_radius(&boxes, scene.camera.look_from);
     let bvh = build_bvh(boxes)?;
     let order = bvh.order.iter().map(|&i| bounded[i as usize]);
-    let placed = place(&sources, order.chain(unbounded), &materials, &textures)?;
+    let mut placed = place(scene, &sources, order.chain(unbounded), &materials, &meshes)?;
     drop(bounded);
     check_count("transforms", placed.transforms.len())?;
     let lights = placed.lights.finish(&scene.lights, radius);
     check_count("lights", lights.len())?;
+    let geometry = std::mem::take(&mut meshes.geometry);
+    let mut bvh_nodes = bvh.nodes;
+    link_meshes(&mut placed.primitives, meshes, &mut bvh_nodes);
+    check_count("BVH nodes", bvh_nodes.len())?;
 
     let header = SceneHeader {
         ambient: scene.lights.ambient.to_array(),
         primitive_count: placed.primitives.len() as u32,
         bounded_count: bvh.order.len() as u32,
         light_count: lights.len() as u32,
-        node_count: bvh.nodes.len() as u32,
+        node_count: bvh_nodes.len() as u32,
         width: scene.camera.width,
         height: scene.camera.height,
         samples: scene.camera.samples,
@@ -70,21 +79,25 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         primitives: placed.primitives,
         transforms: placed.transforms,
         materials,
-        textures,
         lights,
-        bvh_nodes: bvh.nodes,
+        bvh_nodes,
+        geometry,
         bvh_depth: bvh.depth,
     })
 }
 
 /// The world-space boxes of the bounded primitives, their source indices (box i bounds
 /// primitive `bounded[i]`), and the source indices of the unbounded ones.
-fn world_boxes(sources: &Sources) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
+fn world_boxes(sources: &Sources, meshes: &MeshBuffers) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
     let mut boxes = Vec::with_capacity(sources.len());
     let mut bounded = Vec::with_capacity(sources.len());
     let mut unbounded = Vec::new();
     for index in 0..sources.len() {
-        match Baked::of(&sources.get(index)).world_box() {
+        let world_box = match sources.instance(index) {
+            Some((_, instance)) => Some(instance_box(instance, meshes)),
+            None => Baked::of(&sources.get(index)).world_box(),
+        };
+        match world_box {
             Some(b) => {
                 boxes.push(b);
                 bounded.push(index as u32);
@@ -100,22 +113,30 @@ struct Placed {
     primitives: Vec<PrimitiveRecord>,
     transforms: Vec<TransformRecord>,
     lights: LightTable,
+    /// Light-table entries taken by mesh triangles so far (at most `MAX_MESH_LIGHTS`).
+    mesh_lights: usize,
 }
 
 /// Writes the record of each source primitive in `order` (source indices), its transform
 /// record, and its area-light entries.
 fn place(
+    scene: &Scene,
     sources: &Sources,
     order: impl Iterator<Item = u32>,
     materials: &[MaterialRecord],
-    textures: &[TextureRecord],
+    meshes: &MeshBuffers,
 ) -> Result<Placed, LayoutError> {
     let mut out = Placed {
         primitives: Vec::with_capacity(sources.len()),
         transforms: Vec::new(),
         lights: LightTable::default(),
+        mesh_lights: 0,
     };
     for index in order {
+        if let Some((n, instance)) = sources.instance(index as usize) {
+            place_instance(scene, n, instance, materials, meshes, &mut out)?;
+            continue;
+        }
         let placement = sources.get(index as usize);
         let singular = LayoutError::SingularTransform {
             object: index as usize,
@@ -135,7 +156,7 @@ fn place(
             }
         };
         let position = out.primitives.len() as u32;
-        let radiance = mean_emission(&materials[baked.material as usize], textures);
+        let radiance = mean_emission(&materials[baked.material as usize]);
         let (kind, data) = pack_shape(&baked.shape);
         out.primitives.push(PrimitiveRecord {
             kind: kind | if baked.flip_face { FLAG_FLIP_FACE } else { 0 },
@@ -146,6 +167,31 @@ fn place(
         });
     }
     Ok(out)
+}
+
+/// Writes the record of mesh instance `n`, its transform and, when it emits, its triangles'
+/// light entries (while `MAX_MESH_LIGHTS` allows).
+fn place_instance(
+    scene: &Scene,
+    n: usize,
+    instance: &crate::scene::MeshInstance,
+    materials: &[MaterialRecord],
+    meshes: &MeshBuffers,
+    out: &mut Placed,
+) -> Result<(), LayoutError> {
+    let mut record = instance_record(scene, n, instance, meshes, &mut out.transforms)?;
+    let radiance = mean_emission(&materials[record.material as usize]);
+    let count = meshes.meshes[instance.mesh.0 as usize].triangle_count as usize;
+    if radiance.max_element() > 0.0 && out.mesh_lights + count <= MAX_MESH_LIGHTS {
+        let position = out.primitives.len() as u32;
+        let entries = mesh_lights(&record, position, &instance.world_from_object, meshes);
+        record.light = out.lights.add_entries(entries, radiance);
+        if record.light != NONE {
+            out.mesh_lights += count;
+        }
+    }
+    out.primitives.push(record);
+    Ok(())
 }
 
 /// An error when `count` records cannot all be addressed by a `u32` index.
@@ -217,6 +263,8 @@ mod tests {
                 },
             ],
             lights: Lights::default(),
+            meshes: Vec::new(),
+            instances: Vec::new(),
         }
     }
 
@@ -412,7 +460,7 @@ mod tests {
         let m = b.materials[p.material as usize];
         assert_eq!(m.kind, MATERIAL_DIFFUSE_LIGHT);
         // L = diffuse · I / (π r²) = 0.5 · 8 / 4π.
-        let l = b.textures[m.texture as usize].even[0];
+        let l = m.even[0];
         assert!((l - 1.0 / PI).abs() < 1e-6, "{l}");
         assert_eq!(b.lights.len(), 1);
         assert_eq!(

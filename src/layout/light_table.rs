@@ -11,6 +11,11 @@
 //!   through `world_from_object`, and the edges are ordered so that `e1 × e2` points to the
 //!   front side the renderers see (the object-space front normal taken to world space by the
 //!   inverse transpose, reversed by `FlipFace`);
+//! - every triangle of an emissive mesh instance (a TRIANGLE each, in the order of the mesh's
+//!   BVH leaves, so that a hit's triangle index is its entry's offset from the instance's
+//!   first), its vertices taken to world space (`instance::mesh_lights`), up to
+//!   `MAX_MESH_LIGHTS` entries for all meshes together (an instance beyond them is reached by
+//!   BSDF sampling alone);
 //! - emissive spheres (a SPHERE) whose transform is a similarity, so that the world-space shape
 //!   is still a sphere, and whose front side is the outside (a flipped sphere emits inward,
 //!   where sampling by subtended solid angle does not apply);
@@ -35,6 +40,10 @@ use crate::scene::{rect_point, Axis, Lights, Shape};
 use glam::{Affine3A, Mat3, Vec3};
 use std::f32::consts::PI;
 
+/// The most light-table entries that mesh triangles may take, all instances together: an
+/// emissive model instanced thousands of times would otherwise fill memory with lights.
+pub const MAX_MESH_LIGHTS: usize = 1 << 22;
+
 /// Rec. 709 luminance of a linear RGB colour.
 pub fn luminance(c: Vec3) -> f32 {
     0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
@@ -57,11 +66,21 @@ impl LightTable {
     /// and returns the index of its first entry, or NONE when it has none: it does not emit,
     /// its shape is not sampled directly, or its power is zero or not finite.
     pub fn add_area_light(&mut self, baked: &Baked, index: u32, radiance: Vec3) -> u32 {
+        if luminance(radiance) <= 0.0 {
+            return NONE;
+        }
+        self.add_entries(area_lights(baked, index), radiance)
+    }
+
+    /// Adds the area-light `entries` of one primitive (emitting `radiance` on average) and
+    /// returns the index of the first, or NONE when there are none or their power is zero or
+    /// not finite.
+    pub fn add_entries(&mut self, entries: Vec<LightRecord>, radiance: Vec3) -> u32 {
         let lum = luminance(radiance);
         if lum <= 0.0 {
             return NONE;
         }
-        let entries: Vec<Candidate> = area_lights(baked, index)
+        let entries: Vec<Candidate> = entries
             .into_iter()
             .map(|record| {
                 let area = match record.kind {
@@ -185,19 +204,7 @@ fn area_lights(baked: &Baked, index: u32) -> Vec<LightRecord> {
         }
         Shape::Triangle { a, b, c } => {
             // Triangles are in world space already, with any mirroring folded into their winding.
-            let (mut e1, mut e2) = (b - a, c - a);
-            if flip {
-                std::mem::swap(&mut e1, &mut e2);
-            }
-            vec![LightRecord {
-                kind: LIGHT_TRIANGLE,
-                primitive: index,
-                p: a.to_array(),
-                radius_or_area: 0.5 * e1.cross(e2).length(),
-                e1: e1.to_array(),
-                e2: e2.to_array(),
-                ..Default::default()
-            }]
+            vec![triangle_light(index, a, b, c, flip)]
         }
         Shape::Sphere { center, radius } if !flip => {
             match similarity_scale(&Mat3::from(m.matrix3)) {
@@ -218,6 +225,24 @@ fn area_lights(baked: &Baked, index: u32) -> Vec<LightRecord> {
 /// The world-space parallelogram of the object-space one `p + s·e1 + t·e2` under `m`, its
 /// edges swapped when the front side turns: by a mirroring transform (which turns e1 × e2
 /// against the inverse-transpose normal) or by `FlipFace`.
+/// The light entry of the world-space triangle `a`, `b`, `c` of primitive `index`, emitting
+/// toward (b - a) × (c - a), or away from it when `reversed` (its edges swapped).
+pub fn triangle_light(index: u32, a: Vec3, b: Vec3, c: Vec3, reversed: bool) -> LightRecord {
+    let (mut e1, mut e2) = (b - a, c - a);
+    if reversed {
+        std::mem::swap(&mut e1, &mut e2);
+    }
+    LightRecord {
+        kind: LIGHT_TRIANGLE,
+        primitive: index,
+        p: a.to_array(),
+        radius_or_area: 0.5 * e1.cross(e2).length(),
+        e1: e1.to_array(),
+        e2: e2.to_array(),
+        ..Default::default()
+    }
+}
+
 fn parallelogram(m: &Affine3A, flip: bool, index: u32, p: Vec3, e1: Vec3, e2: Vec3) -> LightRecord {
     let mirrored = m.matrix3.determinant() < 0.0;
     let (p, mut e1, mut e2) = (
@@ -283,6 +308,8 @@ mod tests {
                 },
             ],
             lights,
+            meshes: Vec::new(),
+            instances: Vec::new(),
         }
     }
 

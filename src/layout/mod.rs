@@ -10,8 +10,10 @@ pub mod bvh;
 pub mod camera;
 mod error;
 mod flatten;
+pub mod instance;
 pub mod light_table;
 pub mod material;
+pub mod mesh;
 pub mod primitive;
 pub mod records;
 mod sah;
@@ -32,12 +34,17 @@ pub struct SceneBuffers {
     /// index here), then the unbounded ones (planes, infinite cylinders and cones).
     pub primitives: Vec<PrimitiveRecord>,
     pub transforms: Vec<TransformRecord>,
+    /// One per material, its texture folded in.
     pub materials: Vec<MaterialRecord>,
-    pub textures: Vec<TextureRecord>,
     pub lights: Vec<LightRecord>,
+    /// The top-level BVH (over the bounded primitives) from index 0, then every mesh's
+    /// bottom-level BVH.
     pub bvh_nodes: Vec<CwBvhNode>,
-    /// Levels of `bvh_nodes` from the root to the deepest node (the root alone is 1; 0 without
-    /// nodes). A traversal holds at most `bvh_depth - 1` stack entries; `flatten` never makes a
-    /// tree deeper than `bvh::MAX_BVH_DEPTH`, so `bvh::BVH_STACK_SIZE` entries always suffice.
+    /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
+    pub geometry: Vec<[f32; 4]>,
+    /// Levels of the top-level tree in `bvh_nodes` from the root to the deepest node (the root
+    /// alone is 1; 0 without nodes). A traversal holds at most `bvh_depth - 1` stack entries;
+    /// `flatten` never makes a tree (this one, or a mesh's) deeper than `bvh::MAX_BVH_DEPTH`,
+    /// so `bvh::BVH_STACK_SIZE` entries always suffice.
     pub bvh_depth: u32,
 }

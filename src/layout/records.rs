@@ -22,10 +22,19 @@ pub const SHAPE_LIMITED_CONE: u32 = 5;
 pub const SHAPE_CUBOID: u32 = 6;
 pub const SHAPE_RECT: u32 = 7;
 pub const SHAPE_TRIANGLE: u32 = 8;
+/// An instance of a mesh: its triangles are in `geometry`, its bottom-level BVH in `bvh_nodes`.
+pub const SHAPE_MESH: u32 = 9;
 /// Mask of the shape kind in `PrimitiveRecord::kind`.
 pub const SHAPE_KIND_MASK: u32 = 0xff;
 /// `PrimitiveRecord::kind` flag: the front side is reversed (`FlipFace`).
 pub const FLAG_FLIP_FACE: u32 = 0x100;
+/// `PrimitiveRecord::kind` flag of a mesh instance: normals interpolated from the vertices'.
+pub const FLAG_SMOOTH: u32 = 0x200;
+/// `PrimitiveRecord::kind` flag of a mesh instance: texture coordinates from the vertices'.
+pub const FLAG_UV: u32 = 0x400;
+/// `PrimitiveRecord::kind` flag of a mesh instance: every triangle's vertex order is read
+/// reversed (`flipWinding`), so its geometric and vertex normals are negated.
+pub const FLAG_FLIP_WINDING: u32 = 0x800;
 
 // Material kinds, in `MaterialRecord::kind`.
 pub const MATERIAL_LAMBERTIAN: u32 = 0;
@@ -33,7 +42,7 @@ pub const MATERIAL_METAL: u32 = 1;
 pub const MATERIAL_DIELECTRIC: u32 = 2;
 pub const MATERIAL_DIFFUSE_LIGHT: u32 = 3;
 
-// Texture kinds, in `TextureRecord::kind`.
+// Texture kinds, in `MaterialRecord::texture`.
 pub const TEXTURE_SOLID: u32 = 0;
 pub const TEXTURE_CHECKER: u32 = 1;
 
@@ -109,10 +118,15 @@ pub struct CameraRecord {
 /// - CUBOID: `data[0].xyz` = min corner, `data[1].xyz` = max corner
 /// - RECT: `data[0]` = (u0, u1, v0, v1), `data[1]` = (k, normal axis index 0/1/2, 0, 0)
 /// - TRIANGLE: `data[0..3].xyz` = vertices a, b, c in world space (`transform` is NONE)
+/// - MESH: `data[0]` holds four `u32` as their bits (`f32::from_bits`, WGSL `bitcast`): the
+///   index in `bvh_nodes` of the mesh's BVH root, the index in `geometry` of its first
+///   triangle record and of its first vertex record, and its triangle count (see
+///   `layout::mesh`); `material` applies to every triangle
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct PrimitiveRecord {
-    /// Shape kind in bits 0..8 (`SHAPE_*`), `FLAG_FLIP_FACE` in bit 8.
+    /// Shape kind in bits 0..8 (`SHAPE_*`), `FLAG_FLIP_FACE` in bit 8, and for a mesh
+    /// `FLAG_SMOOTH`, `FLAG_UV` and `FLAG_FLIP_WINDING` in bits 9..12.
     pub kind: u32,
     /// Index into `materials`.
     pub material: u32,
@@ -134,30 +148,23 @@ pub struct TransformRecord {
     pub world_from_object: [[f32; 4]; 3],
 }
 
-/// One material.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
-pub struct MaterialRecord {
-    /// `MATERIAL_*`.
-    pub kind: u32,
-    /// Index into `textures` (albedo, or emitted radiance for DIFFUSE_LIGHT); NONE for
-    /// DIELECTRIC.
-    pub texture: u32,
-    /// METAL: fuzz; DIELECTRIC: refractive index; otherwise 0.
-    pub param: f32,
-    pub _pad: u32,
-}
-
-/// One texture. SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
+/// One material, with its texture (the albedo, or the emitted radiance for DIFFUSE_LIGHT)
+/// folded in: SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
 /// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
-pub struct TextureRecord {
+pub struct MaterialRecord {
     pub even: [f32; 3],
-    /// `TEXTURE_*`.
+    /// `MATERIAL_*`.
     pub kind: u32,
     pub odd: [f32; 3],
+    /// METAL: fuzz; DIELECTRIC: refractive index; otherwise 0.
+    pub param: f32,
+    /// `TEXTURE_*`; NONE for DIELECTRIC, which has no colour.
+    pub texture: u32,
+    /// CHECKER: the side of a cell, in scene units; otherwise 1.
     pub scale: f32,
+    pub _pad: [u32; 2],
 }
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`
@@ -184,7 +191,11 @@ pub struct LightRecord {
     pub pmf: f32,
     /// Second edge.
     pub e2: [f32; 3],
-    pub _pad0: f32,
+    /// TRIANGLE: a bound, per coordinate, of how far the record's points may lie from the
+    /// surface the renderers intersect, beyond the rounding of sampling them: for a mesh
+    /// triangle, the rounding of the instance's transform that placed its vertices in world
+    /// space (the intersection sees the object-space triangle); 0 otherwise.
+    pub point_err: f32,
     /// POINT: intensity (W/sr); DIRECTIONAL: irradiance (W/m²); both already scaled by
     /// `lights.diffuse`. Zero for area lights.
     pub emission: [f32; 3],

@@ -1,13 +1,13 @@
 //! Where the primitives of the flattened scene come from: one function per source (the scene's
-//! objects, then the emissive spheres its spherical point lights become), each giving, for an
-//! index, the primitive as `flatten` places it. `flatten` reads primitives only through
+//! objects, then the emissive spheres its spherical point lights become, then the mesh
+//! instances), each giving, for an index, the primitive as `flatten` places it. `flatten` reads primitives only through
 //! `Sources::get`, twice (once for the BVH's boxes, once for the records in BVH order), so a new
 //! source of primitives is a new range here and nothing else. It knows nothing of records.
 
 use super::material::push_material;
 use super::LayoutError;
-use super::{MaterialRecord, TextureRecord};
-use crate::scene::{Material, Object, PointLight, Scene, Shape, Texture};
+use super::MaterialRecord;
+use crate::scene::{Material, MeshInstance, Object, PointLight, Scene, Shape, Texture};
 use glam::{Affine3A, Vec3};
 use std::f32::consts::PI;
 
@@ -22,20 +22,21 @@ pub struct Placement {
 }
 
 /// Every primitive of a scene, numbered: the scene's objects in order (index i is object i, so
-/// an error can name it), then one emissive sphere per spherical point light with energy.
+/// an error can name it), then one emissive sphere per spherical point light with energy, then
+/// the mesh instances (`instance`: they are not shapes, and `get` has no placement for them).
 pub struct Sources<'s> {
     objects: &'s [Object],
     /// The emissive spheres of the point lights, with their materials' indices.
     light_spheres: Vec<(Shape, u32)>,
+    instances: &'s [MeshInstance],
 }
 
 impl<'s> Sources<'s> {
-    /// The sources of `scene`, appending the emissive spheres' materials to `materials` and
-    /// `textures` (which already hold the scene's own).
+    /// The sources of `scene`, appending the emissive spheres' materials to `materials` (which
+    /// already holds the scene's own).
     pub fn new(
         scene: &'s Scene,
         materials: &mut Vec<MaterialRecord>,
-        textures: &mut Vec<TextureRecord>,
     ) -> Result<Sources<'s>, LayoutError> {
         check_materials(&scene.objects, scene.materials.len())?;
         let light_spheres = scene
@@ -43,17 +44,29 @@ impl<'s> Sources<'s> {
             .points
             .iter()
             .filter_map(|p| light_sphere(p, scene.lights.diffuse))
-            .map(|(shape, material)| (shape, push_material(materials, textures, &material)))
+            .map(|(shape, material)| (shape, push_material(materials, &material)))
             .collect();
         Ok(Sources {
             objects: &scene.objects,
             light_spheres,
+            instances: &scene.instances,
         })
     }
 
     /// How many primitives there are.
     pub fn len(&self) -> usize {
+        self.shapes() + self.instances.len()
+    }
+
+    /// How many of them are shapes (objects and light spheres), the first indices.
+    fn shapes(&self) -> usize {
         self.objects.len() + self.light_spheres.len()
+    }
+
+    /// Primitive `index` when it is a mesh instance: the instance, and its number among them.
+    pub fn instance(&self, index: usize) -> Option<(usize, &'s MeshInstance)> {
+        let n = index.checked_sub(self.shapes())?;
+        self.instances.get(n).map(|i| (n, i))
     }
 
     /// Whether there are none.
@@ -61,7 +74,8 @@ impl<'s> Sources<'s> {
         self.len() == 0
     }
 
-    /// Primitive `index`: object `index`, or, past the objects, a point light's sphere.
+    /// Primitive `index`: object `index`, or, past the objects, a point light's sphere. Not for
+    /// a mesh instance (see `instance`).
     pub fn get(&self, index: usize) -> Placement {
         match self.objects.get(index) {
             Some(object) => object_placement(object),

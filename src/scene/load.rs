@@ -11,14 +11,17 @@ mod diags;
 mod group;
 mod lights;
 mod material;
+mod meshes;
 mod path;
 mod primitives;
 mod suggest;
 mod transform;
 mod values;
 
+pub use meshes::ModelFiles;
+
 use super::{Lights, Material, Scene};
-use crate::config::{self, Diagnostic, Document, ParseOptions, Resolver, Sources};
+use crate::config::{self, Diagnostic, Document, FsResolver, ParseOptions, Resolver, Sources};
 use diags::Diags;
 use std::fmt;
 use std::path::Path;
@@ -81,11 +84,23 @@ impl fmt::Debug for SceneError {
 /// the format's own examples write `name = Lambertian;`.
 pub const SCENE_PARSE: ParseOptions = ParseOptions { bare_words: true };
 
-/// Parses and loads the scene file at `path`; `@include` paths resolve against the including
-/// file's directory.
+/// Parses and loads the scene file at `path`; `@include` and model paths resolve against the
+/// directory of the file that names them.
 pub fn load_file(path: &Path) -> Result<LoadedScene, SceneError> {
+    load_file_reporting(path, &crate::scene::model::quiet)
+}
+
+/// `load_file`, telling `progress` how far the parse of each model file has got.
+pub fn load_file_reporting(
+    path: &Path,
+    progress: crate::scene::model::ReadProgress,
+) -> Result<LoadedScene, SceneError> {
+    let files = ModelFiles {
+        resolver: &FsResolver,
+        progress,
+    };
     match config::parse_file(path, SCENE_PARSE) {
-        Ok(doc) => load(&doc),
+        Ok(doc) => load_with(&doc, files),
         Err(err) => Err(SceneError {
             diagnostics: vec![err.diagnostic],
             sources: err.sources,
@@ -93,14 +108,19 @@ pub fn load_file(path: &Path) -> Result<LoadedScene, SceneError> {
     }
 }
 
-/// Parses and loads scene text named `name`, resolving `@include` through `resolver`.
+/// Parses and loads scene text named `name`, resolving `@include` and model files through
+/// `resolver`.
 pub fn load_str(
     name: &str,
     text: &str,
     resolver: &dyn Resolver,
 ) -> Result<LoadedScene, SceneError> {
+    let files = ModelFiles {
+        resolver,
+        progress: &crate::scene::model::quiet,
+    };
     match config::parse(name, text, resolver, SCENE_PARSE) {
-        Ok(doc) => load(&doc),
+        Ok(doc) => load_with(&doc, files),
         Err(err) => Err(SceneError {
             diagnostics: vec![err.diagnostic],
             sources: err.sources,
@@ -111,8 +131,18 @@ pub fn load_str(
 /// The sections of a scene file, for suggestions.
 const SECTIONS: [&str; 3] = ["camera", "primitives", "lights"];
 
-/// Loads a parsed document: `camera` (required), `primitives` and `lights` (optional).
+/// Loads a parsed document, reading model files from the filesystem.
 pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
+    let files = ModelFiles {
+        resolver: &FsResolver,
+        progress: &crate::scene::model::quiet,
+    };
+    load_with(doc, files)
+}
+
+/// Loads a parsed document: `camera` (required), `primitives` and `lights` (optional); model
+/// files are read as `files` says.
+pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, SceneError> {
     let mut d = Diags::new(&doc.sources);
     let mut camera = None;
     let mut camera_seen = false;
@@ -124,7 +154,7 @@ pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
                 camera_seen = true;
                 camera = camera::camera(&setting.value, &mut d);
             }
-            "primitives" => primitives = primitives::primitives(&setting.value, &mut d),
+            "primitives" => primitives = primitives::primitives(&setting.value, &mut d, files),
             "lights" => lights = lights::lights(&setting.value, &mut d),
             _ => group::unknown_key(&setting, "the scene", &SECTIONS, &mut d),
         }
@@ -148,6 +178,8 @@ pub fn load(doc: &Document) -> Result<LoadedScene, SceneError> {
         objects: primitives.objects,
         materials: primitives.materials,
         lights,
+        meshes: primitives.meshes,
+        instances: primitives.instances,
     });
     match scene {
         Some(scene) if d.errors.is_empty() => {

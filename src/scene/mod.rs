@@ -9,6 +9,8 @@ mod light;
 pub mod limits;
 mod load;
 mod material;
+mod mesh;
+pub mod model;
 mod path;
 mod shape;
 mod texture;
@@ -17,8 +19,12 @@ mod transform;
 pub use camera::{BasisError, Camera};
 pub use light::{DirectionalLight, Lights, PointLight};
 pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
-pub use load::{load, load_file, load_str, LoadedScene, SceneError, SCENE_PARSE};
+pub use load::{
+    load, load_file, load_file_reporting, load_str, load_with, LoadedScene, ModelFiles, SceneError,
+    SCENE_PARSE,
+};
 pub use material::{Material, MaterialId};
+pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Shape};
 pub use texture::Texture;
@@ -33,4 +39,8 @@ pub struct Scene {
     /// Materials referenced by `Object::material`. Identical materials may or may not be shared.
     pub materials: Vec<Material>,
     pub lights: Lights,
+    /// The triangle meshes of the `meshes` list, each stored once.
+    pub meshes: Vec<Mesh>,
+    /// The placements of the meshes, in file order.
+    pub instances: Vec<MeshInstance>,
 }

@@ -27,7 +27,7 @@ impl SceneHash {
             primitives,
             transforms,
             materials,
-            textures,
+            geometry,
             lights,
             bvh_nodes,
             bvh_depth,
@@ -41,7 +41,7 @@ impl SceneHash {
         records(&mut h, primitives);
         records(&mut h, transforms);
         records(&mut h, materials);
-        records(&mut h, textures);
+        records(&mut h, geometry);
         records(&mut h, lights);
         records(&mut h, bvh_nodes);
         h.update(bvh_depth.to_le_bytes());

@@ -76,16 +76,12 @@ pub fn chain_scene(depth: u32, leaf_level: u32) -> SceneBuffers {
             data: [[0.0, 0.0, -3.0, 1.0], [0.0; 4], [0.0; 4]],
         }],
         materials: vec![MaterialRecord {
-            kind: MATERIAL_DIFFUSE_LIGHT,
-            texture: 0,
-            param: 0.0,
-            _pad: 0,
-        }],
-        textures: vec![TextureRecord {
             even: [0.5; 3],
-            kind: TEXTURE_SOLID,
+            kind: MATERIAL_DIFFUSE_LIGHT,
             odd: [0.5; 3],
+            texture: TEXTURE_SOLID,
             scale: 1.0,
+            ..MaterialRecord::default()
         }],
         bvh_nodes: nodes,
         ..Default::default()

@@ -132,6 +132,8 @@ fn closed_scene(camera: Camera, objects: Vec<Object>) -> Scene {
             ambient: Vec3::ONE,
             ..Lights::default()
         },
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 

@@ -59,5 +59,7 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
             ambient: Vec3::splat(0.3),
             ..Lights::default()
         },
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }

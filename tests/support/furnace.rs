@@ -266,6 +266,8 @@ pub fn furnace(camera: Camera, objects: Vec<Object>, material: Material) -> Scen
             ambient: Vec3::splat(AMBIENT),
             ..Lights::default()
         },
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 

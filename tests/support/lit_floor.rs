@@ -80,6 +80,8 @@ pub fn lit_floor(
         objects,
         materials,
         lights,
+        meshes: Vec::new(),
+        instances: Vec::new(),
     }
 }
 
