@@ -28,11 +28,13 @@ const SPP: u32 = 4;
 /// Compiling the megakernel in SwiftShader takes most of this, on a loaded 2-core machine.
 const FIRST_IMAGE: Duration = Duration::from_secs(240);
 const NEXT_IMAGE: Duration = Duration::from_secs(90);
-/// Whether SwiftShader is held to the tolerance of software adapters that round as the CPU
-/// does (`twins::agree`): it is not, as its compiler rounds as a GPU's may (on the example at
-/// 32×18, 4 samples: the largest difference 7.4e-5 relative, the mean 7.2e-7 against an image
-/// mean of 7.2e-2, every pixel within 1e-3), so it gets the hardware GPUs' tolerance.
-const SWIFTSHADER_ROUNDS_AS_THE_CPU: bool = false;
+/// SwiftShader's compiler rounds as a GPU's may, not as the CPU does, so it misses lavapipe's
+/// tolerance (`twins::SOFTWARE_TOLERANCE`); measured on the example at 32×18, 4 samples, and
+/// its edit: the largest difference of a channel 7.4e-5 (relative, at least 1 absolute), the
+/// mean absolute difference 7.2e-7. Held to about four times those: a path sent another way
+/// changes its pixel by a whole sample's worth (about 0.25 here), far beyond either.
+const SWIFTSHADER_PIXEL: f64 = 3e-4;
+const SWIFTSHADER_MEAN: f64 = 3e-6;
 
 /// The flags with which headless Chromium gives a page WebGPU on SwiftShader.
 fn chromium(url: &str, profile: &Path) -> Command {
@@ -201,12 +203,13 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
     assert_eq!(first.field("samples"), SPP.to_string());
     let page = film_of(&first);
     let cpu = cpu_film(&scene, &overrides());
-    twins::agree(
+    twins::agree_within(
         "example in Chromium",
         &cpu,
         &page,
         "WebGPU on SwiftShader in Chromium",
-        SWIFTSHADER_ROUNDS_AS_THE_CPU,
+        SWIFTSHADER_PIXEL,
+        SWIFTSHADER_MEAN,
     )
     .unwrap_or_else(|message| panic!("{message}"));
 
@@ -220,12 +223,13 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         image_of_generation(2),
     );
     let edited = cpu_film(&scene, &overrides());
-    twins::agree(
+    twins::agree_within(
         "example edited, in Chromium",
         &edited,
         &film_of(&second),
         "the page after the save",
-        SWIFTSHADER_ROUNDS_AS_THE_CPU,
+        SWIFTSHADER_PIXEL,
+        SWIFTSHADER_MEAN,
     )
     .unwrap_or_else(|message| panic!("{message}"));
     assert_ne!(first.body, second.body, "the save changed the image");

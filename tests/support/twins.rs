@@ -52,6 +52,40 @@ pub const SOFTWARE_TOLERANCE: f64 = 5e-7;
 /// samples, relative to the CPU image's mean (at least 1 absolute); see `agree`.
 pub const SOFTWARE_MEAN_TOLERANCE: f64 = 5e-8;
 
+/// The measures `d` of `name` against `other` within `pixel` (the largest difference of a
+/// channel, relative, at least 1 absolute) and `mean` (the mean absolute difference, relative to
+/// the image's mean, at least 1 absolute), or a message stating them.
+fn within(name: &str, d: &Diff, other: &str, pixel: f64, mean: f64) -> Result<(), String> {
+    let mean_rel = d.mean_abs / d.cpu_mean.abs().max(1.0);
+    if d.max_rel <= pixel && mean_rel <= mean {
+        return Ok(());
+    }
+    Err(format!(
+        "{name}: {other} vs CPU: a pixel differs by {:.3e} (relative, at least 1 absolute; want \
+         ≤ {pixel:e}), mean absolute difference {:.3e} (want ≤ {mean:e}·max(1, mean))",
+        d.max_rel, d.mean_abs
+    ))
+}
+
+/// Near-identity of the films of `name` within explicit tolerances (see `within`), for an
+/// adapter whose agreement was measured apart from tests/gpu.rs's (SwiftShader in the browser).
+pub fn agree_within(
+    name: &str,
+    cpu: &Film,
+    gpu: &Film,
+    other: &str,
+    pixel: f64,
+    mean: f64,
+) -> Result<(), String> {
+    assert_eq!(cpu.region(), gpu.region(), "{name}: films of one region");
+    let d = diff(cpu, gpu);
+    eprintln!(
+        "{name}: mean absolute difference {:.3e}, largest {:.3e}, image mean {:.3e}, {other}",
+        d.mean_abs, d.max_rel, d.cpu_mean
+    );
+    within(name, &d, other, pixel, mean)
+}
+
 /// Near-identity of the two films of `name`, the second rendered by `other` (named for the
 /// message; `software` when it computes as the CPU does), or a message stating the measures.
 pub fn agree(
@@ -82,16 +116,7 @@ pub fn agree(
         // rays. So every pixel must be within 5e-7 and the mean within 5e-8 (relative, at
         // least 1 absolute): a path sent another way in a rarely hit shape changes its pixel by
         // a whole sample's worth, and the mean by that over the pixel count, far more.
-        let mean_rel = d.mean_abs / d.cpu_mean.abs().max(1.0);
-        if d.max_rel <= SOFTWARE_TOLERANCE && mean_rel <= SOFTWARE_MEAN_TOLERANCE {
-            return Ok(());
-        }
-        return Err(format!(
-            "{name}: {other} vs CPU: a pixel differs by {:.3e} (relative, at least 1 absolute; \
-             want ≤ {SOFTWARE_TOLERANCE:e}), mean absolute difference {:.3e} (want \
-             ≤ {SOFTWARE_MEAN_TOLERANCE:e}·max(1, mean))",
-            d.max_rel, d.mean_abs
-        ));
+        return within(name, &d, other, SOFTWARE_TOLERANCE, SOFTWARE_MEAN_TOLERANCE);
     }
     // A hardware GPU may fuse a·b + c or reorder a sum where Rust does not, about 1e-7
     // relative per operation, grown over a path's bounces to well under 1e-3 (hence the
