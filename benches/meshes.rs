@@ -277,8 +277,10 @@ mod gpu {
 
     pub struct Context {
         pub gpu: Gpu,
-        pub pipeline: pipeline::RenderPipeline,
-        /// The time to create the pipeline (the backend's shader compilation), once.
+        /// The pipelines of the scenes' variants.
+        pub pipeline: pipeline::Kernels,
+        /// The time to create the pipeline of every feature (the backend's shader
+        /// compilation), once.
         pub pipeline_time: Duration,
     }
 
@@ -290,7 +292,10 @@ mod gpu {
             let chosen = adapter::choose(&instance, None).await?;
             let gpu = device::open(&chosen, ("benchmark scenes", largest)).await?;
             let start = Instant::now();
-            let pipeline = pipeline::create(&gpu.device).await?;
+            let pipeline = pipeline::Kernels::new();
+            pipeline
+                .get(&gpu.device, &raytracer::layout::variant::Variant::ALL)
+                .await?;
             Ok::<_, raytracer::gpu::GpuError>(Context {
                 gpu,
                 pipeline,
@@ -304,6 +309,9 @@ mod gpu {
 
     /// Upload, first sample per pixel, and the rates, on `cx`.
     pub fn measure(cx: &Context, b: &SceneBuffers) -> (Duration, Duration, f64, f64) {
+        // The scene's own pipeline first, so that the upload is timed alone.
+        let variant = raytracer::layout::variant::Variant::of(b);
+        pollster::block_on(cx.pipeline.get(&cx.gpu.device, &variant)).expect("the shader compiles");
         let start = Instant::now();
         let budget = Budget::for_adapter(&cx.gpu.info);
         let renderer = pollster::block_on(GpuRenderer::new(&cx.gpu, &cx.pipeline, b, budget))

@@ -134,7 +134,8 @@ mod gpu {
     /// A device and the render pipeline, on the adapter `auto` would choose.
     pub struct Context {
         pub gpu: Gpu,
-        pipeline: pipeline::RenderPipeline,
+        /// The pipelines of the scenes' variants, made on first use.
+        pipeline: pipeline::Kernels,
     }
 
     /// Opens the GPU the benchmark runs on, or None (with a note on stderr) when there is none.
@@ -144,7 +145,7 @@ mod gpu {
             let chosen = adapter::choose(&instance, None).await?;
             // Large enough for the grid scene's buffers.
             let gpu = device::open(&chosen, ("benchmark scenes", 64 << 20)).await?;
-            let pipeline = pipeline::create(&gpu.device).await?;
+            let pipeline = pipeline::Kernels::new();
             Ok::<_, GpuError>(Context { gpu, pipeline })
         });
         match opened {
@@ -156,11 +157,7 @@ mod gpu {
         }
     }
 
-    fn renderer(
-        cx: &Context,
-        pipeline: &pipeline::RenderPipeline,
-        b: &SceneBuffers,
-    ) -> GpuRenderer {
+    fn renderer(cx: &Context, pipeline: &pipeline::Kernels, b: &SceneBuffers) -> GpuRenderer {
         let budget = Budget::for_adapter(&cx.gpu.info);
         pollster::block_on(GpuRenderer::new(&cx.gpu, pipeline, b, budget))
             .expect("the benchmark scenes fit the GPU")
@@ -188,9 +185,12 @@ mod gpu {
         pub first_frame: Duration,
     }
 
-    /// Upload, pipeline creation and first-frame latency (a fresh pipeline, one sample per
-    /// pixel, read back) of `b` on `cx`'s device.
+    /// Upload, pipeline creation and first-frame latency (a fresh pipeline of the scene's
+    /// variant, one sample per pixel, read back) of `b` on `cx`'s device.
     pub fn setup(cx: &Context, b: &SceneBuffers) -> Setup {
+        let variant = raytracer::layout::variant::Variant::of(b);
+        // The upload alone: the cached pipeline made first.
+        pollster::block_on(cx.pipeline.get(&cx.gpu.device, &variant)).expect("the shader compiles");
         let start = Instant::now();
         let uploaded = renderer(cx, &cx.pipeline, b);
         // Uploads are queued: wait for them to land, so that the time is the transfer's.
@@ -198,8 +198,8 @@ mod gpu {
         let upload = start.elapsed();
         drop(uploaded);
         let first = Instant::now();
-        let fresh =
-            pollster::block_on(pipeline::create(&cx.gpu.device)).expect("the shader compiles");
+        let fresh = pipeline::Kernels::new();
+        pollster::block_on(fresh.get(&cx.gpu.device, &variant)).expect("the shader compiles");
         let pipeline = first.elapsed();
         let mut renderer = renderer(cx, &fresh, b);
         let request = Request {

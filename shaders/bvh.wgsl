@@ -4,8 +4,14 @@
 
 // Entries of the traversal stack. A tree deeper than this overflows it: the walk drops the node
 // group it cannot push and counts one overflow in `bvh_overflows` (the twin of the CPU's
-// per-thread counter), which render.wgsl reads after each sample.
+// per-thread counter), which render.wgsl reads after each sample. The source holds the largest
+// size; each scene's kernel is built with this line set to the entries its trees need
+// (`gpu::shader::source`, `layout::bvh::stack_entries`), the CPU twin's number.
 const BVH_STACK_SIZE: u32 = 32u;
+
+// Whether the scene has mesh instances, and unbounded primitives (`layout::variant::FLAGS`).
+override USE_MESH: bool = true;
+override USE_UNBOUNDED: bool = true;
 
 // Walks whose stack overflowed since render.wgsl last cleared it.
 var<private> bvh_overflows: u32;
@@ -170,7 +176,7 @@ fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
         object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
         origin_err = object_origin_error(m, ray.origin);
     }
-    if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         return intersect_mesh(prim, object_ray, origin_err, t_max);
     }
     return intersect_shape(prim, object_ray, origin_err, t_max);
@@ -198,7 +204,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
             walking = index != NONE;
         }
         if index == NONE {
-            if unbounded >= header.primitive_count {
+            if !USE_UNBOUNDED || unbounded >= header.primitive_count {
                 break;
             }
             index = unbounded;
@@ -239,7 +245,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     let prim = primitives[q.primitive];
     var shading = q.hit.n;
     var uv = vec2<f32>(0.0);
-    if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         let surface = mesh_surface(prim, q.hit);
         shading = surface.shading;
         uv = surface.uv;

@@ -45,7 +45,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             features_first_hit(ray.direction, hit.t);
         }
         let material = materials[hit.material];
-        if material.kind == MATERIAL_DIFFUSE_LIGHT {
+        if USE_DIFFUSE_LIGHT && material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters do not scatter; seen from behind, one is black.
             let e = emitted(path, hit);
             path.radiance += path.throughput * e.xyz * e.w;
@@ -65,7 +65,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
-        if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
+        if USE_LAMBERTIAN && material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
             path.radiance += path.throughput * direct_light(hit, albedo, key, bounce);
         }
         let s = scatter(material, albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);

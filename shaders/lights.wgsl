@@ -68,6 +68,13 @@ fn on_sphere(light: LightRecord, q: vec3<f32>) -> SurfacePoint {
     return SurfacePoint(w.p, nw / vec_length(nw), w.err);
 }
 
+// Whether the scene's light table has each kind (`layout::variant::FLAGS`).
+override USE_LIGHT_PARALLELOGRAM: bool = true;
+override USE_LIGHT_TRIANGLE: bool = true;
+override USE_LIGHT_SPHERE: bool = true;
+override USE_LIGHT_POINT: bool = true;
+override USE_LIGHT_DIRECTIONAL: bool = true;
+
 fn pick_light(count: u32, u: f32, v: f32) -> u32 {
     let i = min(u32(u * f32(count)), count - 1u);
     let light = lights[i];
@@ -121,9 +128,12 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
     let p = light.p;
     switch light.kind {
         case LIGHT_PARALLELOGRAM, LIGHT_TRIANGLE: {
+            if !USE_LIGHT_PARALLELOGRAM && !USE_LIGHT_TRIANGLE {
+                return no_light_sample();
+            }
             var s = u;
             var t = v;
-            if light.kind == LIGHT_TRIANGLE {
+            if USE_LIGHT_TRIANGLE && light.kind == LIGHT_TRIANGLE {
                 let su = sqrt(u);
                 s = su * (1.0 - v);
                 t = su * v;
@@ -134,19 +144,22 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
                 return no_light_sample();
             }
             var sp: SurfacePoint;
-            if light.kind == LIGHT_TRIANGLE {
+            if USE_LIGHT_TRIANGLE && light.kind == LIGHT_TRIANGLE {
                 // World-space vertices: y is on the triangle's plane within its terms' rounding;
                 // a mesh triangle's vertices were placed by a transform, within point_err.
                 let err = gamma(5.0) * (abs(p) + abs(light.e1) * s + abs(light.e2) * t) + vec3<f32>(light.point_err);
                 let n = cross(light.e1, light.e2);
                 sp = SurfacePoint(y, n / vec_length(n), err);
-            } else {
+            } else if USE_LIGHT_PARALLELOGRAM {
                 sp = on_face(index, y);
             }
             let to = sp.p - x;
             return LightSample(true, to / vec_length(to), area_emission(light, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_SPHERE: {
+            if !USE_LIGHT_SPHERE {
+                return no_light_sample();
+            }
             if (primitives[light.primitive].kind & FLAG_FLIP_FACE) != 0u {
                 return no_light_sample();
             }
@@ -167,11 +180,17 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             return LightSample(true, wi, area_emission(light, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_POINT: {
+            if !USE_LIGHT_POINT {
+                return no_light_sample();
+            }
             let to = p - x;
             let dist2 = dot(to, to);
             return LightSample(true, to / sqrt(dist2), light.emission / dist2, light.pmf, true, p, vec3<f32>(0.0), vec3<f32>(0.0), false);
         }
         case LIGHT_DIRECTIONAL: {
+            if !USE_LIGHT_DIRECTIONAL {
+                return no_light_sample();
+            }
             return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), true);
         }
         default: {
@@ -184,10 +203,10 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
 // x (choice included, solid angle).
 fn light_pdf(index: u32, x: vec3<f32>, y: vec3<f32>) -> f32 {
     let light = lights[index];
-    if light.kind == LIGHT_PARALLELOGRAM || light.kind == LIGHT_TRIANGLE {
+    if (USE_LIGHT_PARALLELOGRAM && light.kind == LIGHT_PARALLELOGRAM) || (USE_LIGHT_TRIANGLE && light.kind == LIGHT_TRIANGLE) {
         return light.pmf * planar_pdf(light, x, y);
     }
-    if light.kind == LIGHT_SPHERE {
+    if USE_LIGHT_SPHERE && light.kind == LIGHT_SPHERE {
         let cone = sphere_cone(light, x);
         if cone.valid {
             return light.pmf / (2.0 * PI * cone.one_minus_cos_max);

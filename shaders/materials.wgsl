@@ -1,8 +1,15 @@
 // Textures and scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
 // reflectance and total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
 
+// Whether the scene has each material and texture kind (`layout::variant::FLAGS`).
+override USE_LAMBERTIAN: bool = true;
+override USE_METAL: bool = true;
+override USE_DIELECTRIC: bool = true;
+override USE_DIFFUSE_LIGHT: bool = true;
+override USE_CHECKER: bool = true;
+
 fn texture_value(texture: MaterialRecord, p: vec3<f32>) -> vec3<f32> {
-    if texture.texture == TEXTURE_CHECKER {
+    if USE_CHECKER && texture.texture == TEXTURE_CHECKER {
         let cells = floor(p.x / texture.scale) + floor(p.y / texture.scale) + floor(p.z / texture.scale);
         let half_cells = cells * 0.5;
         if half_cells == floor(half_cells) {
@@ -61,6 +68,9 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
     let w = random_f32(key, bounce, DIM_BSDF_W);
     switch material.kind {
         case MATERIAL_LAMBERTIAN: {
+            if !USE_LAMBERTIAN {
+                return absorbed();
+            }
             let wi = cosine_hemisphere(n, u, v);
             let cos_wi = dot(wi, n);
             if cos_wi <= 0.0 || dot(wi, geometric) <= 0.0 {
@@ -69,6 +79,9 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
             return Scatter(true, wi, albedo, cos_wi * FRAC_1_PI, false);
         }
         case MATERIAL_METAL: {
+            if !USE_METAL {
+                return absorbed();
+            }
             let r = reflect_about(d, n);
             let s = r / vec_length(r) + unit_ball(u, v, w) * material.param;
             if dot(s, n) <= 0.0 || dot(s, geometric) <= 0.0 {
@@ -77,6 +90,9 @@ fn scatter(material: MaterialRecord, albedo: vec3<f32>, d: vec3<f32>, normal: ve
             return Scatter(true, s / vec_length(s), albedo, 0.0, true);
         }
         case MATERIAL_DIELECTRIC: {
+            if !USE_DIELECTRIC {
+                return absorbed();
+            }
             // Entering through the front side goes from air (1) into the medium.
             var ratio = material.param;
             if front {

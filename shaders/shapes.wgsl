@@ -661,6 +661,19 @@ fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec
     return ShapeHit(true, t, p, n / vec_length(n), err, det < 0.0, 0u);
 }
 
+// Whether the scene holds each shape kind: pipeline-overridable constants set from
+// `layout::variant::FLAGS`, so that a kernel compiles only the routines its scene can reach
+// (`true`, every shape, when not set).
+override USE_SPHERE: bool = true;
+override USE_PLANE: bool = true;
+override USE_CYLINDER: bool = true;
+override USE_LIMITED_CYLINDER: bool = true;
+override USE_CONE: bool = true;
+override USE_LIMITED_CONE: bool = true;
+override USE_CUBOID: bool = true;
+override USE_RECT: bool = true;
+override USE_TRIANGLE: bool = true;
+
 // One primitive's shape against an object-space ray whose origin has the error bound e.
 fn intersect_shape(prim: PrimitiveRecord, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
     let d0 = prim.data[0];
@@ -668,34 +681,51 @@ fn intersect_shape(prim: PrimitiveRecord, ray: Ray, e: vec3<f32>, t_max: f32) ->
     let d2 = prim.data[2];
     switch prim.kind & SHAPE_KIND_MASK {
         case SHAPE_SPHERE: {
-            return intersect_sphere(d0.xyz, d0.w, ray, e, t_max);
+            if USE_SPHERE {
+                return intersect_sphere(d0.xyz, d0.w, ray, e, t_max);
+            }
         }
         case SHAPE_PLANE: {
-            return intersect_plane(u32(d0.x), d0.y, ray, e, t_max);
+            if USE_PLANE {
+                return intersect_plane(u32(d0.x), d0.y, ray, e, t_max);
+            }
         }
         case SHAPE_CYLINDER: {
-            return intersect_cylinder(d0.xyz, d0.w, ray, e, t_max);
+            if USE_CYLINDER {
+                return intersect_cylinder(d0.xyz, d0.w, ray, e, t_max);
+            }
         }
         case SHAPE_LIMITED_CYLINDER: {
-            return intersect_limited_cylinder(d0.xyz, d0.w, d1.x, ray, e, t_max);
+            if USE_LIMITED_CYLINDER {
+                return intersect_limited_cylinder(d0.xyz, d0.w, d1.x, ray, e, t_max);
+            }
         }
         case SHAPE_CONE: {
-            return intersect_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
+            if USE_CONE {
+                return intersect_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
+            }
         }
         case SHAPE_LIMITED_CONE: {
-            return intersect_limited_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
+            if USE_LIMITED_CONE {
+                return intersect_limited_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
+            }
         }
         case SHAPE_CUBOID: {
-            return intersect_cuboid(d0.xyz, d1.xyz, ray, e, t_max);
+            if USE_CUBOID {
+                return intersect_cuboid(d0.xyz, d1.xyz, ray, e, t_max);
+            }
         }
         case SHAPE_RECT: {
-            return intersect_rect(d0, d1.x, u32(d1.y), ray, e, t_max);
+            if USE_RECT {
+                return intersect_rect(d0, d1.x, u32(d1.y), ray, e, t_max);
+            }
         }
         case SHAPE_TRIANGLE: {
-            return intersect_triangle(d0.xyz, d1.xyz, d2.xyz, ray, e, t_max);
+            if USE_TRIANGLE {
+                return intersect_triangle(d0.xyz, d1.xyz, d2.xyz, ray, e, t_max);
+            }
         }
-        default: {
-            return no_hit();
-        }
+        default: {}
     }
+    return no_hit();
 }

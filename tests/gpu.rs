@@ -32,7 +32,8 @@ mod twins;
 /// lavapipe, and wgpu devices may be used from several threads.
 struct Context {
     gpu: Gpu,
-    pipeline: pipeline::RenderPipeline,
+    /// The pipelines of the scenes' variants, made on first use.
+    pipeline: pipeline::Kernels,
 }
 
 fn context() -> &'static Context {
@@ -47,9 +48,7 @@ fn context() -> &'static Context {
             let gpu = device::open(&adapter, ("test scenes", 1 << 20))
                 .await
                 .unwrap_or_else(|err| panic!("{err}"));
-            let pipeline = pipeline::create(&gpu.device)
-                .await
-                .unwrap_or_else(|err| panic!("{err}"));
+            let pipeline = pipeline::Kernels::new();
             Context { gpu, pipeline }
         })
     })
@@ -1490,4 +1489,64 @@ fn gpu_shards_merge_into_the_gpu_one_shot_render_and_mixed_backends_are_noted() 
         adapter_name()
     );
     assert!(stderr.contains(&note), "{stderr}");
+}
+
+#[test]
+fn each_scene_s_own_kernel_renders_the_universal_kernel_s_film_bit_for_bit() {
+    // The flags leave out only code the scene cannot reach, and the stack is the one both
+    // twins walk with: every canonical scene gives the same integers through its own variant
+    // as through every flag on. And the cache makes one pipeline per variant: the scenes are
+    // fewer variants than files, and a second renderer of a scene makes none.
+    use raytracer::layout::variant::Variant;
+    let cx = context();
+    let kernels = pipeline::Kernels::new();
+    let mut variants = std::collections::HashSet::new();
+    let mut failures = Vec::new();
+    for (name, buffers) in canonical_scenes() {
+        let own = Variant::of(&buffers);
+        variants.insert(own);
+        let request = full(&buffers, 0..2);
+        let mut render = |p: &pipeline::RenderPipeline| {
+            let mut r =
+                pollster::block_on(GpuRenderer::with_pipeline(&cx.gpu, p, &buffers, budget()))
+                    .unwrap_or_else(|err| panic!("{name}: {err}"));
+            pollster::block_on(r.render(&request, &Progress::new())).unwrap()
+        };
+        let all = Variant::ALL.with_stack(own.stack);
+        let universal = pollster::block_on(kernels.get(&cx.gpu.device, &all)).unwrap();
+        let specialised = pollster::block_on(kernels.get(&cx.gpu.device, &own)).unwrap();
+        let (u, s) = (render(&universal), render(&specialised));
+        if (u.film != s.film) || (u.rays, u.overflows) != (s.rays, s.overflows) {
+            failures.push(name.clone());
+        }
+        let made = kernels.len();
+        let again = pollster::block_on(GpuRenderer::new(&cx.gpu, &kernels, &buffers, budget()));
+        assert!(again.is_ok(), "{name}");
+        assert_eq!(
+            kernels.len(),
+            made,
+            "{name}: a second renderer reuses the kernel"
+        );
+        // A kernel that leaves out what the scene uses is refused, never run.
+        if own.flags != 0 {
+            let lacking = Variant { flags: 0, ..own };
+            let p = pollster::block_on(kernels.get(&cx.gpu.device, &lacking)).unwrap();
+            assert!(pollster::block_on(GpuRenderer::with_pipeline(
+                &cx.gpu,
+                &p,
+                &buffers,
+                budget()
+            ))
+            .is_err());
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "specialised films differ: {failures:?}"
+    );
+    assert!(
+        variants.len() > 3,
+        "the scenes span several variants: {}",
+        variants.len()
+    );
 }

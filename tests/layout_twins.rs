@@ -294,3 +294,59 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         "tracer constants disagree: {mismatches:#?}"
     );
 }
+
+#[test]
+fn every_kernel_flag_is_a_wgsl_override_that_defaults_to_on_and_no_other() {
+    // `layout::variant::FLAGS` names the pipeline-overridable constants the GPU side sets for
+    // each scene; WGSL gates code by them. A flag without its override would fail pipeline
+    // creation; an override without its flag would never be switched off.
+    use raytracer::layout::variant::FLAGS;
+    let wgsl = Wgsl::parse();
+    let module = &wgsl.module;
+    let mut overrides: Vec<(String, bool)> = module
+        .overrides
+        .iter()
+        .map(|(_, o)| {
+            let default = o.init.map(|init| &module.global_expressions[init]);
+            let on = matches!(default, Some(naga::Expression::Literal(naga::Literal::Bool(true))));
+            assert!(
+                matches!(module.types[o.ty].inner, naga::TypeInner::Scalar(s) if s.kind == naga::ScalarKind::Bool),
+                "{:?} is not a bool",
+                o.name
+            );
+            (o.name.clone().unwrap_or_default(), on)
+        })
+        .collect();
+    overrides.sort();
+    let mut flags: Vec<(String, bool)> = FLAGS.iter().map(|(n, _)| (n.to_string(), true)).collect();
+    flags.sort();
+    assert_eq!(
+        flags, overrides,
+        "FLAGS (left) and the WGSL overrides, with their defaults"
+    );
+}
+
+#[test]
+fn each_stack_size_gives_a_kernel_with_that_stack_line_for_line() {
+    // The source holds the largest stack (the twin of cpu::bvh::STACK_SIZE, checked above);
+    // a scene's kernel replaces that one line, so its lines still map back to the files.
+    use raytracer::layout::bvh::stack_entries;
+    let mut sizes: Vec<u32> = (0..=40).map(stack_entries).collect();
+    sizes.dedup();
+    assert_eq!(sizes, [8, 16, 24, 32]);
+    for stack in sizes {
+        let source = shader::source(stack);
+        assert_eq!(source.lines().count(), shader::SOURCE.lines().count());
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|err| panic!("{}", err.emit_to_string(&source)));
+        let size = module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some("BVH_STACK_SIZE"))
+            .map(|(_, c)| module.global_expressions[c.init].clone());
+        assert!(
+            matches!(size, Some(naga::Expression::Literal(naga::Literal::U32(n))) if n == stack),
+            "stack {stack}: {size:?}"
+        );
+    }
+}

@@ -1279,7 +1279,7 @@ materials: 6
 lights: ambient (0, 0, 0), diffuse 1
   point: 2 (0 emitting)
   directional: 0 (0 emitting)
-layout: primitives 8 (8 in the BVH), light table 1, BVH nodes 1, BVH depth 1 (traversal stack 32)
+layout: primitives 8 (8 in the BVH), light table 1, BVH nodes 1, BVH depth 1 (traversal stack 8)
 "
     );
 }

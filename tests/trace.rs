@@ -1014,13 +1014,19 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
         // The tree alone, walked by this traversal and by obvhs's own, finds the same
         // nearest bounded primitive.
         let mut ours: Option<(u32, f32)> = None;
-        traverse(&buffers.bvh_nodes, &ray, T_FAR, |i, t_max| {
-            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
-                ours = Some((i, h.t));
-                return Some(h.t);
-            }
-            Some(t_max)
-        });
+        traverse(
+            &buffers.bvh_nodes,
+            raytracer::cpu::bvh::stack_of(&buffers),
+            &ray,
+            T_FAR,
+            |i, t_max| {
+                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
+                    ours = Some((i, h.t));
+                    return Some(h.t);
+                }
+                Some(t_max)
+            },
+        );
         let mut hit = obvhs::ray::RayHit::none();
         let theirs = obvhs_tree.ray_traverse(
             obvhs::ray::Ray::new_inf(origin.into(), d.into()),

@@ -187,6 +187,6 @@ pub fn layout_summary(b: &SceneBuffers) -> String {
         h.light_count,
         h.node_count,
         b.bvh_depth,
-        layout::bvh::BVH_STACK_SIZE
+        layout::bvh::stack_entries(b.bvh_depth)
     )
 }

@@ -213,10 +213,9 @@ fn count_warnings(r: &Rendered) -> Vec<String> {
     }
     if r.overflows > 0 {
         lines.push(format!(
-            "{} ray traversals overflowed the BVH stack of {} entries and skipped part of the \
-             tree; geometry may be missing from the image",
+            "{} ray traversals overflowed the BVH stack (sized for the scene's deepest tree) \
+             and skipped part of the tree; geometry may be missing from the image",
             r.overflows,
-            crate::cpu::bvh::STACK_SIZE
         ));
     }
     lines
@@ -370,8 +369,8 @@ mod tests {
             [
                 "3 samples had a NaN, infinite or negative radiance and were dropped (added as \
                  black)",
-                "7 ray traversals overflowed the BVH stack of 32 entries and skipped part of the \
-                 tree; geometry may be missing from the image"
+                "7 ray traversals overflowed the BVH stack (sized for the scene's deepest tree) \
+                 and skipped part of the tree; geometry may be missing from the image"
             ]
         );
     }

@@ -12,9 +12,16 @@ use crate::layout::CwBvhNode;
 use glam::{UVec2, Vec3};
 use std::cell::Cell;
 
-/// Entries of the traversal stack: `layout`'s, which never builds a tree deeper than it holds
-/// (`SceneBuffers::bvh_depth`); a hand-made deeper one overflows it (counted, see above).
+/// The largest traversal stack: `layout`'s, which never builds a tree deeper than it holds.
+/// A walk uses the entries its scene's trees need, `stack_entries(SceneBuffers::bvh_depth)`
+/// (the WGSL twin is built with the same number); a hand-made deeper tree overflows them
+/// (counted, see above).
 pub const STACK_SIZE: usize = crate::layout::bvh::BVH_STACK_SIZE;
+
+/// The stack entries the walks of `buffers` use, as the GPU's kernel for them has.
+pub fn stack_of(buffers: &crate::layout::SceneBuffers) -> usize {
+    crate::layout::bvh::stack_entries(buffers.bvh_depth) as usize
+}
 
 thread_local! {
     /// Traversals on this thread whose stack overflowed since the last `take_overflows`.
@@ -125,6 +132,8 @@ fn ordered(q_min: u8, q_max: u8, negative: bool) -> (f32, f32) {
 pub struct Walk {
     ray: NodeRay,
     stack: [UVec2; STACK_SIZE],
+    /// The entries used of `stack` (the scene's stack size).
+    capacity: usize,
     stack_len: usize,
     current: UVec2,
     primitives: UVec2,
@@ -133,11 +142,13 @@ pub struct Walk {
 }
 
 impl Walk {
-    /// A walk of the tree whose root is node `root`.
-    pub fn start(root: u32, ray: &Ray) -> Walk {
+    /// A walk of the tree whose root is node `root`, with a stack of `capacity` entries (at
+    /// most `STACK_SIZE`).
+    pub fn start(root: u32, capacity: usize, ray: &Ray) -> Walk {
         Walk {
             ray: NodeRay::new(ray),
             stack: [UVec2::ZERO; STACK_SIZE],
+            capacity: capacity.min(STACK_SIZE),
             stack_len: 0,
             current: UVec2::new(root, 0x8000_0000),
             primitives: UVec2::ZERO,
@@ -159,7 +170,7 @@ impl Walk {
                 let child_offset = 31 - hits_imask.leading_zeros();
                 self.current.y &= !(1u32 << child_offset);
                 if self.current.y & 0xff00_0000 != 0 {
-                    if self.stack_len < STACK_SIZE {
+                    if self.stack_len < self.capacity {
                         self.stack[self.stack_len] = self.current;
                         self.stack_len += 1;
                     } else if !self.overflowed {
@@ -191,22 +202,25 @@ impl Walk {
     }
 }
 
-/// Walks the tree for `ray`, calling `visit(primitive, t_max)` for every primitive of every
-/// leaf the ray's box test reaches, with the current `t_max`; `visit` returns the new `t_max`
-/// (a closest-hit search shrinks it) or None to stop the walk (an any-hit search).
+/// Walks the tree for `ray` with a stack of `stack` entries, calling `visit(primitive,
+/// t_max)` for every primitive of every leaf the ray's box test reaches, with the current
+/// `t_max`; `visit` returns the new `t_max` (a closest-hit search shrinks it) or None to stop
+/// the walk (an any-hit search).
 pub fn traverse(
     nodes: &[CwBvhNode],
+    stack: usize,
     ray: &Ray,
     t_max: f32,
     visit: impl FnMut(u32, f32) -> Option<f32>,
 ) {
-    traverse_from(nodes, 0, ray, t_max, visit);
+    traverse_from(nodes, 0, stack, ray, t_max, visit);
 }
 
 /// `traverse` of the tree whose root is `nodes[root]` (a mesh's BVH among the scene's nodes).
 pub fn traverse_from(
     nodes: &[CwBvhNode],
     root: u32,
+    stack: usize,
     ray: &Ray,
     t_max: f32,
     mut visit: impl FnMut(u32, f32) -> Option<f32>,
@@ -214,7 +228,7 @@ pub fn traverse_from(
     if nodes.is_empty() {
         return;
     }
-    let mut walk = Walk::start(root, ray);
+    let mut walk = Walk::start(root, stack, ray);
     let mut t_max = t_max;
     while let Some(primitive) = walk.next(nodes, t_max) {
         match visit(primitive, t_max) {

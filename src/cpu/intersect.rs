@@ -3,7 +3,7 @@
 //! `header.bounded_count` are tested on every ray. A mesh instance is a primitive of the top
 //! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
-use super::bvh::traverse;
+use super::bvh::{stack_of, traverse};
 use super::mesh::{intersect_mesh, mesh_surface};
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
@@ -65,13 +65,19 @@ pub fn intersect_primitive(
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
     let mut best: Option<(u32, ShapeHit)> = None;
     let mut t_best = t_max;
-    traverse(&buffers.bvh_nodes, ray, t_best, |index, t| {
-        if let Some(h) = intersect_primitive(buffers, index, ray, t) {
-            best = Some((index, h));
-            return Some(h.t);
-        }
-        Some(t)
-    });
+    traverse(
+        &buffers.bvh_nodes,
+        stack_of(buffers),
+        ray,
+        t_best,
+        |index, t| {
+            if let Some(h) = intersect_primitive(buffers, index, ray, t) {
+                best = Some((index, h));
+                return Some(h.t);
+            }
+            Some(t)
+        },
+    );
     if let Some((_, h)) = best {
         t_best = h.t;
     }
@@ -122,13 +128,19 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
 /// first.
 pub fn occluded(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> bool {
     let mut blocked = false;
-    traverse(&buffers.bvh_nodes, ray, t_max, |index, t| {
-        if intersect_primitive(buffers, index, ray, t).is_some() {
-            blocked = true;
-            return None;
-        }
-        Some(t)
-    });
+    traverse(
+        &buffers.bvh_nodes,
+        stack_of(buffers),
+        ray,
+        t_max,
+        |index, t| {
+            if intersect_primitive(buffers, index, ray, t).is_some() {
+                blocked = true;
+                return None;
+            }
+            Some(t)
+        },
+    );
     if blocked {
         return true;
     }

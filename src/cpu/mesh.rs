@@ -3,7 +3,7 @@
 //! vertex normals, the texture coordinates), from the `geometry` records `layout::mesh`
 //! writes. Knows nothing of materials or lights.
 
-use super::bvh::traverse_from;
+use super::bvh::{stack_of, traverse_from};
 use super::ray::Ray;
 use super::shapes::{intersect_triangle, ShapeHit};
 use crate::layout::mesh::sign_not_zero;
@@ -40,14 +40,21 @@ pub fn intersect_mesh(
 ) -> Option<ShapeHit> {
     let [root, base, _, _] = mesh_words(prim);
     let mut best: Option<ShapeHit> = None;
-    traverse_from(&buffers.bvh_nodes, root, ray, t_max, |index, t| {
-        let ([a, b, c], _) = triangle(buffers, base, index);
-        if let Some(h) = intersect_triangle(a, b, c, ray, origin_err, t) {
-            best = Some(ShapeHit { face: index, ..h });
-            return Some(h.t);
-        }
-        Some(t)
-    });
+    traverse_from(
+        &buffers.bvh_nodes,
+        root,
+        stack_of(buffers),
+        ray,
+        t_max,
+        |index, t| {
+            let ([a, b, c], _) = triangle(buffers, base, index);
+            if let Some(h) = intersect_triangle(a, b, c, ray, origin_err, t) {
+                best = Some(ShapeHit { face: index, ..h });
+                return Some(h.t);
+            }
+            Some(t)
+        },
+    );
     best.map(|mut h| {
         if prim.kind & FLAG_FLIP_WINDING != 0 {
             h.n = -h.n;

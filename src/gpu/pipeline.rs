@@ -4,6 +4,9 @@
 //! names the original file. It knows nothing of the scene's contents.
 
 use super::{device::scoped, shader, upload::SceneOnDevice, GpuError};
+use crate::layout::variant::Variant;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 
 /// The pipeline and the layouts its bind groups are made against. Cloning shares them.
 #[derive(Debug, Clone)]
@@ -11,6 +14,50 @@ pub struct RenderPipeline {
     pub pipeline: wgpu::ComputePipeline,
     pub scene_layout: wgpu::BindGroupLayout,
     pub frame_layout: wgpu::BindGroupLayout,
+    /// The scenes it renders: those of this variant.
+    pub variant: Variant,
+}
+
+/// The pipelines made so far, by variant: a scene reloaded with the same features (`view`,
+/// tests, benchmarks) reuses its kernel. Cloning shares the cache.
+#[derive(Debug, Clone, Default)]
+pub struct Kernels {
+    made: Arc<Mutex<HashMap<Variant, RenderPipeline>>>,
+}
+
+impl Kernels {
+    pub fn new() -> Kernels {
+        Kernels::default()
+    }
+
+    /// The pipeline of `variant` on `device`, made on first use. One cache serves one device.
+    pub async fn get(
+        &self,
+        device: &wgpu::Device,
+        variant: &Variant,
+    ) -> Result<RenderPipeline, GpuError> {
+        if let Some(p) = self.lock().get(variant) {
+            return Ok(p.clone());
+        }
+        let made = create(device, variant).await?;
+        Ok(self.lock().entry(*variant).or_insert(made).clone())
+    }
+
+    /// The variants made so far.
+    pub fn len(&self) -> usize {
+        self.lock().len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<Variant, RenderPipeline>> {
+        // A panic while holding the lock leaves the map whole: take it anyway.
+        self.made
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
 }
 
 /// How a buffer is bound.
@@ -95,8 +142,13 @@ fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
     }
 }
 
-/// Builds the pipeline; the backend's shader compilation happens here (seconds on lavapipe).
-pub async fn create(device: &wgpu::Device) -> Result<RenderPipeline, GpuError> {
+/// Builds the pipeline of `variant`: the source with its stack size, its flags as
+/// pipeline-overridable constants (which naga folds before the backend sees the code, so the
+/// branches they close are not compiled). The backend's shader compilation happens here (a
+/// second or so on lavapipe).
+pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPipeline, GpuError> {
+    let source = shader::source(variant.stack);
+    let constants = variant.constants();
     let created = scoped(device, || {
         let scene_entries: Vec<_> = SCENE_BINDINGS.iter().map(entry).collect();
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -115,20 +167,24 @@ pub async fn create(device: &wgpu::Device) -> Result<RenderPipeline, GpuError> {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("render.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(shader::SOURCE.into()),
+            source: wgpu::ShaderSource::Wgsl(source.as_str().into()),
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("render"),
             layout: Some(&layout),
             module: &module,
             entry_point: Some(shader::ENTRY_POINT),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            },
             cache: None,
         });
         RenderPipeline {
             pipeline,
             scene_layout,
             frame_layout,
+            variant: *variant,
         }
     })
     .await;

@@ -10,6 +10,25 @@ pub const SOURCE: &str = include_str!(concat!(env!("OUT_DIR"), "/render.wgsl"));
 /// Where each file starts in `SOURCE`, in assembly order.
 pub const FILES: &[FileStart<'static>] = include!(concat!(env!("OUT_DIR"), "/shader_files.rs"));
 
+/// The line of `shaders/bvh.wgsl` that sizes the traversal stack in `SOURCE` (the largest).
+pub const STACK_LINE: &str = "const BVH_STACK_SIZE: u32 = 32u;";
+
+/// `SOURCE` with a traversal stack of `stack` entries (`layout::bvh::stack_entries`): the
+/// stack's length must be a constant in WGSL, not an `override`. Line for line `SOURCE`, so
+/// `locate` still holds.
+pub fn source(stack: u32) -> String {
+    assert!(
+        SOURCE.contains(STACK_LINE),
+        "bvh.wgsl sizes its stack by {STACK_LINE:?}"
+    );
+    SOURCE.replacen(STACK_LINE, &stack_line(stack), 1)
+}
+
+/// The line of `source(stack)` that stands for `STACK_LINE`.
+pub fn stack_line(stack: u32) -> String {
+    format!("const BVH_STACK_SIZE: u32 = {stack}u;")
+}
+
 /// The name of the compute entry point in `shaders/render.wgsl`.
 pub const ENTRY_POINT: &str = "render";
 

@@ -17,6 +17,17 @@ pub const BVH_STACK_SIZE: usize = 32;
 /// The deepest tree `flatten` accepts, in levels of nodes (the root alone is 1).
 pub const MAX_BVH_DEPTH: u32 = BVH_STACK_SIZE as u32;
 
+/// The step of the stack sizes a scene's kernel is built with (`variant::Variant::stack`).
+pub const STACK_STEP: u32 = 8;
+
+/// The traversal stack entries for trees of at most `depth` levels: the `depth - 1` entries a
+/// walk can hold, rounded up to a multiple of `STACK_STEP` (at least one step), at most
+/// `BVH_STACK_SIZE`. A deeper tree (only a hand-made one) overflows it, counted.
+pub fn stack_entries(depth: u32) -> u32 {
+    let needed = depth.saturating_sub(1).div_ceil(STACK_STEP).max(1) * STACK_STEP;
+    needed.min(BVH_STACK_SIZE as u32)
+}
+
 /// The depth budget of the first build, in levels of binary inner nodes: room for the binned
 /// SAH to follow the geometry. The wide tree collapses about three binary levels into one, so
 /// its depth is far below this; when it is not, the tree is rebuilt within `MAX_BVH_DEPTH`.
@@ -200,6 +211,26 @@ pub fn leaves(nodes: &[CwBvhNode]) -> Vec<(u32, Aabb)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_stack_holds_every_walk_of_a_tree_in_steps_of_eight_up_to_the_largest() {
+        // A walk of a tree of d levels holds at most d - 1 entries.
+        for depth in 0..=MAX_BVH_DEPTH + 8 {
+            let entries = stack_entries(depth);
+            assert!(entries % STACK_STEP == 0 && (8..=32).contains(&entries));
+            if depth <= MAX_BVH_DEPTH {
+                assert!(entries + 1 >= depth, "depth {depth}: {entries} entries");
+                assert!(
+                    entries < depth + STACK_STEP - 1 || entries == 8,
+                    "depth {depth}"
+                );
+            }
+        }
+        assert_eq!(
+            [0, 1, 9, 10, 17, 18, 25, 26, 33, 40].map(stack_entries),
+            [8, 8, 8, 16, 16, 24, 24, 32, 32, 32]
+        );
+    }
     use glam::Vec3A;
 
     fn unit_box(x: f32, y: f32, z: f32) -> Aabb {

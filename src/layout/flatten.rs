@@ -57,6 +57,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let lights = placed.lights.finish(&scene.lights, radius);
     check_count("lights", lights.len())?;
     let geometry = std::mem::take(&mut meshes.geometry);
+    let bvh_depth = bvh.depth.max(meshes.depth);
     let mut bvh_nodes = bvh.nodes;
     link_meshes(&mut placed.primitives, meshes, &mut bvh_nodes);
     check_count("BVH nodes", bvh_nodes.len())?;
@@ -82,7 +83,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         lights,
         bvh_nodes,
         geometry,
-        bvh_depth: bvh.depth,
+        bvh_depth,
     })
 }
 

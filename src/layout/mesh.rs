@@ -46,6 +46,8 @@ pub struct MeshBuffers {
     /// they must be moved by the index at which these nodes are stored (`relocate`).
     pub nodes: Vec<CwBvhNode>,
     pub meshes: Vec<MeshLayout>,
+    /// Levels of the deepest mesh BVH (0 without meshes).
+    pub depth: u32,
 }
 
 /// Lays out `meshes`: their triangles in BVH order, their vertex records, their BVHs (each
@@ -71,6 +73,7 @@ fn pack_mesh(mesh: &Mesh, out: &mut MeshBuffers) -> Result<MeshLayout, LayoutErr
         })
         .collect();
     let bvh = build_bvh(boxes)?;
+    out.depth = out.depth.max(bvh.depth);
     let node_base = out.nodes.len() as u32;
     out.nodes.extend(bvh.nodes.into_iter().map(|mut n| {
         n.child_base_idx += node_base;

@@ -19,6 +19,7 @@ pub mod records;
 mod sah;
 pub mod sources;
 pub mod transform;
+pub mod variant;
 
 pub use error::LayoutError;
 pub use flatten::flatten;
@@ -42,9 +43,10 @@ pub struct SceneBuffers {
     pub bvh_nodes: Vec<CwBvhNode>,
     /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
     pub geometry: Vec<[f32; 4]>,
-    /// Levels of the top-level tree in `bvh_nodes` from the root to the deepest node (the root
-    /// alone is 1; 0 without nodes). A traversal holds at most `bvh_depth - 1` stack entries;
-    /// `flatten` never makes a tree (this one, or a mesh's) deeper than `bvh::MAX_BVH_DEPTH`,
-    /// so `bvh::BVH_STACK_SIZE` entries always suffice.
+    /// Levels of the deepest tree in `bvh_nodes` (the top level's or a mesh's) from its root to
+    /// its deepest node (the root alone is 1; 0 without nodes). A traversal holds at most
+    /// `bvh_depth - 1` stack entries; both renderers walk with `bvh::stack_entries(bvh_depth)`
+    /// of them. `flatten` never makes a tree deeper than `bvh::MAX_BVH_DEPTH`, so
+    /// `bvh::BVH_STACK_SIZE` entries always suffice.
     pub bvh_depth: u32,
 }

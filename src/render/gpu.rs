@@ -6,10 +6,11 @@
 use super::{Progress, Rendered, Request};
 use crate::gpu::dispatch::{self, Target};
 use crate::gpu::frame::{Frame, RECORD_BYTES};
-use crate::gpu::pipeline::{self, RenderPipeline};
+use crate::gpu::pipeline::{self, Kernels, RenderPipeline};
 use crate::gpu::plan::{Budget, Plan};
 use crate::gpu::upload::{self, SceneOnDevice};
 use crate::gpu::{device, Gpu, GpuError};
+use crate::layout::variant::Variant;
 use crate::layout::{CameraRecord, SceneBuffers, SceneHeader};
 use std::time::Instant;
 
@@ -26,14 +27,34 @@ pub struct GpuRenderer {
 }
 
 impl GpuRenderer {
-    /// Uploads `buffers` to `gpu`'s device and binds them for `pipeline` (both shared: the
-    /// pipeline takes seconds to build on a software adapter, so callers keep one).
+    /// Uploads `buffers` to `gpu`'s device and binds them for the pipeline of their variant,
+    /// taken from `kernels` or made there (a pipeline takes a second or so to build on a
+    /// software adapter, so callers keep their cache).
     pub async fn new(
+        gpu: &Gpu,
+        kernels: &Kernels,
+        buffers: &SceneBuffers,
+        budget: Budget,
+    ) -> Result<GpuRenderer, GpuError> {
+        let pipeline = kernels.get(&gpu.device, &Variant::of(buffers)).await?;
+        GpuRenderer::with_pipeline(gpu, &pipeline, buffers, budget).await
+    }
+
+    /// `new` with a pipeline of the caller's, whose variant must cover the scene's
+    /// (`Variant::covers`; a benchmark's or test's universal kernel with the scene's stack).
+    pub async fn with_pipeline(
         gpu: &Gpu,
         pipeline: &RenderPipeline,
         buffers: &SceneBuffers,
         budget: Budget,
     ) -> Result<GpuRenderer, GpuError> {
+        let variant = Variant::of(buffers);
+        if !pipeline.variant.covers(&variant) {
+            return Err(GpuError::Validation(format!(
+                "the pipeline of {:?} cannot render a scene of {variant:?}",
+                pipeline.variant
+            )));
+        }
         let device = &gpu.device;
         let scene = upload::upload(device, buffers)?;
         let scene_group = device::scoped(device, || {
@@ -58,9 +79,8 @@ impl GpuRenderer {
         buffers: &SceneBuffers,
     ) -> Result<GpuRenderer, GpuError> {
         let gpu = device::open(adapter, upload::largest_storage(buffers)).await?;
-        let pipeline = pipeline::create(&gpu.device).await?;
         let budget = Budget::for_adapter(&gpu.info);
-        GpuRenderer::new(&gpu, &pipeline, buffers, budget).await
+        GpuRenderer::new(&gpu, &Kernels::new(), buffers, budget).await
     }
 
     /// The device and adapter rendered on.

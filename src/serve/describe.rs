@@ -9,7 +9,8 @@ use crate::gpu::dispatch::WORKGROUP_SIZE;
 use crate::gpu::frame::{AccumulationRecord, FrameParams};
 use crate::gpu::pipeline::{FRAME_BINDINGS, SCENE_BINDINGS};
 use crate::gpu::plan::{Budget, MAX_SAMPLES_PER_DISPATCH};
-use crate::gpu::shader::ENTRY_POINT;
+use crate::gpu::shader::{ENTRY_POINT, STACK_LINE};
+use crate::layout::variant::Variant;
 use crate::layout::{CameraRecord, SceneHeader};
 use serde_json::{json, Value};
 use std::mem::{offset_of, size_of};
@@ -59,6 +60,21 @@ pub fn limits() -> Value {
     })
 }
 
+/// The kernel of one scene (in `/api/scene`): the line that sizes its traversal stack, to put
+/// in place of the served source's `stackLine`, and its pipeline-overridable constants, as
+/// `gpu::pipeline::create` builds it.
+pub fn kernel(variant: &Variant) -> Value {
+    let constants: serde_json::Map<String, Value> = variant
+        .constants()
+        .into_iter()
+        .map(|(name, value)| (name.to_string(), json!(value)))
+        .collect();
+    json!({
+        "stackLine": crate::gpu::shader::stack_line(variant.stack),
+        "constants": constants,
+    })
+}
+
 /// The description served as `/api/layout`.
 pub fn layout() -> Value {
     let bindings: Vec<Value> = SCENE_BINDINGS
@@ -81,6 +97,7 @@ pub fn layout() -> Value {
         .collect();
     json!({
         "entryPoint": ENTRY_POINT,
+        "stackLine": STACK_LINE,
         "workgroupSize": [WORKGROUP_SIZE.0, WORKGROUP_SIZE.1],
         "bindings": bindings,
         "frameParams": { "size": size_of::<FrameParams>(), "fields": fields },

@@ -5,6 +5,7 @@
 
 use crate::gpu::pipeline::SCENE_BINDINGS;
 use crate::gpu::upload::storage_bytes;
+use crate::layout::variant::Variant;
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
 use crate::scene::{Camera, MAX_RESOLUTION};
@@ -23,6 +24,9 @@ pub struct Good {
     pub blob: Vec<u8>,
     /// (offset, size) of each binding's bytes in `blob`.
     pub parts: Vec<(usize, usize)>,
+    /// The kernel the scene needs: the page builds its pipeline with the same stack and
+    /// constants as the native renderer.
+    pub variant: Variant,
 }
 
 impl Good {
@@ -34,6 +38,7 @@ impl Good {
             header: ready.buffers.header,
             blob,
             parts,
+            variant: Variant::of(&ready.buffers),
         }
     }
 
@@ -127,6 +132,7 @@ impl Current {
                     "fieldOfView": c.vfov_degrees,
                 },
                 "buffers": buffers,
+                "kernel": super::describe::kernel(&g.variant),
             })
         });
         json!({

@@ -342,21 +342,16 @@ impl App {
         let (shared, gpu) = (shared.clone(), gpu.clone());
         let threads = self.options.threads;
         let (bands, failures) = (self.proxy.clone(), self.proxy.clone());
-        let mut kernel: Option<pipeline::RenderPipeline> = None;
+        // One pipeline per scene variant: a reload with the same features reuses its kernel.
+        let kernels = pipeline::Kernels::new();
         let open = move |buffers: &SceneBuffers| -> Result<Renderer, String> {
             if !use_gpu {
                 return CpuRenderer::new(buffers.clone(), threads)
                     .map(Renderer::Cpu)
                     .map_err(|e| e.to_string());
             }
-            if kernel.is_none() {
-                kernel = Some(
-                    pollster::block_on(pipeline::create(&gpu.device)).map_err(|e| e.to_string())?,
-                );
-            }
-            let kernel = kernel.as_ref().expect("made above");
             let budget = Budget::for_adapter(&gpu.info);
-            let renderer = pollster::block_on(GpuRenderer::new(&gpu, kernel, buffers, budget))
+            let renderer = pollster::block_on(GpuRenderer::new(&gpu, &kernels, buffers, budget))
                 .map_err(|e| e.to_string())?;
             Ok(Renderer::Gpu(Box::new(renderer)))
         };

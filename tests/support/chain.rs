@@ -3,9 +3,10 @@
 //! (visited first by rays along -z), slot 0 a sibling that waits on the stack. Every sibling is
 //! empty but the one pushed at `leaf_level`, which holds the scene's one primitive: an emitting
 //! sphere of radius 1 at (0, 0, -3), of radiance 0.5, filling a 4 × 4 image. Siblings pushed
-//! after the stack's 32 entries are full are dropped, and counted as an overflow.
+//! after the stack's entries (those the scene's `bvh_depth` gets) are full are dropped, and
+//! counted as an overflow.
 
-use raytracer::layout::*;
+use raytracer::layout::{self, *};
 
 /// A node over the box [-1000, 1040]³ (cells of 2^3, 255 of them), every child box the whole.
 fn node(imask: u8, child_base_idx: u32, child_meta: [u8; 8]) -> CwBvhNode {
@@ -83,18 +84,30 @@ pub fn chain_scene(depth: u32, leaf_level: u32) -> SceneBuffers {
             scale: 1.0,
             ..MaterialRecord::default()
         }],
+        bvh_depth: layout::bvh::depth(&nodes),
         bvh_nodes: nodes,
         ..Default::default()
     }
 }
 
 /// The scenes of the overflow tests, with the overflows each camera ray makes and whether the
-/// sphere is seen: a chain as deep as the stack; one deeper with the sphere pushed before the
-/// stack filled; and one with the sphere's node the first dropped.
-pub fn overflow_cases() -> [(SceneBuffers, u64, bool); 3] {
-    [
-        (chain_scene(32, 0), 0, true),
-        (chain_scene(40, 31), 1, true),
-        (chain_scene(40, 32), 1, false),
-    ]
+/// sphere is seen, for the smallest and the largest stack (8 and 32 entries): a chain as deep
+/// as the stack, its depth told truly; then chains deeper than their `bvh_depth` says (8 more
+/// levels, hand-made as no `flatten` tree is), walked with the stack the told depth gets: one
+/// with the sphere pushed before the stack filled, one with the sphere's node the first
+/// dropped.
+pub fn overflow_cases() -> Vec<(SceneBuffers, u64, bool)> {
+    let told = |mut b: SceneBuffers, stack: u32| {
+        b.bvh_depth = stack + 1;
+        b
+    };
+    let mut cases = Vec::new();
+    for stack in [8, 32] {
+        let whole = chain_scene(stack, 0);
+        assert_eq!(layout::bvh::stack_entries(whole.bvh_depth), stack);
+        cases.push((whole, 0, true));
+        cases.push((told(chain_scene(stack + 8, stack - 1), stack), 1, true));
+        cases.push((told(chain_scene(stack + 8, stack), stack), 1, false));
+    }
+    cases
 }

@@ -21,6 +21,7 @@ const $ = (id) => document.getElementById(id);
 
 const state = {
   layout: null, device: null, pipeline: null, groupLayouts: null, display: null,
+  kernelSource: "", kernels: null, // the served WGSL; the pipelines made, by scene kernel
   name: "scene", adapterName: "",
   scene: null,      // {generation, width, height, samples, maxDepth, buffers, group, home}
   view: null,       // {from, at, up, fov}
@@ -102,14 +103,29 @@ async function compile(device, layout, kernel) {
       binding: b.binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.type },
     })),
   }));
+  return { groups, kernels: new Map() };
+}
+
+// The pipeline of one scene's kernel (`image.kernel`: the line that sizes its traversal stack
+// and its pipeline-overridable constants, as the native renderer builds it), made once per
+// distinct kernel: a reload with the same features reuses it.
+async function kernelFor(kernel) {
+  const key = JSON.stringify(kernel);
+  const made = state.kernels.get(key);
+  if (made) return made;
+  const { device, layout } = state;
+  if (!state.kernelSource.includes(layout.stackLine)) await fail("the kernel does not size its stack as described");
+  const code = state.kernelSource.replace(layout.stackLine, kernel.stackLine);
+  const module = device.createShaderModule({ code, label: "render.wgsl" });
   device.pushErrorScope("validation");
   const pipeline = await device.createComputePipelineAsync({
-    layout: device.createPipelineLayout({ bindGroupLayouts: groups }),
-    compute: { module, entryPoint: layout.entryPoint },
+    layout: device.createPipelineLayout({ bindGroupLayouts: state.groupLayouts }),
+    compute: { module, entryPoint: layout.entryPoint, constants: kernel.constants },
   });
   const error = await device.popErrorScope();
   if (error) await fail(`the kernel's pipeline: ${error.message}`);
-  return { pipeline, groups };
+  state.kernels.set(key, pipeline);
+  return pipeline;
 }
 
 // The display: the mean of each pixel's fixed-point sums, clamped and sRGB-encoded to 8 bits
@@ -202,6 +218,7 @@ async function reload() {
   const home = homeView(image);
   const keepView = state.scene && state.view && same(state.scene.home, home);
   enqueue(async () => {
+    state.pipeline = await kernelFor(image.kernel);
     const { buffers, group } = sceneBuffers(state.device, image, blob);
     if (state.scene) for (const b of state.scene.buffers) b.buffer.destroy();
     state.scene = {
@@ -564,8 +581,9 @@ async function main() {
   const mismatch = checkLayout(layout);
   if (mismatch) await fail(mismatch);
   state.device = await openDevice(layout);
-  const { pipeline, groups } = await compile(state.device, layout, kernel);
-  state.pipeline = pipeline;
+  const { groups, kernels } = await compile(state.device, layout, kernel);
+  state.kernelSource = kernel;
+  state.kernels = kernels;
   state.groupLayouts = groups;
   state.display = makeDisplay(state.device, layout);
   setupControls();
