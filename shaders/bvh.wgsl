@@ -182,16 +182,33 @@ fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
     return intersect_shape(prim, object_ray, origin_err, t_max);
 }
 
-// The result of a walk: the nearest (or, for an any-hit walk, the first) hit and its primitive.
+// Whether primitive `index` meets the world ray within (0, t_max): intersect_primitive's test,
+// but a mesh instance stops at the first triangle it meets (the twin of the CPU's `blocks`).
+fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
+    let prim = primitives[index];
+    var object_ray = ray;
+    var origin_err = vec3<f32>(0.0);
+    if prim.transform != NONE {
+        let m = transforms[prim.transform].object_from_world;
+        object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
+        origin_err = object_origin_error(m, ray.origin);
+    }
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        return mesh_occludes(prim, object_ray, origin_err, t_max);
+    }
+    return intersect_shape(prim, object_ray, origin_err, t_max).valid;
+}
+
+// The result of a walk: the nearest hit and its primitive.
 struct SceneQuery {
     hit: ShapeHit,
     primitive: u32,
 }
 
-// Walks the tree, then the unbounded primitives. With `any_hit`, stops at the first hit. One
-// loop over both, so that the intersection code is inlined once per query (a software
-// adapter compiles every inlined copy).
-fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
+// Walks the tree, then the unbounded primitives, for the nearest hit. One loop over both, so
+// that the intersection code is inlined once per query (a software adapter compiles every
+// inlined copy).
+fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
     var best = SceneQuery(no_hit(), NONE);
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
@@ -214,9 +231,6 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
         if h.valid {
             best = SceneQuery(h, index);
             t_max = h.t;
-            if any_hit {
-                return best;
-            }
         }
     }
     return best;
@@ -238,7 +252,7 @@ struct Hit {
 }
 
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
-    let q = query_scene(ray, t_max, false);
+    let q = query_scene(ray, t_max);
     if !q.hit.valid {
         return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     }
@@ -271,6 +285,30 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     return Hit(true, q.primitive, q.hit.t, p, err, n, q.hit.front, s, uv, prim.material, q.hit.face);
 }
 
+// Whether anything meets the ray within (0, t_max): an any-hit walk of the tree, then the
+// unbounded primitives, in one loop as query_scene's, that stops at the first occluder and keeps
+// no hit (the twin of the CPU's `occluded`).
 fn occluded(ray: Ray, t_max: f32) -> bool {
-    return query_scene(ray, t_max, true).hit.valid;
+    var walk = start_walk(0u, ray);
+    var walking = header.node_count > 0u;
+    var unbounded = header.bounded_count;
+    loop {
+        var index = NONE;
+        if walking {
+            index = walk_next(&walk, t_max);
+            walking = index != NONE;
+        }
+        if index == NONE {
+            if !USE_UNBOUNDED || unbounded >= header.primitive_count {
+                return false;
+            }
+            index = unbounded;
+            unbounded += 1u;
+        }
+        if primitive_occludes(index, ray, t_max) {
+            return true;
+        }
+    }
+    // Not reached: the loop ends only by returning.
+    return false;
 }

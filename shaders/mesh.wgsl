@@ -38,6 +38,25 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_
     return best;
 }
 
+// Whether any triangle of a mesh instance meets the object-space ray within (0, t_max):
+// intersect_mesh's test, stopping at the first triangle it meets (the twin of mesh_blocks).
+fn mesh_occludes(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max: f32) -> bool {
+    let words = mesh_words(prim);
+    var walk = start_walk(words.x, ray);
+    loop {
+        let index = walk_next(&walk, t_max);
+        if index == NONE {
+            return false;
+        }
+        let r = words.y + 3u * index;
+        if intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, origin_err, t_max).valid {
+            return true;
+        }
+    }
+    // Not reached: the loop ends only by returning.
+    return false;
+}
+
 // The object-space shading normal (not unit) and texture coordinates at a mesh hit.
 struct MeshSurface {
     shading: vec3<f32>,

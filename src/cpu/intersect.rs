@@ -4,7 +4,7 @@
 //! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
 use super::bvh::{stack_of, traverse};
-use super::mesh::{intersect_mesh, mesh_surface};
+use super::mesh::{intersect_mesh, mesh_blocks, mesh_surface};
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
 use super::transform::{normal_to_world, point_to_world, ray_to_object};
@@ -124,8 +124,24 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     })
 }
 
+/// Whether primitive `index` meets the world ray within (0, t_max): `intersect_primitive`'s
+/// test, but a mesh instance stops at the first triangle it meets (`mesh_blocks`).
+pub fn blocks(buffers: &SceneBuffers, index: u32, ray: &Ray, t_max: f32) -> bool {
+    let prim = &buffers.primitives[index as usize];
+    let (object_ray, origin_err) = if prim.transform == NONE {
+        (*ray, Vec3::ZERO)
+    } else {
+        ray_to_object(&buffers.transforms[prim.transform as usize], ray)
+    };
+    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+        mesh_blocks(buffers, prim, &object_ray, origin_err, t_max)
+    } else {
+        intersect_shape(prim, &object_ray, origin_err, t_max).is_some()
+    }
+}
+
 /// Whether any primitive meets the ray within (0, t_max): an any-hit search that stops at the
-/// first.
+/// first occluder, keeping no hit (the shadow rays' query).
 pub fn occluded(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> bool {
     let mut blocked = false;
     traverse(
@@ -134,7 +150,7 @@ pub fn occluded(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> bool {
         ray,
         t_max,
         |index, t| {
-            if intersect_primitive(buffers, index, ray, t).is_some() {
+            if blocks(buffers, index, ray, t) {
                 blocked = true;
                 return None;
             }
@@ -145,5 +161,5 @@ pub fn occluded(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> bool {
         return true;
     }
     (buffers.header.bounded_count..buffers.header.primitive_count)
-        .any(|index| intersect_primitive(buffers, index, ray, t_max).is_some())
+        .any(|index| blocks(buffers, index, ray, t_max))
 }

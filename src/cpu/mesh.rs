@@ -64,6 +64,36 @@ pub fn intersect_mesh(
     })
 }
 
+/// Whether any triangle of a mesh instance meets the object-space `ray` within (0, t_max):
+/// `intersect_mesh`'s test, stopping at the first triangle it meets (the winding flag does not
+/// change whether a triangle is met).
+pub fn mesh_blocks(
+    buffers: &SceneBuffers,
+    prim: &PrimitiveRecord,
+    ray: &Ray,
+    origin_err: Vec3,
+    t_max: f32,
+) -> bool {
+    let [root, base, _, _] = mesh_words(prim);
+    let mut blocked = false;
+    traverse_from(
+        &buffers.bvh_nodes,
+        root,
+        stack_of(buffers),
+        ray,
+        t_max,
+        |index, t| {
+            let ([a, b, c], _) = triangle(buffers, base, index);
+            if intersect_triangle(a, b, c, ray, origin_err, t).is_some() {
+                blocked = true;
+                return None;
+            }
+            Some(t)
+        },
+    );
+    blocked
+}
+
 /// The surface of a mesh instance at the object-space hit `hit`: the object-space shading
 /// normal (interpolated from the vertex normals under `FLAG_SMOOTH`, else the geometric one;
 /// not unit) and the texture coordinates (interpolated under `FLAG_UV`, else zero). The
