@@ -226,7 +226,7 @@ struct Hit {
     normal: vec3<f32>,          // unit, on the shape's outer side (FLAG_FLIP_FACE not applied)
     front: bool,                // the ray arrived on the side `normal` points to
     shading_normal: vec3<f32>,  // unit, on the side of `normal`: a smooth mesh's, else `normal`
-    uv: vec2<f32>,              // a mesh's texture coordinates, else zero
+    uv: vec2<f32>,              // texture coordinates (uv.wgsl): a mesh's, or when the texture reads them
     material: u32,
     face: u32,                  // cuboid face or mesh triangle: the light is prim.light + face
 }
@@ -243,6 +243,8 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
         let surface = mesh_surface(prim, q.hit);
         shading = surface.shading;
         uv = surface.uv;
+    } else if reads_uv(materials[prim.material]) {
+        uv = surface_uv(prim, q.hit);
     }
     var p = q.hit.p;
     var err = q.hit.err;

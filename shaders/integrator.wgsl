@@ -57,7 +57,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         }
         var albedo = vec3<f32>(1.0);
         if material.texture != NONE {
-            albedo = texture_value(material, hit.p);
+            albedo = texture_value(material, hit.p, hit.uv);
         }
         let specular_surface = is_specular(material);
         if !specular_surface {
@@ -101,7 +101,7 @@ fn emitted(path: Path, hit: Hit) -> vec4<f32> {
     if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
         return vec4<f32>(0.0);
     }
-    let emission = texture_value(material, hit.p);
+    let emission = texture_value(material, hit.p, hit.uv);
     if path.specular || prim.light == NONE {
         return vec4<f32>(emission, 1.0);
     }

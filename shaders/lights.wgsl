@@ -77,9 +77,21 @@ fn pick_light(count: u32, u: f32, v: f32) -> u32 {
     return light.alias_index;
 }
 
-fn area_emission(light: LightRecord, p: vec3<f32>) -> vec3<f32> {
+// The emitted radiance of area light `index` at the world-space point p, with the texture
+// coordinates of p taken to object space when the texture reads them.
+fn area_emission(index: u32, light: LightRecord, p: vec3<f32>) -> vec3<f32> {
     let prim = primitives[light.primitive];
-    return texture_value(materials[prim.material], p);
+    let material = materials[prim.material];
+    var uv = vec2<f32>(0.0);
+    if reads_uv(material) {
+        var object_p = p;
+        if prim.transform != NONE {
+            object_p = transform_point(transforms[prim.transform].object_from_world, p);
+        }
+        let hit = ShapeHit(true, 0.0, object_p, vec3<f32>(0.0), vec3<f32>(0.0), true, index - prim.light);
+        uv = surface_uv(prim, hit);
+    }
+    return texture_value(material, p, uv);
 }
 
 // Solid-angle density at x of the point y chosen uniformly by area; zero on the back side.
@@ -144,7 +156,7 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
                 sp = on_face(index, y);
             }
             let to = sp.p - x;
-            return LightSample(true, to / vec_length(to), area_emission(light, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, to / vec_length(to), area_emission(index, light, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_SPHERE: {
             if (primitives[light.primitive].kind & FLAG_FLIP_FACE) != 0u {
@@ -164,7 +176,7 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
             // Projected onto the sphere, as its intersection's hits are.
             let sp = on_sphere(light, x + wi * t);
-            return LightSample(true, wi, area_emission(light, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, wi, area_emission(index, light, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_POINT: {
             let to = p - x;

@@ -1,17 +1,5 @@
-// Textures and scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
-// reflectance and total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
-
-fn texture_value(texture: MaterialRecord, p: vec3<f32>) -> vec3<f32> {
-    if texture.texture == TEXTURE_CHECKER {
-        let cells = floor(p.x / texture.scale) + floor(p.y / texture.scale) + floor(p.z / texture.scale);
-        let half_cells = cells * 0.5;
-        if half_cells == floor(half_cells) {
-            return texture.even;
-        }
-        return texture.odd;
-    }
-    return texture.even;
-}
+// Scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
+// reflectance and total internal reflection): the twin of src/cpu/material.rs.
 
 // A sampled continuation; `valid` false is an absorbed path.
 struct Scatter {

@@ -58,8 +58,8 @@ fn mesh_surface(prim: PrimitiveRecord, hit: ShapeHit) -> MeshSurface {
     let w0 = vec3<f32>(dot(cross(c - b, p - b), n), dot(cross(a - c, p - c), n), dot(cross(b - a, p - a), n));
     let w = w0 / (w0.x + w0.y + w0.z);
     if (prim.kind & (FLAG_SMOOTH | FLAG_UV)) == 0u {
-        // The mesh has no vertex records.
-        return MeshSurface(hit.n, vec2<f32>(0.0));
+        // The mesh has no vertex records: its texture coordinates are the barycentrics.
+        return MeshSurface(hit.n, w.yz);
     }
     let va = geometry[words.z + bitcast<u32>(ra.w)];
     let vb = geometry[words.z + bitcast<u32>(rb.w)];
@@ -75,7 +75,7 @@ fn mesh_surface(prim: PrimitiveRecord, hit: ShapeHit) -> MeshSurface {
             shading = s;
         }
     }
-    var uv = vec2<f32>(0.0);
+    var uv = w.yz;
     if (prim.kind & FLAG_UV) != 0u {
         uv = va.zw * w.x + vb.zw * w.y + vc.zw * w.z;
     }

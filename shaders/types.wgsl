@@ -26,6 +26,13 @@ const MATERIAL_DIFFUSE_LIGHT: u32 = 3u;
 
 const TEXTURE_SOLID: u32 = 0u;
 const TEXTURE_CHECKER: u32 = 1u;
+const TEXTURE_CHECKER_UV: u32 = 2u;
+const TEXTURE_IMAGE: u32 = 3u;
+const TEXTURE_NOISE: u32 = 4u;
+const WRAP_REPEAT: u32 = 0u;
+const WRAP_CLAMP: u32 = 1u;
+const NOISE_POINTS: u32 = 256u;
+const PLANE_TILE: f32 = 1.0;
 
 const LIGHT_PARALLELOGRAM: u32 = 0u;
 const LIGHT_TRIANGLE: u32 = 1u;
@@ -81,8 +88,14 @@ struct MaterialRecord {
     odd: vec3<f32>,
     param: f32,         // METAL: fuzz; DIELECTRIC: refractive index
     texture: u32,       // TEXTURE_*; NONE for DIELECTRIC
-    scale: f32,         // CHECKER: cell side
+    scale: f32,         // CHECKER: cell side; NOISE: frequency
     _pad: vec2<u32>,
+    uv_scale: vec2<f32>,  // IMAGE: texture coordinates' scale and offset
+    uv_offset: vec2<f32>,
+    image: u32,         // IMAGE: texture array layer; NOISE: first geometry record of its tables
+    width: u32,         // IMAGE: size in texels
+    height: u32,
+    wrap: u32,          // IMAGE: WRAP_*
 }
 
 struct LightRecord {

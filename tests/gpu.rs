@@ -1090,7 +1090,7 @@ fn a_scene_buffer_over_the_device_limit_fails_upload_with_its_name() {
     let count = (limit / 64 + 1) as usize;
     let mut buffers = plane_scene(4, 4, 1, 0, false);
     buffers.primitives = vec![PrimitiveRecord::default(); count];
-    let err = upload::upload(&cx.gpu.device, &buffers).unwrap_err();
+    let err = upload::upload(&cx.gpu.device, &cx.gpu.queue, &buffers).unwrap_err();
     assert!(
         matches!(err, GpuError::TooLarge { buffer: "primitives", size, limit: l, .. }
             if size == count as u64 * 64 && l == limit),

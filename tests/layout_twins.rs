@@ -153,7 +153,8 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "MaterialRecord",
         size_of::<MaterialRecord>(),
-        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad),
+        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad, uv_scale,
+            uv_offset, image, width, height, wrap),
         &[],
     );
     check(
@@ -224,6 +225,12 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
         ("MATERIAL_DIFFUSE_LIGHT", MATERIAL_DIFFUSE_LIGHT),
         ("TEXTURE_SOLID", TEXTURE_SOLID),
         ("TEXTURE_CHECKER", TEXTURE_CHECKER),
+        ("TEXTURE_CHECKER_UV", TEXTURE_CHECKER_UV),
+        ("TEXTURE_IMAGE", TEXTURE_IMAGE),
+        ("TEXTURE_NOISE", TEXTURE_NOISE),
+        ("WRAP_REPEAT", WRAP_REPEAT),
+        ("WRAP_CLAMP", WRAP_CLAMP),
+        ("NOISE_POINTS", NOISE_POINTS),
         ("LIGHT_PARALLELOGRAM", LIGHT_PARALLELOGRAM),
         ("LIGHT_TRIANGLE", LIGHT_TRIANGLE),
         ("LIGHT_SPHERE", LIGHT_SPHERE),
@@ -274,6 +281,7 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("ROULETTE_MAX_SURVIVAL", integrator::ROULETTE_MAX_SURVIVAL),
         ("FIXED_SCALE", fixed::FIXED_SCALE),
         ("MAX_SAMPLE_RADIANCE", fixed::MAX_SAMPLE_RADIANCE),
+        ("PLANE_TILE", raytracer::layout::PLANE_TILE),
     ];
     let wgsl = Wgsl::parse();
     let (ints, fl) = (wgsl.constants(), wgsl.float_constants());

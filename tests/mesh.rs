@@ -458,6 +458,7 @@ fn mesh_scene(mesh: Mesh, instances: Vec<MeshInstance>, cam: Camera, ambient: f3
         },
         meshes: vec![mesh],
         instances,
+        images: Vec::new(),
     }
 }
 

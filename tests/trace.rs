@@ -135,6 +135,7 @@ fn scene(camera: Camera, objects: Vec<Object>, materials: Vec<Material>, lights:
         lights,
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

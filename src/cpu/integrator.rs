@@ -84,7 +84,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         let albedo = if material.texture == NONE {
             Vec3::ONE
         } else {
-            texture_value(material, hit.p)
+            texture_value(buffers, material, hit.p, hit.uv)
         };
         let specular_surface = is_specular(material);
         if !specular_surface {
@@ -145,7 +145,7 @@ fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
     if hit.front == (prim.kind & FLAG_FLIP_FACE != 0) {
         return (Vec3::ZERO, 0.0);
     }
-    let emission = texture_value(material, hit.p);
+    let emission = texture_value(buffers, material, hit.p, hit.uv);
     if path.specular || prim.light == NONE {
         return (emission, 1.0);
     }

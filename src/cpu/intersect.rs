@@ -7,7 +7,9 @@ use super::bvh::traverse;
 use super::mesh::{intersect_mesh, mesh_surface};
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
+use super::texture::reads_uv;
 use super::transform::{normal_to_world, point_to_world, ray_to_object};
+use super::uv::surface_uv;
 use crate::layout::{SceneBuffers, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
 use glam::{Vec2, Vec3};
 
@@ -31,7 +33,8 @@ pub struct Hit {
     /// Unit world-space shading normal, on the side of `normal`: interpolated from a smooth
     /// mesh's vertex normals, else `normal` itself.
     pub shading_normal: Vec3,
-    /// Texture coordinates: a mesh's interpolated ones, else zero.
+    /// Texture coordinates (`uv::surface_uv`, from the object-space point): a mesh's always,
+    /// another shape's when its material's texture reads them (`texture::reads_uv`), else zero.
     pub uv: Vec2,
     /// Index into `materials`.
     pub material: u32,
@@ -85,6 +88,8 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     let prim = &buffers.primitives[index as usize];
     let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_surface(buffers, prim, &h)
+    } else if reads_uv(&buffers.materials[prim.material as usize]) {
+        (h.n, surface_uv(buffers, prim, &h))
     } else {
         (h.n, Vec2::ZERO)
     };

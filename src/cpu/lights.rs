@@ -9,11 +9,13 @@
 
 use super::ray::gamma;
 use super::sampling::to_world;
+use super::shapes::ShapeHit;
 use super::shapes::{axis_vector, sphere_point};
-use super::texture::texture_value;
+use super::texture::{reads_uv, texture_value};
 use super::transform::{normal_to_world, point_to_world, transform_point};
+use super::uv::surface_uv;
 use crate::layout::*;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
 /// A sampled light contribution toward a shading point `x`.
@@ -52,11 +54,33 @@ pub fn pick_light(lights: &[LightRecord], count: u32, u: f32, v: f32) -> u32 {
     }
 }
 
-/// The emitted radiance of an area light's primitive at `p`.
-fn area_emission(buffers: &SceneBuffers, light: &LightRecord, p: Vec3) -> Vec3 {
+/// The emitted radiance of area light `index`'s primitive at the world-space point `p`; the
+/// texture coordinates, when its texture reads them, from `p` taken to object space (the
+/// face is the light's place among its primitive's entries: a cuboid face, a mesh triangle).
+fn area_emission(buffers: &SceneBuffers, index: u32, light: &LightRecord, p: Vec3) -> Vec3 {
     let prim = &buffers.primitives[light.primitive as usize];
     let material = &buffers.materials[prim.material as usize];
-    texture_value(material, p)
+    let mut uv = Vec2::ZERO;
+    if reads_uv(material) {
+        let object_p = if prim.transform == NONE {
+            p
+        } else {
+            transform_point(
+                &buffers.transforms[prim.transform as usize].object_from_world,
+                p,
+            )
+        };
+        let hit = ShapeHit {
+            t: 0.0,
+            p: object_p,
+            n: Vec3::ZERO,
+            err: Vec3::ZERO,
+            front: true,
+            face: index - prim.light,
+        };
+        uv = surface_uv(buffers, prim, &hit);
+    }
+    texture_value(buffers, material, p, uv)
 }
 
 /// Solid-angle density, at `x`, of choosing the point `y` on a parallelogram or triangle light
@@ -130,7 +154,7 @@ pub fn sample_light(
             let to = point - x;
             Some(LightSample {
                 wi: to / to.length(),
-                radiance: area_emission(buffers, light, point),
+                radiance: area_emission(buffers, index, light, point),
                 pdf: light.pmf * pdf,
                 delta: false,
                 point,
@@ -159,7 +183,7 @@ pub fn sample_light(
             let (point, point_err, normal) = on_sphere(buffers, light, x + wi * t);
             Some(LightSample {
                 wi,
-                radiance: area_emission(buffers, light, point),
+                radiance: area_emission(buffers, index, light, point),
                 pdf: light.pmf / (2.0 * PI * one_minus_cos_max),
                 delta: false,
                 point,

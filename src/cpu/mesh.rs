@@ -59,7 +59,8 @@ pub fn intersect_mesh(
 
 /// The surface of a mesh instance at the object-space hit `hit`: the object-space shading
 /// normal (interpolated from the vertex normals under `FLAG_SMOOTH`, else the geometric one;
-/// not unit) and the texture coordinates (interpolated under `FLAG_UV`, else zero). The
+/// not unit) and the texture coordinates (interpolated under `FLAG_UV`, else the
+/// barycentrics of vertices b and c). The
 /// barycentric weights of the point are the areas of the triangles it makes with each edge.
 pub fn mesh_surface(
     buffers: &SceneBuffers,
@@ -77,8 +78,8 @@ pub fn mesh_surface(
     );
     let w = w / (w.x + w.y + w.z);
     if prim.kind & (FLAG_SMOOTH | FLAG_UV) == 0 {
-        // The mesh has no vertex records.
-        return (hit.n, Vec2::ZERO);
+        // The mesh has no vertex records: its texture coordinates are the barycentrics.
+        return (hit.n, Vec2::new(w.y, w.z));
     }
     let vertex = |k: usize| Vec4::from(buffers.geometry[(vertices + index[k]) as usize]);
     let (va, vb, vc) = (vertex(0), vertex(1), vertex(2));
@@ -100,7 +101,7 @@ pub fn mesh_surface(
     let uv = if prim.kind & FLAG_UV != 0 {
         Vec2::new(va.z, va.w) * w.x + Vec2::new(vb.z, vb.w) * w.y + Vec2::new(vc.z, vc.w) * w.z
     } else {
-        Vec2::ZERO
+        Vec2::new(w.y, w.z)
     };
     (shading, uv)
 }

@@ -8,11 +8,13 @@
 pub mod bvh;
 pub mod camera;
 pub mod features;
+pub mod filter;
 pub mod integrator;
 pub mod intersect;
 pub mod lights;
 pub mod material;
 pub mod mesh;
+pub mod noise;
 pub mod ray;
 pub mod render;
 pub mod rng;
@@ -21,6 +23,8 @@ pub mod sampling;
 pub mod shapes;
 pub mod texture;
 pub mod transform;
+pub mod trig;
+pub mod uv;
 
 pub use features::Features;
 pub use integrator::trace_sample;

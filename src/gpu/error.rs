@@ -44,6 +44,18 @@ pub enum GpuError {
         /// The `wgpu::Limits` field that bounds it.
         limit_name: &'static str,
     },
+    /// The image textures' array exceeds an adapter limit.
+    #[error(
+        "gpu: the image textures need {size} {what}, over this adapter's {limit_name} of \
+         {limit}; use smaller or fewer images, or pass --backend cpu"
+    )]
+    TextureTooLarge {
+        /// What is counted: texels a side, layers, bytes.
+        what: &'static str,
+        size: u64,
+        limit: u64,
+        limit_name: &'static str,
+    },
     /// Reading the result back failed, or it does not hold the samples traced.
     #[error("gpu: cannot read the image back: {0}")]
     Readback(String),

@@ -21,6 +21,8 @@ pub enum BindingKind {
     Storage,
     /// `var<storage, read_write>`.
     StorageReadWrite,
+    /// `texture_2d_array<f32>` of an unfilterable float format, read with `textureLoad`.
+    TextureArray,
 }
 
 impl BindingKind {
@@ -30,14 +32,27 @@ impl BindingKind {
             BindingKind::Uniform => "uniform",
             BindingKind::Storage => "read-only-storage",
             BindingKind::StorageReadWrite => "storage",
+            BindingKind::TextureArray => "texture-2d-array",
         }
     }
 
-    fn ty(self) -> wgpu::BufferBindingType {
+    fn ty(self) -> wgpu::BindingType {
+        let buffer = |ty| wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
         match self {
-            BindingKind::Uniform => wgpu::BufferBindingType::Uniform,
-            BindingKind::Storage => wgpu::BufferBindingType::Storage { read_only: true },
-            BindingKind::StorageReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+            BindingKind::Uniform => buffer(wgpu::BufferBindingType::Uniform),
+            BindingKind::Storage => buffer(wgpu::BufferBindingType::Storage { read_only: true }),
+            BindingKind::StorageReadWrite => {
+                buffer(wgpu::BufferBindingType::Storage { read_only: false })
+            }
+            BindingKind::TextureArray => wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2Array,
+                multisampled: false,
+            },
         }
     }
 }
@@ -61,9 +76,9 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
 }
 
 /// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
-/// `upload::STORAGE_NAMES` order. The pipeline's layout is made from this table, and `serve`
-/// describes it to the page, so both follow the kernel alike.
-pub const SCENE_BINDINGS: [Binding; 8] = [
+/// `upload::STORAGE_NAMES` order, then the image textures' array. The pipeline's layout is made
+/// from this table, and `serve` describes it to the page, so both follow the kernel alike.
+pub const SCENE_BINDINGS: [Binding; 9] = [
     binding(0, 0, "header", BindingKind::Uniform),
     binding(0, 1, "camera", BindingKind::Uniform),
     binding(0, 2, "primitives", BindingKind::Storage),
@@ -72,6 +87,7 @@ pub const SCENE_BINDINGS: [Binding; 8] = [
     binding(0, 5, "lights", BindingKind::Storage),
     binding(0, 6, "bvh_nodes", BindingKind::Storage),
     binding(0, 7, "geometry", BindingKind::Storage),
+    binding(0, 9, "texels", BindingKind::TextureArray),
 ];
 
 /// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
@@ -86,11 +102,7 @@ fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding: b.binding,
         visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: b.kind.ty(),
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
+        ty: b.kind.ty(),
         count: None,
     }
 }
@@ -144,7 +156,7 @@ pub fn scene_bind_group(
     pipeline: &RenderPipeline,
     scene: &SceneOnDevice,
 ) -> wgpu::BindGroup {
-    let entries: Vec<_> = [&scene.header, &scene.camera]
+    let mut entries: Vec<_> = [&scene.header, &scene.camera]
         .into_iter()
         .chain(&scene.storage)
         .enumerate()
@@ -153,6 +165,10 @@ pub fn scene_bind_group(
             resource: buffer.as_entire_binding(),
         })
         .collect();
+    entries.push(wgpu::BindGroupEntry {
+        binding: 9,
+        resource: wgpu::BindingResource::TextureView(&scene.texels_view),
+    });
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("scene"),
         layout: &pipeline.scene_layout,

@@ -4,7 +4,7 @@
 //! checked against the adapter's limits first. It knows nothing of what the records mean.
 
 use super::GpuError;
-use crate::layout::SceneBuffers;
+use crate::layout::{SceneBuffers, Texels};
 use bytemuck::Pod;
 use wgpu::util::DeviceExt;
 
@@ -25,6 +25,114 @@ pub struct SceneOnDevice {
     pub camera: wgpu::Buffer,
     /// In `STORAGE_NAMES` order.
     pub storage: Vec<wgpu::Buffer>,
+    /// The image textures' array (binding 9), and its view as a 2D array.
+    pub texels: wgpu::Texture,
+    pub texels_view: wgpu::TextureView,
+}
+
+/// The size of the texture array as uploaded: one zeroed texel when the scene has no images.
+pub fn texel_extent(texels: &Texels) -> (u32, u32, u32) {
+    if texels.layers == 0 {
+        (1, 1, 1)
+    } else {
+        (texels.width, texels.height, texels.layers)
+    }
+}
+
+/// The bytes of the texture array as uploaded (rgba32float, layer by layer, row by row).
+pub fn texel_bytes(texels: &Texels) -> Vec<u8> {
+    if texels.layers == 0 {
+        vec![0; 16]
+    } else {
+        bytemuck::cast_slice(&texels.data).to_vec()
+    }
+}
+
+/// Checks the texture array against the adapter's limits.
+pub fn check_texels(texels: &Texels, limits: &wgpu::Limits) -> Result<(), GpuError> {
+    let (width, height, layers) = texel_extent(texels);
+    let side = u64::from(width.max(height));
+    let bounds = [
+        (
+            "texels a side",
+            side,
+            u64::from(limits.max_texture_dimension_2d),
+            "max_texture_dimension_2d",
+        ),
+        (
+            "layers",
+            u64::from(layers),
+            u64::from(limits.max_texture_array_layers),
+            "max_texture_array_layers",
+        ),
+        (
+            "bytes",
+            texel_bytes_len(texels),
+            limits.max_buffer_size,
+            "max_buffer_size",
+        ),
+    ];
+    for (what, size, limit, limit_name) in bounds {
+        if size > limit {
+            return Err(GpuError::TextureTooLarge {
+                what,
+                size,
+                limit,
+                limit_name,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn texel_bytes_len(texels: &Texels) -> u64 {
+    let (w, h, l) = texel_extent(texels);
+    u64::from(w) * u64::from(h) * u64::from(l) * 16
+}
+
+/// Creates and fills the texture array of `texels`.
+fn upload_texels(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texels: &Texels,
+) -> (wgpu::Texture, wgpu::TextureView) {
+    let (width, height, layers) = texel_extent(texels);
+    let size = wgpu::Extent3d {
+        width,
+        height,
+        depth_or_array_layers: layers,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("texels"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture: &texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        &texel_bytes(texels),
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(width * 16),
+            rows_per_image: Some(height),
+        },
+        size,
+    );
+    let view = texture.create_view(&wgpu::TextureViewDescriptor {
+        label: Some("texels"),
+        dimension: Some(wgpu::TextureViewDimension::D2Array),
+        ..Default::default()
+    });
+    (texture, view)
 }
 
 /// The bytes of `records`, or one zeroed record's bytes when there are none.
@@ -96,13 +204,20 @@ pub fn check_storage(
     Ok(())
 }
 
-/// Uploads `scene` to `device`, after checking every buffer against the device's limits.
-pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevice, GpuError> {
+/// Uploads `scene` to `device`, after checking every buffer and the texture array against the
+/// device's limits.
+pub fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    scene: &SceneBuffers,
+) -> Result<SceneOnDevice, GpuError> {
     let limits = device.limits();
     let bytes = storage_bytes(scene);
     for (name, data) in STORAGE_NAMES.iter().zip(&bytes) {
         check_storage(name, data.len() as u64, &limits)?;
     }
+    check_texels(&scene.texels, &limits)?;
+    let (texels, texels_view) = upload_texels(device, queue, &scene.texels);
     let uniform = |label: &str, contents: &[u8]| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
@@ -128,6 +243,8 @@ pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevi
         header,
         camera,
         storage,
+        texels,
+        texels_view,
     })
 }
 

@@ -9,7 +9,7 @@ use super::bvh::build_bvh;
 use super::camera::camera_record;
 use super::instance::{instance_box, instance_record, link_meshes, mesh_lights};
 use super::light_table::{LightTable, MAX_MESH_LIGHTS};
-use super::material::{mean_emission, push_material};
+use super::material::{link_noise, mean_emission, push_material};
 use super::mesh::{pack_meshes, MeshBuffers};
 use super::primitive::{pack_shape, Baked};
 use super::sources::Sources;
@@ -39,8 +39,9 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let camera = camera_record(&scene.camera)?;
     let mut materials = Vec::with_capacity(scene.materials.len());
     for material in &scene.materials {
-        push_material(&mut materials, material);
+        push_material(&mut materials, material, &scene.images);
     }
+    let texels = Texels::of(&scene.images);
     let sources = Sources::new(scene, &mut materials)?;
     check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;
@@ -51,12 +52,18 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let radius = scene_radius(&boxes, scene.camera.look_from);
     let bvh = build_bvh(boxes)?;
     let order = bvh.order.iter().map(|&i| bounded[i as usize]);
-    let mut placed = place(scene, &sources, order.chain(unbounded), &materials, &meshes)?;
+    let radiances: Vec<Vec3> = materials
+        .iter()
+        .map(|m| mean_emission(m, &texels))
+        .collect();
+    let mut placed = place(scene, &sources, order.chain(unbounded), &radiances, &meshes)?;
     drop(bounded);
     check_count("transforms", placed.transforms.len())?;
     let lights = placed.lights.finish(&scene.lights, radius);
     check_count("lights", lights.len())?;
-    let geometry = std::mem::take(&mut meshes.geometry);
+    let mut geometry = std::mem::take(&mut meshes.geometry);
+    link_noise(&mut materials, &mut geometry);
+    check_count("geometry records", geometry.len())?;
     let mut bvh_nodes = bvh.nodes;
     link_meshes(&mut placed.primitives, meshes, &mut bvh_nodes);
     check_count("BVH nodes", bvh_nodes.len())?;
@@ -82,6 +89,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         lights,
         bvh_nodes,
         geometry,
+        texels,
         bvh_depth: bvh.depth,
     })
 }
@@ -123,7 +131,7 @@ fn place(
     scene: &Scene,
     sources: &Sources,
     order: impl Iterator<Item = u32>,
-    materials: &[MaterialRecord],
+    radiances: &[Vec3],
     meshes: &MeshBuffers,
 ) -> Result<Placed, LayoutError> {
     let mut out = Placed {
@@ -134,7 +142,7 @@ fn place(
     };
     for index in order {
         if let Some((n, instance)) = sources.instance(index as usize) {
-            place_instance(scene, n, instance, materials, meshes, &mut out)?;
+            place_instance(scene, n, instance, radiances, meshes, &mut out)?;
             continue;
         }
         let placement = sources.get(index as usize);
@@ -156,7 +164,7 @@ fn place(
             }
         };
         let position = out.primitives.len() as u32;
-        let radiance = mean_emission(&materials[baked.material as usize]);
+        let radiance = radiances[baked.material as usize];
         let (kind, data) = pack_shape(&baked.shape);
         out.primitives.push(PrimitiveRecord {
             kind: kind | if baked.flip_face { FLAG_FLIP_FACE } else { 0 },
@@ -175,12 +183,12 @@ fn place_instance(
     scene: &Scene,
     n: usize,
     instance: &crate::scene::MeshInstance,
-    materials: &[MaterialRecord],
+    radiances: &[Vec3],
     meshes: &MeshBuffers,
     out: &mut Placed,
 ) -> Result<(), LayoutError> {
     let mut record = instance_record(scene, n, instance, meshes, &mut out.transforms)?;
-    let radiance = mean_emission(&materials[record.material as usize]);
+    let radiance = radiances[record.material as usize];
     let count = meshes.meshes[instance.mesh.0 as usize].triangle_count as usize;
     if radiance.max_element() > 0.0 && out.mesh_lights + count <= MAX_MESH_LIGHTS {
         let position = out.primitives.len() as u32;
@@ -265,6 +273,7 @@ mod tests {
             lights: Lights::default(),
             meshes: Vec::new(),
             instances: Vec::new(),
+            images: Vec::new(),
         }
     }
 

@@ -310,6 +310,7 @@ mod tests {
             lights,
             meshes: Vec::new(),
             instances: Vec::new(),
+            images: Vec::new(),
         }
     }
 

@@ -14,15 +14,18 @@ pub mod instance;
 pub mod light_table;
 pub mod material;
 pub mod mesh;
+pub mod noise;
 pub mod primitive;
 pub mod records;
 mod sah;
 pub mod sources;
+pub mod texels;
 pub mod transform;
 
 pub use error::LayoutError;
 pub use flatten::flatten;
 pub use records::*;
+pub use texels::Texels;
 
 /// The whole flattened scene. Buffers are never empty when uploaded: the GPU side pads an empty
 /// one with a single zeroed record, and counts come from `header`.
@@ -42,6 +45,8 @@ pub struct SceneBuffers {
     pub bvh_nodes: Vec<CwBvhNode>,
     /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
     pub geometry: Vec<[f32; 4]>,
+    /// The image textures' texels (group 0 binding 9 on the GPU).
+    pub texels: Texels,
     /// Levels of the top-level tree in `bvh_nodes` from the root to the deepest node (the root
     /// alone is 1; 0 without nodes). A traversal holds at most `bvh_depth - 1` stack entries;
     /// `flatten` never makes a tree (this one, or a mesh's) deeper than `bvh::MAX_BVH_DEPTH`,

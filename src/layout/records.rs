@@ -44,7 +44,25 @@ pub const MATERIAL_DIFFUSE_LIGHT: u32 = 3;
 
 // Texture kinds, in `MaterialRecord::texture`.
 pub const TEXTURE_SOLID: u32 = 0;
+/// The book's checker, in world space.
 pub const TEXTURE_CHECKER: u32 = 1;
+/// A checker in texture space: `floor(u/scale) + floor(v/scale)`.
+pub const TEXTURE_CHECKER_UV: u32 = 2;
+/// An image: layer `image` of the texture array, bilinearly filtered.
+pub const TEXTURE_IMAGE: u32 = 3;
+/// The book's Perlin marble, its tables at `geometry[image..]` (`layout::noise`).
+pub const TEXTURE_NOISE: u32 = 4;
+
+// Wrap modes of an image texture, in `MaterialRecord::wrap`.
+pub const WRAP_REPEAT: u32 = 0;
+pub const WRAP_CLAMP: u32 = 1;
+
+/// The entries of each Perlin table (`layout::noise`).
+pub const NOISE_POINTS: u32 = 256;
+
+/// The side of a plane's texture tile, in scene units: a plane's (u, v) is its two in-plane
+/// coordinates over this, less their floor.
+pub const PLANE_TILE: f32 = 1.0;
 
 // Light kinds, in `LightRecord::kind`.
 /// A parallelogram `p + s·e1 + t·e2`, s, t in [0, 1]: a rectangle or a cuboid face.
@@ -150,7 +168,10 @@ pub struct TransformRecord {
 
 /// One material, with its texture (the albedo, or the emitted radiance for DIFFUSE_LIGHT)
 /// folded in: SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
-/// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere.
+/// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere;
+/// CHECKER_UV the same of `floor(u/scale) + floor(v/scale)`; IMAGE is `even` times the
+/// filtered texel of layer `image` at `uv·uv_scale + uv_offset`; NOISE is `even` times the
+/// marble of frequency `scale`, its tables in `geometry` from record `image`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialRecord {
@@ -162,9 +183,20 @@ pub struct MaterialRecord {
     pub param: f32,
     /// `TEXTURE_*`; NONE for DIELECTRIC, which has no colour.
     pub texture: u32,
-    /// CHECKER: the side of a cell, in scene units; otherwise 1.
+    /// CHECKER: the side of a cell, in scene units (CHECKER_UV: in texture units); NOISE: the
+    /// marble's frequency; otherwise 1.
     pub scale: f32,
     pub _pad: [u32; 2],
+    /// IMAGE: the texture coordinates' scale and offset; (1, 1) and (0, 0) otherwise.
+    pub uv_scale: [f32; 2],
+    pub uv_offset: [f32; 2],
+    /// IMAGE: the texture array layer; NOISE: the first record of its tables in `geometry`.
+    pub image: u32,
+    /// IMAGE: the image's size in texels (the layer's top-left corner); 0 otherwise.
+    pub width: u32,
+    pub height: u32,
+    /// IMAGE: `WRAP_*`.
+    pub wrap: u32,
 }
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`

@@ -44,7 +44,7 @@ impl<'s> Sources<'s> {
             .points
             .iter()
             .filter_map(|p| light_sphere(p, scene.lights.diffuse))
-            .map(|(shape, material)| (shape, push_material(materials, &material)))
+            .map(|(shape, material)| (shape, push_material(materials, &material, &[])))
             .collect();
         Ok(Sources {
             objects: &scene.objects,

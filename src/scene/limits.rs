@@ -32,3 +32,18 @@ pub const MAX_COORDINATE: f32 = 1e18;
 /// second. The loader checks the camera of every frame, so this bounds its work; a larger
 /// number is more likely a typing mistake than an animation.
 pub const MAX_FRAMES: u32 = 1 << 20;
+
+/// The largest side of an image texture, in texels: 8192, WebGPU's default
+/// `maxTextureDimension2D`, so that any adapter the browser page may run on holds it.
+pub const MAX_IMAGE_SIDE: u32 = 8192;
+
+/// The most bytes of decoded texels all image textures of a scene may take together, in the
+/// renderers' form (four f32 a texel, each image padded to the largest width and height): 1 GiB.
+/// It bounds what decoding may allocate, before the device's own limits are asked.
+pub const MAX_TEXEL_BYTES: u64 = 1 << 30;
+
+/// The most image files a scene may name: 256, WebGPU's default `maxTextureArrayLayers`.
+pub const MAX_IMAGES: usize = 256;
+
+/// The largest image file read, in bytes (256 MiB).
+pub const MAX_IMAGE_FILE_BYTES: usize = 1 << 28;

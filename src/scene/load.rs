@@ -9,6 +9,7 @@ mod camera;
 mod color;
 mod diags;
 mod group;
+mod images;
 mod lights;
 mod material;
 mod meshes;
@@ -170,6 +171,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
                 .with_note("`look_from`, `look_at` and `up` have no defaults".to_string()),
         );
     }
+    let images = images::read_images(&mut d, files.resolver);
     // Diagnostics are found part by part; the reader wants them in file order.
     let position = |diagnostic: &Diagnostic| diagnostic.span.map_or(0, |s| s.start);
     d.errors.sort_by_key(position);
@@ -180,6 +182,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
         lights,
         meshes: primitives.meshes,
         instances: primitives.instances,
+        images,
     });
     match scene {
         Some(scene) if d.errors.is_empty() => {

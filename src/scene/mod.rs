@@ -5,6 +5,7 @@
 //! (that is `layout`). Positions and lengths are in scene units, angles are stated per field.
 
 mod camera;
+pub mod image_file;
 mod light;
 pub mod limits;
 mod load;
@@ -27,7 +28,7 @@ pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Shape};
-pub use texture::Texture;
+pub use texture::{CheckerSpace, Image, ImageId, Texture, Wrap};
 pub use transform::{Singular, Transform, MAX_CONDITION};
 
 /// A complete, validated scene, ready to be flattened by `layout`.
@@ -43,4 +44,6 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// The placements of the meshes, in file order.
     pub instances: Vec<MeshInstance>,
+    /// The decoded images of the image textures (`Texture::Image`), each file once.
+    pub images: Vec<Image>,
 }

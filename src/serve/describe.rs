@@ -49,7 +49,10 @@ pub fn limits() -> Value {
     let storage = SCENE_BINDINGS
         .iter()
         .chain(&FRAME_BINDINGS)
-        .filter(|b| b.kind != crate::gpu::pipeline::BindingKind::Uniform)
+        .filter(|b| {
+            use crate::gpu::pipeline::BindingKind;
+            matches!(b.kind, BindingKind::Storage | BindingKind::StorageReadWrite)
+        })
         .count();
     json!({
         "maxStorageBuffersPerShaderStage": storage,

@@ -4,7 +4,7 @@
 //! on it for the next generation.
 
 use crate::gpu::pipeline::SCENE_BINDINGS;
-use crate::gpu::upload::storage_bytes;
+use crate::gpu::upload::{storage_bytes, texel_bytes, texel_extent};
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
 use crate::scene::{Camera, MAX_RESOLUTION};
@@ -23,6 +23,8 @@ pub struct Good {
     pub blob: Vec<u8>,
     /// (offset, size) of each binding's bytes in `blob`.
     pub parts: Vec<(usize, usize)>,
+    /// The texture array's (width, height, layers) as uploaded (its bytes are the last part).
+    pub texels: (u32, u32, u32),
 }
 
 impl Good {
@@ -34,6 +36,7 @@ impl Good {
             header: ready.buffers.header,
             blob,
             parts,
+            texels: texel_extent(&ready.buffers.texels),
         }
     }
 
@@ -82,6 +85,7 @@ fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>) {
         bytemuck::bytes_of(&buffers.camera).to_vec(),
     ];
     parts.extend(storage_bytes(buffers));
+    parts.push(texel_bytes(&buffers.texels));
     assert_eq!(parts.len(), SCENE_BINDINGS.len(), "one part per binding");
     let mut blob = Vec::with_capacity(parts.iter().map(Vec::len).sum());
     let mut places = Vec::new();
@@ -114,6 +118,7 @@ impl Current {
                     json!({ "name": b.name, "binding": b.binding, "offset": offset, "size": size })
                 })
                 .collect();
+            let (width, height, layers) = g.texels;
             json!({
                 "generation": g.generation,
                 "width": g.header.width,
@@ -127,6 +132,7 @@ impl Current {
                     "fieldOfView": c.vfov_degrees,
                 },
                 "buffers": buffers,
+                "texels": { "width": width, "height": height, "layers": layers },
             })
         });
         json!({

@@ -28,6 +28,7 @@ impl SceneHash {
             transforms,
             materials,
             geometry,
+            texels,
             lights,
             bvh_nodes,
             bvh_depth,
@@ -42,6 +43,10 @@ impl SceneHash {
         records(&mut h, transforms);
         records(&mut h, materials);
         records(&mut h, geometry);
+        h.update(texels.width.to_le_bytes());
+        h.update(texels.height.to_le_bytes());
+        h.update(texels.layers.to_le_bytes());
+        records(&mut h, &texels.data);
         records(&mut h, lights);
         records(&mut h, bvh_nodes);
         h.update(bvh_depth.to_le_bytes());

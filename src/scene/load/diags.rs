@@ -4,12 +4,23 @@
 //! fails at the end if any error was collected.
 
 use crate::config::{Diagnostic, Location, Sources, Span};
+use crate::scene::ImageId;
 
 /// The errors and warnings of one load, and the sources that locate them.
 pub struct Diags<'s> {
     pub errors: Vec<Diagnostic>,
     pub warnings: Vec<Diagnostic>,
+    /// The image files the scene's textures name, read after the sections (`images`).
+    pub images: Vec<ImageRequest>,
     sources: &'s Sources,
+}
+
+/// An image file named by a texture: the path as written, the file that names it, and where.
+#[derive(Debug, Clone)]
+pub struct ImageRequest {
+    pub file: String,
+    pub from: String,
+    pub span: Span,
 }
 
 impl<'s> Diags<'s> {
@@ -17,6 +28,7 @@ impl<'s> Diags<'s> {
         Diags {
             errors: Vec::new(),
             warnings: Vec::new(),
+            images: Vec::new(),
             sources,
         }
     }
@@ -55,6 +67,21 @@ impl<'s> Diags<'s> {
     /// The name of the file a span was written in, as its resolver named it.
     pub fn file_of(&self, span: Span) -> String {
         self.sources.location(span).file
+    }
+
+    /// The image a texture names as `file` at `span`: one id per file as written from one
+    /// scene file, read later by `images::read_images`.
+    pub fn request_image(&mut self, file: String, span: Span) -> ImageId {
+        let from = self.file_of(span);
+        let known = self
+            .images
+            .iter()
+            .position(|r| r.file == file && r.from == from);
+        let index = known.unwrap_or_else(|| {
+            self.images.push(ImageRequest { file, from, span });
+            self.images.len() - 1
+        });
+        ImageId(index as u32)
     }
 
     /// The number of errors recorded so far, to tell whether a part read cleanly.

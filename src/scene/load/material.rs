@@ -8,14 +8,14 @@ use super::group::{quoted_list, Group};
 use super::suggest;
 use super::values::{self, Bound};
 use crate::config::{Diagnostic, Span, Value};
-use crate::scene::{Material, Texture};
-use glam::Vec3;
+use crate::scene::{CheckerSpace, Material, Texture, Wrap};
+use glam::{Vec2, Vec3};
 
 /// The material names, as the format spells them.
 const MATERIALS: [&str; 4] = ["Lambertian", "Metal", "Dielectric", "diffuseLight"];
 
 /// The texture names, as the format spells them.
-const TEXTURES: [&str; 2] = ["solidColor", "checker"];
+const TEXTURES: [&str; 4] = ["solidColor", "checker", "image", "noise"];
 
 /// A `color` written at the shape level, beside the material: its value, and the colour when
 /// it read cleanly.
@@ -153,8 +153,10 @@ fn surface_solid(v: &Value, d: &mut Diags, key: &str, emitter: bool) -> Option<V
     }
 }
 
-/// `texture = { name = "solidColor"; color; }` or
-/// `texture = { name = "checker"; even; odd; scale; }` (scale > 0, default 1).
+/// `texture = { name = "solidColor"; color; }`,
+/// `texture = { name = "checker"; even; odd; scale; space; }` (scale > 0, default 1; space
+/// "world" (default) or "uv"), `texture = { name = "image"; file; factor; wrap; scale; offset; }`
+/// or `texture = { name = "noise"; color; scale; }`.
 fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
     let mut g = Group::of(v, "`texture`", d)?;
     let name_value = g.require("name", d)?;
@@ -164,32 +166,109 @@ fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
         return None;
     };
     g.rename(format!("the {kind} texture"));
+    let errors_before = d.error_count();
     let texture = match *kind {
         "solidColor" => {
             let c = g.req("color", d, |v, d| surface_solid(v, d, "color", emitter));
-            g.finish(d);
             Texture::Solid(c?)
         }
-        "checker" => {
-            let even = g.req("even", d, |v, d| surface_solid(v, d, "even", emitter));
-            let odd = g.req("odd", d, |v, d| surface_solid(v, d, "odd", emitter));
+        "checker" => checker(&mut g, d, emitter)?,
+        "image" => image(&mut g, d, emitter)?,
+        "noise" => {
+            let color = g.opt("color", d, |v, d| surface_solid(v, d, "color", emitter));
             let scale = g.opt("scale", d, |v, d| {
                 values::bounded(v, d, "scale", Bound::Positive)
             });
-            let scale_bad = g.get("scale").is_some() && scale.is_none();
-            g.finish(d);
-            if scale_bad {
-                return None;
-            }
-            Texture::Checker {
-                even: even?,
-                odd: odd?,
+            Texture::Noise {
+                color: color.unwrap_or(Vec3::ONE),
                 scale: scale.unwrap_or(1.0),
             }
         }
-        _ => unreachable!("TEXTURES lists exactly the two names matched above"),
+        _ => unreachable!("TEXTURES lists exactly the names matched above"),
     };
-    Some(texture)
+    g.finish(d);
+    (d.error_count() == errors_before).then_some(texture)
+}
+
+/// The fields of a `checker` texture.
+fn checker(g: &mut Group, d: &mut Diags, emitter: bool) -> Option<Texture> {
+    let even = g.req("even", d, |v, d| surface_solid(v, d, "even", emitter));
+    let odd = g.req("odd", d, |v, d| surface_solid(v, d, "odd", emitter));
+    let scale = g.opt("scale", d, |v, d| {
+        values::bounded(v, d, "scale", Bound::Positive)
+    });
+    let space = g.opt("space", d, |v, d| {
+        one_of(
+            v,
+            d,
+            "space",
+            &[("world", CheckerSpace::World), ("uv", CheckerSpace::Uv)],
+        )
+    });
+    Some(Texture::Checker {
+        even: even?,
+        odd: odd?,
+        scale: scale.unwrap_or(1.0),
+        space: space.unwrap_or(CheckerSpace::World),
+    })
+}
+
+/// The fields of an `image` texture; the file is read after the sections.
+fn image(g: &mut Group, d: &mut Diags, emitter: bool) -> Option<Texture> {
+    let file = g.req("file", d, |v, d| {
+        values::name(v, d, "file").map(|f| (f, v.span))
+    });
+    let factor = g.opt("factor", d, |v, d| surface_solid(v, d, "factor", emitter));
+    let wrap = g.opt("wrap", d, |v, d| {
+        one_of(
+            v,
+            d,
+            "wrap",
+            &[("repeat", Wrap::Repeat), ("clamp", Wrap::Clamp)],
+        )
+    });
+    let scale = g.opt("scale", d, |v, d| uv_pair(v, d, "scale", 1.0));
+    let offset = g.opt("offset", d, |v, d| uv_pair(v, d, "offset", 0.0));
+    let (file, span) = file?;
+    Some(Texture::Image {
+        image: d.request_image(file, span),
+        factor: factor.unwrap_or(Vec3::ONE),
+        wrap: wrap.unwrap_or(Wrap::Repeat),
+        scale: scale.unwrap_or(Vec2::ONE),
+        offset: offset.unwrap_or(Vec2::ZERO),
+    })
+}
+
+/// A pair of texture coordinates: `{ u = ...; v = ...; }` (a missing one is `default`), or
+/// one number for both.
+fn uv_pair(v: &Value, d: &mut Diags, key: &str, default: f32) -> Option<Vec2> {
+    if !matches!(v.kind, crate::config::ValueKind::Group(_)) {
+        return values::float(v, d).map(Vec2::splat);
+    }
+    let mut g = Group::of(v, format!("`{key}`"), d)?;
+    let u = g.opt("u", d, values::float);
+    let w = g.opt("v", d, values::float);
+    let bad = (g.get("u").is_some() && u.is_none()) || (g.get("v").is_some() && w.is_none());
+    g.finish(d);
+    (!bad).then(|| Vec2::new(u.unwrap_or(default), w.unwrap_or(default)))
+}
+
+/// One of the names `choices` (case-insensitive), as its value.
+fn one_of<T: Copy>(v: &Value, d: &mut Diags, key: &str, choices: &[(&str, T)]) -> Option<T> {
+    let name = values::name(v, d, key)?;
+    if let Some(&(_, t)) = choices.iter().find(|c| c.0.eq_ignore_ascii_case(&name)) {
+        return Some(t);
+    }
+    let names: Vec<&str> = choices.iter().map(|c| c.0).collect();
+    d.error(
+        v.span,
+        format!(
+            "`{key}` must be one of {}, found \"{name}\"",
+            quoted_list(&names)
+        ),
+        format!("not a {key}"),
+    );
+    None
 }
 
 /// Warns that a shape-level `color` has no effect, and why.

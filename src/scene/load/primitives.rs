@@ -484,13 +484,34 @@ fn axis(v: &Value, d: &mut Diags) -> Option<Axis> {
 /// -0 and 0 stay apart, which is harmless: they are merely not shared).
 fn material_key(m: &Material) -> Vec<u32> {
     fn texture(t: &Texture, out: &mut Vec<u32>) {
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         match t {
             Texture::Solid(c) => out.extend([0, c.x.to_bits(), c.y.to_bits(), c.z.to_bits()]),
-            Texture::Checker { even, odd, scale } => {
-                out.push(1);
-                out.extend(even.to_array().map(f32::to_bits));
-                out.extend(odd.to_array().map(f32::to_bits));
-                out.push(scale.to_bits());
+            Texture::Checker {
+                even,
+                odd,
+                scale,
+                space,
+            } => {
+                out.extend([1, *space as u32, scale.to_bits()]);
+                out.extend(bits(&even.to_array()));
+                out.extend(bits(&odd.to_array()));
+            }
+            Texture::Image {
+                image,
+                factor,
+                wrap,
+                scale,
+                offset,
+            } => {
+                out.extend([2, image.0, *wrap as u32]);
+                out.extend(bits(&factor.to_array()));
+                out.extend(bits(&scale.to_array()));
+                out.extend(bits(&offset.to_array()));
+            }
+            Texture::Noise { color, scale } => {
+                out.extend([3, scale.to_bits()]);
+                out.extend(bits(&color.to_array()));
             }
         }
     }

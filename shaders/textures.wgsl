@@ -1,0 +1,34 @@
+// The one texture lookup: the twin of src/cpu/texture.rs.
+
+fn reads_uv(texture: MaterialRecord) -> bool {
+    return texture.texture == TEXTURE_IMAGE || texture.texture == TEXTURE_CHECKER_UV;
+}
+
+fn parity(texture: MaterialRecord, cells: f32) -> vec3<f32> {
+    let half_cells = cells * 0.5;
+    if half_cells == floor(half_cells) {
+        return texture.even;
+    }
+    return texture.odd;
+}
+
+fn texture_value(texture: MaterialRecord, p: vec3<f32>, uv: vec2<f32>) -> vec3<f32> {
+    let s = texture.scale;
+    switch texture.texture {
+        case TEXTURE_CHECKER: {
+            return parity(texture, floor(p.x / s) + floor(p.y / s) + floor(p.z / s));
+        }
+        case TEXTURE_CHECKER_UV: {
+            return parity(texture, floor(uv.x / s) + floor(uv.y / s));
+        }
+        case TEXTURE_IMAGE: {
+            return texture.even * image_value(texture, uv);
+        }
+        case TEXTURE_NOISE: {
+            return texture.even * marble(texture, p);
+        }
+        default: {
+            return texture.even;
+        }
+    }
+}

@@ -1,0 +1,117 @@
+//! The book's Perlin noise ("Ray Tracing: The Next Week", ch. 5): random unit vectors at the
+//! lattice points, chosen through three permutations, their dot products with the offsets mixed
+//! trilinearly under Hermite smoothing; turbulence as 7 octaves of it; the marble pattern
+//! 0.5·(1 + sin(scale·z + 10·turb(p))). The tables are `layout::noise`'s, in `geometry` from
+//! the material's `image` record. The twin of `shaders/noise.wgsl`.
+
+use super::trig::sin;
+use crate::layout::{MaterialRecord, NOISE_POINTS};
+use glam::{Vec3, Vec4};
+
+/// The lattice index `i` (a whole f32) modulo 256, computed exactly in f32 for |i| < 2²⁴
+/// (the book's `& 255` on an int).
+fn lattice(i: f32) -> u32 {
+    let n = NOISE_POINTS as f32;
+    let r = i - n * (i / n).floor();
+    if !(r >= 0.0) {
+        return 0;
+    }
+    (r as u32).min(NOISE_POINTS - 1)
+}
+
+/// Noise in [-1, 1] at `p`, tables from `geometry[base..]`.
+pub fn perlin(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
+    let f = p.floor();
+    let (u, v, w) = (p.x - f.x, p.y - f.y, p.z - f.z);
+    let (uu, vv, ww) = (
+        u * u * (3.0 - 2.0 * u),
+        v * v * (3.0 - 2.0 * v),
+        w * w * (3.0 - 2.0 * w),
+    );
+    let record = |k: u32| Vec4::from(geometry[(base + k) as usize]);
+    let mut accum = 0.0;
+    for di in 0..2u32 {
+        for dj in 0..2u32 {
+            for dk in 0..2u32 {
+                let px = record(lattice(f.x + di as f32)).w as u32;
+                let py = record(NOISE_POINTS + lattice(f.y + dj as f32)).x as u32;
+                let pz = record(NOISE_POINTS + lattice(f.z + dk as f32)).y as u32;
+                let c = record(px ^ py ^ pz).truncate();
+                let (i, j, k) = (di as f32, dj as f32, dk as f32);
+                let weight = Vec3::new(u - i, v - j, w - k);
+                accum += (i * uu + (1.0 - i) * (1.0 - uu))
+                    * (j * vv + (1.0 - j) * (1.0 - vv))
+                    * (k * ww + (1.0 - k) * (1.0 - ww))
+                    * c.dot(weight);
+            }
+        }
+    }
+    accum
+}
+
+/// The octaves of turbulence, as the book's default.
+pub const TURBULENCE_DEPTH: u32 = 7;
+
+/// |Σ 2⁻ⁱ·noise(2ⁱ·p)| over `TURBULENCE_DEPTH` octaves.
+pub fn turbulence(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
+    let mut accum = 0.0;
+    let mut q = p;
+    let mut weight = 1.0;
+    for _ in 0..TURBULENCE_DEPTH {
+        accum += weight * perlin(geometry, base, q);
+        weight *= 0.5;
+        q *= 2.0;
+    }
+    accum.abs()
+}
+
+/// The marble pattern 0.5·(1 + sin(scale·z + 10·turb(p))) of the material's noise at `p`.
+pub fn marble(geometry: &[[f32; 4]], m: &MaterialRecord, p: Vec3) -> f32 {
+    0.5 * (1.0 + sin(m.scale * p.z + 10.0 * turbulence(geometry, m.image, p)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::noise::noise_tables;
+
+    #[test]
+    fn noise_is_zero_on_the_lattice_bounded_and_continuous() {
+        let t = noise_tables();
+        // At a lattice point every offset but its own corner's is weighted 0, and its own is 0.
+        for p in [
+            Vec3::ZERO,
+            Vec3::new(3.0, -7.0, 250.0),
+            Vec3::new(-1e4, 5e3, 1.0),
+        ] {
+            assert_eq!(perlin(&t, 0, p), 0.0, "{p}");
+        }
+        let mut worst_step = 0.0f32;
+        for i in 0..2000 {
+            let p = Vec3::new(i as f32 * 0.013, 0.37, -2.1);
+            let a = perlin(&t, 0, p);
+            assert!(a.abs() <= 1.0, "{a}");
+            worst_step = worst_step.max((perlin(&t, 0, p + Vec3::X * 1e-3) - a).abs());
+        }
+        assert!(worst_step < 5e-3, "{worst_step}");
+        let turb = turbulence(&t, 0, Vec3::new(0.3, 0.6, 0.9));
+        assert!(turb > 0.0 && turb < 2.0, "{turb}");
+    }
+
+    #[test]
+    fn marble_lies_in_the_unit_interval_and_varies() {
+        let t = noise_tables();
+        let m = MaterialRecord {
+            scale: 4.0,
+            ..MaterialRecord::default()
+        };
+        let values: Vec<f32> = (0..500)
+            .map(|i| marble(&t, &m, Vec3::new(0.1, 0.2, i as f32 * 0.01)))
+            .collect();
+        assert!(values.iter().all(|v| (0.0..=1.0).contains(v)));
+        let (lo, hi) = values
+            .iter()
+            .fold((1.0f32, 0.0f32), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        assert!(lo < 0.1 && hi > 0.9, "{lo} {hi}");
+    }
+}
