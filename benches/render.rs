@@ -311,6 +311,7 @@ fn reference_scene() -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 
@@ -356,6 +357,7 @@ fn grid_scene(n: u32) -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 
@@ -379,6 +381,7 @@ fn spheres_scene(n: u32, centre: impl Fn(u32) -> Vec3) -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

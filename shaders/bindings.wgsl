@@ -11,5 +11,5 @@
 @group(0) @binding(6) var<storage, read> bvh_nodes: array<CwBvhNode>;
 // Variable-length data: the triangles and vertices of every mesh (src/layout/mesh.rs).
 @group(0) @binding(7) var<storage, read> geometry: array<vec4<f32>>;
-// The image textures' texels: one layer per image, rgba32float (src/layout/texels.rs).
-@group(0) @binding(9) var texels: texture_2d_array<f32>;
+// The image textures' atlas: the images in bands of rows, rgba32float (src/layout/texels.rs).
+@group(0) @binding(9) var texels: texture_2d<f32>;

@@ -15,8 +15,8 @@ fn texel_index(i: f32, n: u32, wrap: u32) -> u32 {
     return u32(min(r, last));
 }
 
-fn texel(layer: u32, i: u32, j: u32) -> vec3<f32> {
-    return textureLoad(texels, vec2<u32>(i, j), layer, 0).xyz;
+fn texel(first_row: u32, i: u32, j: u32) -> vec3<f32> {
+    return textureLoad(texels, vec2<u32>(i, first_row + j), 0).xyz;
 }
 
 fn image_value(m: MaterialRecord, uv: vec2<f32>) -> vec3<f32> {

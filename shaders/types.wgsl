@@ -92,7 +92,7 @@ struct MaterialRecord {
     _pad: vec2<u32>,
     uv_scale: vec2<f32>,  // IMAGE: texture coordinates' scale and offset
     uv_offset: vec2<f32>,
-    image: u32,         // IMAGE: texture array layer; NOISE: first geometry record of its tables
+    image: u32,         // IMAGE: first row of its atlas band; NOISE: first geometry record of its tables
     width: u32,         // IMAGE: size in texels
     height: u32,
     wrap: u32,          // IMAGE: WRAP_*

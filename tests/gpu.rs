@@ -266,7 +266,24 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             cpu_render(&buffers, &request),
             gpu_render(&buffers, &request, budget()),
         );
-        failures.extend(twins(&name, &cpu.film, &gpu.film).err());
+        let noise = buffers.materials.iter().any(|m| m.texture == TEXTURE_NOISE);
+        let agreement = if noise && software_adapter() {
+            // Perlin marble magnifies the last-bit differences of a hit point (which every
+            // other scene shows as ≤ 1.8e-7 in a pixel) by its gradient: 10·turb over 7 octaves,
+            // the finest 64 times the base frequency. Measured on llvmpipe: 8.6e-7 in a pixel of
+            // perlin_spheres.cfg, 1.5e-8 in simple_light.cfg, mean 9.6e-9; held to 2e-6.
+            twins::agree_within(
+                &name,
+                &cpu.film,
+                &gpu.film,
+                &format!("GPU on {}", adapter_name()),
+                2e-6,
+                twins::SOFTWARE_MEAN_TOLERANCE,
+            )
+        } else {
+            twins(&name, &cpu.film, &gpu.film)
+        };
+        failures.extend(agreement.err());
         // Neither twin may drop a sample as invalid or miss geometry on a stack overflow.
         for (side, r) in [("CPU", &cpu), ("GPU", &gpu)] {
             if r.invalid_samples != 0 || r.overflows != 0 {

@@ -917,7 +917,8 @@ fn checker_texture_reads_even_odd_and_scale() {
             albedo: Texture::Checker {
                 even: Vec3::ONE,
                 odd: Vec3::new(0.1, 0.2, 0.3),
-                scale: 0.5
+                scale: 0.5,
+                space: raytracer::scene::CheckerSpace::World,
             },
             fuzz: 0.0
         }

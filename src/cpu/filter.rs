@@ -1,5 +1,6 @@
-//! Image textures: the bilinear filter over the texture array's texels, written out (not the
-//! GPU's sampler) so that both twins compute the same sums. The twin of `shaders/filter.wgsl`.
+//! Image textures: the bilinear filter over the texture atlas's texels, written out (not the
+//! GPU's sampler) so that both twins compute the same sums. The image's band of the atlas
+//! starts at row `image`. The twin of `shaders/filter.wgsl`.
 //!
 //! Coordinates (u, v) = uv·uv_scale + uv_offset have v upward and row 0 at the top: the
 //! continuous texel position is (u·width - ½, (1 - v)·height - ½), texel centres at whole
@@ -35,7 +36,7 @@ pub fn image_value(texels: &Texels, m: &MaterialRecord, uv: Vec2) -> Vec3 {
     let i1 = texel_index(x0 + 1.0, m.width, m.wrap);
     let j0 = texel_index(y0, m.height, m.wrap);
     let j1 = texel_index(y0 + 1.0, m.height, m.wrap);
-    let t = |i, j| Vec4::from(texels.texel(m.image, i, j)).truncate();
+    let t = |i, j| Vec4::from(texels.texel(i, m.image + j)).truncate();
     let top = t(i0, j0) * (1.0 - fx) + t(i1, j0) * fx;
     let bottom = t(i0, j1) * (1.0 - fx) + t(i1, j1) * fx;
     top * (1.0 - fy) + bottom * fy

@@ -21,8 +21,8 @@ pub enum BindingKind {
     Storage,
     /// `var<storage, read_write>`.
     StorageReadWrite,
-    /// `texture_2d_array<f32>` of an unfilterable float format, read with `textureLoad`.
-    TextureArray,
+    /// `texture_2d<f32>` of an unfilterable float format, read with `textureLoad`.
+    Texture,
 }
 
 impl BindingKind {
@@ -32,7 +32,7 @@ impl BindingKind {
             BindingKind::Uniform => "uniform",
             BindingKind::Storage => "read-only-storage",
             BindingKind::StorageReadWrite => "storage",
-            BindingKind::TextureArray => "texture-2d-array",
+            BindingKind::Texture => "texture-2d",
         }
     }
 
@@ -48,9 +48,9 @@ impl BindingKind {
             BindingKind::StorageReadWrite => {
                 buffer(wgpu::BufferBindingType::Storage { read_only: false })
             }
-            BindingKind::TextureArray => wgpu::BindingType::Texture {
+            BindingKind::Texture => wgpu::BindingType::Texture {
                 sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                view_dimension: wgpu::TextureViewDimension::D2Array,
+                view_dimension: wgpu::TextureViewDimension::D2,
                 multisampled: false,
             },
         }
@@ -76,7 +76,7 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
 }
 
 /// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
-/// `upload::STORAGE_NAMES` order, then the image textures' array. The pipeline's layout is made
+/// `upload::STORAGE_NAMES` order, then the image textures' atlas. The pipeline's layout is made
 /// from this table, and `serve` describes it to the page, so both follow the kernel alike.
 pub const SCENE_BINDINGS: [Binding; 9] = [
     binding(0, 0, "header", BindingKind::Uniform),
@@ -87,7 +87,7 @@ pub const SCENE_BINDINGS: [Binding; 9] = [
     binding(0, 5, "lights", BindingKind::Storage),
     binding(0, 6, "bvh_nodes", BindingKind::Storage),
     binding(0, 7, "geometry", BindingKind::Storage),
-    binding(0, 9, "texels", BindingKind::TextureArray),
+    binding(0, 9, "texels", BindingKind::Texture),
 ];
 
 /// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the

@@ -1,7 +1,8 @@
 //! The scene's `layout` buffers on the device: two uniforms (header, camera) and six read-only
 //! storage buffers, uploaded as their bytes through `bytemuck`. An empty buffer is padded with one
 //! zeroed record (WGSL arrays cannot be empty; counts come from the header), and every buffer is
-//! checked against the adapter's limits first. It knows nothing of what the records mean.
+//! checked against the adapter's limits first; and the image textures' atlas, a sampled
+//! `rgba32float` texture. It knows nothing of what the records mean.
 
 use super::GpuError;
 use crate::layout::{SceneBuffers, Texels};
@@ -25,21 +26,22 @@ pub struct SceneOnDevice {
     pub camera: wgpu::Buffer,
     /// In `STORAGE_NAMES` order.
     pub storage: Vec<wgpu::Buffer>,
-    /// The image textures' array (binding 9), and its view as a 2D array.
+    /// The image textures' atlas (binding 9), and its view.
     pub texels: wgpu::Texture,
     pub texels_view: wgpu::TextureView,
 }
 
-/// The size of the texture array as uploaded: one zeroed texel when the scene has no images.
-pub fn texel_extent(texels: &Texels) -> (u32, u32, u32) {
+/// The size of the texture atlas as uploaded, (width, rows): one zeroed texel when the scene
+/// has no images.
+pub fn texel_extent(texels: &Texels) -> (u32, u32) {
     if texels.layers == 0 {
-        (1, 1, 1)
+        (1, 1)
     } else {
-        (texels.width, texels.height, texels.layers)
+        (texels.width, texels.height * texels.layers)
     }
 }
 
-/// The bytes of the texture array as uploaded (rgba32float, layer by layer, row by row).
+/// The bytes of the texture atlas as uploaded (rgba32float, row by row).
 pub fn texel_bytes(texels: &Texels) -> Vec<u8> {
     if texels.layers == 0 {
         vec![0; 16]
@@ -48,29 +50,24 @@ pub fn texel_bytes(texels: &Texels) -> Vec<u8> {
     }
 }
 
-/// Checks the texture array against the adapter's limits.
+/// Checks the texture atlas against the adapter's limits.
 pub fn check_texels(texels: &Texels, limits: &wgpu::Limits) -> Result<(), GpuError> {
-    let (width, height, layers) = texel_extent(texels);
-    let side = u64::from(width.max(height));
+    let (width, rows) = texel_extent(texels);
+    let bytes = u64::from(width) * u64::from(rows) * 16;
     let bounds = [
         (
-            "texels a side",
-            side,
+            "texels a row",
+            u64::from(width),
             u64::from(limits.max_texture_dimension_2d),
             "max_texture_dimension_2d",
         ),
         (
-            "layers",
-            u64::from(layers),
-            u64::from(limits.max_texture_array_layers),
-            "max_texture_array_layers",
+            "rows of texels (every image's band together)",
+            u64::from(rows),
+            u64::from(limits.max_texture_dimension_2d),
+            "max_texture_dimension_2d",
         ),
-        (
-            "bytes",
-            texel_bytes_len(texels),
-            limits.max_buffer_size,
-            "max_buffer_size",
-        ),
+        ("bytes", bytes, limits.max_buffer_size, "max_buffer_size"),
     ];
     for (what, size, limit, limit_name) in bounds {
         if size > limit {
@@ -85,22 +82,18 @@ pub fn check_texels(texels: &Texels, limits: &wgpu::Limits) -> Result<(), GpuErr
     Ok(())
 }
 
-fn texel_bytes_len(texels: &Texels) -> u64 {
-    let (w, h, l) = texel_extent(texels);
-    u64::from(w) * u64::from(h) * u64::from(l) * 16
-}
-
-/// Creates and fills the texture array of `texels`.
+/// Creates and fills the texture atlas of `texels`, through a buffer whose rows are padded to
+/// the copy alignment (256 bytes), copied at once.
 fn upload_texels(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texels: &Texels,
 ) -> (wgpu::Texture, wgpu::TextureView) {
-    let (width, height, layers) = texel_extent(texels);
+    let (width, rows) = texel_extent(texels);
     let size = wgpu::Extent3d {
         width,
-        height,
-        depth_or_array_layers: layers,
+        height: rows,
+        depth_or_array_layers: 1,
     };
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("texels"),
@@ -112,26 +105,41 @@ fn upload_texels(
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    queue.write_texture(
+    let row = width as usize * 16;
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
+    let padded_row = row.div_ceil(align) * align;
+    let bytes = texel_bytes(texels);
+    let mut staging = vec![0u8; padded_row * rows as usize];
+    for (dst, src) in staging.chunks_mut(padded_row).zip(bytes.chunks(row)) {
+        dst[..row].copy_from_slice(src);
+    }
+    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("texels staging"),
+        contents: &staging,
+        usage: wgpu::BufferUsages::COPY_SRC,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("texels upload"),
+    });
+    encoder.copy_buffer_to_texture(
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row as u32),
+                rows_per_image: Some(rows),
+            },
+        },
         wgpu::TexelCopyTextureInfo {
             texture: &texture,
             mip_level: 0,
             origin: wgpu::Origin3d::ZERO,
             aspect: wgpu::TextureAspect::All,
         },
-        &texel_bytes(texels),
-        wgpu::TexelCopyBufferLayout {
-            offset: 0,
-            bytes_per_row: Some(width * 16),
-            rows_per_image: Some(height),
-        },
         size,
     );
-    let view = texture.create_view(&wgpu::TextureViewDescriptor {
-        label: Some("texels"),
-        dimension: Some(wgpu::TextureViewDimension::D2Array),
-        ..Default::default()
-    });
+    queue.submit([encoder.finish()]);
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     (texture, view)
 }
 
@@ -204,7 +212,7 @@ pub fn check_storage(
     Ok(())
 }
 
-/// Uploads `scene` to `device`, after checking every buffer and the texture array against the
+/// Uploads `scene` to `device`, after checking every buffer and the texture atlas against the
 /// device's limits.
 pub fn upload(
     device: &wgpu::Device,

@@ -38,10 +38,10 @@ const MAX_INDEX: u32 = NONE - 1;
 pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let camera = camera_record(&scene.camera)?;
     let mut materials = Vec::with_capacity(scene.materials.len());
-    for material in &scene.materials {
-        push_material(&mut materials, material, &scene.images);
-    }
     let texels = Texels::of(&scene.images);
+    for material in &scene.materials {
+        push_material(&mut materials, material, &scene.images, &texels);
+    }
     let sources = Sources::new(scene, &mut materials)?;
     check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;

@@ -8,7 +8,7 @@ use crate::scene::{CheckerSpace, Image, Material, Texture, Wrap};
 use glam::Vec3;
 
 /// The texture fields of a record: everything but the material's kind and parameter.
-fn texture_record(texture: &Texture, images: &[Image]) -> MaterialRecord {
+fn texture_record(texture: &Texture, images: &[Image], texels: &Texels) -> MaterialRecord {
     let plain = |texture, even: Vec3, odd: Vec3, scale| MaterialRecord {
         even: even.to_array(),
         odd: odd.to_array(),
@@ -43,7 +43,7 @@ fn texture_record(texture: &Texture, images: &[Image]) -> MaterialRecord {
             MaterialRecord {
                 uv_scale: scale.to_array(),
                 uv_offset: offset.to_array(),
-                image: image.0,
+                image: texels.first_row(image.0),
                 width: size.width,
                 height: size.height,
                 wrap: match wrap {
@@ -56,9 +56,9 @@ fn texture_record(texture: &Texture, images: &[Image]) -> MaterialRecord {
     }
 }
 
-/// The record of `material`, whose image textures index `images`. A noise texture's tables are
+/// The record of `material`, whose image textures index `images`, laid out in `texels`. A noise texture's tables are
 /// linked by `link_noise` once `geometry` is laid out.
-pub fn material_record(material: &Material, images: &[Image]) -> MaterialRecord {
+pub fn material_record(material: &Material, images: &[Image], texels: &Texels) -> MaterialRecord {
     let (kind, texture, param) = match material {
         Material::Lambertian { albedo } => (MATERIAL_LAMBERTIAN, Some(albedo), 0.0),
         Material::Metal { albedo, fuzz } => (MATERIAL_METAL, Some(albedo), *fuzz),
@@ -72,7 +72,7 @@ pub fn material_record(material: &Material, images: &[Image]) -> MaterialRecord 
             uv_scale: [1.0; 2],
             ..MaterialRecord::default()
         },
-        |t| texture_record(t, images),
+        |t| texture_record(t, images, texels),
     );
     MaterialRecord {
         kind,
@@ -86,8 +86,9 @@ pub fn push_material(
     materials: &mut Vec<MaterialRecord>,
     material: &Material,
     images: &[Image],
+    texels: &Texels,
 ) -> u32 {
-    materials.push(material_record(material, images));
+    materials.push(material_record(material, images, texels));
     (materials.len() - 1) as u32
 }
 
@@ -131,7 +132,12 @@ mod tests {
     #[test]
     fn materials_carry_their_textures() {
         let mut m = Vec::new();
-        let glass = push_material(&mut m, &Material::Dielectric { ref_idx: 1.5 }, &[]);
+        let glass = push_material(
+            &mut m,
+            &Material::Dielectric { ref_idx: 1.5 },
+            &[],
+            &Texels::default(),
+        );
         let metal = push_material(
             &mut m,
             &Material::Metal {
@@ -139,6 +145,7 @@ mod tests {
                 fuzz: 0.4,
             },
             &[],
+            &Texels::default(),
         );
         let light = push_material(
             &mut m,
@@ -151,6 +158,7 @@ mod tests {
                 },
             },
             &[],
+            &Texels::default(),
         );
         assert_eq!((glass, metal, light), (0, 1, 2));
         assert_eq!(

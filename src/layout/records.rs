@@ -48,7 +48,7 @@ pub const TEXTURE_SOLID: u32 = 0;
 pub const TEXTURE_CHECKER: u32 = 1;
 /// A checker in texture space: `floor(u/scale) + floor(v/scale)`.
 pub const TEXTURE_CHECKER_UV: u32 = 2;
-/// An image: layer `image` of the texture array, bilinearly filtered.
+/// An image: the band of the texture atlas from row `image`, bilinearly filtered.
 pub const TEXTURE_IMAGE: u32 = 3;
 /// The book's Perlin marble, its tables at `geometry[image..]` (`layout::noise`).
 pub const TEXTURE_NOISE: u32 = 4;
@@ -170,7 +170,7 @@ pub struct TransformRecord {
 /// folded in: SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
 /// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere;
 /// CHECKER_UV the same of `floor(u/scale) + floor(v/scale)`; IMAGE is `even` times the
-/// filtered texel of layer `image` at `uv·uv_scale + uv_offset`; NOISE is `even` times the
+/// filtered texel of the atlas band from row `image` at `uv·uv_scale + uv_offset`; NOISE is `even` times the
 /// marble of frequency `scale`, its tables in `geometry` from record `image`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
@@ -190,9 +190,10 @@ pub struct MaterialRecord {
     /// IMAGE: the texture coordinates' scale and offset; (1, 1) and (0, 0) otherwise.
     pub uv_scale: [f32; 2],
     pub uv_offset: [f32; 2],
-    /// IMAGE: the texture array layer; NOISE: the first record of its tables in `geometry`.
+    /// IMAGE: the first row of its band of the texture atlas (`Texels`); NOISE: the first record
+    /// of its tables in `geometry`.
     pub image: u32,
-    /// IMAGE: the image's size in texels (the layer's top-left corner); 0 otherwise.
+    /// IMAGE: the image's size in texels (the band's top-left corner); 0 otherwise.
     pub width: u32,
     pub height: u32,
     /// IMAGE: `WRAP_*`.

@@ -5,6 +5,7 @@
 //! source of primitives is a new range here and nothing else. It knows nothing of records.
 
 use super::material::push_material;
+use super::texels::Texels;
 use super::LayoutError;
 use super::MaterialRecord;
 use crate::scene::{Material, MeshInstance, Object, PointLight, Scene, Shape, Texture};
@@ -44,7 +45,12 @@ impl<'s> Sources<'s> {
             .points
             .iter()
             .filter_map(|p| light_sphere(p, scene.lights.diffuse))
-            .map(|(shape, material)| (shape, push_material(materials, &material, &[])))
+            .map(|(shape, material)| {
+                (
+                    shape,
+                    push_material(materials, &material, &[], &Texels::default()),
+                )
+            })
             .collect();
         Ok(Sources {
             objects: &scene.objects,

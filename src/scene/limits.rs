@@ -42,8 +42,9 @@ pub const MAX_IMAGE_SIDE: u32 = 8192;
 /// It bounds what decoding may allocate, before the device's own limits are asked.
 pub const MAX_TEXEL_BYTES: u64 = 1 << 30;
 
-/// The most image files a scene may name: 256, WebGPU's default `maxTextureArrayLayers`.
-pub const MAX_IMAGES: usize = 256;
+/// The most rows the texture atlas may have, every image's band together (each band as tall as
+/// the tallest image): 8192, WebGPU's default `maxTextureDimension2D`.
+pub const MAX_ATLAS_ROWS: u64 = 8192;
 
 /// The largest image file read, in bytes (256 MiB).
 pub const MAX_IMAGE_FILE_BYTES: usize = 1 << 28;

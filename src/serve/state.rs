@@ -23,8 +23,8 @@ pub struct Good {
     pub blob: Vec<u8>,
     /// (offset, size) of each binding's bytes in `blob`.
     pub parts: Vec<(usize, usize)>,
-    /// The texture array's (width, height, layers) as uploaded (its bytes are the last part).
-    pub texels: (u32, u32, u32),
+    /// The texture atlas's (width, height) as uploaded (its bytes are the last part).
+    pub texels: (u32, u32),
 }
 
 impl Good {
@@ -118,7 +118,7 @@ impl Current {
                     json!({ "name": b.name, "binding": b.binding, "offset": offset, "size": size })
                 })
                 .collect();
-            let (width, height, layers) = g.texels;
+            let (width, height) = g.texels;
             json!({
                 "generation": g.generation,
                 "width": g.header.width,
@@ -132,7 +132,7 @@ impl Current {
                     "fieldOfView": c.vfov_degrees,
                 },
                 "buffers": buffers,
-                "texels": { "width": width, "height": height, "layers": layers },
+                "texels": { "width": width, "height": height },
             })
         });
         json!({

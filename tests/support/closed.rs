@@ -134,6 +134,7 @@ fn closed_scene(camera: Camera, objects: Vec<Object>) -> Scene {
         },
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

@@ -43,6 +43,7 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
                 even: Vec3::splat(0.8),
                 odd: Vec3::splat(0.1),
                 scale: 0.5,
+                space: raytracer::scene::CheckerSpace::World,
             },
         },
     ];
@@ -61,5 +62,6 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
         },
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }

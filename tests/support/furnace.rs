@@ -268,6 +268,7 @@ pub fn furnace(camera: Camera, objects: Vec<Object>, material: Material) -> Scen
         },
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

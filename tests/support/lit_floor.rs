@@ -82,6 +82,7 @@ pub fn lit_floor(
         lights,
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

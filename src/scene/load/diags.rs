@@ -15,12 +15,14 @@ pub struct Diags<'s> {
     sources: &'s Sources,
 }
 
-/// An image file named by a texture: the path as written, the file that names it, and where.
+/// An image file named by a texture: the path as written, the file that names it, and where;
+/// or an image a model file's material brought, read already.
 #[derive(Debug, Clone)]
 pub struct ImageRequest {
     pub file: String,
     pub from: String,
     pub span: Span,
+    pub loaded: Option<crate::scene::Image>,
 }
 
 impl<'s> Diags<'s> {
@@ -78,10 +80,26 @@ impl<'s> Diags<'s> {
             .iter()
             .position(|r| r.file == file && r.from == from);
         let index = known.unwrap_or_else(|| {
-            self.images.push(ImageRequest { file, from, span });
+            self.images.push(ImageRequest {
+                file,
+                from,
+                span,
+                loaded: None,
+            });
             self.images.len() - 1
         });
         ImageId(index as u32)
+    }
+
+    /// An image read already (a model's texture), named by the entry at `span`.
+    pub fn add_loaded_image(&mut self, image: crate::scene::Image, span: Span) -> ImageId {
+        self.images.push(ImageRequest {
+            file: image.name.clone(),
+            from: self.file_of(span),
+            span,
+            loaded: Some(image),
+        });
+        ImageId(self.images.len() as u32 - 1)
     }
 
     /// The number of errors recorded so far, to tell whether a part read cleanly.

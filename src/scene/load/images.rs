@@ -6,7 +6,7 @@
 use super::diags::{Diags, ImageRequest};
 use crate::config::{Diagnostic, Resolver};
 use crate::scene::image_file::decode_image;
-use crate::scene::limits::{MAX_IMAGES, MAX_IMAGE_FILE_BYTES, MAX_TEXEL_BYTES};
+use crate::scene::limits::{MAX_ATLAS_ROWS, MAX_IMAGE_FILE_BYTES, MAX_TEXEL_BYTES};
 use crate::scene::Image;
 
 /// The images of `d.images`, in their ids' order; errors are recorded in `d` (an image that
@@ -16,16 +16,25 @@ pub fn read_images(d: &mut Diags, resolver: &dyn Resolver) -> Vec<Image> {
     let mut images = Vec::with_capacity(requests.len());
     let (mut width, mut height) = (0u64, 0u64);
     for (index, request) in requests.iter().enumerate() {
-        let image = read_one(request, resolver).unwrap_or_else(|note| {
+        let read = match &request.loaded {
+            Some(image) => Ok(image.clone()),
+            None => read_one(request, resolver),
+        };
+        let image = read.unwrap_or_else(|note| {
             image_error(d, request, "cannot load the image", note);
             empty(request)
         });
         width = width.max(u64::from(image.width));
         height = height.max(u64::from(image.height));
-        let bytes = width * height * 16 * (index as u64 + 1);
-        if index == MAX_IMAGES {
-            let note = format!("a scene may name at most {MAX_IMAGES} image files");
-            image_error(d, request, "too many image files", note);
+        let rows = height * (index as u64 + 1);
+        let bytes = width * rows * 16;
+        if rows > MAX_ATLAS_ROWS {
+            let note = format!(
+                "the images so far need {rows} rows of the texture atlas ({} images, each in a \
+                 band as tall as the tallest, {height}); at most {MAX_ATLAS_ROWS}",
+                index + 1
+            );
+            image_error(d, request, "the image textures are too tall together", note);
         } else if bytes > MAX_TEXEL_BYTES {
             let note = format!(
                 "the images so far take {bytes} bytes as the renderers hold them (16 bytes a \

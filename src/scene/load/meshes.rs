@@ -12,7 +12,9 @@ use super::transform;
 use super::values::{self, MAX_COORDINATE};
 use crate::config::{Diagnostic, Resolver, Span, Value, ValueKind};
 use crate::scene::model::{self, ModelError, ReadProgress, MAX_MODEL_BYTES};
-use crate::scene::{MaterialId, MeshId, MeshInstance, Shading, Transform};
+use crate::scene::{
+    ImageId, Material, MaterialId, MeshId, MeshInstance, Shading, Texture, Transform,
+};
 use glam::Affine3A;
 use std::collections::HashMap;
 
@@ -147,10 +149,49 @@ fn read_model(
     }
 }
 
+/// A model's material with its image ids (into the model's images) made the scene's.
+fn with_scene_images(material: Material, images: &[ImageId]) -> Material {
+    let remap = |t: Texture| match t {
+        Texture::Image {
+            image,
+            factor,
+            wrap,
+            scale,
+            offset,
+        } => Texture::Image {
+            image: images[image.0 as usize],
+            factor,
+            wrap,
+            scale,
+            offset,
+        },
+        other => other,
+    };
+    match material {
+        Material::Lambertian { albedo } => Material::Lambertian {
+            albedo: remap(albedo),
+        },
+        Material::Metal { albedo, fuzz } => Material::Metal {
+            albedo: remap(albedo),
+            fuzz,
+        },
+        other => other,
+    }
+}
+
 /// Adds a freshly read model's meshes and materials to the scene, and warns of what it left
 /// out.
 fn add_model(name: &str, m: model::Model, file_span: Span, d: &mut Diags, out: &mut Primitives) {
-    let materials: Vec<MaterialId> = m.materials.into_iter().map(|x| out.intern(x)).collect();
+    let images: Vec<ImageId> = m
+        .images
+        .into_iter()
+        .map(|image| d.add_loaded_image(image, file_span))
+        .collect();
+    let materials: Vec<MaterialId> = m
+        .materials
+        .into_iter()
+        .map(|x| out.intern(with_scene_images(x, &images)))
+        .collect();
     let mut ids = Vec::with_capacity(m.meshes.len());
     for mut mesh in m.meshes {
         mesh.material = mesh

@@ -9,7 +9,7 @@
 //! with the sizes it is given and asserts on types it does not expect).
 
 use super::clean::{check_finite, mesh_from_arrays};
-use super::{base64, gltf_material, Model, ModelError, ReadFile};
+use super::{base64, gltf_material, texture, Model, ModelError, ReadFile};
 use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::Mode;
 use ::gltf::{Accessor, Gltf, Semantic};
@@ -78,7 +78,20 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
     let buffers = read_buffers(name, &mut gltf, read)?;
     let mut out = Model::default();
     for material in gltf.materials() {
-        let (mapped, notes) = gltf_material::material(&material);
+        let (mut mapped, notes) = gltf_material::material(&material);
+        if let Some(info) = material.pbr_metallic_roughness().base_color_texture() {
+            let image = base_color_image(&info.texture(), &buffers, read, &mut out.images)
+                .map_err(|why| {
+                    malformed(
+                        None,
+                        format!(
+                            "material {}'s base colour texture cannot be loaded: {why}",
+                            material.index().unwrap_or(0)
+                        ),
+                    )
+                })?;
+            mapped = gltf_material::with_base_color_texture(&material, mapped, image);
+        }
         out.materials.push(mapped);
         out.material_notes.extend(notes);
     }
@@ -96,6 +109,39 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
     }
     place_nodes(name, &gltf, &primitives_of, &mut out)?;
     Ok(out)
+}
+
+/// The image of a texture: from a buffer view (a GLB's embedded image), a base64 `data:` URI,
+/// or a file relative to the model.
+fn base_color_image(
+    texture: &::gltf::Texture,
+    buffers: &[Vec<u8>],
+    read: ReadFile,
+    images: &mut Vec<crate::scene::Image>,
+) -> Result<crate::scene::ImageId, String> {
+    let index = texture.source().index();
+    match texture.source().source() {
+        ::gltf::image::Source::View { view, .. } => {
+            let bytes = buffers
+                .get(view.buffer().index())
+                .and_then(|b| b.get(view.offset()..view.offset().checked_add(view.length())?))
+                .ok_or_else(|| format!("image {index}'s buffer view lies outside its buffer"))?;
+            texture::image_from_bytes(&format!("image {index}"), bytes, images)
+        }
+        ::gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
+            let (_, payload) = uri
+                .split_once(";base64,")
+                .ok_or_else(|| format!("image {index} is a `data:` URI without base64 data"))?;
+            let bytes = base64::decode(payload)
+                .map_err(|at| format!("image {index}'s base64 data is broken at character {at}"))?;
+            texture::image_from_bytes(&format!("image {index}"), &bytes, images)
+        }
+        ::gltf::image::Source::Uri { uri, .. } => {
+            let path = percent_decode(uri)
+                .ok_or_else(|| format!("image {index}'s URI `{uri}` is not valid"))?;
+            texture::read_image(&path, read, images)
+        }
+    }
 }
 
 /// Checks that every primitive's POSITION accessor exists, before the crate's validation reads

@@ -10,10 +10,12 @@
 //! 4. Otherwise a `Lambertian` of albedo the base colour factor's RGB.
 //!
 //! Alpha, `doubleSided` (every material but an emitter is two-sided here), clear coat, sheen
-//! and the other extensions are not read. Image textures are not rendered yet: a note says so,
-//! and the factors above are used.
+//! and the other extensions are not read. The base colour texture (`TEXCOORD_0`) multiplies the
+//! base colour factor, as glTF says (`with_base_color_texture`); the other image textures are
+//! not rendered: a note says so, and their factors are used.
 
-use crate::scene::{Material, Texture};
+use super::texture::image_texture;
+use crate::scene::{ImageId, Material, Texture, Wrap};
 use glam::Vec3;
 
 /// The material `m` maps to, and notes about what it leaves out.
@@ -48,14 +50,36 @@ pub fn material(m: &::gltf::Material) -> (Material, Vec<String>) {
         (None, _) => "the default material".to_string(),
     };
     let mut notes = Vec::new();
-    let textured = pbr.base_color_texture().is_some()
-        || pbr.metallic_roughness_texture().is_some()
+    let textured = pbr.metallic_roughness_texture().is_some()
         || m.emissive_texture().is_some()
         || m.normal_texture().is_some();
     if textured {
         notes.push(format!(
-            "{name} has image textures: they are not rendered yet, its factors are used"
+            "{name} has image textures besides its base colour: they are not rendered, its \
+             factors are used"
         ));
     }
     (material, notes)
+}
+
+/// `material` with the base colour texture `image` (read already) as the albedo of a Lambertian
+/// or Metal: the base colour factor times the image, its sampler's horizontal wrap (mirrored
+/// repeat read as repeat), glTF's downward v reversed. Other materials keep their colour.
+pub fn with_base_color_texture(
+    m: &::gltf::Material,
+    material: Material,
+    image: ImageId,
+) -> Material {
+    use ::gltf::texture::WrappingMode;
+    let [r, g, b, _] = m.pbr_metallic_roughness().base_color_factor();
+    let wrap = match m.pbr_metallic_roughness().base_color_texture() {
+        Some(info) if info.texture().sampler().wrap_s() == WrappingMode::ClampToEdge => Wrap::Clamp,
+        _ => Wrap::Repeat,
+    };
+    let albedo = image_texture(image, Vec3::new(r, g, b).max(Vec3::ZERO), wrap, true);
+    match material {
+        Material::Lambertian { .. } => Material::Lambertian { albedo },
+        Material::Metal { fuzz, .. } => Material::Metal { albedo, fuzz },
+        other => other,
+    }
 }

@@ -14,6 +14,7 @@ mod gltf_material;
 mod mtl;
 mod obj;
 mod obj_scan;
+mod texture;
 
 use super::{Material, Mesh};
 use glam::Affine3A;
@@ -41,8 +42,10 @@ pub struct Model {
     /// Where the file places its meshes: (index into `meshes`, transform within the file). An
     /// OBJ places each mesh once, untransformed; a glTF file once per node that uses it.
     pub placements: Vec<(usize, Affine3A)>,
-    /// The file's materials, already mapped.
+    /// The file's materials, already mapped; an image texture's `ImageId` indexes `images`.
     pub materials: Vec<Material>,
+    /// The base-colour images the materials use, decoded.
+    pub images: Vec<crate::scene::Image>,
     /// Things about the geometry worth a warning that do not stop the load (a primitive that
     /// draws lines), each a sentence.
     pub notes: Vec<String>,

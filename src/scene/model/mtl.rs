@@ -13,7 +13,8 @@
 //! Image textures (`map_Kd` and the others) are not rendered yet: a note says so, and the
 //! colour above is used.
 
-use crate::scene::{Material, Texture};
+use super::texture::image_texture;
+use crate::scene::{ImageId, Material, Texture, Wrap};
 use glam::Vec3;
 
 /// The albedo of a material whose library gives no `Kd`.
@@ -116,8 +117,8 @@ pub fn material(m: &tobj::Material) -> Result<(Material, Vec<String>), String> {
         }
     };
     let mut notes = Vec::new();
+    // `map_Kd` is read by the OBJ loader (`with_diffuse_map`).
     let textures = [
-        ("map_Kd", &m.diffuse_texture),
         ("map_Ka", &m.ambient_texture),
         ("map_Ks", &m.specular_texture),
         ("map_Bump", &m.normal_texture),
@@ -146,6 +147,19 @@ pub fn material(m: &tobj::Material) -> Result<(Material, Vec<String>), String> {
         }
     }
     Ok((material, notes))
+}
+
+/// `material` with its `map_Kd` image (already read, `image`) as the albedo of a Lambertian or
+/// Metal: `Kd` (1 when absent) times the image, as the MTL format says. Other materials keep
+/// their colour.
+pub fn with_diffuse_map(m: &tobj::Material, material: Material, image: ImageId) -> Material {
+    let factor = m.diffuse.map_or(Vec3::ONE, Vec3::from);
+    let albedo = image_texture(image, factor, Wrap::Repeat, false);
+    match material {
+        Material::Lambertian { .. } => Material::Lambertian { albedo },
+        Material::Metal { fuzz, .. } => Material::Metal { albedo, fuzz },
+        other => other,
+    }
 }
 
 #[cfg(test)]

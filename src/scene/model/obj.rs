@@ -8,7 +8,7 @@
 //! `tobj` has read when it stopped, or for an index out of range by finding the face itself.
 
 use super::clean::{check_finite, mesh_from_arrays};
-use super::{mtl, obj_scan, Model, ModelError, ReadFile};
+use super::{mtl, obj_scan, texture, Model, ModelError, ReadFile};
 use std::io::{BufRead, Read};
 
 /// Reads an OBJ file and its MTL libraries; `progress` hears the bytes parsed, now and then.
@@ -73,7 +73,16 @@ pub fn load(
         _ => Vec::new(),
     };
     for (index, material) in materials.iter().enumerate() {
-        match mtl::material(material) {
+        let mapped = mtl::material(material).and_then(|(mapped, notes)| {
+            let Some(file) = &material.diffuse_texture else {
+                return Ok((mapped, notes));
+            };
+            let image = texture::read_image(file, read, &mut out.images).map_err(|why| {
+                format!("its image texture `{file}` (`map_Kd`) cannot be loaded: {why}")
+            })?;
+            Ok((mtl::with_diffuse_map(material, mapped, image), notes))
+        });
+        match mapped {
             Ok((mapped, notes)) => {
                 out.materials.push(mapped);
                 out.material_notes.extend(notes);

@@ -99,9 +99,9 @@ async function compile(device, layout, kernel) {
   }
   const groups = [0, 1].map((group) => device.createBindGroupLayout({
     entries: layout.bindings.filter((b) => b.group === group).map((b) => (
-      b.type === "texture-2d-array"
+      b.type === "texture-2d"
         ? { binding: b.binding, visibility: GPUShaderStage.COMPUTE,
-            texture: { sampleType: "unfilterable-float", viewDimension: "2d-array" } }
+            texture: { sampleType: "unfilterable-float", viewDimension: "2d" } }
         : { binding: b.binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.type } })),
   }));
   device.pushErrorScope("validation");
@@ -167,17 +167,17 @@ function sceneBuffers(device, meta, blob) {
   for (const part of meta.buffers) {
     const binding = byName.get(part.name);
     if (!binding) throw new Error(`the scene's buffer ${part.name} is not a binding of the kernel`);
-    if (binding.type === "texture-2d-array") {
-      // The image textures: rgba32float layers, row by row, as the native renderer uploads them.
-      const { width, height, layers } = meta.texels;
-      const size = { width, height, depthOrArrayLayers: layers };
+    if (binding.type === "texture-2d") {
+      // The image textures' atlas: rgba32float rows, as the native renderer uploads them.
+      const { width, height } = meta.texels;
+      const size = { width, height };
       const texture = device.createTexture({
         size, format: "rgba32float", label: part.name,
         usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
       });
       device.queue.writeTexture({ texture }, blob,
         { offset: part.offset, bytesPerRow: width * 16, rowsPerImage: height }, size);
-      const view = texture.createView({ dimension: "2d-array" });
+      const view = texture.createView();
       buffers.push({ binding: binding.binding, name: part.name, buffer: texture, view });
       continue;
     }
