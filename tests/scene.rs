@@ -235,10 +235,15 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
             };
             materials.insert(kind);
             if let Some(t) = texture {
-                textures.insert(if matches!(t, Texture::Solid(_)) {
-                    "solid"
-                } else {
-                    "checker"
+                textures.insert(match t {
+                    Texture::Solid(_) => "solid",
+                    Texture::Checker {
+                        space: scene::CheckerSpace::World,
+                        ..
+                    } => "checker",
+                    Texture::Checker { .. } => "uv checker",
+                    Texture::Image { .. } => "image",
+                    Texture::Noise { .. } => "noise",
                 });
             }
         }
@@ -261,7 +266,7 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
     }
     assert_eq!(shapes.len(), 11, "shape kinds covered: {shapes:?}");
     assert_eq!(materials.len(), 4, "materials covered: {materials:?}");
-    assert_eq!(textures.len(), 2, "textures covered: {textures:?}");
+    assert_eq!(textures.len(), 5, "textures covered: {textures:?}");
     assert!(flipped && transformed && points && spheres && directionals && ambient);
 }
 

@@ -78,19 +78,18 @@ pub fn load(name: &str, bytes: &[u8], read: ReadFile) -> Result<Model, ModelErro
     let buffers = read_buffers(name, &mut gltf, read)?;
     let mut out = Model::default();
     for material in gltf.materials() {
-        let (mut mapped, notes) = gltf_material::material(&material);
+        let (mut mapped, mut notes) = gltf_material::material(&material);
+        // A base colour texture that cannot be loaded leaves the factor, with a note.
         if let Some(info) = material.pbr_metallic_roughness().base_color_texture() {
-            let image = base_color_image(&info.texture(), &buffers, read, &mut out.images)
-                .map_err(|why| {
-                    malformed(
-                        None,
-                        format!(
-                            "material {}'s base colour texture cannot be loaded: {why}",
-                            material.index().unwrap_or(0)
-                        ),
-                    )
-                })?;
-            mapped = gltf_material::with_base_color_texture(&material, mapped, image);
+            match base_color_image(&info.texture(), &buffers, read, &mut out.images) {
+                Ok(image) => {
+                    mapped = gltf_material::with_base_color_texture(&material, mapped, image)
+                }
+                Err(why) => notes.push(format!(
+                    "material {}'s base colour texture cannot be loaded, its factor is used: {why}",
+                    material.index().unwrap_or(0)
+                )),
+            }
         }
         out.materials.push(mapped);
         out.material_notes.extend(notes);

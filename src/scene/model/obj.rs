@@ -73,14 +73,22 @@ pub fn load(
         _ => Vec::new(),
     };
     for (index, material) in materials.iter().enumerate() {
-        let mapped = mtl::material(material).and_then(|(mapped, notes)| {
+        // A `map_Kd` that cannot be loaded leaves the material its colour, with a note.
+        let mapped = mtl::material(material).map(|(mapped, mut notes)| {
             let Some(file) = &material.diffuse_texture else {
-                return Ok((mapped, notes));
+                return (mapped, notes);
             };
-            let image = texture::read_image(file, read, &mut out.images).map_err(|why| {
-                format!("its image texture `{file}` (`map_Kd`) cannot be loaded: {why}")
-            })?;
-            Ok((mtl::with_diffuse_map(material, mapped, image), notes))
+            match texture::read_image(file, read, &mut out.images) {
+                Ok(image) => (mtl::with_diffuse_map(material, mapped, image), notes),
+                Err(why) => {
+                    notes.push(format!(
+                        "material `{}`: its image texture `{file}` (`map_Kd`) cannot be loaded, \
+                         its colour is used: {why}",
+                        material.name
+                    ));
+                    (mapped, notes)
+                }
+            }
         });
         match mapped {
             Ok((mapped, notes)) => {
