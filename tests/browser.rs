@@ -154,6 +154,7 @@ fn image_of_generation(generation: u64) -> impl Fn(&Report) -> bool {
 fn start_server(dir: &Path) -> (Running, u16, PathBuf, PathBuf) {
     let scene = dir.join("example.cfg");
     std::fs::copy("scenes/example.cfg", &scene).unwrap();
+    std::fs::copy("scenes/textures/grid.png", dir.join("grid.png")).unwrap();
     let reports = dir.join("reports");
     std::fs::create_dir(&reports).unwrap();
     let mut command = binary();
@@ -213,8 +214,13 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
     )
     .unwrap_or_else(|message| panic!("{message}"));
 
-    // A save that changes the scene: a new image, the CPU's of the new file.
-    edit(&scene, "r = 0.65;", "r = 0.1;");
+    // A save that changes the scene, a wall's colour made an image texture (the texture atlas
+    // reaches the page): a new image, the CPU's of the new file.
+    edit(
+        &scene,
+        "name = \"solidColor\";\ncolor = {\nr = 0.65;\ng = 0.05;\nb = 0.05;\n};",
+        "name = \"image\"; file = \"grid.png\";\nfactor = {\nr = 0.9;\ng = 0.9;\nb = 0.9;\n};",
+    );
     let (second, seen) = next_report(
         &mut server,
         &dir_reports,

@@ -177,6 +177,7 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     for part in raytracer::gpu::upload::storage_bytes(&native.buffers) {
         expected.extend_from_slice(&part);
     }
+    expected.extend(raytracer::gpu::upload::texel_bytes(&native.buffers.texels));
     assert_eq!(
         buffers.body, expected,
         "the served buffers are the uploaded bytes"
@@ -505,6 +506,15 @@ fn the_layout_the_page_gets_is_the_kernels() {
                     "storage"
                 }
                 naga::AddressSpace::Storage { .. } => "read-only-storage",
+                // The image textures' atlas: a sampled 2D texture of floats.
+                naga::AddressSpace::Handle => match module.types[var.ty].inner {
+                    naga::TypeInner::Image {
+                        dim: naga::ImageDimension::D2,
+                        arrayed: false,
+                        class: naga::ImageClass::Sampled { .. },
+                    } => "texture-2d",
+                    _ => return None,
+                },
                 _ => return None,
             };
             let name = var.name.clone().unwrap_or_default();
@@ -532,7 +542,7 @@ fn the_layout_the_page_gets_is_the_kernels() {
         .collect();
     told.sort();
     assert_eq!(told, kernel);
-    let storage = kernel.iter().filter(|b| b.3 != "uniform").count();
+    let storage = kernel.iter().filter(|b| b.3.ends_with("storage")).count();
     assert!(
         storage <= 8,
         "WebGPU's default is 8 storage buffers a stage, the kernel binds {storage}"
