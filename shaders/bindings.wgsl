@@ -11,3 +11,6 @@
 @group(0) @binding(6) var<storage, read> bvh_nodes: array<CwBvhNode>;
 // Variable-length data: the triangles and vertices of every mesh (src/layout/mesh.rs).
 @group(0) @binding(7) var<storage, read> geometry: array<vec4<f32>>;
+// The environment map and its sampling tables, RGBA32F read with textureLoad
+// (src/layout/environment.rs); 1x1 zeros when the scene has none.
+@group(0) @binding(8) var environment_map: texture_2d<f32>;

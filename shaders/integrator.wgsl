@@ -1,5 +1,5 @@
 // The path tracer: one pixel sample's path, with next-event estimation at every Lambertian
-// vertex, MIS by the power heuristic for area lights, Russian roulette after three bounces and
+// vertex, MIS by the power heuristic for area lights and the environment, Russian roulette after three bounces and
 // a cut at header.max_depth: the twin of src/cpu/integrator.rs and src/cpu/sample.rs, function
 // for function (trace_sample, emitted, direct_light, roulette, spawn_ray).
 
@@ -34,10 +34,11 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         rays_traced += 1u;
         let hit = closest_hit(ray, T_FAR);
         if !hit.valid {
-            path.radiance += path.throughput * header.ambient;
-            features_miss(header.ambient);
+            let e = escaped(ray.direction, path.specular, path.prev_pdf);
+            path.radiance += path.throughput * e.weighted;
+            features_miss(e.seen);
             if depth == 0u {
-                features_emitted(header.ambient);
+                features_emitted(e.seen);
             }
             break;
         }

@@ -174,6 +174,9 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
         case LIGHT_DIRECTIONAL: {
             return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), true);
         }
+        case LIGHT_ENVIRONMENT: {
+            return sample_environment(light, u, v);
+        }
         default: {
             return no_light_sample();
         }

@@ -32,6 +32,7 @@ const LIGHT_TRIANGLE: u32 = 1u;
 const LIGHT_SPHERE: u32 = 2u;
 const LIGHT_POINT: u32 = 3u;
 const LIGHT_DIRECTIONAL: u32 = 4u;
+const LIGHT_ENVIRONMENT: u32 = 5u;
 
 struct SceneHeader {
     ambient: vec3<f32>,
@@ -44,6 +45,10 @@ struct SceneHeader {
     samples: u32,
     max_depth: u32,
     seed: u32,
+    env_width: u32,     // the environment map's size in texels; 0 x 0: none
+    env_height: u32,
+    env_light: u32,     // its entry in `lights`
+    _pad_env: u32,
 }
 
 struct CameraRecord {

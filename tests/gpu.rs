@@ -160,6 +160,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
             samples,
             max_depth: 8,
             seed,
+            ..Default::default()
         },
         camera: CameraRecord {
             origin: [0.0, 1.0, 0.0],
@@ -1090,7 +1091,7 @@ fn a_scene_buffer_over_the_device_limit_fails_upload_with_its_name() {
     let count = (limit / 64 + 1) as usize;
     let mut buffers = plane_scene(4, 4, 1, 0, false);
     buffers.primitives = vec![PrimitiveRecord::default(); count];
-    let err = upload::upload(&cx.gpu.device, &buffers).unwrap_err();
+    let err = upload::upload(&cx.gpu.device, &cx.gpu.queue, &buffers).unwrap_err();
     assert!(
         matches!(err, GpuError::TooLarge { buffer: "primitives", size, limit: l, .. }
             if size == count as u64 * 64 && l == limit),
@@ -1490,4 +1491,51 @@ fn gpu_shards_merge_into_the_gpu_one_shot_render_and_mixed_backends_are_noted() 
         adapter_name()
     );
     assert!(stderr.contains(&note), "{stderr}");
+}
+
+/// `scenes/sky.cfg` (the generated sky with its sun, turned 30°, over a floor with a
+/// Lambertian, a mirror and a glass sphere) at `size` pixels square and `samples` samples.
+fn sky_cfg(size: u32, samples: u32, seed: u32) -> SceneBuffers {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sky.cfg");
+    let loaded = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let mut buffers = raytracer::layout::flatten(&loaded.scene).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(buffers.header.env_width, 128);
+    assert_eq!(
+        buffers.lights[buffers.header.env_light as usize].kind,
+        LIGHT_ENVIRONMENT
+    );
+    buffers.header.width = size;
+    buffers.header.height = size;
+    buffers.header.samples = samples;
+    buffers.header.seed = seed;
+    buffers
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_an_environment_light_with_the_same_seed() {
+    // The texel lookups are binary searches over stored edges on both twins (no atan2 or acos,
+    // whose rounding differs between devices), so the environment keeps the twins' tolerance:
+    // the sky seen directly, in the mirror and through the glass, and sampled with MIS.
+    let buffers = sky_cfg(32, 16, 3);
+    let request = full(&buffers, 0..16);
+    let (cpu, gpu) = (
+        cpu_render(&buffers, &request),
+        gpu_render(&buffers, &request, budget()),
+    );
+    assert_twins("sky.cfg", &cpu.film, &gpu.film);
+    assert_eq!((cpu.invalid_samples, gpu.invalid_samples), (0, 0));
+    // The same paths, the same rays: exactly on a software adapter, within 0.5% on a GPU.
+    let slack = if software_adapter() { 0.0 } else { 0.005 };
+    assert!(
+        cpu.rays.abs_diff(gpu.rays) as f64 <= slack * cpu.rays as f64,
+        "rays CPU {}, GPU {}",
+        cpu.rays,
+        gpu.rays
+    );
+}
+
+#[test]
+fn cpu_and_gpu_are_statistically_equal_under_an_environment_light() {
+    assert_unbiased("sky.cfg", 64, |seed| sky_cfg(32, 64, seed));
 }

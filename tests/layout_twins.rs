@@ -124,7 +124,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "SceneHeader",
         size_of::<SceneHeader>(),
         fields!(SceneHeader; ambient, primitive_count, bounded_count, light_count, node_count,
-            width, height, samples, max_depth, seed),
+            width, height, samples, max_depth, seed, env_width, env_height, env_light, _pad_env),
         &[],
     );
     check(
@@ -229,6 +229,7 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
         ("LIGHT_SPHERE", LIGHT_SPHERE),
         ("LIGHT_POINT", LIGHT_POINT),
         ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        ("LIGHT_ENVIRONMENT", LIGHT_ENVIRONMENT),
         ("WORKGROUP_SIZE_X", WORKGROUP_SIZE.0),
         ("WORKGROUP_SIZE_Y", WORKGROUP_SIZE.1),
     ];

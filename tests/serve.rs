@@ -162,7 +162,8 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     let generation = image["generation"].as_u64().unwrap();
     let buffers = served.get(&format!("/api/buffers?generation={generation}"));
     assert_eq!(buffers.status, 200);
-    // The bytes are the native renderer's: header, camera and each storage buffer in order.
+    // The bytes are the native renderer's: header, camera, each storage buffer in order, and the
+    // environment texture (here the 1x1 dummy).
     let native = raytracer::live::load(
         &served.scene,
         &raytracer::live::Overrides {
@@ -177,6 +178,7 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     for part in raytracer::gpu::upload::storage_bytes(&native.buffers) {
         expected.extend_from_slice(&part);
     }
+    expected.extend_from_slice(&raytracer::gpu::upload::environment_bytes(&native.buffers).2);
     assert_eq!(
         buffers.body, expected,
         "the served buffers are the uploaded bytes"
@@ -505,6 +507,14 @@ fn the_layout_the_page_gets_is_the_kernels() {
                     "storage"
                 }
                 naga::AddressSpace::Storage { .. } => "read-only-storage",
+                naga::AddressSpace::Handle => match module.types[var.ty].inner {
+                    naga::TypeInner::Image {
+                        dim: naga::ImageDimension::D2,
+                        arrayed: false,
+                        ..
+                    } => "texture-2d",
+                    _ => "unknown handle",
+                },
                 _ => return None,
             };
             let name = var.name.clone().unwrap_or_default();
@@ -532,7 +542,7 @@ fn the_layout_the_page_gets_is_the_kernels() {
         .collect();
     told.sort();
     assert_eq!(told, kernel);
-    let storage = kernel.iter().filter(|b| b.3 != "uniform").count();
+    let storage = kernel.iter().filter(|b| b.3.ends_with("storage")).count();
     assert!(
         storage <= 8,
         "WebGPU's default is 8 storage buffers a stage, the kernel binds {storage}"

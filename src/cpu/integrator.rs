@@ -1,12 +1,13 @@
 //! The path tracer: one pixel sample's path from the camera, with next-event estimation at
 //! every Lambertian vertex and multiple importance sampling (power heuristic) against BSDF
-//! sampling for area lights, Russian roulette after three bounces, and a cut at
+//! sampling for area lights and the environment, Russian roulette after three bounces, and a cut at
 //! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`, function for function:
 //! `trace_sample` walks the path, `emitted` weighs the light a path finds by itself,
 //! `direct_light` samples a light, `roulette` decides whether the path goes on, and
 //! `spawn_ray` starts the next segment off the surface.
 
 use super::camera::camera_ray;
+use super::environment::escaped;
 use super::features::{is_specular, FeatureTrack};
 use super::intersect::{closest_hit, occluded, Hit};
 use super::lights::{light_pdf, pick_light, sample_light};
@@ -60,10 +61,11 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         // Counted here, when traced: the ray spawned at the last bounce never is.
         path.rays += 1;
         let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
-            path.radiance += path.throughput * Vec3::from(header.ambient);
-            features.miss(Vec3::from(header.ambient));
+            let (seen, weighted) = escaped(buffers, ray.direction, path.specular, path.prev_pdf);
+            path.radiance += path.throughput * weighted;
+            features.miss(seen);
             if depth == 0 {
-                features.emitted(Vec3::from(header.ambient));
+                features.emitted(seen);
             }
             break;
         };

@@ -7,6 +7,7 @@
 //! that surface as robustly as a bounce ray leaves a hit (the record's corners and edges went
 //! through other roundings than the primitive's transform).
 
+use super::environment::sample_environment;
 use super::ray::gamma;
 use super::sampling::to_world;
 use super::shapes::{axis_vector, sphere_point};
@@ -27,7 +28,7 @@ pub struct LightSample {
     /// Density of the sample including the light's choice: solid angle for area lights, the
     /// choice probability alone for delta lights.
     pub pdf: f32,
-    /// Whether the light is a point or directional light (no MIS).
+    /// Whether the light is a point or directional light (no MIS; the environment has MIS).
     pub delta: bool,
     /// The end of the shadow ray, unless `infinite`: the sampled point on the light's surface,
     /// or the point light's position.
@@ -37,7 +38,7 @@ pub struct LightSample {
     /// The unit normal of the light's surface at `point` (zero for a point light), to move the
     /// shadow ray's end off that surface.
     pub normal: Vec3,
-    /// The shadow ray is unbounded (a directional light).
+    /// The shadow ray is unbounded (a directional light, the environment).
     pub infinite: bool,
 }
 
@@ -192,6 +193,19 @@ pub fn sample_light(
             normal: Vec3::ZERO,
             infinite: true,
         }),
+        LIGHT_ENVIRONMENT => {
+            let (wi, radiance, pdf) = sample_environment(buffers, light, u, v)?;
+            Some(LightSample {
+                wi,
+                radiance,
+                pdf,
+                delta: false,
+                point: Vec3::ZERO,
+                point_err: Vec3::ZERO,
+                normal: Vec3::ZERO,
+                infinite: true,
+            })
+        }
         _ => unreachable!("layout writes only the LIGHT_* kinds"),
     }
 }

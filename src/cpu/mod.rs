@@ -7,6 +7,7 @@
 
 pub mod bvh;
 pub mod camera;
+pub mod environment;
 pub mod features;
 pub mod integrator;
 pub mod intersect;

@@ -21,6 +21,8 @@ pub enum BindingKind {
     Storage,
     /// `var<storage, read_write>`.
     StorageReadWrite,
+    /// A `texture_2d<f32>` of unfilterable floats (RGBA32F), read with `textureLoad`.
+    Texture2d,
 }
 
 impl BindingKind {
@@ -30,14 +32,32 @@ impl BindingKind {
             BindingKind::Uniform => "uniform",
             BindingKind::Storage => "read-only-storage",
             BindingKind::StorageReadWrite => "storage",
+            BindingKind::Texture2d => "texture-2d",
         }
     }
 
-    fn ty(self) -> wgpu::BufferBindingType {
+    /// Whether the binding is a storage buffer (of which WebGPU guarantees 8 a stage).
+    pub fn is_storage(self) -> bool {
+        matches!(self, BindingKind::Storage | BindingKind::StorageReadWrite)
+    }
+
+    fn ty(self) -> wgpu::BindingType {
+        let buffer = |ty| wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        };
         match self {
-            BindingKind::Uniform => wgpu::BufferBindingType::Uniform,
-            BindingKind::Storage => wgpu::BufferBindingType::Storage { read_only: true },
-            BindingKind::StorageReadWrite => wgpu::BufferBindingType::Storage { read_only: false },
+            BindingKind::Uniform => buffer(wgpu::BufferBindingType::Uniform),
+            BindingKind::Storage => buffer(wgpu::BufferBindingType::Storage { read_only: true }),
+            BindingKind::StorageReadWrite => {
+                buffer(wgpu::BufferBindingType::Storage { read_only: false })
+            }
+            BindingKind::Texture2d => wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
         }
     }
 }
@@ -61,9 +81,9 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
 }
 
 /// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
-/// `upload::STORAGE_NAMES` order. The pipeline's layout is made from this table, and `serve`
-/// describes it to the page, so both follow the kernel alike.
-pub const SCENE_BINDINGS: [Binding; 8] = [
+/// `upload::STORAGE_NAMES` order, then the environment texture. The pipeline's layout is made
+/// from this table, and `serve` describes it to the page, so both follow the kernel alike.
+pub const SCENE_BINDINGS: [Binding; 9] = [
     binding(0, 0, "header", BindingKind::Uniform),
     binding(0, 1, "camera", BindingKind::Uniform),
     binding(0, 2, "primitives", BindingKind::Storage),
@@ -72,6 +92,7 @@ pub const SCENE_BINDINGS: [Binding; 8] = [
     binding(0, 5, "lights", BindingKind::Storage),
     binding(0, 6, "bvh_nodes", BindingKind::Storage),
     binding(0, 7, "geometry", BindingKind::Storage),
+    binding(0, 8, "environment_map", BindingKind::Texture2d),
 ];
 
 /// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
@@ -86,11 +107,7 @@ fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding: b.binding,
         visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: b.kind.ty(),
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
+        ty: b.kind.ty(),
         count: None,
     }
 }
@@ -144,7 +161,7 @@ pub fn scene_bind_group(
     pipeline: &RenderPipeline,
     scene: &SceneOnDevice,
 ) -> wgpu::BindGroup {
-    let entries: Vec<_> = [&scene.header, &scene.camera]
+    let mut entries: Vec<_> = [&scene.header, &scene.camera]
         .into_iter()
         .chain(&scene.storage)
         .enumerate()
@@ -153,6 +170,10 @@ pub fn scene_bind_group(
             resource: buffer.as_entire_binding(),
         })
         .collect();
+    entries.push(wgpu::BindGroupEntry {
+        binding: entries.len() as u32,
+        resource: wgpu::BindingResource::TextureView(&scene.environment),
+    });
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("scene"),
         layout: &pipeline.scene_layout,

@@ -1,7 +1,9 @@
-//! The scene's `layout` buffers on the device: two uniforms (header, camera) and six read-only
-//! storage buffers, uploaded as their bytes through `bytemuck`. An empty buffer is padded with one
-//! zeroed record (WGSL arrays cannot be empty; counts come from the header), and every buffer is
-//! checked against the adapter's limits first. It knows nothing of what the records mean.
+//! The scene's `layout` buffers on the device: two uniforms (header, camera), six read-only
+//! storage buffers, uploaded as their bytes through `bytemuck`, and the environment texture
+//! (RGBA32F, binding 8). An empty buffer is padded with one zeroed record (WGSL arrays cannot be
+//! empty; counts come from the header), a scene without an environment gets a 1 × 1 texture of
+//! zeros, and every buffer and the texture are checked against the adapter's limits first. It
+//! knows nothing of what the records mean.
 
 use super::GpuError;
 use crate::layout::SceneBuffers;
@@ -25,6 +27,71 @@ pub struct SceneOnDevice {
     pub camera: wgpu::Buffer,
     /// In `STORAGE_NAMES` order.
     pub storage: Vec<wgpu::Buffer>,
+    /// The environment map and its tables (binding 8).
+    pub environment: wgpu::TextureView,
+}
+
+/// The environment texture as uploaded: its width, height and RGBA32F bytes, row by row; one
+/// texel of zeros when the scene has none.
+pub fn environment_bytes(scene: &SceneBuffers) -> (u32, u32, Vec<u8>) {
+    let env = &scene.environment;
+    if env.texels.is_empty() {
+        return (1, 1, vec![0; 16]);
+    }
+    (
+        env.width,
+        env.height,
+        bytemuck::cast_slice(&env.texels).to_vec(),
+    )
+}
+
+/// Checks the environment texture's size against the device's limits.
+fn check_environment(width: u32, height: u32, limits: &wgpu::Limits) -> Result<(), GpuError> {
+    let limit = limits.max_texture_dimension_2d;
+    let largest = width.max(height);
+    if largest > limit {
+        return Err(GpuError::TooLarge {
+            buffer: "environment",
+            size: u64::from(largest),
+            limit: u64::from(limit),
+            limit_name: "max_texture_dimension_2d",
+        });
+    }
+    Ok(())
+}
+
+/// The environment texture on `device`, written through `queue`.
+fn environment_texture(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    (width, height, bytes): (u32, u32, Vec<u8>),
+) -> wgpu::TextureView {
+    let size = wgpu::Extent3d {
+        width,
+        height,
+        depth_or_array_layers: 1,
+    };
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("environment"),
+        size,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba32Float,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    });
+    queue.write_texture(
+        texture.as_image_copy(),
+        &bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(16 * width),
+            rows_per_image: Some(height),
+        },
+        size,
+    );
+    texture.create_view(&wgpu::TextureViewDescriptor::default())
 }
 
 /// The bytes of `records`, or one zeroed record's bytes when there are none.
@@ -96,13 +163,21 @@ pub fn check_storage(
     Ok(())
 }
 
-/// Uploads `scene` to `device`, after checking every buffer against the device's limits.
-pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevice, GpuError> {
+/// Uploads `scene` to `device` (the texture through `queue`), after checking every buffer and
+/// the texture against the device's limits.
+pub fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    scene: &SceneBuffers,
+) -> Result<SceneOnDevice, GpuError> {
     let limits = device.limits();
     let bytes = storage_bytes(scene);
     for (name, data) in STORAGE_NAMES.iter().zip(&bytes) {
         check_storage(name, data.len() as u64, &limits)?;
     }
+    let env = environment_bytes(scene);
+    check_environment(env.0, env.1, &limits)?;
+    let environment = environment_texture(device, queue, env);
     let uniform = |label: &str, contents: &[u8]| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
@@ -128,6 +203,7 @@ pub fn upload(device: &wgpu::Device, scene: &SceneBuffers) -> Result<SceneOnDevi
         header,
         camera,
         storage,
+        environment,
     })
 }
 

@@ -7,6 +7,7 @@
 
 use super::bvh::build_bvh;
 use super::camera::camera_record;
+use super::environment::environment_map;
 use super::instance::{instance_box, instance_record, link_meshes, mesh_lights};
 use super::light_table::{LightTable, MAX_MESH_LIGHTS};
 use super::material::{mean_emission, push_material};
@@ -54,8 +55,14 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let mut placed = place(scene, &sources, order.chain(unbounded), &materials, &meshes)?;
     drop(bounded);
     check_count("transforms", placed.transforms.len())?;
-    let lights = placed.lights.finish(&scene.lights, radius);
+    let env = scene.lights.environment.as_ref();
+    let env = env.and_then(|e| environment_map(e, radius).map(|m| (e, m)));
+    let env_entry = env
+        .as_ref()
+        .map(|(_, (_, record, power))| (*record, *power));
+    let lights = placed.lights.finish(&scene.lights, radius, env_entry);
     check_count("lights", lights.len())?;
+    let env_light = lights.iter().position(|l| l.kind == LIGHT_ENVIRONMENT);
     let geometry = std::mem::take(&mut meshes.geometry);
     let mut bvh_nodes = bvh.nodes;
     link_meshes(&mut placed.primitives, meshes, &mut bvh_nodes);
@@ -72,6 +79,10 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         samples: scene.camera.samples,
         max_depth: scene.camera.max_depth,
         seed: scene.camera.seed,
+        env_width: env.as_ref().map_or(0, |(e, _)| e.image.width),
+        env_height: env.as_ref().map_or(0, |(e, _)| e.image.height),
+        env_light: env_light.map_or(NONE, |i| i as u32),
+        _pad_env: 0,
     };
     Ok(SceneBuffers {
         header,
@@ -82,6 +93,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         lights,
         bvh_nodes,
         geometry,
+        environment: env.map(|(_, (texture, _, _))| texture).unwrap_or_default(),
         bvh_depth: bvh.depth,
     })
 }

@@ -102,9 +102,15 @@ impl LightTable {
     }
 
     /// The table: the area lights, then the point lights of radius 0 and the directional ones
-    /// of `lights` with power, each with its probability and alias. `scene_radius` is the
-    /// radius of the scene's bounding sphere, for the power of directional lights.
-    pub fn finish(self, lights: &Lights, scene_radius: f32) -> Vec<LightRecord> {
+    /// of `lights` with power, then the environment's entry with its power (`environment`),
+    /// each with its probability and alias. `scene_radius` is the radius of the scene's
+    /// bounding sphere, for the power of directional lights.
+    pub fn finish(
+        self,
+        lights: &Lights,
+        scene_radius: f32,
+        environment: Option<(LightRecord, f64)>,
+    ) -> Vec<LightRecord> {
         let mut candidates = self.candidates;
         let points = lights.points.iter().filter(|p| p.radius == 0.0);
         candidates.extend(points.map(|point| {
@@ -133,6 +139,7 @@ impl LightTable {
                 power: f64::from(luminance(irradiance) * PI * scene_radius * scene_radius),
             }
         }));
+        candidates.extend(environment.map(|(record, power)| Candidate { record, power }));
         // Area lights were checked as they came; delta lights have no primitive to renumber.
         candidates.retain(|c| usable(c.power));
         if candidates.is_empty() {
@@ -482,6 +489,7 @@ mod tests {
         };
         let lights = Lights {
             ambient: Vec3::ZERO,
+            environment: None,
             diffuse: 0.5,
             points: vec![
                 PointLight {

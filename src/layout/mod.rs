@@ -8,6 +8,7 @@
 pub mod alias;
 pub mod bvh;
 pub mod camera;
+pub mod environment;
 mod error;
 mod flatten;
 pub mod instance;
@@ -20,6 +21,7 @@ mod sah;
 pub mod sources;
 pub mod transform;
 
+pub use environment::EnvironmentTexture;
 pub use error::LayoutError;
 pub use flatten::flatten;
 pub use records::*;
@@ -42,6 +44,8 @@ pub struct SceneBuffers {
     pub bvh_nodes: Vec<CwBvhNode>,
     /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
     pub geometry: Vec<[f32; 4]>,
+    /// The environment map and its sampling tables (`environment`); empty without one.
+    pub environment: EnvironmentTexture,
     /// Levels of the top-level tree in `bvh_nodes` from the root to the deepest node (the root
     /// alone is 1; 0 without nodes). A traversal holds at most `bvh_depth - 1` stack entries;
     /// `flatten` never makes a tree (this one, or a mesh's) deeper than `bvh::MAX_BVH_DEPTH`,

@@ -57,6 +57,9 @@ pub const LIGHT_SPHERE: u32 = 2;
 pub const LIGHT_POINT: u32 = 3;
 /// A directional light travelling along `e1` (unit) with irradiance `emission`.
 pub const LIGHT_DIRECTIONAL: u32 = 4;
+/// The environment map (`layout::environment`): `p`, `e1`, `e2` are the rows of the rotation
+/// from world space into the map's frame, `radius_or_area` is 1 / Σ luminance × solid angle.
+pub const LIGHT_ENVIRONMENT: u32 = 5;
 
 /// Scene-wide values: image size, sample settings, counts, background. A WGSL uniform.
 #[repr(C)]
@@ -80,6 +83,13 @@ pub struct SceneHeader {
     pub max_depth: u32,
     /// Seed of the random numbers.
     pub seed: u32,
+    /// The environment map's size in texels (`layout::environment`; its texture is taller, for
+    /// the sampling tables); 0 × 0 when the scene has none.
+    pub env_width: u32,
+    pub env_height: u32,
+    /// The environment's entry in `lights` (`LIGHT_ENVIRONMENT`), when `env_width` > 0.
+    pub env_light: u32,
+    pub _pad_env: u32,
 }
 
 /// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend" but relative to its
@@ -182,7 +192,8 @@ pub struct LightRecord {
     pub alias_prob: f32,
     /// Corner, triangle vertex a, sphere centre or point position.
     pub p: [f32; 3],
-    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; otherwise 0.
+    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; ENVIRONMENT: 1 / Σ luminance × solid
+    /// angle of the map's texels; otherwise 0.
     pub radius_or_area: f32,
     /// First edge, or the unit travel direction of a DIRECTIONAL light. For area lights
     /// `e1 × e2` points to the emitting (front) side.

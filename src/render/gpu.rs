@@ -35,7 +35,7 @@ impl GpuRenderer {
         budget: Budget,
     ) -> Result<GpuRenderer, GpuError> {
         let device = &gpu.device;
-        let scene = upload::upload(device, buffers)?;
+        let scene = upload::upload(device, &gpu.queue, buffers)?;
         let scene_group = device::scoped(device, || {
             pipeline::scene_bind_group(device, pipeline, &scene)
         })

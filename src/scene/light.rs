@@ -1,5 +1,6 @@
 //! The `lights` section: background, global diffuse factor, point and directional lights.
 
+use super::Environment;
 use glam::Vec3;
 
 /// Every light that is not an emissive surface.
@@ -7,6 +8,9 @@ use glam::Vec3;
 pub struct Lights {
     /// Radiance seen by a ray that escapes the scene (`ambient`, a number or a colour; default 0).
     pub ambient: Vec3,
+    /// The environment map (`environment`), seen by escaping rays besides `ambient`: the two
+    /// add up.
+    pub environment: Option<Environment>,
     /// Factor on the contribution of point and directional lights (`diffuse`, in [0, 1],
     /// default 1).
     pub diffuse: f32,
@@ -18,6 +22,7 @@ impl Default for Lights {
     fn default() -> Self {
         Lights {
             ambient: Vec3::ZERO,
+            environment: None,
             diffuse: 1.0,
             points: Vec::new(),
             directionals: Vec::new(),

@@ -8,6 +8,7 @@
 mod camera;
 mod color;
 mod diags;
+mod environment;
 mod group;
 mod lights;
 mod material;
@@ -155,7 +156,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
                 camera = camera::camera(&setting.value, &mut d);
             }
             "primitives" => primitives = primitives::primitives(&setting.value, &mut d, files),
-            "lights" => lights = lights::lights(&setting.value, &mut d),
+            "lights" => lights = lights::lights(&setting.value, &mut d, files),
             _ => group::unknown_key(&setting, "the scene", &SECTIONS, &mut d),
         }
     }
@@ -207,6 +208,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
 fn warn_if_dark(scene: &Scene, doc: &Document, d: &mut Diags) {
     let emits = |m: &Material| matches!(m, Material::DiffuseLight { .. });
     let lit = scene.lights.ambient.max_element() > 0.0
+        || scene.lights.environment.is_some()
         || scene.materials.iter().any(emits)
         || (scene.lights.diffuse > 0.0
             && (scene

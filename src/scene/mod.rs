@@ -5,6 +5,7 @@
 //! (that is `layout`). Positions and lengths are in scene units, angles are stated per field.
 
 mod camera;
+mod environment;
 mod light;
 pub mod limits;
 mod load;
@@ -17,6 +18,10 @@ mod texture;
 mod transform;
 
 pub use camera::{BasisError, Camera};
+pub use environment::{
+    Environment, EnvironmentImage, MAX_ENVIRONMENT_BYTES, MAX_ENVIRONMENT_HEIGHT,
+    MAX_ENVIRONMENT_WIDTH,
+};
 pub use light::{DirectionalLight, Lights, PointLight};
 pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{

@@ -49,7 +49,7 @@ pub fn limits() -> Value {
     let storage = SCENE_BINDINGS
         .iter()
         .chain(&FRAME_BINDINGS)
-        .filter(|b| b.kind != crate::gpu::pipeline::BindingKind::Uniform)
+        .filter(|b| b.kind.is_storage())
         .count();
     json!({
         "maxStorageBuffersPerShaderStage": storage,

@@ -3,8 +3,8 @@
 //! uploads, and its camera), and the diagnostic when the latest load failed. Event streams wait
 //! on it for the next generation.
 
-use crate::gpu::pipeline::SCENE_BINDINGS;
-use crate::gpu::upload::storage_bytes;
+use crate::gpu::pipeline::{BindingKind, SCENE_BINDINGS};
+use crate::gpu::upload::{environment_bytes, storage_bytes};
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
 use crate::scene::{Camera, MAX_RESOLUTION};
@@ -23,17 +23,22 @@ pub struct Good {
     pub blob: Vec<u8>,
     /// (offset, size) of each binding's bytes in `blob`.
     pub parts: Vec<(usize, usize)>,
+    /// The environment texture's width and height in texels (its RGBA32F rows are the last
+    /// part of `blob`).
+    pub environment: (u32, u32),
 }
 
 impl Good {
     fn new(generation: u64, ready: &Ready) -> Good {
         let (blob, parts) = blob(&ready.buffers);
+        let (width, height, _) = environment_bytes(&ready.buffers);
         Good {
             generation,
             camera: ready.scene.camera.clone(),
             header: ready.buffers.header,
             blob,
             parts,
+            environment: (width, height),
         }
     }
 
@@ -75,13 +80,15 @@ pub struct View {
     pub height: u32,
 }
 
-/// The group-0 buffers of `buffers` in binding order as one blob, and each one's place in it.
+/// The group-0 bindings of `buffers` in binding order as one blob (the buffers, then the
+/// environment texture's texels), and each one's place in it.
 fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>) {
     let mut parts = vec![
         bytemuck::bytes_of(&buffers.header).to_vec(),
         bytemuck::bytes_of(&buffers.camera).to_vec(),
     ];
     parts.extend(storage_bytes(buffers));
+    parts.push(environment_bytes(buffers).2);
     assert_eq!(parts.len(), SCENE_BINDINGS.len(), "one part per binding");
     let mut blob = Vec::with_capacity(parts.iter().map(Vec::len).sum());
     let mut places = Vec::new();
@@ -111,7 +118,14 @@ impl Current {
                 .iter()
                 .zip(&g.parts)
                 .map(|(b, (offset, size))| {
-                    json!({ "name": b.name, "binding": b.binding, "offset": offset, "size": size })
+                    let mut part = json!({
+                        "name": b.name, "binding": b.binding, "offset": offset, "size": size,
+                    });
+                    if b.kind == BindingKind::Texture2d {
+                        part["width"] = json!(g.environment.0);
+                        part["height"] = json!(g.environment.1);
+                    }
+                    part
                 })
                 .collect();
             json!({

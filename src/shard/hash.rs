@@ -30,6 +30,7 @@ impl SceneHash {
             geometry,
             lights,
             bvh_nodes,
+            environment,
             bvh_depth,
         } = buffers;
         let mut h = Sha256::new();
@@ -44,6 +45,9 @@ impl SceneHash {
         records(&mut h, geometry);
         records(&mut h, lights);
         records(&mut h, bvh_nodes);
+        h.update(environment.width.to_le_bytes());
+        h.update(environment.height.to_le_bytes());
+        records(&mut h, &environment.texels);
         h.update(bvh_depth.to_le_bytes());
         h.update(frame.to_le_bytes());
         SceneHash(h.finalize().into())

@@ -280,6 +280,79 @@ def lights_ambient(size):
     return s
 
 
+def read_rgbe(path):
+    """A Radiance HDR file (new-style run-length scanlines, as `image` writes them) decoded as
+    the renderer decodes it: m * 2^(e - 136) per channel, no half-unit offset. Rows from the
+    top, shape (h, w, 3), float64."""
+    data = open(path, "rb").read()
+    end = data.index(b"\n\n") + 2
+    line_end = data.index(b"\n", end)
+    dims = data[end:line_end].split()  # b"-Y", h, b"+X", w
+    h, w = int(dims[1]), int(dims[3])
+    pos = line_end + 1
+    rgbe = np.zeros((h, w, 4), dtype=np.uint8)
+    for y in range(h):
+        if data[pos] == 2 and data[pos + 1] == 2 and w >= 8 and w < 32768:
+            pos += 4
+            for c in range(4):
+                x = 0
+                while x < w:
+                    n = data[pos]
+                    pos += 1
+                    if n > 128:
+                        rgbe[y, x:x + n - 128, c] = data[pos]
+                        pos += 1
+                        x += n - 128
+                    else:
+                        rgbe[y, x:x + n, c] = np.frombuffer(data[pos:pos + n], dtype=np.uint8)
+                        pos += n
+                        x += n
+        else:
+            rgbe[y] = np.frombuffer(data[pos:pos + 4 * w], dtype=np.uint8).reshape(w, 4)
+            pos += 4 * w
+    e = rgbe[:, :, 3].astype(np.float64)
+    scale = np.where(e > 0, np.ldexp(1.0, (e - 136).astype(np.int64)), 0.0)
+    return rgbe[:, :, :3].astype(np.float64) * scale[:, :, None]
+
+
+def envmap_for_mitsuba(texels, k, tmp):
+    """Our piecewise-constant map as an image for Mitsuba's `envmap`, which interpolates its
+    texels bilinearly over a grid whose column x sits at u = (x + 0.5) / W and row y at
+    v = y / (H - 1) (pole to pole): each of the k times finer grid points takes the value of
+    our texel it falls in, so that Mitsuba's interpolation blends only within 1/k of a texel
+    of our texel edges, and the same way to either side."""
+    h, w, _ = texels.shape
+    W, H = k * w, k * h
+    u = (np.arange(W) + 0.5) / W
+    v = np.arange(H) / (H - 1)
+    cols = np.minimum((u * w).astype(int), w - 1)
+    rows = np.minimum((v * h).astype(int), h - 1)
+    fine = texels[rows][:, cols].astype(np.float32)
+    path = os.path.join(tmp, f"envmap_{k}.exr")
+    mi.Bitmap(fine).write(path)
+    return path
+
+
+def sky(size, tmp):
+    """scenes/sky.cfg: the generated sky of scenes/sky.hdr turned 30 degrees about +Y (our
+    `rotate` is Mitsuba's to_world rotation about +Y) over a grey floor with a Lambertian, a
+    mirror (metal, fuzz 0) and a glass sphere. Mitsuba gets the map 8 times finer (see
+    `envmap_for_mitsuba`)."""
+    s = base([0, 1.5, -7], [0, 0.8, 0], [0, 1, 0], 40.0, 8, size)
+    for i, tile in enumerate(plane_y(0.0, lambertian((0.5, 0.5, 0.5)))):
+        s[f"floor{i}"] = tile
+    s["matte"] = sphere((-2, 0.8, 0), 0.8, lambertian((0.8, 0.35, 0.3)))
+    s["mirror"] = sphere((0, 0.8, 0), 0.8, mirror((0.9, 0.9, 0.9)))
+    s["glass"] = sphere((2, 0.8, 0), 0.8, glass(1.5))
+    texels = read_rgbe(os.path.join(ROOT, "scenes", "sky.hdr"))
+    s["sky"] = {
+        "type": "envmap",
+        "filename": envmap_for_mitsuba(texels, 8, tmp),
+        "to_world": T().rotate([0, 1, 0], 30.0),
+    }
+    return s
+
+
 SCENES = {
     "cornell": cornell,
     "lights_point": lights_point,
@@ -287,7 +360,11 @@ SCENES = {
     "lights_ambient": lights_ambient,
     "mesh_cornell": mesh_cornell,
     "mesh_sphere": mesh_sphere,
+    "sky": sky,
 }
+
+# Scenes whose Mitsuba translation writes files (into the run's temporary folder).
+WITH_FILES = {"sky"}
 
 
 def regions(n):
@@ -363,7 +440,8 @@ def main():
     worst, blocks = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         for name in names:
-            scene = mi.load_dict(SCENES[name](a.size))
+            make = SCENES[name]
+            scene = mi.load_dict(make(a.size, tmp) if name in WITH_FILES else make(a.size))
             t0 = time.time()
             ours = [render_ours(name, a.size, a.spp, 1 + s, tmp) for s in range(a.seeds)]
             t1 = time.time()

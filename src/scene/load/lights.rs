@@ -1,17 +1,21 @@
-//! The `lights` section: `ambient`, `diffuse`, and the `point` and `directional` lists (plural
-//! spellings accepted), with each light's energy from `intensity` and `color`.
+//! The `lights` section: `ambient`, `environment` (`environment.rs`), `diffuse`, and the
+//! `point` and `directional` lists (plural spellings accepted), with each light's energy from
+//! `intensity` and `color`.
 
 use super::color;
 use super::diags::Diags;
+use super::environment::environment;
 use super::group::{self, Group};
 use super::values::{self, Bound};
+use super::ModelFiles;
 use crate::config::{Diagnostic, Setting, Value, ValueKind};
 use crate::scene::{DirectionalLight, Lights, PointLight};
 use glam::Vec3;
 
 /// The keys of the section, for suggestions.
-const KEYS: [&str; 6] = [
+const KEYS: [&str; 7] = [
     "ambient",
+    "environment",
     "diffuse",
     "point",
     "points",
@@ -20,7 +24,7 @@ const KEYS: [&str; 6] = [
 ];
 
 /// Reads the `lights` section.
-pub fn lights(v: &Value, d: &mut Diags) -> Lights {
+pub fn lights(v: &Value, d: &mut Diags, files: ModelFiles) -> Lights {
     let mut out = Lights::default();
     let ValueKind::Group(settings) = &v.kind else {
         Group::of(v, "`lights`", d);
@@ -32,6 +36,7 @@ pub fn lights(v: &Value, d: &mut Diags) -> Lights {
         let value = &setting.value;
         match setting.name {
             "ambient" => out.ambient = color::ambient(value, d).unwrap_or(Vec3::ZERO),
+            "environment" => out.environment = environment(value, d, files),
             "diffuse" => {
                 out.diffuse =
                     values::bounded(value, d, "diffuse", Bound::Unit).unwrap_or(out.diffuse)

@@ -98,9 +98,9 @@ async function compile(device, layout, kernel) {
       errors.map((m) => `render.wgsl:${m.lineNum}:${m.linePos}: ${m.message}`).join("\n"));
   }
   const groups = [0, 1].map((group) => device.createBindGroupLayout({
-    entries: layout.bindings.filter((b) => b.group === group).map((b) => ({
-      binding: b.binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.type },
-    })),
+    entries: layout.bindings.filter((b) => b.group === group).map((b) => b.type === "texture-2d"
+      ? { binding: b.binding, visibility: GPUShaderStage.COMPUTE, texture: { sampleType: "unfilterable-float" } }
+      : { binding: b.binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.type } }),
   }));
   device.pushErrorScope("validation");
   const pipeline = await device.createComputePipelineAsync({
@@ -165,6 +165,17 @@ function sceneBuffers(device, meta, blob) {
   for (const part of meta.buffers) {
     const binding = byName.get(part.name);
     if (!binding) throw new Error(`the scene's buffer ${part.name} is not a binding of the kernel`);
+    if (binding.type === "texture-2d") {
+      // An RGBA32F texture read with textureLoad (the environment map), its rows in the blob.
+      const size = { width: part.width, height: part.height };
+      const texture = device.createTexture({
+        size, format: "rgba32float", label: part.name,
+        usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
+      });
+      device.queue.writeTexture({ texture }, blob, { offset: part.offset, bytesPerRow: 16 * part.width, rowsPerImage: part.height }, size);
+      buffers.push({ binding: binding.binding, name: part.name, buffer: texture, view: texture.createView() });
+      continue;
+    }
     const uniform = binding.type === "uniform";
     const usage = (uniform ? GPUBufferUsage.UNIFORM : GPUBufferUsage.STORAGE) | GPUBufferUsage.COPY_DST;
     const buffer = device.createBuffer({ size: part.size, usage, label: part.name });
@@ -173,7 +184,7 @@ function sceneBuffers(device, meta, blob) {
   }
   const group = device.createBindGroup({
     layout: state.groupLayouts[0],
-    entries: buffers.map((b) => ({ binding: b.binding, resource: { buffer: b.buffer } })),
+    entries: buffers.map((b) => ({ binding: b.binding, resource: b.view || { buffer: b.buffer } })),
   });
   return { buffers, group };
 }
