@@ -255,7 +255,7 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
 
     // Fixed again: rendering resumes with the scene as it now is.
     edit(&scene, "samples = 100 oops;", "samples = 100;");
-    let (fixed, _) = next_report(
+    let (fixed, seen) = next_report(
         &mut server,
         &dir_reports,
         seen,
@@ -266,5 +266,31 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         fixed.body, second.body,
         "the same scene renders the same image"
     );
+
+    // An environment light: its map and tables reach the page as the texture `upload` makes
+    // (binding 8), and the page's image is the CPU's.
+    std::fs::copy("scenes/sky.hdr", dir.path().join("sky.hdr")).unwrap();
+    edit(
+        &scene,
+        "ambient = 0.0;",
+        "ambient = 0.0; environment = { file = \"sky.hdr\"; rotate = 30.0; };",
+    );
+    let (lit, _) = next_report(
+        &mut server,
+        &dir_reports,
+        seen,
+        NEXT_IMAGE,
+        image_of_generation(5),
+    );
+    twins::agree_within(
+        "example under the sky, in Chromium",
+        &cpu_film(&scene, &overrides()),
+        &film_of(&lit),
+        "the page with an environment map",
+        SWIFTSHADER_PIXEL,
+        SWIFTSHADER_MEAN,
+    )
+    .unwrap_or_else(|message| panic!("{message}"));
+    assert_ne!(lit.body, fixed.body, "the sky lights the scene");
     drop(browser);
 }
