@@ -242,6 +242,7 @@ fn camera(look_from: Vec3, look_at: Vec3, vfov: f32) -> Camera {
         focus_distance: (look_from - look_at).length(),
         max_depth: 50,
         seed: 0,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     }
 }

@@ -160,15 +160,24 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
 }
 
 // One primitive against a world ray, in its object space (where the transformed origin has
-// an error bound); a mesh instance walks its mesh's own tree.
+// an error bound); a mesh instance walks its mesh's own tree. A moving transform is taken at
+// the ray's time: the world origin moved back by time * velocity, with that rounding.
 fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
     let prim = primitives[index];
     var object_ray = ray;
     var origin_err = vec3<f32>(0.0);
     if prim.transform != NONE {
         let m = transforms[prim.transform].object_from_world;
-        object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
-        origin_err = object_origin_error(m, ray.origin);
+        if transforms[prim.transform].moving != 0u {
+            let shift = transforms[prim.transform].velocity * ray.time;
+            let origin = ray.origin - shift;
+            let shift_err = gamma(3.0) * (abs(ray.origin) + abs(shift));
+            object_ray = Ray(transform_point(m, origin), transform_vector(m, ray.direction), ray.time);
+            origin_err = object_origin_error(m, origin) + abs_vector(m, shift_err);
+        } else {
+            object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction), ray.time);
+            origin_err = object_origin_error(m, ray.origin);
+        }
     }
     if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         return intersect_mesh(prim, object_ray, origin_err, t_max);
@@ -250,7 +259,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     var s = shading;
     if prim.transform != NONE {
         let transform = transforms[prim.transform];
-        let w = point_to_world(transform, q.hit.p, q.hit.err);
+        let w = point_to_world_at(transform, q.hit.p, q.hit.err, ray.time);
         p = w.p;
         err = w.err;
         n = normal_to_world(transform.object_from_world, q.hit.n);

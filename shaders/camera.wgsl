@@ -1,12 +1,14 @@
 // Primary rays of the thin-lens camera: the twin of src/cpu/camera.rs.
 
 // A ray origin + t * direction; world-space directions are unit, object-space ones are not.
+// `time` is the instant within the shutter it travels at (its camera path's).
 struct Ray {
     origin: vec3<f32>,
     direction: vec3<f32>,
+    time: f32,
 }
 
-// The camera ray of pixel (px, py), row 0 at the top.
+// The camera ray of pixel (px, py), row 0 at the top, at a time drawn within the shutter.
 fn camera_ray(px: u32, py: u32, key: u32) -> Ray {
     let jx = random_f32(key, 0u, DIM_PIXEL_X);
     let jy = random_f32(key, 0u, DIM_PIXEL_Y);
@@ -18,5 +20,7 @@ fn camera_ray(px: u32, py: u32, key: u32) -> Ray {
     let origin = camera.origin + offset;
     // Relative to the eye: never the difference of two world positions.
     let d = camera.to_lower_left + camera.horizontal * s + camera.vertical * t - offset;
-    return Ray(origin, d / vec_length(d));
+    let open = camera.shutter_open;
+    let time = open + (camera.shutter_close - open) * random_f32(key, 0u, DIM_TIME);
+    return Ray(origin, d / vec_length(d), time);
 }

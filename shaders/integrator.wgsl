@@ -47,7 +47,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let material = materials[hit.material];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters do not scatter; seen from behind, one is black.
-            let e = emitted(path, hit);
+            let e = emitted(path, hit, ray.time);
             path.radiance += path.throughput * e.xyz * e.w;
             features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
             if depth == 0u {
@@ -66,7 +66,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let bounce = depth + 1u;
         // Light sampling, only where the path may still continue.
         if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
-            path.radiance += path.throughput * direct_light(hit, albedo, key, bounce);
+            path.radiance += path.throughput * direct_light(hit, albedo, ray.time, key, bounce);
         }
         let s = scatter(material, albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);
         if !s.valid {
@@ -86,7 +86,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             }
             path.throughput /= survival;
         }
-        ray = spawn_ray(hit, s.direction);
+        ray = spawn_ray(hit, s.direction, ray.time);
     }
     return path.radiance;
 }
@@ -94,8 +94,8 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
 // The radiance a path finds when it hits an emitter by itself (.xyz) and its weight against
 // light sampling (.w): from the emitter's front side only (its shape's outer side, the inner
 // one with FLAG_FLIP_FACE), in full after a specular vertex or outside the light table, else
-// with the power heuristic weight.
-fn emitted(path: Path, hit: Hit) -> vec4<f32> {
+// with the power heuristic weight (the light taken where it is at the path's time).
+fn emitted(path: Path, hit: Hit, time: f32) -> vec4<f32> {
     let prim = primitives[hit.primitive];
     let material = materials[hit.material];
     if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
@@ -105,15 +105,16 @@ fn emitted(path: Path, hit: Hit) -> vec4<f32> {
     if path.specular || prim.light == NONE {
         return vec4<f32>(emission, 1.0);
     }
-    let pdf = light_pdf(prim.light + hit.face, path.prev_point, hit.p);
+    let pdf = light_pdf(prim.light + hit.face, path.prev_point, hit.p, time);
     return vec4<f32>(emission, power_heuristic(path.prev_pdf, pdf));
 }
 
 // Next-event estimation at a Lambertian vertex: one light sampled, its shadow ray traced from
 // the side the path arrived on to a point moved off the light's surface (or to infinity). The
 // BSDF's cosine is the shading normal's; the light must also be above the surface itself.
+// A moving light is sampled where it is at the path's time, and the shadow ray travels then.
 // Returns the contribution before the path's throughput; counts the shadow ray it casts.
-fn direct_light(hit: Hit, albedo: vec3<f32>, key: u32, bounce: u32) -> vec3<f32> {
+fn direct_light(hit: Hit, albedo: vec3<f32>, time: f32, key: u32, bounce: u32) -> vec3<f32> {
     var facing = -hit.normal;
     var facing_shading = -hit.shading_normal;
     if hit.front {
@@ -121,7 +122,7 @@ fn direct_light(hit: Hit, albedo: vec3<f32>, key: u32, bounce: u32) -> vec3<f32>
         facing_shading = hit.shading_normal;
     }
     let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
-    let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
+    let ls = sample_light(index, hit.p, time, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
     if !ls.valid {
         return vec3<f32>(0.0);
     }
@@ -135,10 +136,10 @@ fn direct_light(hit: Hit, albedo: vec3<f32>, key: u32, bounce: u32) -> vec3<f32>
     var shadow: Ray;
     var shadow_t: f32;
     if ls.infinite {
-        shadow = Ray(offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi), ls.wi);
+        shadow = Ray(offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi), ls.wi, time);
         shadow_t = T_FAR;
     } else {
-        shadow = spawn_ray_to(hit.p, hit.err, hit.normal, ls.point, ls.point_err, ls.normal);
+        shadow = spawn_ray_to(hit.p, hit.err, hit.normal, ls.point, ls.point_err, ls.normal, time);
         shadow_t = 1.0 - SHADOW_EPSILON;
     }
     if occluded(shadow, shadow_t) {
@@ -163,7 +164,7 @@ fn roulette(throughput: vec3<f32>, key: u32, bounce: u32) -> f32 {
 }
 
 // The ray that leaves the hit in `direction`, its origin moved off the surface by the hit's
-// error bound to the side the direction goes to.
-fn spawn_ray(hit: Hit, direction: vec3<f32>) -> Ray {
-    return Ray(offset_ray_origin(hit.p, hit.err, hit.normal, direction), direction);
+// error bound to the side the direction goes to, at the path's time.
+fn spawn_ray(hit: Hit, direction: vec3<f32>, time: f32) -> Ray {
+    return Ray(offset_ray_origin(hit.p, hit.err, hit.normal, direction), direction, time);
 }

@@ -116,7 +116,42 @@ fn sphere_cone(light: LightRecord, x: vec3<f32>) -> SphereCone {
     return SphereCone(true, to / dist, dist, sin2_max / (1.0 + cos_max));
 }
 
-fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
+// The translation at `time` of the moving primitive behind an area light: zero (and `moving`
+// false) for a still one and for delta lights.
+struct LightShift {
+    moving: bool,
+    shift: vec3<f32>,
+}
+
+fn light_shift(light: LightRecord, time: f32) -> LightShift {
+    if light.primitive == NONE {
+        return LightShift(false, vec3<f32>(0.0));
+    }
+    let prim = primitives[light.primitive];
+    if prim.transform == NONE || transforms[prim.transform].moving == 0u {
+        return LightShift(false, vec3<f32>(0.0));
+    }
+    return LightShift(true, transforms[prim.transform].velocity * time);
+}
+
+// Light `index` sampled toward x at `time`: sampled where it is at time 0 from x moved back by
+// its translation, and the point moved forward by it.
+fn sample_light(index: u32, x: vec3<f32>, time: f32, u: f32, v: f32) -> LightSample {
+    let sh = light_shift(lights[index], time);
+    // One call either way (x - 0 is x exactly).
+    var ls = sample_still(index, x - sh.shift, u, v);
+    if !ls.valid || !sh.moving {
+        return ls;
+    }
+    let moved = move_point(WorldPoint(ls.point, ls.point_err), sh.shift);
+    ls.radiance = area_emission(lights[index], moved.p);
+    ls.point = moved.p;
+    ls.point_err = moved.err;
+    return ls;
+}
+
+// sample_light of a light where it is at time 0.
+fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
     let light = lights[index];
     let p = light.p;
     switch light.kind {
@@ -181,9 +216,13 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
 }
 
 // The density with which sample_light would have produced the point y of light `index` from
-// x (choice included, solid angle).
-fn light_pdf(index: u32, x: vec3<f32>, y: vec3<f32>) -> f32 {
+// x (choice included, solid angle), the light taken at `time` (both points moved back by its
+// translation then).
+fn light_pdf(index: u32, x_in: vec3<f32>, y_in: vec3<f32>, time: f32) -> f32 {
     let light = lights[index];
+    let sh = light_shift(light, time);
+    let x = x_in - sh.shift;
+    let y = y_in - sh.shift;
     if light.kind == LIGHT_PARALLELOGRAM || light.kind == LIGHT_TRIANGLE {
         return light.pmf * planar_pdf(light, x, y);
     }

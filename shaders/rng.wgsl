@@ -13,6 +13,7 @@ const DIM_PIXEL_X: u32 = 0u;
 const DIM_PIXEL_Y: u32 = 1u;
 const DIM_LENS_U: u32 = 2u;
 const DIM_LENS_V: u32 = 3u;
+const DIM_TIME: u32 = 4u;       // the path's time within the shutter
 
 // The dimensions of a path vertex (bounce depth + 1).
 const DIM_LIGHT_PICK: u32 = 0u;

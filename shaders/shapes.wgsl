@@ -61,11 +61,11 @@ fn offset_ray_origin(p: vec3<f32>, err: vec3<f32>, n: vec3<f32>, w: vec3<f32>) -
 }
 
 // The ray from the surface point `start` to the point `end`, both ends moved off their
-// surfaces toward each other; it runs from t = 0 to t = 1.
-fn spawn_ray_to(start: vec3<f32>, start_err: vec3<f32>, start_n: vec3<f32>, end: vec3<f32>, end_err: vec3<f32>, end_n: vec3<f32>) -> Ray {
+// surfaces toward each other; it runs from t = 0 to t = 1, at `time`.
+fn spawn_ray_to(start: vec3<f32>, start_err: vec3<f32>, start_n: vec3<f32>, end: vec3<f32>, end_err: vec3<f32>, end_n: vec3<f32>, time: f32) -> Ray {
     let origin = offset_ray_origin(start, start_err, start_n, end - start);
     let target_point = offset_ray_origin(end, end_err, end_n, origin - end);
-    return Ray(origin, target_point - origin);
+    return Ray(origin, target_point - origin, time);
 }
 
 fn safe_inverse(x: f32) -> f32 {
@@ -127,6 +127,21 @@ fn point_to_world(t: TransformRecord, p: vec3<f32>, err: vec3<f32>) -> WorldPoin
     let mismatch = abs_point(w, abs_point(t.object_from_world, scale));
     let bound = abs_vector(w, err) + gamma(5.0) * scale + gamma(3.0) * mismatch;
     return WorldPoint(world, bound);
+}
+
+// The world point of a still object moved by `shift` (its motion's translation at some
+// time), with the rounding of the move in its error bound.
+fn move_point(w: WorldPoint, shift: vec3<f32>) -> WorldPoint {
+    return WorldPoint(w.p + shift, w.err + gamma(3.0) * (abs(w.p) + abs(shift)));
+}
+
+// point_to_world for a transform taken at `time`: a moving one is followed by its translation.
+fn point_to_world_at(t: TransformRecord, p: vec3<f32>, err: vec3<f32>, time: f32) -> WorldPoint {
+    let w = point_to_world(t, p, err);
+    if t.moving != 0u {
+        return move_point(w, t.velocity * time);
+    }
+    return w;
 }
 
 // A hit in object space; `valid` false is a miss.

@@ -59,6 +59,9 @@ struct CameraRecord {
     _pad3: f32,
     v: vec3<f32>,
     _pad4: f32,
+    shutter_open: f32,      // a path's time is shutter_open + (shutter_close - shutter_open) u
+    shutter_close: f32,
+    _pad5: vec2<f32>,
 }
 
 struct PrimitiveRecord {
@@ -72,6 +75,8 @@ struct PrimitiveRecord {
 struct TransformRecord {
     object_from_world: array<vec4<f32>, 3>,   // rows of a 3x4 matrix
     world_from_object: array<vec4<f32>, 3>,
+    velocity: vec3<f32>,    // at time t, world_from_object then a move by t * velocity
+    moving: u32,            // 1 when velocity is not zero
 }
 
 // A material with its texture folded in (the albedo, or the emitted radiance).

@@ -11,6 +11,8 @@ mod flip_glass;
 mod furnace;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
+#[path = "support/moving.rs"]
+mod moving;
 #[path = "support/tilted_light.rs"]
 mod tilted_light;
 
@@ -481,6 +483,48 @@ fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu_small_and_large_near_an
         let scene = furnace::book_ground(r, 8, 2, furnace::materials()[0].clone());
         cases.push((format!("book's ground sphere of radius {r:e}"), scene, true));
     }
+    let failures = gpu_furnace_failures(cases);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_a_moving_scene_with_the_same_seed() {
+    // Every primitive kind moving (with and without a transform of its own, a world-space
+    // triangle, a mesh instance), moving emitters sampled by next-event estimation, under two
+    // shutters, at scale 1 near the origin and at 1e4 far from it: the twins draw the same time
+    // for each path (DIM_TIME), move each primitive and light alike, and their films are twins
+    // within the tolerance of every scene (`twins::agree`).
+    let mut failures = Vec::new();
+    for (scale, far) in [(1.0f32, false), (1e4, true)] {
+        for shutter in [[0.0f32, 1.0], [-0.5, 0.75]] {
+            let at = if far {
+                glam::Vec3::new(0.6, -0.3, 0.75) * (1e4 * scale)
+            } else {
+                glam::Vec3::ZERO
+            };
+            let camera = moving::camera(at, 8.0 * scale, 16, 4, shutter);
+            let scene = moving::scene(camera, scale, at);
+            let name = format!("moving scene of scale {scale:e}, far {far}, shutter {shutter:?}");
+            let (_, _, failure) = both_films(&name, &scene);
+            failures.extend(failure);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_while_it_moves_on_the_gpu() {
+    // tests/trace.rs's moving furnace on the GPU: every kind of size 1e3 1e4 sizes from the
+    // origin moving by 0.8 of its size, seen from 50 sizes, in white Lambertian.
+    let velocity = glam::Vec3::new(0.5, -0.3, 0.55) * 1e3;
+    let cases = furnace_cases(1e3, true, &[50.0])
+        .into_iter()
+        .map(|(name, mut scene, single)| {
+            for o in &mut scene.objects {
+                *o = o.clone().moving(velocity);
+            }
+            (format!("moving {name}"), scene, single)
+        });
     let failures = gpu_furnace_failures(cases);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

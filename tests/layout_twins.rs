@@ -132,7 +132,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "CameraRecord",
         size_of::<CameraRecord>(),
         fields!(CameraRecord; origin, lens_radius, to_lower_left, _pad0, horizontal, _pad1,
-            vertical, _pad2, u, _pad3, v, _pad4),
+            vertical, _pad2, u, _pad3, v, _pad4, shutter_open, shutter_close, _pad5),
         &[],
     );
     check(
@@ -146,7 +146,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "TransformRecord",
         size_of::<TransformRecord>(),
-        fields!(TransformRecord; object_from_world, world_from_object),
+        fields!(TransformRecord; object_from_world, world_from_object, velocity, moving),
         &[],
     );
     check(
@@ -256,6 +256,7 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("DIM_PIXEL_Y", rng::DIM_PIXEL_Y),
         ("DIM_LENS_U", rng::DIM_LENS_U),
         ("DIM_LENS_V", rng::DIM_LENS_V),
+        ("DIM_TIME", rng::DIM_TIME),
         ("DIM_LIGHT_PICK", rng::DIM_LIGHT_PICK),
         ("DIM_LIGHT_ALIAS", rng::DIM_LIGHT_ALIAS),
         ("DIM_LIGHT_U", rng::DIM_LIGHT_U),

@@ -404,6 +404,7 @@ fn camera(eye: Vec3, at: Vec3, size: u32, spp: u32, vfov: f32) -> Camera {
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     }
 }
@@ -441,6 +442,7 @@ fn instance(ops: &[Transform], shading: Shading, flip_winding: bool) -> MeshInst
         flip_face,
         flip_winding,
         shading,
+        velocity: Vec3::ZERO,
     }
 }
 
@@ -467,6 +469,7 @@ fn hit(buffers: &SceneBuffers, origin: Vec3, direction: Vec3) -> Option<Hit> {
         &Ray {
             origin,
             direction: direction.normalize(),
+            time: 0.0,
         },
         T_FAR,
     )

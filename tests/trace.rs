@@ -107,6 +107,7 @@ fn camera(look_from: Vec3, look_at: Vec3, up: Vec3, vfov: f32, size: u32, spp: u
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     }
 }
@@ -323,6 +324,52 @@ fn every_primitive_kind_vanishes_in_a_furnace_at_every_scale_and_distance() {
 }
 
 #[test]
+fn every_primitive_kind_vanishes_in_a_furnace_while_it_moves() {
+    // The furnace of every kind (see above), each shape moving by 0.8 of its size while the
+    // shutter is open (`velocity`: a shape without a transform gains one, a triangle an
+    // identity one): a ray spawned off a moving surface leaves by the error bound of the
+    // surface where it is at the path's time (`transform::move_point`), so no path meets its
+    // own surface again. At sizes 1e-3 to 1e5, near the origin and 1e4 sizes away, seen from 4
+    // and 50 sizes, in white Lambertian, mirror and glass.
+    let mut failures = Vec::new();
+    let mut cases = 0;
+    for size in furnace::SIZES {
+        for far in [false, true] {
+            let at = furnace::centre(size, far);
+            let velocity = Vec3::new(0.5, -0.3, 0.55) * size;
+            for shape in furnace::shapes(size, at) {
+                let objects: Vec<Object> = shape
+                    .objects
+                    .iter()
+                    .map(|o| o.clone().moving(velocity))
+                    .collect();
+                for distance in [4.0, 50.0] {
+                    for (mi, material) in furnace::materials().into_iter().enumerate() {
+                        let camera = furnace::camera(at, size, distance * size, 6, 2);
+                        let single = shape.single_bounce && mi < 2;
+                        let scene = furnace::furnace(camera, objects.clone(), material);
+                        let name = format!(
+                            "moving {} of size {size:e} at {at}, seen from {distance} sizes, \
+                             material {mi}",
+                            shape.name
+                        );
+                        failures.extend(furnace_failure(&name, &scene, single));
+                        cases += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(cases > 600, "{cases} cases");
+    assert!(
+        failures.is_empty(),
+        "{} of {cases} moving furnace cases fail:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
 fn the_books_ground_sphere_vanishes_in_a_furnace() {
     // The final scene of "Ray Tracing in One Weekend": a ground sphere of radius 1000 centred at
     // (0, -1000, 0) seen from (13, 2, 3). The hit point's error grows with |centre| + r (about
@@ -464,6 +511,7 @@ fn hit_one(object: Object, origin: Vec3, direction: Vec3) -> Option<Hit> {
         &Ray {
             origin,
             direction: direction.normalize(),
+            time: 0.0,
         },
         T_FAR,
     )
@@ -1000,6 +1048,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
         let ray = Ray {
             origin,
             direction: d,
+            time: 0.0,
         };
         let mut brute: Option<(u32, f32)> = None;
         for i in 0..buffers.header.primitive_count {
@@ -1224,6 +1273,7 @@ fn no_ray_slips_between_the_triangles_of_a_closed_mesh() {
                 &Ray {
                     origin: inside,
                     direction: d,
+                    time: 0.0,
                 },
                 T_FAR,
             )
@@ -1240,6 +1290,7 @@ fn no_ray_slips_between_the_triangles_of_a_closed_mesh() {
                 &Ray {
                     origin: from,
                     direction: d,
+                    time: 0.0,
                 },
                 T_FAR,
             ) {
@@ -1297,7 +1348,16 @@ fn a_turned_room_of_six_rectangles_lets_no_light_in() {
             };
             let origin = m.transform_point3(inside * scale);
             let direction = (m.transform_point3(q * scale) - origin).normalize();
-            escaped += closest_hit(&buffers, &Ray { origin, direction }, T_FAR).is_none() as u32;
+            escaped += closest_hit(
+                &buffers,
+                &Ray {
+                    origin,
+                    direction,
+                    time: 0.0,
+                },
+                T_FAR,
+            )
+            .is_none() as u32;
         }
         assert_eq!(
             (leaks, escaped),
@@ -1456,9 +1516,16 @@ fn a_shadow_ray_leaves_both_its_surfaces_however_short() {
     for k in 0..400u32 {
         let (u, v) = ((k % 20) as f32 / 20.0 - 0.45, (k / 20) as f32 / 20.0 - 0.45);
         let x = m.transform_point3(Vec3::new(u * 0.8, v * 0.8, 1e-3));
-        let ls = sample_light(&buffers, 0, x, (k % 7) as f32 / 7.0, (k % 11) as f32 / 11.0)
-            .expect("the light faces the point");
-        let ray = spawn_ray_to(x, Vec3::ZERO, n, ls.point, ls.point_err, ls.normal);
+        let ls = sample_light(
+            &buffers,
+            0,
+            x,
+            0.0,
+            (k % 7) as f32 / 7.0,
+            (k % 11) as f32 / 11.0,
+        )
+        .expect("the light faces the point");
+        let ray = spawn_ray_to(x, Vec3::ZERO, n, ls.point, ls.point_err, ls.normal, 0.0);
         blocked += occluded(&buffers, &ray, 1.0 - SHADOW_EPSILON) as u32;
     }
     assert_eq!(

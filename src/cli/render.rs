@@ -303,6 +303,7 @@ mod tests {
             focus_distance: 1.0,
             max_depth: 50,
             seed: 0,
+            shutter: [0.0, 1.0],
             path: crate::scene::CameraPath::STILL,
         }
     }

@@ -8,12 +8,13 @@
 //! viewport's shape alone, whatever the focus distance that scales it.
 
 use super::ray::Ray;
-use super::rng::{random_f32, DIM_LENS_U, DIM_LENS_V, DIM_PIXEL_X, DIM_PIXEL_Y};
+use super::rng::{random_f32, DIM_LENS_U, DIM_LENS_V, DIM_PIXEL_X, DIM_PIXEL_Y, DIM_TIME};
 use super::sampling::disc;
 use crate::layout::{CameraRecord, SceneHeader};
 use glam::Vec3;
 
-/// The camera ray of pixel (px, py), row py = 0 at the top, for the path of `key`.
+/// The camera ray of pixel (px, py), row py = 0 at the top, for the path of `key`, at a time
+/// drawn uniformly within the shutter (exactly `shutter_open` for a shutter of no length).
 pub fn camera_ray(camera: &CameraRecord, header: &SceneHeader, px: u32, py: u32, key: u32) -> Ray {
     let jx = random_f32(key, 0, DIM_PIXEL_X);
     let jy = random_f32(key, 0, DIM_PIXEL_Y);
@@ -31,8 +32,11 @@ pub fn camera_ray(camera: &CameraRecord, header: &SceneHeader, px: u32, py: u32,
         + Vec3::from(camera.horizontal) * s
         + Vec3::from(camera.vertical) * t
         - offset;
+    let open = camera.shutter_open;
+    let time = open + (camera.shutter_close - open) * random_f32(key, 0, DIM_TIME);
     Ray {
         origin,
         direction: d / d.length(),
+        time,
     }
 }

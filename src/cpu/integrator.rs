@@ -73,7 +73,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         let material = &buffers.materials[hit.material as usize];
         if material.kind == MATERIAL_DIFFUSE_LIGHT {
             // Emitters do not scatter; seen from behind, one is black.
-            let (emission, weight) = emitted(buffers, &path, &hit);
+            let (emission, weight) = emitted(buffers, &path, &hit, ray.time);
             path.radiance += path.throughput * emission * weight;
             features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
             if depth == 0 {
@@ -97,7 +97,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             && header.light_count > 0
             && bounce < header.max_depth
         {
-            let (light, rays) = direct_light(buffers, &hit, albedo, key, bounce);
+            let (light, rays) = direct_light(buffers, &hit, albedo, ray.time, key, bounce);
             path.radiance += path.throughput * light;
             path.rays += rays;
         }
@@ -126,7 +126,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             }
             path.throughput /= survival;
         }
-        ray = spawn_ray(&hit, s.direction);
+        ray = spawn_ray(&hit, s.direction, ray.time);
     }
     Sample {
         radiance: path.radiance,
@@ -138,8 +138,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
 /// The radiance a path finds when it hits an emitter by itself, and its weight against light
 /// sampling: an emitter emits from its front side only (its shape's outer side, or the inner
 /// one with `FLAG_FLIP_FACE`), in full after a specular vertex or when it is not in the light
-/// table, else with the power heuristic weight of the BSDF's density against the light's.
-fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
+/// table, else with the power heuristic weight of the BSDF's density against the light's (the
+/// light taken where it is at the path's `time`).
+fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit, time: f32) -> (Vec3, f32) {
     let prim = &buffers.primitives[hit.primitive as usize];
     let material = &buffers.materials[hit.material as usize];
     if hit.front == (prim.kind & FLAG_FLIP_FACE != 0) {
@@ -149,7 +150,7 @@ fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
     if path.specular || prim.light == NONE {
         return (emission, 1.0);
     }
-    let pdf = light_pdf(buffers, prim.light + hit.face, path.prev_point, hit.p);
+    let pdf = light_pdf(buffers, prim.light + hit.face, path.prev_point, hit.p, time);
     (emission, power_heuristic(path.prev_pdf, pdf))
 }
 
@@ -158,12 +159,14 @@ fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
 /// moved off the light's surface (for a directional light, out to infinity). The BSDF's cosine
 /// is the shading normal's; the light must also be above the surface itself, where the shadow
 /// ray starts. One scene query either way, as the twin makes it (so that the kernel inlines the
-/// query once). Returns the contribution (before the path's throughput) and the rays cast (0 or
-/// 1).
+/// query once). A moving light is sampled where it is at the path's `time`, and the shadow ray
+/// travels at that time. Returns the contribution (before the path's throughput) and the rays
+/// cast (0 or 1).
 fn direct_light(
     buffers: &SceneBuffers,
     hit: &Hit,
     albedo: Vec3,
+    time: f32,
     key: u32,
     bounce: u32,
 ) -> (Vec3, u32) {
@@ -182,6 +185,7 @@ fn direct_light(
         buffers,
         index,
         hit.p,
+        time,
         random_f32(key, bounce, DIM_LIGHT_U),
         random_f32(key, bounce, DIM_LIGHT_V),
     );
@@ -198,6 +202,7 @@ fn direct_light(
         let shadow = Ray {
             origin,
             direction: ls.wi,
+            time,
         };
         (shadow, T_FAR)
     } else {
@@ -208,6 +213,7 @@ fn direct_light(
             ls.point,
             ls.point_err,
             ls.normal,
+            time,
         );
         (shadow, 1.0 - SHADOW_EPSILON)
     };
@@ -237,10 +243,11 @@ fn roulette(throughput: Vec3, key: u32, bounce: u32) -> f32 {
 }
 
 /// The ray that leaves the hit in `direction`: its origin moved off the surface, by the hit's
-/// error bound, to the side the direction goes to.
-fn spawn_ray(hit: &Hit, direction: Vec3) -> Ray {
+/// error bound, to the side the direction goes to, at the path's `time`.
+fn spawn_ray(hit: &Hit, direction: Vec3, time: f32) -> Ray {
     Ray {
         origin: offset_ray_origin(hit.p, hit.err, hit.normal, direction),
         direction,
+        time,
     }
 }

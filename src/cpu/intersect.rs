@@ -7,7 +7,7 @@ use super::bvh::traverse;
 use super::mesh::{intersect_mesh, mesh_surface};
 use super::ray::Ray;
 use super::shapes::{intersect_shape, ShapeHit};
-use super::transform::{normal_to_world, point_to_world, ray_to_object};
+use super::transform::{normal_to_world, point_to_world_at, ray_to_object};
 use crate::layout::{SceneBuffers, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
 use glam::{Vec2, Vec3};
 
@@ -61,7 +61,7 @@ pub fn intersect_primitive(
 }
 
 /// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
-/// bound and normal.
+/// bound and normal; a moving primitive where it is at the ray's time.
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
     let mut best: Option<(u32, ShapeHit)> = None;
     let mut t_best = t_max;
@@ -92,7 +92,7 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
         (h.p, h.err, h.n, shading)
     } else {
         let transform = &buffers.transforms[prim.transform as usize];
-        let (p, err) = point_to_world(transform, h.p, h.err);
+        let (p, err) = point_to_world_at(transform, h.p, h.err, ray.time);
         (
             p,
             err,

@@ -6,12 +6,21 @@
 //! intersection sees, with an error bound, as a hit point is: the shadow ray can then leave
 //! that surface as robustly as a bounce ray leaves a hit (the record's corners and edges went
 //! through other roundings than the primitive's transform).
+//!
+//! The entries of a moving primitive hold it where it is at time 0; at a path's time t it is
+//! moved by t·velocity, the translation its intersection applies (`transform::motion_shift`).
+//! A light is sampled from the shading point moved back by that translation, and the point
+//! sampled is moved forward by it (`move_point`, with its rounding in the error bound): the
+//! density and the direction do not change under a translation, and the point lies on the
+//! surface the intersection sees at that time.
 
 use super::ray::gamma;
 use super::sampling::to_world;
 use super::shapes::{axis_vector, sphere_point};
 use super::texture::texture_value;
-use super::transform::{normal_to_world, point_to_world, transform_point};
+use super::transform::{
+    motion_shift, move_point, normal_to_world, point_to_world, transform_point,
+};
 use crate::layout::*;
 use glam::Vec3;
 use std::f32::consts::PI;
@@ -90,9 +99,48 @@ fn sphere_cone(light: &LightRecord, x: Vec3) -> Option<(Vec3, f32, f32)> {
     Some((to / dist, dist, sin2_max / (1.0 + cos_max)))
 }
 
-/// Samples light `index` toward the shading point `x` with the uniform numbers `u`, `v`. None
-/// when the light cannot contribute (its back side faces `x`, or `x` is inside a sphere light).
+/// Samples light `index` toward the shading point `x` at time `time` with the uniform numbers
+/// `u`, `v`. None when the light cannot contribute (its back side faces `x`, or `x` is inside a
+/// sphere light).
 pub fn sample_light(
+    buffers: &SceneBuffers,
+    index: u32,
+    x: Vec3,
+    time: f32,
+    u: f32,
+    v: f32,
+) -> Option<LightSample> {
+    let light = &buffers.lights[index as usize];
+    let shift = light_shift(buffers, light, time);
+    // One call either way, as the twin makes it (x - 0 is x exactly).
+    let ls = sample_still(buffers, index, x - shift.unwrap_or(Vec3::ZERO), u, v)?;
+    let Some(shift) = shift else {
+        return Some(ls);
+    };
+    let (point, point_err) = move_point(ls.point, ls.point_err, shift);
+    Some(LightSample {
+        radiance: area_emission(buffers, light, point),
+        point,
+        point_err,
+        ..ls
+    })
+}
+
+/// The translation at `time` of the moving primitive behind the area light `light`; None for
+/// a still one and for delta lights.
+fn light_shift(buffers: &SceneBuffers, light: &LightRecord, time: f32) -> Option<Vec3> {
+    if light.primitive == NONE {
+        return None;
+    }
+    let prim = &buffers.primitives[light.primitive as usize];
+    if prim.transform == NONE {
+        return None;
+    }
+    motion_shift(&buffers.transforms[prim.transform as usize], time)
+}
+
+/// `sample_light` of a light where it is at time 0 (a still light at any time).
+fn sample_still(
     buffers: &SceneBuffers,
     index: u32,
     x: Vec3,
@@ -249,9 +297,12 @@ fn on_sphere(buffers: &SceneBuffers, light: &LightRecord, q: Vec3) -> (Vec3, Vec
 
 /// The density with which `sample_light` (light choice included) would have produced the point
 /// `y` of light `index`'s surface from `x`, in solid angle: the light strategy's density for a
-/// BSDF-sampled ray that hit the emitter.
-pub fn light_pdf(buffers: &SceneBuffers, index: u32, x: Vec3, y: Vec3) -> f32 {
+/// BSDF-sampled ray that hit the emitter at time `time` (both points moved back by the light's
+/// translation then, as `sample_light` samples it).
+pub fn light_pdf(buffers: &SceneBuffers, index: u32, x: Vec3, y: Vec3, time: f32) -> f32 {
     let light = &buffers.lights[index as usize];
+    let shift = light_shift(buffers, light, time).unwrap_or(Vec3::ZERO);
+    let (x, y) = (x - shift, y - shift);
     match light.kind {
         LIGHT_PARALLELOGRAM | LIGHT_TRIANGLE => light.pmf * planar_pdf(light, x, y),
         LIGHT_SPHERE => match sphere_cone(light, x) {

@@ -29,11 +29,14 @@ use glam::Vec3;
 
 /// A ray `origin + t·direction`. World-space directions are unit (shadow rays excepted: they
 /// run from their origin at t = 0 to their target at t = 1); object-space ones are not (they are
-/// transformed without renormalising, so that `t` is shared between the spaces).
+/// transformed without renormalising, so that `t` is shared between the spaces). `time` is the
+/// instant within the camera's shutter at which the ray travels (every ray of a camera path
+/// shares its path's): a moving object is met where it is at that time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ray {
     pub origin: Vec3,
     pub direction: Vec3,
+    pub time: f32,
 }
 
 impl Ray {
@@ -117,7 +120,7 @@ fn away(x: f32, offset: f32) -> f32 {
 /// The ray from the surface point `start` (error `start_err`, normal `start_n`) to the point
 /// `end` (error `end_err`, normal `end_n`; zero for a point in space such as a point light),
 /// both ends moved off their surfaces toward each other: the ray runs from t = 0 to t = 1, and
-/// a shadow ray is traced to 1 - `SHADOW_EPSILON`.
+/// a shadow ray is traced to 1 - `SHADOW_EPSILON`. It travels at `time`.
 pub fn spawn_ray_to(
     start: Vec3,
     start_err: Vec3,
@@ -125,12 +128,14 @@ pub fn spawn_ray_to(
     end: Vec3,
     end_err: Vec3,
     end_n: Vec3,
+    time: f32,
 ) -> Ray {
     let origin = offset_ray_origin(start, start_err, start_n, end - start);
     let target = offset_ray_origin(end, end_err, end_n, origin - end);
     Ray {
         origin,
         direction: target - origin,
+        time,
     }
 }
 

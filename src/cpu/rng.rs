@@ -11,6 +11,8 @@ pub const DIM_PIXEL_X: u32 = 0;
 pub const DIM_PIXEL_Y: u32 = 1;
 pub const DIM_LENS_U: u32 = 2;
 pub const DIM_LENS_V: u32 = 3;
+/// The time of the path within the camera's shutter (drawn once per camera path).
+pub const DIM_TIME: u32 = 4;
 
 // The dimensions of a path vertex (bounce `depth + 1`).
 pub const DIM_LIGHT_PICK: u32 = 0;

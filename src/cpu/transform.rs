@@ -46,7 +46,8 @@ pub fn abs_vector(rows: &[[f32; 4]; 3], v: Vec3) -> Vec3 {
 }
 
 /// The world ray in object space, and the error bound of its origin. The direction is not
-/// renormalised, so a hit's `t` is the same in both spaces.
+/// renormalised, so a hit's `t` is the same in both spaces. A moving transform is taken at the
+/// ray's time: the world origin is first moved back by `t·velocity` (`motion_shift`).
 ///
 /// Error: the object-space ray is by definition `object_from_world` applied exactly to the
 /// world ray, so the surface the intersection sees is the exact inverse image of the object's
@@ -54,13 +55,57 @@ pub fn abs_vector(rows: &[[f32; 4]; 3], v: Vec3) -> Vec3 {
 /// the translation, times 1): within γ₄ of its terms' absolute sum, γ₅ with the spare unit. The
 /// direction's error only moves roots in proportion to t, and never changes which side of a
 /// surface the origin lies on, so it is not carried.
+///
+/// Motion: the surface a moving object's intersection sees at time t is that inverse image
+/// moved by the exact t·velocity. The computed o - fl(t·velocity) is off o - t·velocity by one
+/// unit of the product and one of the difference, γ₂·(|o| + |fl(t·velocity)|), γ₃ with the
+/// spare unit; carried through the linear part, |O|·that, it joins the origin's bound.
 pub fn ray_to_object(transform: &TransformRecord, ray: &Ray) -> (Ray, Vec3) {
     let m = &transform.object_from_world;
-    let object = Ray {
-        origin: transform_point(m, ray.origin),
-        direction: transform_vector(m, ray.direction),
+    let Some(shift) = motion_shift(transform, ray.time) else {
+        let object = Ray {
+            origin: transform_point(m, ray.origin),
+            direction: transform_vector(m, ray.direction),
+            time: ray.time,
+        };
+        return (object, gamma(5.0) * abs_point(m, ray.origin.abs()));
     };
-    (object, gamma(5.0) * abs_point(m, ray.origin.abs()))
+    let origin = ray.origin - shift;
+    let shift_err = gamma(3.0) * (ray.origin.abs() + shift.abs());
+    let object = Ray {
+        origin: transform_point(m, origin),
+        direction: transform_vector(m, ray.direction),
+        time: ray.time,
+    };
+    let err = gamma(5.0) * abs_point(m, origin.abs()) + abs_vector(m, shift_err);
+    (object, err)
+}
+
+/// The translation of a moving transform at `time`, `time·velocity`; None when it is still.
+pub fn motion_shift(transform: &TransformRecord, time: f32) -> Option<Vec3> {
+    (transform.moving != 0).then(|| Vec3::from(transform.velocity) * time)
+}
+
+/// The world point `p` (error bound `err`) of a still object moved by `shift`, the
+/// translation of its motion at some time, and its error bound: the moved surface is the
+/// still one moved by the exact product, from which fl(p + fl(shift)) is within one unit of
+/// the product and one of the sum, γ₂·(|p| + |shift|), γ₃ with the spare unit.
+pub fn move_point(p: Vec3, err: Vec3, shift: Vec3) -> (Vec3, Vec3) {
+    (p + shift, err + gamma(3.0) * (p.abs() + shift.abs()))
+}
+
+/// `point_to_world`, for a moving transform followed by its translation at `time`.
+pub fn point_to_world_at(
+    transform: &TransformRecord,
+    p: Vec3,
+    err: Vec3,
+    time: f32,
+) -> (Vec3, Vec3) {
+    let (world, bound) = point_to_world(transform, p, err);
+    match motion_shift(transform, time) {
+        Some(shift) => move_point(world, bound, shift),
+        None => (world, bound),
+    }
 }
 
 /// An object-space point with error bound `err` in world space, with its world error bound.

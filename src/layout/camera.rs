@@ -36,6 +36,8 @@ pub fn camera_record(camera: &Camera) -> Result<CameraRecord, LayoutError> {
         vertical: vertical.to_array(),
         u: u.to_array(),
         v: v.to_array(),
+        shutter_open: camera.shutter[0],
+        shutter_close: camera.shutter[1],
         ..Default::default()
     })
 }
@@ -59,6 +61,7 @@ mod tests {
             focus_distance: 5.0,
             max_depth: 10,
             seed: 0,
+            shutter: [0.0, 1.0],
             path: crate::scene::CameraPath::STILL,
         }
     }

@@ -47,7 +47,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let mut meshes = pack_meshes(&scene.meshes)?;
     check_count("geometry records", meshes.geometry.len())?;
 
-    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes);
+    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes, scene.camera.shutter);
     let radius = scene_radius(&boxes, scene.camera.look_from);
     let bvh = build_bvh(boxes)?;
     let order = bvh.order.iter().map(|&i| bounded[i as usize]);
@@ -86,16 +86,21 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     })
 }
 
-/// The world-space boxes of the bounded primitives, their source indices (box i bounds
-/// primitive `bounded[i]`), and the source indices of the unbounded ones.
-fn world_boxes(sources: &Sources, meshes: &MeshBuffers) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
+/// The world-space boxes of the bounded primitives (a moving one's swept while `shutter` is
+/// open), their source indices (box i bounds primitive `bounded[i]`), and the source indices
+/// of the unbounded ones.
+fn world_boxes(
+    sources: &Sources,
+    meshes: &MeshBuffers,
+    shutter: [f32; 2],
+) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
     let mut boxes = Vec::with_capacity(sources.len());
     let mut bounded = Vec::with_capacity(sources.len());
     let mut unbounded = Vec::new();
     for index in 0..sources.len() {
         let world_box = match sources.instance(index) {
-            Some((_, instance)) => Some(instance_box(instance, meshes)),
-            None => Baked::of(&sources.get(index)).world_box(),
+            Some((_, instance)) => Some(instance_box(instance, meshes, shutter)),
+            None => Baked::of(&sources.get(index)).world_box(shutter),
         };
         match world_box {
             Some(b) => {
@@ -151,7 +156,8 @@ fn place(
         let transform = match &baked.world_from_object {
             None => NONE,
             Some(m) => {
-                out.transforms.push(transform_record(m).ok_or(singular)?);
+                let record = transform_record(m, baked.velocity).ok_or(singular)?;
+                out.transforms.push(record);
                 (out.transforms.len() - 1) as u32
             }
         };
@@ -242,6 +248,7 @@ mod tests {
             focus_distance: 10.0,
             max_depth: 8,
             seed: 3,
+            shutter: [0.0, 1.0],
             path: crate::scene::CameraPath::STILL,
         }
     }
@@ -513,7 +520,10 @@ mod tests {
             0,
             &[],
         );
-        o.transform = Some(Box::new(Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0))));
+        o.placing = Some(Box::new(crate::scene::Placing {
+            world_from_object: Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+            velocity: Vec3::ZERO,
+        }));
         assert_eq!(
             flatten(&scene(vec![o])).unwrap_err(),
             LayoutError::SingularTransform { object: 0 }

@@ -8,16 +8,21 @@
 use super::light_table::triangle_light;
 use super::mesh::{MeshBuffers, MeshLayout, TRIANGLE_RECORDS};
 use super::primitive::world_bounds;
-use super::transform::transform_record;
+use super::transform::{swept_box, transform_record};
 use super::*;
 use crate::scene::{MeshInstance, Scene, Shading, Transform};
 use glam::{Affine3A, Vec3};
 use obvhs::aabb::Aabb;
 
-/// The world-space box of `instance`: its mesh's box under its transform.
-pub fn instance_box(instance: &MeshInstance, meshes: &MeshBuffers) -> Aabb {
+/// The world-space box of `instance`: its mesh's box under its transform, swept while
+/// `shutter` is open when it moves.
+pub fn instance_box(instance: &MeshInstance, meshes: &MeshBuffers, shutter: [f32; 2]) -> Aabb {
     let mesh = &meshes.meshes[instance.mesh.0 as usize];
-    world_bounds(mesh.bounds, &instance.world_from_object)
+    let still = world_bounds(mesh.bounds, &instance.world_from_object);
+    if instance.velocity == Vec3::ZERO {
+        return still;
+    }
+    swept_box(still, instance.velocity, shutter)
 }
 
 /// The record of instance `n` of `scene`, its transform appended to `transforms`. Its BVH root
@@ -36,12 +41,12 @@ pub fn instance_record(
         .filter(|m| (m.0 as usize) < scene.materials.len())
         .ok_or(LayoutError::MeshWithoutMaterial { instance: n })?;
     let m = &instance.world_from_object;
-    let transform = if *m == Affine3A::IDENTITY {
+    let transform = if *m == Affine3A::IDENTITY && instance.velocity == Vec3::ZERO {
         NONE
     } else {
         let singular = LayoutError::SingularInstanceTransform { instance: n };
         Transform::invert(m).map_err(|_| singular.clone())?;
-        transforms.push(transform_record(m).ok_or(singular)?);
+        transforms.push(transform_record(m, instance.velocity).ok_or(singular)?);
         (transforms.len() - 1) as u32
     };
     Ok(PrimitiveRecord {

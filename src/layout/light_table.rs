@@ -293,6 +293,7 @@ mod tests {
                 focus_distance: 10.0,
                 max_depth: 4,
                 seed: 0,
+                shutter: [0.0, 1.0],
                 path: crate::scene::CameraPath::STILL,
             },
             objects,

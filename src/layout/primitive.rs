@@ -3,6 +3,7 @@
 //! documents). It knows nothing of BVHs or lights.
 
 use super::sources::Placement;
+use super::transform::swept_box;
 use super::*;
 use crate::scene::Shape;
 use glam::{Affine3A, Vec3};
@@ -12,19 +13,23 @@ use obvhs::aabb::Aabb;
 /// transform; a mirroring transform reverses its winding, so two of its vertices are swapped to
 /// keep the front side, and the inside a dielectric fills, where the transformed object-space
 /// normal points), any other shape in object space with its map to world space (None for the
-/// identity). `flip_face` is the scene's `FlipFace` alone.
+/// identity). A moving shape always has a map (the identity for a triangle), which carries its
+/// motion. `flip_face` is the scene's `FlipFace` alone.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Baked {
     pub shape: Shape,
     pub world_from_object: Option<Affine3A>,
     pub flip_face: bool,
     pub material: u32,
+    /// Zero when still.
+    pub velocity: Vec3,
 }
 
 impl Baked {
     /// `placement` baked.
     pub fn of(placement: &Placement) -> Baked {
         let m = &placement.world_from_object;
+        let moving = placement.velocity != Vec3::ZERO;
         let (shape, world_from_object) = match placement.shape {
             Shape::Triangle { a, b, c } => {
                 let world = |p| m.transform_point3(p);
@@ -38,15 +43,19 @@ impl Baked {
                     b: world(b),
                     c: world(c),
                 };
-                (triangle, None)
+                (triangle, moving.then_some(Affine3A::IDENTITY))
             }
-            ref shape => (shape.clone(), (*m != Affine3A::IDENTITY).then_some(*m)),
+            ref shape => (
+                shape.clone(),
+                (moving || *m != Affine3A::IDENTITY).then_some(*m),
+            ),
         };
         Baked {
             shape,
             world_from_object,
             flip_face: placement.flip_face,
             material: placement.material,
+            velocity: placement.velocity,
         }
     }
 
@@ -56,12 +65,19 @@ impl Baked {
     }
 
     /// The world-space box, None for the unbounded shapes. A baked triangle is bounded by its
-    /// world-space vertices, tighter than its transformed object-space box.
-    pub fn world_box(&self) -> Option<Aabb> {
+    /// world-space vertices, tighter than its transformed object-space box. A moving shape's
+    /// box is the one it sweeps while the shutter is open (`swept_box`).
+    pub fn world_box(&self, shutter: [f32; 2]) -> Option<Aabb> {
         let bounds = self.shape.object_bounds()?;
-        Some(match &self.world_from_object {
+        let still = match &self.world_from_object {
             None => Aabb::new(bounds.0.into(), bounds.1.into()),
+            Some(m) if *m == Affine3A::IDENTITY => Aabb::new(bounds.0.into(), bounds.1.into()),
             Some(m) => world_bounds(bounds, m),
+        };
+        Some(if self.velocity == Vec3::ZERO {
+            still
+        } else {
+            swept_box(still, self.velocity, shutter)
         })
     }
 }

@@ -107,6 +107,12 @@ pub struct CameraRecord {
     /// Unit camera up.
     pub v: [f32; 3],
     pub _pad4: f32,
+    /// The shutter interval `[shutter_open, shutter_close]` (`camera.shutter`): each camera
+    /// path's time is `shutter_open + (shutter_close - shutter_open)·u`, u uniform in [0, 1)
+    /// (`DIM_TIME`), and every ray of the path carries it.
+    pub shutter_open: f32,
+    pub shutter_close: f32,
+    pub _pad5: [f32; 2],
 }
 
 /// One primitive. Its shape parameters, in object space unless said otherwise, are packed in
@@ -139,13 +145,20 @@ pub struct PrimitiveRecord {
 }
 
 /// An affine transform and its inverse, as the top three rows of 4×4 matrices (row-major):
-/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`. Normals go to world space by the transpose
-/// of `object_from_world`'s 3×3 part.
+/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`, and a linear motion appended to it. Normals
+/// go to world space by the transpose of `object_from_world`'s 3×3 part (a translation leaves
+/// them as they are).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct TransformRecord {
     pub object_from_world: [[f32; 4]; 3],
     pub world_from_object: [[f32; 4]; 3],
+    /// Linear motion: at time `t` the object is `world_from_object` followed by the
+    /// translation `t·velocity` (world units per unit of time). Zero when still.
+    pub velocity: [f32; 3],
+    /// 1 when the object moves (`velocity` is not zero), else 0: a still object's rays take
+    /// the path they took before motion existed, bit for bit.
+    pub moving: u32,
 }
 
 /// One material, with its texture (the albedo, or the emitted radiance for DIFFUSE_LIGHT)

@@ -12,13 +12,15 @@ use glam::{Affine3A, Vec3};
 use std::f32::consts::PI;
 
 /// One primitive as placed in the world: its object-space shape, its material (an index into
-/// the flattened materials), the map from object to world space and its front-side flag.
+/// the flattened materials), the map from object to world space (at time 0), its front-side
+/// flag and its velocity (zero when still).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Placement {
     pub shape: Shape,
     pub material: u32,
     pub world_from_object: Affine3A,
     pub flip_face: bool,
+    pub velocity: Vec3,
 }
 
 /// Every primitive of a scene, numbered: the scene's objects in order (index i is object i, so
@@ -86,6 +88,7 @@ impl<'s> Sources<'s> {
                     material: *material,
                     world_from_object: Affine3A::IDENTITY,
                     flip_face: false,
+                    velocity: Vec3::ZERO,
                 }
             }
         }
@@ -99,6 +102,7 @@ fn object_placement(object: &Object) -> Placement {
         material: object.material.0,
         world_from_object: object.world_from_object(),
         flip_face: object.flip_face,
+        velocity: object.velocity(),
     }
 }
 

@@ -4,19 +4,41 @@
 
 use super::TransformRecord;
 use crate::scene::Transform;
-use glam::{Affine3A, Mat3, Vec3};
+use glam::{Affine3A, Mat3, Vec3, Vec3A};
+use obvhs::aabb::Aabb;
 
 /// The record of `world_from_object`, or None when the renderers cannot invert it
 /// (`Transform::invert`, which the scene loader checks every transform with). The inverse is
 /// computed in f64 and rounded once, so each entry of `object_from_world` is within one rounding
 /// of the exact inverse of the f32 `world_from_object`: the renderers' error bounds for a
-/// transformed hit point count on that (`cpu::transform::point_to_world`).
-pub fn transform_record(world_from_object: &Affine3A) -> Option<TransformRecord> {
+/// transformed hit point count on that (`cpu::transform::point_to_world`). A non-zero
+/// `velocity` makes it a moving record (`TransformRecord::moving`).
+pub fn transform_record(world_from_object: &Affine3A, velocity: Vec3) -> Option<TransformRecord> {
     let object_from_world = Transform::invert(world_from_object).ok()?;
     Some(TransformRecord {
         object_from_world: rows_of(&object_from_world),
         world_from_object: rows_of(world_from_object),
+        velocity: velocity.to_array(),
+        moving: u32::from(velocity != Vec3::ZERO),
     })
+}
+
+/// The relative rounding a moved point's coordinates may carry beyond the box of the still
+/// shape: `cpu::transform::move_point` bounds it by γ₃ of the point's and the move's
+/// magnitudes; 8 units leave room for the box's own sums.
+const MOVE_ROUNDING: f32 = 4.0 * f32::EPSILON;
+
+/// The box swept by `b` moving at `velocity` over the times of `shutter`: the union of its
+/// boxes at the two ends (a translation moves every point along a line, so the box at any
+/// time between lies within that union), each widened by the rounding of the move.
+pub fn swept_box(b: Aabb, velocity: Vec3, shutter: [f32; 2]) -> Aabb {
+    let mut swept = Aabb::empty();
+    for t in shutter {
+        let shift = Vec3A::from(velocity * t);
+        let slack = MOVE_ROUNDING * (b.min.abs().max(b.max.abs()) + shift.abs());
+        swept = swept.union(&Aabb::new(b.min + shift - slack, b.max + shift + slack));
+    }
+    swept
 }
 
 /// The top three rows of `m` as a 4×4 matrix, row-major.
@@ -67,7 +89,7 @@ mod tests {
             Transform::Rotate(Vec3::new(30.0, 45.0, -60.0)),
             Transform::Translate(Vec3::new(1.0, -2.0, 7.0)),
         ]);
-        let r = transform_record(&m).unwrap();
+        let r = transform_record(&m, Vec3::ZERO).unwrap();
         for p in [
             Vec3::ZERO,
             Vec3::new(1.0, 2.0, 3.0),
@@ -86,7 +108,7 @@ mod tests {
     #[test]
     fn a_zero_scale_has_no_record() {
         assert_eq!(
-            transform_record(&Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0))),
+            transform_record(&Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0)), Vec3::ZERO),
             None
         );
     }

@@ -15,7 +15,7 @@ pub fn camera_snippet(camera: &Camera) -> String {
         "camera :\n{{\n  resolution = {{ width = {}; height = {}; }};\n  samples = {};\n  \
          look_from = {};\n  look_at = {};\n  up = {};\n  fieldOfView = {:?};\n  \
          aspectRatio = {:?};\n  aperture = {:?};\n  diskToFocus = {:?};\n  maxDepth = {};\n  \
-         seed = {};\n}};\n",
+         seed = {};\n  shutter = [{:?}, {:?}];\n}};\n",
         camera.width,
         camera.height,
         camera.samples,
@@ -28,6 +28,8 @@ pub fn camera_snippet(camera: &Camera) -> String {
         camera.focus_distance,
         camera.max_depth,
         camera.seed,
+        camera.shutter[0],
+        camera.shutter[1],
     )
 }
 
@@ -51,6 +53,7 @@ mod tests {
             focus_distance: 7.0,
             max_depth: 12,
             seed: 4,
+            shutter: [-0.25, 0.5],
             path: crate::scene::CameraPath::STILL,
         };
         let text = format!(

@@ -32,6 +32,10 @@ pub struct Camera {
     pub max_depth: u32,
     /// Seed of the counter-based random numbers (`seed`, default 0).
     pub seed: u32,
+    /// The times the shutter opens and closes, open ≤ close (`shutter`, default
+    /// `DEFAULT_SHUTTER`): each camera path's time is uniform between them, and a moving
+    /// object is where it is at that time. The same for every frame of an animation.
+    pub shutter: [f32; 2],
     /// The frames of an animation and the camera's motion across them (`frames`, `orbit`,
     /// `keyframes`); `CameraPath::STILL` for a still image. The fields above are the camera
     /// as written; `at_frame` gives the camera of one frame.
@@ -48,6 +52,10 @@ pub enum BasisError {
     /// `up` is parallel to the viewing direction (within 10^-6 radians).
     UpParallel,
 }
+
+/// The shutter of a camera without `shutter`: open over [0, 1], the books' moving spheres'
+/// interval (an object with `velocity` v moves by v while it is open).
+pub const DEFAULT_SHUTTER: [f32; 2] = [0.0, 1.0];
 
 impl Camera {
     /// Resizes the image to `width × height` keeping the shape of the file's pixels: the

@@ -32,3 +32,12 @@ pub const MAX_COORDINATE: f32 = 1e18;
 /// second. The loader checks the camera of every frame, so this bounds its work; a larger
 /// number is more likely a typing mistake than an animation.
 pub const MAX_FRAMES: u32 = 1 << 20;
+
+/// The farthest a shutter time may lie from 0. With `MAX_SPEED` an object moves at most
+/// `MAX_COORDINATE` while the shutter is open, so that no moving point's coordinates overflow
+/// where a still one's would not.
+pub const MAX_TIME: f32 = 1e6;
+
+/// The largest component of an object's `velocity`, in scene units per unit of time (see
+/// `MAX_TIME`).
+pub const MAX_SPEED: f32 = 1e12;

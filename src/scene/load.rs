@@ -12,6 +12,7 @@ mod group;
 mod lights;
 mod material;
 mod meshes;
+mod motion;
 mod path;
 mod primitives;
 mod suggest;

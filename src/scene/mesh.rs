@@ -84,6 +84,9 @@ pub struct MeshInstance {
     pub flip_winding: bool,
     /// Smooth only when the mesh has vertex normals.
     pub shading: Shading,
+    /// The entry's `velocity`: at time t the instance is `world_from_object` followed by the
+    /// translation t·velocity (zero when still).
+    pub velocity: Vec3,
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ mod shape;
 mod texture;
 mod transform;
 
-pub use camera::{BasisError, Camera};
+pub use camera::{BasisError, Camera, DEFAULT_SHUTTER};
 pub use light::{DirectionalLight, Lights, PointLight};
 pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{
@@ -26,7 +26,7 @@ pub use load::{
 pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
-pub use shape::{rect_point, Axis, Object, Shape};
+pub use shape::{rect_point, Axis, Object, Placing, Shape};
 pub use texture::Texture;
 pub use transform::{Singular, Transform, MAX_CONDITION};
 

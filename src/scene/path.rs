@@ -168,6 +168,7 @@ impl Camera {
             focus_distance: self.focus_distance,
             max_depth: self.max_depth,
             seed: self.seed,
+            shutter: self.shutter,
             path: CameraPath::STILL,
         }
     }

@@ -157,13 +157,21 @@ impl Shape {
 pub struct Object {
     pub shape: Shape,
     pub material: MaterialId,
-    /// The composed transform of the entry's `transform` group, mapping object-space points to
-    /// world space; None for the identity. Always invertible in 32-bit floats
-    /// (`Transform::invert`). Boxed: most objects of a large scene (its triangles) have none,
+    /// The composed transform of the entry's `transform` group and its `velocity`; None for
+    /// the identity, still. Boxed: most objects of a large scene (its triangles) have none,
     /// and an inline matrix would double an object's size.
-    pub transform: Option<Box<Affine3A>>,
+    pub placing: Option<Box<Placing>>,
     /// `FlipFace` was given: the front side (that a `diffuseLight` emits from) is reversed.
     pub flip_face: bool,
+}
+
+/// Where an object is at each time: `world_from_object`, mapping object-space points to world
+/// space at time 0 (always invertible in 32-bit floats, `Transform::invert`), followed at time
+/// t by the translation `t·velocity` (the entry's `velocity`, scene units per unit of time).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placing {
+    pub world_from_object: Affine3A,
+    pub velocity: Vec3,
 }
 
 impl Object {
@@ -183,18 +191,40 @@ impl Object {
         Object {
             shape,
             material,
-            transform: (world_from_object != Affine3A::IDENTITY)
-                .then(|| Box::new(world_from_object)),
+            placing: (world_from_object != Affine3A::IDENTITY).then(|| {
+                Box::new(Placing {
+                    world_from_object,
+                    velocity: Vec3::ZERO,
+                })
+            }),
             flip_face,
         }
     }
 
-    /// The map from object space to world space (the identity when there is no transform).
+    /// The object moving at `velocity` (scene units per unit of time); a zero velocity leaves
+    /// it still.
+    pub fn moving(mut self, velocity: Vec3) -> Object {
+        if velocity != Vec3::ZERO {
+            let world_from_object = self.world_from_object();
+            self.placing = Some(Box::new(Placing {
+                world_from_object,
+                velocity,
+            }));
+        }
+        self
+    }
+
+    /// The map from object space to world space at time 0 (the identity when there is no
+    /// transform).
     pub fn world_from_object(&self) -> Affine3A {
-        self.transform
+        self.placing
             .as_deref()
-            .copied()
-            .unwrap_or(Affine3A::IDENTITY)
+            .map_or(Affine3A::IDENTITY, |p| p.world_from_object)
+    }
+
+    /// The velocity of its linear motion (zero when still).
+    pub fn velocity(&self) -> Vec3 {
+        self.placing.as_deref().map_or(Vec3::ZERO, |p| p.velocity)
     }
 }
 
@@ -222,7 +252,7 @@ mod tests {
             MaterialId(0),
             &[Transform::Translate(Vec3::ZERO)],
         );
-        assert!(o.transform.is_none());
+        assert!(o.placing.is_none());
         assert_eq!(o.world_from_object(), Affine3A::IDENTITY);
         // The scene of a million triangles holds a million of these.
         assert!(std::mem::size_of::<Object>() <= 56);

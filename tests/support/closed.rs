@@ -116,6 +116,7 @@ fn camera(look_from: Vec3, look_at: Vec3, up: Vec3, vfov: f32, pixels: u32, spp:
         focus_distance: 10.0,
         max_depth: 16,
         seed: 1,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     }
 }

@@ -24,6 +24,7 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     };
     let sphere = Shape::Sphere {

@@ -252,6 +252,7 @@ pub fn camera(at: Vec3, size: f32, distance: f32, pixels: u32, spp: u32) -> Came
         focus_distance: distance,
         max_depth: 64,
         seed: 5,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     }
 }
@@ -288,6 +289,7 @@ pub fn book_ground(r: f32, pixels: u32, spp: u32, material: Material) -> Scene {
         focus_distance: 10.0,
         max_depth: 64,
         seed: 5,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     };
     let ground = Shape::Sphere {

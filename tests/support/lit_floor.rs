@@ -59,6 +59,7 @@ pub fn lit_floor(
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     };
     let floor = match ground {

@@ -63,6 +63,9 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
     let seed = g
         .opt("seed", d, |v, d| values::int_in(v, d, "seed", 0, u32::MAX))
         .unwrap_or(0);
+    let shutter = g
+        .opt("shutter", d, super::motion::shutter)
+        .unwrap_or(crate::scene::DEFAULT_SHUTTER);
     let path = super::path::path(&mut g, look_at, d);
     let brace = g.brace();
     g.finish(d);
@@ -123,6 +126,7 @@ pub fn camera(v: &Value, d: &mut Diags) -> Option<Camera> {
         focus_distance,
         max_depth,
         seed,
+        shutter,
         path: path.path,
     };
     match path.at {
@@ -182,6 +186,7 @@ const PROBE: Camera = Camera {
     focus_distance: 1.0,
     max_depth: 1,
     seed: 0,
+    shutter: [0.0, 1.0],
     path: CameraPath::STILL,
 };
 

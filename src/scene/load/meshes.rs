@@ -60,6 +60,7 @@ pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, files: ModelFi
     let copies = g.opt("instances", d, copies);
     let shading = g.opt("shading", d, shading);
     let flip_winding = g.opt("flipWinding", d, |v, d| boolean(v, d, "flipWinding"));
+    let velocity = g.opt("velocity", d, super::motion::velocity);
     g.finish(d);
     let Some((file, file_span)) = file else {
         return;
@@ -81,6 +82,7 @@ pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, files: ModelFi
         material: material.map(|m| out.intern(m)),
         flip_winding: flip_winding.unwrap_or(false),
         shading,
+        velocity: velocity.unwrap_or(glam::Vec3::ZERO),
     };
     if !materials_usable(&model_name, &entry, d, out) {
         return;
@@ -107,6 +109,8 @@ struct Entry {
     flip_winding: bool,
     /// As written; None: smooth where the mesh has normals.
     shading: Option<Shading>,
+    /// Every instance's `velocity` (zero when still).
+    velocity: glam::Vec3,
 }
 
 /// Reads the model `file` (relative to the scene file holding `file_span`) unless it has been
@@ -305,6 +309,7 @@ fn place(
             flip_face,
             flip_winding: entry.flip_winding,
             shading,
+            velocity: entry.velocity,
         });
     }
 }

@@ -187,6 +187,7 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
     let material = material::entry_material(&mut g, d);
     let transform_value = g.get("transform");
     let ops = g.opt("transform", d, transform::transform);
+    let velocity = g.opt("velocity", d, super::motion::velocity);
     let brace = g.brace();
     g.finish(d);
     let (world_from_object, flip_face) = Transform::compose(ops.as_deref().unwrap_or(&[]));
@@ -214,12 +215,8 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
         );
         return None;
     }
-    Some(Object::placed(
-        shape,
-        out.intern(material),
-        world_from_object,
-        flip_face,
-    ))
+    let object = Object::placed(shape, out.intern(material), world_from_object, flip_face);
+    Some(object.moving(velocity.unwrap_or(Vec3::ZERO)))
 }
 
 /// Records an error at `span` (a `transform` value) when the renderers could not invert its
