@@ -325,19 +325,29 @@ fn every_primitive_kind_vanishes_in_a_furnace_at_every_scale_and_distance() {
 
 #[test]
 fn every_primitive_kind_vanishes_in_a_furnace_while_it_moves() {
-    // The furnace of every kind (see above), each shape moving by 0.8 of its size while the
-    // shutter is open (`velocity`: a shape without a transform gains one, a triangle an
-    // identity one): a ray spawned off a moving surface leaves by the error bound of the
-    // surface where it is at the path's time (`transform::move_point`), so no path meets its
-    // own surface again. At sizes 1e-3 to 1e5, near the origin and 1e4 sizes away, seen from 4
-    // and 50 sizes, in white Lambertian, mirror and glass.
+    // The furnace of every kind (see above), each shape moving (`velocity`: a shape without a
+    // transform gains one, a triangle an identity one): a ray spawned off a moving surface
+    // leaves by the error bound of the surface where it is at the path's time
+    // (`transform::move_point`), so no path meets its own surface again. At sizes 1e-3 to 1e5,
+    // near the origin and 1e4 sizes away, moving by 0.8 of its size while the shutter is open;
+    // and placed near the origin but seen at the instant (`shutter = [1, 1]`) its velocity has
+    // carried it 1e4 sizes away, where its coordinates round far more coarsely than where it
+    // was placed. Seen from 4 and 50 sizes, in white Lambertian, mirror and glass.
     let mut failures = Vec::new();
     let mut cases = 0;
     for size in furnace::SIZES {
-        for far in [false, true] {
-            let at = furnace::centre(size, far);
-            let velocity = Vec3::new(0.5, -0.3, 0.55) * size;
-            for shape in furnace::shapes(size, at) {
+        for (placed_at, seen_at, velocity, shutter) in [
+            (false, false, Vec3::new(0.5, -0.3, 0.55) * size, [0.0, 1.0]),
+            (true, true, Vec3::new(0.5, -0.3, 0.55) * size, [0.0, 1.0]),
+            (
+                false,
+                true,
+                furnace::centre(size, true) - furnace::centre(size, false),
+                [1.0, 1.0],
+            ),
+        ] {
+            let at = furnace::centre(size, seen_at);
+            for shape in furnace::shapes(size, furnace::centre(size, placed_at)) {
                 let objects: Vec<Object> = shape
                     .objects
                     .iter()
@@ -345,12 +355,13 @@ fn every_primitive_kind_vanishes_in_a_furnace_while_it_moves() {
                     .collect();
                 for distance in [4.0, 50.0] {
                     for (mi, material) in furnace::materials().into_iter().enumerate() {
-                        let camera = furnace::camera(at, size, distance * size, 6, 2);
+                        let mut camera = furnace::camera(at, size, distance * size, 6, 2);
+                        camera.shutter = shutter;
                         let single = shape.single_bounce && mi < 2;
                         let scene = furnace::furnace(camera, objects.clone(), material);
                         let name = format!(
-                            "moving {} of size {size:e} at {at}, seen from {distance} sizes, \
-                             material {mi}",
+                            "{} of size {size:e} moving at {velocity} seen at {at} over \
+                             {shutter:?} from {distance} sizes, material {mi}",
                             shape.name
                         );
                         failures.extend(furnace_failure(&name, &scene, single));
@@ -360,7 +371,7 @@ fn every_primitive_kind_vanishes_in_a_furnace_while_it_moves() {
             }
         }
     }
-    assert!(cases > 600, "{cases} cases");
+    assert!(cases > 900, "{cases} cases");
     assert!(
         failures.is_empty(),
         "{} of {cases} moving furnace cases fail:\n{}",
