@@ -192,6 +192,7 @@ mod tests {
             focus_distance: 10.0,
             max_depth: 5,
             seed: 0,
+            shutter: [0.0, 1.0],
             path,
         }
     }
