@@ -13,6 +13,7 @@ mod group;
 mod lights;
 mod material;
 mod meshes;
+mod motion;
 mod path;
 mod primitives;
 mod suggest;

@@ -17,7 +17,7 @@ mod shape;
 mod texture;
 mod transform;
 
-pub use camera::{BasisError, Camera};
+pub use camera::{BasisError, Camera, DEFAULT_SHUTTER};
 pub use environment::{
     Environment, EnvironmentImage, MAX_ENVIRONMENT_BYTES, MAX_ENVIRONMENT_HEIGHT,
     MAX_ENVIRONMENT_WIDTH,
@@ -31,7 +31,7 @@ pub use load::{
 pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
-pub use shape::{rect_point, Axis, Object, Shape};
+pub use shape::{rect_point, Axis, Object, Placing, Shape};
 pub use texture::Texture;
 pub use transform::{Singular, Transform, MAX_CONDITION};
 
