@@ -78,15 +78,16 @@ fn pick_light(count: u32, u: f32, v: f32) -> u32 {
 }
 
 // The emitted radiance of area light `index` at the world-space point p, with the texture
-// coordinates of p taken to object space when the texture reads them.
-fn area_emission(index: u32, light: LightRecord, p: vec3<f32>) -> vec3<f32> {
+// coordinates of `still`, the point where the light is at time 0 (p itself for a still light),
+// taken to object space when the texture reads them.
+fn area_emission(index: u32, light: LightRecord, p: vec3<f32>, still: vec3<f32>) -> vec3<f32> {
     let prim = primitives[light.primitive];
     let material = materials[prim.material];
     var uv = vec2<f32>(0.0);
     if reads_uv(material) {
-        var object_p = p;
+        var object_p = still;
         if prim.transform != NONE {
-            object_p = transform_point(transforms[prim.transform].object_from_world, p);
+            object_p = transform_point(transforms[prim.transform].object_from_world, still);
         }
         let hit = ShapeHit(true, 0.0, object_p, vec3<f32>(0.0), vec3<f32>(0.0), true, index - prim.light);
         uv = surface_uv(prim, hit);
@@ -128,7 +129,42 @@ fn sphere_cone(light: LightRecord, x: vec3<f32>) -> SphereCone {
     return SphereCone(true, to / dist, dist, sin2_max / (1.0 + cos_max));
 }
 
-fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
+// The translation at `time` of the moving primitive behind an area light: zero (and `moving`
+// false) for a still one and for delta lights.
+struct LightShift {
+    moving: bool,
+    shift: vec3<f32>,
+}
+
+fn light_shift(light: LightRecord, time: f32) -> LightShift {
+    if light.primitive == NONE {
+        return LightShift(false, vec3<f32>(0.0));
+    }
+    let prim = primitives[light.primitive];
+    if prim.transform == NONE || transforms[prim.transform].moving == 0u {
+        return LightShift(false, vec3<f32>(0.0));
+    }
+    return LightShift(true, transforms[prim.transform].velocity * time);
+}
+
+// Light `index` sampled toward x at `time`: sampled where it is at time 0 from x moved back by
+// its translation, and the point moved forward by it.
+fn sample_light(index: u32, x: vec3<f32>, time: f32, u: f32, v: f32) -> LightSample {
+    let sh = light_shift(lights[index], time);
+    // One call either way (x - 0 is x exactly).
+    var ls = sample_still(index, x - sh.shift, u, v);
+    if !ls.valid || !sh.moving {
+        return ls;
+    }
+    let moved = move_point(WorldPoint(ls.point, ls.point_err), sh.shift);
+    ls.radiance = area_emission(index, lights[index], moved.p, ls.point);
+    ls.point = moved.p;
+    ls.point_err = moved.err;
+    return ls;
+}
+
+// sample_light of a light where it is at time 0.
+fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
     let light = lights[index];
     let p = light.p;
     switch light.kind {
@@ -156,7 +192,7 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
                 sp = on_face(index, y);
             }
             let to = sp.p - x;
-            return LightSample(true, to / vec_length(to), area_emission(index, light, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, to / vec_length(to), area_emission(index, light, sp.p, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_SPHERE: {
             if (primitives[light.primitive].kind & FLAG_FLIP_FACE) != 0u {
@@ -176,7 +212,7 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
             // Projected onto the sphere, as its intersection's hits are.
             let sp = on_sphere(light, x + wi * t);
-            return LightSample(true, wi, area_emission(index, light, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, wi, area_emission(index, light, sp.p, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_POINT: {
             let to = p - x;
@@ -186,6 +222,9 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
         case LIGHT_DIRECTIONAL: {
             return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), true);
         }
+        case LIGHT_ENVIRONMENT: {
+            return sample_environment(light, u, v);
+        }
         default: {
             return no_light_sample();
         }
@@ -193,9 +232,13 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
 }
 
 // The density with which sample_light would have produced the point y of light `index` from
-// x (choice included, solid angle).
-fn light_pdf(index: u32, x: vec3<f32>, y: vec3<f32>) -> f32 {
+// x (choice included, solid angle), the light taken at `time` (both points moved back by its
+// translation then).
+fn light_pdf(index: u32, x_in: vec3<f32>, y_in: vec3<f32>, time: f32) -> f32 {
     let light = lights[index];
+    let sh = light_shift(light, time);
+    let x = x_in - sh.shift;
+    let y = y_in - sh.shift;
     if light.kind == LIGHT_PARALLELOGRAM || light.kind == LIGHT_TRIANGLE {
         return light.pmf * planar_pdf(light, x, y);
     }

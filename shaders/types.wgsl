@@ -39,6 +39,7 @@ const LIGHT_TRIANGLE: u32 = 1u;
 const LIGHT_SPHERE: u32 = 2u;
 const LIGHT_POINT: u32 = 3u;
 const LIGHT_DIRECTIONAL: u32 = 4u;
+const LIGHT_ENVIRONMENT: u32 = 5u;
 
 struct SceneHeader {
     ambient: vec3<f32>,
@@ -51,6 +52,10 @@ struct SceneHeader {
     samples: u32,
     max_depth: u32,
     seed: u32,
+    env_width: u32,     // the environment map's size in texels; 0 x 0: none
+    env_height: u32,
+    env_light: u32,     // its entry in `lights`
+    _pad_env: u32,
 }
 
 struct CameraRecord {
@@ -66,6 +71,9 @@ struct CameraRecord {
     _pad3: f32,
     v: vec3<f32>,
     _pad4: f32,
+    shutter_open: f32,      // a path's time is shutter_open + (shutter_close - shutter_open) u
+    shutter_close: f32,
+    _pad5: vec2<f32>,
 }
 
 struct PrimitiveRecord {
@@ -79,6 +87,8 @@ struct PrimitiveRecord {
 struct TransformRecord {
     object_from_world: array<vec4<f32>, 3>,   // rows of a 3x4 matrix
     world_from_object: array<vec4<f32>, 3>,
+    velocity: vec3<f32>,    // at time t, world_from_object then a move by t * velocity
+    moving: u32,            // 1 when velocity is not zero
 }
 
 // A material with its texture folded in (the albedo, or the emitted radiance).

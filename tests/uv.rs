@@ -34,6 +34,7 @@ fn uv_at(list: &str, entry: &str, from: Vec3, dir: Vec3, scale: f32, shift: Vec3
     let ray = Ray {
         origin: from * scale + shift,
         direction: dir / dir.length(),
+        time: 0.0,
     };
     closest_hit(&buffers, &ray, T_FAR)
         .unwrap_or_else(|| panic!("{list}: the ray misses at scale {scale}, shift {shift}"))

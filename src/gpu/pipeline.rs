@@ -21,8 +21,8 @@ pub enum BindingKind {
     Storage,
     /// `var<storage, read_write>`.
     StorageReadWrite,
-    /// `texture_2d<f32>` of an unfilterable float format, read with `textureLoad`.
-    Texture,
+    /// A `texture_2d<f32>` of unfilterable floats (RGBA32F), read with `textureLoad`.
+    Texture2d,
 }
 
 impl BindingKind {
@@ -32,8 +32,13 @@ impl BindingKind {
             BindingKind::Uniform => "uniform",
             BindingKind::Storage => "read-only-storage",
             BindingKind::StorageReadWrite => "storage",
-            BindingKind::Texture => "texture-2d",
+            BindingKind::Texture2d => "texture-2d",
         }
+    }
+
+    /// Whether the binding is a storage buffer (of which WebGPU guarantees 8 a stage).
+    pub fn is_storage(self) -> bool {
+        matches!(self, BindingKind::Storage | BindingKind::StorageReadWrite)
     }
 
     fn ty(self) -> wgpu::BindingType {
@@ -48,7 +53,7 @@ impl BindingKind {
             BindingKind::StorageReadWrite => {
                 buffer(wgpu::BufferBindingType::Storage { read_only: false })
             }
-            BindingKind::Texture => wgpu::BindingType::Texture {
+            BindingKind::Texture2d => wgpu::BindingType::Texture {
                 sample_type: wgpu::TextureSampleType::Float { filterable: false },
                 view_dimension: wgpu::TextureViewDimension::D2,
                 multisampled: false,
@@ -76,9 +81,10 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
 }
 
 /// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
-/// `upload::STORAGE_NAMES` order, then the image textures' atlas. The pipeline's layout is made
-/// from this table, and `serve` describes it to the page, so both follow the kernel alike.
-pub const SCENE_BINDINGS: [Binding; 9] = [
+/// `upload::STORAGE_NAMES` order, then the environment texture and the image textures' atlas.
+/// The pipeline's layout is made from this table, and `serve` describes it to the page, so both
+/// follow the kernel alike.
+pub const SCENE_BINDINGS: [Binding; 10] = [
     binding(0, 0, "header", BindingKind::Uniform),
     binding(0, 1, "camera", BindingKind::Uniform),
     binding(0, 2, "primitives", BindingKind::Storage),
@@ -87,7 +93,8 @@ pub const SCENE_BINDINGS: [Binding; 9] = [
     binding(0, 5, "lights", BindingKind::Storage),
     binding(0, 6, "bvh_nodes", BindingKind::Storage),
     binding(0, 7, "geometry", BindingKind::Storage),
-    binding(0, 9, "texels", BindingKind::Texture),
+    binding(0, 8, "environment_map", BindingKind::Texture2d),
+    binding(0, 9, "texels", BindingKind::Texture2d),
 ];
 
 /// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
@@ -166,8 +173,12 @@ pub fn scene_bind_group(
         })
         .collect();
     entries.push(wgpu::BindGroupEntry {
+        binding: 8,
+        resource: wgpu::BindingResource::TextureView(&scene.environment),
+    });
+    entries.push(wgpu::BindGroupEntry {
         binding: 9,
-        resource: wgpu::BindingResource::TextureView(&scene.texels_view),
+        resource: wgpu::BindingResource::TextureView(&scene.texels),
     });
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("scene"),

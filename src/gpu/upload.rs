@@ -1,11 +1,15 @@
-//! The scene's `layout` buffers on the device: two uniforms (header, camera) and six read-only
-//! storage buffers, uploaded as their bytes through `bytemuck`. An empty buffer is padded with one
-//! zeroed record (WGSL arrays cannot be empty; counts come from the header), and every buffer is
-//! checked against the adapter's limits first; and the image textures' atlas, a sampled
-//! `rgba32float` texture. It knows nothing of what the records mean.
+//! The scene's `layout` buffers on the device: two uniforms (header, camera), six read-only
+//! storage buffers, uploaded as their bytes through `bytemuck`, and the environment texture
+//! (RGBA32F, binding 8). An empty buffer is padded with one zeroed record (WGSL arrays cannot be
+//! empty; counts come from the header), a scene without an environment gets a 1 × 1 texture of
+//! zeros, and every buffer and the texture are checked against the adapter's limits first; the
+//! image textures' atlas (`texels`, binding 9) likewise. It knows nothing of what the records
+//! mean.
 
+pub use super::texels::{texel_bytes, texel_extent};
+use super::texels::{check_texels, upload_texels};
 use super::GpuError;
-use crate::layout::{SceneBuffers, Texels};
+use crate::layout::SceneBuffers;
 use bytemuck::Pod;
 use wgpu::util::DeviceExt;
 
@@ -26,77 +30,54 @@ pub struct SceneOnDevice {
     pub camera: wgpu::Buffer,
     /// In `STORAGE_NAMES` order.
     pub storage: Vec<wgpu::Buffer>,
-    /// The image textures' atlas (binding 9), and its view.
-    pub texels: wgpu::Texture,
-    pub texels_view: wgpu::TextureView,
+    /// The environment map and its tables (binding 8).
+    pub environment: wgpu::TextureView,
+    /// The image textures' atlas (binding 9).
+    pub texels: wgpu::TextureView,
 }
 
-/// The size of the texture atlas as uploaded, (width, rows): one zeroed texel when the scene
-/// has no images.
-pub fn texel_extent(texels: &Texels) -> (u32, u32) {
-    if texels.layers == 0 {
-        (1, 1)
-    } else {
-        (texels.width, texels.height * texels.layers)
+/// The environment texture as uploaded: its width, height and RGBA32F bytes, row by row; one
+/// texel of zeros when the scene has none.
+pub fn environment_bytes(scene: &SceneBuffers) -> (u32, u32, Vec<u8>) {
+    let env = &scene.environment;
+    if env.texels.is_empty() {
+        return (1, 1, vec![0; 16]);
     }
+    (
+        env.width,
+        env.height,
+        bytemuck::cast_slice(&env.texels).to_vec(),
+    )
 }
 
-/// The bytes of the texture atlas as uploaded (rgba32float, row by row).
-pub fn texel_bytes(texels: &Texels) -> Vec<u8> {
-    if texels.layers == 0 {
-        vec![0; 16]
-    } else {
-        bytemuck::cast_slice(&texels.data).to_vec()
-    }
-}
-
-/// Checks the texture atlas against the adapter's limits.
-pub fn check_texels(texels: &Texels, limits: &wgpu::Limits) -> Result<(), GpuError> {
-    let (width, rows) = texel_extent(texels);
-    let bytes = u64::from(width) * u64::from(rows) * 16;
-    let bounds = [
-        (
-            "texels a row",
-            u64::from(width),
-            u64::from(limits.max_texture_dimension_2d),
-            "max_texture_dimension_2d",
-        ),
-        (
-            "rows of texels (every image's band together)",
-            u64::from(rows),
-            u64::from(limits.max_texture_dimension_2d),
-            "max_texture_dimension_2d",
-        ),
-        ("bytes", bytes, limits.max_buffer_size, "max_buffer_size"),
-    ];
-    for (what, size, limit, limit_name) in bounds {
-        if size > limit {
-            return Err(GpuError::TextureTooLarge {
-                what,
-                size,
-                limit,
-                limit_name,
-            });
-        }
+/// Checks the environment texture's size against the device's limits.
+fn check_environment(width: u32, height: u32, limits: &wgpu::Limits) -> Result<(), GpuError> {
+    let limit = limits.max_texture_dimension_2d;
+    let largest = width.max(height);
+    if largest > limit {
+        return Err(GpuError::TooLarge {
+            buffer: "environment",
+            size: u64::from(largest),
+            limit: u64::from(limit),
+            limit_name: "max_texture_dimension_2d",
+        });
     }
     Ok(())
 }
 
-/// Creates and fills the texture atlas of `texels`, through a buffer whose rows are padded to
-/// the copy alignment (256 bytes), copied at once.
-fn upload_texels(
+/// The environment texture on `device`, written through `queue`.
+fn environment_texture(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    texels: &Texels,
-) -> (wgpu::Texture, wgpu::TextureView) {
-    let (width, rows) = texel_extent(texels);
+    (width, height, bytes): (u32, u32, Vec<u8>),
+) -> wgpu::TextureView {
     let size = wgpu::Extent3d {
         width,
-        height: rows,
+        height,
         depth_or_array_layers: 1,
     };
     let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("texels"),
+        label: Some("environment"),
         size,
         mip_level_count: 1,
         sample_count: 1,
@@ -105,42 +86,17 @@ fn upload_texels(
         usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
-    let row = width as usize * 16;
-    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT as usize;
-    let padded_row = row.div_ceil(align) * align;
-    let bytes = texel_bytes(texels);
-    let mut staging = vec![0u8; padded_row * rows as usize];
-    for (dst, src) in staging.chunks_mut(padded_row).zip(bytes.chunks(row)) {
-        dst[..row].copy_from_slice(src);
-    }
-    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("texels staging"),
-        contents: &staging,
-        usage: wgpu::BufferUsages::COPY_SRC,
-    });
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("texels upload"),
-    });
-    encoder.copy_buffer_to_texture(
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded_row as u32),
-                rows_per_image: Some(rows),
-            },
-        },
-        wgpu::TexelCopyTextureInfo {
-            texture: &texture,
-            mip_level: 0,
-            origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
+    queue.write_texture(
+        texture.as_image_copy(),
+        &bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(16 * width),
+            rows_per_image: Some(height),
         },
         size,
     );
-    queue.submit([encoder.finish()]);
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    (texture, view)
+    texture.create_view(&wgpu::TextureViewDescriptor::default())
 }
 
 /// The bytes of `records`, or one zeroed record's bytes when there are none.
@@ -212,8 +168,8 @@ pub fn check_storage(
     Ok(())
 }
 
-/// Uploads `scene` to `device`, after checking every buffer and the texture atlas against the
-/// device's limits.
+/// Uploads `scene` to `device` (the texture through `queue`), after checking every buffer and
+/// the texture against the device's limits.
 pub fn upload(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -224,8 +180,11 @@ pub fn upload(
     for (name, data) in STORAGE_NAMES.iter().zip(&bytes) {
         check_storage(name, data.len() as u64, &limits)?;
     }
+    let env = environment_bytes(scene);
+    check_environment(env.0, env.1, &limits)?;
+    let environment = environment_texture(device, queue, env);
     check_texels(&scene.texels, &limits)?;
-    let (texels, texels_view) = upload_texels(device, queue, &scene.texels);
+    let texels = upload_texels(device, queue, &scene.texels);
     let uniform = |label: &str, contents: &[u8]| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
@@ -251,8 +210,8 @@ pub fn upload(
         header,
         camera,
         storage,
+        environment,
         texels,
-        texels_view,
     })
 }
 

@@ -7,6 +7,7 @@
 
 use super::bvh::build_bvh;
 use super::camera::camera_record;
+use super::environment::environment_map;
 use super::instance::{instance_box, instance_record, link_meshes, mesh_lights};
 use super::light_table::{LightTable, MAX_MESH_LIGHTS};
 use super::material::{link_noise, mean_emission, push_material};
@@ -48,7 +49,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let mut meshes = pack_meshes(&scene.meshes)?;
     check_count("geometry records", meshes.geometry.len())?;
 
-    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes);
+    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes, scene.camera.shutter);
     let radius = scene_radius(&boxes, scene.camera.look_from);
     let bvh = build_bvh(boxes)?;
     let order = bvh.order.iter().map(|&i| bounded[i as usize]);
@@ -59,8 +60,14 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let mut placed = place(scene, &sources, order.chain(unbounded), &radiances, &meshes)?;
     drop(bounded);
     check_count("transforms", placed.transforms.len())?;
-    let lights = placed.lights.finish(&scene.lights, radius);
+    let env = scene.lights.environment.as_ref();
+    let env = env.and_then(|e| environment_map(e, radius).map(|m| (e, m)));
+    let env_entry = env
+        .as_ref()
+        .map(|(_, (_, record, power))| (*record, *power));
+    let lights = placed.lights.finish(&scene.lights, radius, env_entry);
     check_count("lights", lights.len())?;
+    let env_light = lights.iter().position(|l| l.kind == LIGHT_ENVIRONMENT);
     let mut geometry = std::mem::take(&mut meshes.geometry);
     link_noise(&mut materials, &mut geometry);
     check_count("geometry records", geometry.len())?;
@@ -79,6 +86,10 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         samples: scene.camera.samples,
         max_depth: scene.camera.max_depth,
         seed: scene.camera.seed,
+        env_width: env.as_ref().map_or(0, |(e, _)| e.image.width),
+        env_height: env.as_ref().map_or(0, |(e, _)| e.image.height),
+        env_light: env_light.map_or(NONE, |i| i as u32),
+        _pad_env: 0,
     };
     Ok(SceneBuffers {
         header,
@@ -89,21 +100,27 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         lights,
         bvh_nodes,
         geometry,
+        environment: env.map(|(_, (texture, _, _))| texture).unwrap_or_default(),
         texels,
         bvh_depth: bvh.depth,
     })
 }
 
-/// The world-space boxes of the bounded primitives, their source indices (box i bounds
-/// primitive `bounded[i]`), and the source indices of the unbounded ones.
-fn world_boxes(sources: &Sources, meshes: &MeshBuffers) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
+/// The world-space boxes of the bounded primitives (a moving one's swept while `shutter` is
+/// open), their source indices (box i bounds primitive `bounded[i]`), and the source indices
+/// of the unbounded ones.
+fn world_boxes(
+    sources: &Sources,
+    meshes: &MeshBuffers,
+    shutter: [f32; 2],
+) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
     let mut boxes = Vec::with_capacity(sources.len());
     let mut bounded = Vec::with_capacity(sources.len());
     let mut unbounded = Vec::new();
     for index in 0..sources.len() {
         let world_box = match sources.instance(index) {
-            Some((_, instance)) => Some(instance_box(instance, meshes)),
-            None => Baked::of(&sources.get(index)).world_box(),
+            Some((_, instance)) => Some(instance_box(instance, meshes, shutter)),
+            None => Baked::of(&sources.get(index)).world_box(shutter),
         };
         match world_box {
             Some(b) => {
@@ -159,7 +176,8 @@ fn place(
         let transform = match &baked.world_from_object {
             None => NONE,
             Some(m) => {
-                out.transforms.push(transform_record(m).ok_or(singular)?);
+                let record = transform_record(m, baked.velocity).ok_or(singular)?;
+                out.transforms.push(record);
                 (out.transforms.len() - 1) as u32
             }
         };
@@ -250,6 +268,7 @@ mod tests {
             focus_distance: 10.0,
             max_depth: 8,
             seed: 3,
+            shutter: [0.0, 1.0],
             path: crate::scene::CameraPath::STILL,
         }
     }
@@ -522,7 +541,10 @@ mod tests {
             0,
             &[],
         );
-        o.transform = Some(Box::new(Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0))));
+        o.placing = Some(Box::new(crate::scene::Placing {
+            world_from_object: Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+            velocity: Vec3::ZERO,
+        }));
         assert_eq!(
             flatten(&scene(vec![o])).unwrap_err(),
             LayoutError::SingularTransform { object: 0 }

@@ -8,6 +8,7 @@
 pub mod alias;
 pub mod bvh;
 pub mod camera;
+pub mod environment;
 mod error;
 mod flatten;
 pub mod instance;
@@ -22,6 +23,7 @@ pub mod sources;
 pub mod texels;
 pub mod transform;
 
+pub use environment::EnvironmentTexture;
 pub use error::LayoutError;
 pub use flatten::flatten;
 pub use records::*;
@@ -45,6 +47,8 @@ pub struct SceneBuffers {
     pub bvh_nodes: Vec<CwBvhNode>,
     /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
     pub geometry: Vec<[f32; 4]>,
+    /// The environment map and its sampling tables (`environment`); empty without one.
+    pub environment: EnvironmentTexture,
     /// The image textures' texels (group 0 binding 9 on the GPU).
     pub texels: Texels,
     /// Levels of the top-level tree in `bvh_nodes` from the root to the deepest node (the root

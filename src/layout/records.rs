@@ -75,6 +75,9 @@ pub const LIGHT_SPHERE: u32 = 2;
 pub const LIGHT_POINT: u32 = 3;
 /// A directional light travelling along `e1` (unit) with irradiance `emission`.
 pub const LIGHT_DIRECTIONAL: u32 = 4;
+/// The environment map (`layout::environment`): `p`, `e1`, `e2` are the rows of the rotation
+/// from world space into the map's frame, `radius_or_area` is 1 / Σ luminance × solid angle.
+pub const LIGHT_ENVIRONMENT: u32 = 5;
 
 /// Scene-wide values: image size, sample settings, counts, background. A WGSL uniform.
 #[repr(C)]
@@ -98,6 +101,13 @@ pub struct SceneHeader {
     pub max_depth: u32,
     /// Seed of the random numbers.
     pub seed: u32,
+    /// The environment map's size in texels (`layout::environment`; its texture is taller, for
+    /// the sampling tables); 0 × 0 when the scene has none.
+    pub env_width: u32,
+    pub env_height: u32,
+    /// The environment's entry in `lights` (`LIGHT_ENVIRONMENT`), when `env_width` > 0.
+    pub env_light: u32,
+    pub _pad_env: u32,
 }
 
 /// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend" but relative to its
@@ -125,6 +135,12 @@ pub struct CameraRecord {
     /// Unit camera up.
     pub v: [f32; 3],
     pub _pad4: f32,
+    /// The shutter interval `[shutter_open, shutter_close]` (`camera.shutter`): each camera
+    /// path's time is `shutter_open + (shutter_close - shutter_open)·u`, u uniform in [0, 1)
+    /// (`DIM_TIME`), and every ray of the path carries it.
+    pub shutter_open: f32,
+    pub shutter_close: f32,
+    pub _pad5: [f32; 2],
 }
 
 /// One primitive. Its shape parameters, in object space unless said otherwise, are packed in
@@ -157,13 +173,20 @@ pub struct PrimitiveRecord {
 }
 
 /// An affine transform and its inverse, as the top three rows of 4×4 matrices (row-major):
-/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`. Normals go to world space by the transpose
-/// of `object_from_world`'s 3×3 part.
+/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`, and a linear motion appended to it. Normals
+/// go to world space by the transpose of `object_from_world`'s 3×3 part (a translation leaves
+/// them as they are).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct TransformRecord {
     pub object_from_world: [[f32; 4]; 3],
     pub world_from_object: [[f32; 4]; 3],
+    /// Linear motion: at time `t` the object is `world_from_object` followed by the
+    /// translation `t·velocity` (world units per unit of time). Zero when still.
+    pub velocity: [f32; 3],
+    /// 1 when the object moves (`velocity` is not zero), else 0: a still object's rays take
+    /// the path they took before motion existed, bit for bit.
+    pub moving: u32,
 }
 
 /// One material, with its texture (the albedo, or the emitted radiance for DIFFUSE_LIGHT)
@@ -215,7 +238,8 @@ pub struct LightRecord {
     pub alias_prob: f32,
     /// Corner, triangle vertex a, sphere centre or point position.
     pub p: [f32; 3],
-    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; otherwise 0.
+    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; ENVIRONMENT: 1 / Σ luminance × solid
+    /// angle of the map's texels; otherwise 0.
     pub radius_or_area: f32,
     /// First edge, or the unit travel direction of a DIRECTIONAL light. For area lights
     /// `e1 × e2` points to the emitting (front) side.

@@ -48,3 +48,12 @@ pub const MAX_ATLAS_ROWS: u64 = 8192;
 
 /// The largest image file read, in bytes (256 MiB).
 pub const MAX_IMAGE_FILE_BYTES: usize = 1 << 28;
+
+/// The farthest a shutter time may lie from 0. With `MAX_SPEED` an object moves at most
+/// `MAX_COORDINATE` while the shutter is open, so that no moving point's coordinates overflow
+/// where a still one's would not.
+pub const MAX_TIME: f32 = 1e6;
+
+/// The largest component of an object's `velocity`, in scene units per unit of time (see
+/// `MAX_TIME`).
+pub const MAX_SPEED: f32 = 1e12;

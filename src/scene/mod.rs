@@ -5,6 +5,7 @@
 //! (that is `layout`). Positions and lengths are in scene units, angles are stated per field.
 
 mod camera;
+mod environment;
 pub mod image_file;
 mod light;
 pub mod limits;
@@ -17,7 +18,11 @@ mod shape;
 mod texture;
 mod transform;
 
-pub use camera::{BasisError, Camera};
+pub use camera::{BasisError, Camera, DEFAULT_SHUTTER};
+pub use environment::{
+    Environment, EnvironmentImage, MAX_ENVIRONMENT_BYTES, MAX_ENVIRONMENT_HEIGHT,
+    MAX_ENVIRONMENT_WIDTH,
+};
 pub use light::{DirectionalLight, Lights, PointLight};
 pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{
@@ -27,7 +32,7 @@ pub use load::{
 pub use material::{Material, MaterialId};
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
-pub use shape::{rect_point, Axis, Object, Shape};
+pub use shape::{rect_point, Axis, Object, Placing, Shape};
 pub use texture::{CheckerSpace, Image, ImageId, Texture, Wrap};
 pub use transform::{Singular, Transform, MAX_CONDITION};
 

@@ -49,10 +49,7 @@ pub fn limits() -> Value {
     let storage = SCENE_BINDINGS
         .iter()
         .chain(&FRAME_BINDINGS)
-        .filter(|b| {
-            use crate::gpu::pipeline::BindingKind;
-            matches!(b.kind, BindingKind::Storage | BindingKind::StorageReadWrite)
-        })
+        .filter(|b| b.kind.is_storage())
         .count();
     json!({
         "maxStorageBuffersPerShaderStage": storage,
