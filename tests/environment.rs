@@ -108,6 +108,11 @@ fn stats(buffers: &SceneBuffers, keep: Option<&dyn Fn(u32, u32) -> bool>) -> [(f
 /// Asserts `mean` agrees with `expected` within `k` standard errors plus a relative `slack`.
 fn assert_close(what: &str, (mean, se): (f64, f64), expected: f64, k: f64, slack: f64) {
     let bound = k * se + slack * expected.abs();
+    // Printed on success too (shown with --nocapture): the measures behind the tolerances.
+    eprintln!(
+        "{what}: mean {mean:.6} ± {se:.2e}, expected {expected:.6}, off by {:+.2e} relative",
+        (mean - expected) / expected
+    );
     assert!(
         (mean - expected).abs() <= bound,
         "{what}: mean {mean} ± {se} (standard error), expected {expected}, allowed {bound}"

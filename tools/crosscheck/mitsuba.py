@@ -318,16 +318,23 @@ def read_rgbe(path):
 def envmap_for_mitsuba(texels, k, tmp):
     """Our piecewise-constant map as an image for Mitsuba's `envmap`, which interpolates its
     texels bilinearly over a grid whose column x sits at u = (x + 0.5) / W and row y at
-    v = y / (H - 1) (pole to pole): each of the k times finer grid points takes the value of
-    our texel it falls in, so that Mitsuba's interpolation blends only within 1/k of a texel
-    of our texel edges, and the same way to either side."""
+    v = y / (H - 1), pole to pole. The grid is k times finer than our texels: W = k w columns,
+    whose edges between our columns fall midway between two of them, and H = k h + 1 rows, one
+    on each of our row edges (it takes the mean of the two rows it parts). Each other grid
+    point takes the value of our texel it falls in. Mitsuba's interpolation then blends only
+    within 1/k of a texel of our edges, and keeps the integral of every row and column."""
     h, w, _ = texels.shape
-    W, H = k * w, k * h
+    W, H = k * w, k * h + 1
     u = (np.arange(W) + 0.5) / W
-    v = np.arange(H) / (H - 1)
     cols = np.minimum((u * w).astype(int), w - 1)
-    rows = np.minimum((v * h).astype(int), h - 1)
-    fine = texels[rows][:, cols].astype(np.float32)
+    fine_rows = []
+    for y in range(H):
+        r = y // k
+        if y % k == 0 and 0 < r < h:
+            fine_rows.append(0.5 * (texels[r - 1] + texels[r]))
+        else:
+            fine_rows.append(texels[min(r, h - 1)])
+    fine = np.array(fine_rows)[:, cols].astype(np.float32)
     path = os.path.join(tmp, f"envmap_{k}.exr")
     mi.Bitmap(fine).write(path)
     return path
@@ -335,19 +342,22 @@ def envmap_for_mitsuba(texels, k, tmp):
 
 def sky(size, tmp):
     """scenes/sky.cfg: the generated sky of scenes/sky.hdr turned 30 degrees about +Y (our
-    `rotate` is Mitsuba's to_world rotation about +Y) over a grey floor with a Lambertian, a
-    mirror (metal, fuzz 0) and a glass sphere. Mitsuba gets the map 8 times finer (see
-    `envmap_for_mitsuba`)."""
+    `rotate` is Mitsuba's to_world rotation about +Y) over a grey floor 40 units square with a
+    Lambertian, a mirror (metal, fuzz 0) and a glass sphere. Mitsuba gets the map 32 times
+    finer (see `envmap_for_mitsuba`): 8 times left the sky's blocks, seen directly and nearly
+    noise-free, off by its interpolation near our texel edges (block |z| up to 39, 0.1%); 32
+    times, none above 4. The floor is finite: with the infinite plane of `plane_y`, Mitsuba's
+    float32 hits on its far tiles darkened the horizon by 0.9% under this sky's grazing light.
+    """
     s = base([0, 1.5, -7], [0, 0.8, 0], [0, 1, 0], 40.0, 8, size)
-    for i, tile in enumerate(plane_y(0.0, lambertian((0.5, 0.5, 0.5)))):
-        s[f"floor{i}"] = tile
+    s["floor"] = rect("Y", -20, 20, -20, 20, 0.0, lambertian((0.5, 0.5, 0.5)))
     s["matte"] = sphere((-2, 0.8, 0), 0.8, lambertian((0.8, 0.35, 0.3)))
     s["mirror"] = sphere((0, 0.8, 0), 0.8, mirror((0.9, 0.9, 0.9)))
     s["glass"] = sphere((2, 0.8, 0), 0.8, glass(1.5))
     texels = read_rgbe(os.path.join(ROOT, "scenes", "sky.hdr"))
     s["sky"] = {
         "type": "envmap",
-        "filename": envmap_for_mitsuba(texels, 8, tmp),
+        "filename": envmap_for_mitsuba(texels, 32, tmp),
         "to_world": T().rotate([0, 1, 0], 30.0),
     }
     return s
