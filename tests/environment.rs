@@ -224,7 +224,8 @@ fn a_floor_under_one_bright_region_receives_its_exact_irradiance_at_every_scale(
         let s = stats(&buffers, None);
         for ch in 0..3 {
             let what = format!("floor at {c} seen from {height}, rotate {rotate}, channel {ch}");
-            // f32 rounding of the table's CDFs and edges, measured at ~1e-5 relative.
+            // Observed within 0.8 standard errors (0.4%) at every scale, with nearly the same
+            // means at each; the relative slack 1e-4 is for the tables' f32 rounding.
             assert_close(&what, s[ch], 0.5 / PI * e[ch], 4.0, 1e-4);
         }
     }
