@@ -232,7 +232,12 @@ struct Hit {
 }
 
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
-    let q = query_scene(ray, t_max, false);
+    return scene_hit(ray, t_max, false);
+}
+
+// The closest hit, or with `any_hit` the first one found (a shadow ray's test), in world space.
+fn scene_hit(ray: Ray, t_max: f32, any_hit: bool) -> Hit {
+    let q = query_scene(ray, t_max, any_hit);
     if !q.hit.valid {
         return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     }

@@ -1,7 +1,8 @@
 // The path tracer: one pixel sample's path, with next-event estimation at every Lambertian
-// vertex, MIS by the power heuristic for area lights, Russian roulette after three bounces and
-// a cut at header.max_depth: the twin of src/cpu/integrator.rs and src/cpu/sample.rs, function
-// for function (trace_sample, emitted, direct_light, roulette, spawn_ray).
+// vertex and every interaction in a medium, MIS by the power heuristic for area lights, Russian
+// roulette after three bounces and a cut at header.max_depth: the twin of
+// src/cpu/integrator.rs and src/cpu/sample.rs, function for function (trace_sample,
+// surface_vertex, medium_vertex, scatter_medium, emitted, direct_light, roulette, spawn_ray).
 
 const ROULETTE_DEPTH: u32 = 3u;
 // The highest probability with which Russian roulette lets a path go on (as Mitsuba does).
@@ -18,6 +19,19 @@ struct Path {
     specular: bool,         // the previous vertex was specular (or the camera)
     prev_point: vec3<f32>,
     prev_pdf: f32,
+    medium: u32,            // the MATERIAL_MEDIUM record the path travels in, or NONE
+}
+
+// A point where the path scatters: on a surface, or inside its medium.
+struct Vertex {
+    p: vec3<f32>,
+    err: vec3<f32>,         // zero in a medium
+    normal: vec3<f32>,      // geometric and shading normals on the arriving side; zero in a medium
+    shading: vec3<f32>,
+    albedo: vec3<f32>,      // the surface's, or the medium's single-scattering albedo
+    in_medium: bool,
+    g: f32,                 // in a medium: the phase function's asymmetry
+    d: vec3<f32>,           // and the direction of travel
 }
 
 // Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
@@ -28,56 +42,95 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
     features_begin();
     let key = path_key(header.seed, px, py, sample_index);
     var ray = camera_ray(px, py, key);
-    var path = Path(vec3<f32>(0.0), vec3<f32>(1.0), true, ray.origin, 0.0);
+    var path = Path(vec3<f32>(0.0), vec3<f32>(1.0), true, ray.origin, 0.0, start_medium());
     for (var depth = 0u; depth < header.max_depth; depth++) {
         // Counted here, when traced: the ray spawned at the last bounce never is.
         rays_traced += 1u;
         let hit = closest_hit(ray, T_FAR);
-        if !hit.valid {
-            path.radiance += path.throughput * header.ambient;
-            features_miss(header.ambient);
-            if depth == 0u {
-                features_emitted(header.ambient);
-            }
-            break;
-        }
-        if depth == 0u {
-            features_first_hit(ray.direction, hit.t);
-        }
-        let material = materials[hit.material];
-        if material.kind == MATERIAL_DIFFUSE_LIGHT {
-            // Emitters do not scatter; seen from behind, one is black.
-            let e = emitted(path, hit);
-            path.radiance += path.throughput * e.xyz * e.w;
-            features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
-            if depth == 0u {
-                features_emitted(e.xyz);
-            }
-            break;
-        }
-        var albedo = vec3<f32>(1.0);
-        if material.texture != NONE {
-            albedo = texture_value(material, hit.p);
-        }
-        let specular_surface = is_specular(material);
-        if !specular_surface {
-            features_surface(albedo, hit.normal, hit.shading_normal, ray.direction);
-        }
         let bounce = depth + 1u;
-        // Light sampling, only where the path may still continue.
-        if material.kind == MATERIAL_LAMBERTIAN && header.light_count > 0u && bounce < header.max_depth {
-            path.radiance += path.throughput * direct_light(hit, albedo, key, bounce);
+        // In a medium, a free-flight distance short of the surface ahead is an interaction.
+        var interaction = -1.0;
+        if path.medium != NONE {
+            var t_end = T_FAR;
+            if hit.valid {
+                t_end = hit.t;
+            }
+            interaction = free_flight(materials[path.medium].param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
         }
-        let s = scatter(material, albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);
+        let in_medium = interaction >= 0.0;
+        var vertex: Vertex;
+        var material: MaterialRecord;
+        if in_medium {
+            vertex = medium_vertex(path.medium, ray, interaction);
+        } else {
+            if !hit.valid {
+                path.radiance += path.throughput * header.ambient;
+                features_miss(header.ambient);
+                if depth == 0u {
+                    features_emitted(header.ambient);
+                }
+                break;
+            }
+            material = materials[hit.material];
+            if material.kind == MATERIAL_INTERFACE {
+                // Straight through, into the medium on the other side; nothing else changes.
+                path.medium = crossed_medium(material, hit.front);
+                ray = spawn_ray(hit, ray.direction);
+                continue;
+            }
+            if depth == 0u {
+                features_first_hit(ray.direction, hit.t);
+            }
+            if material.kind == MATERIAL_DIFFUSE_LIGHT {
+                // Emitters do not scatter; seen from behind, one is black.
+                let e = emitted(path, hit);
+                path.radiance += path.throughput * e.xyz * e.w;
+                features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
+                if depth == 0u {
+                    features_emitted(e.xyz);
+                }
+                break;
+            }
+            var albedo = vec3<f32>(1.0);
+            if material.texture != NONE {
+                albedo = texture_value(material, hit.p);
+            }
+            if !is_specular(material) {
+                features_surface(albedo, hit.normal, hit.shading_normal, ray.direction);
+            }
+            vertex = surface_vertex(hit, albedo);
+        }
+        // Light sampling, only where the path may still continue.
+        let lit = in_medium || material.kind == MATERIAL_LAMBERTIAN;
+        if lit && header.light_count > 0u && bounce < header.max_depth {
+            path.radiance += path.throughput * direct_light(vertex, path.medium, key, bounce);
+        }
+        var s: Scatter;
+        if in_medium {
+            s = scatter_medium(vertex, key, bounce);
+        } else {
+            s = scatter(material, vertex.albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);
+        }
         if !s.valid {
             break;
         }
         path.throughput *= s.attenuation;
-        if specular_surface {
-            features_through(s.attenuation);
+        if in_medium {
+            // An absorbing medium (albedo 0) ends the path.
+            if max_component(path.throughput) <= 0.0 {
+                break;
+            }
+        } else {
+            // A refraction (leaving on the other side) crosses into the medium there.
+            if header.media != 0u && material.kind == MATERIAL_DIELECTRIC && (dot(s.direction, hit.normal) < 0.0) == hit.front {
+                path.medium = crossed_medium(material, hit.front);
+            }
+            if is_specular(material) {
+                features_through(s.attenuation);
+            }
         }
         path.specular = s.specular;
-        path.prev_point = hit.p;
+        path.prev_point = vertex.p;
         path.prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
             let survival = roulette(path.throughput, key, bounce);
@@ -86,9 +139,38 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             }
             path.throughput /= survival;
         }
-        ray = spawn_ray(hit, s.direction);
+        if in_medium {
+            // From the point in the medium itself: there is no surface to leave.
+            ray = Ray(vertex.p, s.direction);
+        } else {
+            ray = spawn_ray(hit, s.direction);
+        }
     }
     return path.radiance;
+}
+
+// The vertex of a surface hit with `albedo`: its normals on the side the path arrived on.
+fn surface_vertex(hit: Hit, albedo: vec3<f32>) -> Vertex {
+    var normal = -hit.normal;
+    var shading = -hit.shading_normal;
+    if hit.front {
+        normal = hit.normal;
+        shading = hit.shading_normal;
+    }
+    return Vertex(hit.p, hit.err, normal, shading, albedo, false, 0.0, vec3<f32>(0.0));
+}
+
+// The vertex of an interaction of `ray` at distance s in the medium `medium`.
+fn medium_vertex(medium: u32, ray: Ray, s: f32) -> Vertex {
+    let record = materials[medium];
+    let zero = vec3<f32>(0.0);
+    return Vertex(ray_at(ray, s), zero, zero, zero, record.even, true, record.scale, ray.direction);
+}
+
+// Scattering in a medium: a direction from the phase function, weighted by the albedo.
+fn scatter_medium(vertex: Vertex, key: u32, bounce: u32) -> Scatter {
+    let wi = sample_hg(vertex.g, vertex.d, random_f32(key, bounce, DIM_MEDIUM_PHASE_U), random_f32(key, bounce, DIM_MEDIUM_PHASE_V));
+    return Scatter(true, wi.xyz, vertex.albedo, wi.w, false);
 }
 
 // The radiance a path finds when it hits an emitter by itself (.xyz) and its weight against
@@ -109,46 +191,53 @@ fn emitted(path: Path, hit: Hit) -> vec4<f32> {
     return vec4<f32>(emission, power_heuristic(path.prev_pdf, pdf));
 }
 
-// Next-event estimation at a Lambertian vertex: one light sampled, its shadow ray traced from
-// the side the path arrived on to a point moved off the light's surface (or to infinity). The
-// BSDF's cosine is the shading normal's; the light must also be above the surface itself.
-// Returns the contribution before the path's throughput; counts the shadow ray it casts.
-fn direct_light(hit: Hit, albedo: vec3<f32>, key: u32, bounce: u32) -> vec3<f32> {
-    var facing = -hit.normal;
-    var facing_shading = -hit.shading_normal;
-    if hit.front {
-        facing = hit.normal;
-        facing_shading = hit.shading_normal;
-    }
+// Next-event estimation at a Lambertian vertex or in a medium: one light sampled, its shadow
+// ray traced from the side the path arrived on (from the point itself in a medium) to a point
+// moved off the light's surface (or to infinity), attenuated by the media it crosses. At a
+// surface the BSDF's cosine is the shading normal's and the light must also be above the
+// surface itself; in a medium the phase function weighs it. Returns the contribution before the
+// path's throughput; counts the shadow rays it casts.
+fn direct_light(vertex: Vertex, medium: u32, key: u32, bounce: u32) -> vec3<f32> {
     let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
-    let ls = sample_light(index, hit.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
+    let ls = sample_light(index, vertex.p, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
     if !ls.valid {
         return vec3<f32>(0.0);
     }
-    let cos_wi = dot(ls.wi, facing_shading);
-    let above = dot(ls.wi, facing) > 0.0;
-    if cos_wi <= 0.0 || !above || ls.pdf <= 0.0 || max_component(ls.radiance) <= 0.0 {
+    // The factor of the BSDF or phase function, and the density of sampling the direction.
+    var f: vec3<f32>;
+    var cos_wi: f32;
+    var scatter_pdf: f32;
+    if vertex.in_medium {
+        let phase = phase_hg(vertex.g, dot(vertex.d, ls.wi));
+        f = vertex.albedo;
+        cos_wi = phase;
+        scatter_pdf = phase;
+    } else {
+        cos_wi = dot(ls.wi, vertex.shading);
+        if cos_wi <= 0.0 || dot(ls.wi, vertex.normal) <= 0.0 {
+            return vec3<f32>(0.0);
+        }
+        f = vertex.albedo * FRAC_1_PI;
+        scatter_pdf = cos_wi * FRAC_1_PI;
+    }
+    if ls.pdf <= 0.0 || max_component(ls.radiance) <= 0.0 {
         return vec3<f32>(0.0);
     }
-    rays_traced += 1u;
-    // One call, so that the scene query is inlined once here.
     var shadow: Ray;
-    var shadow_t: f32;
     if ls.infinite {
-        shadow = Ray(offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi), ls.wi);
-        shadow_t = T_FAR;
+        shadow = Ray(offset_ray_origin(vertex.p, vertex.err, vertex.normal, ls.wi), ls.wi);
     } else {
-        shadow = spawn_ray_to(hit.p, hit.err, hit.normal, ls.point, ls.point_err, ls.normal);
-        shadow_t = 1.0 - SHADOW_EPSILON;
+        shadow = spawn_ray_to(vertex.p, vertex.err, vertex.normal, ls.point, ls.point_err, ls.normal);
     }
-    if occluded(shadow, shadow_t) {
+    let tr = shadow_transmittance(shadow, ls, medium);
+    if tr <= 0.0 {
         return vec3<f32>(0.0);
     }
     var weight = 1.0;
     if !ls.is_delta {
-        weight = power_heuristic(ls.pdf, cos_wi * FRAC_1_PI);
+        weight = power_heuristic(ls.pdf, scatter_pdf);
     }
-    return (albedo * FRAC_1_PI) * ls.radiance * (cos_wi * weight / ls.pdf);
+    return f * ls.radiance * (cos_wi * weight / ls.pdf * tr);
 }
 
 // Russian roulette with the numbers of `bounce`: the path goes on with probability

@@ -23,6 +23,9 @@ const DIM_BSDF_U: u32 = 4u;
 const DIM_BSDF_V: u32 = 5u;
 const DIM_BSDF_W: u32 = 6u;
 const DIM_ROULETTE: u32 = 7u;
+const DIM_MEDIUM_DISTANCE: u32 = 8u;   // the free-flight distance in a medium
+const DIM_MEDIUM_PHASE_U: u32 = 9u;    // the phase function's cos theta
+const DIM_MEDIUM_PHASE_V: u32 = 10u;   // and azimuth
 
 // The PCG hash (Jarzynski and Olano 2020); u32 arithmetic wraps in WGSL as wrapping_* does.
 fn pcg(v: u32) -> u32 {

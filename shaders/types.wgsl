@@ -23,6 +23,8 @@ const MATERIAL_LAMBERTIAN: u32 = 0u;
 const MATERIAL_METAL: u32 = 1u;
 const MATERIAL_DIELECTRIC: u32 = 2u;
 const MATERIAL_DIFFUSE_LIGHT: u32 = 3u;
+const MATERIAL_INTERFACE: u32 = 4u;  // an index-matched boundary of a medium
+const MATERIAL_MEDIUM: u32 = 5u;     // a medium: even = albedo, param = density, scale = g
 
 const TEXTURE_SOLID: u32 = 0u;
 const TEXTURE_CHECKER: u32 = 1u;
@@ -44,6 +46,9 @@ struct SceneHeader {
     samples: u32,
     max_depth: u32,
     seed: u32,
+    fog: u32,           // the MATERIAL_MEDIUM record outside every boundary, or NONE
+    media: u32,         // number of MATERIAL_MEDIUM records
+    _pad_media: vec2<u32>,
 }
 
 struct CameraRecord {
@@ -81,8 +86,10 @@ struct MaterialRecord {
     odd: vec3<f32>,
     param: f32,         // METAL: fuzz; DIELECTRIC: refractive index
     texture: u32,       // TEXTURE_*; NONE for DIELECTRIC
-    scale: f32,         // CHECKER: cell side
+    scale: f32,         // CHECKER: cell side; MEDIUM: Henyey-Greenstein g
     _pad: vec2<u32>,
+    medium: u32,        // DIELECTRIC, INTERFACE: the medium inside, or NONE
+    _pad_medium: array<u32, 3>,
 }
 
 struct LightRecord {

@@ -11,6 +11,8 @@ mod flip_glass;
 mod furnace;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
+#[path = "support/media.rs"]
+mod media;
 #[path = "support/tilted_light.rs"]
 mod tilted_light;
 
@@ -160,6 +162,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
             samples,
             max_depth: 8,
             seed,
+            ..Default::default()
         },
         camera: CameraRecord {
             origin: [0.0, 1.0, 0.0],
@@ -586,6 +589,68 @@ fn every_lit_floor_meets_its_closed_form_on_the_gpu() {
                     "{}: GPU mean {m}, expected {} within {bound}",
                     case.name, case.expected
                 ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The mean of a film's pixel means (channel 0).
+fn film_mean(film: &Film) -> f64 {
+    let m = film.mean();
+    m.iter().map(|p| f64::from(p[0])).sum::<f64>() / m.len() as f64
+}
+
+#[test]
+fn media_meet_their_closed_forms_on_the_gpu_as_on_the_cpu() {
+    // The scenes of tests/media.rs, smaller, at every size near and far: each GPU film is the
+    // CPU's twin (same seed), and on the GPU the lit floors under slabs are their closed forms
+    // (every pixel within 4e-7 relative, as on the CPU), the absorbing slab's mean is L·e^{-τ} within
+    // 4 binomial standard errors, and the furnace's mean is the background within 4 standard
+    // errors of its pixel means.
+    let mut failures = Vec::new();
+    for size in media::SIZES {
+        for far in [false, true] {
+            let slabs = [(1.5f32, 0.4f32), (3.5, 1.1)];
+            for albedo in [0.0f32, 0.9] {
+                let (scene, expected) = media::lit_floor(size, far, &slabs, albedo, 4);
+                let name =
+                    format!("lit floor under two slabs of albedo {albedo}, {size:e} far {far}");
+                let (_, gpu, failure) = both_films(&name, &scene);
+                failures.extend(failure);
+                if let Some(p) = gpu
+                    .mean()
+                    .iter()
+                    .find(|p| (f64::from(p[0]) - expected).abs() > 4e-7 * expected)
+                {
+                    failures.push(format!(
+                        "{name}: a GPU pixel is {p:?}, the closed form {expected}"
+                    ));
+                }
+            }
+            let (scene, expected) = media::absorbing_slab(size, far, 1.0, 8, 16);
+            let name = format!("absorbing slab, {size:e} far {far}");
+            let (_, gpu, failure) = both_films(&name, &scene);
+            failures.extend(failure);
+            let p = expected / f64::from(media::BACKGROUND);
+            let se = f64::from(media::BACKGROUND) * (p * (1.0 - p) / 1024.0).sqrt();
+            if (film_mean(&gpu) - expected).abs() > 4.0 * se {
+                failures.push(format!(
+                    "{name}: GPU mean {}, expected {expected} ± {se}",
+                    film_mean(&gpu)
+                ));
+            }
+            let scene = media::furnace(size, far, 1.0, 0.3, 8, 16);
+            let name = format!("furnace, {size:e} far {far}");
+            let (_, gpu, failure) = both_films(&name, &scene);
+            failures.extend(failure);
+            let means: Vec<f64> = gpu.mean().iter().map(|p| f64::from(p[0])).collect();
+            let m = means.iter().sum::<f64>() / means.len() as f64;
+            let var = means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (means.len() - 1) as f64;
+            let se = (var / means.len() as f64).sqrt();
+            let l = f64::from(media::BACKGROUND);
+            if (m - l).abs() > 4.0 * se {
+                failures.push(format!("{name}: GPU mean {m} ± {se}, background {l}"));
             }
         }
     }

@@ -124,7 +124,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "SceneHeader",
         size_of::<SceneHeader>(),
         fields!(SceneHeader; ambient, primitive_count, bounded_count, light_count, node_count,
-            width, height, samples, max_depth, seed),
+            width, height, samples, max_depth, seed, fog, media, _pad_media),
         &[],
     );
     check(
@@ -153,7 +153,8 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "MaterialRecord",
         size_of::<MaterialRecord>(),
-        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad),
+        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad, medium,
+            _pad_medium),
         &[],
     );
     check(
@@ -222,6 +223,8 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
         ("MATERIAL_METAL", MATERIAL_METAL),
         ("MATERIAL_DIELECTRIC", MATERIAL_DIELECTRIC),
         ("MATERIAL_DIFFUSE_LIGHT", MATERIAL_DIFFUSE_LIGHT),
+        ("MATERIAL_INTERFACE", MATERIAL_INTERFACE),
+        ("MATERIAL_MEDIUM", MATERIAL_MEDIUM),
         ("TEXTURE_SOLID", TEXTURE_SOLID),
         ("TEXTURE_CHECKER", TEXTURE_CHECKER),
         ("LIGHT_PARALLELOGRAM", LIGHT_PARALLELOGRAM),
@@ -248,7 +251,7 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     // shadow-ray margin, and turn samples into the same fixed-point integers; a constant changed
     // on one side only would trace other paths or sum other numbers, which the image diffs
     // would show less plainly than this.
-    use raytracer::cpu::{bvh, integrator, ray, rng};
+    use raytracer::cpu::{bvh, integrator, medium, ray, rng};
     use raytracer::film::fixed;
     let integers: &[(&str, u32)] = &[
         ("DIMS_PER_BOUNCE", rng::DIMS_PER_BOUNCE),
@@ -264,6 +267,10 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("DIM_BSDF_V", rng::DIM_BSDF_V),
         ("DIM_BSDF_W", rng::DIM_BSDF_W),
         ("DIM_ROULETTE", rng::DIM_ROULETTE),
+        ("DIM_MEDIUM_DISTANCE", rng::DIM_MEDIUM_DISTANCE),
+        ("DIM_MEDIUM_PHASE_U", rng::DIM_MEDIUM_PHASE_U),
+        ("DIM_MEDIUM_PHASE_V", rng::DIM_MEDIUM_PHASE_V),
+        ("MEDIUM_CROSSINGS", medium::MEDIUM_CROSSINGS),
         ("ROULETTE_DEPTH", integrator::ROULETTE_DEPTH),
         ("BVH_STACK_SIZE", bvh::STACK_SIZE as u32),
     ];

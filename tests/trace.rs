@@ -16,6 +16,7 @@ const TRACER_SHADERS: &[&str] = &[
     "mesh",
     "materials",
     "lights",
+    "medium",
     "features",
     "integrator",
 ];

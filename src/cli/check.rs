@@ -50,7 +50,14 @@ pub fn run(args: &CheckArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// The material kinds in the order the summary lists them.
-const MATERIAL_KINDS: [&str; 4] = ["Lambertian", "Metal", "Dielectric", "diffuseLight"];
+const MATERIAL_KINDS: [&str; 6] = [
+    "Lambertian",
+    "Metal",
+    "Dielectric",
+    "diffuseLight",
+    "medium boundary",
+    "Dielectric filled with a medium",
+];
 
 fn material_kind(material: &Material) -> &'static str {
     match material {
@@ -58,6 +65,8 @@ fn material_kind(material: &Material) -> &'static str {
         Material::Metal { .. } => "Metal",
         Material::Dielectric { .. } => "Dielectric",
         Material::DiffuseLight { .. } => "diffuseLight",
+        Material::MediumBoundary { ref_idx: None, .. } => "medium boundary",
+        Material::MediumBoundary { .. } => "Dielectric filled with a medium",
     }
 }
 

@@ -4,14 +4,22 @@
 //! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`, function for function:
 //! `trace_sample` walks the path, `emitted` weighs the light a path finds by itself,
 //! `direct_light` samples a light, `roulette` decides whether the path goes on, and
-//! `spawn_ray` starts the next segment off the surface.
+//! `spawn_ray` starts the next segment off the surface. In a medium (`medium`), each segment
+//! first samples a free-flight distance: an interaction before the surface ahead is a vertex
+//! like a surface's (`medium_vertex`), lit by `direct_light` and continued by the phase
+//! function (`scatter_medium`); else the path reaches the surface as in vacuum. An
+//! index-matched boundary lets the path through, changing its medium; each crossing is one
+//! segment of `maxDepth`.
 
 use super::camera::camera_ray;
 use super::features::{is_specular, FeatureTrack};
-use super::intersect::{closest_hit, occluded, Hit};
-use super::lights::{light_pdf, pick_light, sample_light};
-use super::material::{lambertian_f, scatter};
-use super::ray::{offset_ray_origin, spawn_ray_to, Ray, SHADOW_EPSILON, T_FAR};
+use super::intersect::{closest_hit, Hit};
+use super::lights::{light_pdf, pick_light, sample_light, LightSample};
+use super::material::{lambertian_f, scatter, Scatter};
+use super::medium::{
+    crossed_medium, free_flight, phase_hg, sample_hg, shadow_transmittance, start_medium,
+};
+use super::ray::{offset_ray_origin, spawn_ray_to, Ray, T_FAR};
 use super::rng::*;
 use super::sample::Sample;
 use super::sampling::power_heuristic;
@@ -37,6 +45,25 @@ struct Path {
     prev_point: Vec3,
     prev_pdf: f32,
     rays: u32,
+    /// The medium the path travels in (a MATERIAL_MEDIUM record), or NONE.
+    medium: u32,
+}
+
+/// A point where the path scatters: on a surface, or inside its medium.
+struct Vertex {
+    p: Vec3,
+    /// The error bound of `p` (zero in a medium: the point is where the path is, exactly).
+    err: Vec3,
+    /// The surface's geometric and shading normals on the side the path arrived on (zero in a
+    /// medium).
+    normal: Vec3,
+    shading: Vec3,
+    /// The surface's albedo, or the medium's single-scattering albedo.
+    albedo: Vec3,
+    /// In a medium: its phase function's asymmetry, and the direction of travel.
+    in_medium: bool,
+    g: f32,
+    d: Vec3,
 }
 
 /// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index
@@ -54,70 +81,108 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         prev_point: ray.origin,
         prev_pdf: 0.0,
         rays: 0,
+        medium: start_medium(buffers),
     };
     let mut features = FeatureTrack::new();
     for depth in 0..header.max_depth {
         // Counted here, when traced: the ray spawned at the last bounce never is.
         path.rays += 1;
-        let Some(hit) = closest_hit(buffers, &ray, T_FAR) else {
-            path.radiance += path.throughput * Vec3::from(header.ambient);
-            features.miss(Vec3::from(header.ambient));
-            if depth == 0 {
-                features.emitted(Vec3::from(header.ambient));
-            }
-            break;
-        };
-        if depth == 0 {
-            features.first_hit(&buffers.camera, ray.direction, hit.t);
-        }
-        let material = &buffers.materials[hit.material as usize];
-        if material.kind == MATERIAL_DIFFUSE_LIGHT {
-            // Emitters do not scatter; seen from behind, one is black.
-            let (emission, weight) = emitted(buffers, &path, &hit);
-            path.radiance += path.throughput * emission * weight;
-            features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
-            if depth == 0 {
-                features.emitted(emission);
-            }
-            break;
-        }
-        let albedo = if material.texture == NONE {
-            Vec3::ONE
-        } else {
-            texture_value(material, hit.p)
-        };
-        let specular_surface = is_specular(material);
-        if !specular_surface {
-            features.surface(albedo, (hit.normal, hit.shading_normal), ray.direction);
-        }
+        let found = closest_hit(buffers, &ray, T_FAR);
         let bounce = depth + 1;
+        // In a medium, a free-flight distance short of the surface ahead is an interaction.
+        let mut interaction = None;
+        if path.medium != NONE {
+            let medium = &buffers.materials[path.medium as usize];
+            let t_end = found.map_or(T_FAR, |h| h.t);
+            let u = random_f32(key, bounce, DIM_MEDIUM_DISTANCE);
+            interaction = free_flight(medium.param, t_end, u);
+        }
+        let (vertex, surface) = match interaction {
+            Some(s) => (medium_vertex(buffers, path.medium, &ray, s), None),
+            None => {
+                let Some(hit) = found else {
+                    path.radiance += path.throughput * Vec3::from(header.ambient);
+                    features.miss(Vec3::from(header.ambient));
+                    if depth == 0 {
+                        features.emitted(Vec3::from(header.ambient));
+                    }
+                    break;
+                };
+                let material = &buffers.materials[hit.material as usize];
+                if material.kind == MATERIAL_INTERFACE {
+                    // Straight through, into the medium on the other side; nothing else
+                    // changes.
+                    path.medium = crossed_medium(buffers, material, hit.front);
+                    ray = spawn_ray(&hit, ray.direction);
+                    continue;
+                }
+                if depth == 0 {
+                    features.first_hit(&buffers.camera, ray.direction, hit.t);
+                }
+                if material.kind == MATERIAL_DIFFUSE_LIGHT {
+                    // Emitters do not scatter; seen from behind, one is black.
+                    let (emission, weight) = emitted(buffers, &path, &hit);
+                    path.radiance += path.throughput * emission * weight;
+                    features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
+                    if depth == 0 {
+                        features.emitted(emission);
+                    }
+                    break;
+                }
+                let albedo = if material.texture == NONE {
+                    Vec3::ONE
+                } else {
+                    texture_value(material, hit.p)
+                };
+                if !is_specular(material) {
+                    features.surface(albedo, (hit.normal, hit.shading_normal), ray.direction);
+                }
+                (surface_vertex(&hit, albedo), Some((hit, material)))
+            }
+        };
         // Light sampling, only where the path may still continue, so that both strategies
         // cover the same path lengths.
-        if material.kind == MATERIAL_LAMBERTIAN
-            && header.light_count > 0
-            && bounce < header.max_depth
-        {
-            let (light, rays) = direct_light(buffers, &hit, albedo, key, bounce);
+        let lit = surface.is_none_or(|(_, m)| m.kind == MATERIAL_LAMBERTIAN);
+        if lit && header.light_count > 0 && bounce < header.max_depth {
+            let (light, rays) = direct_light(buffers, &vertex, path.medium, key, bounce);
             path.radiance += path.throughput * light;
             path.rays += rays;
         }
-        let Some(s) = scatter(
-            material,
-            albedo,
-            ray.direction,
-            (hit.normal, hit.shading_normal),
-            hit.front,
-            key,
-            bounce,
-        ) else {
+        let sampled = match surface {
+            None => Some(scatter_medium(&vertex, key, bounce)),
+            Some((hit, material)) => scatter(
+                material,
+                vertex.albedo,
+                ray.direction,
+                (hit.normal, hit.shading_normal),
+                hit.front,
+                key,
+                bounce,
+            ),
+        };
+        let Some(s) = sampled else {
             break;
         };
         path.throughput *= s.attenuation;
-        if specular_surface {
-            features.through(s.attenuation);
+        match surface {
+            // An absorbing medium (albedo 0) ends the path.
+            None if path.throughput.max_element() <= 0.0 => break,
+            None => {}
+            Some((hit, material)) => {
+                // A refraction (leaving on the other side) crosses into the medium there.
+                if header.media != 0
+                    && material.kind == MATERIAL_DIELECTRIC
+                    && (s.direction.dot(hit.normal) < 0.0) == hit.front
+                {
+                    path.medium = crossed_medium(buffers, material, hit.front);
+                }
+                if is_specular(material) {
+                    features.through(s.attenuation);
+                }
+            }
         }
         path.specular = s.specular;
-        path.prev_point = hit.p;
+        path.prev_point = vertex.p;
         path.prev_pdf = s.pdf;
         if depth >= ROULETTE_DEPTH {
             let survival = roulette(path.throughput, key, bounce);
@@ -126,12 +191,71 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             }
             path.throughput /= survival;
         }
-        ray = spawn_ray(&hit, s.direction);
+        ray = match surface {
+            // From the point in the medium itself: there is no surface to leave.
+            None => Ray {
+                origin: vertex.p,
+                direction: s.direction,
+            },
+            Some((hit, _)) => spawn_ray(&hit, s.direction),
+        };
     }
     Sample {
         radiance: path.radiance,
         rays: path.rays,
         features: features.features,
+    }
+}
+
+/// The vertex of a surface hit with `albedo`: its normals on the side the path arrived on.
+fn surface_vertex(hit: &Hit, albedo: Vec3) -> Vertex {
+    let (normal, shading) = if hit.front {
+        (hit.normal, hit.shading_normal)
+    } else {
+        (-hit.normal, -hit.shading_normal)
+    };
+    Vertex {
+        p: hit.p,
+        err: hit.err,
+        normal,
+        shading,
+        albedo,
+        in_medium: false,
+        g: 0.0,
+        d: Vec3::ZERO,
+    }
+}
+
+/// The vertex of an interaction of `ray` at distance `s` in the medium `medium`.
+fn medium_vertex(buffers: &SceneBuffers, medium: u32, ray: &Ray, s: f32) -> Vertex {
+    let record = &buffers.materials[medium as usize];
+    Vertex {
+        p: ray.at(s),
+        err: Vec3::ZERO,
+        normal: Vec3::ZERO,
+        shading: Vec3::ZERO,
+        albedo: Vec3::from(record.even),
+        in_medium: true,
+        g: record.scale,
+        d: ray.direction,
+    }
+}
+
+/// Scattering at an interaction in a medium: a direction drawn from the phase function, with
+/// the weight of the medium's albedo σ_s / σ_t (the free-flight distance's density cancels the
+/// transmittance to it, and the phase function its own sampling density).
+fn scatter_medium(vertex: &Vertex, key: u32, bounce: u32) -> Scatter {
+    let (direction, pdf) = sample_hg(
+        vertex.g,
+        vertex.d,
+        random_f32(key, bounce, DIM_MEDIUM_PHASE_U),
+        random_f32(key, bounce, DIM_MEDIUM_PHASE_V),
+    );
+    Scatter {
+        direction,
+        attenuation: vertex.albedo,
+        pdf,
+        specular: false,
     }
 }
 
@@ -153,75 +277,84 @@ fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit) -> (Vec3, f32) {
     (emission, power_heuristic(path.prev_pdf, pdf))
 }
 
-/// Next-event estimation at a Lambertian vertex: one light chosen by the alias table and
-/// sampled, its shadow ray traced from the side of the surface the path arrived on to a point
-/// moved off the light's surface (for a directional light, out to infinity). The BSDF's cosine
-/// is the shading normal's; the light must also be above the surface itself, where the shadow
-/// ray starts. One scene query either way, as the twin makes it (so that the kernel inlines the
-/// query once). Returns the contribution (before the path's throughput) and the rays cast (0 or
-/// 1).
+/// Next-event estimation at a Lambertian vertex or an interaction in a medium: one light
+/// chosen by the alias table and sampled, its shadow ray traced from the side of the surface
+/// the path arrived on (from the point itself in a medium) to a point moved off the light's
+/// surface (for a directional light, out to infinity), attenuated by the media it crosses in
+/// `medium` and beyond. At a surface, the BSDF's cosine is the shading normal's and the light
+/// must also be above the surface itself, where the shadow ray starts; in a medium the phase
+/// function weighs it. One scene query either way, as the twin makes it (so that the kernel
+/// inlines the query once). Returns the contribution (before the path's throughput) and the
+/// rays cast.
 fn direct_light(
     buffers: &SceneBuffers,
-    hit: &Hit,
-    albedo: Vec3,
+    vertex: &Vertex,
+    medium: u32,
     key: u32,
     bounce: u32,
 ) -> (Vec3, u32) {
-    let (facing, facing_shading) = if hit.front {
-        (hit.normal, hit.shading_normal)
-    } else {
-        (-hit.normal, -hit.shading_normal)
+    let Some(ls) = light_sample(buffers, vertex.p, key, bounce) else {
+        return (Vec3::ZERO, 0);
     };
+    // The factor of the BSDF or phase function, and the density of sampling the direction.
+    let (f, cos, scatter_pdf) = if vertex.in_medium {
+        let phase = phase_hg(vertex.g, vertex.d.dot(ls.wi));
+        (vertex.albedo, phase, phase)
+    } else {
+        let cos = ls.wi.dot(vertex.shading);
+        if cos <= 0.0 || ls.wi.dot(vertex.normal) <= 0.0 {
+            return (Vec3::ZERO, 0);
+        }
+        (
+            lambertian_f(vertex.albedo),
+            cos,
+            cos * std::f32::consts::FRAC_1_PI,
+        )
+    };
+    if ls.pdf <= 0.0 || ls.radiance.max_element() <= 0.0 {
+        return (Vec3::ZERO, 0);
+    }
+    let shadow = if ls.infinite {
+        Ray {
+            origin: offset_ray_origin(vertex.p, vertex.err, vertex.normal, ls.wi),
+            direction: ls.wi,
+        }
+    } else {
+        spawn_ray_to(
+            vertex.p,
+            vertex.err,
+            vertex.normal,
+            ls.point,
+            ls.point_err,
+            ls.normal,
+        )
+    };
+    let (tr, rays) = shadow_transmittance(buffers, shadow, &ls, medium);
+    if tr <= 0.0 {
+        return (Vec3::ZERO, rays);
+    }
+    let weight = if ls.delta {
+        1.0
+    } else {
+        power_heuristic(ls.pdf, scatter_pdf)
+    };
+    (f * ls.radiance * (cos * weight / ls.pdf * tr), rays)
+}
+
+/// One light chosen by the alias table and sampled toward `x`, with the numbers of `bounce`.
+fn light_sample(buffers: &SceneBuffers, x: Vec3, key: u32, bounce: u32) -> Option<LightSample> {
     let index = pick_light(
         &buffers.lights,
         buffers.header.light_count,
         random_f32(key, bounce, DIM_LIGHT_PICK),
         random_f32(key, bounce, DIM_LIGHT_ALIAS),
     );
-    let sampled = sample_light(
+    sample_light(
         buffers,
         index,
-        hit.p,
+        x,
         random_f32(key, bounce, DIM_LIGHT_U),
         random_f32(key, bounce, DIM_LIGHT_V),
-    );
-    let Some(ls) = sampled else {
-        return (Vec3::ZERO, 0);
-    };
-    let cos = ls.wi.dot(facing_shading);
-    let above = ls.wi.dot(facing) > 0.0;
-    if cos <= 0.0 || !above || ls.pdf <= 0.0 || ls.radiance.max_element() <= 0.0 {
-        return (Vec3::ZERO, 0);
-    }
-    let (shadow, shadow_t) = if ls.infinite {
-        let origin = offset_ray_origin(hit.p, hit.err, hit.normal, ls.wi);
-        let shadow = Ray {
-            origin,
-            direction: ls.wi,
-        };
-        (shadow, T_FAR)
-    } else {
-        let shadow = spawn_ray_to(
-            hit.p,
-            hit.err,
-            hit.normal,
-            ls.point,
-            ls.point_err,
-            ls.normal,
-        );
-        (shadow, 1.0 - SHADOW_EPSILON)
-    };
-    if occluded(buffers, &shadow, shadow_t) {
-        return (Vec3::ZERO, 1);
-    }
-    let weight = if ls.delta {
-        1.0
-    } else {
-        power_heuristic(ls.pdf, cos * std::f32::consts::FRAC_1_PI)
-    };
-    (
-        lambertian_f(albedo) * ls.radiance * (cos * weight / ls.pdf),
-        1,
     )
 }
 

@@ -12,6 +12,7 @@ pub mod integrator;
 pub mod intersect;
 pub mod lights;
 pub mod material;
+pub mod medium;
 pub mod mesh;
 pub mod ray;
 pub mod render;

@@ -23,6 +23,11 @@ pub const DIM_BSDF_V: u32 = 5;
 /// refraction.
 pub const DIM_BSDF_W: u32 = 6;
 pub const DIM_ROULETTE: u32 = 7;
+/// In a medium: the free-flight distance of the segment that ends this bounce.
+pub const DIM_MEDIUM_DISTANCE: u32 = 8;
+/// At an interaction in a medium: the phase function's cos θ and azimuth.
+pub const DIM_MEDIUM_PHASE_U: u32 = 9;
+pub const DIM_MEDIUM_PHASE_V: u32 = 10;
 
 /// The PCG hash (Jarzynski and Olano, "Hash Functions for GPU Rendering", 2020): one LCG step
 /// followed by PCG's RXS-M-XS output permutation. A bijection on u32.

@@ -63,6 +63,18 @@ impl Budget {
     pub fn paths_per_dispatch(&self, max_depth: u32) -> u64 {
         (self.rays_per_dispatch / (2 * u64::from(max_depth.max(1)))).max(1)
     }
+
+    /// The paths one dispatch may trace of the scene of `header`: at most `max_depth`
+    /// bounces, each with a shadow ray that, with media in the scene, may be followed through
+    /// `MEDIUM_CROSSINGS` boundaries (one ray each).
+    pub fn paths_for(&self, header: &crate::layout::SceneHeader) -> u64 {
+        let shadow = if header.media == 0 {
+            1
+        } else {
+            u64::from(crate::cpu::medium::MEDIUM_CROSSINGS)
+        };
+        (self.rays_per_dispatch / ((1 + shadow) * u64::from(header.max_depth.max(1)))).max(1)
+    }
 }
 
 /// The work of one request: bands of `band_rows` rows, passes of `samples_per_pass` samples,

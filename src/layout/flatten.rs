@@ -9,7 +9,7 @@ use super::bvh::build_bvh;
 use super::camera::camera_record;
 use super::instance::{instance_box, instance_record, link_meshes, mesh_lights};
 use super::light_table::{LightTable, MAX_MESH_LIGHTS};
-use super::material::{mean_emission, push_material};
+use super::material::{mean_emission, push_material, push_media};
 use super::mesh::{pack_meshes, MeshBuffers};
 use super::primitive::{pack_shape, Baked};
 use super::sources::Sources;
@@ -31,7 +31,8 @@ const MAX_INDEX: u32 = NONE - 1;
 ///   place it.
 /// - Bounded primitives come first, in the BVH's leaf order; the unbounded ones follow in
 ///   source order. Transforms and area lights are numbered in that same order.
-/// - Materials keep the scene's order; emissive spheres' materials follow them.
+/// - Materials keep the scene's order; the media of boundaries and the fog follow them
+///   (`push_media`), then emissive spheres' materials.
 ///
 /// The scene has been validated by the loader; the errors here are limits of the buffer
 /// format, or scenes built by hand that break the scene model's promises.
@@ -41,6 +42,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     for material in &scene.materials {
         push_material(&mut materials, material);
     }
+    let (fog, media) = push_media(&mut materials, &scene.materials, scene.lights.fog.as_ref());
     let sources = Sources::new(scene, &mut materials)?;
     check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;
@@ -72,6 +74,9 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         samples: scene.camera.samples,
         max_depth: scene.camera.max_depth,
         seed: scene.camera.seed,
+        fog,
+        media,
+        _pad_media: [0; 2],
     };
     Ok(SceneBuffers {
         header,

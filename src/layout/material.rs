@@ -3,7 +3,7 @@
 //! scenes hold few materials. It knows nothing of primitives.
 
 use super::*;
-use crate::scene::{Material, Texture};
+use crate::scene::{Material, Medium, Texture};
 use glam::Vec3;
 
 /// The texture kind and fields of `texture`: (kind, even, odd, scale).
@@ -21,6 +21,10 @@ pub fn material_record(material: &Material) -> MaterialRecord {
         Material::Metal { albedo, fuzz } => (MATERIAL_METAL, Some(albedo), *fuzz),
         Material::Dielectric { ref_idx } => (MATERIAL_DIELECTRIC, None, *ref_idx),
         Material::DiffuseLight { emit } => (MATERIAL_DIFFUSE_LIGHT, Some(emit), 0.0),
+        Material::MediumBoundary { ref_idx, .. } => match ref_idx {
+            Some(ref_idx) => (MATERIAL_DIELECTRIC, None, *ref_idx),
+            None => (MATERIAL_INTERFACE, None, 0.0),
+        },
     };
     let (texture, even, odd, scale) =
         texture.map_or((NONE, Vec3::ZERO, Vec3::ZERO, 1.0), texture_fields);
@@ -32,7 +36,47 @@ pub fn material_record(material: &Material) -> MaterialRecord {
         texture,
         scale,
         _pad: [0; 2],
+        medium: NONE,
+        _pad_medium: [0; 3],
     }
+}
+
+/// The MATERIAL_MEDIUM record of `medium`.
+pub fn medium_record(medium: &Medium) -> MaterialRecord {
+    MaterialRecord {
+        even: medium.albedo.to_array(),
+        kind: MATERIAL_MEDIUM,
+        odd: medium.albedo.to_array(),
+        param: medium.density,
+        texture: TEXTURE_SOLID,
+        scale: medium.g,
+        _pad: [0; 2],
+        medium: NONE,
+        _pad_medium: [0; 3],
+    }
+}
+
+/// Appends a MATERIAL_MEDIUM record for each medium of the scene's materials (linked from its
+/// boundary's record by `medium`) and for the fog; returns the fog's index (NONE without
+/// one) and the number of medium records. They follow every surface material, so a
+/// `MaterialId` stays a material index.
+pub fn push_media(
+    materials: &mut Vec<MaterialRecord>,
+    scene_materials: &[Material],
+    fog: Option<&Medium>,
+) -> (u32, u32) {
+    let first = materials.len();
+    for (index, material) in scene_materials.iter().enumerate() {
+        if let Material::MediumBoundary { medium, .. } = material {
+            materials[index].medium = materials.len() as u32;
+            materials.push(medium_record(medium));
+        }
+    }
+    let fog = fog.map_or(NONE, |medium| {
+        materials.push(medium_record(medium));
+        (materials.len() - 1) as u32
+    });
+    (fog, (materials.len() - first) as u32)
 }
 
 /// Appends the record of `material` and returns its index.
@@ -97,6 +141,8 @@ mod tests {
                 texture: TEXTURE_SOLID,
                 scale: 1.0,
                 _pad: [0; 2],
+                medium: NONE,
+                _pad_medium: [0; 3],
             }
         );
         assert_eq!((m[2].texture, m[2].scale), (TEXTURE_CHECKER, 0.5));

@@ -41,6 +41,14 @@ pub const MATERIAL_LAMBERTIAN: u32 = 0;
 pub const MATERIAL_METAL: u32 = 1;
 pub const MATERIAL_DIELECTRIC: u32 = 2;
 pub const MATERIAL_DIFFUSE_LIGHT: u32 = 3;
+/// An index-matched boundary of a medium: a ray passes straight through it, into the medium
+/// `MaterialRecord::medium` when it arrives on the front (outer) side, out to the fog when on
+/// the back side. It neither reflects nor blocks shadow rays.
+pub const MATERIAL_INTERFACE: u32 = 4;
+/// Not a surface's material: a homogeneous medium, referred to by another record's `medium`
+/// or by `SceneHeader::fog`. `even` is its scattering albedo (`texture` TEXTURE_SOLID),
+/// `param` its density σ_t per scene unit, `scale` its Henyey–Greenstein asymmetry g.
+pub const MATERIAL_MEDIUM: u32 = 5;
 
 // Texture kinds, in `MaterialRecord::texture`.
 pub const TEXTURE_SOLID: u32 = 0;
@@ -80,6 +88,14 @@ pub struct SceneHeader {
     pub max_depth: u32,
     /// Seed of the random numbers.
     pub seed: u32,
+    /// The medium outside every boundary, where the camera is (`lights.fog`): an index into
+    /// `materials` of a MATERIAL_MEDIUM record, or NONE for vacuum.
+    pub fog: u32,
+    /// Number of MATERIAL_MEDIUM records: 0 when the scene has no medium, and shadow rays are
+    /// plain any-hit queries; otherwise they are followed through index-matched boundaries and
+    /// attenuated by each medium they cross.
+    pub media: u32,
+    pub _pad_media: [u32; 2],
 }
 
 /// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend" but relative to its
@@ -162,9 +178,14 @@ pub struct MaterialRecord {
     pub param: f32,
     /// `TEXTURE_*`; NONE for DIELECTRIC, which has no colour.
     pub texture: u32,
-    /// CHECKER: the side of a cell, in scene units; otherwise 1.
+    /// CHECKER: the side of a cell, in scene units; otherwise 1. MEDIUM: the
+    /// Henyey–Greenstein asymmetry g.
     pub scale: f32,
     pub _pad: [u32; 2],
+    /// DIELECTRIC, INTERFACE: the MATERIAL_MEDIUM record that fills the primitive's inside
+    /// (the side its normals point away from), or NONE (clear glass); NONE for the others.
+    pub medium: u32,
+    pub _pad_medium: [u32; 3],
 }
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`

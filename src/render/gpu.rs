@@ -131,7 +131,7 @@ impl GpuRenderer {
         Plan::new(
             request.region,
             request.samples.clone(),
-            self.budget.paths_per_dispatch(self.header.max_depth),
+            self.budget.paths_for(&self.header),
             bytes / RECORD_BYTES,
             self.budget.pass_paths,
         )

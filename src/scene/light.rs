@@ -1,5 +1,6 @@
 //! The `lights` section: background, global diffuse factor, point and directional lights.
 
+use super::Medium;
 use glam::Vec3;
 
 /// Every light that is not an emissive surface.
@@ -12,6 +13,10 @@ pub struct Lights {
     pub diffuse: f32,
     pub points: Vec<PointLight>,
     pub directionals: Vec<DirectionalLight>,
+    /// The medium filling all space outside every medium's boundary (`fog`), where the
+    /// camera is; None for vacuum. Light from infinitely far (`ambient`, directional lights)
+    /// crosses an infinite distance of it: with a density above 0 none arrives.
+    pub fog: Option<Medium>,
 }
 
 impl Default for Lights {
@@ -21,6 +26,7 @@ impl Default for Lights {
             diffuse: 1.0,
             points: Vec::new(),
             directionals: Vec::new(),
+            fog: None,
         }
     }
 }

@@ -11,6 +11,7 @@ mod diags;
 mod group;
 mod lights;
 mod material;
+mod medium;
 mod meshes;
 mod path;
 mod primitives;

@@ -1,6 +1,6 @@
 //! Materials, after "Ray Tracing in One Weekend": diffuse, metal, glass and emitters.
 
-use super::Texture;
+use super::{Medium, Texture};
 
 /// Index into `Scene::materials`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -17,4 +17,12 @@ pub enum Material {
     Dielectric { ref_idx: f32 },
     /// An emitter of the given radiance (channels ≥ 0, may exceed 1), from its front side only.
     DiffuseLight { emit: Texture },
+    /// The boundary of a `medium` that fills the inside of a closed primitive: with
+    /// `ref_idx`, clear glass (as `Dielectric`) filled with the medium; without, an
+    /// index-matched surface that neither reflects nor refracts, only changes the medium a
+    /// ray travels in (the book's `constant_medium` boundary).
+    MediumBoundary {
+        ref_idx: Option<f32>,
+        medium: Medium,
+    },
 }

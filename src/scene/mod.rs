@@ -9,6 +9,7 @@ mod light;
 pub mod limits;
 mod load;
 mod material;
+mod medium;
 mod mesh;
 pub mod model;
 mod path;
@@ -24,6 +25,7 @@ pub use load::{
     SCENE_PARSE,
 };
 pub use material::{Material, MaterialId};
+pub use medium::Medium;
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Shape};

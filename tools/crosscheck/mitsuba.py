@@ -20,7 +20,11 @@ The conversion follows the scene semantics of docs/scene-format.md:
 - a `directional` light's `x, y, z` point toward the light and its `intensity` is irradiance;
 - `ambient` is the radiance of the background: a `constant` emitter;
 - an infinite plane is rectangles out to a distance where its edge is far below a pixel.
-Path lengths match: our `maxDepth` counts ray segments, as Mitsuba's `max_depth` does.
+Path lengths match: our `maxDepth` counts ray segments, as Mitsuba's `max_depth` does (in
+`cornell_smoke`, crossing a medium's boundary is a segment of ours and no bounce of Mitsuba's
+`volpath`; at 50 both cut a negligible share of the paths);
+- a primitive with a `medium` and no material is a `null`-BSDF boundary whose `interior` is a
+  `homogeneous` medium of `sigma_t` = density, that `albedo` and an `isotropic` phase.
 
 Our dielectric uses the exact Fresnel equations, as Mitsuba's `dielectric` does. (This check
 is how the earlier Schlick approximation with the incident cosine, which the books use, was found
@@ -272,6 +276,48 @@ def mesh_sphere(size):
     return s
 
 
+def smoke_box(to_world, density, albedo):
+    """A cube of Mitsuba's (-1..1) placed by `to_world`, an index-matched boundary (`null`
+    BSDF) of a homogeneous, isotropic medium: our cube with a `medium` and no material."""
+    return {
+        "type": "cube",
+        "to_world": to_world,
+        "bsdf": {"type": "null"},
+        "interior": {
+            "type": "homogeneous",
+            "sigma_t": float(density),
+            "albedo": rgb(albedo),
+            "phase": {"type": "isotropic"},
+        },
+    }
+
+
+def cornell_smoke(size):
+    """scenes/cornell_smoke.cfg: the second book's Cornell smoke, its larger ceiling light of
+    radiance 7 and two boxes of smoke of density 0.01, the tall one black (absorbing only), the
+    short one white; Mitsuba's `volpath` with `homogeneous` media behind `null` boundaries."""
+    s = base([278, 278, -800], [278, 278, 0], [0, 1, 0], 40.0, 50, size)
+    s["integrator"] = {"type": "volpath", "max_depth": 50, "hide_emitters": False}
+    red, green, white = (0.65, 0.05, 0.05), (0.12, 0.45, 0.15), (0.73, 0.73, 0.73)
+    s["green"] = rect("X", 0, 555, 0, 555, 555, lambertian(green))
+    s["red"] = rect("X", 0, 555, 0, 555, 0, lambertian(red))
+    s["light"] = rect("Y", 113, 443, 127, 432, 554, None, emit=(7, 7, 7), flip=True)
+    s["floor"] = rect("Y", 0, 555, 0, 555, 0, lambertian(white))
+    s["ceiling"] = rect("Y", 0, 555, 0, 555, 555, lambertian(white))
+    s["back"] = rect("Z", 0, 555, 0, 555, 555, lambertian(white))
+    s["tall"] = smoke_box(
+        T().translate([265, 0, 295]).rotate([0, 1, 0], 15.0)
+        .translate([82.5, 165, 82.5]).scale([82.5, 165, 82.5]),
+        0.01, (0, 0, 0),
+    )
+    s["short"] = smoke_box(
+        T().translate([130, 0, 65]).rotate([0, 1, 0], -18.0)
+        .translate([82.5, 82.5, 82.5]).scale([82.5, 82.5, 82.5]),
+        0.01, (1, 1, 1),
+    )
+    return s
+
+
 def lights_ambient(size):
     """scenes/lights_ambient.cfg: the white furnace, albedo 0.5 under a sky of radiance 1."""
     s = base([0, 0, -5], [0, 0, 0], [0, 1, 0], 30.0, 8, size)
@@ -287,6 +333,7 @@ SCENES = {
     "lights_ambient": lights_ambient,
     "mesh_cornell": mesh_cornell,
     "mesh_sphere": mesh_sphere,
+    "cornell_smoke": cornell_smoke,
 }
 
 

@@ -10,8 +10,9 @@ use crate::scene::{DirectionalLight, Lights, PointLight};
 use glam::Vec3;
 
 /// The keys of the section, for suggestions.
-const KEYS: [&str; 6] = [
+const KEYS: [&str; 7] = [
     "ambient",
+    "fog",
     "diffuse",
     "point",
     "points",
@@ -32,6 +33,7 @@ pub fn lights(v: &Value, d: &mut Diags) -> Lights {
         let value = &setting.value;
         match setting.name {
             "ambient" => out.ambient = color::ambient(value, d).unwrap_or(Vec3::ZERO),
+            "fog" => out.fog = super::medium::medium(value, d, "fog"),
             "diffuse" => {
                 out.diffuse =
                     values::bounded(value, d, "diffuse", Bound::Unit).unwrap_or(out.diffuse)

@@ -184,7 +184,10 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
     let errors_before = d.error_count();
     let mut g = Group::of(v, format!("`{what}`"), d)?;
     let shape = shape(&mut g, kind, d);
-    let material = material::entry_material(&mut g, d);
+    let material = match g.get("medium") {
+        Some(medium) => medium_boundary(&mut g, &medium, kind, d),
+        None => material::entry_material(&mut g, d),
+    };
     let transform_value = g.get("transform");
     let ops = g.opt("transform", d, transform::transform);
     let brace = g.brace();
@@ -220,6 +223,52 @@ fn entry(v: &Value, kind: Kind, what: &str, d: &mut Diags, out: &mut Primitives)
         world_from_object,
         flip_face,
     ))
+}
+
+/// The material of an entry with a `medium`: its boundary, which must close (not a plane,
+/// rectangle or triangle), is index-matched when the entry gives no `material` (nor a
+/// shape-level `color`), or a Dielectric filled with the medium. Other materials are opaque:
+/// no ray could enter the medium, so they are an error.
+fn medium_boundary(g: &mut Group, v: &Value, kind: Kind, d: &mut Diags) -> Option<Material> {
+    let medium = super::medium::medium(v, d, "medium");
+    if matches!(kind, Kind::Plane | Kind::Rect(_) | Kind::Triangle) {
+        d.push_error(
+            Diagnostic::error(v.span, "a medium needs a closed boundary".to_string())
+                .with_label("on a shape with no inside".to_string())
+                .with_note(
+                    "give `medium` to a sphere, cube, cylinder, cone, limitedCylinder or \
+                     limitedCone"
+                        .to_string(),
+                ),
+        );
+        return None;
+    }
+    if g.get("material").is_none() && g.get("color").is_none() {
+        return Some(Material::MediumBoundary {
+            ref_idx: None,
+            medium: medium?,
+        });
+    }
+    let material = material::entry_material(g, d)?;
+    let Material::Dielectric { ref_idx } = material else {
+        d.push_error(
+            Diagnostic::error(
+                v.span,
+                "a medium's boundary must be a Dielectric or have no material".to_string(),
+            )
+            .with_label("inside an opaque surface".to_string())
+            .with_note(
+                "no ray enters a Lambertian, Metal or diffuseLight surface; leave out \
+                 `material` for an invisible boundary, or make it a Dielectric"
+                    .to_string(),
+            ),
+        );
+        return None;
+    };
+    Some(Material::MediumBoundary {
+        ref_idx: Some(ref_idx),
+        medium: medium?,
+    })
 }
 
 /// Records an error at `span` (a `transform` value) when the renderers could not invert its
@@ -508,6 +557,11 @@ fn material_key(m: &Material) -> Vec<u32> {
         Material::DiffuseLight { emit } => {
             out.push(3);
             texture(emit, &mut out);
+        }
+        Material::MediumBoundary { ref_idx, medium } => {
+            out.extend([4, ref_idx.map_or(u32::MAX, f32::to_bits)]);
+            out.extend([medium.density, medium.g].map(f32::to_bits));
+            out.extend(medium.albedo.to_array().map(f32::to_bits));
         }
     }
     out
