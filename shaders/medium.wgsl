@@ -6,6 +6,8 @@
 
 // The most surfaces a shadow ray is followed through; beyond, it counts as blocked.
 const MEDIUM_CROSSINGS: u32 = 8u;
+const SQRT_2: f32 = 1.41421356237309504880;
+const LN_2: f32 = 0.693147180559945309417;
 
 // The medium at the camera: the fog, or NONE (always NONE when the scene has no media).
 fn start_medium() -> u32 {
@@ -29,11 +31,29 @@ fn free_flight(density: f32, t_end: f32, u: f32) -> f32 {
     if density <= 0.0 {
         return -1.0;
     }
-    let s = -log(1.0 - u) / density;
+    let s = -ln_f32(1.0 - u) / density;
     if s < t_end {
         return s;
     }
     return -1.0;
+}
+
+// The natural logarithm of a normal, positive x in f32 arithmetic alone, as the CPU's `ln`
+// (not the GPU's `log`, whose rounding differs): x = m 2^e, m in [sqrt(1/2), sqrt(2)),
+// ln m = 2 atanh(f / (2 + f)) by its series to the ninth power.
+fn ln_f32(x: f32) -> f32 {
+    let bits = bitcast<u32>(x);
+    var e = i32((bits >> 23u) & 0xffu) - 127;
+    var m = bitcast<f32>((bits & 0x007fffffu) | 0x3f800000u);
+    if m > SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let f = m - 1.0;
+    let s = f / (2.0 + f);
+    let s2 = s * s;
+    let series = 1.0 + s2 * (1.0 / 3.0 + s2 * (0.2 + s2 * (1.0 / 7.0 + s2 * (1.0 / 9.0))));
+    return f32(e) * LN_2 + 2.0 * s * series;
 }
 
 // The Henyey-Greenstein phase function of asymmetry g at the cosine from the direction of travel.

@@ -279,6 +279,8 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("UNIT_ROUNDOFF", ray::UNIT_ROUNDOFF),
         ("SHADOW_EPSILON", ray::SHADOW_EPSILON),
         ("ROULETTE_MAX_SURVIVAL", integrator::ROULETTE_MAX_SURVIVAL),
+        ("SQRT_2", std::f32::consts::SQRT_2),
+        ("LN_2", std::f32::consts::LN_2),
         ("FIXED_SCALE", fixed::FIXED_SCALE),
         ("MAX_SAMPLE_RADIANCE", fixed::MAX_SAMPLE_RADIANCE),
     ];

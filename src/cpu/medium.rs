@@ -52,8 +52,27 @@ pub fn free_flight(density: f32, t_end: f32, u: f32) -> Option<f32> {
     if density <= 0.0 {
         return None;
     }
-    let s = -(1.0 - u).ln() / density;
+    let s = -ln(1.0 - u) / density;
     (s < t_end).then_some(s)
+}
+
+/// The natural logarithm of a normal, positive `x`, in f32 arithmetic alone (no library call,
+/// so that the twin computes the same bits whatever its GPU's `log`): x = m·2^e with m in
+/// [√½, √2), and ln m = 2·atanh(f / (2 + f)) for f = m - 1 by its series to the ninth power
+/// (|f / (2 + f)| ≤ 0.172: the next term is below 2^-26 of the sum).
+pub fn ln(x: f32) -> f32 {
+    let bits = x.to_bits();
+    let mut e = ((bits >> 23) & 0xff) as i32 - 127;
+    let mut m = f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000);
+    if m > std::f32::consts::SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let f = m - 1.0;
+    let s = f / (2.0 + f);
+    let s2 = s * s;
+    let series = 1.0 + s2 * (1.0 / 3.0 + s2 * (0.2 + s2 * (1.0 / 7.0 + s2 * (1.0 / 9.0))));
+    e as f32 * std::f32::consts::LN_2 + 2.0 * s * series
 }
 
 /// The Henyey–Greenstein phase function of asymmetry `g` for the cosine `cos` between the
@@ -162,6 +181,21 @@ mod tests {
                 / k as f32;
             assert!((mean - g).abs() < 1e-2, "g {g}: mean cosine {mean}");
         }
+    }
+
+    #[test]
+    fn the_logarithm_is_accurate_to_a_few_rounding_units() {
+        let mut worst = 0.0f64;
+        for i in 1..=100_000u32 {
+            // From 2^-23 to 1, as 1 - u takes them, and beyond.
+            let x = (i as f32 / 100_000.0).powi(7) * 3.0 + f32::EPSILON;
+            let exact = f64::from(x).ln();
+            let err = (f64::from(ln(x)) - exact).abs() / exact.abs().max(1.0);
+            worst = worst.max(err);
+        }
+        // Observed 1.1e-7 (about two rounding units); 4e-7 is asked.
+        assert!(worst < 4e-7, "{worst:e}");
+        assert_eq!(ln(1.0), 0.0);
     }
 
     #[test]

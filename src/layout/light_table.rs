@@ -500,6 +500,7 @@ mod tests {
                 direction: Vec3::new(0.0, -2.0, 0.0),
                 irradiance: Vec3::splat(2.0),
             }],
+            fog: None,
         };
         let b = flatten(&scene(
             vec![

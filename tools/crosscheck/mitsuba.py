@@ -295,7 +295,8 @@ def smoke_box(to_world, density, albedo):
 def cornell_smoke(size):
     """scenes/cornell_smoke.cfg: the second book's Cornell smoke, its larger ceiling light of
     radiance 7 and two boxes of smoke of density 0.01, the tall one black (absorbing only), the
-    short one white; Mitsuba's `volpath` with `homogeneous` media behind `null` boundaries."""
+    short one white, both 0.1 above the floor; Mitsuba's `volpath` with `homogeneous` media
+    behind `null` boundaries."""
     s = base([278, 278, -800], [278, 278, 0], [0, 1, 0], 40.0, 50, size)
     s["integrator"] = {"type": "volpath", "max_depth": 50, "hide_emitters": False}
     red, green, white = (0.65, 0.05, 0.05), (0.12, 0.45, 0.15), (0.73, 0.73, 0.73)
@@ -306,12 +307,12 @@ def cornell_smoke(size):
     s["ceiling"] = rect("Y", 0, 555, 0, 555, 555, lambertian(white))
     s["back"] = rect("Z", 0, 555, 0, 555, 555, lambertian(white))
     s["tall"] = smoke_box(
-        T().translate([265, 0, 295]).rotate([0, 1, 0], 15.0)
+        T().translate([265, 0.1, 295]).rotate([0, 1, 0], 15.0)
         .translate([82.5, 165, 82.5]).scale([82.5, 165, 82.5]),
         0.01, (0, 0, 0),
     )
     s["short"] = smoke_box(
-        T().translate([130, 0, 65]).rotate([0, 1, 0], -18.0)
+        T().translate([130, 0.1, 65]).rotate([0, 1, 0], -18.0)
         .translate([82.5, 82.5, 82.5]).scale([82.5, 82.5, 82.5]),
         0.01, (1, 1, 1),
     )
