@@ -232,6 +232,7 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
                 Material::Metal { albedo, .. } => ("Metal", Some(albedo)),
                 Material::Dielectric { .. } => ("Dielectric", None),
                 Material::DiffuseLight { emit } => ("diffuseLight", Some(emit)),
+                Material::MediumBoundary { .. } => ("medium", None),
             };
             materials.insert(kind);
             if let Some(t) = texture {
@@ -260,7 +261,7 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
         ambient |= s.lights.ambient != Vec3::ZERO;
     }
     assert_eq!(shapes.len(), 11, "shape kinds covered: {shapes:?}");
-    assert_eq!(materials.len(), 4, "materials covered: {materials:?}");
+    assert_eq!(materials.len(), 5, "materials covered: {materials:?}");
     assert_eq!(textures.len(), 2, "textures covered: {textures:?}");
     assert!(flipped && transformed && points && spheres && directionals && ambient);
 }
