@@ -200,6 +200,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_scene_with_media_counts_every_crossing_of_its_shadow_rays() {
+        let b = Budget::HARDWARE;
+        let mut header = crate::layout::SceneHeader {
+            max_depth: 50,
+            ..Default::default()
+        };
+        assert_eq!(b.paths_for(&header), b.paths_per_dispatch(50));
+        header.media = 1;
+        let crossings = u64::from(crate::cpu::medium::MEDIUM_CROSSINGS);
+        assert_eq!(b.paths_for(&header), (1 << 25) / (50 * (1 + crossings)));
+    }
+
+    #[test]
     fn a_dispatch_is_bounded_by_the_worst_path_whatever_the_depth() {
         let b = Budget::HARDWARE;
         assert_eq!(b.paths_per_dispatch(50), (1 << 25) / 100);
