@@ -17,6 +17,7 @@ const TRACER_SHADERS: &[&str] = &[
     "materials",
     "lights",
     "environment",
+    "medium",
     "features",
     "integrator",
 ];

@@ -12,6 +12,7 @@ mod environment;
 mod group;
 mod lights;
 mod material;
+mod medium;
 mod meshes;
 mod motion;
 mod path;
