@@ -14,6 +14,7 @@ pub mod integrator;
 pub mod intersect;
 pub mod lights;
 pub mod material;
+pub mod medium;
 pub mod mesh;
 pub mod noise;
 pub mod ray;

@@ -4,7 +4,7 @@
 
 use super::texels::Texels;
 use super::*;
-use crate::scene::{CheckerSpace, Image, Material, Texture, Wrap};
+use crate::scene::{CheckerSpace, Image, Material, Medium, Texture, Wrap};
 use glam::Vec3;
 
 /// The texture fields of a record: everything but the material's kind and parameter.
@@ -64,6 +64,10 @@ pub fn material_record(material: &Material, images: &[Image], texels: &Texels) -
         Material::Metal { albedo, fuzz } => (MATERIAL_METAL, Some(albedo), *fuzz),
         Material::Dielectric { ref_idx } => (MATERIAL_DIELECTRIC, None, *ref_idx),
         Material::DiffuseLight { emit } => (MATERIAL_DIFFUSE_LIGHT, Some(emit), 0.0),
+        Material::MediumBoundary { ref_idx, .. } => match ref_idx {
+            Some(ref_idx) => (MATERIAL_DIELECTRIC, None, *ref_idx),
+            None => (MATERIAL_INTERFACE, None, 0.0),
+        },
     };
     let record = texture.map_or(
         MaterialRecord {
@@ -77,8 +81,47 @@ pub fn material_record(material: &Material, images: &[Image], texels: &Texels) -
     MaterialRecord {
         kind,
         param,
+        medium: NONE,
         ..record
     }
+}
+
+/// The MATERIAL_MEDIUM record of `medium`.
+pub fn medium_record(medium: &Medium) -> MaterialRecord {
+    MaterialRecord {
+        even: medium.albedo.to_array(),
+        kind: MATERIAL_MEDIUM,
+        odd: medium.albedo.to_array(),
+        param: medium.density,
+        texture: TEXTURE_SOLID,
+        scale: medium.g,
+        uv_scale: [1.0; 2],
+        medium: NONE,
+        ..MaterialRecord::default()
+    }
+}
+
+/// Appends a MATERIAL_MEDIUM record for each medium of the scene's materials (linked from its
+/// boundary's record by `medium`) and for the fog; returns the fog's index (NONE without
+/// one) and the number of medium records. They follow every surface material, so a
+/// `MaterialId` stays a material index.
+pub fn push_media(
+    materials: &mut Vec<MaterialRecord>,
+    scene_materials: &[Material],
+    fog: Option<&Medium>,
+) -> (u32, u32) {
+    let first = materials.len();
+    for (index, material) in scene_materials.iter().enumerate() {
+        if let Material::MediumBoundary { medium, .. } = material {
+            materials[index].medium = materials.len() as u32;
+            materials.push(medium_record(medium));
+        }
+    }
+    let fog = fog.map_or(NONE, |medium| {
+        materials.push(medium_record(medium));
+        (materials.len() - 1) as u32
+    });
+    (fog, (materials.len() - first) as u32)
 }
 
 /// Appends the record of `material` and returns its index.
@@ -175,6 +218,7 @@ mod tests {
                 texture: TEXTURE_SOLID,
                 scale: 1.0,
                 uv_scale: [1.0; 2],
+                medium: NONE,
                 ..MaterialRecord::default()
             }
         );

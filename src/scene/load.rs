@@ -13,6 +13,7 @@ mod group;
 mod images;
 mod lights;
 mod material;
+mod medium;
 mod meshes;
 mod motion;
 mod path;

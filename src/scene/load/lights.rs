@@ -13,9 +13,10 @@ use crate::scene::{DirectionalLight, Lights, PointLight};
 use glam::Vec3;
 
 /// The keys of the section, for suggestions.
-const KEYS: [&str; 7] = [
+const KEYS: [&str; 8] = [
     "ambient",
     "environment",
+    "fog",
     "diffuse",
     "point",
     "points",
@@ -37,6 +38,7 @@ pub fn lights(v: &Value, d: &mut Diags, files: ModelFiles) -> Lights {
         match setting.name {
             "ambient" => out.ambient = color::ambient(value, d).unwrap_or(Vec3::ZERO),
             "environment" => out.environment = environment(value, d, files),
+            "fog" => out.fog = super::medium::medium(value, d, "fog"),
             "diffuse" => {
                 out.diffuse =
                     values::bounded(value, d, "diffuse", Bound::Unit).unwrap_or(out.diffuse)
