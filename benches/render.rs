@@ -312,6 +312,7 @@ fn reference_scene() -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 
@@ -357,6 +358,7 @@ fn grid_scene(n: u32) -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 
@@ -380,6 +382,7 @@ fn spheres_scene(n: u32, centre: impl Fn(u32) -> Vec3) -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

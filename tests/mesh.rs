@@ -460,6 +460,7 @@ fn mesh_scene(mesh: Mesh, instances: Vec<MeshInstance>, cam: Camera, ambient: f3
         },
         meshes: vec![mesh],
         instances,
+        images: Vec::new(),
     }
 }
 

@@ -179,6 +179,7 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
         expected.extend_from_slice(&part);
     }
     expected.extend_from_slice(&raytracer::gpu::upload::environment_bytes(&native.buffers).2);
+    expected.extend(raytracer::gpu::upload::texel_bytes(&native.buffers.texels));
     assert_eq!(
         buffers.body, expected,
         "the served buffers are the uploaded bytes"
@@ -507,6 +508,7 @@ fn the_layout_the_page_gets_is_the_kernels() {
                     "storage"
                 }
                 naga::AddressSpace::Storage { .. } => "read-only-storage",
+                // The image textures' atlas: a sampled 2D texture of floats.
                 naga::AddressSpace::Handle => match module.types[var.ty].inner {
                     naga::TypeInner::Image {
                         dim: naga::ImageDimension::D2,

@@ -24,6 +24,7 @@ pub mod plan;
 pub mod readback;
 pub mod shader;
 pub mod source_map;
+pub mod texels;
 pub mod upload;
 
 pub use device::Gpu;

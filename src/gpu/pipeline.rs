@@ -81,9 +81,10 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
 }
 
 /// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
-/// `upload::STORAGE_NAMES` order, then the environment texture. The pipeline's layout is made
-/// from this table, and `serve` describes it to the page, so both follow the kernel alike.
-pub const SCENE_BINDINGS: [Binding; 9] = [
+/// `upload::STORAGE_NAMES` order, then the environment texture and the image textures' atlas.
+/// The pipeline's layout is made from this table, and `serve` describes it to the page, so both
+/// follow the kernel alike.
+pub const SCENE_BINDINGS: [Binding; 10] = [
     binding(0, 0, "header", BindingKind::Uniform),
     binding(0, 1, "camera", BindingKind::Uniform),
     binding(0, 2, "primitives", BindingKind::Storage),
@@ -93,6 +94,7 @@ pub const SCENE_BINDINGS: [Binding; 9] = [
     binding(0, 6, "bvh_nodes", BindingKind::Storage),
     binding(0, 7, "geometry", BindingKind::Storage),
     binding(0, 8, "environment_map", BindingKind::Texture2d),
+    binding(0, 9, "texels", BindingKind::Texture2d),
 ];
 
 /// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
@@ -171,8 +173,12 @@ pub fn scene_bind_group(
         })
         .collect();
     entries.push(wgpu::BindGroupEntry {
-        binding: entries.len() as u32,
+        binding: 8,
         resource: wgpu::BindingResource::TextureView(&scene.environment),
+    });
+    entries.push(wgpu::BindGroupEntry {
+        binding: 9,
+        resource: wgpu::BindingResource::TextureView(&scene.texels),
     });
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("scene"),

@@ -2,9 +2,12 @@
 //! storage buffers, uploaded as their bytes through `bytemuck`, and the environment texture
 //! (RGBA32F, binding 8). An empty buffer is padded with one zeroed record (WGSL arrays cannot be
 //! empty; counts come from the header), a scene without an environment gets a 1 × 1 texture of
-//! zeros, and every buffer and the texture are checked against the adapter's limits first. It
-//! knows nothing of what the records mean.
+//! zeros, and every buffer and the texture are checked against the adapter's limits first; the
+//! image textures' atlas (`texels`, binding 9) likewise. It knows nothing of what the records
+//! mean.
 
+pub use super::texels::{texel_bytes, texel_extent};
+use super::texels::{check_texels, upload_texels};
 use super::GpuError;
 use crate::layout::SceneBuffers;
 use bytemuck::Pod;
@@ -29,6 +32,8 @@ pub struct SceneOnDevice {
     pub storage: Vec<wgpu::Buffer>,
     /// The environment map and its tables (binding 8).
     pub environment: wgpu::TextureView,
+    /// The image textures' atlas (binding 9).
+    pub texels: wgpu::TextureView,
 }
 
 /// The environment texture as uploaded: its width, height and RGBA32F bytes, row by row; one
@@ -178,6 +183,8 @@ pub fn upload(
     let env = environment_bytes(scene);
     check_environment(env.0, env.1, &limits)?;
     let environment = environment_texture(device, queue, env);
+    check_texels(&scene.texels, &limits)?;
+    let texels = upload_texels(device, queue, &scene.texels);
     let uniform = |label: &str, contents: &[u8]| {
         device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
@@ -204,6 +211,7 @@ pub fn upload(
         camera,
         storage,
         environment,
+        texels,
     })
 }
 

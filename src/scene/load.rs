@@ -10,6 +10,7 @@ mod color;
 mod diags;
 mod environment;
 mod group;
+mod images;
 mod lights;
 mod material;
 mod medium;
@@ -173,6 +174,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
                 .with_note("`look_from`, `look_at` and `up` have no defaults".to_string()),
         );
     }
+    let images = images::read_images(&mut d, files.resolver);
     // Diagnostics are found part by part; the reader wants them in file order.
     let position = |diagnostic: &Diagnostic| diagnostic.span.map_or(0, |s| s.start);
     d.errors.sort_by_key(position);
@@ -183,6 +185,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
         lights,
         meshes: primitives.meshes,
         instances: primitives.instances,
+        images,
     });
     match scene {
         Some(scene) if d.errors.is_empty() => {

@@ -6,6 +6,7 @@
 
 mod camera;
 mod environment;
+pub mod image_file;
 mod light;
 pub mod limits;
 mod load;
@@ -34,7 +35,7 @@ pub use medium::Medium;
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Placing, Shape};
-pub use texture::Texture;
+pub use texture::{CheckerSpace, Image, ImageId, Texture, Wrap};
 pub use transform::{Singular, Transform, MAX_CONDITION};
 
 /// A complete, validated scene, ready to be flattened by `layout`.
@@ -50,4 +51,6 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// The placements of the meshes, in file order.
     pub instances: Vec<MeshInstance>,
+    /// The decoded images of the image textures (`Texture::Image`), each file once.
+    pub images: Vec<Image>,
 }

@@ -4,7 +4,7 @@
 //! on it for the next generation.
 
 use crate::gpu::pipeline::{BindingKind, SCENE_BINDINGS};
-use crate::gpu::upload::{environment_bytes, storage_bytes};
+use crate::gpu::upload::{environment_bytes, storage_bytes, texel_bytes, texel_extent};
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
 use crate::scene::{Camera, MAX_RESOLUTION};
@@ -23,9 +23,11 @@ pub struct Good {
     pub blob: Vec<u8>,
     /// (offset, size) of each binding's bytes in `blob`.
     pub parts: Vec<(usize, usize)>,
-    /// The environment texture's width and height in texels (its RGBA32F rows are the last
-    /// part of `blob`).
+    /// The environment texture's width and height in texels (its RGBA32F rows are the part
+    /// before the last of `blob`).
     pub environment: (u32, u32),
+    /// The image textures' atlas's width and height in texels (its rows are the last part).
+    pub texels: (u32, u32),
 }
 
 impl Good {
@@ -39,6 +41,7 @@ impl Good {
             blob,
             parts,
             environment: (width, height),
+            texels: texel_extent(&ready.buffers.texels),
         }
     }
 
@@ -89,6 +92,7 @@ fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>) {
     ];
     parts.extend(storage_bytes(buffers));
     parts.push(environment_bytes(buffers).2);
+    parts.push(texel_bytes(&buffers.texels));
     assert_eq!(parts.len(), SCENE_BINDINGS.len(), "one part per binding");
     let mut blob = Vec::with_capacity(parts.iter().map(Vec::len).sum());
     let mut places = Vec::new();
@@ -122,8 +126,13 @@ impl Current {
                         "name": b.name, "binding": b.binding, "offset": offset, "size": size,
                     });
                     if b.kind == BindingKind::Texture2d {
-                        part["width"] = json!(g.environment.0);
-                        part["height"] = json!(g.environment.1);
+                        let (width, height) = if b.name == "texels" {
+                            g.texels
+                        } else {
+                            g.environment
+                        };
+                        part["width"] = json!(width);
+                        part["height"] = json!(height);
                     }
                     part
                 })
