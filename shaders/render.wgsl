@@ -28,7 +28,7 @@ struct FrameParams {
     band_y: u32,
     band_width: u32,    // pixels per row of `accumulation`
     features: u32,      // 1: add the samples' feature values to `feature_sums`
-    _pad1: u32,
+    loop_check: u32,    // the trip count of loops_were_cut's loop (LOOP_CHECK; 0: off)
     _pad2: u32,
 }
 
@@ -39,7 +39,7 @@ struct AccumulationRecord {
     samples: u32,              // samples added, invalid ones included
     invalid: u32,              // samples dropped for a NaN, infinite or negative channel
     overflows: u32,            // BVH walks whose stack overflowed
-    _pad: u32,
+    loops_cut: u32,            // dispatches whose loops the adapter cut short (loops_were_cut)
 }
 
 // The feature sums of one pixel. Must match `FeaturePixel` in src/film/features.rs (a test
@@ -103,6 +103,19 @@ fn add_saturating(a: vec2<u32>, b: vec2<u32>) -> vec2<u32> {
     return vec2<u32>(low, high_carried);
 }
 
+// Whether the adapter cut this invocation's loops short. gallivm (lavapipe, llvmpipe) counts
+// the iterations of every loop an 8-lane chunk runs against one limit of 65535 and, past it,
+// ends each loop after one iteration, silently: traversals and paths stop early and the image
+// is wrong. This loop runs last, `frame.loop_check` times (2, from a uniform: no compiler folds
+// its trip count); after a cut it runs once, and the record says so (the host fails the render).
+fn loops_were_cut() -> bool {
+    var runs = 0u;
+    for (var i = 0u; i < frame.loop_check; i += 1u) {
+        runs += 1u;
+    }
+    return runs != frame.loop_check;
+}
+
 @compute @workgroup_size(WORKGROUP_SIZE_X, WORKGROUP_SIZE_Y, 1)
 fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     if id.x >= frame.rect_width || id.y >= frame.rect_height {
@@ -133,6 +146,9 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
         if gather {
             add_features(&feature_sum);
         }
+    }
+    if loops_were_cut() {
+        record.loops_cut += 1u;
     }
     accumulation[index] = record;
     if gather {

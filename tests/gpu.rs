@@ -11,6 +11,8 @@ mod flip_glass;
 mod furnace;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
+#[path = "support/stacked.rs"]
+mod stacked;
 #[path = "support/tilted_light.rs"]
 mod tilted_light;
 
@@ -805,6 +807,56 @@ fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
             gpu.film.mean()[0]
         );
         assert_eq!(cpu.film, gpu.film);
+    }
+}
+
+#[test]
+fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
+    // 2000 coincident spheres: a sample walks them twice (the camera ray and its bounce), at
+    // least 2 loop iterations per sphere each time, so 16 samples in one dispatch run over
+    // 64,000 iterations per 8-lane chunk and overrun gallivm's cap of 65,535 (the pixel then
+    // holds fewer samples, or samples whose walks stopped early, with fewer rays); one sample
+    // per dispatch, the software budget, stays far below it. Hardware adapters have no cap.
+    let buffers = stacked::stacked_spheres(2000, 16);
+    let request = full(&buffers, 0..16);
+    let cpu = cpu_render(&buffers, &request);
+    let gpu = gpu_render(&buffers, &request, budget());
+    assert_twins("2000 stacked spheres", &cpu.film, &gpu.film);
+    assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
+    assert_eq!(
+        (cpu.rays, cpu.overflows),
+        (gpu.rays, gpu.overflows),
+        "the twins cast the same rays (adapter {})",
+        adapter_name()
+    );
+}
+
+#[test]
+fn a_sample_over_the_software_loop_cap_fails_naming_its_pixel_never_silently() {
+    // 40,000 coincident spheres: one sample alone runs over 160,000 loop iterations, past
+    // gallivm's cap, which ends the walks early without a word. The kernel's loop-cut detector
+    // turns that into an error naming a pixel; an adapter without the cap (hardware) renders
+    // the CPU's image with the CPU's rays.
+    let buffers = stacked::stacked_spheres(40_000, 1);
+    let request = full(&buffers, 0..1);
+    let cpu = cpu_render(&buffers, &request);
+    match gpu_render_with(&buffers, &request, budget(), &Progress::new()) {
+        Err(message) => {
+            assert!(software_adapter(), "{message}");
+            assert!(
+                message.contains("cut the kernel's loops short at pixel ("),
+                "{message}"
+            );
+        }
+        Ok(gpu) => {
+            assert_eq!(
+                cpu.rays,
+                gpu.rays,
+                "a silently cut render casts fewer rays (adapter {})",
+                adapter_name()
+            );
+            assert_twins("40,000 stacked spheres", &cpu.film, &gpu.film);
+        }
     }
 }
 

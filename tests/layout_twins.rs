@@ -180,14 +180,14 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "FrameParams",
         size_of::<FrameParams>(),
         fields!(FrameParams; first_sample, sample_count, rect_x, rect_y, rect_width,
-            rect_height, band_x, band_y, band_width, features, _pad1, _pad2),
+            rect_height, band_x, band_y, band_width, features, loop_check, _pad2),
         &[],
     );
     check(
         &wgsl,
         "AccumulationRecord",
         size_of::<AccumulationRecord>(),
-        fields!(AccumulationRecord; sum, rays, samples, invalid, overflows, _pad),
+        fields!(AccumulationRecord; sum, rays, samples, invalid, overflows, loops_cut),
         &[],
     );
     check(

@@ -4,7 +4,7 @@
 //! nothing of the scene beyond its bind group.
 
 use super::device::{scoped, wait};
-use super::frame::{Frame, FrameParams};
+use super::frame::{Frame, FrameParams, LOOP_CHECK};
 use super::pipeline::RenderPipeline;
 use super::plan::Plan;
 use super::readback::{add_band, Accumulated};
@@ -58,6 +58,7 @@ pub async fn render(
             for params in plan.dispatches(band, pass.clone()) {
                 let params = FrameParams {
                     features: u32::from(features),
+                    loop_check: LOOP_CHECK,
                     ..params
                 };
                 dispatch(target, &params).await?;

@@ -44,6 +44,13 @@ pub enum GpuError {
         /// The `wgpu::Limits` field that bounds it.
         limit_name: &'static str,
     },
+    /// The adapter stopped the kernel's loops short (gallivm's cap on the loop iterations of
+    /// one SIMD chunk, on lavapipe and llvmpipe): the image would be silently wrong.
+    #[error(
+        "gpu: the adapter cut the kernel's loops short at pixel ({x}, {y}), so the image would \
+         be wrong; simplify the scene or pass --backend cpu"
+    )]
+    LoopsCut { x: u32, y: u32 },
     /// Reading the result back failed, or it does not hold the samples traced.
     #[error("gpu: cannot read the image back: {0}")]
     Readback(String),

@@ -29,9 +29,15 @@ pub struct FrameParams {
     pub band_width: u32,
     /// 1 when the kernel adds the samples' feature values to the feature buffer, else 0.
     pub features: u32,
-    pub _pad1: u32,
+    /// The trip count of the kernel's loop-cut detector (`LOOP_CHECK`; 0 turns it off): a loop
+    /// the compiler cannot fold, which runs fewer times only when the adapter cut loops short.
+    pub loop_check: u32,
     pub _pad2: u32,
 }
+
+/// The trip count of the loop-cut detector in `shaders/render.wgsl`: at least 2, so that a
+/// loop cut to one iteration shows.
+pub const LOOP_CHECK: u32 = 2;
 
 impl FrameParams {
     /// The paths (pixel samples) the dispatch traces.
@@ -54,7 +60,9 @@ pub struct AccumulationRecord {
     pub invalid: u32,
     /// BVH walks whose stack overflowed.
     pub overflows: u32,
-    pub _pad: u32,
+    /// Dispatches in which the adapter cut this pixel's loops short (a software adapter's
+    /// loop cap, `plan::SOFTWARE_LOOP_CAP`): its sums are wrong, and the render fails.
+    pub loops_cut: u32,
 }
 
 /// A (low, high) pair of words as a `u64`.

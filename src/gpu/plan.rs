@@ -13,6 +13,13 @@ use std::ops::Range;
 /// in several passes.
 pub const MAX_SAMPLES_PER_DISPATCH: u32 = 16;
 
+/// The most loop iterations gallivm (lavapipe, llvmpipe) lets one 8-lane chunk of an invocation
+/// run, all loops together, before it ends every loop after one iteration, silently. The kernel
+/// detects a cut (`GpuError::LoopsCut`); software adapters keep to one sample per dispatch, so
+/// that only a single sample of over this many loop iterations (hundreds of bounces, or rays
+/// through thousands of overlapping primitives) trips it.
+pub const SOFTWARE_LOOP_CAP: u32 = 65535;
+
 /// The accumulation buffer's size by default (further bounded by the device): 5.6 Mpixels of
 /// 48-byte records, so images up to 2560×1440 are one band. Larger gains little but memory.
 pub const DEFAULT_ACCUMULATION_BYTES: u64 = 256 << 20;
@@ -29,6 +36,10 @@ pub struct Budget {
     /// The most bytes of the accumulation buffer (further bounded by the device's limits);
     /// regions that need more are rendered in bands of rows.
     pub accumulation_bytes: u64,
+    /// The most samples per pixel in one dispatch (at most `MAX_SAMPLES_PER_DISPATCH`): one on
+    /// software adapters, whose loop cap (`SOFTWARE_LOOP_CAP`) counts every sample of a
+    /// dispatch against one limit.
+    pub samples_per_dispatch: u32,
 }
 
 impl Budget {
@@ -39,6 +50,7 @@ impl Budget {
         rays_per_dispatch: 1 << 25,
         pass_paths: 1 << 26,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
+        samples_per_dispatch: MAX_SAMPLES_PER_DISPATCH,
     };
 
     /// A software adapter (lavapipe: about 0.5 M rays/s on two cores, see
@@ -48,6 +60,7 @@ impl Budget {
         rays_per_dispatch: 1 << 21,
         pass_paths: 1 << 16,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
+        samples_per_dispatch: 1,
     };
 
     /// The budget for an adapter.
@@ -123,6 +136,15 @@ impl Plan {
             samples_per_dispatch,
             samples_per_pass,
         })
+    }
+
+    /// The plan with at most `max` samples per dispatch (and so per pass on one band).
+    pub fn with_samples_per_dispatch(mut self, max: u32) -> Plan {
+        self.samples_per_dispatch = self.samples_per_dispatch.min(max.max(1));
+        if self.is_resident() {
+            self.samples_per_pass = self.samples_per_dispatch;
+        }
+        self
     }
 
     /// Whether the region is one band, which then stays on the device from the first pass to
@@ -223,5 +245,10 @@ mod tests {
         assert!(one.is_resident());
         assert_eq!(one.samples_per_pass, one.samples_per_dispatch);
         assert_eq!(one.samples_per_dispatch, MAX_SAMPLES_PER_DISPATCH);
+        let capped = one.with_samples_per_dispatch(1);
+        assert_eq!(
+            (capped.samples_per_dispatch, capped.samples_per_pass),
+            (1, 1)
+        );
     }
 }

@@ -50,8 +50,12 @@ impl Accumulated {
         let region = self.film.region();
         let first = (top - region.y) as usize * region.width as usize;
         for (offset, r) in records.iter().enumerate() {
+            let (x, y) = (offset as u32 % region.width, offset as u32 / region.width);
+            if r.loops_cut != 0 {
+                let (x, y) = (region.x + x, top + y);
+                return Err(GpuError::LoopsCut { x, y });
+            }
             if r.samples != expected {
-                let (x, y) = (offset as u32 % region.width, offset as u32 / region.width);
                 return Err(GpuError::Readback(format!(
                     "pixel ({}, {}) holds {} samples, {expected} were traced",
                     region.x + x,

@@ -135,6 +135,7 @@ impl GpuRenderer {
             bytes / RECORD_BYTES,
             self.budget.pass_paths,
         )
+        .map(|plan| plan.with_samples_per_dispatch(self.budget.samples_per_dispatch))
     }
 
     /// Makes the frame buffers hold bands of `pixels` (and their feature sums, when

@@ -27,7 +27,7 @@ pub fn frame_fields() -> Vec<(&'static str, usize)> {
         ("band_y", offset_of!(FrameParams, band_y)),
         ("band_width", offset_of!(FrameParams, band_width)),
         ("features", offset_of!(FrameParams, features)),
-        ("_pad1", offset_of!(FrameParams, _pad1)),
+        ("loop_check", offset_of!(FrameParams, loop_check)),
         ("_pad2", offset_of!(FrameParams, _pad2)),
     ]
 }

@@ -8,7 +8,7 @@
 // The frame parameters this page sets, by the names /api/layout gives them.
 const FRAME_VALUES = [
   "first_sample", "sample_count", "rect_x", "rect_y", "rect_width", "rect_height",
-  "band_x", "band_y", "band_width", "features",
+  "band_x", "band_y", "band_width", "features", "loop_check",
 ];
 // The roles of the frame bindings this page makes buffers for.
 const FRAME_ROLES = ["params", "accumulation", "features"];
@@ -323,7 +323,7 @@ async function step(count) {
       device.queue.writeBuffer(acc.params, 0, frameParams({
         first_sample: state.samples + s, sample_count: samples, rect_x: 0, rect_y: y,
         rect_width: acc.width, rect_height: height, band_x: 0, band_y: 0,
-        band_width: acc.width, features: 0,
+        band_width: acc.width, features: 0, loop_check: 2,
       }));
       const encoder = device.createCommandEncoder();
       const pass = encoder.beginComputePass();

@@ -1,0 +1,50 @@
+//! A scene whose samples run long loops in the kernel: `n` coincident Lambertian spheres of
+//! radius 1 at (0, 0, -3) under a grey sky, filling the middle of an 8 × 8 image. Their boxes
+//! are one box, so every ray that meets them (the camera ray, and the bounce that leaves them)
+//! walks the whole BVH and tests every sphere: a sample costs about `n` loop iterations, the
+//! work a software adapter's loop cap (`plan::SOFTWARE_LOOP_CAP`) counts.
+
+use glam::Vec3;
+use raytracer::layout::{flatten, SceneBuffers};
+use raytracer::scene::Texture;
+use raytracer::scene::{Camera, CameraPath, Lights, Material, MaterialId, Object, Scene, Shape};
+
+/// The scene of `n` coincident spheres, `samples` samples per pixel.
+pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
+    let sphere = Object::new(
+        Shape::Sphere {
+            center: Vec3::new(0.0, 0.0, -3.0),
+            radius: 1.0,
+        },
+        MaterialId(0),
+        &[],
+    );
+    let scene = Scene {
+        camera: Camera {
+            width: 8,
+            height: 8,
+            samples,
+            look_from: Vec3::ZERO,
+            look_at: Vec3::new(0.0, 0.0, -1.0),
+            up: Vec3::Y,
+            vfov_degrees: 50.0,
+            aspect_ratio: 1.0,
+            aperture: 0.0,
+            focus_distance: 3.0,
+            max_depth: 8,
+            seed: 5,
+            path: CameraPath::STILL,
+        },
+        objects: vec![sphere; n as usize],
+        materials: vec![Material::Lambertian {
+            albedo: Texture::Solid(Vec3::splat(0.6)),
+        }],
+        lights: Lights {
+            ambient: Vec3::splat(0.5),
+            ..Lights::default()
+        },
+        meshes: Vec::new(),
+        instances: Vec::new(),
+    };
+    flatten(&scene).expect("the stacked spheres flatten")
+}
