@@ -1,8 +1,12 @@
 //! Render speed: flatten (BVH build) time, samples per second and rays per second of each
-//! renderer on the format's example scene and on a generated scene of over 100,000 primitives,
-//! all through the render facade (`raytracer::render`).
+//! renderer on the format's example scene, the Cornell box of `scenes/cornell.cfg` and a
+//! generated scene of over 100,000 primitives, all through the render facade
+//! (`raytracer::render`); the GPU's rate against the CPU renderer on every core, and samples per
+//! second of the process's processor time (`getrusage`: on a software adapter the GPU is these
+//! same cores, so that is its efficiency against the CPU renderer's).
 //!
-//! Run with `cargo bench --bench render`. Every figure is also printed as a ratio against a
+//! Run with `cargo bench --bench render`, or `cargo bench --bench render -- cornell example`
+//! for the scenes whose names contain one of the words (the reference scene always runs). Every figure is also printed as a ratio against a
 //! baseline measured in the same invocation, so that the load and the speed of the machine
 //! cancel out: render rates against a fixed tiny reference scene (one sphere on a plane under
 //! a light) on the same backend and threads, all-core rates against one thread, and each
@@ -42,6 +46,22 @@ const BUILDS: usize = 3;
 struct Rate {
     samples_per_s: f64,
     rays_per_s: f64,
+    /// Samples per second of the process's processor time (user and system, every thread).
+    samples_per_cpu_s: f64,
+}
+
+/// The processor time the process has used so far, every thread's (`getrusage`).
+fn cpu_time() -> Duration {
+    let mut usage = std::mem::MaybeUninit::<libc::rusage>::zeroed();
+    // SAFETY: getrusage writes the whole struct it is given; RUSAGE_SELF is always valid.
+    let usage = unsafe {
+        libc::getrusage(libc::RUSAGE_SELF, usage.as_mut_ptr());
+        usage.assume_init()
+    };
+    let time = |t: libc::timeval| {
+        Duration::from_secs(t.tv_sec as u64) + Duration::from_micros(t.tv_usec as u64)
+    };
+    time(usage.ru_utime) + time(usage.ru_stime)
 }
 
 /// A renderer under test: a name, and a function that makes its renderer for a scene (outside
@@ -69,17 +89,19 @@ fn cpu_backend(threads: Option<usize>) -> Backend {
 }
 
 /// Renders samples `0..spp` of the whole image: the render's own time (the facade's
-/// `elapsed`, which excludes the setup) and the rays it cast.
-fn run(renderer: &mut Renderer, b: &SceneBuffers, spp: u32) -> (Duration, u64) {
+/// `elapsed`, which excludes the setup), the rays it cast, and the processor time it took.
+fn run(renderer: &mut Renderer, b: &SceneBuffers, spp: u32) -> (Duration, u64, Duration) {
     let request = Request {
         samples: 0..spp,
         ..Request::full(&b.header)
     };
+    let cpu = cpu_time();
     let rendered = renderer
         .render(&request, &Progress::new())
         .expect("the benchmark scenes render");
+    let cpu = cpu_time() - cpu;
     std::hint::black_box(&rendered.film);
-    (rendered.elapsed, rendered.rays)
+    (rendered.elapsed, rendered.rays, cpu)
 }
 
 /// Renders with `backend`, first one sample per pixel to size the run, then enough samples to
@@ -87,13 +109,14 @@ fn run(renderer: &mut Renderer, b: &SceneBuffers, spp: u32) -> (Duration, u64) {
 fn measure(backend: &Backend, b: &SceneBuffers) -> Option<Rate> {
     let mut renderer = (backend.open)(b)?;
     let pixels = (b.header.width * b.header.height) as f64;
-    let (probe, _) = run(&mut renderer, b, 1);
+    let (probe, _, _) = run(&mut renderer, b, 1);
     let spp = (TARGET.as_secs_f64() / probe.as_secs_f64().max(1e-6)).clamp(1.0, 4096.0) as u32;
-    let (elapsed, rays) = run(&mut renderer, b, spp);
+    let (elapsed, rays, cpu) = run(&mut renderer, b, spp);
     let secs = elapsed.as_secs_f64();
     Some(Rate {
         samples_per_s: pixels * spp as f64 / secs,
         rays_per_s: rays as f64 / secs,
+        samples_per_cpu_s: pixels * spp as f64 / cpu.as_secs_f64().max(1e-9),
     })
 }
 
@@ -382,15 +405,41 @@ fn spheres_scene(n: u32, centre: impl Fn(u32) -> Vec3) -> Scene {
     }
 }
 
-/// The format's example scene, resized to the benchmark's image size.
-fn example_scene() -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/example.cfg");
+/// A scene of `scenes/`, resized to `width × height` (its own depth and camera kept).
+fn file_scene(name: &str, width: u32, height: u32) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
     let mut s = scene::load_file(&path)
         .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
         .scene;
-    s.camera.width = WIDTH;
-    s.camera.height = HEIGHT;
+    s.camera.width = width;
+    s.camera.height = height;
     s
+}
+
+/// The scenes to render: the reference, then those whose names contain a word given on the
+/// command line (every one when none is given).
+fn chosen_scenes() -> Vec<(String, Scene)> {
+    let words: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    let scenes = [
+        ("example.cfg", file_scene("example.cfg", WIDTH, HEIGHT)),
+        // Square, so 120 × 120: as many pixels as the others.
+        ("cornell.cfg", file_scene("cornell.cfg", 120, 120)),
+        ("grid (2×224² + 2 = 100,354 primitives)", grid_scene(224)),
+    ];
+    let reference = ("reference (3 primitives)".to_string(), reference_scene());
+    std::iter::once(reference)
+        .chain(
+            scenes
+                .into_iter()
+                .filter(|(name, _)| words.is_empty() || words.iter().any(|w| name.contains(w)))
+                .map(|(name, s)| (name.to_string(), s)),
+        )
+        .collect()
 }
 
 /// The best of `BUILDS` times to sort `n` pseudo-random `u64` keys: the build's baseline.
@@ -418,14 +467,7 @@ fn sort_time(n: usize) -> Duration {
 }
 
 fn main() {
-    let scenes = [
-        ("reference (3 primitives)".to_string(), reference_scene()),
-        ("example.cfg".to_string(), example_scene()),
-        (
-            "grid (2×224² + 2 = 100,354 primitives)".to_string(),
-            grid_scene(224),
-        ),
-    ];
+    let scenes = chosen_scenes();
     #[cfg(feature = "gpu")]
     let gpu = gpu::context();
     let backends = backends(
@@ -458,17 +500,20 @@ fn main() {
         "flatten (BVH build)", "bounded", "best of 3", "× key sort"
     );
     // Scenes whose boxes tie everywhere: built only (a ray through 100,000 coincident spheres
-    // tests every one of them).
-    let tied = build_all(&[
-        (
-            "coincident (100,000 identical spheres)".to_string(),
-            spheres_scene(100_000, |_| Vec3::new(1.0, 2.0, 3.0)),
-        ),
-        (
-            "line (100,000 spheres 1 apart)".to_string(),
-            spheres_scene(100_000, |i| Vec3::new(i as f32, 0.0, 0.0)),
-        ),
-    ]);
+    // tests every one of them); skipped when scenes are chosen by name.
+    let all = std::env::args().skip(1).all(|a| a.starts_with("--"));
+    let tied = build_all(
+        &[
+            (
+                "coincident (100,000 identical spheres)".to_string(),
+                spheres_scene(100_000, |_| Vec3::new(1.0, 2.0, 3.0)),
+            ),
+            (
+                "line (100,000 spheres 1 apart)".to_string(),
+                spheres_scene(100_000, |i| Vec3::new(i as f32, 0.0, 0.0)),
+            ),
+        ][..if all { 2 } else { 0 }],
+    );
     for (name, b, t) in built.iter().chain(&tied) {
         let sort = sort_time(b.header.bounded_count as usize)
             .as_secs_f64()
@@ -483,10 +528,18 @@ fn main() {
     }
     println!();
 
-    // Renders: one row per scene and backend.
+    // Renders: one row per scene and backend; `× all cores` is against the CPU renderer on
+    // every core (the second column), `/cpu-s` samples per second of processor time.
     println!(
-        "{:<42} {:>8} {:>14} {:>14} {:>12} {:>12}",
-        "render", "backend", "samples/s", "rays/s", "× reference", "× 1 thread"
+        "{:<42} {:>8} {:>12} {:>12} {:>12} {:>11} {:>10} {:>11}",
+        "render",
+        "backend",
+        "samples/s",
+        "rays/s",
+        "samples/cpu-s",
+        "× reference",
+        "× 1 thread",
+        "× all cores"
     );
     let mut rates: Vec<Vec<Option<Rate>>> = Vec::new();
     for (_, b, _) in &built {
@@ -500,14 +553,19 @@ fn main() {
             };
             let vs_ref = rates[0][bi].map(|x| r.samples_per_s / x.samples_per_s);
             let vs_one = rates[si][0].map(|x| r.samples_per_s / x.samples_per_s);
+            let vs_all = rates[si][1].map(|x| r.samples_per_s / x.samples_per_s);
+            let ratio =
+                |v: Option<f64>, digits: usize| v.map_or("-".into(), |v| format!("{v:.digits$}"));
             println!(
-                "{:<42} {:>8} {:>14.0} {:>14.0} {:>12} {:>12}",
+                "{:<42} {:>8} {:>12.0} {:>12.0} {:>12.0} {:>11} {:>10} {:>11}",
                 name,
                 be.name,
                 r.samples_per_s,
                 r.rays_per_s,
-                vs_ref.map_or("-".into(), |v| format!("{v:.3}")),
-                vs_one.map_or("-".into(), |v| format!("{v:.2}")),
+                r.samples_per_cpu_s,
+                ratio(vs_ref, 3),
+                ratio(vs_one, 2),
+                ratio(vs_all, 2),
             );
         }
     }
