@@ -1,13 +1,15 @@
 //! Bounded, progressive rendering on the device: the loop over a plan's passes, bands and
-//! dispatches, one dispatch in flight at a time with a poll between them, a cancellation check
-//! between passes, and the readback of each band into the host film (`readback`). It knows
-//! nothing of the scene beyond its bind group.
+//! dispatches, handed to a `Stream` (several dispatches a submission, a few submissions in
+//! flight), a cancellation check between passes, and the readback of each band into the host
+//! film (`readback`). It knows nothing of the scene beyond its bind group.
 
-use super::device::{scoped, wait};
+use super::device::scoped;
 use super::frame::{Frame, FrameParams, LOOP_CHECK};
+use super::pace::Pace;
 use super::pipeline::RenderPipeline;
 use super::plan::Plan;
 use super::readback::{add_band, Accumulated};
+use super::stream::Stream;
 use super::GpuError;
 use crate::render::Progress;
 
@@ -24,7 +26,7 @@ pub struct Target<'a> {
 }
 
 /// Renders `plan` on `target` (whose frame holds at least a band, and its feature sums when
-/// `features`), reporting to `progress`.
+/// `features`), reporting to `progress`, and adding what it measures to `pace`.
 ///
 /// A region of one band stays on the device across passes and is read back once. A region of
 /// several bands is rendered pass by pass over every band, each band read back and added to the
@@ -35,6 +37,7 @@ pub async fn render(
     plan: &Plan,
     features: bool,
     progress: &Progress,
+    pace: &mut Pace,
 ) -> Result<Accumulated, GpuError> {
     assert!(
         !features || target.frame.feature_capacity >= plan.band_pixels(),
@@ -46,7 +49,9 @@ pub async fn render(
     if resident {
         clear(target).await?;
     }
+    let mut stream = Stream::new(target, pace, progress);
     for pass in plan.passes() {
+        // Only passes begun are in flight: a cancellation leaves every pixel the same samples.
         if progress.is_cancelled() {
             out.cancelled = true;
             break;
@@ -61,10 +66,10 @@ pub async fn render(
                     loop_check: LOOP_CHECK,
                     ..params
                 };
-                dispatch(target, &params).await?;
-                progress.add_paths(params.paths());
+                stream.push(params).await?;
             }
             if !resident {
+                stream.finish().await?;
                 let samples = pass.len() as u32;
                 add_band(
                     target.device,
@@ -78,8 +83,9 @@ pub async fn render(
             }
         }
         done += pass.len() as u32;
-        progress.finish_pass();
+        stream.end_pass();
     }
+    stream.finish().await?;
     if resident && done > 0 {
         let band = (plan.region.y, plan.region.height);
         add_band(
@@ -104,30 +110,4 @@ async fn clear(target: &Target<'_>) -> Result<(), GpuError> {
         target.queue.submit([encoder.finish()]);
     })
     .await
-}
-
-/// Runs one dispatch and waits for it: one dispatch in flight keeps the cancellation check at
-/// most one dispatch late, and the queue never holds a long backlog of work.
-async fn dispatch(target: &Target<'_>, params: &FrameParams) -> Result<(), GpuError> {
-    scoped(target.device, || {
-        let frame = target.frame;
-        target
-            .queue
-            .write_buffer(&frame.params, 0, bytemuck::bytes_of(params));
-        let mut encoder = target.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&target.pipeline.pipeline);
-            pass.set_bind_group(0, target.scene, &[]);
-            pass.set_bind_group(1, &frame.group, &[]);
-            pass.dispatch_workgroups(
-                params.rect_width.div_ceil(WORKGROUP_SIZE.0),
-                params.rect_height.div_ceil(WORKGROUP_SIZE.1),
-                1,
-            );
-        }
-        target.queue.submit([encoder.finish()]);
-    })
-    .await?;
-    wait(target.device)
 }

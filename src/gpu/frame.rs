@@ -1,9 +1,11 @@
-//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters, the
+//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters (slots
+//! bound by dynamic offset), the
 //! accumulation buffer of per-pixel records for one band of rows, and the feature sums of the
 //! same pixels (`film::features::FeaturePixel`) when asked for, each with the staging buffer it
 //! is read back through. Made once per renderer and grown when a request needs a larger band, so
 //! repeated renders allocate nothing. It knows nothing of the scene.
 
+use super::stream::PARAM_SLOTS;
 use super::{device::scoped, pipeline::RenderPipeline, GpuError};
 use crate::film::features::FeaturePixel;
 use bytemuck::{Pod, Zeroable};
@@ -90,7 +92,10 @@ const _: () = assert!(FEATURE_BYTES <= RECORD_BYTES);
 pub struct Frame {
     /// Pixels the accumulation buffer holds.
     pub capacity: u64,
+    /// `stream::PARAM_SLOTS` slots of `FrameParams`, `param_stride` bytes apart (the device's
+    /// uniform offset alignment), bound one at a time by dynamic offset.
     pub params: wgpu::Buffer,
+    pub param_stride: u32,
     pub accumulation: wgpu::Buffer,
     /// Mappable copy of the accumulation, for readback.
     pub staging: wgpu::Buffer,
@@ -115,6 +120,8 @@ impl Frame {
         let bytes = capacity * RECORD_BYTES;
         let feature_capacity = if features { capacity } else { 1 };
         let feature_bytes = feature_capacity * FEATURE_BYTES;
+        let align = device.limits().min_uniform_buffer_offset_alignment;
+        let param_stride = (size_of::<FrameParams>() as u32).next_multiple_of(align);
         scoped(device, || {
             let buffer = |label, size, usage| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -127,7 +134,7 @@ impl Frame {
             use wgpu::BufferUsages as U;
             let params = buffer(
                 "frame parameters",
-                std::mem::size_of::<FrameParams>() as u64,
+                u64::from(param_stride * PARAM_SLOTS),
                 U::UNIFORM | U::COPY_DST,
             );
             let accumulation = buffer(
@@ -149,7 +156,11 @@ impl Frame {
                 entries: &[
                     wgpu::BindGroupEntry {
                         binding: 0,
-                        resource: params.as_entire_binding(),
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &params,
+                            offset: 0,
+                            size: std::num::NonZeroU64::new(size_of::<FrameParams>() as u64),
+                        }),
                     },
                     wgpu::BindGroupEntry {
                         binding: 1,
@@ -164,6 +175,7 @@ impl Frame {
             Frame {
                 capacity,
                 params,
+                param_stride,
                 accumulation,
                 staging,
                 feature_capacity,

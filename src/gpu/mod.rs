@@ -11,7 +11,8 @@
 //! - `pipeline`: bind group layouts and the compute pipeline.
 //! - `frame`: the frame bindings (parameters, accumulation records, readback buffer).
 //! - `plan`: the cut of a request into bands, passes and bounded dispatches.
-//! - `dispatch`: the loop that runs a plan; `readback`: records back into a `Film`.
+//! - `dispatch`: the loop that runs a plan; `stream`: its submissions in flight; `pace`: the
+//!   measured time per path that sizes dispatches; `readback`: records back into a `Film`.
 //! - `error`: `GpuError`.
 
 pub mod adapter;
@@ -19,11 +20,13 @@ pub mod device;
 pub mod dispatch;
 pub mod error;
 pub mod frame;
+pub mod pace;
 pub mod pipeline;
 pub mod plan;
 pub mod readback;
 pub mod shader;
 pub mod source_map;
+pub mod stream;
 pub mod upload;
 
 pub use device::Gpu;

@@ -49,6 +49,8 @@ pub struct Binding {
     pub binding: u32,
     pub name: &'static str,
     pub kind: BindingKind,
+    /// Bound at a dynamic offset (a slot of a larger buffer), given with each bind.
+    pub dynamic_offset: bool,
 }
 
 const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind) -> Binding {
@@ -57,6 +59,7 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
         binding,
         name,
         kind,
+        dynamic_offset: false,
     }
 }
 
@@ -74,10 +77,14 @@ pub const SCENE_BINDINGS: [Binding; 8] = [
     binding(0, 7, "geometry", BindingKind::Storage),
 ];
 
-/// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
-/// feature sums.
+/// Group 1 (`shaders/render.wgsl`): the frame parameters (a slot per dispatch, bound by
+/// dynamic offset, so that one submission holds several dispatches), the accumulation records
+/// and the feature sums.
 pub const FRAME_BINDINGS: [Binding; 3] = [
-    binding(1, 0, "frame", BindingKind::Uniform),
+    Binding {
+        dynamic_offset: true,
+        ..binding(1, 0, "frame", BindingKind::Uniform)
+    },
     binding(1, 1, "accumulation", BindingKind::StorageReadWrite),
     binding(1, 2, "feature_sums", BindingKind::StorageReadWrite),
 ];
@@ -88,7 +95,7 @@ fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
         visibility: wgpu::ShaderStages::COMPUTE,
         ty: wgpu::BindingType::Buffer {
             ty: b.kind.ty(),
-            has_dynamic_offset: false,
+            has_dynamic_offset: b.dynamic_offset,
             min_binding_size: None,
         },
         count: None,

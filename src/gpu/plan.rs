@@ -8,6 +8,7 @@ use super::frame::{FrameParams, RECORD_BYTES};
 use super::GpuError;
 use crate::render::Region;
 use std::ops::Range;
+use std::time::Duration;
 
 /// At most this many samples per pixel in one dispatch, so that small images still progress
 /// in several passes.
@@ -40,17 +41,31 @@ pub struct Budget {
     /// software adapters, whose loop cap (`SOFTWARE_LOOP_CAP`) counts every sample of a
     /// dispatch against one limit.
     pub samples_per_dispatch: u32,
+    /// What a dispatch aims at once the device's time per path is measured (`pace::Pace`):
+    /// within `rays_per_dispatch` still, and far below any watchdog.
+    pub dispatch_target: Duration,
 }
 
 impl Budget {
-    /// A hardware GPU: at hundreds of millions of rays per second, 2^25 rays (2^18 paths of
-    /// the default depth 50 at worst) take tens of milliseconds, far below the ~2 s watchdog of
-    /// desktop systems; typical paths are a few rays, so a dispatch is milliseconds.
+    /// A hardware GPU (integrated, or of unknown kind): at hundreds of millions of rays per
+    /// second, 2^25 rays (2^18 paths of the default depth 50 at worst) take tens of
+    /// milliseconds, far below the ~2 s watchdog of desktop systems; typical paths are a few
+    /// rays, so a dispatch is milliseconds.
     pub const HARDWARE: Budget = Budget {
         rays_per_dispatch: 1 << 25,
         pass_paths: 1 << 26,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
         samples_per_dispatch: MAX_SAMPLES_PER_DISPATCH,
+        dispatch_target: Duration::from_millis(20),
+    };
+
+    /// A discrete GPU: at a billion rays per second and more, 2^27 rays at worst (2^20 paths
+    /// of depth 50: half a 1080p image) still stay far below a watchdog, and typical
+    /// dispatches, aimed at 40 ms, are many waves long, so their tails cost little.
+    pub const DISCRETE: Budget = Budget {
+        rays_per_dispatch: 1 << 27,
+        dispatch_target: Duration::from_millis(40),
+        ..Budget::HARDWARE
     };
 
     /// A software adapter (lavapipe: about 0.5 M rays/s on two cores, see
@@ -61,12 +76,15 @@ impl Budget {
         pass_paths: 1 << 16,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
         samples_per_dispatch: 1,
+        dispatch_target: Duration::from_millis(50),
     };
 
     /// The budget for an adapter.
     pub fn for_adapter(info: &wgpu::AdapterInfo) -> Budget {
         if super::adapter::is_software(info) {
             Budget::SOFTWARE
+        } else if info.device_type == wgpu::DeviceType::DiscreteGpu {
+            Budget::DISCRETE
         } else {
             Budget::HARDWARE
         }

@@ -6,6 +6,7 @@
 use super::{Progress, Rendered, Request};
 use crate::gpu::dispatch::{self, Target};
 use crate::gpu::frame::{Frame, RECORD_BYTES};
+use crate::gpu::pace::Pace;
 use crate::gpu::pipeline::{self, RenderPipeline};
 use crate::gpu::plan::{Budget, Plan};
 use crate::gpu::upload::{self, SceneOnDevice};
@@ -21,6 +22,8 @@ pub struct GpuRenderer {
     scene: SceneOnDevice,
     scene_group: wgpu::BindGroup,
     budget: Budget,
+    /// The device's time per path, measured over the renders so far: it sizes the dispatches.
+    pace: Pace,
     /// The frame buffers of the largest band rendered so far.
     frame: Option<Frame>,
 }
@@ -47,6 +50,7 @@ impl GpuRenderer {
             scene,
             scene_group,
             budget,
+            pace: Pace::new(budget.dispatch_target),
             frame: None,
         })
     }
@@ -107,7 +111,8 @@ impl GpuRenderer {
             scene: &self.scene_group,
             frame: self.frame.as_ref().expect("grown above"),
         };
-        let out = dispatch::render(&target, &plan, request.features, progress).await?;
+        let pace = &mut self.pace;
+        let out = dispatch::render(&target, &plan, request.features, progress, pace).await?;
         // Errors outside the render's error scopes reach the device's watchers.
         self.gpu.health.check()?;
         Ok(Rendered {
@@ -131,7 +136,8 @@ impl GpuRenderer {
         Plan::new(
             request.region,
             request.samples.clone(),
-            self.budget.paths_per_dispatch(self.header.max_depth),
+            self.pace
+                .paths_per_dispatch(self.budget.paths_per_dispatch(self.header.max_depth)),
             bytes / RECORD_BYTES,
             self.budget.pass_paths,
         )

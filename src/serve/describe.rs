@@ -72,6 +72,7 @@ pub fn layout() -> Value {
                 "name": b.name,
                 "type": b.kind.name(),
                 "role": role,
+                "dynamicOffset": b.dynamic_offset,
             })
         })
         .collect();

@@ -99,7 +99,8 @@ async function compile(device, layout, kernel) {
   }
   const groups = [0, 1].map((group) => device.createBindGroupLayout({
     entries: layout.bindings.filter((b) => b.group === group).map((b) => ({
-      binding: b.binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.type },
+      binding: b.binding, visibility: GPUShaderStage.COMPUTE,
+      buffer: { type: b.type, hasDynamicOffset: b.dynamicOffset },
     })),
   }));
   device.pushErrorScope("validation");
@@ -299,6 +300,11 @@ function enqueue(work) {
   if (state.wake) state.wake();
 }
 
+// Offsets (all the first slot) for the dynamic-offset bindings of `group`.
+function dynamicOffsets(group) {
+  return state.layout.bindings.filter((b) => b.group === group && b.dynamicOffset).map(() => 0);
+}
+
 function frameParams(values) {
   const words = new Uint32Array(state.layout.frameParams.size / 4);
   for (const f of state.layout.frameParams.fields) {
@@ -329,7 +335,8 @@ async function step(count) {
       const pass = encoder.beginComputePass();
       pass.setPipeline(pipeline);
       pass.setBindGroup(0, scene.group);
-      pass.setBindGroup(1, acc.group);
+      // The frame parameters are bound by dynamic offset (slot 0: one dispatch per submit).
+      pass.setBindGroup(1, acc.group, dynamicOffsets(1));
       pass.dispatchWorkgroups(Math.ceil(acc.width / wx), Math.ceil(height / wy));
       pass.end();
       device.queue.submit([encoder.finish()]);
