@@ -137,5 +137,8 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 /// samples/s on the reference, example and 100k-primitive grid scenes, lavapipe (LLVM 15,
 /// 256-bit) 158,907 / 93,725 / 32,883: 13 to 15 times fewer (10 to 17 over three runs), before
 /// 2 to 5 s of pipeline compilation. A software rasteriser runs the megakernel's divergent
-/// paths in 8-wide SIMD lanes, while the CPU renderer runs them scalar.
+/// paths in 8-wide SIMD lanes, while the CPU renderer runs them scalar. Measured again with
+/// several dispatches per submission and submissions in flight (BENCHMARKS.md, "GPU host
+/// side"): lavapipe rendered 0.10 (example) and 0.10 (Cornell box) of the CPU renderer's
+/// samples per CPU-second, so this stays false until the benchmark says otherwise.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;
