@@ -1,9 +1,11 @@
-//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters, the
+//! The frame bindings (group 1 of `shaders/render.wgsl`): the per-dispatch parameters (slots
+//! bound by dynamic offset), the
 //! accumulation buffer of per-pixel records for one band of rows, and the feature sums of the
 //! same pixels (`film::features::FeaturePixel`) when asked for, each with the staging buffer it
 //! is read back through. Made once per renderer and grown when a request needs a larger band, so
 //! repeated renders allocate nothing. It knows nothing of the scene.
 
+use super::stream::PARAM_SLOTS;
 use super::{device::scoped, pipeline::RenderPipeline, GpuError};
 use crate::film::features::FeaturePixel;
 use bytemuck::{Pod, Zeroable};
@@ -29,9 +31,15 @@ pub struct FrameParams {
     pub band_width: u32,
     /// 1 when the kernel adds the samples' feature values to the feature buffer, else 0.
     pub features: u32,
-    pub _pad1: u32,
+    /// The trip count of the kernel's loop-cut detector (`LOOP_CHECK`; 0 turns it off): a loop
+    /// the compiler cannot fold, which runs fewer times only when the adapter cut loops short.
+    pub loop_check: u32,
     pub _pad2: u32,
 }
+
+/// The trip count of the loop-cut detector in `shaders/render.wgsl`: at least 2, so that a
+/// loop cut to one iteration shows.
+pub const LOOP_CHECK: u32 = 2;
 
 impl FrameParams {
     /// The paths (pixel samples) the dispatch traces.
@@ -54,7 +62,9 @@ pub struct AccumulationRecord {
     pub invalid: u32,
     /// BVH walks whose stack overflowed.
     pub overflows: u32,
-    pub _pad: u32,
+    /// Dispatches in which the adapter cut this pixel's loops short (a software adapter's
+    /// loop cap, `plan::SOFTWARE_LOOP_CAP`): its sums are wrong, and the render fails.
+    pub loops_cut: u32,
 }
 
 /// A (low, high) pair of words as a `u64`.
@@ -82,7 +92,10 @@ const _: () = assert!(FEATURE_BYTES <= RECORD_BYTES);
 pub struct Frame {
     /// Pixels the accumulation buffer holds.
     pub capacity: u64,
+    /// `stream::PARAM_SLOTS` slots of `FrameParams`, `param_stride` bytes apart (the device's
+    /// uniform offset alignment), bound one at a time by dynamic offset.
     pub params: wgpu::Buffer,
+    pub param_stride: u32,
     pub accumulation: wgpu::Buffer,
     /// Mappable copy of the accumulation, for readback.
     pub staging: wgpu::Buffer,
@@ -107,6 +120,8 @@ impl Frame {
         let bytes = capacity * RECORD_BYTES;
         let feature_capacity = if features { capacity } else { 1 };
         let feature_bytes = feature_capacity * FEATURE_BYTES;
+        let align = device.limits().min_uniform_buffer_offset_alignment;
+        let param_stride = (size_of::<FrameParams>() as u32).next_multiple_of(align);
         scoped(device, || {
             let buffer = |label, size, usage| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -119,7 +134,7 @@ impl Frame {
             use wgpu::BufferUsages as U;
             let params = buffer(
                 "frame parameters",
-                std::mem::size_of::<FrameParams>() as u64,
+                u64::from(param_stride * PARAM_SLOTS),
                 U::UNIFORM | U::COPY_DST,
             );
             let accumulation = buffer(
@@ -141,7 +156,11 @@ impl Frame {
                 entries: &[
                     wgpu::BindGroupEntry {
                         binding: 0,
-                        resource: params.as_entire_binding(),
+                        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                            buffer: &params,
+                            offset: 0,
+                            size: std::num::NonZeroU64::new(size_of::<FrameParams>() as u64),
+                        }),
                     },
                     wgpu::BindGroupEntry {
                         binding: 1,
@@ -156,6 +175,7 @@ impl Frame {
             Frame {
                 capacity,
                 params,
+                param_stride,
                 accumulation,
                 staging,
                 feature_capacity,

@@ -41,10 +41,11 @@ impl BindingKind {
         matches!(self, BindingKind::Storage | BindingKind::StorageReadWrite)
     }
 
-    fn ty(self) -> wgpu::BindingType {
+    /// The binding's type; a buffer `dynamic_offset` is bound at an offset given with each bind.
+    fn ty(self, dynamic_offset: bool) -> wgpu::BindingType {
         let buffer = |ty| wgpu::BindingType::Buffer {
             ty,
-            has_dynamic_offset: false,
+            has_dynamic_offset: dynamic_offset,
             min_binding_size: None,
         };
         match self {
@@ -69,6 +70,8 @@ pub struct Binding {
     pub binding: u32,
     pub name: &'static str,
     pub kind: BindingKind,
+    /// Bound at a dynamic offset (a slot of a larger buffer), given with each bind.
+    pub dynamic_offset: bool,
 }
 
 const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind) -> Binding {
@@ -77,6 +80,7 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
         binding,
         name,
         kind,
+        dynamic_offset: false,
     }
 }
 
@@ -97,10 +101,14 @@ pub const SCENE_BINDINGS: [Binding; 10] = [
     binding(0, 9, "texels", BindingKind::Texture2d),
 ];
 
-/// Group 1 (`shaders/render.wgsl`): the frame parameters, the accumulation records and the
-/// feature sums.
+/// Group 1 (`shaders/render.wgsl`): the frame parameters (a slot per dispatch, bound by
+/// dynamic offset, so that one submission holds several dispatches), the accumulation records
+/// and the feature sums.
 pub const FRAME_BINDINGS: [Binding; 3] = [
-    binding(1, 0, "frame", BindingKind::Uniform),
+    Binding {
+        dynamic_offset: true,
+        ..binding(1, 0, "frame", BindingKind::Uniform)
+    },
     binding(1, 1, "accumulation", BindingKind::StorageReadWrite),
     binding(1, 2, "feature_sums", BindingKind::StorageReadWrite),
 ];
@@ -109,7 +117,7 @@ fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding: b.binding,
         visibility: wgpu::ShaderStages::COMPUTE,
-        ty: b.kind.ty(),
+        ty: b.kind.ty(b.dynamic_offset),
         count: None,
     }
 }

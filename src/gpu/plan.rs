@@ -8,10 +8,18 @@ use super::frame::{FrameParams, RECORD_BYTES};
 use super::GpuError;
 use crate::render::Region;
 use std::ops::Range;
+use std::time::Duration;
 
 /// At most this many samples per pixel in one dispatch, so that small images still progress
 /// in several passes.
 pub const MAX_SAMPLES_PER_DISPATCH: u32 = 16;
+
+/// The most loop iterations gallivm (lavapipe, llvmpipe) lets one 8-lane chunk of an invocation
+/// run, all loops together, before it ends every loop after one iteration, silently. The kernel
+/// detects a cut (`GpuError::LoopsCut`); software adapters keep to one sample per dispatch, so
+/// that only a single sample of over this many loop iterations (hundreds of bounces, or rays
+/// through thousands of overlapping primitives) trips it.
+pub const SOFTWARE_LOOP_CAP: u32 = 65535;
 
 /// The accumulation buffer's size by default (further bounded by the device): 5.6 Mpixels of
 /// 48-byte records, so images up to 2560×1440 are one band. Larger gains little but memory.
@@ -29,16 +37,35 @@ pub struct Budget {
     /// The most bytes of the accumulation buffer (further bounded by the device's limits);
     /// regions that need more are rendered in bands of rows.
     pub accumulation_bytes: u64,
+    /// The most samples per pixel in one dispatch (at most `MAX_SAMPLES_PER_DISPATCH`): one on
+    /// software adapters, whose loop cap (`SOFTWARE_LOOP_CAP`) counts every sample of a
+    /// dispatch against one limit.
+    pub samples_per_dispatch: u32,
+    /// What a dispatch aims at once the device's time per path is measured (`pace::Pace`):
+    /// within `rays_per_dispatch` still, and far below any watchdog.
+    pub dispatch_target: Duration,
 }
 
 impl Budget {
-    /// A hardware GPU: at hundreds of millions of rays per second, 2^25 rays (2^18 paths of
-    /// the default depth 50 at worst) take tens of milliseconds, far below the ~2 s watchdog of
-    /// desktop systems; typical paths are a few rays, so a dispatch is milliseconds.
+    /// A hardware GPU (integrated, or of unknown kind): at hundreds of millions of rays per
+    /// second, 2^25 rays (2^18 paths of the default depth 50 at worst) take tens of
+    /// milliseconds, far below the ~2 s watchdog of desktop systems; typical paths are a few
+    /// rays, so a dispatch is milliseconds.
     pub const HARDWARE: Budget = Budget {
         rays_per_dispatch: 1 << 25,
         pass_paths: 1 << 26,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
+        samples_per_dispatch: MAX_SAMPLES_PER_DISPATCH,
+        dispatch_target: Duration::from_millis(20),
+    };
+
+    /// A discrete GPU: at a billion rays per second and more, 2^27 rays at worst (2^20 paths
+    /// of depth 50: half a 1080p image) still stay far below a watchdog, and typical
+    /// dispatches, aimed at 40 ms, are many waves long, so their tails cost little.
+    pub const DISCRETE: Budget = Budget {
+        rays_per_dispatch: 1 << 27,
+        dispatch_target: Duration::from_millis(40),
+        ..Budget::HARDWARE
     };
 
     /// A software adapter (lavapipe: about 0.5 M rays/s on two cores, see
@@ -48,12 +75,16 @@ impl Budget {
         rays_per_dispatch: 1 << 21,
         pass_paths: 1 << 16,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
+        samples_per_dispatch: 1,
+        dispatch_target: Duration::from_millis(50),
     };
 
     /// The budget for an adapter.
     pub fn for_adapter(info: &wgpu::AdapterInfo) -> Budget {
         if super::adapter::is_software(info) {
             Budget::SOFTWARE
+        } else if info.device_type == wgpu::DeviceType::DiscreteGpu {
+            Budget::DISCRETE
         } else {
             Budget::HARDWARE
         }
@@ -135,6 +166,15 @@ impl Plan {
             samples_per_dispatch,
             samples_per_pass,
         })
+    }
+
+    /// The plan with at most `max` samples per dispatch (and so per pass on one band).
+    pub fn with_samples_per_dispatch(mut self, max: u32) -> Plan {
+        self.samples_per_dispatch = self.samples_per_dispatch.min(max.max(1));
+        if self.is_resident() {
+            self.samples_per_pass = self.samples_per_dispatch;
+        }
+        self
     }
 
     /// Whether the region is one band, which then stays on the device from the first pass to
@@ -248,5 +288,10 @@ mod tests {
         assert!(one.is_resident());
         assert_eq!(one.samples_per_pass, one.samples_per_dispatch);
         assert_eq!(one.samples_per_dispatch, MAX_SAMPLES_PER_DISPATCH);
+        let capped = one.with_samples_per_dispatch(1);
+        assert_eq!(
+            (capped.samples_per_dispatch, capped.samples_per_pass),
+            (1, 1)
+        );
     }
 }

@@ -8,7 +8,7 @@
 // The frame parameters this page sets, by the names /api/layout gives them.
 const FRAME_VALUES = [
   "first_sample", "sample_count", "rect_x", "rect_y", "rect_width", "rect_height",
-  "band_x", "band_y", "band_width", "features",
+  "band_x", "band_y", "band_width", "features", "loop_check",
 ];
 // The roles of the frame bindings this page makes buffers for.
 const FRAME_ROLES = ["params", "accumulation", "features"];
@@ -100,7 +100,8 @@ async function compile(device, layout, kernel) {
   const groups = [0, 1].map((group) => device.createBindGroupLayout({
     entries: layout.bindings.filter((b) => b.group === group).map((b) => b.type === "texture-2d"
       ? { binding: b.binding, visibility: GPUShaderStage.COMPUTE, texture: { sampleType: "unfilterable-float" } }
-      : { binding: b.binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.type } }),
+      : { binding: b.binding, visibility: GPUShaderStage.COMPUTE,
+          buffer: { type: b.type, hasDynamicOffset: b.dynamicOffset } }),
   }));
   device.pushErrorScope("validation");
   const pipeline = await device.createComputePipelineAsync({
@@ -310,6 +311,11 @@ function enqueue(work) {
   if (state.wake) state.wake();
 }
 
+// Offsets (all the first slot) for the dynamic-offset bindings of `group`.
+function dynamicOffsets(group) {
+  return state.layout.bindings.filter((b) => b.group === group && b.dynamicOffset).map(() => 0);
+}
+
 function frameParams(values) {
   const words = new Uint32Array(state.layout.frameParams.size / 4);
   for (const f of state.layout.frameParams.fields) {
@@ -334,13 +340,14 @@ async function step(count) {
       device.queue.writeBuffer(acc.params, 0, frameParams({
         first_sample: state.samples + s, sample_count: samples, rect_x: 0, rect_y: y,
         rect_width: acc.width, rect_height: height, band_x: 0, band_y: 0,
-        band_width: acc.width, features: 0,
+        band_width: acc.width, features: 0, loop_check: 2,
       }));
       const encoder = device.createCommandEncoder();
       const pass = encoder.beginComputePass();
       pass.setPipeline(pipeline);
       pass.setBindGroup(0, scene.group);
-      pass.setBindGroup(1, acc.group);
+      // The frame parameters are bound by dynamic offset (slot 0: one dispatch per submit).
+      pass.setBindGroup(1, acc.group, dynamicOffsets(1));
       pass.dispatchWorkgroups(Math.ceil(acc.width / wx), Math.ceil(height / wy));
       pass.end();
       device.queue.submit([encoder.finish()]);
