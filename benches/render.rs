@@ -1,5 +1,5 @@
 //! Render speed: flatten (BVH build) time, samples per second and rays per second of each
-//! renderer on the format's example scene, the Cornell box of `scenes/cornell.cfg` and a
+//! renderer on the format's example scene, the Cornell box of `scenes/cornell.cfg`, the second book's final scene and a
 //! generated scene of over 100,000 primitives, all through the render facade
 //! (`raytracer::render`); the GPU's rate against the CPU renderer on every core, and samples per
 //! second of the process's processor time (`getrusage`: on a software adapter the GPU is these
@@ -433,6 +433,11 @@ fn chosen_scenes() -> Vec<(String, Scene)> {
         ("example.cfg", file_scene("example.cfg", WIDTH, HEIGHT)),
         // Square, so 120 × 120: as many pixels as the others.
         ("cornell.cfg", file_scene("cornell.cfg", 120, 120)),
+        // The second book's final scene: 1,407 primitives, motion, media, an image and noise.
+        (
+            "next_week_final.cfg",
+            file_scene("next_week_final.cfg", 120, 120),
+        ),
         ("grid (2×224² + 2 = 100,354 primitives)", grid_scene(224)),
     ];
     let reference = ("reference (3 primitives)".to_string(), reference_scene());

@@ -278,13 +278,22 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             // Perlin marble magnifies the last-bit differences of a hit point (which every
             // other scene shows as ≤ 1.8e-7 in a pixel) by its gradient: 10·turb over 7 octaves,
             // the finest 64 times the base frequency. Measured on llvmpipe: 8.6e-7 in a pixel of
-            // perlin_spheres.cfg, 1.5e-8 in simple_light.cfg, mean 9.6e-9; held to 2e-6.
+            // perlin_spheres.cfg, 1.5e-8 in simple_light.cfg, mean 9.6e-9; held to 2e-6. The
+            // second book's final scene has its marble sphere 300 to 400 units from the origin,
+            // where a coordinate's last bit is 16 to 32 times larger than in the book's Perlin
+            // scenes (radius 2 around the origin): measured 5.6e-6 in a pixel, mean 3.9e-8;
+            // held to 1e-5.
+            let pixel = if name == "next_week_final.cfg" {
+                1e-5
+            } else {
+                2e-6
+            };
             twins::agree_within(
                 &name,
                 &cpu.film,
                 &gpu.film,
                 &format!("GPU on {}", adapter_name()),
-                2e-6,
+                pixel,
                 twins::SOFTWARE_MEAN_TOLERANCE,
             )
         } else {

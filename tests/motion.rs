@@ -58,6 +58,7 @@ fn row_scene(camera: Camera, sphere: Object) -> Scene {
         lights: Lights::default(),
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

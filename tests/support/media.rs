@@ -72,6 +72,7 @@ pub fn camera(from: Vec3, at: Vec3, up: Vec3, vfov: f32, pixels: u32, spp: u32) 
         max_depth: 256,
         seed: 11,
         path: raytracer::scene::CameraPath::STILL,
+        shutter: [0.0, 1.0],
     }
 }
 
@@ -83,6 +84,7 @@ fn scene(camera: Camera, objects: Vec<Object>, materials: Vec<Material>, lights:
         lights,
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }
 

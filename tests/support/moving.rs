@@ -215,5 +215,6 @@ pub fn scene(camera: Camera, s: f32, at: Vec3) -> Scene {
         },
         meshes: vec![quad()],
         instances,
+        images: Vec::new(),
     }
 }

@@ -34,6 +34,7 @@ pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
             max_depth: 8,
             seed: 5,
             path: CameraPath::STILL,
+            shutter: [0.0, 1.0],
         },
         objects: vec![sphere; n as usize],
         materials: vec![Material::Lambertian {
@@ -45,6 +46,7 @@ pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
         },
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     };
     flatten(&scene).expect("the stacked spheres flatten")
 }
