@@ -161,11 +161,14 @@ fn surface_vertex(hit: Hit, albedo: vec3<f32>) -> Vertex {
     return Vertex(hit.p, hit.err, normal, shading, albedo, false, 0.0, vec3<f32>(0.0));
 }
 
-// The vertex of an interaction of `ray` at distance s in the medium `medium`.
+// The vertex of an interaction of `ray` at distance s in the medium `medium`, whose albedo is
+// its texture's colour there (a world-space texture: a medium has no texture coordinates).
 fn medium_vertex(medium: u32, ray: Ray, s: f32) -> Vertex {
     let record = materials[medium];
     let zero = vec3<f32>(0.0);
-    return Vertex(ray_at(ray, s), zero, zero, zero, record.even, true, record.scale, ray.direction);
+    let p = ray_at(ray, s);
+    let albedo = texture_value(record, p, vec2<f32>(0.0));
+    return Vertex(p, zero, zero, zero, albedo, true, record.g, ray.direction);
 }
 
 // Scattering in a medium: a direction from the phase function, weighted by the albedo.

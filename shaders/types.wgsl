@@ -103,7 +103,7 @@ struct MaterialRecord {
     odd: vec3<f32>,
     param: f32,         // METAL: fuzz; DIELECTRIC: refractive index
     texture: u32,       // TEXTURE_*; NONE for DIELECTRIC
-    scale: f32,         // CHECKER: cell side; NOISE: frequency; MEDIUM: Henyey-Greenstein g
+    scale: f32,         // CHECKER: cell side; NOISE: frequency
     _pad: vec2<u32>,
     uv_scale: vec2<f32>,  // IMAGE: texture coordinates' scale and offset
     uv_offset: vec2<f32>,
@@ -112,7 +112,8 @@ struct MaterialRecord {
     height: u32,
     wrap: u32,          // IMAGE: WRAP_*
     medium: u32,        // DIELECTRIC, INTERFACE: the medium inside, or NONE
-    _pad_medium: array<u32, 3>,
+    g: f32,             // MEDIUM: Henyey-Greenstein g (its albedo is the texture's colour)
+    _pad_medium: vec2<u32>,
 }
 
 struct LightRecord {

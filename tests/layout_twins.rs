@@ -155,7 +155,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "MaterialRecord",
         size_of::<MaterialRecord>(),
         fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad, uv_scale,
-            uv_offset, image, width, height, wrap, medium, _pad_medium),
+            uv_offset, image, width, height, wrap, medium, g, _pad_medium),
         &[],
     );
     check(

@@ -10,7 +10,7 @@ mod media;
 use raytracer::config::MemoryResolver;
 use raytracer::cpu::trace_sample;
 use raytracer::layout::{flatten, SceneBuffers};
-use raytracer::scene::{self, Material, Scene};
+use raytracer::scene::{self, Material, Scene, Texture};
 
 /// Every sample's radiance (the mean of its channels, which are equal here) over every pixel.
 fn samples(scene: &Scene) -> (SceneBuffers, Vec<f64>) {
@@ -172,16 +172,19 @@ fn the_medium_keys_load_with_their_defaults_and_boundaries() {
         );
     };
     assert_eq!((ior, medium.density, medium.g), (1.5, 2.0, -0.3));
+    let Texture::Solid(albedo) = medium.albedo else {
+        panic!("a colour is a solid albedo: {:?}", medium.albedo);
+    };
     assert!(
-        (medium.albedo - glam::Vec3::new(0.2, 0.4, 0.9))
+        (albedo - glam::Vec3::new(0.2, 0.4, 0.9))
             .abs()
             .max_element()
             < 1e-6
     );
-    let fog = s.lights.fog.expect("the fog");
+    let fog = s.lights.fog.clone().expect("the fog");
     assert_eq!(
         (fog.density, fog.albedo, fog.g),
-        (0.001, glam::Vec3::ONE, 0.5)
+        (0.001, Texture::Solid(glam::Vec3::ONE), 0.5)
     );
     // Laid out: the boundaries' records point at medium records after the surface materials,
     // and the header at the fog's.
@@ -199,7 +202,64 @@ fn the_medium_keys_load_with_their_defaults_and_boundaries() {
         (glass.kind, glass.param),
         (raytracer::layout::MATERIAL_DIELECTRIC, 1.5)
     );
-    assert_eq!(records[glass.medium as usize].scale, -0.3);
+    assert_eq!(records[glass.medium as usize].g, -0.3);
     assert_eq!(records[b.header.fog as usize].param, 0.001);
     assert_eq!(b.header.media, 3);
+}
+
+#[test]
+fn a_medium_takes_a_world_space_texture_as_its_albedo() {
+    let loaded = load(&format!(
+        "{CAMERA}primitives : {{ \
+         spheres = ( {{ x = 0; y = 0; z = 0; r = 1; medium = {{ density = 0.5; \
+                        texture = {{ name = \"noise\"; scale = 4.0; }}; }}; }}, \
+                     {{ x = 3; y = 0; z = 0; r = 1; medium = {{ density = 0.5; \
+                        texture = {{ name = \"checker\"; even = {{ r = 0.9; g = 0.9; b = 0.9; }}; odd = {{ r = 0.1; g = 0.1; b = 0.1; }}; scale = 0.5; }}; }}; }} ); }};\n\
+         lights : {{ ambient = 1.0; }};\n"
+    ));
+    let s = &loaded.scene;
+    let albedo = |i: usize| match &s.materials[s.objects[i].material.0 as usize] {
+        Material::MediumBoundary { medium, .. } => medium.albedo.clone(),
+        other => panic!("a boundary: {other:?}"),
+    };
+    assert_eq!(
+        albedo(0),
+        Texture::Noise {
+            color: glam::Vec3::ONE,
+            scale: 4.0
+        }
+    );
+    assert!(matches!(albedo(1), Texture::Checker { scale: 0.5, .. }));
+    // Laid out: the medium records carry the texture (the noise linked to its tables), and a
+    // point in the medium reads it as a surface would.
+    let b = flatten(s).unwrap();
+    let record =
+        |i: usize| b.materials[b.materials[s.objects[i].material.0 as usize].medium as usize];
+    let (noise, checker) = (record(0), record(1));
+    assert_eq!(
+        (noise.kind, noise.texture, noise.scale, noise.param),
+        (
+            raytracer::layout::MATERIAL_MEDIUM,
+            raytracer::layout::TEXTURE_NOISE,
+            4.0,
+            0.5
+        )
+    );
+    assert_eq!(checker.texture, raytracer::layout::TEXTURE_CHECKER);
+    let at = |m: &raytracer::layout::MaterialRecord, p: glam::Vec3| {
+        raytracer::cpu::texture::texture_value(&b, m, p, glam::Vec2::ZERO)
+    };
+    assert_eq!(
+        at(&checker, glam::Vec3::splat(0.25)),
+        glam::Vec3::splat(0.9)
+    );
+    assert_eq!(
+        at(&checker, glam::Vec3::new(0.75, 0.25, 0.25)),
+        glam::Vec3::splat(0.1)
+    );
+    let marble = at(&noise, glam::Vec3::new(0.1, 0.2, 0.3));
+    assert!(
+        marble.min_element() >= 0.0 && marble.max_element() <= 1.0,
+        "{marble}"
+    );
 }

@@ -26,7 +26,7 @@ use super::sample::Sample;
 use super::sampling::power_heuristic;
 use super::texture::texture_value;
 use crate::layout::*;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// Bounces after which Russian roulette may end a path.
 pub const ROULETTE_DEPTH: u32 = 3;
@@ -230,17 +230,19 @@ fn surface_vertex(hit: &Hit, albedo: Vec3) -> Vertex {
     }
 }
 
-/// The vertex of an interaction of `ray` at distance `s` in the medium `medium`.
+/// The vertex of an interaction of `ray` at distance `s` in the medium `medium`, whose albedo
+/// is its texture's colour there (a world-space texture: a medium has no texture coordinates).
 fn medium_vertex(buffers: &SceneBuffers, medium: u32, ray: &Ray, s: f32) -> Vertex {
     let record = &buffers.materials[medium as usize];
+    let p = ray.at(s);
     Vertex {
-        p: ray.at(s),
+        p,
         err: Vec3::ZERO,
         normal: Vec3::ZERO,
         shading: Vec3::ZERO,
-        albedo: Vec3::from(record.even),
+        albedo: texture_value(buffers, record, p, Vec2::ZERO),
         in_medium: true,
-        g: record.scale,
+        g: record.g,
         d: ray.direction,
     }
 }

@@ -147,7 +147,15 @@ pub fn shadow_transmittance(
             }
         } else {
             let time = ray.time;
-            spawn_ray_to(h.p, h.err, h.normal, ls.point, ls.point_err, ls.normal, time)
+            spawn_ray_to(
+                h.p,
+                h.err,
+                h.normal,
+                ls.point,
+                ls.point_err,
+                ls.normal,
+                time,
+            )
         };
     }
     (0.0, MEDIUM_CROSSINGS)

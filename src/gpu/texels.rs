@@ -117,4 +117,3 @@ pub fn upload_texels(
     queue.submit([encoder.finish()]);
     texture.create_view(&wgpu::TextureViewDescriptor::default())
 }
-

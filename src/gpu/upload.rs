@@ -6,8 +6,8 @@
 //! image textures' atlas (`texels`, binding 9) likewise. It knows nothing of what the records
 //! mean.
 
-pub use super::texels::{texel_bytes, texel_extent};
 use super::texels::{check_texels, upload_texels};
+pub use super::texels::{texel_bytes, texel_extent};
 use super::GpuError;
 use crate::layout::SceneBuffers;
 use bytemuck::Pod;

@@ -44,7 +44,12 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     for material in &scene.materials {
         push_material(&mut materials, material, &scene.images, &texels);
     }
-    let (fog, media) = push_media(&mut materials, &scene.materials, scene.lights.fog.as_ref());
+    let (fog, media) = push_media(
+        &mut materials,
+        &scene.materials,
+        scene.lights.fog.as_ref(),
+        (&scene.images, &texels),
+    );
     let sources = Sources::new(scene, &mut materials)?;
     check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;

@@ -86,18 +86,14 @@ pub fn material_record(material: &Material, images: &[Image], texels: &Texels) -
     }
 }
 
-/// The MATERIAL_MEDIUM record of `medium`.
-pub fn medium_record(medium: &Medium) -> MaterialRecord {
+/// The MATERIAL_MEDIUM record of `medium`: its albedo's texture fields, its density and g.
+pub fn medium_record(medium: &Medium, images: &[Image], texels: &Texels) -> MaterialRecord {
     MaterialRecord {
-        even: medium.albedo.to_array(),
         kind: MATERIAL_MEDIUM,
-        odd: medium.albedo.to_array(),
         param: medium.density,
-        texture: TEXTURE_SOLID,
-        scale: medium.g,
-        uv_scale: [1.0; 2],
+        g: medium.g,
         medium: NONE,
-        ..MaterialRecord::default()
+        ..texture_record(&medium.albedo, images, texels)
     }
 }
 
@@ -109,16 +105,17 @@ pub fn push_media(
     materials: &mut Vec<MaterialRecord>,
     scene_materials: &[Material],
     fog: Option<&Medium>,
+    (images, texels): (&[Image], &Texels),
 ) -> (u32, u32) {
     let first = materials.len();
     for (index, material) in scene_materials.iter().enumerate() {
         if let Material::MediumBoundary { medium, .. } = material {
             materials[index].medium = materials.len() as u32;
-            materials.push(medium_record(medium));
+            materials.push(medium_record(medium, images, texels));
         }
     }
     let fog = fog.map_or(NONE, |medium| {
-        materials.push(medium_record(medium));
+        materials.push(medium_record(medium, images, texels));
         (materials.len() - 1) as u32
     });
     (fog, (materials.len() - first) as u32)

@@ -223,7 +223,7 @@ pub struct MaterialRecord {
     /// `TEXTURE_*`; NONE for DIELECTRIC, which has no colour.
     pub texture: u32,
     /// CHECKER: the side of a cell, in scene units (CHECKER_UV: in texture units); NOISE: the
-    /// marble's frequency; MEDIUM: the Henyey–Greenstein asymmetry g; otherwise 1.
+    /// marble's frequency; otherwise 1.
     pub scale: f32,
     pub _pad: [u32; 2],
     /// IMAGE: the texture coordinates' scale and offset; (1, 1) and (0, 0) otherwise.
@@ -240,7 +240,9 @@ pub struct MaterialRecord {
     /// DIELECTRIC, INTERFACE: the MATERIAL_MEDIUM record that fills the primitive's inside
     /// (the side its normals point away from), or NONE (clear glass); NONE for the others.
     pub medium: u32,
-    pub _pad_medium: [u32; 3],
+    /// MEDIUM: the Henyey–Greenstein asymmetry g (its albedo is the texture's colour).
+    pub g: f32,
+    pub _pad_medium: [u32; 2],
 }
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`

@@ -137,7 +137,8 @@ impl GpuRenderer {
         Plan::new(
             request.region,
             request.samples.clone(),
-            self.pace.paths_per_dispatch(self.budget.paths_for(&self.header)),
+            self.pace
+                .paths_per_dispatch(self.budget.paths_for(&self.header)),
             bytes / RECORD_BYTES,
             self.budget.pass_paths,
         )

@@ -43,7 +43,7 @@ pub fn centre(size: f32, far: bool) -> Vec3 {
 pub fn medium(density: f32, albedo: f32) -> Medium {
     Medium {
         density,
-        albedo: Vec3::splat(albedo),
+        albedo: Texture::Solid(Vec3::splat(albedo)),
         g: 0.0,
     }
 }
@@ -196,7 +196,7 @@ pub fn furnace(size: f32, far: bool, tau: f32, g: f32, pixels: u32, spp: u32) ->
     );
     let material = boundary(Medium {
         density: tau / size,
-        albedo: Vec3::ONE,
+        albedo: Texture::Solid(Vec3::ONE),
         g,
     });
     scene(camera, vec![sphere], vec![material], lights)

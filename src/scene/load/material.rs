@@ -157,7 +157,7 @@ fn surface_solid(v: &Value, d: &mut Diags, key: &str, emitter: bool) -> Option<V
 /// `texture = { name = "checker"; even; odd; scale; space; }` (scale > 0, default 1; space
 /// "world" (default) or "uv"), `texture = { name = "image"; file; factor; wrap; scale; offset; }`
 /// or `texture = { name = "noise"; color; scale; }`.
-fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
+pub fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
     let mut g = Group::of(v, "`texture`", d)?;
     let name_value = g.require("name", d)?;
     let name = values::name(&name_value, d, "name")?;

@@ -579,7 +579,7 @@ fn material_key(m: &Material) -> Vec<u32> {
         Material::MediumBoundary { ref_idx, medium } => {
             out.extend([4, ref_idx.map_or(u32::MAX, f32::to_bits)]);
             out.extend([medium.density, medium.g].map(f32::to_bits));
-            out.extend(medium.albedo.to_array().map(f32::to_bits));
+            texture(&medium.albedo, &mut out);
         }
     }
     out
