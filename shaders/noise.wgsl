@@ -57,3 +57,18 @@ fn turbulence(base: u32, p: vec3<f32>) -> f32 {
 fn marble(m: MaterialRecord, p: vec3<f32>) -> f32 {
     return 0.5 * (1.0 + sin_poly(m.scale * p.z + 10.0 * turbulence(m.image, p)));
 }
+
+// The material's noise pattern (wrap: NOISE_*) at p: smooth, turbulence or marble.
+fn noise_value(m: MaterialRecord, p: vec3<f32>) -> f32 {
+    switch m.wrap {
+        case NOISE_SMOOTH: {
+            return 0.5 * (1.0 + perlin(m.image, m.scale * p));
+        }
+        case NOISE_TURBULENCE: {
+            return turbulence(m.image, m.scale * p);
+        }
+        default: {
+            return marble(m, p);
+        }
+    }
+}

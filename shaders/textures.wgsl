@@ -25,7 +25,7 @@ fn texture_value(texture: MaterialRecord, p: vec3<f32>, uv: vec2<f32>) -> vec3<f
             return texture.even * image_value(texture, uv);
         }
         case TEXTURE_NOISE: {
-            return texture.even * marble(texture, p);
+            return texture.even * noise_value(texture, p);
         }
         default: {
             return texture.even;

@@ -33,6 +33,9 @@ const TEXTURE_IMAGE: u32 = 3u;
 const TEXTURE_NOISE: u32 = 4u;
 const WRAP_REPEAT: u32 = 0u;
 const WRAP_CLAMP: u32 = 1u;
+const NOISE_MARBLE: u32 = 0u;
+const NOISE_SMOOTH: u32 = 1u;
+const NOISE_TURBULENCE: u32 = 2u;
 const NOISE_POINTS: u32 = 256u;
 const PLANE_TILE: f32 = 1.0;
 
@@ -110,7 +113,7 @@ struct MaterialRecord {
     image: u32,         // IMAGE: first row of its atlas band; NOISE: first geometry record of its tables
     width: u32,         // IMAGE: size in texels
     height: u32,
-    wrap: u32,          // IMAGE: WRAP_*
+    wrap: u32,          // IMAGE: WRAP_*; NOISE: NOISE_*, the pattern
     medium: u32,        // DIELECTRIC, INTERFACE: the medium inside, or NONE
     g: f32,             // MEDIUM: Henyey-Greenstein g (its albedo is the texture's colour)
     _pad_medium: vec2<u32>,

@@ -226,7 +226,8 @@ fn a_medium_takes_a_world_space_texture_as_its_albedo() {
         albedo(0),
         Texture::Noise {
             color: glam::Vec3::ONE,
-            scale: 4.0
+            scale: 4.0,
+            pattern: scene::NoisePattern::Marble,
         }
     );
     assert!(matches!(albedo(1), Texture::Checker { scale: 0.5, .. }));

@@ -1,11 +1,12 @@
 //! The book's Perlin noise ("Ray Tracing: The Next Week", ch. 5): random unit vectors at the
 //! lattice points, chosen through three permutations, their dot products with the offsets mixed
 //! trilinearly under Hermite smoothing; turbulence as 7 octaves of it; the marble pattern
-//! 0.5·(1 + sin(scale·z + 10·turb(p))). The tables are `layout::noise`'s, in `geometry` from
+//! 0.5·(1 + sin(scale·z + 10·turb(p))), and the smooth and turbulent patterns of the book's
+//! earlier steps (`noise_value`). The tables are `layout::noise`'s, in `geometry` from
 //! the material's `image` record. The twin of `shaders/noise.wgsl`.
 
 use super::trig::sin;
-use crate::layout::{MaterialRecord, NOISE_POINTS};
+use crate::layout::{MaterialRecord, NOISE_POINTS, NOISE_SMOOTH, NOISE_TURBULENCE};
 use glam::{Vec3, Vec4};
 
 /// The lattice index `i` (a whole f32) modulo 256, computed exactly in f32 for |i| < 2²⁴
@@ -70,6 +71,16 @@ pub fn marble(geometry: &[[f32; 4]], m: &MaterialRecord, p: Vec3) -> f32 {
     0.5 * (1.0 + sin(m.scale * p.z + 10.0 * turbulence(geometry, m.image, p)))
 }
 
+/// The material's noise pattern (`wrap`: `NOISE_*`) at `p`: smooth 0.5·(1 + noise(scale·p)),
+/// turbulence turb(scale·p), or marble.
+pub fn noise_value(geometry: &[[f32; 4]], m: &MaterialRecord, p: Vec3) -> f32 {
+    match m.wrap {
+        NOISE_SMOOTH => 0.5 * (1.0 + perlin(geometry, m.image, m.scale * p)),
+        NOISE_TURBULENCE => turbulence(geometry, m.image, m.scale * p),
+        _ => marble(geometry, m, p),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,5 +124,28 @@ mod tests {
             .iter()
             .fold((1.0f32, 0.0f32), |(lo, hi), &v| (lo.min(v), hi.max(v)));
         assert!(lo < 0.1 && hi > 0.9, "{lo} {hi}");
+    }
+
+    #[test]
+    fn the_three_patterns_are_the_books_formulas() {
+        let t = noise_tables();
+        let with = |wrap| MaterialRecord {
+            scale: 4.0,
+            wrap,
+            ..MaterialRecord::default()
+        };
+        let (smooth, turb, marbled) = (
+            with(NOISE_SMOOTH),
+            with(NOISE_TURBULENCE),
+            with(crate::layout::NOISE_MARBLE),
+        );
+        for i in 0..200 {
+            let p = Vec3::new(0.1 + i as f32 * 0.037, 0.2, -0.3 + i as f32 * 0.011);
+            let s = noise_value(&t, &smooth, p);
+            assert_eq!(s, 0.5 * (1.0 + perlin(&t, 0, 4.0 * p)));
+            assert!((0.0..=1.0).contains(&s), "{s}");
+            assert_eq!(noise_value(&t, &turb, p), turbulence(&t, 0, 4.0 * p));
+            assert_eq!(noise_value(&t, &marbled, p), marble(&t, &marbled, p));
+        }
     }
 }

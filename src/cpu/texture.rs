@@ -2,7 +2,7 @@
 //! texture coordinates. The twin of `texture_value` in `shaders/textures.wgsl`.
 
 use super::filter::image_value;
-use super::noise::marble;
+use super::noise::noise_value;
 use crate::layout::{
     MaterialRecord, SceneBuffers, TEXTURE_CHECKER, TEXTURE_CHECKER_UV, TEXTURE_IMAGE, TEXTURE_NOISE,
 };
@@ -36,7 +36,7 @@ pub fn texture_value(buffers: &SceneBuffers, texture: &MaterialRecord, p: Vec3, 
         ),
         TEXTURE_CHECKER_UV => parity(texture, (uv.x / s).floor() + (uv.y / s).floor()),
         TEXTURE_IMAGE => Vec3::from(texture.even) * image_value(&buffers.texels, texture, uv),
-        TEXTURE_NOISE => Vec3::from(texture.even) * marble(&buffers.geometry, texture, p),
+        TEXTURE_NOISE => Vec3::from(texture.even) * noise_value(&buffers.geometry, texture, p),
         _ => Vec3::from(texture.even),
     }
 }

@@ -4,7 +4,7 @@
 
 use super::texels::Texels;
 use super::*;
-use crate::scene::{CheckerSpace, Image, Material, Medium, Texture, Wrap};
+use crate::scene::{CheckerSpace, Image, Material, Medium, NoisePattern, Texture, Wrap};
 use glam::Vec3;
 
 /// The texture fields of a record: everything but the material's kind and parameter.
@@ -31,7 +31,18 @@ fn texture_record(texture: &Texture, images: &[Image], texels: &Texels) -> Mater
             };
             plain(kind, even, odd, scale)
         }
-        Texture::Noise { color, scale } => plain(TEXTURE_NOISE, color, color, scale),
+        Texture::Noise {
+            color,
+            scale,
+            pattern,
+        } => MaterialRecord {
+            wrap: match pattern {
+                NoisePattern::Marble => NOISE_MARBLE,
+                NoisePattern::Smooth => NOISE_SMOOTH,
+                NoisePattern::Turbulence => NOISE_TURBULENCE,
+            },
+            ..plain(TEXTURE_NOISE, color, color, scale)
+        },
         Texture::Image {
             image,
             factor,

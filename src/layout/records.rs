@@ -64,6 +64,10 @@ pub const TEXTURE_NOISE: u32 = 4;
 // Wrap modes of an image texture, in `MaterialRecord::wrap`.
 pub const WRAP_REPEAT: u32 = 0;
 pub const WRAP_CLAMP: u32 = 1;
+/// NOISE: the pattern, in `MaterialRecord::wrap`.
+pub const NOISE_MARBLE: u32 = 0;
+pub const NOISE_SMOOTH: u32 = 1;
+pub const NOISE_TURBULENCE: u32 = 2;
 
 /// The entries of each Perlin table (`layout::noise`).
 pub const NOISE_POINTS: u32 = 256;
@@ -235,7 +239,7 @@ pub struct MaterialRecord {
     /// IMAGE: the image's size in texels (the band's top-left corner); 0 otherwise.
     pub width: u32,
     pub height: u32,
-    /// IMAGE: `WRAP_*`.
+    /// IMAGE: `WRAP_*`; NOISE: `NOISE_*`, the pattern.
     pub wrap: u32,
     /// DIELECTRIC, INTERFACE: the MATERIAL_MEDIUM record that fills the primitive's inside
     /// (the side its normals point away from), or NONE (clear glass); NONE for the others.

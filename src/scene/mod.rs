@@ -35,7 +35,7 @@ pub use medium::Medium;
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
 pub use shape::{rect_point, Axis, Object, Placing, Shape};
-pub use texture::{CheckerSpace, Image, ImageId, Texture, Wrap};
+pub use texture::{CheckerSpace, Image, ImageId, NoisePattern, Texture, Wrap};
 pub use transform::{Singular, Transform, MAX_CONDITION};
 
 /// A complete, validated scene, ready to be flattened by `layout`.

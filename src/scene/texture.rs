@@ -26,9 +26,25 @@ pub enum Texture {
         scale: Vec2,
         offset: Vec2,
     },
-    /// The book's Perlin marble (`noise`): `color · 0.5·(1 + sin(scale·z + 10·turb(p)))` at
-    /// the world-space hit point p, turbulence of 7 octaves.
-    Noise { color: Vec3, scale: f32 },
+    /// The book's Perlin noise (`noise`) at the world-space point p, in one of its three
+    /// patterns: `color` times 0.5·(1 + noise(scale·p)), turb(scale·p) (7 octaves), or the
+    /// marble 0.5·(1 + sin(scale·z + 10·turb(p))).
+    Noise {
+        color: Vec3,
+        scale: f32,
+        pattern: NoisePattern,
+    },
+}
+
+/// The pattern of a `noise` texture, as the book's three steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoisePattern {
+    /// Smoothed Perlin noise, 0.5·(1 + noise(scale·p)).
+    Smooth,
+    /// Turbulence, turb(scale·p): the sum of 7 octaves, absolute.
+    Turbulence,
+    /// Marble, 0.5·(1 + sin(scale·z + 10·turb(p))) (the default, the book's last).
+    Marble,
 }
 
 /// Where a checker's cells are laid out.

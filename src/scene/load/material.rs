@@ -8,7 +8,7 @@ use super::group::{quoted_list, Group};
 use super::suggest;
 use super::values::{self, Bound};
 use crate::config::{Diagnostic, Span, Value};
-use crate::scene::{CheckerSpace, Material, Texture, Wrap};
+use crate::scene::{CheckerSpace, Material, NoisePattern, Texture, Wrap};
 use glam::{Vec2, Vec3};
 
 /// The material names, as the format spells them.
@@ -179,9 +179,22 @@ pub fn texture(v: &Value, d: &mut Diags, emitter: bool) -> Option<Texture> {
             let scale = g.opt("scale", d, |v, d| {
                 values::bounded(v, d, "scale", Bound::Positive)
             });
+            let pattern = g.opt("pattern", d, |v, d| {
+                one_of(
+                    v,
+                    d,
+                    "pattern",
+                    &[
+                        ("marble", NoisePattern::Marble),
+                        ("smooth", NoisePattern::Smooth),
+                        ("turbulence", NoisePattern::Turbulence),
+                    ],
+                )
+            });
             Texture::Noise {
                 color: color.unwrap_or(Vec3::ONE),
                 scale: scale.unwrap_or(1.0),
+                pattern: pattern.unwrap_or(NoisePattern::Marble),
             }
         }
         _ => unreachable!("TEXTURES lists exactly the names matched above"),

@@ -555,8 +555,12 @@ fn material_key(m: &Material) -> Vec<u32> {
                 out.extend(bits(&scale.to_array()));
                 out.extend(bits(&offset.to_array()));
             }
-            Texture::Noise { color, scale } => {
-                out.extend([3, scale.to_bits()]);
+            Texture::Noise {
+                color,
+                scale,
+                pattern,
+            } => {
+                out.extend([3, scale.to_bits(), *pattern as u32]);
                 out.extend(bits(&color.to_array()));
             }
         }
