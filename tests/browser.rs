@@ -35,6 +35,12 @@ const NEXT_IMAGE: Duration = Duration::from_secs(90);
 /// changes its pixel by a whole sample's worth (about 0.25 here), far beyond either.
 const SWIFTSHADER_PIXEL: f64 = 3e-4;
 const SWIFTSHADER_MEAN: f64 = 3e-6;
+/// The example with its grid-textured wall under the sky map (the last step): the image texture's
+/// bilinear filter and the map's lookups together, measured 5.7e-4 (a channel, relative) and
+/// 4.7e-6 (mean); held to about four times those, as above. The sky over solid walls measured
+/// 2.3e-4, the textured wall alone 1.6e-4.
+const SWIFTSHADER_SKY_PIXEL: f64 = 2e-3;
+const SWIFTSHADER_SKY_MEAN: f64 = 2e-5;
 
 /// The flags with which headless Chromium gives a page WebGPU on SwiftShader.
 fn chromium(url: &str, profile: &Path) -> Command {
@@ -293,8 +299,8 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         &cpu_film(&scene, &overrides()),
         &film_of(&lit),
         "the page with an environment map",
-        SWIFTSHADER_PIXEL,
-        SWIFTSHADER_MEAN,
+        SWIFTSHADER_SKY_PIXEL,
+        SWIFTSHADER_SKY_MEAN,
     )
     .unwrap_or_else(|message| panic!("{message}"));
     assert_ne!(lit.body, fixed.body, "the sky lights the scene");

@@ -82,9 +82,12 @@ fn every_scene_renders_valid_radiance_with_no_invalid_sample_and_no_overflow() {
                 "{name}: pixel {i} is {p:?}"
             );
         }
+        // The image is 12 pixels wide and as tall as the file's ratio makes it.
+        let samples = b.header.width * b.header.height * 2;
         assert!(
-            r.rays >= 12 * 12 * 2,
-            "{name}: one camera ray per sample at least"
+            r.rays >= samples.into(),
+            "{name}: one camera ray per sample at least ({} for {samples} samples)",
+            r.rays
         );
         if r.film.sums().iter().flatten().any(|&c| c > 0) {
             lit += 1;
