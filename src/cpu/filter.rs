@@ -19,7 +19,7 @@ pub fn texel_index(i: f32, n: u32, wrap: u32) -> u32 {
         i - n as f32 * (i / n as f32).floor()
     };
     // NaN and the rounding of the modulo land inside the image.
-    if !(r >= 0.0) {
+    if r.is_nan() || r < 0.0 {
         r = 0.0;
     }
     r.min(last) as u32

@@ -14,7 +14,7 @@ use glam::{Vec3, Vec4};
 fn lattice(i: f32) -> u32 {
     let n = NOISE_POINTS as f32;
     let r = i - n * (i / n).floor();
-    if !(r >= 0.0) {
+    if r.is_nan() || r < 0.0 {
         return 0;
     }
     (r as u32).min(NOISE_POINTS - 1)
