@@ -165,38 +165,50 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
     return NONE;
 }
 
-// One primitive against a world ray, in its object space (where the transformed origin has
-// an error bound); a mesh instance walks its mesh's own tree.
+// A world ray in the object space of `prim`, and the error bound of its origin there (zero
+// without a transform): the twin of the CPU's `ray_to_object`. A moving transform is taken at
+// the ray's time: the world origin moved back by time * velocity, with that rounding.
+struct ObjectRay {
+    ray: Ray,
+    err: vec3<f32>,
+}
+
+fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
+    if prim.transform == NONE {
+        return ObjectRay(ray, vec3<f32>(0.0));
+    }
+    let m = transforms[prim.transform].object_from_world;
+    if USE_MOTION && transforms[prim.transform].moving != 0u {
+        let shift = transforms[prim.transform].velocity * ray.time;
+        let origin = ray.origin - shift;
+        let shift_err = gamma(3.0) * (abs(ray.origin) + abs(shift));
+        let object = Ray(transform_point(m, origin), transform_vector(m, ray.direction), ray.time);
+        return ObjectRay(object, object_origin_error(m, origin) + abs_vector(m, shift_err));
+    }
+    let object = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction), ray.time);
+    return ObjectRay(object, object_origin_error(m, ray.origin));
+}
+
+// One primitive against a world ray, in its object space (object_ray_of); a mesh instance
+// walks its mesh's own tree.
 fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
     let prim = primitives[index];
-    var object_ray = ray;
-    var origin_err = vec3<f32>(0.0);
-    if prim.transform != NONE {
-        let m = transforms[prim.transform].object_from_world;
-        object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
-        origin_err = object_origin_error(m, ray.origin);
-    }
+    let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return intersect_mesh(prim, object_ray, origin_err, t_max);
+        return intersect_mesh(prim, o.ray, o.err, t_max);
     }
-    return intersect_shape(prim, object_ray, origin_err, t_max);
+    return intersect_shape(prim, o.ray, o.err, t_max);
 }
 
 // Whether primitive `index` meets the world ray within (0, t_max): intersect_primitive's test,
 // but a mesh instance stops at the first triangle it meets (the twin of the CPU's `blocks`).
 fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
     let prim = primitives[index];
-    var object_ray = ray;
-    var origin_err = vec3<f32>(0.0);
-    if prim.transform != NONE {
-        let m = transforms[prim.transform].object_from_world;
-        object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction));
-        origin_err = object_origin_error(m, ray.origin);
-    }
+    let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return mesh_occludes(prim, object_ray, origin_err, t_max);
+        return mesh_occludes(prim, o.ray, o.err, t_max);
     }
-    return intersect_shape(prim, object_ray, origin_err, t_max).valid;
+    return intersect_shape(prim, o.ray, o.err, t_max).valid;
 }
 
 // The result of a walk: the nearest hit and its primitive.
@@ -246,7 +258,7 @@ struct Hit {
     normal: vec3<f32>,          // unit, on the shape's outer side (FLAG_FLIP_FACE not applied)
     front: bool,                // the ray arrived on the side `normal` points to
     shading_normal: vec3<f32>,  // unit, on the side of `normal`: a smooth mesh's, else `normal`
-    uv: vec2<f32>,              // a mesh's texture coordinates, else zero
+    uv: vec2<f32>,              // texture coordinates (uv.wgsl): a mesh's, or when the texture reads them
     material: u32,
     face: u32,                  // cuboid face or mesh triangle: the light is prim.light + face
 }
@@ -263,6 +275,8 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
         let surface = mesh_surface(prim, q.hit);
         shading = surface.shading;
         uv = surface.uv;
+    } else if reads_uv(materials[prim.material]) {
+        uv = surface_uv(prim, q.hit);
     }
     var p = q.hit.p;
     var err = q.hit.err;
@@ -270,7 +284,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     var s = shading;
     if prim.transform != NONE {
         let transform = transforms[prim.transform];
-        let w = point_to_world(transform, q.hit.p, q.hit.err);
+        let w = point_to_world_at(transform, q.hit.p, q.hit.err, ray.time);
         p = w.p;
         err = w.err;
         n = normal_to_world(transform.object_from_world, q.hit.n);

@@ -74,6 +74,7 @@ override USE_LIGHT_TRIANGLE: bool = true;
 override USE_LIGHT_SPHERE: bool = true;
 override USE_LIGHT_POINT: bool = true;
 override USE_LIGHT_DIRECTIONAL: bool = true;
+override USE_ENVIRONMENT: bool = true;
 
 fn pick_light(count: u32, u: f32, v: f32) -> u32 {
     let i = min(u32(u * f32(count)), count - 1u);
@@ -84,9 +85,22 @@ fn pick_light(count: u32, u: f32, v: f32) -> u32 {
     return light.alias_index;
 }
 
-fn area_emission(light: LightRecord, p: vec3<f32>) -> vec3<f32> {
+// The emitted radiance of area light `index` at the world-space point p, with the texture
+// coordinates of `still`, the point where the light is at time 0 (p itself for a still light),
+// taken to object space when the texture reads them.
+fn area_emission(index: u32, light: LightRecord, p: vec3<f32>, still: vec3<f32>) -> vec3<f32> {
     let prim = primitives[light.primitive];
-    return texture_value(materials[prim.material], p);
+    let material = materials[prim.material];
+    var uv = vec2<f32>(0.0);
+    if reads_uv(material) {
+        var object_p = still;
+        if prim.transform != NONE {
+            object_p = transform_point(transforms[prim.transform].object_from_world, still);
+        }
+        let hit = ShapeHit(true, 0.0, object_p, vec3<f32>(0.0), vec3<f32>(0.0), true, index - prim.light);
+        uv = surface_uv(prim, hit);
+    }
+    return texture_value(material, p, uv);
 }
 
 // Solid-angle density at x of the point y chosen uniformly by area; zero on the back side.
@@ -123,7 +137,42 @@ fn sphere_cone(light: LightRecord, x: vec3<f32>) -> SphereCone {
     return SphereCone(true, to / dist, dist, sin2_max / (1.0 + cos_max));
 }
 
-fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
+// The translation at `time` of the moving primitive behind an area light: zero (and `moving`
+// false) for a still one and for delta lights.
+struct LightShift {
+    moving: bool,
+    shift: vec3<f32>,
+}
+
+fn light_shift(light: LightRecord, time: f32) -> LightShift {
+    if light.primitive == NONE {
+        return LightShift(false, vec3<f32>(0.0));
+    }
+    let prim = primitives[light.primitive];
+    if !USE_MOTION || prim.transform == NONE || transforms[prim.transform].moving == 0u {
+        return LightShift(false, vec3<f32>(0.0));
+    }
+    return LightShift(true, transforms[prim.transform].velocity * time);
+}
+
+// Light `index` sampled toward x at `time`: sampled where it is at time 0 from x moved back by
+// its translation, and the point moved forward by it.
+fn sample_light(index: u32, x: vec3<f32>, time: f32, u: f32, v: f32) -> LightSample {
+    let sh = light_shift(lights[index], time);
+    // One call either way (x - 0 is x exactly).
+    var ls = sample_still(index, x - sh.shift, u, v);
+    if !ls.valid || !sh.moving {
+        return ls;
+    }
+    let moved = move_point(WorldPoint(ls.point, ls.point_err), sh.shift);
+    ls.radiance = area_emission(index, lights[index], moved.p, ls.point);
+    ls.point = moved.p;
+    ls.point_err = moved.err;
+    return ls;
+}
+
+// sample_light of a light where it is at time 0.
+fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
     let light = lights[index];
     let p = light.p;
     switch light.kind {
@@ -154,7 +203,7 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
                 sp = on_face(index, y);
             }
             let to = sp.p - x;
-            return LightSample(true, to / vec_length(to), area_emission(light, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, to / vec_length(to), area_emission(index, light, sp.p, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_SPHERE: {
             if !USE_LIGHT_SPHERE {
@@ -177,7 +226,7 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
             // Projected onto the sphere, as its intersection's hits are.
             let sp = on_sphere(light, x + wi * t);
-            return LightSample(true, wi, area_emission(light, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, wi, area_emission(index, light, sp.p, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_POINT: {
             if !USE_LIGHT_POINT {
@@ -193,6 +242,12 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             }
             return LightSample(true, -light.e1, light.emission, light.pmf, true, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), true);
         }
+        case LIGHT_ENVIRONMENT: {
+            if !USE_ENVIRONMENT {
+                return no_light_sample();
+            }
+            return sample_environment(light, u, v);
+        }
         default: {
             return no_light_sample();
         }
@@ -200,9 +255,13 @@ fn sample_light(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
 }
 
 // The density with which sample_light would have produced the point y of light `index` from
-// x (choice included, solid angle).
-fn light_pdf(index: u32, x: vec3<f32>, y: vec3<f32>) -> f32 {
+// x (choice included, solid angle), the light taken at `time` (both points moved back by its
+// translation then).
+fn light_pdf(index: u32, x_in: vec3<f32>, y_in: vec3<f32>, time: f32) -> f32 {
     let light = lights[index];
+    let sh = light_shift(light, time);
+    let x = x_in - sh.shift;
+    let y = y_in - sh.shift;
     if (USE_LIGHT_PARALLELOGRAM && light.kind == LIGHT_PARALLELOGRAM) || (USE_LIGHT_TRIANGLE && light.kind == LIGHT_TRIANGLE) {
         return light.pmf * planar_pdf(light, x, y);
     }

@@ -1,24 +1,12 @@
-// Textures and scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
-// reflectance and total internal reflection): the twin of src/cpu/texture.rs and src/cpu/material.rs.
+// Scattering (Lambertian, metal with fuzz, dielectric with the exact Fresnel
+// reflectance and total internal reflection): the twin of src/cpu/material.rs.
 
-// Whether the scene has each material and texture kind (`layout::variant::FLAGS`).
+// Whether the scene has each material kind (`layout::variant::FLAGS`).
 override USE_LAMBERTIAN: bool = true;
 override USE_METAL: bool = true;
 override USE_DIELECTRIC: bool = true;
 override USE_DIFFUSE_LIGHT: bool = true;
-override USE_CHECKER: bool = true;
-
-fn texture_value(texture: MaterialRecord, p: vec3<f32>) -> vec3<f32> {
-    if USE_CHECKER && texture.texture == TEXTURE_CHECKER {
-        let cells = floor(p.x / texture.scale) + floor(p.y / texture.scale) + floor(p.z / texture.scale);
-        let half_cells = cells * 0.5;
-        if half_cells == floor(half_cells) {
-            return texture.even;
-        }
-        return texture.odd;
-    }
-    return texture.even;
-}
+override USE_INTERFACE: bool = true;
 
 // A sampled continuation; `valid` false is an absorbed path.
 struct Scatter {

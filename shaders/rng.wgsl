@@ -13,6 +13,7 @@ const DIM_PIXEL_X: u32 = 0u;
 const DIM_PIXEL_Y: u32 = 1u;
 const DIM_LENS_U: u32 = 2u;
 const DIM_LENS_V: u32 = 3u;
+const DIM_TIME: u32 = 4u;       // the path's time within the shutter
 
 // The dimensions of a path vertex (bounce depth + 1).
 const DIM_LIGHT_PICK: u32 = 0u;
@@ -23,6 +24,9 @@ const DIM_BSDF_U: u32 = 4u;
 const DIM_BSDF_V: u32 = 5u;
 const DIM_BSDF_W: u32 = 6u;
 const DIM_ROULETTE: u32 = 7u;
+const DIM_MEDIUM_DISTANCE: u32 = 8u;   // the free-flight distance in a medium
+const DIM_MEDIUM_PHASE_U: u32 = 9u;    // the phase function's cos theta
+const DIM_MEDIUM_PHASE_V: u32 = 10u;   // and azimuth
 
 // The PCG hash (Jarzynski and Olano 2020); u32 arithmetic wraps in WGSL as wrapping_* does.
 fn pcg(v: u32) -> u32 {

@@ -23,15 +23,28 @@ const MATERIAL_LAMBERTIAN: u32 = 0u;
 const MATERIAL_METAL: u32 = 1u;
 const MATERIAL_DIELECTRIC: u32 = 2u;
 const MATERIAL_DIFFUSE_LIGHT: u32 = 3u;
+const MATERIAL_INTERFACE: u32 = 4u;  // an index-matched boundary of a medium
+const MATERIAL_MEDIUM: u32 = 5u;     // a medium: even = albedo, param = density, scale = g
 
 const TEXTURE_SOLID: u32 = 0u;
 const TEXTURE_CHECKER: u32 = 1u;
+const TEXTURE_CHECKER_UV: u32 = 2u;
+const TEXTURE_IMAGE: u32 = 3u;
+const TEXTURE_NOISE: u32 = 4u;
+const WRAP_REPEAT: u32 = 0u;
+const WRAP_CLAMP: u32 = 1u;
+const NOISE_MARBLE: u32 = 0u;
+const NOISE_SMOOTH: u32 = 1u;
+const NOISE_TURBULENCE: u32 = 2u;
+const NOISE_POINTS: u32 = 256u;
+const PLANE_TILE: f32 = 1.0;
 
 const LIGHT_PARALLELOGRAM: u32 = 0u;
 const LIGHT_TRIANGLE: u32 = 1u;
 const LIGHT_SPHERE: u32 = 2u;
 const LIGHT_POINT: u32 = 3u;
 const LIGHT_DIRECTIONAL: u32 = 4u;
+const LIGHT_ENVIRONMENT: u32 = 5u;
 
 struct SceneHeader {
     ambient: vec3<f32>,
@@ -44,6 +57,13 @@ struct SceneHeader {
     samples: u32,
     max_depth: u32,
     seed: u32,
+    env_width: u32,     // the environment map's size in texels; 0 x 0: none
+    env_height: u32,
+    env_light: u32,     // its entry in `lights`
+    _pad_env: u32,
+    fog: u32,           // the MATERIAL_MEDIUM record outside every boundary, or NONE
+    media: u32,         // number of MATERIAL_MEDIUM records
+    _pad_media: vec2<u32>,
 }
 
 struct CameraRecord {
@@ -59,6 +79,9 @@ struct CameraRecord {
     _pad3: f32,
     v: vec3<f32>,
     _pad4: f32,
+    shutter_open: f32,      // a path's time is shutter_open + (shutter_close - shutter_open) u
+    shutter_close: f32,
+    _pad5: vec2<f32>,
 }
 
 struct PrimitiveRecord {
@@ -72,6 +95,8 @@ struct PrimitiveRecord {
 struct TransformRecord {
     object_from_world: array<vec4<f32>, 3>,   // rows of a 3x4 matrix
     world_from_object: array<vec4<f32>, 3>,
+    velocity: vec3<f32>,    // at time t, world_from_object then a move by t * velocity
+    moving: u32,            // 1 when velocity is not zero
 }
 
 // A material with its texture folded in (the albedo, or the emitted radiance).
@@ -81,8 +106,17 @@ struct MaterialRecord {
     odd: vec3<f32>,
     param: f32,         // METAL: fuzz; DIELECTRIC: refractive index
     texture: u32,       // TEXTURE_*; NONE for DIELECTRIC
-    scale: f32,         // CHECKER: cell side
+    scale: f32,         // CHECKER: cell side; NOISE: frequency
     _pad: vec2<u32>,
+    uv_scale: vec2<f32>,  // IMAGE: texture coordinates' scale and offset
+    uv_offset: vec2<f32>,
+    image: u32,         // IMAGE: first row of its atlas band; NOISE: first geometry record of its tables
+    width: u32,         // IMAGE: size in texels
+    height: u32,
+    wrap: u32,          // IMAGE: WRAP_*; NOISE: NOISE_*, the pattern
+    medium: u32,        // DIELECTRIC, INTERFACE: the medium inside, or NONE
+    g: f32,             // MEDIUM: Henyey-Greenstein g (its albedo is the texture's colour)
+    _pad_medium: vec2<u32>,
 }
 
 struct LightRecord {

@@ -35,6 +35,12 @@ const NEXT_IMAGE: Duration = Duration::from_secs(90);
 /// changes its pixel by a whole sample's worth (about 0.25 here), far beyond either.
 const SWIFTSHADER_PIXEL: f64 = 3e-4;
 const SWIFTSHADER_MEAN: f64 = 3e-6;
+/// The example with its grid-textured wall under the sky map (the last step): the image texture's
+/// bilinear filter and the map's lookups together, measured 5.7e-4 (a channel, relative) and
+/// 4.7e-6 (mean); held to about four times those, as above. The sky over solid walls measured
+/// 2.3e-4, the textured wall alone 1.6e-4.
+const SWIFTSHADER_SKY_PIXEL: f64 = 2e-3;
+const SWIFTSHADER_SKY_MEAN: f64 = 2e-5;
 
 /// The flags with which headless Chromium gives a page WebGPU on SwiftShader.
 fn chromium(url: &str, profile: &Path) -> Command {
@@ -154,6 +160,7 @@ fn image_of_generation(generation: u64) -> impl Fn(&Report) -> bool {
 fn start_server(dir: &Path) -> (Running, u16, PathBuf, PathBuf) {
     let scene = dir.join("example.cfg");
     std::fs::copy("scenes/example.cfg", &scene).unwrap();
+    std::fs::copy("scenes/textures/grid.png", dir.join("grid.png")).unwrap();
     let reports = dir.join("reports");
     std::fs::create_dir(&reports).unwrap();
     let mut command = binary();
@@ -213,8 +220,13 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
     )
     .unwrap_or_else(|message| panic!("{message}"));
 
-    // A save that changes the scene: a new image, the CPU's of the new file.
-    edit(&scene, "r = 0.65;", "r = 0.1;");
+    // A save that changes the scene, a wall's colour made an image texture (the texture atlas
+    // reaches the page): a new image, the CPU's of the new file.
+    edit(
+        &scene,
+        "name = \"solidColor\";\ncolor = {\nr = 0.65;\ng = 0.05;\nb = 0.05;\n};",
+        "name = \"image\"; file = \"grid.png\";\nfactor = {\nr = 0.9;\ng = 0.9;\nb = 0.9;\n};",
+    );
     let (second, seen) = next_report(
         &mut server,
         &dir_reports,
@@ -255,7 +267,7 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
 
     // Fixed again: rendering resumes with the scene as it now is.
     edit(&scene, "samples = 100 oops;", "samples = 100;");
-    let (fixed, _) = next_report(
+    let (fixed, seen) = next_report(
         &mut server,
         &dir_reports,
         seen,
@@ -266,5 +278,31 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         fixed.body, second.body,
         "the same scene renders the same image"
     );
+
+    // An environment light: its map and tables reach the page as the texture `upload` makes
+    // (binding 8), and the page's image is the CPU's.
+    std::fs::copy("scenes/sky.hdr", dir.path().join("sky.hdr")).unwrap();
+    edit(
+        &scene,
+        "ambient = 0.0;",
+        "ambient = 0.0; environment = { file = \"sky.hdr\"; rotate = 30.0; };",
+    );
+    let (lit, _) = next_report(
+        &mut server,
+        &dir_reports,
+        seen,
+        NEXT_IMAGE,
+        image_of_generation(5),
+    );
+    twins::agree_within(
+        "example under the sky, in Chromium",
+        &cpu_film(&scene, &overrides()),
+        &film_of(&lit),
+        "the page with an environment map",
+        SWIFTSHADER_SKY_PIXEL,
+        SWIFTSHADER_SKY_MEAN,
+    )
+    .unwrap_or_else(|message| panic!("{message}"));
+    assert_ne!(lit.body, fixed.body, "the sky lights the scene");
     drop(browser);
 }

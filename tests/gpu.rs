@@ -11,6 +11,12 @@ mod flip_glass;
 mod furnace;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
+#[path = "support/media.rs"]
+mod media;
+#[path = "support/moving.rs"]
+mod moving;
+#[path = "support/stacked.rs"]
+mod stacked;
 #[path = "support/tilted_light.rs"]
 mod tilted_light;
 
@@ -159,6 +165,7 @@ fn plane_scene(width: u32, height: u32, samples: u32, seed: u32, wall: bool) -> 
             samples,
             max_depth: 8,
             seed,
+            ..Default::default()
         },
         camera: CameraRecord {
             origin: [0.0, 1.0, 0.0],
@@ -265,7 +272,36 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             cpu_render(&buffers, &request),
             gpu_render(&buffers, &request, budget()),
         );
-        failures.extend(twins(&name, &cpu.film, &gpu.film).err());
+        let noise = buffers.materials.iter().any(|m| m.texture == TEXTURE_NOISE);
+        let agreement = if noise && software_adapter() {
+            // Perlin marble magnifies the last-bit differences of a hit point (which every
+            // other scene shows as ≤ 1.8e-7 in a pixel) by its gradient: 10·turb over 7 octaves,
+            // the finest 64 times the base frequency. Measured on llvmpipe: 8.6e-7 in a pixel of
+            // perlin_spheres.cfg, 1.5e-8 in simple_light.cfg, mean 9.6e-9; held to 2e-6. The
+            // second book's final scene has its marble sphere 300 to 400 units from the origin,
+            // where a coordinate's last bit is 16 to 32 times larger than in the book's Perlin
+            // scenes (radius 2 around the origin): measured 5.6e-6 in a pixel, mean 3.9e-8;
+            // held to 1e-5. In textured_smoke.cfg the marble is a medium's albedo, read at
+            // interaction points about 200 units from the origin and multiplied into the path
+            // at every scattering, many per path: measured 1.3e-5 in a pixel, mean 1.7e-7
+            // (the same rays on both twins); held to 3e-5 and 4e-7.
+            let (pixel, mean) = match name.as_str() {
+                "next_week_final.cfg" => (1e-5, twins::SOFTWARE_MEAN_TOLERANCE),
+                "textured_smoke.cfg" => (3e-5, 4e-7),
+                _ => (2e-6, twins::SOFTWARE_MEAN_TOLERANCE),
+            };
+            twins::agree_within(
+                &name,
+                &cpu.film,
+                &gpu.film,
+                &format!("GPU on {}", adapter_name()),
+                pixel,
+                mean,
+            )
+        } else {
+            twins(&name, &cpu.film, &gpu.film)
+        };
+        failures.extend(agreement.err());
         // Neither twin may drop a sample as invalid or miss geometry on a stack overflow.
         for (side, r) in [("CPU", &cpu), ("GPU", &gpu)] {
             if r.invalid_samples != 0 || r.overflows != 0 {
@@ -485,6 +521,46 @@ fn every_primitive_kind_vanishes_in_a_furnace_on_the_gpu_small_and_large_near_an
 }
 
 #[test]
+fn cpu_and_gpu_agree_on_a_moving_scene_with_the_same_seed() {
+    // Every primitive kind moving (with and without a transform of its own, a world-space
+    // triangle, a mesh instance), moving emitters sampled by next-event estimation, under two
+    // shutters, at scales 1e-3, 1 and 1e4: the twins draw the same time for each path
+    // (DIM_TIME), move each primitive and light alike, and their films are twins within the
+    // tolerance of every scene (`twins::agree`; observed on llvmpipe: at most 1.6e-7 relative,
+    // 1.2e-9 mean). (The same scene 1e4 scales from the origin differs on llvmpipe by up to
+    // 1.7e-2 in a pixel still as well as moving: the twins' rounding of far shapes other than
+    // the furnace's and the Cornell box's, not motion's.)
+    let mut failures = Vec::new();
+    for scale in [1e-3f32, 1.0, 1e4] {
+        for shutter in [[0.0f32, 1.0], [-0.5, 0.75]] {
+            let camera = moving::camera(glam::Vec3::ZERO, 8.0 * scale, 16, 4, shutter);
+            let scene = moving::scene(camera, scale, glam::Vec3::ZERO);
+            let name = format!("moving scene of scale {scale:e}, shutter {shutter:?}");
+            let (_, _, failure) = both_films(&name, &scene);
+            failures.extend(failure);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn every_primitive_kind_vanishes_in_a_furnace_while_it_moves_on_the_gpu() {
+    // tests/trace.rs's moving furnace on the GPU: every kind of size 1e3 1e4 sizes from the
+    // origin moving by 0.8 of its size, seen from 50 sizes, in white Lambertian.
+    let velocity = glam::Vec3::new(0.5, -0.3, 0.55) * 1e3;
+    let cases = furnace_cases(1e3, true, &[50.0])
+        .into_iter()
+        .map(|(name, mut scene, single)| {
+            for o in &mut scene.objects {
+                *o = o.clone().moving(velocity);
+            }
+            (format!("moving {name}"), scene, single)
+        });
+    let failures = gpu_furnace_failures(cases);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
 fn closed_surfaces_let_no_light_in_on_the_gpu() {
     // tests/trace.rs aims rays at the seams of a closed mesh and of a room of six rectangles;
     // here the GPU renders both from inside under a bright background (white Lambertian 0.9,
@@ -585,6 +661,68 @@ fn every_lit_floor_meets_its_closed_form_on_the_gpu() {
                     "{}: GPU mean {m}, expected {} within {bound}",
                     case.name, case.expected
                 ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The mean of a film's pixel means (channel 0).
+fn film_mean(film: &Film) -> f64 {
+    let m = film.mean();
+    m.iter().map(|p| f64::from(p[0])).sum::<f64>() / m.len() as f64
+}
+
+#[test]
+fn media_meet_their_closed_forms_on_the_gpu_as_on_the_cpu() {
+    // The scenes of tests/media.rs, smaller, at every size near and far: each GPU film is the
+    // CPU's twin (same seed), and on the GPU the lit floors under slabs are their closed forms
+    // (every pixel within 4e-7 relative, as on the CPU), the absorbing slab's mean is L·e^{-τ} within
+    // 4 binomial standard errors, and the furnace's mean is the background within 4 standard
+    // errors of its pixel means.
+    let mut failures = Vec::new();
+    for size in media::SIZES {
+        for far in [false, true] {
+            let slabs = [(1.5f32, 0.4f32), (3.5, 1.1)];
+            for albedo in [0.0f32, 0.9] {
+                let (scene, expected) = media::lit_floor(size, far, &slabs, albedo, 4);
+                let name =
+                    format!("lit floor under two slabs of albedo {albedo}, {size:e} far {far}");
+                let (_, gpu, failure) = both_films(&name, &scene);
+                failures.extend(failure);
+                if let Some(p) = gpu
+                    .mean()
+                    .iter()
+                    .find(|p| (f64::from(p[0]) - expected).abs() > 4e-7 * expected)
+                {
+                    failures.push(format!(
+                        "{name}: a GPU pixel is {p:?}, the closed form {expected}"
+                    ));
+                }
+            }
+            let (scene, expected) = media::absorbing_slab(size, far, 1.0, 8, 16);
+            let name = format!("absorbing slab, {size:e} far {far}");
+            let (_, gpu, failure) = both_films(&name, &scene);
+            failures.extend(failure);
+            let p = expected / f64::from(media::BACKGROUND);
+            let se = f64::from(media::BACKGROUND) * (p * (1.0 - p) / 1024.0).sqrt();
+            if (film_mean(&gpu) - expected).abs() > 4.0 * se {
+                failures.push(format!(
+                    "{name}: GPU mean {}, expected {expected} ± {se}",
+                    film_mean(&gpu)
+                ));
+            }
+            let scene = media::furnace(size, far, 1.0, 0.3, 8, 16);
+            let name = format!("furnace, {size:e} far {far}");
+            let (_, gpu, failure) = both_films(&name, &scene);
+            failures.extend(failure);
+            let means: Vec<f64> = gpu.mean().iter().map(|p| f64::from(p[0])).collect();
+            let m = means.iter().sum::<f64>() / means.len() as f64;
+            let var = means.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (means.len() - 1) as f64;
+            let se = (var / means.len() as f64).sqrt();
+            let l = f64::from(media::BACKGROUND);
+            if (m - l).abs() > 4.0 * se {
+                failures.push(format!("{name}: GPU mean {m} ± {se}, background {l}"));
             }
         }
     }
@@ -804,6 +942,56 @@ fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
             gpu.film.mean()[0]
         );
         assert_eq!(cpu.film, gpu.film);
+    }
+}
+
+#[test]
+fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
+    // 2000 coincident spheres: a sample walks them twice (the camera ray and its bounce), at
+    // least 2 loop iterations per sphere each time, so 16 samples in one dispatch run over
+    // 64,000 iterations per 8-lane chunk and overrun gallivm's cap of 65,535 (the pixel then
+    // holds fewer samples, or samples whose walks stopped early, with fewer rays); one sample
+    // per dispatch, the software budget, stays far below it. Hardware adapters have no cap.
+    let buffers = stacked::stacked_spheres(2000, 16);
+    let request = full(&buffers, 0..16);
+    let cpu = cpu_render(&buffers, &request);
+    let gpu = gpu_render(&buffers, &request, budget());
+    assert_twins("2000 stacked spheres", &cpu.film, &gpu.film);
+    assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
+    assert_eq!(
+        (cpu.rays, cpu.overflows),
+        (gpu.rays, gpu.overflows),
+        "the twins cast the same rays (adapter {})",
+        adapter_name()
+    );
+}
+
+#[test]
+fn a_sample_over_the_software_loop_cap_fails_naming_its_pixel_never_silently() {
+    // 40,000 coincident spheres: one sample alone runs over 160,000 loop iterations, past
+    // gallivm's cap, which ends the walks early without a word. The kernel's loop-cut detector
+    // turns that into an error naming a pixel; an adapter without the cap (hardware) renders
+    // the CPU's image with the CPU's rays.
+    let buffers = stacked::stacked_spheres(40_000, 1);
+    let request = full(&buffers, 0..1);
+    let cpu = cpu_render(&buffers, &request);
+    match gpu_render_with(&buffers, &request, budget(), &Progress::new()) {
+        Err(message) => {
+            assert!(software_adapter(), "{message}");
+            assert!(
+                message.contains("cut the kernel's loops short at pixel ("),
+                "{message}"
+            );
+        }
+        Ok(gpu) => {
+            assert_eq!(
+                cpu.rays,
+                gpu.rays,
+                "a silently cut render casts fewer rays (adapter {})",
+                adapter_name()
+            );
+            assert_twins("40,000 stacked spheres", &cpu.film, &gpu.film);
+        }
     }
 }
 
@@ -1089,7 +1277,7 @@ fn a_scene_buffer_over_the_device_limit_fails_upload_with_its_name() {
     let count = (limit / 64 + 1) as usize;
     let mut buffers = plane_scene(4, 4, 1, 0, false);
     buffers.primitives = vec![PrimitiveRecord::default(); count];
-    let err = upload::upload(&cx.gpu.device, &buffers).unwrap_err();
+    let err = upload::upload(&cx.gpu.device, &cx.gpu.queue, &buffers).unwrap_err();
     assert!(
         matches!(err, GpuError::TooLarge { buffer: "primitives", size, limit: l, .. }
             if size == count as u64 * 64 && l == limit),
@@ -1549,4 +1737,51 @@ fn each_scene_s_own_kernel_renders_the_universal_kernel_s_film_bit_for_bit() {
         "the scenes span several variants: {}",
         variants.len()
     );
+}
+
+/// `scenes/sky.cfg` (the generated sky with its sun, turned 30°, over a floor with a
+/// Lambertian, a mirror and a glass sphere) at `size` pixels square and `samples` samples.
+fn sky_cfg(size: u32, samples: u32, seed: u32) -> SceneBuffers {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sky.cfg");
+    let loaded = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let mut buffers = raytracer::layout::flatten(&loaded.scene).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(buffers.header.env_width, 128);
+    assert_eq!(
+        buffers.lights[buffers.header.env_light as usize].kind,
+        LIGHT_ENVIRONMENT
+    );
+    buffers.header.width = size;
+    buffers.header.height = size;
+    buffers.header.samples = samples;
+    buffers.header.seed = seed;
+    buffers
+}
+
+#[test]
+fn cpu_and_gpu_agree_on_an_environment_light_with_the_same_seed() {
+    // The texel lookups are binary searches over stored edges on both twins (no atan2 or acos,
+    // whose rounding differs between devices), so the environment keeps the twins' tolerance:
+    // the sky seen directly, in the mirror and through the glass, and sampled with MIS.
+    let buffers = sky_cfg(32, 16, 3);
+    let request = full(&buffers, 0..16);
+    let (cpu, gpu) = (
+        cpu_render(&buffers, &request),
+        gpu_render(&buffers, &request, budget()),
+    );
+    assert_twins("sky.cfg", &cpu.film, &gpu.film);
+    assert_eq!((cpu.invalid_samples, gpu.invalid_samples), (0, 0));
+    // The same paths, the same rays: exactly on a software adapter, within 0.5% on a GPU.
+    let slack = if software_adapter() { 0.0 } else { 0.005 };
+    assert!(
+        cpu.rays.abs_diff(gpu.rays) as f64 <= slack * cpu.rays as f64,
+        "rays CPU {}, GPU {}",
+        cpu.rays,
+        gpu.rays
+    );
+}
+
+#[test]
+fn cpu_and_gpu_are_statistically_equal_under_an_environment_light() {
+    assert_unbiased("sky.cfg", 64, |seed| sky_cfg(32, 64, seed));
 }

@@ -124,7 +124,8 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "SceneHeader",
         size_of::<SceneHeader>(),
         fields!(SceneHeader; ambient, primitive_count, bounded_count, light_count, node_count,
-            width, height, samples, max_depth, seed),
+            width, height, samples, max_depth, seed, env_width, env_height, env_light, _pad_env,
+            fog, media, _pad_media),
         &[],
     );
     check(
@@ -132,7 +133,7 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "CameraRecord",
         size_of::<CameraRecord>(),
         fields!(CameraRecord; origin, lens_radius, to_lower_left, _pad0, horizontal, _pad1,
-            vertical, _pad2, u, _pad3, v, _pad4),
+            vertical, _pad2, u, _pad3, v, _pad4, shutter_open, shutter_close, _pad5),
         &[],
     );
     check(
@@ -146,14 +147,15 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         &wgsl,
         "TransformRecord",
         size_of::<TransformRecord>(),
-        fields!(TransformRecord; object_from_world, world_from_object),
+        fields!(TransformRecord; object_from_world, world_from_object, velocity, moving),
         &[],
     );
     check(
         &wgsl,
         "MaterialRecord",
         size_of::<MaterialRecord>(),
-        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad),
+        fields!(MaterialRecord; even, kind, odd, param, texture, scale, _pad, uv_scale,
+            uv_offset, image, width, height, wrap, medium, g, _pad_medium),
         &[],
     );
     check(
@@ -180,14 +182,14 @@ fn every_record_has_the_size_and_offsets_of_its_wgsl_twin() {
         "FrameParams",
         size_of::<FrameParams>(),
         fields!(FrameParams; first_sample, sample_count, rect_x, rect_y, rect_width,
-            rect_height, band_x, band_y, band_width, features, _pad1, _pad2),
+            rect_height, band_x, band_y, band_width, features, loop_check, _pad2),
         &[],
     );
     check(
         &wgsl,
         "AccumulationRecord",
         size_of::<AccumulationRecord>(),
-        fields!(AccumulationRecord; sum, rays, samples, invalid, overflows, _pad),
+        fields!(AccumulationRecord; sum, rays, samples, invalid, overflows, loops_cut),
         &[],
     );
     check(
@@ -222,13 +224,25 @@ fn every_constant_has_a_wgsl_twin_of_the_same_value() {
         ("MATERIAL_METAL", MATERIAL_METAL),
         ("MATERIAL_DIELECTRIC", MATERIAL_DIELECTRIC),
         ("MATERIAL_DIFFUSE_LIGHT", MATERIAL_DIFFUSE_LIGHT),
+        ("MATERIAL_INTERFACE", MATERIAL_INTERFACE),
+        ("MATERIAL_MEDIUM", MATERIAL_MEDIUM),
         ("TEXTURE_SOLID", TEXTURE_SOLID),
         ("TEXTURE_CHECKER", TEXTURE_CHECKER),
+        ("TEXTURE_CHECKER_UV", TEXTURE_CHECKER_UV),
+        ("TEXTURE_IMAGE", TEXTURE_IMAGE),
+        ("TEXTURE_NOISE", TEXTURE_NOISE),
+        ("WRAP_REPEAT", WRAP_REPEAT),
+        ("WRAP_CLAMP", WRAP_CLAMP),
+        ("NOISE_MARBLE", NOISE_MARBLE),
+        ("NOISE_SMOOTH", NOISE_SMOOTH),
+        ("NOISE_TURBULENCE", NOISE_TURBULENCE),
+        ("NOISE_POINTS", NOISE_POINTS),
         ("LIGHT_PARALLELOGRAM", LIGHT_PARALLELOGRAM),
         ("LIGHT_TRIANGLE", LIGHT_TRIANGLE),
         ("LIGHT_SPHERE", LIGHT_SPHERE),
         ("LIGHT_POINT", LIGHT_POINT),
         ("LIGHT_DIRECTIONAL", LIGHT_DIRECTIONAL),
+        ("LIGHT_ENVIRONMENT", LIGHT_ENVIRONMENT),
         ("WORKGROUP_SIZE_X", WORKGROUP_SIZE.0),
         ("WORKGROUP_SIZE_Y", WORKGROUP_SIZE.1),
     ];
@@ -248,7 +262,7 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
     // shadow-ray margin, and turn samples into the same fixed-point integers; a constant changed
     // on one side only would trace other paths or sum other numbers, which the image diffs
     // would show less plainly than this.
-    use raytracer::cpu::{bvh, integrator, ray, rng};
+    use raytracer::cpu::{bvh, integrator, medium, ray, rng};
     use raytracer::film::fixed;
     let integers: &[(&str, u32)] = &[
         ("DIMS_PER_BOUNCE", rng::DIMS_PER_BOUNCE),
@@ -256,6 +270,7 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("DIM_PIXEL_Y", rng::DIM_PIXEL_Y),
         ("DIM_LENS_U", rng::DIM_LENS_U),
         ("DIM_LENS_V", rng::DIM_LENS_V),
+        ("DIM_TIME", rng::DIM_TIME),
         ("DIM_LIGHT_PICK", rng::DIM_LIGHT_PICK),
         ("DIM_LIGHT_ALIAS", rng::DIM_LIGHT_ALIAS),
         ("DIM_LIGHT_U", rng::DIM_LIGHT_U),
@@ -264,6 +279,10 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("DIM_BSDF_V", rng::DIM_BSDF_V),
         ("DIM_BSDF_W", rng::DIM_BSDF_W),
         ("DIM_ROULETTE", rng::DIM_ROULETTE),
+        ("DIM_MEDIUM_DISTANCE", rng::DIM_MEDIUM_DISTANCE),
+        ("DIM_MEDIUM_PHASE_U", rng::DIM_MEDIUM_PHASE_U),
+        ("DIM_MEDIUM_PHASE_V", rng::DIM_MEDIUM_PHASE_V),
+        ("MEDIUM_CROSSINGS", medium::MEDIUM_CROSSINGS),
         ("ROULETTE_DEPTH", integrator::ROULETTE_DEPTH),
         ("BVH_STACK_SIZE", bvh::STACK_SIZE as u32),
     ];
@@ -272,8 +291,11 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("UNIT_ROUNDOFF", ray::UNIT_ROUNDOFF),
         ("SHADOW_EPSILON", ray::SHADOW_EPSILON),
         ("ROULETTE_MAX_SURVIVAL", integrator::ROULETTE_MAX_SURVIVAL),
+        ("SQRT_2", std::f32::consts::SQRT_2),
+        ("LN_2", std::f32::consts::LN_2),
         ("FIXED_SCALE", fixed::FIXED_SCALE),
         ("MAX_SAMPLE_RADIANCE", fixed::MAX_SAMPLE_RADIANCE),
+        ("PLANE_TILE", raytracer::layout::PLANE_TILE),
     ];
     let wgsl = Wgsl::parse();
     let (ints, fl) = (wgsl.constants(), wgsl.float_constants());

@@ -232,13 +232,19 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
                 Material::Metal { albedo, .. } => ("Metal", Some(albedo)),
                 Material::Dielectric { .. } => ("Dielectric", None),
                 Material::DiffuseLight { emit } => ("diffuseLight", Some(emit)),
+                Material::MediumBoundary { .. } => ("medium", None),
             };
             materials.insert(kind);
             if let Some(t) = texture {
-                textures.insert(if matches!(t, Texture::Solid(_)) {
-                    "solid"
-                } else {
-                    "checker"
+                textures.insert(match t {
+                    Texture::Solid(_) => "solid",
+                    Texture::Checker {
+                        space: scene::CheckerSpace::World,
+                        ..
+                    } => "checker",
+                    Texture::Checker { .. } => "uv checker",
+                    Texture::Image { .. } => "image",
+                    Texture::Noise { .. } => "noise",
                 });
             }
         }
@@ -260,8 +266,8 @@ fn every_primitive_kind_material_texture_transform_and_light_has_a_scene() {
         ambient |= s.lights.ambient != Vec3::ZERO;
     }
     assert_eq!(shapes.len(), 11, "shape kinds covered: {shapes:?}");
-    assert_eq!(materials.len(), 4, "materials covered: {materials:?}");
-    assert_eq!(textures.len(), 2, "textures covered: {textures:?}");
+    assert_eq!(materials.len(), 5, "materials covered: {materials:?}");
+    assert_eq!(textures.len(), 5, "textures covered: {textures:?}");
     assert!(flipped && transformed && points && spheres && directionals && ambient);
 }
 
@@ -917,7 +923,8 @@ fn checker_texture_reads_even_odd_and_scale() {
             albedo: Texture::Checker {
                 even: Vec3::ONE,
                 odd: Vec3::new(0.1, 0.2, 0.3),
-                scale: 0.5
+                scale: 0.5,
+                space: raytracer::scene::CheckerSpace::World,
             },
             fuzz: 0.0
         }

@@ -6,14 +6,26 @@
 //! intersection sees, with an error bound, as a hit point is: the shadow ray can then leave
 //! that surface as robustly as a bounce ray leaves a hit (the record's corners and edges went
 //! through other roundings than the primitive's transform).
+//!
+//! The entries of a moving primitive hold it where it is at time 0; at a path's time t it is
+//! moved by t·velocity, the translation its intersection applies (`transform::motion_shift`).
+//! A light is sampled from the shading point moved back by that translation, and the point
+//! sampled is moved forward by it (`move_point`, with its rounding in the error bound): the
+//! density and the direction do not change under a translation, and the point lies on the
+//! surface the intersection sees at that time.
 
+use super::environment::sample_environment;
 use super::ray::gamma;
 use super::sampling::to_world;
+use super::shapes::ShapeHit;
 use super::shapes::{axis_vector, sphere_point};
-use super::texture::texture_value;
-use super::transform::{normal_to_world, point_to_world, transform_point};
+use super::texture::{reads_uv, texture_value};
+use super::transform::{
+    motion_shift, move_point, normal_to_world, point_to_world, transform_point,
+};
+use super::uv::surface_uv;
 use crate::layout::*;
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use std::f32::consts::PI;
 
 /// A sampled light contribution toward a shading point `x`.
@@ -27,7 +39,7 @@ pub struct LightSample {
     /// Density of the sample including the light's choice: solid angle for area lights, the
     /// choice probability alone for delta lights.
     pub pdf: f32,
-    /// Whether the light is a point or directional light (no MIS).
+    /// Whether the light is a point or directional light (no MIS; the environment has MIS).
     pub delta: bool,
     /// The end of the shadow ray, unless `infinite`: the sampled point on the light's surface,
     /// or the point light's position.
@@ -37,7 +49,7 @@ pub struct LightSample {
     /// The unit normal of the light's surface at `point` (zero for a point light), to move the
     /// shadow ray's end off that surface.
     pub normal: Vec3,
-    /// The shadow ray is unbounded (a directional light).
+    /// The shadow ray is unbounded (a directional light, the environment).
     pub infinite: bool,
 }
 
@@ -52,11 +64,40 @@ pub fn pick_light(lights: &[LightRecord], count: u32, u: f32, v: f32) -> u32 {
     }
 }
 
-/// The emitted radiance of an area light's primitive at `p`.
-fn area_emission(buffers: &SceneBuffers, light: &LightRecord, p: Vec3) -> Vec3 {
+/// The emitted radiance of area light `index`'s primitive at the world-space point `p`; the
+/// texture coordinates, when its texture reads them, from `still` (the point where the light is
+/// at time 0: `p` itself for a still light) taken to object space (the face is the light's
+/// place among its primitive's entries: a cuboid face, a mesh triangle).
+fn area_emission(
+    buffers: &SceneBuffers,
+    index: u32,
+    light: &LightRecord,
+    p: Vec3,
+    still: Vec3,
+) -> Vec3 {
     let prim = &buffers.primitives[light.primitive as usize];
     let material = &buffers.materials[prim.material as usize];
-    texture_value(material, p)
+    let mut uv = Vec2::ZERO;
+    if reads_uv(material) {
+        let object_p = if prim.transform == NONE {
+            still
+        } else {
+            transform_point(
+                &buffers.transforms[prim.transform as usize].object_from_world,
+                still,
+            )
+        };
+        let hit = ShapeHit {
+            t: 0.0,
+            p: object_p,
+            n: Vec3::ZERO,
+            err: Vec3::ZERO,
+            front: true,
+            face: index - prim.light,
+        };
+        uv = surface_uv(buffers, prim, &hit);
+    }
+    texture_value(buffers, material, p, uv)
 }
 
 /// Solid-angle density, at `x`, of choosing the point `y` on a parallelogram or triangle light
@@ -90,9 +131,48 @@ fn sphere_cone(light: &LightRecord, x: Vec3) -> Option<(Vec3, f32, f32)> {
     Some((to / dist, dist, sin2_max / (1.0 + cos_max)))
 }
 
-/// Samples light `index` toward the shading point `x` with the uniform numbers `u`, `v`. None
-/// when the light cannot contribute (its back side faces `x`, or `x` is inside a sphere light).
+/// Samples light `index` toward the shading point `x` at time `time` with the uniform numbers
+/// `u`, `v`. None when the light cannot contribute (its back side faces `x`, or `x` is inside a
+/// sphere light).
 pub fn sample_light(
+    buffers: &SceneBuffers,
+    index: u32,
+    x: Vec3,
+    time: f32,
+    u: f32,
+    v: f32,
+) -> Option<LightSample> {
+    let light = &buffers.lights[index as usize];
+    let shift = light_shift(buffers, light, time);
+    // One call either way, as the twin makes it (x - 0 is x exactly).
+    let ls = sample_still(buffers, index, x - shift.unwrap_or(Vec3::ZERO), u, v)?;
+    let Some(shift) = shift else {
+        return Some(ls);
+    };
+    let (point, point_err) = move_point(ls.point, ls.point_err, shift);
+    Some(LightSample {
+        radiance: area_emission(buffers, index, light, point, ls.point),
+        point,
+        point_err,
+        ..ls
+    })
+}
+
+/// The translation at `time` of the moving primitive behind the area light `light`; None for
+/// a still one and for delta lights.
+fn light_shift(buffers: &SceneBuffers, light: &LightRecord, time: f32) -> Option<Vec3> {
+    if light.primitive == NONE {
+        return None;
+    }
+    let prim = &buffers.primitives[light.primitive as usize];
+    if prim.transform == NONE {
+        return None;
+    }
+    motion_shift(&buffers.transforms[prim.transform as usize], time)
+}
+
+/// `sample_light` of a light where it is at time 0 (a still light at any time).
+fn sample_still(
     buffers: &SceneBuffers,
     index: u32,
     x: Vec3,
@@ -130,7 +210,7 @@ pub fn sample_light(
             let to = point - x;
             Some(LightSample {
                 wi: to / to.length(),
-                radiance: area_emission(buffers, light, point),
+                radiance: area_emission(buffers, index, light, point, point),
                 pdf: light.pmf * pdf,
                 delta: false,
                 point,
@@ -159,7 +239,7 @@ pub fn sample_light(
             let (point, point_err, normal) = on_sphere(buffers, light, x + wi * t);
             Some(LightSample {
                 wi,
-                radiance: area_emission(buffers, light, point),
+                radiance: area_emission(buffers, index, light, point, point),
                 pdf: light.pmf / (2.0 * PI * one_minus_cos_max),
                 delta: false,
                 point,
@@ -192,6 +272,19 @@ pub fn sample_light(
             normal: Vec3::ZERO,
             infinite: true,
         }),
+        LIGHT_ENVIRONMENT => {
+            let (wi, radiance, pdf) = sample_environment(buffers, light, u, v)?;
+            Some(LightSample {
+                wi,
+                radiance,
+                pdf,
+                delta: false,
+                point: Vec3::ZERO,
+                point_err: Vec3::ZERO,
+                normal: Vec3::ZERO,
+                infinite: true,
+            })
+        }
         _ => unreachable!("layout writes only the LIGHT_* kinds"),
     }
 }
@@ -249,9 +342,12 @@ fn on_sphere(buffers: &SceneBuffers, light: &LightRecord, q: Vec3) -> (Vec3, Vec
 
 /// The density with which `sample_light` (light choice included) would have produced the point
 /// `y` of light `index`'s surface from `x`, in solid angle: the light strategy's density for a
-/// BSDF-sampled ray that hit the emitter.
-pub fn light_pdf(buffers: &SceneBuffers, index: u32, x: Vec3, y: Vec3) -> f32 {
+/// BSDF-sampled ray that hit the emitter at time `time` (both points moved back by the light's
+/// translation then, as `sample_light` samples it).
+pub fn light_pdf(buffers: &SceneBuffers, index: u32, x: Vec3, y: Vec3, time: f32) -> f32 {
     let light = &buffers.lights[index as usize];
+    let shift = light_shift(buffers, light, time).unwrap_or(Vec3::ZERO);
+    let (x, y) = (x - shift, y - shift);
     match light.kind {
         LIGHT_PARALLELOGRAM | LIGHT_TRIANGLE => light.pmf * planar_pdf(light, x, y),
         LIGHT_SPHERE => match sphere_cone(light, x) {

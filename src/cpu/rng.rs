@@ -11,6 +11,8 @@ pub const DIM_PIXEL_X: u32 = 0;
 pub const DIM_PIXEL_Y: u32 = 1;
 pub const DIM_LENS_U: u32 = 2;
 pub const DIM_LENS_V: u32 = 3;
+/// The time of the path within the camera's shutter (drawn once per camera path).
+pub const DIM_TIME: u32 = 4;
 
 // The dimensions of a path vertex (bounce `depth + 1`).
 pub const DIM_LIGHT_PICK: u32 = 0;
@@ -23,6 +25,11 @@ pub const DIM_BSDF_V: u32 = 5;
 /// refraction.
 pub const DIM_BSDF_W: u32 = 6;
 pub const DIM_ROULETTE: u32 = 7;
+/// In a medium: the free-flight distance of the segment that ends this bounce.
+pub const DIM_MEDIUM_DISTANCE: u32 = 8;
+/// At an interaction in a medium: the phase function's cos θ and azimuth.
+pub const DIM_MEDIUM_PHASE_U: u32 = 9;
+pub const DIM_MEDIUM_PHASE_V: u32 = 10;
 
 /// The PCG hash (Jarzynski and Olano, "Hash Functions for GPU Rendering", 2020): one LCG step
 /// followed by PCG's RXS-M-XS output permutation. A bijection on u32.

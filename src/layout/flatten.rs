@@ -7,9 +7,10 @@
 
 use super::bvh::build_bvh;
 use super::camera::camera_record;
+use super::environment::environment_map;
 use super::instance::{instance_box, instance_record, link_meshes, mesh_lights};
 use super::light_table::{LightTable, MAX_MESH_LIGHTS};
-use super::material::{mean_emission, push_material};
+use super::material::{link_noise, mean_emission, push_material, push_media};
 use super::mesh::{pack_meshes, MeshBuffers};
 use super::primitive::{pack_shape, Baked};
 use super::sources::Sources;
@@ -31,33 +32,53 @@ const MAX_INDEX: u32 = NONE - 1;
 ///   place it.
 /// - Bounded primitives come first, in the BVH's leaf order; the unbounded ones follow in
 ///   source order. Transforms and area lights are numbered in that same order.
-/// - Materials keep the scene's order; emissive spheres' materials follow them.
+/// - Materials keep the scene's order; the media of boundaries and the fog follow them
+///   (`push_media`), then emissive spheres' materials.
 ///
 /// The scene has been validated by the loader; the errors here are limits of the buffer
 /// format, or scenes built by hand that break the scene model's promises.
 pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     let camera = camera_record(&scene.camera)?;
     let mut materials = Vec::with_capacity(scene.materials.len());
+    let texels = Texels::of(&scene.images);
     for material in &scene.materials {
-        push_material(&mut materials, material);
+        push_material(&mut materials, material, &scene.images, &texels);
     }
+    let (fog, media) = push_media(
+        &mut materials,
+        &scene.materials,
+        scene.lights.fog.as_ref(),
+        (&scene.images, &texels),
+    );
     let sources = Sources::new(scene, &mut materials)?;
     check_count("primitives", sources.len())?;
     check_count("materials", materials.len())?;
     let mut meshes = pack_meshes(&scene.meshes)?;
     check_count("geometry records", meshes.geometry.len())?;
 
-    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes);
+    let (boxes, bounded, unbounded) = world_boxes(&sources, &meshes, scene.camera.shutter);
     let radius = scene_radius(&boxes, scene.camera.look_from);
     let bvh = build_bvh(boxes)?;
     let order = bvh.order.iter().map(|&i| bounded[i as usize]);
-    let mut placed = place(scene, &sources, order.chain(unbounded), &materials, &meshes)?;
+    let radiances: Vec<Vec3> = materials
+        .iter()
+        .map(|m| mean_emission(m, &texels))
+        .collect();
+    let mut placed = place(scene, &sources, order.chain(unbounded), &radiances, &meshes)?;
     drop(bounded);
     check_count("transforms", placed.transforms.len())?;
-    let lights = placed.lights.finish(&scene.lights, radius);
+    let env = scene.lights.environment.as_ref();
+    let env = env.and_then(|e| environment_map(e, radius).map(|m| (e, m)));
+    let env_entry = env
+        .as_ref()
+        .map(|(_, (_, record, power))| (*record, *power));
+    let lights = placed.lights.finish(&scene.lights, radius, env_entry);
     check_count("lights", lights.len())?;
-    let geometry = std::mem::take(&mut meshes.geometry);
+    let env_light = lights.iter().position(|l| l.kind == LIGHT_ENVIRONMENT);
+    let mut geometry = std::mem::take(&mut meshes.geometry);
     let bvh_depth = bvh.depth.max(meshes.depth);
+    link_noise(&mut materials, &mut geometry);
+    check_count("geometry records", geometry.len())?;
     let mut bvh_nodes = bvh.nodes;
     link_meshes(&mut placed.primitives, meshes, &mut bvh_nodes);
     check_count("BVH nodes", bvh_nodes.len())?;
@@ -73,6 +94,13 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         samples: scene.camera.samples,
         max_depth: scene.camera.max_depth,
         seed: scene.camera.seed,
+        env_width: env.as_ref().map_or(0, |(e, _)| e.image.width),
+        env_height: env.as_ref().map_or(0, |(e, _)| e.image.height),
+        env_light: env_light.map_or(NONE, |i| i as u32),
+        _pad_env: 0,
+        fog,
+        media,
+        _pad_media: [0; 2],
     };
     Ok(SceneBuffers {
         header,
@@ -83,20 +111,27 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         lights,
         bvh_nodes,
         geometry,
+        environment: env.map(|(_, (texture, _, _))| texture).unwrap_or_default(),
+        texels,
         bvh_depth,
     })
 }
 
-/// The world-space boxes of the bounded primitives, their source indices (box i bounds
-/// primitive `bounded[i]`), and the source indices of the unbounded ones.
-fn world_boxes(sources: &Sources, meshes: &MeshBuffers) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
+/// The world-space boxes of the bounded primitives (a moving one's swept while `shutter` is
+/// open), their source indices (box i bounds primitive `bounded[i]`), and the source indices
+/// of the unbounded ones.
+fn world_boxes(
+    sources: &Sources,
+    meshes: &MeshBuffers,
+    shutter: [f32; 2],
+) -> (Vec<Aabb>, Vec<u32>, Vec<u32>) {
     let mut boxes = Vec::with_capacity(sources.len());
     let mut bounded = Vec::with_capacity(sources.len());
     let mut unbounded = Vec::new();
     for index in 0..sources.len() {
         let world_box = match sources.instance(index) {
-            Some((_, instance)) => Some(instance_box(instance, meshes)),
-            None => Baked::of(&sources.get(index)).world_box(),
+            Some((_, instance)) => Some(instance_box(instance, meshes, shutter)),
+            None => Baked::of(&sources.get(index)).world_box(shutter),
         };
         match world_box {
             Some(b) => {
@@ -124,7 +159,7 @@ fn place(
     scene: &Scene,
     sources: &Sources,
     order: impl Iterator<Item = u32>,
-    materials: &[MaterialRecord],
+    radiances: &[Vec3],
     meshes: &MeshBuffers,
 ) -> Result<Placed, LayoutError> {
     let mut out = Placed {
@@ -135,7 +170,7 @@ fn place(
     };
     for index in order {
         if let Some((n, instance)) = sources.instance(index as usize) {
-            place_instance(scene, n, instance, materials, meshes, &mut out)?;
+            place_instance(scene, n, instance, radiances, meshes, &mut out)?;
             continue;
         }
         let placement = sources.get(index as usize);
@@ -152,12 +187,13 @@ fn place(
         let transform = match &baked.world_from_object {
             None => NONE,
             Some(m) => {
-                out.transforms.push(transform_record(m).ok_or(singular)?);
+                let record = transform_record(m, baked.velocity).ok_or(singular)?;
+                out.transforms.push(record);
                 (out.transforms.len() - 1) as u32
             }
         };
         let position = out.primitives.len() as u32;
-        let radiance = mean_emission(&materials[baked.material as usize]);
+        let radiance = radiances[baked.material as usize];
         let (kind, data) = pack_shape(&baked.shape);
         out.primitives.push(PrimitiveRecord {
             kind: kind | if baked.flip_face { FLAG_FLIP_FACE } else { 0 },
@@ -176,12 +212,12 @@ fn place_instance(
     scene: &Scene,
     n: usize,
     instance: &crate::scene::MeshInstance,
-    materials: &[MaterialRecord],
+    radiances: &[Vec3],
     meshes: &MeshBuffers,
     out: &mut Placed,
 ) -> Result<(), LayoutError> {
     let mut record = instance_record(scene, n, instance, meshes, &mut out.transforms)?;
-    let radiance = mean_emission(&materials[record.material as usize]);
+    let radiance = radiances[record.material as usize];
     let count = meshes.meshes[instance.mesh.0 as usize].triangle_count as usize;
     if radiance.max_element() > 0.0 && out.mesh_lights + count <= MAX_MESH_LIGHTS {
         let position = out.primitives.len() as u32;
@@ -243,6 +279,7 @@ mod tests {
             focus_distance: 10.0,
             max_depth: 8,
             seed: 3,
+            shutter: [0.0, 1.0],
             path: crate::scene::CameraPath::STILL,
         }
     }
@@ -266,6 +303,7 @@ mod tests {
             lights: Lights::default(),
             meshes: Vec::new(),
             instances: Vec::new(),
+            images: Vec::new(),
         }
     }
 
@@ -514,7 +552,10 @@ mod tests {
             0,
             &[],
         );
-        o.transform = Some(Box::new(Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0))));
+        o.placing = Some(Box::new(crate::scene::Placing {
+            world_from_object: Affine3A::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+            velocity: Vec3::ZERO,
+        }));
         assert_eq!(
             flatten(&scene(vec![o])).unwrap_err(),
             LayoutError::SingularTransform { object: 0 }

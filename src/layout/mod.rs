@@ -8,22 +8,27 @@
 pub mod alias;
 pub mod bvh;
 pub mod camera;
+pub mod environment;
 mod error;
 mod flatten;
 pub mod instance;
 pub mod light_table;
 pub mod material;
 pub mod mesh;
+pub mod noise;
 pub mod primitive;
 pub mod records;
 mod sah;
 pub mod sources;
+pub mod texels;
 pub mod transform;
 pub mod variant;
 
+pub use environment::EnvironmentTexture;
 pub use error::LayoutError;
 pub use flatten::flatten;
 pub use records::*;
+pub use texels::Texels;
 
 /// The whole flattened scene. Buffers are never empty when uploaded: the GPU side pads an empty
 /// one with a single zeroed record, and counts come from `header`.
@@ -43,6 +48,10 @@ pub struct SceneBuffers {
     pub bvh_nodes: Vec<CwBvhNode>,
     /// Variable-length data: the triangles and vertices of every mesh (`mesh`).
     pub geometry: Vec<[f32; 4]>,
+    /// The environment map and its sampling tables (`environment`); empty without one.
+    pub environment: EnvironmentTexture,
+    /// The image textures' texels (group 0 binding 9 on the GPU).
+    pub texels: Texels,
     /// Levels of the deepest tree in `bvh_nodes` (the top level's or a mesh's) from its root to
     /// its deepest node (the root alone is 1; 0 without nodes). A traversal holds at most
     /// `bvh_depth - 1` stack entries; both renderers walk with `bvh::stack_entries(bvh_depth)`

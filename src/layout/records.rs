@@ -41,10 +41,40 @@ pub const MATERIAL_LAMBERTIAN: u32 = 0;
 pub const MATERIAL_METAL: u32 = 1;
 pub const MATERIAL_DIELECTRIC: u32 = 2;
 pub const MATERIAL_DIFFUSE_LIGHT: u32 = 3;
+/// An index-matched boundary of a medium: a ray passes straight through it, into the medium
+/// `MaterialRecord::medium` when it arrives on the front (outer) side, out to the fog when on
+/// the back side. It neither reflects nor blocks shadow rays.
+pub const MATERIAL_INTERFACE: u32 = 4;
+/// Not a surface's material: a homogeneous medium, referred to by another record's `medium`
+/// or by `SceneHeader::fog`. `even` is its scattering albedo (`texture` TEXTURE_SOLID),
+/// `param` its density σ_t per scene unit, `scale` its Henyey–Greenstein asymmetry g.
+pub const MATERIAL_MEDIUM: u32 = 5;
 
 // Texture kinds, in `MaterialRecord::texture`.
 pub const TEXTURE_SOLID: u32 = 0;
+/// The book's checker, in world space.
 pub const TEXTURE_CHECKER: u32 = 1;
+/// A checker in texture space: `floor(u/scale) + floor(v/scale)`.
+pub const TEXTURE_CHECKER_UV: u32 = 2;
+/// An image: the band of the texture atlas from row `image`, bilinearly filtered.
+pub const TEXTURE_IMAGE: u32 = 3;
+/// The book's Perlin marble, its tables at `geometry[image..]` (`layout::noise`).
+pub const TEXTURE_NOISE: u32 = 4;
+
+// Wrap modes of an image texture, in `MaterialRecord::wrap`.
+pub const WRAP_REPEAT: u32 = 0;
+pub const WRAP_CLAMP: u32 = 1;
+/// NOISE: the pattern, in `MaterialRecord::wrap`.
+pub const NOISE_MARBLE: u32 = 0;
+pub const NOISE_SMOOTH: u32 = 1;
+pub const NOISE_TURBULENCE: u32 = 2;
+
+/// The entries of each Perlin table (`layout::noise`).
+pub const NOISE_POINTS: u32 = 256;
+
+/// The side of a plane's texture tile, in scene units: a plane's (u, v) is its two in-plane
+/// coordinates over this, less their floor.
+pub const PLANE_TILE: f32 = 1.0;
 
 // Light kinds, in `LightRecord::kind`.
 /// A parallelogram `p + s·e1 + t·e2`, s, t in [0, 1]: a rectangle or a cuboid face.
@@ -57,6 +87,9 @@ pub const LIGHT_SPHERE: u32 = 2;
 pub const LIGHT_POINT: u32 = 3;
 /// A directional light travelling along `e1` (unit) with irradiance `emission`.
 pub const LIGHT_DIRECTIONAL: u32 = 4;
+/// The environment map (`layout::environment`): `p`, `e1`, `e2` are the rows of the rotation
+/// from world space into the map's frame, `radius_or_area` is 1 / Σ luminance × solid angle.
+pub const LIGHT_ENVIRONMENT: u32 = 5;
 
 /// Scene-wide values: image size, sample settings, counts, background. A WGSL uniform.
 #[repr(C)]
@@ -80,6 +113,21 @@ pub struct SceneHeader {
     pub max_depth: u32,
     /// Seed of the random numbers.
     pub seed: u32,
+    /// The environment map's size in texels (`layout::environment`; its texture is taller, for
+    /// the sampling tables); 0 × 0 when the scene has none.
+    pub env_width: u32,
+    pub env_height: u32,
+    /// The environment's entry in `lights` (`LIGHT_ENVIRONMENT`), when `env_width` > 0.
+    pub env_light: u32,
+    pub _pad_env: u32,
+    /// The medium outside every boundary, where the camera is (`lights.fog`): an index into
+    /// `materials` of a MATERIAL_MEDIUM record, or NONE for vacuum.
+    pub fog: u32,
+    /// Number of MATERIAL_MEDIUM records: 0 when the scene has no medium, and shadow rays are
+    /// plain any-hit queries; otherwise they are followed through index-matched boundaries and
+    /// attenuated by each medium they cross.
+    pub media: u32,
+    pub _pad_media: [u32; 2],
 }
 
 /// The thin-lens camera, precomputed as in "Ray Tracing in One Weekend" but relative to its
@@ -107,6 +155,12 @@ pub struct CameraRecord {
     /// Unit camera up.
     pub v: [f32; 3],
     pub _pad4: f32,
+    /// The shutter interval `[shutter_open, shutter_close]` (`camera.shutter`): each camera
+    /// path's time is `shutter_open + (shutter_close - shutter_open)·u`, u uniform in [0, 1)
+    /// (`DIM_TIME`), and every ray of the path carries it.
+    pub shutter_open: f32,
+    pub shutter_close: f32,
+    pub _pad5: [f32; 2],
 }
 
 /// One primitive. Its shape parameters, in object space unless said otherwise, are packed in
@@ -139,18 +193,28 @@ pub struct PrimitiveRecord {
 }
 
 /// An affine transform and its inverse, as the top three rows of 4×4 matrices (row-major):
-/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`. Normals go to world space by the transpose
-/// of `object_from_world`'s 3×3 part.
+/// `p' = (row0·(p, 1), row1·(p, 1), row2·(p, 1))`, and a linear motion appended to it. Normals
+/// go to world space by the transpose of `object_from_world`'s 3×3 part (a translation leaves
+/// them as they are).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct TransformRecord {
     pub object_from_world: [[f32; 4]; 3],
     pub world_from_object: [[f32; 4]; 3],
+    /// Linear motion: at time `t` the object is `world_from_object` followed by the
+    /// translation `t·velocity` (world units per unit of time). Zero when still.
+    pub velocity: [f32; 3],
+    /// 1 when the object moves (`velocity` is not zero), else 0: a still object's rays take
+    /// the path they took before motion existed, bit for bit.
+    pub moving: u32,
 }
 
 /// One material, with its texture (the albedo, or the emitted radiance for DIFFUSE_LIGHT)
 /// folded in: SOLID is `even` everywhere; CHECKER is `even` where `floor(x/scale) +
-/// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere.
+/// floor(y/scale) + floor(z/scale)` of the world-space point is even, `odd` elsewhere;
+/// CHECKER_UV the same of `floor(u/scale) + floor(v/scale)`; IMAGE is `even` times the
+/// filtered texel of the atlas band from row `image` at `uv·uv_scale + uv_offset`; NOISE is `even` times the
+/// marble of frequency `scale`, its tables in `geometry` from record `image`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Pod, Zeroable)]
 pub struct MaterialRecord {
@@ -162,9 +226,27 @@ pub struct MaterialRecord {
     pub param: f32,
     /// `TEXTURE_*`; NONE for DIELECTRIC, which has no colour.
     pub texture: u32,
-    /// CHECKER: the side of a cell, in scene units; otherwise 1.
+    /// CHECKER: the side of a cell, in scene units (CHECKER_UV: in texture units); NOISE: the
+    /// marble's frequency; otherwise 1.
     pub scale: f32,
     pub _pad: [u32; 2],
+    /// IMAGE: the texture coordinates' scale and offset; (1, 1) and (0, 0) otherwise.
+    pub uv_scale: [f32; 2],
+    pub uv_offset: [f32; 2],
+    /// IMAGE: the first row of its band of the texture atlas (`Texels`); NOISE: the first record
+    /// of its tables in `geometry`.
+    pub image: u32,
+    /// IMAGE: the image's size in texels (the band's top-left corner); 0 otherwise.
+    pub width: u32,
+    pub height: u32,
+    /// IMAGE: `WRAP_*`; NOISE: `NOISE_*`, the pattern.
+    pub wrap: u32,
+    /// DIELECTRIC, INTERFACE: the MATERIAL_MEDIUM record that fills the primitive's inside
+    /// (the side its normals point away from), or NONE (clear glass); NONE for the others.
+    pub medium: u32,
+    /// MEDIUM: the Henyey–Greenstein asymmetry g (its albedo is the texture's colour).
+    pub g: f32,
+    pub _pad_medium: [u32; 2],
 }
 
 /// One entry of the light table, chosen for next-event estimation with probability `pmf`
@@ -182,7 +264,8 @@ pub struct LightRecord {
     pub alias_prob: f32,
     /// Corner, triangle vertex a, sphere centre or point position.
     pub p: [f32; 3],
-    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; otherwise 0.
+    /// SPHERE: radius; PARALLELOGRAM, TRIANGLE: area; ENVIRONMENT: 1 / Σ luminance × solid
+    /// angle of the map's texels; otherwise 0.
     pub radius_or_area: f32,
     /// First edge, or the unit travel direction of a DIRECTIONAL light. For area lights
     /// `e1 × e2` points to the emitting (front) side.

@@ -1,6 +1,6 @@
 //! What a scene's buffers use, for the specialised kernel: which shape, material, texture and
-//! light kinds occur, whether there are unbounded primitives, and the traversal stack its trees
-//! need. The GPU side builds one pipeline per `Variant` (each flag an `override` of
+//! light kinds occur, whether there are unbounded primitives, media or moving transforms, and
+//! the traversal stack its trees need. The GPU side builds one pipeline per `Variant` (each flag an `override` of
 //! `shaders/*.wgsl`, the stack size the array length of `shaders/bvh.wgsl`), so that code a
 //! scene cannot reach is not compiled; the CPU twin walks with the same stack. Computed in one
 //! place, from the buffers alone; it knows nothing of devices.
@@ -12,10 +12,11 @@
 use super::bvh::stack_entries;
 use super::{SceneBuffers, NONE, SHAPE_KIND_MASK};
 use super::{
-    LIGHT_DIRECTIONAL, LIGHT_PARALLELOGRAM, LIGHT_POINT, LIGHT_SPHERE, LIGHT_TRIANGLE,
-    MATERIAL_DIELECTRIC, MATERIAL_DIFFUSE_LIGHT, MATERIAL_LAMBERTIAN, MATERIAL_METAL, SHAPE_CONE,
-    SHAPE_CUBOID, SHAPE_CYLINDER, SHAPE_LIMITED_CONE, SHAPE_LIMITED_CYLINDER, SHAPE_MESH,
-    SHAPE_PLANE, SHAPE_RECT, SHAPE_SPHERE, SHAPE_TRIANGLE, TEXTURE_CHECKER,
+    LIGHT_DIRECTIONAL, LIGHT_ENVIRONMENT, LIGHT_PARALLELOGRAM, LIGHT_POINT, LIGHT_SPHERE,
+    LIGHT_TRIANGLE, MATERIAL_DIELECTRIC, MATERIAL_DIFFUSE_LIGHT, MATERIAL_INTERFACE,
+    MATERIAL_LAMBERTIAN, MATERIAL_MEDIUM, MATERIAL_METAL, SHAPE_CONE, SHAPE_CUBOID, SHAPE_CYLINDER,
+    SHAPE_LIMITED_CONE, SHAPE_LIMITED_CYLINDER, SHAPE_MESH, SHAPE_PLANE, SHAPE_RECT, SHAPE_SPHERE,
+    SHAPE_TRIANGLE, TEXTURE_CHECKER, TEXTURE_CHECKER_UV, TEXTURE_IMAGE, TEXTURE_NOISE,
 };
 
 /// The kinds that occur in a scene's records, one bit per kind number.
@@ -27,6 +28,12 @@ pub struct Census {
     pub lights: u64,
     /// Primitives after `header.bounded_count` (tested on every ray).
     pub unbounded: bool,
+    /// Participating media: `header.media` counts medium records, or one is present.
+    pub media: bool,
+    /// An environment map: `header.env_width` is not 0, or the light table has its entry.
+    pub environment: bool,
+    /// A transform that moves (`TransformRecord::moving`).
+    pub motion: bool,
 }
 
 /// Bit `kind` (kinds beyond 63 share the last bit, so that they are never missed).
@@ -52,6 +59,10 @@ impl Census {
         for l in &buffers.lights {
             c.lights |= bit(l.kind);
         }
+        let header = &buffers.header;
+        c.media = header.media != 0 || c.material(MATERIAL_MEDIUM);
+        c.environment = header.env_width != 0 || c.light(LIGHT_ENVIRONMENT);
+        c.motion = buffers.transforms.iter().any(|t| t.moving != 0);
         c
     }
 
@@ -86,16 +97,23 @@ pub const FLAGS: &[Flag] = &[
     ("USE_TRIANGLE", |c| c.shape(SHAPE_TRIANGLE)),
     ("USE_MESH", |c| c.shape(SHAPE_MESH)),
     ("USE_UNBOUNDED", |c| c.unbounded),
+    ("USE_MOTION", |c| c.motion),
     ("USE_LAMBERTIAN", |c| c.material(MATERIAL_LAMBERTIAN)),
     ("USE_METAL", |c| c.material(MATERIAL_METAL)),
     ("USE_DIELECTRIC", |c| c.material(MATERIAL_DIELECTRIC)),
     ("USE_DIFFUSE_LIGHT", |c| c.material(MATERIAL_DIFFUSE_LIGHT)),
+    ("USE_INTERFACE", |c| c.material(MATERIAL_INTERFACE)),
+    ("USE_MEDIA", |c| c.media),
     ("USE_CHECKER", |c| c.texture(TEXTURE_CHECKER)),
+    ("USE_CHECKER_UV", |c| c.texture(TEXTURE_CHECKER_UV)),
+    ("USE_IMAGE", |c| c.texture(TEXTURE_IMAGE)),
+    ("USE_NOISE", |c| c.texture(TEXTURE_NOISE)),
     ("USE_LIGHT_PARALLELOGRAM", |c| c.light(LIGHT_PARALLELOGRAM)),
     ("USE_LIGHT_TRIANGLE", |c| c.light(LIGHT_TRIANGLE)),
     ("USE_LIGHT_SPHERE", |c| c.light(LIGHT_SPHERE)),
     ("USE_LIGHT_POINT", |c| c.light(LIGHT_POINT)),
     ("USE_LIGHT_DIRECTIONAL", |c| c.light(LIGHT_DIRECTIONAL)),
+    ("USE_ENVIRONMENT", |c| c.environment),
 ];
 
 const _: () = assert!(FLAGS.len() <= 64, "Variant::flags holds 64 flags");
@@ -226,6 +244,62 @@ mod tests {
         assert_eq!(constants.len(), FLAGS.len());
         assert_eq!(constants[0], ("USE_SPHERE", 1.0));
         assert_eq!(constants[2], ("USE_CYLINDER", 0.0));
+    }
+
+    #[test]
+    fn media_motion_the_environment_and_the_newer_textures_have_their_flags() {
+        use crate::layout::TransformRecord;
+        let mut buffers = scene();
+        let on = |b: &SceneBuffers| {
+            let v = Variant::of(b);
+            let flags = [
+                "USE_MEDIA",
+                "USE_INTERFACE",
+                "USE_MOTION",
+                "USE_ENVIRONMENT",
+                "USE_CHECKER_UV",
+                "USE_IMAGE",
+                "USE_NOISE",
+            ];
+            flags.map(|n| v.uses(n))
+        };
+        assert_eq!(on(&buffers), [false; 7]);
+        buffers.transforms.push(TransformRecord::default());
+        assert!(
+            !Variant::of(&buffers).uses("USE_MOTION"),
+            "a still transform"
+        );
+        buffers.transforms.push(TransformRecord {
+            moving: 1,
+            ..TransformRecord::default()
+        });
+        buffers.header.media = 1;
+        buffers.header.env_width = 4;
+        for (kind, texture) in [
+            (MATERIAL_INTERFACE, NONE),
+            (MATERIAL_LAMBERTIAN, TEXTURE_CHECKER_UV),
+            (MATERIAL_LAMBERTIAN, TEXTURE_IMAGE),
+            (MATERIAL_DIFFUSE_LIGHT, TEXTURE_NOISE),
+        ] {
+            buffers.materials.push(MaterialRecord {
+                kind,
+                texture,
+                ..MaterialRecord::default()
+            });
+        }
+        assert_eq!(on(&buffers), [true; 7]);
+        // Either sign of media or of the environment turns its flag on.
+        let mut b = scene();
+        b.materials.push(MaterialRecord {
+            kind: MATERIAL_MEDIUM,
+            ..MaterialRecord::default()
+        });
+        b.lights.push(LightRecord {
+            kind: LIGHT_ENVIRONMENT,
+            ..LightRecord::default()
+        });
+        let v = Variant::of(&b);
+        assert!(v.uses("USE_MEDIA") && v.uses("USE_ENVIRONMENT"));
     }
 
     #[test]

@@ -6,6 +6,7 @@
 use super::{Progress, Rendered, Request};
 use crate::gpu::dispatch::{self, Target};
 use crate::gpu::frame::{Frame, RECORD_BYTES};
+use crate::gpu::pace::Pace;
 use crate::gpu::pipeline::{self, Kernels, RenderPipeline};
 use crate::gpu::plan::{Budget, Plan};
 use crate::gpu::upload::{self, SceneOnDevice};
@@ -22,6 +23,8 @@ pub struct GpuRenderer {
     scene: SceneOnDevice,
     scene_group: wgpu::BindGroup,
     budget: Budget,
+    /// The device's time per path, measured over the renders so far: it sizes the dispatches.
+    pace: Pace,
     /// The frame buffers of the largest band rendered so far.
     frame: Option<Frame>,
 }
@@ -56,7 +59,8 @@ impl GpuRenderer {
             )));
         }
         let device = &gpu.device;
-        let scene = upload::upload(device, buffers)?;
+        let scene =
+            device::scoped(device, || upload::upload(device, &gpu.queue, buffers)).await??;
         let scene_group = device::scoped(device, || {
             pipeline::scene_bind_group(device, pipeline, &scene)
         })
@@ -68,6 +72,7 @@ impl GpuRenderer {
             scene,
             scene_group,
             budget,
+            pace: Pace::new(budget.dispatch_target),
             frame: None,
         })
     }
@@ -127,7 +132,8 @@ impl GpuRenderer {
             scene: &self.scene_group,
             frame: self.frame.as_ref().expect("grown above"),
         };
-        let out = dispatch::render(&target, &plan, request.features, progress).await?;
+        let pace = &mut self.pace;
+        let out = dispatch::render(&target, &plan, request.features, progress, pace).await?;
         // Errors outside the render's error scopes reach the device's watchers.
         self.gpu.health.check()?;
         Ok(Rendered {
@@ -151,10 +157,12 @@ impl GpuRenderer {
         Plan::new(
             request.region,
             request.samples.clone(),
-            self.budget.paths_per_dispatch(self.header.max_depth),
+            self.pace
+                .paths_per_dispatch(self.budget.paths_for(&self.header)),
             bytes / RECORD_BYTES,
             self.budget.pass_paths,
         )
+        .map(|plan| plan.with_samples_per_dispatch(self.budget.samples_per_dispatch))
     }
 
     /// Makes the frame buffers hold bands of `pixels` (and their feature sums, when

@@ -1,5 +1,7 @@
 //! The `lights` section: background, global diffuse factor, point and directional lights.
 
+use super::Environment;
+use super::Medium;
 use glam::Vec3;
 
 /// Every light that is not an emissive surface.
@@ -7,20 +9,29 @@ use glam::Vec3;
 pub struct Lights {
     /// Radiance seen by a ray that escapes the scene (`ambient`, a number or a colour; default 0).
     pub ambient: Vec3,
+    /// The environment map (`environment`), seen by escaping rays besides `ambient`: the two
+    /// add up.
+    pub environment: Option<Environment>,
     /// Factor on the contribution of point and directional lights (`diffuse`, in [0, 1],
     /// default 1).
     pub diffuse: f32,
     pub points: Vec<PointLight>,
     pub directionals: Vec<DirectionalLight>,
+    /// The medium filling all space outside every medium's boundary (`fog`), where the
+    /// camera is; None for vacuum. Light from infinitely far (`ambient`, directional lights)
+    /// crosses an infinite distance of it: with a density above 0 none arrives.
+    pub fog: Option<Medium>,
 }
 
 impl Default for Lights {
     fn default() -> Self {
         Lights {
             ambient: Vec3::ZERO,
+            environment: None,
             diffuse: 1.0,
             points: Vec::new(),
             directionals: Vec::new(),
+            fog: None,
         }
     }
 }

@@ -8,10 +8,14 @@
 mod camera;
 mod color;
 mod diags;
+mod environment;
 mod group;
+mod images;
 mod lights;
 mod material;
+mod medium;
 mod meshes;
+mod motion;
 mod path;
 mod primitives;
 mod suggest;
@@ -155,7 +159,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
                 camera = camera::camera(&setting.value, &mut d);
             }
             "primitives" => primitives = primitives::primitives(&setting.value, &mut d, files),
-            "lights" => lights = lights::lights(&setting.value, &mut d),
+            "lights" => lights = lights::lights(&setting.value, &mut d, files),
             _ => group::unknown_key(&setting, "the scene", &SECTIONS, &mut d),
         }
     }
@@ -170,6 +174,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
                 .with_note("`look_from`, `look_at` and `up` have no defaults".to_string()),
         );
     }
+    let images = images::read_images(&mut d, files.resolver);
     // Diagnostics are found part by part; the reader wants them in file order.
     let position = |diagnostic: &Diagnostic| diagnostic.span.map_or(0, |s| s.start);
     d.errors.sort_by_key(position);
@@ -180,6 +185,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
         lights,
         meshes: primitives.meshes,
         instances: primitives.instances,
+        images,
     });
     match scene {
         Some(scene) if d.errors.is_empty() => {
@@ -207,6 +213,7 @@ pub fn load_with(doc: &Document, files: ModelFiles) -> Result<LoadedScene, Scene
 fn warn_if_dark(scene: &Scene, doc: &Document, d: &mut Diags) {
     let emits = |m: &Material| matches!(m, Material::DiffuseLight { .. });
     let lit = scene.lights.ambient.max_element() > 0.0
+        || scene.lights.environment.is_some()
         || scene.materials.iter().any(emits)
         || (scene.lights.diffuse > 0.0
             && (scene

@@ -5,10 +5,13 @@
 //! (that is `layout`). Positions and lengths are in scene units, angles are stated per field.
 
 mod camera;
+mod environment;
+pub mod image_file;
 mod light;
 pub mod limits;
 mod load;
 mod material;
+mod medium;
 mod mesh;
 pub mod model;
 mod path;
@@ -16,7 +19,11 @@ mod shape;
 mod texture;
 mod transform;
 
-pub use camera::{BasisError, Camera};
+pub use camera::{BasisError, Camera, DEFAULT_SHUTTER};
+pub use environment::{
+    Environment, EnvironmentImage, MAX_ENVIRONMENT_BYTES, MAX_ENVIRONMENT_HEIGHT,
+    MAX_ENVIRONMENT_WIDTH,
+};
 pub use light::{DirectionalLight, Lights, PointLight};
 pub use limits::{MAX_DEPTH, MAX_FRAMES, MAX_RESOLUTION, MAX_SAMPLES};
 pub use load::{
@@ -24,10 +31,11 @@ pub use load::{
     SCENE_PARSE,
 };
 pub use material::{Material, MaterialId};
+pub use medium::Medium;
 pub use mesh::{Mesh, MeshId, MeshInstance, Shading};
 pub use path::{CameraPath, Lerp, Motion, Track, Tracks};
-pub use shape::{rect_point, Axis, Object, Shape};
-pub use texture::Texture;
+pub use shape::{rect_point, Axis, Object, Placing, Shape};
+pub use texture::{CheckerSpace, Image, ImageId, NoisePattern, Texture, Wrap};
 pub use transform::{Singular, Transform, MAX_CONDITION};
 
 /// A complete, validated scene, ready to be flattened by `layout`.
@@ -43,4 +51,6 @@ pub struct Scene {
     pub meshes: Vec<Mesh>,
     /// The placements of the meshes, in file order.
     pub instances: Vec<MeshInstance>,
+    /// The decoded images of the image textures (`Texture::Image`), each file once.
+    pub images: Vec<Image>,
 }

@@ -168,6 +168,7 @@ impl Camera {
             focus_distance: self.focus_distance,
             max_depth: self.max_depth,
             seed: self.seed,
+            shutter: self.shutter,
             path: CameraPath::STILL,
         }
     }
@@ -191,6 +192,7 @@ mod tests {
             focus_distance: 10.0,
             max_depth: 5,
             seed: 0,
+            shutter: [0.0, 1.0],
             path,
         }
     }

@@ -3,8 +3,8 @@
 //! uploads, and its camera), and the diagnostic when the latest load failed. Event streams wait
 //! on it for the next generation.
 
-use crate::gpu::pipeline::SCENE_BINDINGS;
-use crate::gpu::upload::storage_bytes;
+use crate::gpu::pipeline::{BindingKind, SCENE_BINDINGS};
+use crate::gpu::upload::{environment_bytes, storage_bytes, texel_bytes, texel_extent};
 use crate::layout::variant::Variant;
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
@@ -24,6 +24,11 @@ pub struct Good {
     pub blob: Vec<u8>,
     /// (offset, size) of each binding's bytes in `blob`.
     pub parts: Vec<(usize, usize)>,
+    /// The environment texture's width and height in texels (its RGBA32F rows are the part
+    /// before the last of `blob`).
+    pub environment: (u32, u32),
+    /// The image textures' atlas's width and height in texels (its rows are the last part).
+    pub texels: (u32, u32),
     /// The kernel the scene needs: the page builds its pipeline with the same stack and
     /// constants as the native renderer.
     pub variant: Variant,
@@ -32,12 +37,15 @@ pub struct Good {
 impl Good {
     fn new(generation: u64, ready: &Ready) -> Good {
         let (blob, parts) = blob(&ready.buffers);
+        let (width, height, _) = environment_bytes(&ready.buffers);
         Good {
             generation,
             camera: ready.scene.camera.clone(),
             header: ready.buffers.header,
             blob,
             parts,
+            environment: (width, height),
+            texels: texel_extent(&ready.buffers.texels),
             variant: Variant::of(&ready.buffers),
         }
     }
@@ -80,13 +88,16 @@ pub struct View {
     pub height: u32,
 }
 
-/// The group-0 buffers of `buffers` in binding order as one blob, and each one's place in it.
+/// The group-0 bindings of `buffers` in binding order as one blob (the buffers, then the
+/// environment texture's texels), and each one's place in it.
 fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>) {
     let mut parts = vec![
         bytemuck::bytes_of(&buffers.header).to_vec(),
         bytemuck::bytes_of(&buffers.camera).to_vec(),
     ];
     parts.extend(storage_bytes(buffers));
+    parts.push(environment_bytes(buffers).2);
+    parts.push(texel_bytes(&buffers.texels));
     assert_eq!(parts.len(), SCENE_BINDINGS.len(), "one part per binding");
     let mut blob = Vec::with_capacity(parts.iter().map(Vec::len).sum());
     let mut places = Vec::new();
@@ -116,7 +127,19 @@ impl Current {
                 .iter()
                 .zip(&g.parts)
                 .map(|(b, (offset, size))| {
-                    json!({ "name": b.name, "binding": b.binding, "offset": offset, "size": size })
+                    let mut part = json!({
+                        "name": b.name, "binding": b.binding, "offset": offset, "size": size,
+                    });
+                    if b.kind == BindingKind::Texture2d {
+                        let (width, height) = if b.name == "texels" {
+                            g.texels
+                        } else {
+                            g.environment
+                        };
+                        part["width"] = json!(width);
+                        part["height"] = json!(height);
+                    }
+                    part
                 })
                 .collect();
             json!({

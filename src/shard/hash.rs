@@ -28,8 +28,10 @@ impl SceneHash {
             transforms,
             materials,
             geometry,
+            texels,
             lights,
             bvh_nodes,
+            environment,
             bvh_depth,
         } = buffers;
         let mut h = Sha256::new();
@@ -42,8 +44,15 @@ impl SceneHash {
         records(&mut h, transforms);
         records(&mut h, materials);
         records(&mut h, geometry);
+        h.update(texels.width.to_le_bytes());
+        h.update(texels.height.to_le_bytes());
+        h.update(texels.layers.to_le_bytes());
+        records(&mut h, &texels.data);
         records(&mut h, lights);
         records(&mut h, bvh_nodes);
+        h.update(environment.width.to_le_bytes());
+        h.update(environment.height.to_le_bytes());
+        records(&mut h, &environment.texels);
         h.update(bvh_depth.to_le_bytes());
         h.update(frame.to_le_bytes());
         SceneHash(h.finalize().into())

@@ -24,6 +24,7 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
         focus_distance: 10.0,
         max_depth: 64,
         seed: 1,
+        shutter: [0.0, 1.0],
         path: raytracer::scene::CameraPath::STILL,
     };
     let sphere = Shape::Sphere {
@@ -43,6 +44,7 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
                 even: Vec3::splat(0.8),
                 odd: Vec3::splat(0.1),
                 scale: 0.5,
+                space: raytracer::scene::CheckerSpace::World,
             },
         },
     ];
@@ -61,5 +63,6 @@ pub fn scene(flip: bool, pixels: u32, spp: u32) -> Scene {
         },
         meshes: Vec::new(),
         instances: Vec::new(),
+        images: Vec::new(),
     }
 }

@@ -12,7 +12,9 @@ use super::transform;
 use super::values::{self, MAX_COORDINATE};
 use crate::config::{Diagnostic, Resolver, Span, Value, ValueKind};
 use crate::scene::model::{self, ModelError, ReadProgress, MAX_MODEL_BYTES};
-use crate::scene::{MaterialId, MeshId, MeshInstance, Shading, Transform};
+use crate::scene::{
+    ImageId, Material, MaterialId, MeshId, MeshInstance, Shading, Texture, Transform,
+};
 use glam::Affine3A;
 use std::collections::HashMap;
 
@@ -60,6 +62,7 @@ pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, files: ModelFi
     let copies = g.opt("instances", d, copies);
     let shading = g.opt("shading", d, shading);
     let flip_winding = g.opt("flipWinding", d, |v, d| boolean(v, d, "flipWinding"));
+    let velocity = g.opt("velocity", d, super::motion::velocity);
     g.finish(d);
     let Some((file, file_span)) = file else {
         return;
@@ -81,6 +84,7 @@ pub fn mesh_entry(v: &Value, d: &mut Diags, out: &mut Primitives, files: ModelFi
         material: material.map(|m| out.intern(m)),
         flip_winding: flip_winding.unwrap_or(false),
         shading,
+        velocity: velocity.unwrap_or(glam::Vec3::ZERO),
     };
     if !materials_usable(&model_name, &entry, d, out) {
         return;
@@ -107,6 +111,8 @@ struct Entry {
     flip_winding: bool,
     /// As written; None: smooth where the mesh has normals.
     shading: Option<Shading>,
+    /// Every instance's `velocity` (zero when still).
+    velocity: glam::Vec3,
 }
 
 /// Reads the model `file` (relative to the scene file holding `file_span`) unless it has been
@@ -147,10 +153,49 @@ fn read_model(
     }
 }
 
+/// A model's material with its image ids (into the model's images) made the scene's.
+fn with_scene_images(material: Material, images: &[ImageId]) -> Material {
+    let remap = |t: Texture| match t {
+        Texture::Image {
+            image,
+            factor,
+            wrap,
+            scale,
+            offset,
+        } => Texture::Image {
+            image: images[image.0 as usize],
+            factor,
+            wrap,
+            scale,
+            offset,
+        },
+        other => other,
+    };
+    match material {
+        Material::Lambertian { albedo } => Material::Lambertian {
+            albedo: remap(albedo),
+        },
+        Material::Metal { albedo, fuzz } => Material::Metal {
+            albedo: remap(albedo),
+            fuzz,
+        },
+        other => other,
+    }
+}
+
 /// Adds a freshly read model's meshes and materials to the scene, and warns of what it left
 /// out.
 fn add_model(name: &str, m: model::Model, file_span: Span, d: &mut Diags, out: &mut Primitives) {
-    let materials: Vec<MaterialId> = m.materials.into_iter().map(|x| out.intern(x)).collect();
+    let images: Vec<ImageId> = m
+        .images
+        .into_iter()
+        .map(|image| d.add_loaded_image(image, file_span))
+        .collect();
+    let materials: Vec<MaterialId> = m
+        .materials
+        .into_iter()
+        .map(|x| out.intern(with_scene_images(x, &images)))
+        .collect();
     let mut ids = Vec::with_capacity(m.meshes.len());
     for mut mesh in m.meshes {
         mesh.material = mesh
@@ -305,6 +350,7 @@ fn place(
             flip_face,
             flip_winding: entry.flip_winding,
             shading,
+            velocity: entry.velocity,
         });
     }
 }
