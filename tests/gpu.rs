@@ -1694,7 +1694,7 @@ fn each_scene_s_own_kernel_renders_the_universal_kernel_s_film_bit_for_bit() {
         let own = Variant::of(&buffers);
         variants.insert(own);
         let request = full(&buffers, 0..2);
-        let mut render = |p: &pipeline::RenderPipeline| {
+        let render = |p: &pipeline::RenderPipeline| {
             let mut r =
                 pollster::block_on(GpuRenderer::with_pipeline(&cx.gpu, p, &buffers, budget()))
                     .unwrap_or_else(|err| panic!("{name}: {err}"));

@@ -217,7 +217,7 @@ mod tests {
         // A walk of a tree of d levels holds at most d - 1 entries.
         for depth in 0..=MAX_BVH_DEPTH + 8 {
             let entries = stack_entries(depth);
-            assert!(entries % STACK_STEP == 0 && (8..=32).contains(&entries));
+            assert!(entries.is_multiple_of(STACK_STEP) && (8..=32).contains(&entries));
             if depth <= MAX_BVH_DEPTH {
                 assert!(entries + 1 >= depth, "depth {depth}: {entries} entries");
                 assert!(
