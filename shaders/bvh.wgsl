@@ -4,8 +4,14 @@
 
 // Entries of the traversal stack. A tree deeper than this overflows it: the walk drops the node
 // group it cannot push and counts one overflow in `bvh_overflows` (the twin of the CPU's
-// per-thread counter), which render.wgsl reads after each sample.
+// per-thread counter), which render.wgsl reads after each sample. The source holds the largest
+// size; each scene's kernel is built with this line set to the entries its trees need
+// (`gpu::shader::source`, `layout::bvh::stack_entries`), the CPU twin's number.
 const BVH_STACK_SIZE: u32 = 32u;
+
+// Whether the scene has mesh instances, and unbounded primitives (`layout::variant::FLAGS`).
+override USE_MESH: bool = true;
+override USE_UNBOUNDED: bool = true;
 
 // Walks whose stack overflowed since render.wgsl last cleared it.
 var<private> bvh_overflows: u32;
@@ -159,42 +165,62 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
     return NONE;
 }
 
-// One primitive against a world ray, in its object space (where the transformed origin has
-// an error bound); a mesh instance walks its mesh's own tree. A moving transform is taken at
+// A world ray in the object space of `prim`, and the error bound of its origin there (zero
+// without a transform): the twin of the CPU's `ray_to_object`. A moving transform is taken at
 // the ray's time: the world origin moved back by time * velocity, with that rounding.
-fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
-    let prim = primitives[index];
-    var object_ray = ray;
-    var origin_err = vec3<f32>(0.0);
-    if prim.transform != NONE {
-        let m = transforms[prim.transform].object_from_world;
-        if transforms[prim.transform].moving != 0u {
-            let shift = transforms[prim.transform].velocity * ray.time;
-            let origin = ray.origin - shift;
-            let shift_err = gamma(3.0) * (abs(ray.origin) + abs(shift));
-            object_ray = Ray(transform_point(m, origin), transform_vector(m, ray.direction), ray.time);
-            origin_err = object_origin_error(m, origin) + abs_vector(m, shift_err);
-        } else {
-            object_ray = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction), ray.time);
-            origin_err = object_origin_error(m, ray.origin);
-        }
-    }
-    if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return intersect_mesh(prim, object_ray, origin_err, t_max);
-    }
-    return intersect_shape(prim, object_ray, origin_err, t_max);
+struct ObjectRay {
+    ray: Ray,
+    err: vec3<f32>,
 }
 
-// The result of a walk: the nearest (or, for an any-hit walk, the first) hit and its primitive.
+fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
+    if prim.transform == NONE {
+        return ObjectRay(ray, vec3<f32>(0.0));
+    }
+    let m = transforms[prim.transform].object_from_world;
+    if USE_MOTION && transforms[prim.transform].moving != 0u {
+        let shift = transforms[prim.transform].velocity * ray.time;
+        let origin = ray.origin - shift;
+        let shift_err = gamma(3.0) * (abs(ray.origin) + abs(shift));
+        let object = Ray(transform_point(m, origin), transform_vector(m, ray.direction), ray.time);
+        return ObjectRay(object, object_origin_error(m, origin) + abs_vector(m, shift_err));
+    }
+    let object = Ray(transform_point(m, ray.origin), transform_vector(m, ray.direction), ray.time);
+    return ObjectRay(object, object_origin_error(m, ray.origin));
+}
+
+// One primitive against a world ray, in its object space (object_ray_of); a mesh instance
+// walks its mesh's own tree.
+fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
+    let prim = primitives[index];
+    let o = object_ray_of(prim, ray);
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        return intersect_mesh(prim, o.ray, o.err, t_max);
+    }
+    return intersect_shape(prim, o.ray, o.err, t_max);
+}
+
+// Whether primitive `index` meets the world ray within (0, t_max): intersect_primitive's test,
+// but a mesh instance stops at the first triangle it meets (the twin of the CPU's `blocks`).
+fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
+    let prim = primitives[index];
+    let o = object_ray_of(prim, ray);
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        return mesh_occludes(prim, o.ray, o.err, t_max);
+    }
+    return intersect_shape(prim, o.ray, o.err, t_max).valid;
+}
+
+// The result of a walk: the nearest hit and its primitive.
 struct SceneQuery {
     hit: ShapeHit,
     primitive: u32,
 }
 
-// Walks the tree, then the unbounded primitives. With `any_hit`, stops at the first hit. One
-// loop over both, so that the intersection code is inlined once per query (a software
-// adapter compiles every inlined copy).
-fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
+// Walks the tree, then the unbounded primitives, for the nearest hit. One loop over both, so
+// that the intersection code is inlined once per query (a software adapter compiles every
+// inlined copy).
+fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
     var best = SceneQuery(no_hit(), NONE);
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
@@ -207,7 +233,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
             walking = index != NONE;
         }
         if index == NONE {
-            if unbounded >= header.primitive_count {
+            if !USE_UNBOUNDED || unbounded >= header.primitive_count {
                 break;
             }
             index = unbounded;
@@ -217,9 +243,6 @@ fn query_scene(ray: Ray, t_max_in: f32, any_hit: bool) -> SceneQuery {
         if h.valid {
             best = SceneQuery(h, index);
             t_max = h.t;
-            if any_hit {
-                return best;
-            }
         }
     }
     return best;
@@ -241,19 +264,14 @@ struct Hit {
 }
 
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
-    return scene_hit(ray, t_max, false);
-}
-
-// The closest hit, or with `any_hit` the first one found (a shadow ray's test), in world space.
-fn scene_hit(ray: Ray, t_max: f32, any_hit: bool) -> Hit {
-    let q = query_scene(ray, t_max, any_hit);
+    let q = query_scene(ray, t_max);
     if !q.hit.valid {
         return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     }
     let prim = primitives[q.primitive];
     var shading = q.hit.n;
     var uv = vec2<f32>(0.0);
-    if (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         let surface = mesh_surface(prim, q.hit);
         shading = surface.shading;
         uv = surface.uv;
@@ -281,6 +299,30 @@ fn scene_hit(ray: Ray, t_max: f32, any_hit: bool) -> Hit {
     return Hit(true, q.primitive, q.hit.t, p, err, n, q.hit.front, s, uv, prim.material, q.hit.face);
 }
 
+// Whether anything meets the ray within (0, t_max): an any-hit walk of the tree, then the
+// unbounded primitives, in one loop as query_scene's, that stops at the first occluder and keeps
+// no hit (the twin of the CPU's `occluded`).
 fn occluded(ray: Ray, t_max: f32) -> bool {
-    return query_scene(ray, t_max, true).hit.valid;
+    var walk = start_walk(0u, ray);
+    var walking = header.node_count > 0u;
+    var unbounded = header.bounded_count;
+    loop {
+        var index = NONE;
+        if walking {
+            index = walk_next(&walk, t_max);
+            walking = index != NONE;
+        }
+        if index == NONE {
+            if !USE_UNBOUNDED || unbounded >= header.primitive_count {
+                return false;
+            }
+            index = unbounded;
+            unbounded += 1u;
+        }
+        if primitive_occludes(index, ray, t_max) {
+            return true;
+        }
+    }
+    // Not reached: the loop ends only by returning.
+    return false;
 }

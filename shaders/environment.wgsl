@@ -83,7 +83,7 @@ struct Escaped {
 
 fn escaped(d: vec3<f32>, specular: bool, prev_pdf: f32) -> Escaped {
     let ambient = header.ambient;
-    if header.env_width == 0u {
+    if !USE_ENVIRONMENT || header.env_width == 0u {
         return Escaped(ambient, ambient);
     }
     let env = environment_lookup(d);

@@ -50,14 +50,14 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
         let bounce = depth + 1u;
         // In a medium, a free-flight distance short of the surface ahead is an interaction.
         var interaction = -1.0;
-        if path.medium != NONE {
+        if USE_MEDIA && path.medium != NONE {
             var t_end = T_FAR;
             if hit.valid {
                 t_end = hit.t;
             }
             interaction = free_flight(materials[path.medium].param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
         }
-        let in_medium = interaction >= 0.0;
+        let in_medium = USE_MEDIA && interaction >= 0.0;
         var vertex: Vertex;
         var material: MaterialRecord;
         if in_medium {
@@ -73,7 +73,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 break;
             }
             material = materials[hit.material];
-            if material.kind == MATERIAL_INTERFACE {
+            if USE_INTERFACE && material.kind == MATERIAL_INTERFACE {
                 // Straight through, into the medium on the other side; nothing else changes.
                 path.medium = crossed_medium(material, hit.front);
                 ray = spawn_ray(hit, ray.direction, ray.time);
@@ -82,7 +82,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             if depth == 0u {
                 features_first_hit(ray.direction, hit.t);
             }
-            if material.kind == MATERIAL_DIFFUSE_LIGHT {
+            if USE_DIFFUSE_LIGHT && material.kind == MATERIAL_DIFFUSE_LIGHT {
                 // Emitters do not scatter; seen from behind, one is black.
                 let e = emitted(path, hit, ray.time);
                 path.radiance += path.throughput * e.xyz * e.w;
@@ -102,7 +102,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             vertex = surface_vertex(hit, albedo);
         }
         // Light sampling, only where the path may still continue.
-        let lit = in_medium || material.kind == MATERIAL_LAMBERTIAN;
+        let lit = in_medium || (USE_LAMBERTIAN && material.kind == MATERIAL_LAMBERTIAN);
         if lit && header.light_count > 0u && bounce < header.max_depth {
             path.radiance += path.throughput * direct_light(vertex, path.medium, ray.time, key, bounce);
         }
@@ -123,7 +123,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             }
         } else {
             // A refraction (leaving on the other side) crosses into the medium there.
-            if header.media != 0u && material.kind == MATERIAL_DIELECTRIC && (dot(s.direction, hit.normal) < 0.0) == hit.front {
+            if USE_MEDIA && header.media != 0u && material.kind == MATERIAL_DIELECTRIC && (dot(s.direction, hit.normal) < 0.0) == hit.front {
                 path.medium = crossed_medium(material, hit.front);
             }
             if is_specular(material) {

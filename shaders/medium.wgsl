@@ -9,9 +9,13 @@ const MEDIUM_CROSSINGS: u32 = 8u;
 const SQRT_2: f32 = 1.41421356237309504880;
 const LN_2: f32 = 0.693147180559945309417;
 
+// Whether the scene has media (`layout::variant::FLAGS`): without, no path is ever in one and
+// shadow rays are any-hit queries.
+override USE_MEDIA: bool = true;
+
 // The medium at the camera: the fog, or NONE (always NONE when the scene has no media).
 fn start_medium() -> u32 {
-    if header.media == 0u {
+    if !USE_MEDIA || header.media == 0u {
         return NONE;
     }
     return header.fog;
@@ -79,8 +83,9 @@ fn sample_hg(g: f32, d: vec3<f32>, u: f32, v: f32) -> vec4<f32> {
 
 // The fraction of the light of `ls` reaching the start of `shadow_in`, which starts in
 // `medium_in`: 0 behind an opaque surface or glass, else exp(-density * length) over each
-// medium's segment, through index-matched boundaries. Without media it is one any-hit query.
-// One scene query in the loop, so that the kernel inlines it once. Counts the rays it traces.
+// medium's segment, through index-matched boundaries. Without media it is one any-hit query
+// (`occluded`, which stops at the first occluder), as the CPU twin has it. Counts the rays it
+// traces.
 fn shadow_transmittance(shadow_in: Ray, ls: LightSample, medium_in: u32) -> f32 {
     var t_max = 1.0 - SHADOW_EPSILON;
     var t_miss = 1.0;
@@ -88,19 +93,18 @@ fn shadow_transmittance(shadow_in: Ray, ls: LightSample, medium_in: u32) -> f32 
         t_max = T_FAR;
         t_miss = T_FAR;
     }
-    let any_hit = header.media == 0u;
     var ray = shadow_in;
     var medium = medium_in;
     var tr = 1.0;
     for (var crossing = 0u; crossing < MEDIUM_CROSSINGS; crossing++) {
         rays_traced += 1u;
-        let hit = scene_hit(ray, t_max, any_hit);
-        if any_hit {
-            if hit.valid {
+        if !USE_MEDIA || header.media == 0u {
+            if occluded(ray, t_max) {
                 return 0.0;
             }
             return 1.0;
         }
+        let hit = closest_hit(ray, t_max);
         if medium != NONE {
             // Without a hit the segment runs to the light's point (t = 1) or to infinity.
             var t = t_miss;
@@ -114,7 +118,7 @@ fn shadow_transmittance(shadow_in: Ray, ls: LightSample, medium_in: u32) -> f32 
             return tr;
         }
         let material = materials[hit.material];
-        if material.kind != MATERIAL_INTERFACE || tr <= 0.0 {
+        if !USE_INTERFACE || material.kind != MATERIAL_INTERFACE || tr <= 0.0 {
             return 0.0;
         }
         medium = crossed_medium(material, hit.front);

@@ -76,6 +76,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
     check_count("lights", lights.len())?;
     let env_light = lights.iter().position(|l| l.kind == LIGHT_ENVIRONMENT);
     let mut geometry = std::mem::take(&mut meshes.geometry);
+    let bvh_depth = bvh.depth.max(meshes.depth);
     link_noise(&mut materials, &mut geometry);
     check_count("geometry records", geometry.len())?;
     let mut bvh_nodes = bvh.nodes;
@@ -112,7 +113,7 @@ pub fn flatten(scene: &Scene) -> Result<SceneBuffers, LayoutError> {
         geometry,
         environment: env.map(|(_, (texture, _, _))| texture).unwrap_or_default(),
         texels,
-        bvh_depth: bvh.depth,
+        bvh_depth,
     })
 }
 

@@ -5,6 +5,7 @@
 
 use crate::gpu::pipeline::{BindingKind, SCENE_BINDINGS};
 use crate::gpu::upload::{environment_bytes, storage_bytes, texel_bytes, texel_extent};
+use crate::layout::variant::Variant;
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
 use crate::scene::{Camera, MAX_RESOLUTION};
@@ -28,6 +29,9 @@ pub struct Good {
     pub environment: (u32, u32),
     /// The image textures' atlas's width and height in texels (its rows are the last part).
     pub texels: (u32, u32),
+    /// The kernel the scene needs: the page builds its pipeline with the same stack and
+    /// constants as the native renderer.
+    pub variant: Variant,
 }
 
 impl Good {
@@ -42,6 +46,7 @@ impl Good {
             parts,
             environment: (width, height),
             texels: texel_extent(&ready.buffers.texels),
+            variant: Variant::of(&ready.buffers),
         }
     }
 
@@ -150,6 +155,7 @@ impl Current {
                     "fieldOfView": c.vfov_degrees,
                 },
                 "buffers": buffers,
+                "kernel": super::describe::kernel(&g.variant),
             })
         });
         json!({
