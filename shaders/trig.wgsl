@@ -39,7 +39,8 @@ fn atan2_poly(y: f32, x: f32) -> f32 {
     return a;
 }
 
-// sin(x): whole turns removed (Cody and Waite), folded into [-pi/2, pi/2], Taylor to x^13.
+// sin(x): whole turns removed (Cody and Waite), folded into [-pi/2, pi/2], Taylor to x^13,
+// clamped to [-1, 1] (the rounding of the series passes +-1 by an ulp near +-pi/2).
 fn sin_poly(x: f32) -> f32 {
     let turn_hi = 6.28125;
     let turn_lo = 0.0019353072;
@@ -58,5 +59,5 @@ fn sin_poly(x: f32) -> f32 {
     p = p * r2 + 1.0 / 120.0;
     p = p * r2 - 1.0 / 6.0;
     p = p * r2 + 1.0;
-    return p * r;
+    return clamp(p * r, -1.0, 1.0);
 }

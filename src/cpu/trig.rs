@@ -41,7 +41,8 @@ pub fn atan2(y: f32, x: f32) -> f32 {
 /// sin(x): x reduced to [-π, π] by whole turns (Cody and Waite: the turn as a head of 8 bits,
 /// whose multiples are exact, and a tail, so that the reduction keeps its digits for |x| up to
 /// about 1e5), then to [-π/2, π/2] by sin(π - r) = sin(r), then
-/// Taylor's series to r¹³ (error below 1e-9 there).
+/// Taylor's series to r¹³ (error below 1e-9 there), clamped to [-1, 1]: near ±π/2 the f32
+/// rounding of the series can pass ±1 by an ulp, which made the marble 0.5·(1 + sin) negative.
 pub fn sin(x: f32) -> f32 {
     const TURN_HI: f32 = 6.281_25;
     const TURN_LO: f32 = 0.001_935_307_2;
@@ -62,7 +63,7 @@ pub fn sin(x: f32) -> f32 {
     p = p * r2 + 1.0 / 120.0;
     p = p * r2 - 1.0 / 6.0;
     p = p * r2 + 1.0;
-    p * r
+    (p * r).clamp(-1.0, 1.0)
 }
 
 #[cfg(test)]
@@ -94,5 +95,24 @@ mod tests {
             worst = worst.max((sin(x) - x.sin()).abs());
         }
         assert!(worst < 1e-6, "{worst}");
+    }
+
+    #[test]
+    fn sin_never_passes_one_in_magnitude() {
+        // Every f32 within 1e-3 of ±π/2 and of the marble's 3π/2 turn, and a sweep of a
+        // thousand turns: the unclamped series passed ±1 by an ulp at some of them.
+        let centres = [FRAC_PI_2, -FRAC_PI_2, 3.0 * FRAC_PI_2, 101.0 * FRAC_PI_2];
+        let mut worst = 0.0f32;
+        for c in centres {
+            let mut x = c - 1e-3;
+            while x < c + 1e-3 {
+                worst = worst.max(sin(x).abs());
+                x = x.next_up();
+            }
+        }
+        for i in 0..2_000_000 {
+            worst = worst.max(sin(i as f32 * 0.003_141_6).abs());
+        }
+        assert!(worst <= 1.0, "{worst}");
     }
 }
