@@ -203,8 +203,7 @@ fn emitted(path: Path, hit: Hit, time: f32) -> vec4<f32> {
 // path's throughput; counts the shadow rays it casts. A moving light is sampled where it is at
 // the path's time, and the shadow ray travels then.
 fn direct_light(vertex: Vertex, medium: u32, time: f32, key: u32, bounce: u32) -> vec3<f32> {
-    let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
-    let ls = sample_light(index, vertex.p, time, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
+    let ls = light_sample(vertex.p, time, key, bounce);
     if !ls.valid {
         return vec3<f32>(0.0);
     }
@@ -243,6 +242,13 @@ fn direct_light(vertex: Vertex, medium: u32, time: f32, key: u32, bounce: u32) -
         weight = power_heuristic(ls.pdf, scatter_pdf);
     }
     return f * ls.radiance * (cos_wi * weight / ls.pdf * tr);
+}
+
+// One light chosen by the alias table and sampled toward x at `time`, with the numbers of
+// `bounce`.
+fn light_sample(x: vec3<f32>, time: f32, key: u32, bounce: u32) -> LightSample {
+    let index = pick_light(header.light_count, random_f32(key, bounce, DIM_LIGHT_PICK), random_f32(key, bounce, DIM_LIGHT_ALIAS));
+    return sample_light(index, x, time, random_f32(key, bounce, DIM_LIGHT_U), random_f32(key, bounce, DIM_LIGHT_V));
 }
 
 // Russian roulette with the numbers of `bounce`: the path goes on with probability

@@ -281,14 +281,11 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             // second book's final scene has its marble sphere 300 to 400 units from the origin,
             // where a coordinate's last bit is 16 to 32 times larger than in the book's Perlin
             // scenes (radius 2 around the origin): measured 5.6e-6 in a pixel, mean 3.9e-8;
-            // held to 1e-5. In textured_smoke.cfg the marble is a medium's albedo, read at
-            // interaction points about 200 units from the origin and multiplied into the path
-            // at every scattering, many per path: measured 1.3e-5 in a pixel, mean 1.7e-7
-            // (the same rays on both twins); held to 3e-5 and 4e-7.
-            let (pixel, mean) = match name.as_str() {
-                "next_week_final.cfg" => (1e-5, twins::SOFTWARE_MEAN_TOLERANCE),
-                "textured_smoke.cfg" => (3e-5, 4e-7),
-                _ => (2e-6, twins::SOFTWARE_MEAN_TOLERANCE),
+            // held to 1e-5.
+            let pixel = if name == "next_week_final.cfg" {
+                1e-5
+            } else {
+                2e-6
             };
             twins::agree_within(
                 &name,
@@ -296,7 +293,7 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
                 &gpu.film,
                 &format!("GPU on {}", adapter_name()),
                 pixel,
-                mean,
+                twins::SOFTWARE_MEAN_TOLERANCE,
             )
         } else {
             twins(&name, &cpu.film, &gpu.film)
