@@ -22,7 +22,9 @@ mod tilted_light;
 
 use raytracer::film::features::{FeatureFilm, FeaturePixel};
 use raytracer::film::{fixed, Film};
+use raytracer::gpu::pace::SUBMISSIONS_IN_FLIGHT;
 use raytracer::gpu::plan::{Budget, Plan, MAX_SAMPLES_PER_DISPATCH};
+use raytracer::gpu::timer::PassTimer;
 use raytracer::gpu::{adapter, device, pipeline, upload, Gpu, GpuError};
 use raytracer::layout::*;
 use raytracer::render::{CpuRenderer, GpuRenderer, Progress, Region, Rendered, Request};
@@ -948,7 +950,8 @@ fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
     // least 2 loop iterations per sphere each time, so 16 samples in one dispatch run over
     // 64,000 iterations per 8-lane chunk and overrun gallivm's cap of 65,535 (the pixel then
     // holds fewer samples, or samples whose walks stopped early, with fewer rays); one sample
-    // per dispatch, the software budget, stays far below it. Hardware adapters have no cap.
+    // per dispatch, what the software budget's loop bound allows for this scene
+    // (`Budget::samples_under_cap`), stays far below it. Hardware adapters have no cap.
     let buffers = stacked::stacked_spheres(2000, 16);
     let request = full(&buffers, 0..16);
     let cpu = cpu_render(&buffers, &request);
@@ -961,6 +964,36 @@ fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
         "the twins cast the same rays (adapter {})",
         adapter_name()
     );
+}
+
+#[test]
+fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_does() {
+    // Under gallivm's cap a dispatch traces as many samples per invocation as
+    // `loops::per_sample` proves fit: 16 for a small scene, fewer as a scene's walks grow, one
+    // for a sample near the cap. Tracing them so renders the CPU's film with the CPU's rays
+    // (a cut would fail the render or lose rays).
+    let software = Budget::SOFTWARE;
+    let small = stacked::stacked_spheres(1, 16);
+    let some = stacked::stacked_spheres(100, 16);
+    let many = stacked::stacked_spheres(2000, 16);
+    let k = |b: &SceneBuffers| software.samples_under_cap(b);
+    assert_eq!(k(&small), MAX_SAMPLES_PER_DISPATCH);
+    assert!(
+        (2..MAX_SAMPLES_PER_DISPATCH).contains(&k(&some)),
+        "{}",
+        k(&some)
+    );
+    assert_eq!(k(&many), 1);
+    assert_eq!(
+        Budget::HARDWARE.samples_under_cap(&many),
+        MAX_SAMPLES_PER_DISPATCH
+    );
+    let request = full(&some, 0..16);
+    let cpu = cpu_render(&some, &request);
+    let gpu = gpu_render(&some, &request, budget());
+    assert_twins("100 stacked spheres", &cpu.film, &gpu.film);
+    assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
+    assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
 }
 
 #[test]
@@ -1781,4 +1814,82 @@ fn cpu_and_gpu_agree_on_an_environment_light_with_the_same_seed() {
 #[test]
 fn cpu_and_gpu_are_statistically_equal_under_an_environment_light() {
     assert_unbiased("sky.cfg", 64, |seed| sky_cfg(32, 64, seed));
+}
+
+#[test]
+fn a_submission_s_device_time_comes_from_its_timestamps_within_its_wall_time() {
+    // The device is opened with timestamp queries whenever the adapter has them (lavapipe
+    // does); a pass that spins for a while is then timed by its own two timestamps: more than
+    // nothing, no more than the host waited for it.
+    let gpu = &context().gpu;
+    let timer = PassTimer::new(&gpu.device, &gpu.queue);
+    let expected = gpu
+        .device
+        .features()
+        .contains(wgpu::Features::TIMESTAMP_QUERY);
+    assert_eq!(timer.is_some(), expected, "adapter {}", adapter_name());
+    let Some(timer) = timer else {
+        return;
+    };
+    let module = gpu
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("spin"),
+            source: wgpu::ShaderSource::Wgsl(
+                "@group(0) @binding(0) var<storage, read_write> out: array<u32>;
+             @compute @workgroup_size(64) fn spin(@builtin(global_invocation_id) id: vec3<u32>) {
+                 var x = id.x;
+                 for (var i = 0u; i < 20000u; i++) { x = x * 1664525u + 1013904223u; }
+                 out[id.x] = x;
+             }"
+                .into(),
+            ),
+        });
+    let pipeline = gpu
+        .device
+        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("spin"),
+            layout: None,
+            module: &module,
+            entry_point: Some("spin"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+    let out = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("spin"),
+        size: 4 * 64 * 64,
+        usage: wgpu::BufferUsages::STORAGE,
+        mapped_at_creation: false,
+    });
+    let group = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("spin"),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: out.as_entire_binding(),
+        }],
+    });
+    for slot in 0..SUBMISSIONS_IN_FLIGHT {
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: Some("spin"),
+                timestamp_writes: Some(timer.writes(slot)),
+            });
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups(64, 1, 1);
+        }
+        timer.resolve(&mut encoder, slot);
+        let start = std::time::Instant::now();
+        let index = gpu.queue.submit([encoder.finish()]);
+        let timed = timer
+            .read(&gpu.device, index, slot)
+            .expect("timestamps read back");
+        let wall = start.elapsed();
+        assert!(
+            timed > std::time::Duration::ZERO && timed <= wall,
+            "slot {slot}: device {timed:?}, wall {wall:?}"
+        );
+    }
 }

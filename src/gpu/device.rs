@@ -105,7 +105,8 @@ pub async fn open(adapter: &wgpu::Adapter, largest: (&'static str, u64)) -> Resu
     let (device, queue) = adapter
         .request_device(&wgpu::DeviceDescriptor {
             label: Some("raytracer"),
-            required_features: wgpu::Features::empty(),
+            // Timestamp queries, where the adapter has them, time each submission (`timer`).
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
             required_limits,
             ..Default::default()
         })

@@ -6,6 +6,7 @@
 //! repeated renders allocate nothing. It knows nothing of the scene.
 
 use super::stream::PARAM_SLOTS;
+use super::timer::PassTimer;
 use super::{device::scoped, pipeline::RenderPipeline, GpuError};
 use crate::film::features::FeaturePixel;
 use bytemuck::{Pod, Zeroable};
@@ -106,6 +107,8 @@ pub struct Frame {
     /// Mappable copy of the feature buffer.
     pub feature_staging: wgpu::Buffer,
     pub group: wgpu::BindGroup,
+    /// The device time of each submission, where the device has timestamp queries.
+    pub timer: Option<PassTimer>,
 }
 
 impl Frame {
@@ -113,6 +116,7 @@ impl Frame {
     /// them when `features`.
     pub async fn new(
         device: &wgpu::Device,
+        queue: &wgpu::Queue,
         pipeline: &RenderPipeline,
         capacity: u64,
         features: bool,
@@ -182,6 +186,7 @@ impl Frame {
                 features: feature_buffer,
                 feature_staging,
                 group,
+                timer: PassTimer::new(device, queue),
             }
         })
         .await

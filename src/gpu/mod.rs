@@ -10,9 +10,11 @@
 //! - `shader` / `source_map`: the assembled WGSL and the map back to its files.
 //! - `pipeline`: bind group layouts and the compute pipeline.
 //! - `frame`: the frame bindings (parameters, accumulation records, readback buffer).
-//! - `plan`: the cut of a request into bands, passes and bounded dispatches.
+//! - `plan`: the cut of a request into bands, passes and bounded dispatches; `loops`: the
+//!   kernel's loop iterations per sample, bounded for adapters that cap them.
 //! - `dispatch`: the loop that runs a plan; `stream`: its submissions in flight; `pace`: the
-//!   measured time per path that sizes dispatches; `readback`: records back into a `Film`.
+//!   measured time per path that sizes dispatches; `timer`: the device's time of a submission
+//!   from timestamp queries; `readback`: records back into a `Film`.
 //! - `error`: `GpuError`.
 
 pub mod adapter;
@@ -20,6 +22,7 @@ pub mod device;
 pub mod dispatch;
 pub mod error;
 pub mod frame;
+pub mod loops;
 pub mod pace;
 pub mod pipeline;
 pub mod plan;
@@ -28,6 +31,7 @@ pub mod shader;
 pub mod source_map;
 pub mod stream;
 pub mod texels;
+pub mod timer;
 pub mod upload;
 
 pub use device::Gpu;

@@ -1,6 +1,7 @@
-//! How long the device takes per path, measured from the submissions it completes (wall time
-//! between completions: with several submissions in flight the device is never idle between
-//! them), and the dispatch and submission sizes that gives: dispatches of about
+//! How long the device takes per path, measured from the submissions it completes (by their
+//! timestamp queries where the device has them, `timer`; else wall time between completions:
+//! with several submissions in flight the device is never idle between them), and the dispatch
+//! and submission sizes that gives: dispatches of about
 //! `Pace::dispatch_target`, never more than the budget's worst-case bound, and submissions of
 //! several dispatches. Images do not depend on it (any split of the work sums to the same
 //! integers); only the number of dispatches does. It knows nothing of the device.

@@ -4,8 +4,9 @@
 //! dispatches of at most a budget of paths (a few samples over a strip of rows). It knows
 //! nothing of the device beyond the budget it is given.
 
-use super::frame::{FrameParams, RECORD_BYTES};
+use super::frame::{FrameParams, LOOP_CHECK, RECORD_BYTES};
 use super::GpuError;
+use crate::layout::SceneBuffers;
 use crate::render::Region;
 use std::ops::Range;
 use std::time::Duration;
@@ -16,9 +17,10 @@ pub const MAX_SAMPLES_PER_DISPATCH: u32 = 16;
 
 /// The most loop iterations gallivm (lavapipe, llvmpipe) lets one 8-lane chunk of an invocation
 /// run, all loops together, before it ends every loop after one iteration, silently. The kernel
-/// detects a cut (`GpuError::LoopsCut`); software adapters keep to one sample per dispatch, so
-/// that only a single sample of over this many loop iterations (hundreds of bounces, or rays
-/// through thousands of overlapping primitives) trips it.
+/// detects a cut (`GpuError::LoopsCut`); software adapters trace as many samples per dispatch
+/// as `loop_iterations_per_sample` proves fit under it (one at least), so that only a single
+/// sample of over this many loop iterations (hundreds of bounces, or rays through thousands of
+/// overlapping primitives) trips it.
 pub const SOFTWARE_LOOP_CAP: u32 = 65535;
 
 /// The accumulation buffer's size by default (further bounded by the device): 5.6 Mpixels of
@@ -37,10 +39,14 @@ pub struct Budget {
     /// The most bytes of the accumulation buffer (further bounded by the device's limits);
     /// regions that need more are rendered in bands of rows.
     pub accumulation_bytes: u64,
-    /// The most samples per pixel in one dispatch (at most `MAX_SAMPLES_PER_DISPATCH`): one on
-    /// software adapters, whose loop cap (`SOFTWARE_LOOP_CAP`) counts every sample of a
-    /// dispatch against one limit.
+    /// The most samples per pixel in one dispatch (at most `MAX_SAMPLES_PER_DISPATCH`).
     pub samples_per_dispatch: u32,
+    /// The loop iterations one 8-lane chunk of an invocation may run, all loops together, on
+    /// an adapter that caps them (`SOFTWARE_LOOP_CAP`: software adapters); `None` without a
+    /// cap. Under a cap a dispatch traces the samples per pixel that provably fit under it
+    /// (`samples_under_cap`), each invocation several when it can: loading and storing an
+    /// invocation's record costs a software adapter as much as a bounce, once per dispatch.
+    pub loop_cap: Option<u32>,
     /// What a dispatch aims at once the device's time per path is measured (`pace::Pace`):
     /// within `rays_per_dispatch` still, and far below any watchdog.
     pub dispatch_target: Duration,
@@ -56,6 +62,7 @@ impl Budget {
         pass_paths: 1 << 26,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
         samples_per_dispatch: MAX_SAMPLES_PER_DISPATCH,
+        loop_cap: None,
         dispatch_target: Duration::from_millis(20),
     };
 
@@ -75,7 +82,8 @@ impl Budget {
         rays_per_dispatch: 1 << 21,
         pass_paths: 1 << 16,
         accumulation_bytes: DEFAULT_ACCUMULATION_BYTES,
-        samples_per_dispatch: 1,
+        samples_per_dispatch: MAX_SAMPLES_PER_DISPATCH,
+        loop_cap: Some(SOFTWARE_LOOP_CAP),
         dispatch_target: Duration::from_millis(50),
     };
 
@@ -105,6 +113,18 @@ impl Budget {
             u64::from(crate::cpu::medium::MEDIUM_CROSSINGS)
         };
         (self.rays_per_dispatch / ((1 + shadow) * u64::from(header.max_depth.max(1)))).max(1)
+    }
+
+    /// The samples per pixel one dispatch of `buffers` traces: `samples_per_dispatch` at most,
+    /// and under a loop cap as many as `loops::per_sample` proves fit beside the detector's
+    /// own loop (one at least: a longer sample is the detector's to catch).
+    pub fn samples_under_cap(&self, buffers: &SceneBuffers) -> u32 {
+        let Some(cap) = self.loop_cap else {
+            return self.samples_per_dispatch;
+        };
+        let room = u64::from(cap.saturating_sub(LOOP_CHECK));
+        let fit = room / super::loops::per_sample(buffers);
+        fit.clamp(1, u64::from(self.samples_per_dispatch.max(1))) as u32
     }
 }
 
@@ -173,6 +193,23 @@ impl Plan {
         self.samples_per_dispatch = self.samples_per_dispatch.min(max.max(1));
         if self.is_resident() {
             self.samples_per_pass = self.samples_per_dispatch;
+        }
+        self
+    }
+
+    /// The plan with `k` samples per dispatch (at most `MAX_SAMPLES_PER_DISPATCH`) where it had
+    /// fewer, over strips `k` times shorter: as many paths per dispatch, `k` per invocation.
+    pub fn with_samples_per_invocation(mut self, k: u32) -> Plan {
+        let k = k.clamp(1, MAX_SAMPLES_PER_DISPATCH);
+        if self.samples_per_dispatch < k {
+            let width = u64::from(self.region.width);
+            let paths = u64::from(self.strip_rows) * width * u64::from(self.samples_per_dispatch);
+            let rows = (paths / (width * u64::from(k))).clamp(1, u64::from(self.band_rows));
+            self.strip_rows = rows as u32;
+            self.samples_per_dispatch = k;
+            if self.is_resident() {
+                self.samples_per_pass = k;
+            }
         }
         self
     }
@@ -250,6 +287,35 @@ mod tests {
         header.media = 1;
         let crossings = u64::from(crate::cpu::medium::MEDIUM_CROSSINGS);
         assert_eq!(b.paths_for(&header), (1 << 25) / (50 * (1 + crossings)));
+    }
+
+    #[test]
+    fn samples_per_invocation_shorten_the_strips_and_keep_the_rows_in_order() {
+        // 100 x 50 pixels, 1000 paths per dispatch: strips of 10 rows, one sample each.
+        let plan = Plan::new(Region::full(100, 50), 0..20, 1000, 1 << 20, 1 << 20).unwrap();
+        assert_eq!((plan.strip_rows, plan.samples_per_dispatch), (10, 1));
+        let four = plan.clone().with_samples_per_invocation(4);
+        assert_eq!((four.strip_rows, four.samples_per_dispatch), (2, 4));
+        assert_eq!(
+            four.samples_per_pass, 4,
+            "one band: a pass is a dispatch's samples"
+        );
+        // Never shorter than a row, never more than the cap, never fewer than planned.
+        let wide = plan.clone().with_samples_per_invocation(64);
+        assert_eq!((wide.strip_rows, wide.samples_per_dispatch), (1, 16));
+        let band = Plan::new(Region::full(16, 16), 0..100, 1 << 18, 1 << 30, 1 << 20).unwrap();
+        assert_eq!(band.clone().with_samples_per_invocation(2), band);
+        // Every row gets samples 0..20 in order, each sample once.
+        let mut next = [0u32; 50];
+        for pass in four.passes() {
+            for d in four.dispatches((0, 50), pass) {
+                for row in d.rect_y..d.rect_y + d.rect_height {
+                    assert_eq!(next[row as usize], d.first_sample);
+                    next[row as usize] += d.sample_count;
+                }
+            }
+        }
+        assert_eq!(next, [20; 50]);
     }
 
     #[test]

@@ -19,6 +19,8 @@ pub const PARAM_SLOTS: u32 = MAX_DISPATCHES_PER_SUBMIT * SUBMISSIONS_IN_FLIGHT a
 /// A submission on the device.
 struct InFlight {
     index: wgpu::SubmissionIndex,
+    /// Its group of parameter slots, and of timestamp queries.
+    slot: usize,
     submitted: Instant,
     paths: u64,
     dispatches: u32,
@@ -77,6 +79,7 @@ impl<'a, 'b> Stream<'a, 'b> {
             let index = self.submit().await?;
             self.in_flight.push_back(InFlight {
                 index,
+                slot: self.slot(),
                 submitted: Instant::now(),
                 paths: self.batch.iter().map(FrameParams::paths).sum(),
                 dispatches: self.batch.len() as u32,
@@ -102,12 +105,18 @@ impl<'a, 'b> Stream<'a, 'b> {
         Ok(())
     }
 
-    /// Writes the batch's parameters to its slots and submits its dispatches in one pass.
+    /// The slot group of the next submission.
+    fn slot(&self) -> usize {
+        (self.submitted % SUBMISSIONS_IN_FLIGHT as u32) as usize
+    }
+
+    /// Writes the batch's parameters to its slots and submits its dispatches in one pass,
+    /// timed by the frame's timestamp queries where the device has them.
     async fn submit(&mut self) -> Result<wgpu::SubmissionIndex, GpuError> {
         let (target, frame) = (self.target, self.target.frame);
         let stride = frame.param_stride;
-        let first_slot =
-            (self.submitted % SUBMISSIONS_IN_FLIGHT as u32) * MAX_DISPATCHES_PER_SUBMIT;
+        let slot = self.slot();
+        let first_slot = slot as u32 * MAX_DISPATCHES_PER_SUBMIT;
         let mut bytes = vec![0u8; self.batch.len() * stride as usize];
         for (chunk, params) in bytes.chunks_mut(stride as usize).zip(&self.batch) {
             chunk[..size_of::<FrameParams>()].copy_from_slice(bytemuck::bytes_of(params));
@@ -118,7 +127,10 @@ impl<'a, 'b> Stream<'a, 'b> {
             target.queue.write_buffer(&frame.params, base, &bytes);
             let mut encoder = target.device.create_command_encoder(&Default::default());
             {
-                let mut pass = encoder.begin_compute_pass(&Default::default());
+                let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some("render"),
+                    timestamp_writes: frame.timer.as_ref().map(|t| t.writes(slot)),
+                });
                 pass.set_pipeline(&target.pipeline.pipeline);
                 pass.set_bind_group(0, target.scene, &[]);
                 for (i, params) in batch.iter().enumerate() {
@@ -131,13 +143,17 @@ impl<'a, 'b> Stream<'a, 'b> {
                     );
                 }
             }
+            if let Some(timer) = &frame.timer {
+                timer.resolve(&mut encoder, slot);
+            }
             target.queue.submit([encoder.finish()])
         })
         .await
     }
 
-    /// Waits for the oldest submission; its time since it could start (its submission, or the
-    /// completion of the one before) is the device's time for its paths.
+    /// Waits for the oldest submission; the device's time for its paths is its pass's time by
+    /// the timestamp queries, or without them its wall time since it could start (its
+    /// submission, or the completion of the one before).
     fn retire_oldest(&mut self) -> Result<(), GpuError> {
         let Some(oldest) = self.in_flight.pop_front() else {
             return Ok(());
@@ -145,7 +161,7 @@ impl<'a, 'b> Stream<'a, 'b> {
         self.target
             .device
             .poll(wgpu::PollType::Wait {
-                submission_index: Some(oldest.index),
+                submission_index: Some(oldest.index.clone()),
                 timeout: None,
             })
             .map_err(|err| GpuError::DeviceLost(err.to_string()))?;
@@ -153,7 +169,14 @@ impl<'a, 'b> Stream<'a, 'b> {
         let start = self
             .last_done
             .map_or(oldest.submitted, |t| t.max(oldest.submitted));
-        self.pace.observe(oldest.paths, done - start);
+        let timed = self
+            .target
+            .frame
+            .timer
+            .as_ref()
+            .and_then(|timer| timer.read(self.target.device, oldest.index, oldest.slot));
+        self.pace
+            .observe(oldest.paths, timed.unwrap_or(done - start));
         self.last_done = Some(done);
         self.progress.add_paths(oldest.paths);
         self.progress_passes(oldest.passes);

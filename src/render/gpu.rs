@@ -23,6 +23,9 @@ pub struct GpuRenderer {
     scene: SceneOnDevice,
     scene_group: wgpu::BindGroup,
     budget: Budget,
+    /// The samples per pixel of one dispatch: the budget's, within its loop cap for this scene
+    /// (`Budget::samples_under_cap`).
+    samples_per_dispatch: u32,
     /// The device's time per path, measured over the renders so far: it sizes the dispatches.
     pace: Pace,
     /// The frame buffers of the largest band rendered so far.
@@ -72,6 +75,7 @@ impl GpuRenderer {
             scene,
             scene_group,
             budget,
+            samples_per_dispatch: budget.samples_under_cap(buffers),
             pace: Pace::new(budget.dispatch_target),
             frame: None,
         })
@@ -162,7 +166,15 @@ impl GpuRenderer {
             bytes / RECORD_BYTES,
             self.budget.pass_paths,
         )
-        .map(|plan| plan.with_samples_per_dispatch(self.budget.samples_per_dispatch))
+        .map(|plan| {
+            let plan = plan.with_samples_per_dispatch(self.samples_per_dispatch);
+            // Under a loop cap (software adapters) each invocation traces every sample the
+            // cap allows: its record's load and store cost there as much as a bounce.
+            match self.budget.loop_cap {
+                Some(_) => plan.with_samples_per_invocation(self.samples_per_dispatch),
+                None => plan,
+            }
+        })
     }
 
     /// Makes the frame buffers hold bands of `pixels` (and their feature sums, when
@@ -174,7 +186,9 @@ impl GpuRenderer {
             let capacity = self.frame.as_ref().map_or(0, |f| f.capacity).max(pixels);
             let features = features || self.frame.as_ref().is_some_and(|f| f.feature_capacity > 1);
             self.frame = None;
-            let frame = Frame::new(&self.gpu.device, &self.pipeline, capacity, features).await?;
+            let gpu = &self.gpu;
+            let frame = Frame::new(&gpu.device, &gpu.queue, &self.pipeline, capacity, features);
+            let frame = frame.await?;
             self.frame = Some(frame);
         }
         Ok(())
