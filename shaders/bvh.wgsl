@@ -177,9 +177,14 @@ fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
     if prim.transform == NONE {
         return ObjectRay(ray, vec3<f32>(0.0));
     }
-    let m = transforms[prim.transform].object_from_world;
-    if USE_MOTION && transforms[prim.transform].moving != 0u {
-        let shift = transforms[prim.transform].velocity * ray.time;
+    return object_ray_in(transforms[prim.transform], ray);
+}
+
+// The world ray in the object space of `transform`: the twin of the CPU's `ray_to_object`.
+fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
+    let m = transform.object_from_world;
+    if USE_MOTION && transform.moving != 0u {
+        let shift = transform.velocity * ray.time;
         let origin = ray.origin - shift;
         let shift_err = gamma(3.0) * (abs(ray.origin) + abs(shift));
         let object = Ray(transform_point(m, origin), transform_vector(m, ray.direction), ray.time);
@@ -211,17 +216,20 @@ fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
     return intersect_shape(prim, o.ray, o.err, t_max).valid;
 }
 
-// The result of a walk: the nearest hit and its primitive.
+// The result of a walk: the nearest primitive met, its distance, and its `face` (a mesh
+// instance's triangle). The walk keeps only these; the surface is computed once, after it
+// (primitive_surface).
 struct SceneQuery {
-    hit: ShapeHit,
+    t: f32,
     primitive: u32,
+    face: u32,
 }
 
 // Walks the tree, then the unbounded primitives, for the nearest hit. One loop over both, so
 // that the intersection code is inlined once per query (a software adapter compiles every
-// inlined copy).
+// inlined copy); of each test only its distance and face are kept.
 fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
-    var best = SceneQuery(no_hit(), NONE);
+    var best = SceneQuery(0.0, NONE, 0u);
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
     var walking = header.node_count > 0u;
@@ -241,11 +249,27 @@ fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
         }
         let h = intersect_primitive(index, ray, t_max);
         if h.valid {
-            best = SceneQuery(h, index);
+            best = SceneQuery(h.t, index, h.face);
             t_max = h.t;
         }
     }
     return best;
+}
+
+// The object-space surface where the walk met primitive `q.primitive`: its test again, with no
+// bound on the distance, which meets the same root (the first the test finds within (0, t) is
+// its first within (0, infinity) when it lies below t); a mesh instance's one triangle
+// `q.face`. `transform` is the primitive's (read by the caller, which needs it too), unless it
+// has none. The twin of the CPU's `primitive_surface`.
+fn primitive_surface(prim: PrimitiveRecord, transform: TransformRecord, q: SceneQuery, ray: Ray) -> ShapeHit {
+    var o = ObjectRay(ray, vec3<f32>(0.0));
+    if prim.transform != NONE {
+        o = object_ray_in(transform, ray);
+    }
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        return mesh_triangle(prim, o.ray, o.err, q.face, T_FAR);
+    }
+    return intersect_shape(prim, o.ray, o.err, T_FAR);
 }
 
 // The closest hit of a world ray, in world space.
@@ -264,30 +288,39 @@ struct Hit {
 }
 
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
+    let miss = Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     let q = query_scene(ray, t_max);
-    if !q.hit.valid {
-        return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
+    if q.primitive == NONE {
+        return miss;
     }
     let prim = primitives[q.primitive];
-    var shading = q.hit.n;
+    var transform: TransformRecord;
+    if prim.transform != NONE {
+        transform = transforms[prim.transform];
+    }
+    let h = primitive_surface(prim, transform, q, ray);
+    if !h.valid {
+        // Not reached: the same test meets the same root again.
+        return miss;
+    }
+    var shading = h.n;
     var uv = vec2<f32>(0.0);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        let surface = mesh_surface(prim, q.hit);
+        let surface = mesh_surface(prim, h);
         shading = surface.shading;
         uv = surface.uv;
     } else if reads_uv(materials[prim.material]) {
-        uv = surface_uv(prim, q.hit);
+        uv = surface_uv(prim, h);
     }
-    var p = q.hit.p;
-    var err = q.hit.err;
-    var n = q.hit.n;
+    var p = h.p;
+    var err = h.err;
+    var n = h.n;
     var s = shading;
     if prim.transform != NONE {
-        let transform = transforms[prim.transform];
-        let w = point_to_world_at(transform, q.hit.p, q.hit.err, ray.time);
+        let w = point_to_world_at(transform, h.p, h.err, ray.time);
         p = w.p;
         err = w.err;
-        n = normal_to_world(transform.object_from_world, q.hit.n);
+        n = normal_to_world(transform.object_from_world, h.n);
         s = normal_to_world(transform.object_from_world, shading);
     }
     n = n / vec_length(n);
@@ -296,7 +329,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     if dot(s, n) < 0.0 {
         s = -s;
     }
-    return Hit(true, q.primitive, q.hit.t, p, err, n, q.hit.front, s, uv, prim.material, q.hit.face);
+    return Hit(true, q.primitive, h.t, p, err, n, h.front, s, uv, prim.material, h.face);
 }
 
 // Whether anything meets the ray within (0, t_max): an any-hit walk of the tree, then the

@@ -23,19 +23,27 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_
         if index == NONE {
             break;
         }
-        let r = words.y + 3u * index;
-        let h = intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, origin_err, t_max);
+        let h = mesh_triangle(prim, ray, origin_err, index, t_max);
         if h.valid {
             best = h;
-            best.face = index;
             t_max = h.t;
         }
     }
-    if best.valid && (prim.kind & FLAG_FLIP_WINDING) != 0u {
-        best.n = -best.n;
-        best.front = !best.front;
-    }
     return best;
+}
+
+// Triangle `index` of a mesh instance against the object-space ray within (0, t_max), as
+// intersect_mesh tests each: its `face` the index, its normal and side reversed under
+// FLAG_FLIP_WINDING.
+fn mesh_triangle(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, index: u32, t_max: f32) -> ShapeHit {
+    let r = mesh_words(prim).y + 3u * index;
+    var h = intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, origin_err, t_max);
+    h.face = index;
+    if (prim.kind & FLAG_FLIP_WINDING) != 0u {
+        h.n = -h.n;
+        h.front = !h.front;
+    }
+    return h;
 }
 
 // Whether any triangle of a mesh instance meets the object-space ray within (0, t_max):

@@ -4,13 +4,13 @@
 //! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
 use super::bvh::{stack_of, traverse};
-use super::mesh::{intersect_mesh, mesh_blocks, mesh_surface};
-use super::ray::Ray;
+use super::mesh::{intersect_mesh, mesh_blocks, mesh_surface, mesh_triangle};
+use super::ray::{Ray, T_FAR};
 use super::shapes::{intersect_shape, ShapeHit};
 use super::texture::reads_uv;
 use super::transform::{normal_to_world, point_to_world_at, ray_to_object};
 use super::uv::surface_uv;
-use crate::layout::{SceneBuffers, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
+use crate::layout::{SceneBuffers, TransformRecord, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
 use glam::{Vec2, Vec3};
 
 /// The closest hit of a world ray.
@@ -63,35 +63,78 @@ pub fn intersect_primitive(
     }
 }
 
-/// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
-/// bound and normal; a moving primitive where it is at the ray's time.
-pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
-    let mut best: Option<(u32, ShapeHit)> = None;
-    let mut t_best = t_max;
+/// The nearest primitive a walk meets: its index, distance, and `face` (a mesh instance's
+/// triangle). The walk keeps only these; the surface is computed once, after it
+/// (`primitive_surface`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneQuery {
+    pub primitive: u32,
+    pub t: f32,
+    pub face: u32,
+}
+
+/// The nearest primitive the ray meets within (0, t_max): the BVH's, then the unbounded
+/// ones'. Of each test only the distance and face are kept.
+pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<SceneQuery> {
+    let kept = |primitive: u32, h: ShapeHit| SceneQuery {
+        primitive,
+        t: h.t,
+        face: h.face,
+    };
+    let mut best: Option<SceneQuery> = None;
     traverse(
         &buffers.bvh_nodes,
         stack_of(buffers),
         ray,
-        t_best,
+        t_max,
         |index, t| {
             if let Some(h) = intersect_primitive(buffers, index, ray, t) {
-                best = Some((index, h));
+                best = Some(kept(index, h));
                 return Some(h.t);
             }
             Some(t)
         },
     );
-    if let Some((_, h)) = best {
-        t_best = h.t;
-    }
+    let mut t_best = best.map_or(t_max, |q| q.t);
     for index in buffers.header.bounded_count..buffers.header.primitive_count {
         if let Some(h) = intersect_primitive(buffers, index, ray, t_best) {
-            best = Some((index, h));
+            best = Some(kept(index, h));
             t_best = h.t;
         }
     }
-    let (index, h) = best?;
+    best
+}
+
+/// The object-space surface where a walk met the primitive of `q`: its test again, with no
+/// bound on the distance, which meets the same root (the first a test finds within (0, t) is
+/// its first within (0, ∞) when it lies below t); a mesh instance's one triangle `q.face`.
+/// `transform` is the primitive's, `None` when it has none.
+pub fn primitive_surface(
+    buffers: &SceneBuffers,
+    q: &SceneQuery,
+    transform: Option<&TransformRecord>,
+    ray: &Ray,
+) -> Option<ShapeHit> {
+    let prim = &buffers.primitives[q.primitive as usize];
+    let (object_ray, origin_err) = match transform {
+        None => (*ray, Vec3::ZERO),
+        Some(transform) => ray_to_object(transform, ray),
+    };
+    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+        mesh_triangle(buffers, prim, &object_ray, origin_err, q.face, T_FAR)
+    } else {
+        intersect_shape(prim, &object_ray, origin_err, T_FAR)
+    }
+}
+
+/// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
+/// bound and normal; a moving primitive where it is at the ray's time.
+pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
+    let q = query_scene(buffers, ray, t_max)?;
+    let index = q.primitive;
     let prim = &buffers.primitives[index as usize];
+    let transform = (prim.transform != NONE).then(|| &buffers.transforms[prim.transform as usize]);
+    let h = primitive_surface(buffers, &q, transform, ray)?;
     let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_surface(buffers, prim, &h)
     } else if reads_uv(&buffers.materials[prim.material as usize]) {
@@ -99,17 +142,17 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     } else {
         (h.n, Vec2::ZERO)
     };
-    let (p, err, n, s) = if prim.transform == NONE {
-        (h.p, h.err, h.n, shading)
-    } else {
-        let transform = &buffers.transforms[prim.transform as usize];
-        let (p, err) = point_to_world_at(transform, h.p, h.err, ray.time);
-        (
-            p,
-            err,
-            normal_to_world(transform, h.n),
-            normal_to_world(transform, shading),
-        )
+    let (p, err, n, s) = match transform {
+        None => (h.p, h.err, h.n, shading),
+        Some(transform) => {
+            let (p, err) = point_to_world_at(transform, h.p, h.err, ray.time);
+            (
+                p,
+                err,
+                normal_to_world(transform, h.n),
+                normal_to_world(transform, shading),
+            )
+        }
     };
     let n = n / n.length();
     // The shading normal on the geometric normal's side (a file's vertex normals may disagree

@@ -38,7 +38,7 @@ pub fn intersect_mesh(
     origin_err: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    let [root, base, _, _] = mesh_words(prim);
+    let [root, _, _, _] = mesh_words(prim);
     let mut best: Option<ShapeHit> = None;
     traverse_from(
         &buffers.bvh_nodes,
@@ -47,21 +47,36 @@ pub fn intersect_mesh(
         ray,
         t_max,
         |index, t| {
-            let ([a, b, c], _) = triangle(buffers, base, index);
-            if let Some(h) = intersect_triangle(a, b, c, ray, origin_err, t) {
-                best = Some(ShapeHit { face: index, ..h });
+            if let Some(h) = mesh_triangle(buffers, prim, ray, origin_err, index, t) {
+                best = Some(h);
                 return Some(h.t);
             }
             Some(t)
         },
     );
-    best.map(|mut h| {
-        if prim.kind & FLAG_FLIP_WINDING != 0 {
-            h.n = -h.n;
-            h.front = !h.front;
-        }
-        h
-    })
+    best
+}
+
+/// Triangle `index` of a mesh instance against the object-space `ray` within (0, t_max), as
+/// `intersect_mesh` tests each: its `face` the index, its normal and side reversed under
+/// `FLAG_FLIP_WINDING`.
+pub fn mesh_triangle(
+    buffers: &SceneBuffers,
+    prim: &PrimitiveRecord,
+    ray: &Ray,
+    origin_err: Vec3,
+    index: u32,
+    t_max: f32,
+) -> Option<ShapeHit> {
+    let [_, base, _, _] = mesh_words(prim);
+    let ([a, b, c], _) = triangle(buffers, base, index);
+    let mut h = intersect_triangle(a, b, c, ray, origin_err, t_max)?;
+    h.face = index;
+    if prim.kind & FLAG_FLIP_WINDING != 0 {
+        h.n = -h.n;
+        h.front = !h.front;
+    }
+    Some(h)
 }
 
 /// Whether any triangle of a mesh instance meets the object-space `ray` within (0, t_max):
