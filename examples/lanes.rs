@@ -47,7 +47,10 @@ fn main() {
     if args.is_empty() {
         args = vec!["scenes/example.cfg".into(), "scenes/cornell.cfg".into()];
     }
-    println!("{:<28} {:>6} {:>9} {:>12}", "scene", "lanes", "lockstep", "regenerated");
+    println!(
+        "{:<28} {:>6} {:>9} {:>12}",
+        "scene", "lanes", "lockstep", "regenerated"
+    );
     for path in &args {
         let mut scene = raytracer::scene::load_file(Path::new(path))
             .unwrap_or_else(|e| panic!("{path}: {e}"))

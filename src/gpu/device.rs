@@ -132,6 +132,21 @@ pub fn wait(device: &wgpu::Device) -> Result<(), GpuError> {
         .map_err(|err| GpuError::DeviceLost(err.to_string()))
 }
 
+/// A buffer of `size` bytes for `usage`, not mapped.
+pub fn buffer(
+    device: &wgpu::Device,
+    label: &str,
+    size: u64,
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage,
+        mapped_at_creation: false,
+    })
+}
+
 /// Runs `work` inside out-of-memory and validation error scopes and turns what they caught
 /// into a `GpuError`. The scopes are thread-local in wgpu, so `work` must not await.
 pub async fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> T) -> Result<T, GpuError> {

@@ -127,14 +127,7 @@ impl Frame {
         let align = device.limits().min_uniform_buffer_offset_alignment;
         let param_stride = (size_of::<FrameParams>() as u32).next_multiple_of(align);
         scoped(device, || {
-            let buffer = |label, size, usage| {
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
+            let buffer = |label, size, usage| super::device::buffer(device, label, size, usage);
             use wgpu::BufferUsages as U;
             let params = buffer(
                 "frame parameters",

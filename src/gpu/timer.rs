@@ -36,14 +36,7 @@ impl PassTimer {
             count: 2 * slots as u32,
         });
         use wgpu::BufferUsages as U;
-        let buffer = |label, size, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
+        let buffer = |label, size, usage| super::device::buffer(device, label, size, usage);
         let stride = wgpu::QUERY_RESOLVE_BUFFER_ALIGNMENT;
         let resolved = buffer(
             "resolved timestamps",
