@@ -26,6 +26,7 @@ use raytracer::gpu::pace::SUBMISSIONS_IN_FLIGHT;
 use raytracer::gpu::plan::{Budget, Plan, MAX_SAMPLES_PER_DISPATCH};
 use raytracer::gpu::timer::PassTimer;
 use raytracer::gpu::{adapter, device, pipeline, upload, Gpu, GpuError};
+use raytracer::layout::variant::Variant;
 use raytracer::layout::*;
 use raytracer::render::{CpuRenderer, GpuRenderer, Progress, Region, Rendered, Request};
 use std::ops::Range;
@@ -969,14 +970,15 @@ fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
 #[test]
 fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_does() {
     // Under gallivm's cap a dispatch traces as many samples per invocation as
-    // `loops::per_sample` proves fit: 16 for a small scene, fewer as a scene's walks grow, one
-    // for a sample near the cap. Tracing them so renders the CPU's film with the CPU's rays
-    // (a cut would fail the render or lose rays).
+    // `loops::per_sample` proves fit for the kernel it runs: 16 for a small scene, fewer as a
+    // scene's walks grow, one for a sample near the cap, and never more for the universal
+    // kernel (which compiles every loop) than for the scene's own. Tracing them so renders the
+    // CPU's film with the CPU's rays (a cut would fail the render or lose rays).
     let software = Budget::SOFTWARE;
     let small = stacked::stacked_spheres(1, 16);
-    let some = stacked::stacked_spheres(100, 16);
+    let some = stacked::stacked_spheres(10, 16);
     let many = stacked::stacked_spheres(2000, 16);
-    let k = |b: &SceneBuffers| software.samples_under_cap(b);
+    let k = |b: &SceneBuffers| software.samples_under_cap(b, &Variant::of(b));
     assert_eq!(k(&small), MAX_SAMPLES_PER_DISPATCH);
     assert!(
         (2..MAX_SAMPLES_PER_DISPATCH).contains(&k(&some)),
@@ -984,14 +986,15 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
         k(&some)
     );
     assert_eq!(k(&many), 1);
-    assert_eq!(
-        Budget::HARDWARE.samples_under_cap(&many),
-        MAX_SAMPLES_PER_DISPATCH
-    );
+    for b in [&small, &some, &many] {
+        assert!(software.samples_under_cap(b, &Variant::ALL) <= k(b));
+        let hardware = Budget::HARDWARE.samples_under_cap(b, &Variant::ALL);
+        assert_eq!(hardware, MAX_SAMPLES_PER_DISPATCH);
+    }
     let request = full(&some, 0..16);
     let cpu = cpu_render(&some, &request);
     let gpu = gpu_render(&some, &request, budget());
-    assert_twins("100 stacked spheres", &cpu.film, &gpu.film);
+    assert_twins("10 stacked spheres", &cpu.film, &gpu.film);
     assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
     assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
 }

@@ -1,64 +1,99 @@
-//! How many loop iterations the megakernel runs for one sample, at most: what fits under the
-//! loop cap of a software adapter (`plan::SOFTWARE_LOOP_CAP`, gallivm's). gallivm runs an
-//! 8-lane chunk of invocations in lockstep, each loop as long as its longest lane and at least
-//! once, and counts every iteration of every loop against one limit; past it, every loop ends
-//! after one iteration, silently. The bound below counts, for each loop of `shaders/*.wgsl`,
-//! the most iterations any lane can run, from the scene's sizes alone, so that a chunk's count
-//! never exceeds it. The kernel's own detector (`GpuError::LoopsCut`) stays the guard; this
-//! only decides how many samples one dispatch may trace there. It knows nothing of devices.
+//! How many loop iterations the megakernel runs for one sample, at most, in an 8-lane chunk:
+//! what fits under the loop cap of a software adapter (`plan::SOFTWARE_LOOP_CAP`, gallivm's).
+//! gallivm runs a chunk of 8 invocations in lockstep: each time the chunk enters a loop, the loop
+//! runs as often as its longest active lane needs, and once when no lane is active; every
+//! iteration of every loop counts against one limit, past which every loop ends after one
+//! iteration, silently. So the bound counts, for each loop of `shaders/*.wgsl`, the most
+//! iterations per entry, times the most entries, as if every loop were entered wherever the code
+//! has it (masked lanes still run it). Where lanes split one walk into different calls (a
+//! chunk's walk of several calls runs, per call, its slowest lane's iterations), the bound takes
+//! the smaller of two sure counts: all calls at their longest, or the 8 lanes' whole walks one
+//! after another. The kernel's own detector (`GpuError::LoopsCut`) stays the guard; this only
+//! decides how many samples one dispatch may trace there. It knows nothing of devices.
 
 use crate::cpu::medium::MEDIUM_CROSSINGS;
 use crate::cpu::mesh::mesh_words;
 use crate::cpu::noise::TURBULENCE_DEPTH;
+use crate::layout::variant::Variant;
 use crate::layout::{SceneBuffers, SHAPE_KIND_MASK, SHAPE_MESH};
 
-/// Iterations of the walk of a tree of `nodes` nodes over `leaves` primitives, per
-/// `bvh.wgsl`: `walk_next` tests each node once and returns each primitive once, with at most
-/// one iteration per node that only pops the stack and one that ends the walk (2 nodes +
-/// leaves + 1); `intersect_node` loops over 8 children per node tested; the query's own loop
-/// runs once per primitive tested and once more.
-fn walk(nodes: u64, leaves: u64) -> u64 {
-    (2 * nodes + leaves + 1) + 8 * nodes + (leaves + 1)
+/// Invocations a chunk runs in lockstep (256-bit gallivm, 32-bit lanes).
+const LANES: u64 = 8;
+
+/// Iterations of the loops inside one primitive test, whatever its kind, in `kernel`: the
+/// cuboid's 3 axes and the 2 roots of each quadric side test it compiles.
+fn shape_loops(kernel: &Variant) -> u64 {
+    let on = |name: &str, iterations: u64| if kernel.uses(name) { iterations } else { 0 };
+    on("USE_CUBOID", 3)
+        + on("USE_CYLINDER", 2)
+        + on("USE_LIMITED_CYLINDER", 2)
+        + on("USE_CONE", 2)
+        + on("USE_LIMITED_CONE", 2)
 }
 
-/// At most the loop iterations of one closest-hit or any-hit query of the scene: the walk of
-/// the top-level tree, the unbounded primitives, the loops inside the shape tests (the
-/// cuboid's 3 axes, a quadric's 2 roots), and for every mesh instance the walk of a mesh tree
-/// (taken as large as all the nodes, a loose but sure bound) over its triangles.
-fn query(buffers: &SceneBuffers) -> u64 {
+/// Chunk iterations of `walk_next` over a walk of a tree of `nodes` nodes and `leaves` leaf
+/// primitives, called once per primitive returned and once more (`calls`), each iteration with
+/// `intersect_node`'s loop over 8 children. A lane's call runs at most every node test, every
+/// stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes + leaves + 1
+/// iterations, the calls' ends included.
+fn walk_next(nodes: u64, leaves: u64, calls: u64) -> u64 {
+    let per_call = calls * (2 * nodes + 2);
+    let per_lane = LANES * (2 * nodes + leaves + 1 + calls);
+    (1 + 8) * per_call.min(per_lane)
+}
+
+/// Chunk iterations of one closest-hit or any-hit query: its loop over the primitives tested
+/// (every bounded and unbounded one at most, and once more), in each the shape loops and, in a
+/// kernel with meshes, a mesh instance's walk of its mesh (its own loop over triangles and
+/// `walk_next`; run once with no lane in it when the primitive is no mesh), and the top-level
+/// walk.
+fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let header = &buffers.header;
     let nodes = u64::from(header.node_count);
-    let tested = u64::from(header.primitive_count);
-    let meshes: u64 = buffers
+    let bounded = u64::from(header.bounded_count);
+    let tests = u64::from(header.primitive_count) + 1;
+    let triangles = buffers
         .primitives
         .iter()
         .filter(|p| p.kind & SHAPE_KIND_MASK == SHAPE_MESH)
-        .map(|p| walk(nodes, u64::from(mesh_words(p)[3])))
-        .sum();
-    walk(nodes, tested) + 3 * tested + meshes
-}
-
-/// Texture and light lookups of one segment with loops: up to four evaluations of a noise
-/// texture (8 lattice corners and `TURBULENCE_DEPTH` octaves each), and the environment's
-/// binary searches over its rows and columns (two to sample, two for its density).
-fn lookups(buffers: &SceneBuffers) -> u64 {
-    let noise = 4 * (8 + u64::from(TURBULENCE_DEPTH));
-    let size = buffers.header.env_width.max(buffers.header.env_height);
-    let search = u64::from(u32::BITS - size.leading_zeros()) + 1;
-    noise + 4 * search
-}
-
-/// At most the loop iterations the kernel runs for one sample of `buffers`, in any 8-lane
-/// chunk: `max_depth` segments, each a closest-hit query, a shadow ray (one any-hit query, or
-/// with media up to `MEDIUM_CROSSINGS` closest-hit queries through boundaries, in their own
-/// loop), the lookups, and its turn of the path loop; and the sample loop's turn.
-pub fn per_sample(buffers: &SceneBuffers) -> u64 {
-    let crossings = u64::from(MEDIUM_CROSSINGS);
-    let shadow = if buffers.header.media == 0 {
-        1
+        .map(|p| u64::from(mesh_words(p)[3]))
+        .max()
+        .unwrap_or(0);
+    let mesh = if kernel.uses("USE_MESH") {
+        (triangles + 1) + walk_next(nodes, triangles, triangles + 1)
     } else {
-        1 + crossings
+        0
     };
-    let segment = (1 + shadow) * query(buffers) + crossings + lookups(buffers) + 1;
+    tests * (1 + shape_loops(kernel) + mesh) + walk_next(nodes, bounded, tests)
+}
+
+/// Iterations of a segment's lookups with loops, in a kernel that compiles them: up to four
+/// evaluations of a noise texture (its 2 × 2 × 2 lattice loops, 2 + 4 + 8 iterations, and
+/// `TURBULENCE_DEPTH` octaves each), and the environment's four binary searches over its rows
+/// and columns (once each without a map).
+fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
+    let mut n = 0;
+    if kernel.uses("USE_NOISE") {
+        n += 4 * (2 + 4 + 8 + u64::from(TURBULENCE_DEPTH));
+    }
+    if kernel.uses("USE_ENVIRONMENT") {
+        let size = buffers.header.env_width.max(buffers.header.env_height);
+        n += 4 * (u64::from(u32::BITS - size.leading_zeros()) + 1);
+    }
+    n
+}
+
+/// At most the loop iterations an 8-lane chunk of `kernel` runs for one sample of `buffers`:
+/// `max_depth` turns of the path loop, each a closest-hit query, a shadow ray in its own loop
+/// (one any-hit query; in a kernel with media up to `MEDIUM_CROSSINGS` turns, each a
+/// closest-hit query through a boundary) and the lookups; and the sample loop's turn.
+pub fn per_sample(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
+    let (crossings, queries) = if kernel.uses("USE_MEDIA") {
+        let crossings = u64::from(MEDIUM_CROSSINGS);
+        (crossings, 2 + crossings)
+    } else {
+        (1, 2)
+    };
+    let segment = queries * query(buffers, kernel) + crossings + lookups(buffers, kernel) + 1;
     u64::from(buffers.header.max_depth.max(1)) * segment + 1
 }

@@ -6,6 +6,7 @@
 
 use super::frame::{FrameParams, LOOP_CHECK, RECORD_BYTES};
 use super::GpuError;
+use crate::layout::variant::Variant;
 use crate::layout::SceneBuffers;
 use crate::render::Region;
 use std::ops::Range;
@@ -115,15 +116,15 @@ impl Budget {
         (self.rays_per_dispatch / ((1 + shadow) * u64::from(header.max_depth.max(1)))).max(1)
     }
 
-    /// The samples per pixel one dispatch of `buffers` traces: `samples_per_dispatch` at most,
-    /// and under a loop cap as many as `loops::per_sample` proves fit beside the detector's
-    /// own loop (one at least: a longer sample is the detector's to catch).
-    pub fn samples_under_cap(&self, buffers: &SceneBuffers) -> u32 {
+    /// The samples per pixel one dispatch of `buffers` by `kernel` traces: `samples_per_dispatch`
+    /// at most, and under a loop cap as many as `loops::per_sample` proves fit beside the
+    /// detector's own loop (one at least: a longer sample is the detector's to catch).
+    pub fn samples_under_cap(&self, buffers: &SceneBuffers, kernel: &Variant) -> u32 {
         let Some(cap) = self.loop_cap else {
             return self.samples_per_dispatch;
         };
         let room = u64::from(cap.saturating_sub(LOOP_CHECK));
-        let fit = room / super::loops::per_sample(buffers);
+        let fit = room / super::loops::per_sample(buffers, kernel);
         fit.clamp(1, u64::from(self.samples_per_dispatch.max(1))) as u32
     }
 }

@@ -75,7 +75,7 @@ impl GpuRenderer {
             scene,
             scene_group,
             budget,
-            samples_per_dispatch: budget.samples_under_cap(buffers),
+            samples_per_dispatch: budget.samples_under_cap(buffers, &pipeline.variant),
             pace: Pace::new(budget.dispatch_target),
             frame: None,
         })
