@@ -45,8 +45,8 @@ pub struct Budget {
     /// The loop iterations one 8-lane chunk of an invocation may run, all loops together, on
     /// an adapter that caps them (`SOFTWARE_LOOP_CAP`: software adapters); `None` without a
     /// cap. Under a cap a dispatch traces the samples per pixel that provably fit under it
-    /// (`samples_under_cap`), each invocation several when it can: loading and storing an
-    /// invocation's record costs a software adapter as much as a bounce, once per dispatch.
+    /// (`samples_under_cap`), each invocation several when it can, loading and storing its
+    /// record once for all of them (BENCHMARKS.md, "Where lavapipe's time goes").
     pub loop_cap: Option<u32>,
     /// What a dispatch aims at once the device's time per path is measured (`pace::Pace`):
     /// within `rays_per_dispatch` still, and far below any watchdog.

@@ -169,7 +169,7 @@ impl GpuRenderer {
         .map(|plan| {
             let plan = plan.with_samples_per_dispatch(self.samples_per_dispatch);
             // Under a loop cap (software adapters) each invocation traces every sample the
-            // cap allows: its record's load and store cost there as much as a bounce.
+            // cap allows, loading and storing its record once for them all.
             match self.budget.loop_cap {
                 Some(_) => plan.with_samples_per_invocation(self.samples_per_dispatch),
                 None => plan,
