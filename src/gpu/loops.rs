@@ -85,12 +85,13 @@ fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
 
 /// At most the loop iterations an 8-lane chunk of `kernel` runs for one sample of `buffers`:
 /// `max_depth` turns of the path loop, each a closest-hit query, a shadow ray in its own loop
-/// (one any-hit query; in a kernel with media up to `MEDIUM_CROSSINGS` turns, each a
-/// closest-hit query through a boundary) and the lookups; and the sample loop's turn.
+/// (one turn with an any-hit query; in a kernel with media up to `MEDIUM_CROSSINGS` turns,
+/// each holding both the any-hit query and a closest-hit query through a boundary) and the
+/// lookups; and the sample loop's turn.
 pub fn per_sample(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let (crossings, queries) = if kernel.uses("USE_MEDIA") {
         let crossings = u64::from(MEDIUM_CROSSINGS);
-        (crossings, 2 + crossings)
+        (crossings, 1 + 2 * crossings)
     } else {
         (1, 2)
     };
