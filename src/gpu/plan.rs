@@ -19,8 +19,8 @@ pub const MAX_SAMPLES_PER_DISPATCH: u32 = 16;
 /// The most loop iterations gallivm (lavapipe, llvmpipe) lets one 8-lane chunk of an invocation
 /// run, all loops together, before it ends every loop after one iteration, silently. The kernel
 /// detects a cut (`GpuError::LoopsCut`); software adapters trace as many samples per dispatch
-/// as `loop_iterations_per_sample` proves fit under it (one at least), so that only a single
-/// sample of over this many loop iterations (hundreds of bounces, or rays through thousands of
+/// as `loops::per_sample` proves fit under it (one at least), so that only a single sample of
+/// over this many loop iterations (hundreds of bounces, or rays through thousands of
 /// overlapping primitives) trips it.
 pub const SOFTWARE_LOOP_CAP: u32 = 65535;
 
