@@ -180,6 +180,14 @@ fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
     return object_ray_in(transforms[prim.transform], ray);
 }
 
+// object_ray_of with the primitive's transform already read (`transform` unused without one).
+fn object_ray_with(prim: PrimitiveRecord, transform: TransformRecord, ray: Ray) -> ObjectRay {
+    if prim.transform == NONE {
+        return ObjectRay(ray, vec3<f32>(0.0));
+    }
+    return object_ray_in(transform, ray);
+}
+
 // The world ray in the object space of `transform`: the twin of the CPU's `ray_to_object`.
 fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
     let m = transform.object_from_world;
@@ -262,10 +270,7 @@ fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
 // `q.face`. `transform` is the primitive's (read by the caller, which needs it too), unless it
 // has none. The twin of the CPU's `primitive_surface`.
 fn primitive_surface(prim: PrimitiveRecord, transform: TransformRecord, q: SceneQuery, ray: Ray) -> ShapeHit {
-    var o = ObjectRay(ray, vec3<f32>(0.0));
-    if prim.transform != NONE {
-        o = object_ray_in(transform, ray);
-    }
+    let o = object_ray_with(prim, transform, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         return mesh_triangle(prim, o.ray, o.err, q.face, T_FAR);
     }

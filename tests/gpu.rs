@@ -1821,19 +1821,18 @@ fn cpu_and_gpu_are_statistically_equal_under_an_environment_light() {
 
 #[test]
 fn a_submission_s_device_time_comes_from_its_timestamps_within_its_wall_time() {
-    // The device is opened with timestamp queries whenever the adapter has them (lavapipe
-    // does); a pass that spins for a while is then timed by its own two timestamps: more than
-    // nothing, no more than the host waited for it.
+    // `device::open` asks for timestamp queries whenever the adapter has them; the tests'
+    // adapter (lavapipe, or a hardware GPU) has them, so the timer exists. A pass that spins for
+    // a while is then timed by its own two timestamps: more than nothing, no more than the host
+    // waited for it.
     let gpu = &context().gpu;
-    let timer = PassTimer::new(&gpu.device, &gpu.queue);
-    let expected = gpu
-        .device
-        .features()
-        .contains(wgpu::Features::TIMESTAMP_QUERY);
-    assert_eq!(timer.is_some(), expected, "adapter {}", adapter_name());
-    let Some(timer) = timer else {
-        return;
-    };
+    let timer = PassTimer::new(&gpu.device, &gpu.queue).unwrap_or_else(|| {
+        panic!(
+            "no timestamp queries on the device of {}: device::open did not ask for them, or \
+             the adapter lacks them",
+            adapter_name()
+        )
+    });
     let module = gpu
         .device
         .create_shader_module(wgpu::ShaderModuleDescriptor {

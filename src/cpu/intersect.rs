@@ -10,7 +10,9 @@ use super::shapes::{intersect_shape, ShapeHit};
 use super::texture::reads_uv;
 use super::transform::{normal_to_world, point_to_world_at, ray_to_object};
 use super::uv::surface_uv;
-use crate::layout::{SceneBuffers, TransformRecord, NONE, SHAPE_KIND_MASK, SHAPE_MESH};
+use crate::layout::{
+    PrimitiveRecord, SceneBuffers, TransformRecord, NONE, SHAPE_KIND_MASK, SHAPE_MESH,
+};
 use glam::{Vec2, Vec3};
 
 /// The closest hit of a world ray.
@@ -43,6 +45,20 @@ pub struct Hit {
     pub face: u32,
 }
 
+/// The transform of `prim`, `None` when its object space is world space.
+fn transform_of<'a>(
+    buffers: &'a SceneBuffers,
+    prim: &PrimitiveRecord,
+) -> Option<&'a TransformRecord> {
+    (prim.transform != NONE).then(|| &buffers.transforms[prim.transform as usize])
+}
+
+/// A world ray in the object space of `transform` (the world itself without one), and the
+/// error bound of its origin there: the twin of `object_ray_of` / `object_ray_in`.
+fn object_ray(transform: Option<&TransformRecord>, ray: &Ray) -> (Ray, Vec3) {
+    transform.map_or((*ray, Vec3::ZERO), |t| ray_to_object(t, ray))
+}
+
 /// Tests one primitive in its object space.
 pub fn intersect_primitive(
     buffers: &SceneBuffers,
@@ -51,11 +67,7 @@ pub fn intersect_primitive(
     t_max: f32,
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[index as usize];
-    let (object_ray, origin_err) = if prim.transform == NONE {
-        (*ray, Vec3::ZERO)
-    } else {
-        ray_to_object(&buffers.transforms[prim.transform as usize], ray)
-    };
+    let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
     if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         intersect_mesh(buffers, prim, &object_ray, origin_err, t_max)
     } else {
@@ -116,10 +128,7 @@ pub fn primitive_surface(
     ray: &Ray,
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[q.primitive as usize];
-    let (object_ray, origin_err) = match transform {
-        None => (*ray, Vec3::ZERO),
-        Some(transform) => ray_to_object(transform, ray),
-    };
+    let (object_ray, origin_err) = object_ray(transform, ray);
     if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_triangle(buffers, prim, &object_ray, origin_err, q.face, T_FAR)
     } else {
@@ -133,7 +142,7 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     let q = query_scene(buffers, ray, t_max)?;
     let index = q.primitive;
     let prim = &buffers.primitives[index as usize];
-    let transform = (prim.transform != NONE).then(|| &buffers.transforms[prim.transform as usize]);
+    let transform = transform_of(buffers, prim);
     let h = primitive_surface(buffers, &q, transform, ray)?;
     let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_surface(buffers, prim, &h)
@@ -176,11 +185,7 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
 /// test, but a mesh instance stops at the first triangle it meets (`mesh_blocks`).
 pub fn blocks(buffers: &SceneBuffers, index: u32, ray: &Ray, t_max: f32) -> bool {
     let prim = &buffers.primitives[index as usize];
-    let (object_ray, origin_err) = if prim.transform == NONE {
-        (*ray, Vec3::ZERO)
-    } else {
-        ray_to_object(&buffers.transforms[prim.transform as usize], ray)
-    };
+    let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
     if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_blocks(buffers, prim, &object_ray, origin_err, t_max)
     } else {
