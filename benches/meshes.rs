@@ -284,13 +284,12 @@ mod gpu {
         pub pipeline_time: Duration,
     }
 
-    /// The device on the adapter `auto` would choose, able to hold `largest` bytes in one
-    /// storage buffer; None (with a note) when there is none.
-    pub fn context(largest: u64) -> Option<Context> {
+    /// The device on the adapter `auto` would choose; None (with a note) when there is none.
+    pub fn context() -> Option<Context> {
         let opened = pollster::block_on(async {
             let instance = adapter::instance();
             let chosen = adapter::choose(&instance, None).await?;
-            let gpu = device::open(&chosen, ("benchmark scenes", largest)).await?;
+            let gpu = device::open(&chosen).await?;
             let start = Instant::now();
             let pipeline = pipeline::Kernels::new();
             pipeline
@@ -354,14 +353,7 @@ fn main() {
         ));
     }
     #[cfg(feature = "gpu")]
-    let gpu = {
-        let largest = loaded
-            .iter()
-            .map(|l| raytracer::gpu::upload::largest_storage(&l.4).1)
-            .max()
-            .unwrap_or(1);
-        gpu::context(largest)
-    };
+    let gpu = gpu::context();
     #[cfg(feature = "gpu")]
     if let Some(cx) = &gpu {
         println!(

@@ -167,7 +167,7 @@ mod gpu {
             let instance = adapter::instance();
             let chosen = adapter::choose(&instance, None).await?;
             // Large enough for the grid scene's buffers.
-            let gpu = device::open(&chosen, ("benchmark scenes", 64 << 20)).await?;
+            let gpu = device::open(&chosen).await?;
             let pipeline = pipeline::Kernels::new();
             Ok::<_, GpuError>(Context { gpu, pipeline })
         });

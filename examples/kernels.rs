@@ -50,7 +50,7 @@ fn main() {
     let gpu = pollster::block_on(async {
         let instance = adapter::instance();
         let chosen = adapter::choose(&instance, None).await?;
-        device::open(&chosen, ("kernel benchmark", 64 << 20)).await
+        device::open(&chosen).await
     })
     .unwrap_or_else(|e| panic!("{e}"));
     println!("adapter: {}; {spp} spp at 160×90", gpu.info.name);

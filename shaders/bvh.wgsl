@@ -146,7 +146,7 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
             }
             let slot = (child_offset - 24u) ^ ((*w).ray.oct_inv4 & 0xffu);
             let relative = countOneBits(hits_imask & ~(0xffffffffu << slot));
-            let node = bvh_nodes[(*w).current.x + relative];
+            let node = load_node((*w).current.x + relative);
             let hit_mask = intersect_node(node, (*w).ray, t_max);
             (*w).current = vec2<u32>(node.child_base_idx, (hit_mask & 0xff000000u) | (node.e_imask >> 24u));
             (*w).prims = vec2<u32>(node.primitive_base_idx, hit_mask & 0x00ffffffu);
@@ -177,7 +177,7 @@ fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
     if prim.transform == NONE {
         return ObjectRay(ray, vec3<f32>(0.0));
     }
-    return object_ray_in(transforms[prim.transform], ray);
+    return object_ray_in(load_transform(prim.transform), ray);
 }
 
 // object_ray_of with the primitive's transform already read (`transform` unused without one).
@@ -205,7 +205,7 @@ fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
 // One primitive against a world ray, in its object space (object_ray_of); a mesh instance
 // walks its mesh's own tree.
 fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
-    let prim = primitives[index];
+    let prim = load_primitive(index);
     let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         return intersect_mesh(prim, o.ray, o.err, t_max);
@@ -216,7 +216,7 @@ fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
 // Whether primitive `index` meets the world ray within (0, t_max): intersect_primitive's test,
 // but a mesh instance stops at the first triangle it meets (the twin of the CPU's `blocks`).
 fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
-    let prim = primitives[index];
+    let prim = load_primitive(index);
     let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
         return mesh_occludes(prim, o.ray, o.err, t_max);
@@ -298,10 +298,10 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     if q.primitive == NONE {
         return miss;
     }
-    let prim = primitives[q.primitive];
+    let prim = load_primitive(q.primitive);
     var transform: TransformRecord;
     if prim.transform != NONE {
-        transform = transforms[prim.transform];
+        transform = load_transform(prim.transform);
     }
     let h = primitive_surface(prim, transform, q, ray);
     if !h.valid {
@@ -314,7 +314,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
         let surface = mesh_surface(prim, h);
         shading = surface.shading;
         uv = surface.uv;
-    } else if reads_uv(materials[prim.material]) {
+    } else if reads_uv(load_material(prim.material)) {
         uv = surface_uv(prim, h);
     }
     var p = h.p;

@@ -66,7 +66,7 @@ fn luminance(c: vec3<f32>) -> f32 {
 fn environment_lookup(d: vec3<f32>) -> vec4<f32> {
     let w = header.env_width;
     let h = header.env_height;
-    let light = lights[header.env_light];
+    let light = load_light(header.env_light);
     let m = env_to_map(light, d);
     let row = env_find_row(w, h, m.y);
     let column = env_find_column(w, h, m.x, -m.z);

@@ -55,7 +55,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             if hit.valid {
                 t_end = hit.t;
             }
-            interaction = free_flight(materials[path.medium].param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
+            interaction = free_flight(load_material(path.medium).param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
         }
         let in_medium = USE_MEDIA && interaction >= 0.0;
         var vertex: Vertex;
@@ -72,7 +72,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 }
                 break;
             }
-            material = materials[hit.material];
+            material = load_material(hit.material);
             if USE_INTERFACE && material.kind == MATERIAL_INTERFACE {
                 // Straight through, into the medium on the other side; nothing else changes.
                 path.medium = crossed_medium(material, hit.front);
@@ -164,7 +164,7 @@ fn surface_vertex(hit: Hit, albedo: vec3<f32>) -> Vertex {
 // The vertex of an interaction of `ray` at distance s in the medium `medium`, whose albedo is
 // its texture's colour there (a world-space texture: a medium has no texture coordinates).
 fn medium_vertex(medium: u32, ray: Ray, s: f32) -> Vertex {
-    let record = materials[medium];
+    let record = load_material(medium);
     let zero = vec3<f32>(0.0);
     let p = ray_at(ray, s);
     let albedo = texture_value(record, p, vec2<f32>(0.0));
@@ -182,8 +182,8 @@ fn scatter_medium(vertex: Vertex, key: u32, bounce: u32) -> Scatter {
 // one with FLAG_FLIP_FACE), in full after a specular vertex or outside the light table, else
 // with the power heuristic weight (the light taken where it is at the path's time).
 fn emitted(path: Path, hit: Hit, time: f32) -> vec4<f32> {
-    let prim = primitives[hit.primitive];
-    let material = materials[hit.material];
+    let prim = load_primitive(hit.primitive);
+    let material = load_material(hit.material);
     if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
         return vec4<f32>(0.0);
     }

@@ -21,11 +21,11 @@ fn no_light_sample() -> LightSample {
 // The point of the rectangle or cuboid face behind entry `index` at the record's point y, set
 // exactly onto the face's plane in object space, with its error bound and unit normal.
 fn on_face(index: u32, y: vec3<f32>) -> SurfacePoint {
-    let light = lights[index];
-    let prim = primitives[light.primitive];
+    let light = load_light(index);
+    let prim = load_primitive(light.primitive);
     var q = y;
     if prim.transform != NONE {
-        q = transform_point(transforms[prim.transform].object_from_world, y);
+        q = transform_point(load_transform(prim.transform).object_from_world, y);
     }
     var axis = u32(prim.data[1].y);
     var position = prim.data[1].x;
@@ -47,7 +47,7 @@ fn on_face(index: u32, y: vec3<f32>) -> SurfacePoint {
     if prim.transform == NONE {
         return SurfacePoint(q, n, vec3<f32>(0.0));
     }
-    let t = transforms[prim.transform];
+    let t = load_transform(prim.transform);
     let w = point_to_world(t, q, vec3<f32>(0.0));
     let nw = normal_to_world(t.object_from_world, n);
     return SurfacePoint(w.p, nw / vec_length(nw), w.err);
@@ -55,13 +55,13 @@ fn on_face(index: u32, y: vec3<f32>) -> SurfacePoint {
 
 // The point of the sphere light's primitive in the direction of q from its centre.
 fn on_sphere(light: LightRecord, q: vec3<f32>) -> SurfacePoint {
-    let prim = primitives[light.primitive];
+    let prim = load_primitive(light.primitive);
     let center = prim.data[0].xyz;
     let radius = prim.data[0].w;
     if prim.transform == NONE {
         return sphere_point(center, radius, q);
     }
-    let t = transforms[prim.transform];
+    let t = load_transform(prim.transform);
     let s = sphere_point(center, radius, transform_point(t.object_from_world, q));
     let w = point_to_world(t, s.p, s.err);
     let nw = normal_to_world(t.object_from_world, s.n);
@@ -78,7 +78,7 @@ override USE_ENVIRONMENT: bool = true;
 
 fn pick_light(count: u32, u: f32, v: f32) -> u32 {
     let i = min(u32(u * f32(count)), count - 1u);
-    let light = lights[i];
+    let light = load_light(i);
     if v < light.alias_prob {
         return i;
     }
@@ -89,13 +89,13 @@ fn pick_light(count: u32, u: f32, v: f32) -> u32 {
 // coordinates of `still`, the point where the light is at time 0 (p itself for a still light),
 // taken to object space when the texture reads them.
 fn area_emission(index: u32, light: LightRecord, p: vec3<f32>, still: vec3<f32>) -> vec3<f32> {
-    let prim = primitives[light.primitive];
-    let material = materials[prim.material];
+    let prim = load_primitive(light.primitive);
+    let material = load_material(prim.material);
     var uv = vec2<f32>(0.0);
     if reads_uv(material) {
         var object_p = still;
         if prim.transform != NONE {
-            object_p = transform_point(transforms[prim.transform].object_from_world, still);
+            object_p = transform_point(load_transform(prim.transform).object_from_world, still);
         }
         let hit = ShapeHit(true, 0.0, object_p, vec3<f32>(0.0), vec3<f32>(0.0), true, index - prim.light);
         uv = surface_uv(prim, hit);
@@ -148,24 +148,24 @@ fn light_shift(light: LightRecord, time: f32) -> LightShift {
     if light.primitive == NONE {
         return LightShift(false, vec3<f32>(0.0));
     }
-    let prim = primitives[light.primitive];
-    if !USE_MOTION || prim.transform == NONE || transforms[prim.transform].moving == 0u {
+    let prim = load_primitive(light.primitive);
+    if !USE_MOTION || prim.transform == NONE || load_transform(prim.transform).moving == 0u {
         return LightShift(false, vec3<f32>(0.0));
     }
-    return LightShift(true, transforms[prim.transform].velocity * time);
+    return LightShift(true, load_transform(prim.transform).velocity * time);
 }
 
 // Light `index` sampled toward x at `time`: sampled where it is at time 0 from x moved back by
 // its translation, and the point moved forward by it.
 fn sample_light(index: u32, x: vec3<f32>, time: f32, u: f32, v: f32) -> LightSample {
-    let sh = light_shift(lights[index], time);
+    let sh = light_shift(load_light(index), time);
     // One call either way (x - 0 is x exactly).
     var ls = sample_still(index, x - sh.shift, u, v);
     if !ls.valid || !sh.moving {
         return ls;
     }
     let moved = move_point(WorldPoint(ls.point, ls.point_err), sh.shift);
-    ls.radiance = area_emission(index, lights[index], moved.p, ls.point);
+    ls.radiance = area_emission(index, load_light(index), moved.p, ls.point);
     ls.point = moved.p;
     ls.point_err = moved.err;
     return ls;
@@ -173,7 +173,7 @@ fn sample_light(index: u32, x: vec3<f32>, time: f32, u: f32, v: f32) -> LightSam
 
 // sample_light of a light where it is at time 0.
 fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
-    let light = lights[index];
+    let light = load_light(index);
     let p = light.p;
     switch light.kind {
         case LIGHT_PARALLELOGRAM, LIGHT_TRIANGLE: {
@@ -209,7 +209,7 @@ fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             if !USE_LIGHT_SPHERE {
                 return no_light_sample();
             }
-            if (primitives[light.primitive].kind & FLAG_FLIP_FACE) != 0u {
+            if (load_primitive(light.primitive).kind & FLAG_FLIP_FACE) != 0u {
                 return no_light_sample();
             }
             let cone = sphere_cone(light, x);
@@ -258,7 +258,7 @@ fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
 // x (choice included, solid angle), the light taken at `time` (both points moved back by its
 // translation then).
 fn light_pdf(index: u32, x_in: vec3<f32>, y_in: vec3<f32>, time: f32) -> f32 {
-    let light = lights[index];
+    let light = load_light(index);
     let sh = light_shift(light, time);
     let x = x_in - sh.shift;
     let y = y_in - sh.shift;

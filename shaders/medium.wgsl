@@ -111,13 +111,13 @@ fn shadow_transmittance(shadow_in: Ray, ls: LightSample, medium_in: u32) -> f32 
             if hit.valid {
                 t = hit.t;
             }
-            let density = materials[medium].param;
+            let density = load_material(medium).param;
             tr *= exp(-(density * (t * vec_length(ray.direction))));
         }
         if !hit.valid {
             return tr;
         }
-        let material = materials[hit.material];
+        let material = load_material(hit.material);
         if !USE_INTERFACE || material.kind != MATERIAL_INTERFACE || tr <= 0.0 {
             return 0.0;
         }

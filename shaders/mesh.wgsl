@@ -37,7 +37,7 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_
 // FLAG_FLIP_WINDING.
 fn mesh_triangle(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, index: u32, t_max: f32) -> ShapeHit {
     let r = mesh_words(prim).y + 3u * index;
-    var h = intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, origin_err, t_max);
+    var h = intersect_triangle(load_geometry(r).xyz, load_geometry(r + 1u).xyz, load_geometry(r + 2u).xyz, ray, origin_err, t_max);
     h.face = index;
     if (prim.kind & FLAG_FLIP_WINDING) != 0u {
         h.n = -h.n;
@@ -57,7 +57,7 @@ fn mesh_occludes(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max: 
             return false;
         }
         let r = words.y + 3u * index;
-        if intersect_triangle(geometry[r].xyz, geometry[r + 1u].xyz, geometry[r + 2u].xyz, ray, origin_err, t_max).valid {
+        if intersect_triangle(load_geometry(r).xyz, load_geometry(r + 1u).xyz, load_geometry(r + 2u).xyz, ray, origin_err, t_max).valid {
             return true;
         }
     }
@@ -74,9 +74,9 @@ struct MeshSurface {
 fn mesh_surface(prim: PrimitiveRecord, hit: ShapeHit) -> MeshSurface {
     let words = mesh_words(prim);
     let r = words.y + 3u * hit.face;
-    let ra = geometry[r];
-    let rb = geometry[r + 1u];
-    let rc = geometry[r + 2u];
+    let ra = load_geometry(r);
+    let rb = load_geometry(r + 1u);
+    let rc = load_geometry(r + 2u);
     let a = ra.xyz;
     let b = rb.xyz;
     let c = rc.xyz;
@@ -88,9 +88,9 @@ fn mesh_surface(prim: PrimitiveRecord, hit: ShapeHit) -> MeshSurface {
         // The mesh has no vertex records: its texture coordinates are the barycentrics.
         return MeshSurface(hit.n, w.yz);
     }
-    let va = geometry[words.z + bitcast<u32>(ra.w)];
-    let vb = geometry[words.z + bitcast<u32>(rb.w)];
-    let vc = geometry[words.z + bitcast<u32>(rc.w)];
+    let va = load_geometry(words.z + bitcast<u32>(ra.w));
+    let vb = load_geometry(words.z + bitcast<u32>(rb.w));
+    let vc = load_geometry(words.z + bitcast<u32>(rc.w));
     var shading = hit.n;
     if (prim.kind & FLAG_SMOOTH) != 0u {
         var s = oct_decode(va.xy) * w.x + oct_decode(vb.xy) * w.y + oct_decode(vc.xy) * w.z;

@@ -24,10 +24,10 @@ fn perlin(base: u32, p: vec3<f32>) -> f32 {
     for (var di = 0u; di < 2u; di++) {
         for (var dj = 0u; dj < 2u; dj++) {
             for (var dk = 0u; dk < 2u; dk++) {
-                let px = u32(geometry[base + lattice(f.x + f32(di))].w);
-                let py = u32(geometry[base + NOISE_POINTS + lattice(f.y + f32(dj))].x);
-                let pz = u32(geometry[base + NOISE_POINTS + lattice(f.z + f32(dk))].y);
-                let c = geometry[base + (px ^ py ^ pz)].xyz;
+                let px = u32(load_geometry(base + lattice(f.x + f32(di))).w);
+                let py = u32(load_geometry(base + NOISE_POINTS + lattice(f.y + f32(dj))).x);
+                let pz = u32(load_geometry(base + NOISE_POINTS + lattice(f.z + f32(dk))).y);
+                let c = load_geometry(base + (px ^ py ^ pz)).xyz;
                 let i = f32(di);
                 let j = f32(dj);
                 let k = f32(dk);

@@ -9,6 +9,8 @@ mod closed;
 mod flip_glass;
 #[path = "support/furnace.rs"]
 mod furnace;
+#[path = "support/grid.rs"]
+mod grid;
 #[path = "support/lit_floor.rs"]
 mod lit_floor;
 #[path = "support/media.rs"]
@@ -23,9 +25,10 @@ mod tilted_light;
 use raytracer::film::features::{FeatureFilm, FeaturePixel};
 use raytracer::film::{fixed, Film};
 use raytracer::gpu::pace::SUBMISSIONS_IN_FLIGHT;
+use raytracer::gpu::pipeline::{FRAME_BINDINGS, SCENE_BINDINGS};
 use raytracer::gpu::plan::{Budget, Plan, MAX_SAMPLES_PER_DISPATCH};
 use raytracer::gpu::timer::PassTimer;
-use raytracer::gpu::{adapter, device, pipeline, upload, Gpu, GpuError};
+use raytracer::gpu::{adapter, device, pipeline, records, Gpu, GpuError};
 use raytracer::layout::variant::Variant;
 use raytracer::layout::*;
 use raytracer::render::{CpuRenderer, GpuRenderer, Progress, Region, Rendered, Request};
@@ -54,7 +57,7 @@ fn context() -> &'static Context {
             let adapter = adapter::choose(&instance, None)
                 .await
                 .unwrap_or_else(|err| panic!("{err}"));
-            let gpu = device::open(&adapter, ("test scenes", 1 << 20))
+            let gpu = device::open(&adapter)
                 .await
                 .unwrap_or_else(|err| panic!("{err}"));
             let pipeline = pipeline::Kernels::new();
@@ -1264,58 +1267,82 @@ fn a_row_too_wide_for_the_accumulation_limit_is_a_clear_error() {
 }
 
 #[test]
-fn a_buffer_over_the_limit_names_itself_and_the_sizes() {
-    let limits = wgpu::Limits {
-        max_storage_buffer_binding_size: 128 << 20,
-        ..wgpu::Limits::default()
-    };
-    let err = upload::check_storage("bvh_nodes", 200 << 20, &limits).unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "gpu: the bvh_nodes buffer needs 209715200 bytes, over this adapter's \
-         max_storage_buffer_binding_size of 134217728 bytes; simplify the scene, lower the \
-         resolution, or pass --backend cpu"
-    );
-    assert!(upload::check_storage("bvh_nodes", 128 << 20, &limits).is_ok());
-    // The device is never asked for more than the adapter has.
-    let err = device::required_limits(&limits, ("primitives", 129 << 20)).unwrap_err();
-    assert!(
-        matches!(
-            err,
-            GpuError::TooLarge {
-                buffer: "primitives",
-                ..
-            }
-        ),
-        "{err}"
-    );
-    // A WebGL2-class adapter binds four storage buffers per stage; the kernel needs seven.
+fn the_device_binds_the_storage_buffers_and_texture_layers_the_kernel_needs() {
+    // An adapter that binds one storage buffer per stage; the kernel needs two.
     let few = wgpu::Limits {
-        max_storage_buffers_per_shader_stage: 4,
+        max_storage_buffers_per_shader_stage: 1,
         ..wgpu::Limits::default()
     };
-    let err = device::required_limits(&few, ("primitives", 64)).unwrap_err();
+    let err = device::required_limits(&few).unwrap_err();
     assert_eq!(
         err.to_string(),
-        "gpu: unsupported adapter: the adapter binds at most 4 storage buffers per shader stage, \
-         the renderer needs 7; pass --backend cpu"
+        "gpu: unsupported adapter: the adapter binds at most 1 storage buffers per shader stage, \
+         the renderer needs 2; pass --backend cpu"
     );
+    let bound = SCENE_BINDINGS
+        .iter()
+        .chain(&FRAME_BINDINGS)
+        .filter(|b| b.kind.is_storage())
+        .count();
+    assert_eq!(device::STORAGE_BUFFERS as usize, bound);
+    // The record tables may use every layer the adapter has.
+    let many = wgpu::Limits {
+        max_texture_array_layers: 2048,
+        ..wgpu::Limits::default()
+    };
+    assert_eq!(
+        device::required_limits(&many)
+            .unwrap()
+            .max_texture_array_layers,
+        2048
+    );
+    let cx = context();
+    let adapter = cx.gpu.info.name.clone();
+    let layers = cx.gpu.device.limits().max_texture_array_layers;
+    assert!(layers >= 256, "{adapter}: {layers} layers");
 }
 
 #[test]
-fn a_scene_buffer_over_the_device_limit_fails_upload_with_its_name() {
-    // 2^21 records of 64 bytes exceed the 128 MiB a device opened with default limits may bind.
-    let cx = context();
-    let limit = cx.gpu.device.limits().max_storage_buffer_binding_size;
-    let count = (limit / 64 + 1) as usize;
-    let mut buffers = plane_scene(4, 4, 1, 0, false);
-    buffers.primitives = vec![PrimitiveRecord::default(); count];
-    let err = upload::upload(&cx.gpu.device, &cx.gpu.queue, &buffers).unwrap_err();
+fn records_past_a_table_s_first_page_render_as_the_cpu_s() {
+    // 1449 × 1449 spheres: the primitives table spans three pages of its texture (three sets of
+    // four layers), and the image shows spheres of the first two (a kernel that read every
+    // record from the first page fails here: 23% of the pixels differ).
+    let buffers = grid::sphere_grid(1449);
+    let page = records::RECORDS_PER_PAGE as usize;
     assert!(
-        matches!(err, GpuError::TooLarge { buffer: "primitives", size, limit: l, .. }
-            if size == count as u64 * 64 && l == limit),
+        buffers.primitives.len() > page,
+        "{}",
+        buffers.primitives.len()
+    );
+    let tables = records::tables(&buffers);
+    assert_eq!((tables[0].name, tables[0].layers), ("primitives", 12));
+    let request = full(&buffers, 0..1);
+    let cpu = cpu_render(&buffers, &request);
+    let gpu = gpu_render(&buffers, &request, budget());
+    assert_twins("1449 x 1449 spheres", &cpu.film, &gpu.film);
+    assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
+}
+
+#[test]
+fn a_record_table_over_the_device_s_layers_names_itself_and_its_records() {
+    // One geometry record more than the device's layers hold (a page of 2^20 records each),
+    // checked from the count before any texel is made.
+    let cx = context();
+    let limits = cx.gpu.device.limits();
+    let most = u64::from(limits.max_texture_array_layers) * u64::from(records::RECORDS_PER_PAGE);
+    let err = records::check_table("geometry", most + 1, 1, &limits).unwrap_err();
+    assert!(
+        matches!(err, GpuError::TableTooLarge { table: "geometry", records, most: m, .. }
+            if records == most + 1 && m == most),
         "{err}"
     );
+    assert!(records::check_table("geometry", most, 1, &limits).is_ok());
+    // Every table of a scene is checked with its own record size: transforms (7 texels) fill
+    // the layers in fewer records than geometry (1).
+    let transforms =
+        u64::from(limits.max_texture_array_layers) / 7 * u64::from(records::RECORDS_PER_PAGE);
+    assert!(records::check_table("transforms", transforms + 1, 7, &limits).is_err());
+    assert!(records::check_table("transforms", transforms, 7, &limits).is_ok());
 }
 
 #[test]
@@ -1427,10 +1454,17 @@ fn info_lists_the_adapters_marks_the_one_in_use_and_gives_its_limits() {
     assert_eq!(out.status.code(), Some(0), "{stdout}");
     assert!(stdout.contains(&format!("  * {adapter} (")), "{stdout}");
     assert!(stdout.contains(&format!("in use: {adapter}\n")), "{stdout}");
+    let limits = context().gpu.device.limits();
     assert!(
         stdout.contains("max_storage_buffer_binding_size: "),
         "{stdout}"
     );
+    // The device is opened with all the adapter's layers, so the two agree.
+    let layers = format!(
+        "  max_texture_array_layers: {}\n",
+        limits.max_texture_array_layers
+    );
+    assert!(stdout.contains(&layers), "{stdout}");
 }
 
 #[test]

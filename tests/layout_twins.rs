@@ -285,6 +285,11 @@ fn every_tracer_constant_has_a_wgsl_twin_of_the_same_value() {
         ("MEDIUM_CROSSINGS", medium::MEDIUM_CROSSINGS),
         ("ROULETTE_DEPTH", integrator::ROULETTE_DEPTH),
         ("BVH_STACK_SIZE", bvh::STACK_SIZE as u32),
+        ("RECORD_ROW_BITS", raytracer::gpu::records::RECORD_ROW_BITS),
+        (
+            "RECORD_PAGE_BITS",
+            raytracer::gpu::records::RECORD_PAGE_BITS,
+        ),
     ];
     let floats: &[(&str, f32)] = &[
         ("T_FAR", ray::T_FAR),

@@ -162,8 +162,8 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     let generation = image["generation"].as_u64().unwrap();
     let buffers = served.get(&format!("/api/buffers?generation={generation}"));
     assert_eq!(buffers.status, 200);
-    // The bytes are the native renderer's: header, camera, each storage buffer in order, and the
-    // environment texture (here the 1x1 dummy).
+    // The bytes are the native renderer's: header, camera, each record table's texels in order,
+    // and the textures (here the 1x1 dummies).
     let native = raytracer::live::load(
         &served.scene,
         &raytracer::live::Overrides {
@@ -175,8 +175,8 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     .unwrap();
     let mut expected = bytemuck::bytes_of(&native.buffers.header).to_vec();
     expected.extend_from_slice(bytemuck::bytes_of(&native.buffers.camera));
-    for part in raytracer::gpu::upload::storage_bytes(&native.buffers) {
-        expected.extend_from_slice(&part);
+    for table in raytracer::gpu::records::tables(&native.buffers) {
+        expected.extend_from_slice(table.bytes());
     }
     expected.extend_from_slice(&raytracer::gpu::upload::environment_bytes(&native.buffers).2);
     expected.extend(raytracer::gpu::upload::texel_bytes(&native.buffers.texels));
@@ -515,6 +515,16 @@ fn the_layout_the_page_gets_is_the_kernels() {
                         arrayed: false,
                         ..
                     } => "texture-2d",
+                    // A record table: a sampled 2D array texture of unsigned words.
+                    naga::TypeInner::Image {
+                        dim: naga::ImageDimension::D2,
+                        arrayed: true,
+                        class:
+                            naga::ImageClass::Sampled {
+                                kind: naga::ScalarKind::Uint,
+                                multi: false,
+                            },
+                    } => "records",
                     _ => "unknown handle",
                 },
                 _ => return None,
@@ -550,6 +560,18 @@ fn the_layout_the_page_gets_is_the_kernels() {
         "WebGPU's default is 8 storage buffers a stage, the kernel binds {storage}"
     );
     assert_eq!(layout["limits"]["maxStorageBuffersPerShaderStage"], storage);
+    let textures = kernel
+        .iter()
+        .filter(|b| b.3.starts_with("texture") || b.3 == "records")
+        .count();
+    assert!(
+        textures <= 16,
+        "WebGPU's default is 16 sampled textures a stage, the kernel binds {textures}"
+    );
+    assert_eq!(
+        layout["limits"]["maxSampledTexturesPerShaderStage"],
+        textures
+    );
 
     let params = module
         .types

@@ -9,6 +9,7 @@ use std::path::Path;
 const TRACER_SHADERS: &[&str] = &[
     "types",
     "bindings",
+    "records",
     "rng",
     "trig",
     "camera",

@@ -90,10 +90,11 @@ mod gpu {
             let limits = gpu.device.limits();
             eprintln!(
                 "gpu: {}; limits: max_storage_buffer_binding_size {}, max_buffer_size {}, \
-                 max_compute_workgroups_per_dimension {}",
+                 max_texture_array_layers {}, max_compute_workgroups_per_dimension {}",
                 adapter::describe(&gpu.info),
                 limits.max_storage_buffer_binding_size,
                 limits.max_buffer_size,
+                limits.max_texture_array_layers,
                 limits.max_compute_workgroups_per_dimension
             );
         }

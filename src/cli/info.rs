@@ -70,6 +70,11 @@ pub fn run(args: &InfoArgs) -> anyhow::Result<ExitCode> {
     let _ = writeln!(out, "  max_buffer_size: {}", limits.max_buffer_size);
     let _ = writeln!(
         out,
+        "  max_texture_array_layers: {}",
+        limits.max_texture_array_layers
+    );
+    let _ = writeln!(
+        out,
         "  max_storage_buffers_per_shader_stage: {}",
         limits.max_storage_buffers_per_shader_stage
     );

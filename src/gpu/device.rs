@@ -5,26 +5,19 @@
 use super::GpuError;
 use std::sync::{Arc, Mutex};
 
-/// Storage buffers the kernel binds: the six of the scene (group 0) and the accumulation
-/// (group 1), one below WebGPU's default of 8 (the last is kept for feature buffers).
-pub const STORAGE_BUFFERS: u32 = 7;
+/// Storage buffers the kernel binds: the accumulation and the feature sums (group 1; the
+/// scene's record tables are textures), within WebGPU's default of 8.
+pub const STORAGE_BUFFERS: u32 = 2;
 
 /// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
-/// raised to what the kernel and the largest buffer need, and to as much of
-/// `plan::DEFAULT_ACCUMULATION_BYTES` as the adapter allows, so large images need few bands.
-/// Fails with `TooLarge` when the adapter cannot hold the `largest` (name, bytes) buffer in one
-/// storage binding or one buffer, and with `Unsupported` when it cannot bind `STORAGE_BUFFERS`
-/// storage buffers.
-pub fn required_limits(
-    adapter: &wgpu::Limits,
-    largest: (&'static str, u64),
-) -> Result<wgpu::Limits, GpuError> {
-    let (buffer, largest_size) = largest;
-    super::upload::check_storage(buffer, largest_size, adapter)?;
+/// raised to what the kernel needs, to as much of `plan::DEFAULT_ACCUMULATION_BYTES` as the
+/// adapter allows (so large images need few bands), and to the adapter's texture array layers
+/// (so large scenes fit their record tables, `gpu::records`). Fails with `Unsupported` when the
+/// adapter cannot bind `STORAGE_BUFFERS` storage buffers.
+pub fn required_limits(adapter: &wgpu::Limits) -> Result<wgpu::Limits, GpuError> {
     let accumulation = super::plan::DEFAULT_ACCUMULATION_BYTES
         .min(adapter.max_storage_buffer_binding_size)
         .min(adapter.max_buffer_size);
-    let size = largest_size.max(accumulation);
     if adapter.max_storage_buffers_per_shader_stage < STORAGE_BUFFERS {
         return Err(GpuError::Unsupported(format!(
             "the adapter binds at most {} storage buffers per shader stage, the renderer needs \
@@ -36,11 +29,15 @@ pub fn required_limits(
     if !limits.check_limits(adapter) {
         limits = wgpu::Limits::downlevel_defaults();
     }
-    limits.max_storage_buffer_binding_size = limits.max_storage_buffer_binding_size.max(size);
-    limits.max_buffer_size = limits.max_buffer_size.max(size);
+    limits.max_storage_buffer_binding_size =
+        limits.max_storage_buffer_binding_size.max(accumulation);
+    limits.max_buffer_size = limits.max_buffer_size.max(accumulation);
     limits.max_storage_buffers_per_shader_stage = limits
         .max_storage_buffers_per_shader_stage
         .max(STORAGE_BUFFERS);
+    limits.max_texture_array_layers = limits
+        .max_texture_array_layers
+        .max(adapter.max_texture_array_layers);
     Ok(limits)
 }
 
@@ -98,10 +95,10 @@ pub struct Gpu {
     pub health: Health,
 }
 
-/// Opens a device on `adapter` able to hold a storage buffer of `largest.1` bytes.
-pub async fn open(adapter: &wgpu::Adapter, largest: (&'static str, u64)) -> Result<Gpu, GpuError> {
+/// Opens a device on `adapter` with `required_limits`.
+pub async fn open(adapter: &wgpu::Adapter) -> Result<Gpu, GpuError> {
     let info = adapter.get_info();
-    let required_limits = required_limits(&adapter.limits(), largest)?;
+    let required_limits = required_limits(&adapter.limits())?;
     let (device, queue) = adapter
         .request_device(&wgpu::DeviceDescriptor {
             label: Some("raytracer"),

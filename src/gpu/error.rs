@@ -44,6 +44,20 @@ pub enum GpuError {
         /// The `wgpu::Limits` field that bounds it.
         limit_name: &'static str,
     },
+    /// A record table's texture (`gpu::records`) needs more layers than the adapter allows.
+    #[error(
+        "gpu: the {table} table holds {records} records, over the {most} that this adapter's \
+         {limit_name} of {limit} allows; simplify the scene, or pass --backend cpu"
+    )]
+    TableTooLarge {
+        /// Which table: `primitives`, `bvh_nodes`, `geometry`, ...
+        table: &'static str,
+        records: u64,
+        /// The most records of its size the limit allows.
+        most: u64,
+        limit: u64,
+        limit_name: &'static str,
+    },
     /// The image textures' array exceeds an adapter limit.
     #[error(
         "gpu: the image textures need {size} {what}, over this adapter's {limit_name} of \

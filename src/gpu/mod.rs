@@ -6,7 +6,7 @@
 //!
 //! - `adapter`: the instance, the adapters, and which one to use.
 //! - `device`: limits, the device, error scopes and health watchers.
-//! - `upload`: the scene's buffers on the device.
+//! - `upload`: the scene's buffers on the device; `records`: its record tables as textures.
 //! - `shader` / `source_map`: the assembled WGSL and the map back to its files.
 //! - `pipeline`: bind group layouts and the compute pipeline.
 //! - `frame`: the frame bindings (parameters, accumulation records, readback buffer).
@@ -27,6 +27,7 @@ pub mod pace;
 pub mod pipeline;
 pub mod plan;
 pub mod readback;
+pub mod records;
 pub mod shader;
 pub mod source_map;
 pub mod stream;

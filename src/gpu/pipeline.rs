@@ -70,6 +70,9 @@ pub enum BindingKind {
     StorageReadWrite,
     /// A `texture_2d<f32>` of unfilterable floats (RGBA32F), read with `textureLoad`.
     Texture2d,
+    /// A record table (`gpu::records`): a `texture_2d_array<u32>` (RGBA32Uint), read with
+    /// `textureLoad`.
+    Records,
 }
 
 impl BindingKind {
@@ -80,6 +83,7 @@ impl BindingKind {
             BindingKind::Storage => "read-only-storage",
             BindingKind::StorageReadWrite => "storage",
             BindingKind::Texture2d => "texture-2d",
+            BindingKind::Records => "records",
         }
     }
 
@@ -104,6 +108,11 @@ impl BindingKind {
             BindingKind::Texture2d => wgpu::BindingType::Texture {
                 sample_type: wgpu::TextureSampleType::Float { filterable: false },
                 view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            BindingKind::Records => wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Uint,
+                view_dimension: wgpu::TextureViewDimension::D2Array,
                 multisampled: false,
             },
         }
@@ -131,19 +140,19 @@ const fn binding(group: u32, binding: u32, name: &'static str, kind: BindingKind
     }
 }
 
-/// Group 0 (`shaders/bindings.wgsl`): header and camera, then the storage buffers in
-/// `upload::STORAGE_NAMES` order, then the environment texture and the image textures' atlas.
+/// Group 0 (`shaders/bindings.wgsl`): header and camera, then the record tables in
+/// `records::TABLE_NAMES` order, the environment texture and the image textures' atlas.
 /// The pipeline's layout is made from this table, and `serve` describes it to the page, so both
 /// follow the kernel alike.
 pub const SCENE_BINDINGS: [Binding; 10] = [
     binding(0, 0, "header", BindingKind::Uniform),
     binding(0, 1, "camera", BindingKind::Uniform),
-    binding(0, 2, "primitives", BindingKind::Storage),
-    binding(0, 3, "transforms", BindingKind::Storage),
-    binding(0, 4, "materials", BindingKind::Storage),
-    binding(0, 5, "lights", BindingKind::Storage),
-    binding(0, 6, "bvh_nodes", BindingKind::Storage),
-    binding(0, 7, "geometry", BindingKind::Storage),
+    binding(0, 2, "primitives", BindingKind::Records),
+    binding(0, 3, "transforms", BindingKind::Records),
+    binding(0, 4, "materials", BindingKind::Records),
+    binding(0, 5, "lights", BindingKind::Records),
+    binding(0, 6, "bvh_nodes", BindingKind::Records),
+    binding(0, 7, "geometry", BindingKind::Records),
     binding(0, 8, "environment_map", BindingKind::Texture2d),
     binding(0, 9, "texels", BindingKind::Texture2d),
 ];
@@ -221,29 +230,37 @@ pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPi
     })
 }
 
+fn buffer_entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: buffer.as_entire_binding(),
+    }
+}
+
+fn texture_entry(binding: u32, view: &wgpu::TextureView) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::TextureView(view),
+    }
+}
+
 /// The group 0 bind group of an uploaded scene.
 pub fn scene_bind_group(
     device: &wgpu::Device,
     pipeline: &RenderPipeline,
     scene: &SceneOnDevice,
 ) -> wgpu::BindGroup {
-    let mut entries: Vec<_> = [&scene.header, &scene.camera]
-        .into_iter()
-        .chain(&scene.storage)
-        .enumerate()
-        .map(|(binding, buffer)| wgpu::BindGroupEntry {
-            binding: binding as u32,
-            resource: buffer.as_entire_binding(),
-        })
-        .collect();
-    entries.push(wgpu::BindGroupEntry {
-        binding: 8,
-        resource: wgpu::BindingResource::TextureView(&scene.environment),
-    });
-    entries.push(wgpu::BindGroupEntry {
-        binding: 9,
-        resource: wgpu::BindingResource::TextureView(&scene.texels),
-    });
+    let mut entries = vec![
+        buffer_entry(0, &scene.header),
+        buffer_entry(1, &scene.camera),
+    ];
+    entries.extend(
+        (2..)
+            .zip(&scene.tables)
+            .map(|(binding, view)| texture_entry(binding, view)),
+    );
+    entries.push(texture_entry(8, &scene.environment));
+    entries.push(texture_entry(9, &scene.texels));
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("scene"),
         layout: &pipeline.scene_layout,

@@ -1,35 +1,25 @@
-//! The scene's `layout` buffers on the device: two uniforms (header, camera), six read-only
-//! storage buffers, uploaded as their bytes through `bytemuck`, and the environment texture
-//! (RGBA32F, binding 8). An empty buffer is padded with one zeroed record (WGSL arrays cannot be
-//! empty; counts come from the header), a scene without an environment gets a 1 × 1 texture of
-//! zeros, and every buffer and the texture are checked against the adapter's limits first; the
-//! image textures' atlas (`texels`, binding 9) likewise. It knows nothing of what the records
-//! mean.
+//! The scene's `layout` buffers on the device: two uniforms (header, camera), the record
+//! tables as textures (`gpu::records`, bindings 2 to 7), uploaded as their bytes through
+//! `bytemuck`, and the environment texture (RGBA32F, binding 8). An empty table holds one
+//! zeroed record (counts come from the header), a scene without an environment gets a 1 × 1
+//! texture of zeros, and every table and texture is checked against the adapter's limits
+//! first; the image textures' atlas (`texels`, binding 9) likewise. It knows nothing of what
+//! the records mean.
 
+use super::records::{check_tables, table, upload_table, TABLE_NAMES};
 use super::texels::{check_texels, upload_texels};
 pub use super::texels::{texel_bytes, texel_extent};
 use super::GpuError;
 use crate::layout::SceneBuffers;
-use bytemuck::Pod;
 use wgpu::util::DeviceExt;
-
-/// The storage buffers of group 0, in binding order (bindings 2 to 7).
-pub const STORAGE_NAMES: [&str; 6] = [
-    "primitives",
-    "transforms",
-    "materials",
-    "lights",
-    "bvh_nodes",
-    "geometry",
-];
 
 /// The scene on the device, ready to bind as group 0.
 #[derive(Debug)]
 pub struct SceneOnDevice {
     pub header: wgpu::Buffer,
     pub camera: wgpu::Buffer,
-    /// In `STORAGE_NAMES` order.
-    pub storage: Vec<wgpu::Buffer>,
+    /// The record tables, in `records::TABLE_NAMES` order (bindings 2 to 7).
+    pub tables: Vec<wgpu::TextureView>,
     /// The environment map and its tables (binding 8).
     pub environment: wgpu::TextureView,
     /// The image textures' atlas (binding 9).
@@ -99,75 +89,6 @@ fn environment_texture(
     texture.create_view(&wgpu::TextureViewDescriptor::default())
 }
 
-/// The bytes of `records`, or one zeroed record's bytes when there are none.
-fn padded<T: Pod>(records: &[T]) -> Vec<u8> {
-    if records.is_empty() {
-        vec![0; std::mem::size_of::<T>()]
-    } else {
-        bytemuck::cast_slice(records).to_vec()
-    }
-}
-
-/// The bytes of every storage buffer, in `STORAGE_NAMES` order, padded.
-pub fn storage_bytes(scene: &SceneBuffers) -> [Vec<u8>; 6] {
-    [
-        padded(&scene.primitives),
-        padded(&scene.transforms),
-        padded(&scene.materials),
-        padded(&scene.lights),
-        padded(&scene.bvh_nodes),
-        padded(&scene.geometry),
-    ]
-}
-
-/// The largest storage buffer of the scene, by name and padded size in bytes.
-pub fn largest_storage(scene: &SceneBuffers) -> (&'static str, u64) {
-    let sizes = [
-        padded_size(&scene.primitives),
-        padded_size(&scene.transforms),
-        padded_size(&scene.materials),
-        padded_size(&scene.lights),
-        padded_size(&scene.bvh_nodes),
-        padded_size(&scene.geometry),
-    ];
-    let (index, size) = sizes
-        .into_iter()
-        .enumerate()
-        .max_by_key(|&(_, size)| size)
-        .expect("there are six storage buffers");
-    (STORAGE_NAMES[index], size)
-}
-
-fn padded_size<T>(records: &[T]) -> u64 {
-    (records.len().max(1) * std::mem::size_of::<T>()) as u64
-}
-
-/// Checks that a storage buffer of `size` bytes fits the limits, naming it in the error.
-pub fn check_storage(
-    buffer: &'static str,
-    size: u64,
-    limits: &wgpu::Limits,
-) -> Result<(), GpuError> {
-    let bounds = [
-        (
-            limits.max_storage_buffer_binding_size,
-            "max_storage_buffer_binding_size",
-        ),
-        (limits.max_buffer_size, "max_buffer_size"),
-    ];
-    for (limit, limit_name) in bounds {
-        if size > limit {
-            return Err(GpuError::TooLarge {
-                buffer,
-                size,
-                limit,
-                limit_name,
-            });
-        }
-    }
-    Ok(())
-}
-
 /// Uploads `scene` to `device` (the texture through `queue`), after checking every buffer and
 /// the texture against the device's limits.
 pub fn upload(
@@ -176,10 +97,7 @@ pub fn upload(
     scene: &SceneBuffers,
 ) -> Result<SceneOnDevice, GpuError> {
     let limits = device.limits();
-    let bytes = storage_bytes(scene);
-    for (name, data) in STORAGE_NAMES.iter().zip(&bytes) {
-        check_storage(name, data.len() as u64, &limits)?;
-    }
+    check_tables(scene, &limits)?;
     let env = environment_bytes(scene);
     check_environment(env.0, env.1, &limits)?;
     let environment = environment_texture(device, queue, env);
@@ -195,21 +113,14 @@ pub fn upload(
     };
     let header = uniform("header", bytemuck::bytes_of(&scene.header));
     let camera = uniform("camera", bytemuck::bytes_of(&scene.camera));
-    let storage = STORAGE_NAMES
-        .iter()
-        .zip(&bytes)
-        .map(|(name, contents)| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(name),
-                contents,
-                usage: wgpu::BufferUsages::STORAGE,
-            })
-        })
+    // One table's texels at a time: the host holds one regrouped copy at most.
+    let tables = (0..TABLE_NAMES.len())
+        .map(|i| upload_table(device, queue, &table(scene, i)))
         .collect();
     Ok(SceneOnDevice {
         header,
         camera,
-        storage,
+        tables,
         environment,
         texels,
     })

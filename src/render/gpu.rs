@@ -87,7 +87,7 @@ impl GpuRenderer {
         adapter: &wgpu::Adapter,
         buffers: &SceneBuffers,
     ) -> Result<GpuRenderer, GpuError> {
-        let gpu = device::open(adapter, upload::largest_storage(buffers)).await?;
+        let gpu = device::open(adapter).await?;
         let budget = Budget::for_adapter(&gpu.info);
         GpuRenderer::new(&gpu, &Kernels::new(), buffers, budget).await
     }

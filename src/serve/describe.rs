@@ -7,7 +7,7 @@ use crate::film::features::FeaturePixel;
 use crate::film::fixed::FIXED_SCALE;
 use crate::gpu::dispatch::WORKGROUP_SIZE;
 use crate::gpu::frame::{AccumulationRecord, FrameParams};
-use crate::gpu::pipeline::{FRAME_BINDINGS, SCENE_BINDINGS};
+use crate::gpu::pipeline::{BindingKind, FRAME_BINDINGS, SCENE_BINDINGS};
 use crate::gpu::plan::{Budget, MAX_SAMPLES_PER_DISPATCH};
 use crate::gpu::shader::{ENTRY_POINT, STACK_LINE};
 use crate::layout::variant::Variant;
@@ -44,19 +44,25 @@ pub fn frame_role(name: &str) -> &'static str {
 }
 
 /// The limits the page asks for: WebGPU's defaults, which the kernel keeps within (8 storage
-/// buffers per stage, 2 of the 4 bind groups, 64 invocations per workgroup), but for the two
-/// sizes a large scene or image needs, which the page raises to the adapter's.
+/// buffers and 16 sampled textures per stage, 2 of the 4 bind groups, 64 invocations per
+/// workgroup), but for the sizes a large scene or image needs (the accumulation buffer, the
+/// record tables' layers), which the page raises to the adapter's, as `gpu::device` does.
 pub fn limits() -> Value {
     let storage = SCENE_BINDINGS
         .iter()
         .chain(&FRAME_BINDINGS)
         .filter(|b| b.kind.is_storage())
         .count();
+    let textures = SCENE_BINDINGS
+        .iter()
+        .filter(|b| matches!(b.kind, BindingKind::Texture2d | BindingKind::Records))
+        .count();
     json!({
         "maxStorageBuffersPerShaderStage": storage,
+        "maxSampledTexturesPerShaderStage": textures,
         "maxBindGroups": 2,
         "maxComputeInvocationsPerWorkgroup": WORKGROUP_SIZE.0 * WORKGROUP_SIZE.1,
-        "raisedToAdapter": ["maxStorageBufferBindingSize", "maxBufferSize"],
+        "raisedToAdapter": ["maxStorageBufferBindingSize", "maxBufferSize", "maxTextureArrayLayers"],
     })
 }
 

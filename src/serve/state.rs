@@ -4,7 +4,8 @@
 //! on it for the next generation.
 
 use crate::gpu::pipeline::{BindingKind, SCENE_BINDINGS};
-use crate::gpu::upload::{environment_bytes, storage_bytes, texel_bytes, texel_extent};
+use crate::gpu::records;
+use crate::gpu::upload::{environment_bytes, texel_bytes, texel_extent};
 use crate::layout::variant::Variant;
 use crate::layout::{self, CameraRecord, SceneBuffers, SceneHeader};
 use crate::live::{Loaded, Ready};
@@ -29,6 +30,8 @@ pub struct Good {
     pub environment: (u32, u32),
     /// The image textures' atlas's width and height in texels (its rows are the last part).
     pub texels: (u32, u32),
+    /// Each record table's texture (bindings 2 to 7): texels a row, rows, layers.
+    pub tables: Vec<(u32, u32, u32)>,
     /// The kernel the scene needs: the page builds its pipeline with the same stack and
     /// constants as the native renderer.
     pub variant: Variant,
@@ -36,7 +39,7 @@ pub struct Good {
 
 impl Good {
     fn new(generation: u64, ready: &Ready) -> Good {
-        let (blob, parts) = blob(&ready.buffers);
+        let (blob, parts, tables) = blob(&ready.buffers);
         let (width, height, _) = environment_bytes(&ready.buffers);
         Good {
             generation,
@@ -46,6 +49,7 @@ impl Good {
             parts,
             environment: (width, height),
             texels: texel_extent(&ready.buffers.texels),
+            tables,
             variant: Variant::of(&ready.buffers),
         }
     }
@@ -88,24 +92,30 @@ pub struct View {
     pub height: u32,
 }
 
-/// The group-0 bindings of `buffers` in binding order as one blob (the buffers, then the
-/// environment texture's texels), and each one's place in it.
-fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>) {
-    let mut parts = vec![
-        bytemuck::bytes_of(&buffers.header).to_vec(),
-        bytemuck::bytes_of(&buffers.camera).to_vec(),
-    ];
-    parts.extend(storage_bytes(buffers));
-    parts.push(environment_bytes(buffers).2);
-    parts.push(texel_bytes(&buffers.texels));
-    assert_eq!(parts.len(), SCENE_BINDINGS.len(), "one part per binding");
-    let mut blob = Vec::with_capacity(parts.iter().map(Vec::len).sum());
+/// The group-0 bindings of `buffers` in binding order as one blob (the uniforms, the record
+/// tables' texels, then the textures' texels), each one's place in it, and each table's
+/// texture size (texels a row, rows, layers). Each table is regrouped and appended in turn, so
+/// that the host holds the blob and one table's copy at most.
+#[allow(clippy::type_complexity)]
+fn blob(buffers: &SceneBuffers) -> (Vec<u8>, Vec<(usize, usize)>, Vec<(u32, u32, u32)>) {
+    let mut blob = Vec::new();
     let mut places = Vec::new();
-    for part in parts {
+    let mut append = |part: &[u8]| {
         places.push((blob.len(), part.len()));
-        blob.extend_from_slice(&part);
+        blob.extend_from_slice(part);
+    };
+    append(bytemuck::bytes_of(&buffers.header));
+    append(bytemuck::bytes_of(&buffers.camera));
+    let mut tables = Vec::new();
+    for i in 0..records::TABLE_NAMES.len() {
+        let table = records::table(buffers, i);
+        tables.push((table.width, table.rows, table.layers));
+        append(table.bytes());
     }
-    (blob, places)
+    append(&environment_bytes(buffers).2);
+    append(&texel_bytes(&buffers.texels));
+    assert_eq!(places.len(), SCENE_BINDINGS.len(), "one part per binding");
+    (blob, places, tables)
 }
 
 /// The state behind the lock.
@@ -138,6 +148,13 @@ impl Current {
                         };
                         part["width"] = json!(width);
                         part["height"] = json!(height);
+                    }
+                    let table = records::TABLE_NAMES.iter().position(|n| *n == b.name);
+                    if let Some(table) = table {
+                        let (width, rows, layers) = g.tables[table];
+                        part["width"] = json!(width);
+                        part["height"] = json!(rows);
+                        part["layers"] = json!(layers);
                     }
                     part
                 })

@@ -268,12 +268,7 @@ impl App {
             .create_surface(window.clone())
             .map_err(|e| e.to_string())?;
         let adapter = self.choose_adapter(&surface)?;
-        let limits = adapter.limits();
-        let largest = limits
-            .max_storage_buffer_binding_size
-            .min(limits.max_buffer_size);
-        let gpu = pollster::block_on(device::open(&adapter, ("scene", largest)))
-            .map_err(|e| e.to_string())?;
+        let gpu = pollster::block_on(device::open(&adapter)).map_err(|e| e.to_string())?;
         let size = window.inner_size();
         let (w, h) = (size.width.max(1), size.height.max(1));
         let display = Display::new(

@@ -90,6 +90,15 @@ async function openDevice(layout) {
   return device;
 }
 
+// The bind group layout entry of a binding the server describes: an RGBA32F texture, a record
+// table (an RGBA32Uint array texture), or a buffer.
+function bindingEntry(b) {
+  const entry = { binding: b.binding, visibility: GPUShaderStage.COMPUTE };
+  if (b.type === "texture-2d") return { ...entry, texture: { sampleType: "unfilterable-float" } };
+  if (b.type === "records") return { ...entry, texture: { sampleType: "uint", viewDimension: "2d-array" } };
+  return { ...entry, buffer: { type: b.type, hasDynamicOffset: b.dynamicOffset } };
+}
+
 async function compile(device, layout, kernel) {
   const module = device.createShaderModule({ code: kernel, label: "render.wgsl" });
   const info = await module.getCompilationInfo();
@@ -99,10 +108,7 @@ async function compile(device, layout, kernel) {
       errors.map((m) => `render.wgsl:${m.lineNum}:${m.linePos}: ${m.message}`).join("\n"));
   }
   const groups = [0, 1].map((group) => device.createBindGroupLayout({
-    entries: layout.bindings.filter((b) => b.group === group).map((b) => b.type === "texture-2d"
-      ? { binding: b.binding, visibility: GPUShaderStage.COMPUTE, texture: { sampleType: "unfilterable-float" } }
-      : { binding: b.binding, visibility: GPUShaderStage.COMPUTE,
-          buffer: { type: b.type, hasDynamicOffset: b.dynamicOffset } }),
+    entries: layout.bindings.filter((b) => b.group === group).map(bindingEntry),
   }));
   return { groups, kernels: new Map() };
 }
@@ -191,6 +197,17 @@ function sceneBuffers(device, meta, blob) {
       });
       device.queue.writeTexture({ texture }, blob, { offset: part.offset, bytesPerRow: 16 * part.width, rowsPerImage: part.height }, size);
       buffers.push({ binding: binding.binding, name: part.name, buffer: texture, view: texture.createView() });
+      continue;
+    }
+    if (binding.type === "records") {
+      // A record table: RGBA32Uint layers, each a record's next 16 bytes, layer by layer in the blob.
+      const size = { width: part.width, height: part.height, depthOrArrayLayers: part.layers };
+      const texture = device.createTexture({
+        size, format: "rgba32uint", label: part.name,
+        usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
+      });
+      device.queue.writeTexture({ texture }, blob, { offset: part.offset, bytesPerRow: 16 * part.width, rowsPerImage: part.height }, size);
+      buffers.push({ binding: binding.binding, name: part.name, buffer: texture, view: texture.createView({ dimension: "2d-array" }) });
       continue;
     }
     const uniform = binding.type === "uniform";
