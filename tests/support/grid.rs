@@ -3,10 +3,10 @@
 //! camera, filling a 16 × 16 image, under a grey sky. At a side of 1449 the primitives table
 //! holds 2,099,601 records, so about half the spheres the image shows lie past its first page.
 
+use crate::stacked::grey_sky;
 use glam::Vec3;
-use raytracer::layout::{flatten, SceneBuffers};
-use raytracer::scene::Texture;
-use raytracer::scene::{Camera, CameraPath, Lights, Material, MaterialId, Object, Scene, Shape};
+use raytracer::layout::SceneBuffers;
+use raytracer::scene::{Camera, CameraPath, MaterialId, Object, Shape};
 
 /// The grid of `side` × `side` spheres, one sample per pixel.
 pub fn sphere_grid(side: u32) -> SceneBuffers {
@@ -25,34 +25,21 @@ pub fn sphere_grid(side: u32) -> SceneBuffers {
             )
         })
         .collect();
-    let scene = Scene {
-        camera: Camera {
-            width: 16,
-            height: 16,
-            samples: 1,
-            look_from: Vec3::ZERO,
-            look_at: Vec3::new(0.0, 0.0, -1.0),
-            up: Vec3::Y,
-            vfov_degrees: 45.0,
-            aspect_ratio: 1.0,
-            aperture: 0.0,
-            focus_distance: 1.0,
-            max_depth: 4,
-            seed: 9,
-            path: CameraPath::STILL,
-            shutter: [0.0, 1.0],
-        },
-        objects,
-        materials: vec![Material::Lambertian {
-            albedo: Texture::Solid(Vec3::splat(0.6)),
-        }],
-        lights: Lights {
-            ambient: Vec3::splat(0.5),
-            ..Lights::default()
-        },
-        meshes: Vec::new(),
-        instances: Vec::new(),
-        images: Vec::new(),
+    let camera = Camera {
+        width: 16,
+        height: 16,
+        samples: 1,
+        look_from: Vec3::ZERO,
+        look_at: Vec3::new(0.0, 0.0, -1.0),
+        up: Vec3::Y,
+        vfov_degrees: 45.0,
+        aspect_ratio: 1.0,
+        aperture: 0.0,
+        focus_distance: 1.0,
+        max_depth: 4,
+        seed: 9,
+        path: CameraPath::STILL,
+        shutter: [0.0, 1.0],
     };
-    flatten(&scene).expect("the sphere grid flattens")
+    grey_sky(camera, objects, "the sphere grid")
 }

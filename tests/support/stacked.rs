@@ -19,24 +19,31 @@ pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
         MaterialId(0),
         &[],
     );
+    let camera = Camera {
+        width: 8,
+        height: 8,
+        samples,
+        look_from: Vec3::ZERO,
+        look_at: Vec3::new(0.0, 0.0, -1.0),
+        up: Vec3::Y,
+        vfov_degrees: 50.0,
+        aspect_ratio: 1.0,
+        aperture: 0.0,
+        focus_distance: 3.0,
+        max_depth: 8,
+        seed: 5,
+        path: CameraPath::STILL,
+        shutter: [0.0, 1.0],
+    };
+    grey_sky(camera, vec![sphere; n as usize], "the stacked spheres")
+}
+
+/// `objects`, all of one grey Lambertian material, seen by `camera` under a uniform grey sky:
+/// the flattened scene (`what` names it in the panic if it does not flatten).
+pub fn grey_sky(camera: Camera, objects: Vec<Object>, what: &str) -> SceneBuffers {
     let scene = Scene {
-        camera: Camera {
-            width: 8,
-            height: 8,
-            samples,
-            look_from: Vec3::ZERO,
-            look_at: Vec3::new(0.0, 0.0, -1.0),
-            up: Vec3::Y,
-            vfov_degrees: 50.0,
-            aspect_ratio: 1.0,
-            aperture: 0.0,
-            focus_distance: 3.0,
-            max_depth: 8,
-            seed: 5,
-            path: CameraPath::STILL,
-            shutter: [0.0, 1.0],
-        },
-        objects: vec![sphere; n as usize],
+        camera,
+        objects,
         materials: vec![Material::Lambertian {
             albedo: Texture::Solid(Vec3::splat(0.6)),
         }],
@@ -48,5 +55,5 @@ pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
         instances: Vec::new(),
         images: Vec::new(),
     };
-    flatten(&scene).expect("the stacked spheres flatten")
+    flatten(&scene).unwrap_or_else(|err| panic!("{what} flatten: {err}"))
 }
