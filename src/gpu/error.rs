@@ -31,13 +31,14 @@ pub enum GpuError {
     /// wgpu failed internally (for example, the backend's shader compiler crashed).
     #[error("gpu: internal error: {0}")]
     Internal(String),
-    /// One buffer of the scene, or the accumulation buffer, exceeds an adapter limit.
+    /// The accumulation buffer, or the environment map, exceeds an adapter limit (the record
+    /// tables are `TableTooLarge`, the image textures `TextureTooLarge`).
     #[error(
         "gpu: the {buffer} buffer needs {size} bytes, over this adapter's {limit_name} of {limit} \
          bytes; simplify the scene, lower the resolution, or pass --backend cpu"
     )]
     TooLarge {
-        /// Which buffer: `primitives`, `bvh_nodes`, `accumulation`, ...
+        /// Which: `accumulation` or `environment`.
         buffer: &'static str,
         size: u64,
         limit: u64,

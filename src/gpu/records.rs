@@ -40,8 +40,6 @@ pub const TABLE_NAMES: [&str; 6] = [
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RecordTable {
     pub name: &'static str,
-    /// Records, as the scene has them (the texture holds at least one).
-    pub records: u64,
     /// Texels a row, rows, layers.
     pub width: u32,
     pub rows: u32,
@@ -72,7 +70,6 @@ impl RecordTable {
         }
         RecordTable {
             name,
-            records: records.len() as u64,
             width,
             rows,
             layers: pages * words as u32,
