@@ -1,5 +1,7 @@
 // The book's Perlin noise, turbulence and marble, over the tables in `geometry`: the twin of
-// src/cpu/noise.rs.
+// src/cpu/noise.rs. A software adapter runs every inlined copy of a function whatever its lanes'
+// materials, so the three patterns share one loop of octaves (`noise_value`), and a cell reads
+// each permutation entry once (`perlin`): 14 records a noise, not 32.
 
 const TURBULENCE_DEPTH: u32 = 7u;
 
@@ -12,6 +14,8 @@ fn lattice(i: f32) -> u32 {
     return min(u32(r), NOISE_POINTS - 1u);
 }
 
+// Noise in [-1, 1] at p. The permutations' entries of the cell's two x, two y and two z
+// lattice planes are read once each, then each corner's vector.
 fn perlin(base: u32, p: vec3<f32>) -> f32 {
     let f = floor(p);
     let u = p.x - f.x;
@@ -20,55 +24,68 @@ fn perlin(base: u32, p: vec3<f32>) -> f32 {
     let uu = u * u * (3.0 - 2.0 * u);
     let vv = v * v * (3.0 - 2.0 * v);
     let ww = w * w * (3.0 - 2.0 * w);
+    let px = vec2<u32>(perm(base, 0u, 3u, f.x), perm(base, 0u, 3u, f.x + 1.0));
+    let py = vec2<u32>(perm(base, NOISE_POINTS, 0u, f.y), perm(base, NOISE_POINTS, 0u, f.y + 1.0));
+    let pz = vec2<u32>(perm(base, NOISE_POINTS, 1u, f.z), perm(base, NOISE_POINTS, 1u, f.z + 1.0));
     var accum = 0.0;
-    for (var di = 0u; di < 2u; di++) {
-        for (var dj = 0u; dj < 2u; dj++) {
-            for (var dk = 0u; dk < 2u; dk++) {
-                let px = u32(load_geometry(base + lattice(f.x + f32(di))).w);
-                let py = u32(load_geometry(base + NOISE_POINTS + lattice(f.y + f32(dj))).x);
-                let pz = u32(load_geometry(base + NOISE_POINTS + lattice(f.z + f32(dk))).y);
-                let c = load_geometry(base + (px ^ py ^ pz)).xyz;
-                let i = f32(di);
-                let j = f32(dj);
-                let k = f32(dk);
-                let weight = vec3<f32>(u - i, v - j, w - k);
-                accum += (i * uu + (1.0 - i) * (1.0 - uu))
-                    * (j * vv + (1.0 - j) * (1.0 - vv))
-                    * (k * ww + (1.0 - k) * (1.0 - ww))
-                    * dot(c, weight);
-            }
-        }
+    // The corners in the order (di, dj, dk) = (0, 0, 0), (0, 0, 1), (0, 1, 0), ... (1, 1, 1).
+    for (var corner = 0u; corner < 8u; corner++) {
+        let di = corner >> 2u;
+        let dj = (corner >> 1u) & 1u;
+        let dk = corner & 1u;
+        let c = load_geometry(base + (px[di] ^ py[dj] ^ pz[dk])).xyz;
+        let i = f32(di);
+        let j = f32(dj);
+        let k = f32(dk);
+        let weight = vec3<f32>(u - i, v - j, w - k);
+        accum += (i * uu + (1.0 - i) * (1.0 - uu))
+            * (j * vv + (1.0 - j) * (1.0 - vv))
+            * (k * ww + (1.0 - k) * (1.0 - ww))
+            * dot(c, weight);
     }
     return accum;
 }
 
-fn turbulence(base: u32, p: vec3<f32>) -> f32 {
+// The permutation entry of lattice plane `at`: word `word` of record `base + offset +
+// lattice(at)`.
+fn perm(base: u32, offset: u32, word: u32, at: f32) -> u32 {
+    return u32(load_geometry(base + offset + lattice(at))[word]);
+}
+
+// Σ 2^-i · noise(2^i · p) over `depth` octaves.
+fn octaves(base: u32, p: vec3<f32>, depth: u32) -> f32 {
     var accum = 0.0;
     var q = p;
     var weight = 1.0;
-    for (var i = 0u; i < TURBULENCE_DEPTH; i++) {
+    for (var i = 0u; i < depth; i++) {
         accum += weight * perlin(base, q);
         weight *= 0.5;
         q *= 2.0;
     }
-    return abs(accum);
+    return accum;
 }
 
-fn marble(m: MaterialRecord, p: vec3<f32>) -> f32 {
-    return 0.5 * (1.0 + sin_poly(m.scale * p.z + 10.0 * turbulence(m.image, p)));
-}
-
-// The material's noise pattern (wrap: NOISE_*) at p: smooth, turbulence or marble.
+// The material's noise pattern (wrap: NOISE_*) at p, each one sum of octaves, so that the kernel
+// holds one copy of the noise: smooth 0.5 (1 + noise(scale p)), one octave; turbulence
+// |octaves(scale p)|; marble 0.5 (1 + sin(scale p.z + 10 |octaves(p)|)).
 fn noise_value(m: MaterialRecord, p: vec3<f32>) -> f32 {
+    var q = m.scale * p;
+    var depth = TURBULENCE_DEPTH;
+    if m.wrap == NOISE_SMOOTH {
+        depth = 1u;
+    } else if m.wrap != NOISE_TURBULENCE {
+        q = p;
+    }
+    let sum = octaves(m.image, q, depth);
     switch m.wrap {
         case NOISE_SMOOTH: {
-            return 0.5 * (1.0 + perlin(m.image, m.scale * p));
+            return 0.5 * (1.0 + sum);
         }
         case NOISE_TURBULENCE: {
-            return turbulence(m.image, m.scale * p);
+            return abs(sum);
         }
         default: {
-            return marble(m, p);
+            return 0.5 * (1.0 + sin_poly(m.scale * p.z + 10.0 * abs(sum)));
         }
     }
 }

@@ -2,8 +2,9 @@
 //! lattice points, chosen through three permutations, their dot products with the offsets mixed
 //! trilinearly under Hermite smoothing; turbulence as 7 octaves of it; the marble pattern
 //! 0.5·(1 + sin(scale·z + 10·turb(p))), and the smooth and turbulent patterns of the book's
-//! earlier steps (`noise_value`). The tables are `layout::noise`'s, in `geometry` from
-//! the material's `image` record. The twin of `shaders/noise.wgsl`.
+//! earlier steps (`noise_value`), all three one loop of octaves. The tables are
+//! `layout::noise`'s, in `geometry` from the material's `image` record. The twin of
+//! `shaders/noise.wgsl`.
 
 use super::trig::sin;
 use crate::layout::{MaterialRecord, NOISE_POINTS, NOISE_SMOOTH, NOISE_TURBULENCE};
@@ -20,7 +21,8 @@ fn lattice(i: f32) -> u32 {
     (r as u32).min(NOISE_POINTS - 1)
 }
 
-/// Noise in [-1, 1] at `p`, tables from `geometry[base..]`.
+/// Noise in [-1, 1] at `p`, tables from `geometry[base..]`. The permutations' entries of the
+/// cell's two x, two y and two z lattice planes are read once each, then each corner's vector.
 pub fn perlin(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
     let f = p.floor();
     let (u, v, w) = (p.x - f.x, p.y - f.y, p.z - f.z);
@@ -30,22 +32,21 @@ pub fn perlin(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
         w * w * (3.0 - 2.0 * w),
     );
     let record = |k: u32| Vec4::from(geometry[(base + k) as usize]);
+    let perm = |offset: u32, word: usize, at: f32| record(offset + lattice(at))[word] as u32;
+    let px = [perm(0, 3, f.x), perm(0, 3, f.x + 1.0)];
+    let py = [perm(NOISE_POINTS, 0, f.y), perm(NOISE_POINTS, 0, f.y + 1.0)];
+    let pz = [perm(NOISE_POINTS, 1, f.z), perm(NOISE_POINTS, 1, f.z + 1.0)];
     let mut accum = 0.0;
-    for di in 0..2u32 {
-        for dj in 0..2u32 {
-            for dk in 0..2u32 {
-                let px = record(lattice(f.x + di as f32)).w as u32;
-                let py = record(NOISE_POINTS + lattice(f.y + dj as f32)).x as u32;
-                let pz = record(NOISE_POINTS + lattice(f.z + dk as f32)).y as u32;
-                let c = record(px ^ py ^ pz).truncate();
-                let (i, j, k) = (di as f32, dj as f32, dk as f32);
-                let weight = Vec3::new(u - i, v - j, w - k);
-                accum += (i * uu + (1.0 - i) * (1.0 - uu))
-                    * (j * vv + (1.0 - j) * (1.0 - vv))
-                    * (k * ww + (1.0 - k) * (1.0 - ww))
-                    * c.dot(weight);
-            }
-        }
+    // The corners in the order (di, dj, dk) = (0, 0, 0), (0, 0, 1), (0, 1, 0), ... (1, 1, 1).
+    for corner in 0..8u32 {
+        let (di, dj, dk) = (corner >> 2, (corner >> 1) & 1, corner & 1);
+        let c = record(px[di as usize] ^ py[dj as usize] ^ pz[dk as usize]).truncate();
+        let (i, j, k) = (di as f32, dj as f32, dk as f32);
+        let weight = Vec3::new(u - i, v - j, w - k);
+        accum += (i * uu + (1.0 - i) * (1.0 - uu))
+            * (j * vv + (1.0 - j) * (1.0 - vv))
+            * (k * ww + (1.0 - k) * (1.0 - ww))
+            * c.dot(weight);
     }
     accum
 }
@@ -53,31 +54,33 @@ pub fn perlin(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
 /// The octaves of turbulence, as the book's default.
 pub const TURBULENCE_DEPTH: u32 = 7;
 
-/// |Σ 2⁻ⁱ·noise(2ⁱ·p)| over `TURBULENCE_DEPTH` octaves.
-pub fn turbulence(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
+/// Σ 2⁻ⁱ·noise(2ⁱ·p) over `depth` octaves.
+pub fn octaves(geometry: &[[f32; 4]], base: u32, p: Vec3, depth: u32) -> f32 {
     let mut accum = 0.0;
     let mut q = p;
     let mut weight = 1.0;
-    for _ in 0..TURBULENCE_DEPTH {
+    for _ in 0..depth {
         accum += weight * perlin(geometry, base, q);
         weight *= 0.5;
         q *= 2.0;
     }
-    accum.abs()
+    accum
 }
 
-/// The marble pattern 0.5·(1 + sin(scale·z + 10·turb(p))) of the material's noise at `p`.
-pub fn marble(geometry: &[[f32; 4]], m: &MaterialRecord, p: Vec3) -> f32 {
-    0.5 * (1.0 + sin(m.scale * p.z + 10.0 * turbulence(geometry, m.image, p)))
-}
-
-/// The material's noise pattern (`wrap`: `NOISE_*`) at `p`: smooth 0.5·(1 + noise(scale·p)),
-/// turbulence turb(scale·p), or marble.
+/// The material's noise pattern (`wrap`: `NOISE_*`) at `p`, each one sum of octaves (so that
+/// the kernel holds one copy of the noise): smooth 0.5·(1 + noise(scale·p)), one octave;
+/// turbulence |octaves(scale·p)|; marble 0.5·(1 + sin(scale·z + 10·|octaves(p)|)).
 pub fn noise_value(geometry: &[[f32; 4]], m: &MaterialRecord, p: Vec3) -> f32 {
+    let (q, depth) = match m.wrap {
+        NOISE_SMOOTH => (m.scale * p, 1),
+        NOISE_TURBULENCE => (m.scale * p, TURBULENCE_DEPTH),
+        _ => (p, TURBULENCE_DEPTH),
+    };
+    let sum = octaves(geometry, m.image, q, depth);
     match m.wrap {
-        NOISE_SMOOTH => 0.5 * (1.0 + perlin(geometry, m.image, m.scale * p)),
-        NOISE_TURBULENCE => turbulence(geometry, m.image, m.scale * p),
-        _ => marble(geometry, m, p),
+        NOISE_SMOOTH => 0.5 * (1.0 + sum),
+        NOISE_TURBULENCE => sum.abs(),
+        _ => 0.5 * (1.0 + sin(m.scale * p.z + 10.0 * sum.abs())),
     }
 }
 
@@ -85,6 +88,56 @@ pub fn noise_value(geometry: &[[f32; 4]], m: &MaterialRecord, p: Vec3) -> f32 {
 mod tests {
     use super::*;
     use crate::layout::noise::noise_tables;
+    use crate::layout::NOISE_MARBLE;
+
+    /// The book's noise as it writes it: every corner reads its three permutation entries.
+    fn book_perlin(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
+        let f = p.floor();
+        let (u, v, w) = (p.x - f.x, p.y - f.y, p.z - f.z);
+        let (uu, vv, ww) = (
+            u * u * (3.0 - 2.0 * u),
+            v * v * (3.0 - 2.0 * v),
+            w * w * (3.0 - 2.0 * w),
+        );
+        let record = |k: u32| Vec4::from(geometry[(base + k) as usize]);
+        let mut accum = 0.0;
+        for di in 0..2u32 {
+            for dj in 0..2u32 {
+                for dk in 0..2u32 {
+                    let px = record(lattice(f.x + di as f32)).w as u32;
+                    let py = record(NOISE_POINTS + lattice(f.y + dj as f32)).x as u32;
+                    let pz = record(NOISE_POINTS + lattice(f.z + dk as f32)).y as u32;
+                    let c = record(px ^ py ^ pz).truncate();
+                    let (i, j, k) = (di as f32, dj as f32, dk as f32);
+                    let weight = Vec3::new(u - i, v - j, w - k);
+                    accum += (i * uu + (1.0 - i) * (1.0 - uu))
+                        * (j * vv + (1.0 - j) * (1.0 - vv))
+                        * (k * ww + (1.0 - k) * (1.0 - ww))
+                        * c.dot(weight);
+                }
+            }
+        }
+        accum
+    }
+
+    /// The book's turbulence over `book_perlin`.
+    fn book_turbulence(geometry: &[[f32; 4]], p: Vec3) -> f32 {
+        let (mut accum, mut q, mut weight) = (0.0, p, 1.0);
+        for _ in 0..TURBULENCE_DEPTH {
+            accum += weight * book_perlin(geometry, 0, q);
+            weight *= 0.5;
+            q *= 2.0;
+        }
+        accum.abs()
+    }
+
+    fn material(wrap: u32) -> MaterialRecord {
+        MaterialRecord {
+            scale: 4.0,
+            wrap,
+            ..MaterialRecord::default()
+        }
+    }
 
     #[test]
     fn noise_is_zero_on_the_lattice_bounded_and_continuous() {
@@ -105,19 +158,37 @@ mod tests {
             worst_step = worst_step.max((perlin(&t, 0, p + Vec3::X * 1e-3) - a).abs());
         }
         assert!(worst_step < 5e-3, "{worst_step}");
-        let turb = turbulence(&t, 0, Vec3::new(0.3, 0.6, 0.9));
+        let turb = octaves(&t, 0, Vec3::new(0.3, 0.6, 0.9), TURBULENCE_DEPTH).abs();
         assert!(turb > 0.0 && turb < 2.0, "{turb}");
+    }
+
+    #[test]
+    fn reading_each_permutation_entry_once_is_the_book_s_noise_bit_for_bit() {
+        let t = noise_tables();
+        for i in 0..4000 {
+            let s = i as f32;
+            // Cells on both sides of zero, far from it, and points on the lattice planes.
+            let p = Vec3::new(s * 0.173 - 300.0, (s * 0.71).sin() * 40.0, -s * 2.5 + 0.5);
+            assert_eq!(
+                perlin(&t, 0, p).to_bits(),
+                book_perlin(&t, 0, p).to_bits(),
+                "{p}"
+            );
+            let q = Vec3::new(s.floor() - 2000.0, -0.0, 1e6 + s);
+            assert_eq!(
+                perlin(&t, 0, q).to_bits(),
+                book_perlin(&t, 0, q).to_bits(),
+                "{q}"
+            );
+        }
     }
 
     #[test]
     fn marble_lies_in_the_unit_interval_and_varies() {
         let t = noise_tables();
-        let m = MaterialRecord {
-            scale: 4.0,
-            ..MaterialRecord::default()
-        };
+        let m = material(NOISE_MARBLE);
         let values: Vec<f32> = (0..500)
-            .map(|i| marble(&t, &m, Vec3::new(0.1, 0.2, i as f32 * 0.01)))
+            .map(|i| noise_value(&t, &m, Vec3::new(0.1, 0.2, i as f32 * 0.01)))
             .collect();
         assert!(values.iter().all(|v| (0.0..=1.0).contains(v)));
         let (lo, hi) = values
@@ -127,25 +198,21 @@ mod tests {
     }
 
     #[test]
-    fn the_three_patterns_are_the_books_formulas() {
+    fn the_three_patterns_are_the_books_formulas_bit_for_bit() {
         let t = noise_tables();
-        let with = |wrap| MaterialRecord {
-            scale: 4.0,
-            wrap,
-            ..MaterialRecord::default()
-        };
         let (smooth, turb, marbled) = (
-            with(NOISE_SMOOTH),
-            with(NOISE_TURBULENCE),
-            with(crate::layout::NOISE_MARBLE),
+            material(NOISE_SMOOTH),
+            material(NOISE_TURBULENCE),
+            material(NOISE_MARBLE),
         );
         for i in 0..200 {
             let p = Vec3::new(0.1 + i as f32 * 0.037, 0.2, -0.3 + i as f32 * 0.011);
             let s = noise_value(&t, &smooth, p);
-            assert_eq!(s, 0.5 * (1.0 + perlin(&t, 0, 4.0 * p)));
+            assert_eq!(s, 0.5 * (1.0 + book_perlin(&t, 0, 4.0 * p)));
             assert!((0.0..=1.0).contains(&s), "{s}");
-            assert_eq!(noise_value(&t, &turb, p), turbulence(&t, 0, 4.0 * p));
-            assert_eq!(noise_value(&t, &marbled, p), marble(&t, &marbled, p));
+            assert_eq!(noise_value(&t, &turb, p), book_turbulence(&t, 4.0 * p));
+            let marble = 0.5 * (1.0 + sin(4.0 * p.z + 10.0 * book_turbulence(&t, p)));
+            assert_eq!(noise_value(&t, &marbled, p), marble);
         }
     }
 }

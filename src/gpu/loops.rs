@@ -68,13 +68,13 @@ fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
 }
 
 /// Iterations of a segment's lookups with loops, in a kernel that compiles them: up to four
-/// evaluations of a noise texture (its 2 × 2 × 2 lattice loops, 2 + 4 + 8 iterations, and
-/// `TURBULENCE_DEPTH` octaves each), and the environment's four binary searches over its rows
+/// evaluations of a noise texture (its loop of up to `TURBULENCE_DEPTH` octaves, each with its
+/// loop over the 8 lattice corners), and the environment's four binary searches over its rows
 /// and columns (once each without a map).
 fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let mut n = 0;
     if kernel.uses("USE_NOISE") {
-        n += 4 * (2 + 4 + 8 + u64::from(TURBULENCE_DEPTH));
+        n += 4 * u64::from(TURBULENCE_DEPTH) * (1 + 8);
     }
     if kernel.uses("USE_ENVIRONMENT") {
         let size = buffers.header.env_width.max(buffers.header.env_height);
