@@ -31,14 +31,15 @@ pub enum GpuError {
     /// wgpu failed internally (for example, the backend's shader compiler crashed).
     #[error("gpu: internal error: {0}")]
     Internal(String),
-    /// The accumulation buffer, or the environment map, exceeds an adapter limit (the record
-    /// tables are `TableTooLarge`, the image textures `TextureTooLarge`).
+    /// The accumulation buffer exceeds an adapter limit (the record tables are
+    /// `TableTooLarge`, the environment map `EnvironmentTooLarge`, the image textures
+    /// `TextureTooLarge`).
     #[error(
         "gpu: the {buffer} buffer needs {size} bytes, over this adapter's {limit_name} of {limit} \
          bytes; simplify the scene, lower the resolution, or pass --backend cpu"
     )]
     TooLarge {
-        /// Which: `accumulation` or `environment`.
+        /// Which: `accumulation`.
         buffer: &'static str,
         size: u64,
         limit: u64,
@@ -56,6 +57,18 @@ pub enum GpuError {
         records: u64,
         /// The most records of its size the limit allows.
         most: u64,
+        limit: u64,
+        limit_name: &'static str,
+    },
+    /// The environment map's texture (the map and its sampling tables, `layout::environment`)
+    /// is wider or taller than the adapter's 2-D textures.
+    #[error(
+        "gpu: the environment map's texture (the map and its sampling tables) is {side} texels \
+         a side, over this adapter's {limit_name} of {limit}; use a smaller map, or pass \
+         --backend cpu"
+    )]
+    EnvironmentTooLarge {
+        side: u64,
         limit: u64,
         limit_name: &'static str,
     },

@@ -45,9 +45,8 @@ fn check_environment(width: u32, height: u32, limits: &wgpu::Limits) -> Result<(
     let limit = limits.max_texture_dimension_2d;
     let largest = width.max(height);
     if largest > limit {
-        return Err(GpuError::TooLarge {
-            buffer: "environment",
-            size: u64::from(largest),
+        return Err(GpuError::EnvironmentTooLarge {
+            side: u64::from(largest),
             limit: u64::from(limit),
             limit_name: "max_texture_dimension_2d",
         });
@@ -136,4 +135,27 @@ pub fn write_view(
 ) {
     queue.write_buffer(&scene.header, 0, bytemuck::bytes_of(header));
     queue.write_buffer(&scene.camera, 0, bytemuck::bytes_of(camera));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_environment_over_the_adapter_s_texture_side_says_so_in_texels() {
+        let limits = wgpu::Limits {
+            max_texture_dimension_2d: 4096,
+            ..wgpu::Limits::default()
+        };
+        // The map's rows and its tables' rows below them.
+        let err = check_environment(1024, 4097, &limits).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "gpu: the environment map's texture (the map and its sampling tables) is 4097 \
+             texels a side, over this adapter's max_texture_dimension_2d of 4096; use a \
+             smaller map, or pass --backend cpu"
+        );
+        assert!(check_environment(4096, 4096, &limits).is_ok());
+        assert!(check_environment(4097, 2, &limits).is_err());
+    }
 }
