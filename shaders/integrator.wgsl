@@ -58,10 +58,11 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             interaction = free_flight(load_material(path.medium).param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
         }
         let in_medium = USE_MEDIA && interaction >= 0.0;
+        let colour = bounce_colour(in_medium, path.medium, ray, interaction, hit);
         var vertex: Vertex;
         var material: MaterialRecord;
         if in_medium {
-            vertex = medium_vertex(path.medium, ray, interaction);
+            vertex = medium_vertex(path.medium, ray, interaction, colour);
         } else {
             if !hit.valid {
                 let e = escaped(ray.direction, path.specular, path.prev_pdf);
@@ -84,7 +85,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
             }
             if USE_DIFFUSE_LIGHT && material.kind == MATERIAL_DIFFUSE_LIGHT {
                 // Emitters do not scatter; seen from behind, one is black.
-                let e = emitted(path, hit, ray.time);
+                let e = emitted(path, hit, ray.time, colour);
                 path.radiance += path.throughput * e.xyz * e.w;
                 features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
                 if depth == 0u {
@@ -92,10 +93,7 @@ fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
                 }
                 break;
             }
-            var albedo = vec3<f32>(1.0);
-            if material.texture != NONE {
-                albedo = texture_value(material, hit.p, hit.uv);
-            }
+            let albedo = colour;
             if !is_specular(material) {
                 features_surface(albedo, hit.normal, hit.shading_normal, ray.direction);
             }
@@ -161,14 +159,36 @@ fn surface_vertex(hit: Hit, albedo: vec3<f32>) -> Vertex {
     return Vertex(hit.p, hit.err, normal, shading, albedo, false, 0.0, vec3<f32>(0.0));
 }
 
-// The vertex of an interaction of `ray` at distance s in the medium `medium`, whose albedo is
-// its texture's colour there (a world-space texture: a medium has no texture coordinates).
-fn medium_vertex(medium: u32, ray: Ray, s: f32) -> Vertex {
+// The one texture lookup of a bounce (a software adapter runs every inlined copy whatever its
+// lanes meet, so there is one): at an interaction in the medium `medium`, at distance s along
+// `ray`, the medium's albedo (a world-space texture: a medium has no texture coordinates); else
+// at the surface `hit` the emitter's emission, or the albedo (1 without a texture); else 1.
+fn bounce_colour(in_medium: bool, medium: u32, ray: Ray, s: f32, hit: Hit) -> vec3<f32> {
+    var looks = false;
+    var texture: MaterialRecord;
+    var p = hit.p;
+    var uv = hit.uv;
+    if in_medium {
+        looks = true;
+        texture = load_material(medium);
+        p = ray_at(ray, s);
+        uv = vec2<f32>(0.0);
+    } else if hit.valid {
+        texture = load_material(hit.material);
+        looks = texture.texture != NONE || (USE_DIFFUSE_LIGHT && texture.kind == MATERIAL_DIFFUSE_LIGHT);
+    }
+    if !looks {
+        return vec3<f32>(1.0);
+    }
+    return texture_value(texture, p, uv);
+}
+
+// The vertex of an interaction of `ray` at distance s in the medium `medium`, of albedo
+// `albedo` (bounce_colour).
+fn medium_vertex(medium: u32, ray: Ray, s: f32, albedo: vec3<f32>) -> Vertex {
     let record = load_material(medium);
     let zero = vec3<f32>(0.0);
-    let p = ray_at(ray, s);
-    let albedo = texture_value(record, p, vec2<f32>(0.0));
-    return Vertex(p, zero, zero, zero, albedo, true, record.g, ray.direction);
+    return Vertex(ray_at(ray, s), zero, zero, zero, albedo, true, record.g, ray.direction);
 }
 
 // Scattering in a medium: a direction from the phase function, weighted by the albedo.
@@ -180,14 +200,13 @@ fn scatter_medium(vertex: Vertex, key: u32, bounce: u32) -> Scatter {
 // The radiance a path finds when it hits an emitter by itself (.xyz) and its weight against
 // light sampling (.w): from the emitter's front side only (its shape's outer side, the inner
 // one with FLAG_FLIP_FACE), in full after a specular vertex or outside the light table, else
-// with the power heuristic weight (the light taken where it is at the path's time).
-fn emitted(path: Path, hit: Hit, time: f32) -> vec4<f32> {
+// with the power heuristic weight (the light taken where it is at the path's time). `emission`
+// is the emitter's texture there (bounce_colour).
+fn emitted(path: Path, hit: Hit, time: f32, emission: vec3<f32>) -> vec4<f32> {
     let prim = load_primitive(hit.primitive);
-    let material = load_material(hit.material);
     if hit.front == ((prim.kind & FLAG_FLIP_FACE) != 0u) {
         return vec4<f32>(0.0);
     }
-    let emission = texture_value(material, hit.p, hit.uv);
     if path.specular || prim.light == NONE {
         return vec4<f32>(emission, 1.0);
     }

@@ -98,8 +98,9 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
             let u = random_f32(key, bounce, DIM_MEDIUM_DISTANCE);
             interaction = free_flight(medium.param, t_end, u);
         }
+        let colour = bounce_colour(buffers, interaction, path.medium, &ray, found.as_ref());
         let (vertex, surface) = match interaction {
-            Some(s) => (medium_vertex(buffers, path.medium, &ray, s), None),
+            Some(s) => (medium_vertex(buffers, path.medium, &ray, s, colour), None),
             None => {
                 let Some(hit) = found else {
                     let (seen, weighted) =
@@ -124,7 +125,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                 }
                 if material.kind == MATERIAL_DIFFUSE_LIGHT {
                     // Emitters do not scatter; seen from behind, one is black.
-                    let (emission, weight) = emitted(buffers, &path, &hit, ray.time);
+                    let (emission, weight) = emitted(buffers, &path, &hit, ray.time, colour);
                     path.radiance += path.throughput * emission * weight;
                     features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
                     if depth == 0 {
@@ -132,11 +133,7 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
                     }
                     break;
                 }
-                let albedo = if material.texture == NONE {
-                    Vec3::ONE
-                } else {
-                    texture_value(buffers, material, hit.p, hit.uv)
-                };
+                let albedo = colour;
                 if !is_specular(material) {
                     features.surface(albedo, (hit.normal, hit.shading_normal), ray.direction);
                 }
@@ -230,17 +227,40 @@ fn surface_vertex(hit: &Hit, albedo: Vec3) -> Vertex {
     }
 }
 
-/// The vertex of an interaction of `ray` at distance `s` in the medium `medium`, whose albedo
-/// is its texture's colour there (a world-space texture: a medium has no texture coordinates).
-fn medium_vertex(buffers: &SceneBuffers, medium: u32, ray: &Ray, s: f32) -> Vertex {
+/// The one texture lookup of a bounce (the kernel's software adapters run every inlined copy,
+/// so there is one): at an interaction at distance `s` along `ray` in the medium `medium`, the
+/// medium's albedo (a world-space texture: a medium has no texture coordinates); else at the
+/// surface `hit` the emitter's emission, or the albedo (1 without a texture); else 1.
+fn bounce_colour(
+    buffers: &SceneBuffers,
+    interaction: Option<f32>,
+    medium: u32,
+    ray: &Ray,
+    hit: Option<&Hit>,
+) -> Vec3 {
+    let (texture, p, uv) = match (interaction, hit) {
+        (Some(s), _) => (&buffers.materials[medium as usize], ray.at(s), Vec2::ZERO),
+        (None, Some(hit)) => (&buffers.materials[hit.material as usize], hit.p, hit.uv),
+        (None, None) => return Vec3::ONE,
+    };
+    let looks =
+        interaction.is_some() || texture.texture != NONE || texture.kind == MATERIAL_DIFFUSE_LIGHT;
+    if !looks {
+        return Vec3::ONE;
+    }
+    texture_value(buffers, texture, p, uv)
+}
+
+/// The vertex of an interaction of `ray` at distance `s` in the medium `medium`, of albedo
+/// `albedo` (`bounce_colour`).
+fn medium_vertex(buffers: &SceneBuffers, medium: u32, ray: &Ray, s: f32, albedo: Vec3) -> Vertex {
     let record = &buffers.materials[medium as usize];
-    let p = ray.at(s);
     Vertex {
-        p,
+        p: ray.at(s),
         err: Vec3::ZERO,
         normal: Vec3::ZERO,
         shading: Vec3::ZERO,
-        albedo: texture_value(buffers, record, p, Vec2::ZERO),
+        albedo,
         in_medium: true,
         g: record.g,
         d: ray.direction,
@@ -269,14 +289,19 @@ fn scatter_medium(vertex: &Vertex, key: u32, bounce: u32) -> Scatter {
 /// sampling: an emitter emits from its front side only (its shape's outer side, or the inner
 /// one with `FLAG_FLIP_FACE`), in full after a specular vertex or when it is not in the light
 /// table, else with the power heuristic weight of the BSDF's density against the light's (the
-/// light taken where it is at the path's `time`).
-fn emitted(buffers: &SceneBuffers, path: &Path, hit: &Hit, time: f32) -> (Vec3, f32) {
+/// light taken where it is at the path's `time`). `emission` is the emitter's texture there
+/// (`bounce_colour`).
+fn emitted(
+    buffers: &SceneBuffers,
+    path: &Path,
+    hit: &Hit,
+    time: f32,
+    emission: Vec3,
+) -> (Vec3, f32) {
     let prim = &buffers.primitives[hit.primitive as usize];
-    let material = &buffers.materials[hit.material as usize];
     if hit.front == (prim.kind & FLAG_FLIP_FACE != 0) {
         return (Vec3::ZERO, 0.0);
     }
-    let emission = texture_value(buffers, material, hit.p, hit.uv);
     if path.specular || prim.light == NONE {
         return (emission, 1.0);
     }
