@@ -2,7 +2,8 @@
 // vertex and every interaction in a medium, MIS by the power heuristic for area lights and the
 // environment, Russian roulette after three bounces and a cut at header.max_depth: the twin of
 // src/cpu/integrator.rs and src/cpu/sample.rs, function for function (trace_sample,
-// surface_vertex, medium_vertex, scatter_medium, emitted, direct_light, roulette, spawn_ray).
+// bounce_colour, surface_vertex, medium_vertex, scatter_medium, emitted, direct_light, roulette,
+// spawn_ray).
 
 const ROULETTE_DEPTH: u32 = 3u;
 // The highest probability with which Russian roulette lets a path go on (as Mitsuba does).

@@ -2,7 +2,8 @@
 //! every Lambertian vertex and multiple importance sampling (power heuristic) against BSDF
 //! sampling for area lights and the environment, Russian roulette after three bounces, and a cut at
 //! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`, function for function:
-//! `trace_sample` walks the path, `emitted` weighs the light a path finds by itself,
+//! `trace_sample` walks the path, `bounce_colour` looks a bounce's texture up once, `emitted`
+//! weighs the light a path finds by itself,
 //! `direct_light` samples a light, `roulette` decides whether the path goes on, and
 //! `spawn_ray` starts the next segment off the surface. In a medium (`medium`), each segment
 //! first samples a free-flight distance: an interaction before the surface ahead is a vertex

@@ -208,11 +208,15 @@ mod tests {
         for i in 0..200 {
             let p = Vec3::new(0.1 + i as f32 * 0.037, 0.2, -0.3 + i as f32 * 0.011);
             let s = noise_value(&t, &smooth, p);
-            assert_eq!(s, 0.5 * (1.0 + book_perlin(&t, 0, 4.0 * p)));
+            assert_eq!(
+                s.to_bits(),
+                (0.5 * (1.0 + book_perlin(&t, 0, 4.0 * p))).to_bits()
+            );
             assert!((0.0..=1.0).contains(&s), "{s}");
-            assert_eq!(noise_value(&t, &turb, p), book_turbulence(&t, 4.0 * p));
+            let turbulence = book_turbulence(&t, 4.0 * p);
+            assert_eq!(noise_value(&t, &turb, p).to_bits(), turbulence.to_bits());
             let marble = 0.5 * (1.0 + sin(4.0 * p.z + 10.0 * book_turbulence(&t, p)));
-            assert_eq!(noise_value(&t, &marbled, p), marble);
+            assert_eq!(noise_value(&t, &marbled, p).to_bits(), marble.to_bits());
         }
     }
 }
