@@ -61,17 +61,15 @@ pub enum GpuError {
         limit_name: &'static str,
     },
     /// The environment map's texture (the map and its sampling tables, `layout::environment`)
-    /// is wider or taller than the adapter's 2-D textures.
+    /// is wider or taller than the adapter's 2-D textures (`max_texture_dimension_2d`). The
+    /// loader's bound on the image (8192 × 4096) fits WebGPU's default of 8192, so only a
+    /// smaller adapter meets it.
     #[error(
         "gpu: the environment map's texture (the map and its sampling tables) is {side} texels \
-         a side, over this adapter's {limit_name} of {limit}; use a smaller map, or pass \
-         --backend cpu"
+         a side, over this adapter's max_texture_dimension_2d of {limit}; use a smaller map, or \
+         pass --backend cpu"
     )]
-    EnvironmentTooLarge {
-        side: u64,
-        limit: u64,
-        limit_name: &'static str,
-    },
+    EnvironmentTooLarge { side: u64, limit: u64 },
     /// The image textures' array exceeds an adapter limit.
     #[error(
         "gpu: the image textures need {size} {what}, over this adapter's {limit_name} of \

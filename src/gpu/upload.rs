@@ -48,7 +48,6 @@ fn check_environment(width: u32, height: u32, limits: &wgpu::Limits) -> Result<(
         return Err(GpuError::EnvironmentTooLarge {
             side: u64::from(largest),
             limit: u64::from(limit),
-            limit_name: "max_texture_dimension_2d",
         });
     }
     Ok(())
