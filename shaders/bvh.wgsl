@@ -121,15 +121,14 @@ fn start_walk(root: u32, ray: Ray) -> Walk {
     return w;
 }
 
-// The next primitive whose leaf the ray's box test reaches within (0, t_max), or NONE when
-// the walk is over.
-fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
+// Advances the walk to its next primitive group, the primitives of the leaves whose box test a
+// node's visit passed within (0, t_max), left in `prims` (their bits set); false when the walk
+// is over. Groups come in near-to-far order of their nodes. The caller tests a group's
+// primitives (walk_take) in a loop of their own before it asks for the next group: a software
+// adapter runs a node visit, masked, wherever a loop holds one, so the visits are not in the
+// loop over primitives.
+fn walk_next_group(w: ptr<function, Walk>, t_max: f32) -> bool {
     loop {
-        if (*w).prims.y != 0u {
-            let offset = firstLeadingBit((*w).prims.y);
-            (*w).prims.y &= ~(1u << offset);
-            return (*w).prims.x + offset;
-        }
         if ((*w).current.y & 0xff000000u) != 0u {
             let hits_imask = (*w).current.y;
             let child_offset = firstLeadingBit(hits_imask);
@@ -153,16 +152,37 @@ fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
         } else {
             (*w).current = vec2<u32>(0u, 0u);
         }
-        if (*w).prims.y == 0u && ((*w).current.y & 0xff000000u) == 0u {
+        if (*w).prims.y != 0u {
+            return true;
+        }
+        if ((*w).current.y & 0xff000000u) == 0u {
             if (*w).stack_len == 0u {
-                return NONE;
+                return false;
             }
             (*w).stack_len -= 1u;
             (*w).current = (*w).stack[(*w).stack_len];
         }
     }
     // Not reached: the loop ends only by returning.
-    return NONE;
+    return false;
+}
+
+// The next primitive of the walk's group (its bits in `prims` not all clear), taken from it.
+fn walk_take(w: ptr<function, Walk>) -> u32 {
+    let offset = firstLeadingBit((*w).prims.y);
+    (*w).prims.y &= ~(1u << offset);
+    return (*w).prims.x + offset;
+}
+
+// The walk's next primitive, one at a time: its group's next, else the next group's first; NONE
+// when the walk is over. A mesh's walk takes its triangles so (intersect_mesh, mesh_occludes):
+// measured, testing a mesh's groups in a loop of their own was slower there, the lanes' groups of
+// triangles being of unequal sizes.
+fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
+    if (*w).prims.y == 0u && !walk_next_group(w, t_max) {
+        return NONE;
+    }
+    return walk_take(w);
 }
 
 // A world ray in the object space of `prim`, and the error bound of its origin there (zero
@@ -233,6 +253,24 @@ struct SceneQuery {
     face: u32,
 }
 
+// The next group of primitives a query tests (left in the walk's `prims`): the tree's next
+// (walk_next_group) while `*walking`, then each unbounded primitive alone, from `*unbounded`
+// on; false when none is left.
+fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded: ptr<function, u32>, t_max: f32) -> bool {
+    if *walking {
+        *walking = walk_next_group(walk, t_max);
+    }
+    if *walking {
+        return true;
+    }
+    if !USE_UNBOUNDED || *unbounded >= header.primitive_count {
+        return false;
+    }
+    (*walk).prims = vec2<u32>(*unbounded, 1u);
+    *unbounded += 1u;
+    return true;
+}
+
 // Walks the tree, then the unbounded primitives, for the nearest hit. One loop over both, so
 // that the intersection code is inlined once per query (a software adapter compiles every
 // inlined copy); of each test only its distance and face are kept.
@@ -243,22 +281,19 @@ fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
     var walking = header.node_count > 0u;
     var unbounded = header.bounded_count;
     loop {
-        var index = NONE;
-        if walking {
-            index = walk_next(&walk, t_max);
-            walking = index != NONE;
+        if !next_group(&walk, &walking, &unbounded, t_max) {
+            break;
         }
-        if index == NONE {
-            if !USE_UNBOUNDED || unbounded >= header.primitive_count {
+        loop {
+            if walk.prims.y == 0u {
                 break;
             }
-            index = unbounded;
-            unbounded += 1u;
-        }
-        let h = intersect_primitive(index, ray, t_max);
-        if h.valid {
-            best = SceneQuery(h.t, index, h.face);
-            t_max = h.t;
+            let index = walk_take(&walk);
+            let h = intersect_primitive(index, ray, t_max);
+            if h.valid {
+                best = SceneQuery(h.t, index, h.face);
+                t_max = h.t;
+            }
         }
     }
     return best;
@@ -345,20 +380,16 @@ fn occluded(ray: Ray, t_max: f32) -> bool {
     var walking = header.node_count > 0u;
     var unbounded = header.bounded_count;
     loop {
-        var index = NONE;
-        if walking {
-            index = walk_next(&walk, t_max);
-            walking = index != NONE;
+        if !next_group(&walk, &walking, &unbounded, t_max) {
+            return false;
         }
-        if index == NONE {
-            if !USE_UNBOUNDED || unbounded >= header.primitive_count {
-                return false;
+        loop {
+            if walk.prims.y == 0u {
+                break;
             }
-            index = unbounded;
-            unbounded += 1u;
-        }
-        if primitive_occludes(index, ray, t_max) {
-            return true;
+            if primitive_occludes(walk_take(&walk), ray, t_max) {
+                return true;
+            }
         }
     }
     // Not reached: the loop ends only by returning.

@@ -950,9 +950,10 @@ fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
 
 #[test]
 fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
-    // 2000 coincident spheres: a sample walks them twice (the camera ray and its bounce), at
-    // least 2 loop iterations per sphere each time, so 16 samples in one dispatch run over
-    // 64,000 iterations per 8-lane chunk and overrun gallivm's cap of 65,535 (the pixel then
+    // 2000 coincident spheres: a sample walks them twice (the camera ray and its bounce), each
+    // walk a loop iteration per sphere tested and one per visit of its 145 nodes, so 16
+    // samples in one dispatch run over 73,000 iterations per 8-lane chunk and overrun gallivm's
+    // cap of 65,535 (the pixel then
     // holds fewer samples, or samples whose walks stopped early, with fewer rays); one sample
     // per dispatch, what the software budget's loop bound allows for this scene
     // (`Budget::samples_under_cap`), stays far below it. Hardware adapters have no cap.
@@ -979,7 +980,7 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
     // CPU's film with the CPU's rays (a cut would fail the render or lose rays).
     let software = Budget::SOFTWARE;
     let small = stacked::stacked_spheres(1, 16);
-    let some = stacked::stacked_spheres(10, 16);
+    let some = stacked::stacked_spheres(60, 16);
     let many = stacked::stacked_spheres(2000, 16);
     let k = |b: &SceneBuffers| software.samples_under_cap(b, &Variant::of(b));
     assert_eq!(k(&small), MAX_SAMPLES_PER_DISPATCH);
@@ -997,14 +998,14 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
     let request = full(&some, 0..16);
     let cpu = cpu_render(&some, &request);
     let gpu = gpu_render(&some, &request, budget());
-    assert_twins("10 stacked spheres", &cpu.film, &gpu.film);
+    assert_twins("60 stacked spheres", &cpu.film, &gpu.film);
     assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
     assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
 }
 
 #[test]
 fn a_sample_over_the_software_loop_cap_fails_naming_its_pixel_never_silently() {
-    // 40,000 coincident spheres: one sample alone runs over 160,000 loop iterations, past
+    // 40,000 coincident spheres: one sample alone runs over 84,000 loop iterations, past
     // gallivm's cap, which ends the walks early without a word. The kernel's loop-cut detector
     // turns that into an error naming a pixel; an adapter without the cap (hardware) renders
     // the CPU's image with the CPU's rays.

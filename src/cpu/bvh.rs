@@ -156,15 +156,12 @@ impl Walk {
         }
     }
 
-    /// The next primitive whose leaf the ray's box test reaches within (0, t_max), or None
-    /// when the walk is over. Primitive groups come in near-to-far order of their nodes.
-    pub fn next(&mut self, nodes: &[CwBvhNode], t_max: f32) -> Option<u32> {
+    /// Advances the walk to its next primitive group, the primitives of the leaves whose box
+    /// test a node's visit passed within (0, t_max) (`take` hands them out); false when the walk
+    /// is over. Groups come in near-to-far order of their nodes. As in WGSL's
+    /// `walk_next_group`, the caller tests a group's primitives before it asks for the next.
+    pub fn next_group(&mut self, nodes: &[CwBvhNode], t_max: f32) -> bool {
         loop {
-            if self.primitives.y != 0 {
-                let offset = 31 - self.primitives.y.leading_zeros();
-                self.primitives.y &= !(1u32 << offset);
-                return Some(self.primitives.x + offset);
-            }
             if self.current.y & 0xff00_0000 != 0 {
                 let hits_imask = self.current.y;
                 let child_offset = 31 - hits_imask.leading_zeros();
@@ -191,32 +188,67 @@ impl Walk {
             } else {
                 self.current = UVec2::ZERO;
             }
-            if self.primitives.y == 0 && self.current.y & 0xff00_0000 == 0 {
+            if self.primitives.y != 0 {
+                return true;
+            }
+            if self.current.y & 0xff00_0000 == 0 {
                 if self.stack_len == 0 {
-                    return None;
+                    return false;
                 }
                 self.stack_len -= 1;
                 self.current = self.stack[self.stack_len];
             }
         }
     }
+
+    /// The next primitive of the current group, taken from it; None once the group is done.
+    pub fn take(&mut self) -> Option<u32> {
+        if self.primitives.y == 0 {
+            return None;
+        }
+        let offset = 31 - self.primitives.y.leading_zeros();
+        self.primitives.y &= !(1u32 << offset);
+        Some(self.primitives.x + offset)
+    }
+
+    /// The next primitive, one at a time: the group's next, else the next group's first; None
+    /// when the walk is over (WGSL's `walk_next`, a mesh's walk).
+    pub fn next(&mut self, nodes: &[CwBvhNode], t_max: f32) -> Option<u32> {
+        if self.primitives.y == 0 && !self.next_group(nodes, t_max) {
+            return None;
+        }
+        self.take()
+    }
 }
 
 /// Walks the tree for `ray` with a stack of `stack` entries, calling `visit(primitive,
 /// t_max)` for every primitive of every leaf the ray's box test reaches, with the current
 /// `t_max`; `visit` returns the new `t_max` (a closest-hit search shrinks it) or None to stop
-/// the walk (an any-hit search).
+/// the walk (an any-hit search). Group by group, as WGSL's `query_scene` and `occluded`.
 pub fn traverse(
     nodes: &[CwBvhNode],
     stack: usize,
     ray: &Ray,
     t_max: f32,
-    visit: impl FnMut(u32, f32) -> Option<f32>,
+    mut visit: impl FnMut(u32, f32) -> Option<f32>,
 ) {
-    traverse_from(nodes, 0, stack, ray, t_max, visit);
+    if nodes.is_empty() {
+        return;
+    }
+    let mut walk = Walk::start(0, stack, ray);
+    let mut t_max = t_max;
+    while walk.next_group(nodes, t_max) {
+        while let Some(primitive) = walk.take() {
+            match visit(primitive, t_max) {
+                Some(t) => t_max = t,
+                None => return,
+            }
+        }
+    }
 }
 
-/// `traverse` of the tree whose root is `nodes[root]` (a mesh's BVH among the scene's nodes).
+/// `traverse` of the tree whose root is `nodes[root]` (a mesh's BVH among the scene's nodes),
+/// one primitive at a time, as WGSL's mesh walks: the same primitives in the same order.
 pub fn traverse_from(
     nodes: &[CwBvhNode],
     root: u32,

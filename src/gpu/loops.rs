@@ -31,27 +31,48 @@ fn shape_loops(kernel: &Variant) -> u64 {
         + on("USE_LIMITED_CONE", 2)
 }
 
-/// Chunk iterations of `walk_next` over a walk of a tree of `nodes` nodes and `leaves` leaf
-/// primitives, called once per primitive returned and once more (`calls`), each iteration with
-/// `intersect_node`'s loop over 8 children. A lane's call runs at most every node test, every
-/// stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes + leaves + 1
-/// iterations, the calls' ends included.
-fn walk_next(nodes: u64, leaves: u64, calls: u64) -> u64 {
-    let per_call = calls * (2 * nodes + 2);
-    let per_lane = LANES * (2 * nodes + leaves + 1 + calls);
-    (1 + 8) * per_call.min(per_lane)
+/// The most primitives of one group (`walk_next_group`): a node's 8 children, up to 24 leaf
+/// primitives in unary.
+const GROUP_PRIMITIVES: u64 = 24;
+
+/// Chunk iterations of one walk of the scene (`query_scene`, `occluded`): of a tree of `nodes`
+/// nodes over `leaves` leaf primitives, then of `unbounded` primitives a group each, each test
+/// running `test` more: the loop over groups (one per node visit at most, and once more), in
+/// each turn `walk_next_group`'s loop (each iteration with `intersect_node`'s loop over 8
+/// children) and the loop over the group's primitives. A turn's loop runs its longest
+/// lane's iterations, once with no lane in it; a lane visits each node once and runs at most one
+/// turn of `walk_next_group` without a visit per call, and tests each primitive once. So each
+/// inner loop is bounded twice, by every turn at its longest and by the 8 lanes' whole walks
+/// one after another (and one turn per entry with no lane), and the smaller is taken.
+fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
+    let turns = nodes.min(leaves) + unbounded + 1;
+    let visits = (turns * (nodes + 1)).min(turns + LANES * (nodes + turns));
+    let group = leaves.clamp(1, GROUP_PRIMITIVES);
+    let tests = (turns * (group + 1)).min(turns + LANES * (leaves + unbounded));
+    turns + (1 + 8) * visits + tests * (1 + test)
 }
 
-/// Chunk iterations of one closest-hit or any-hit query: its loop over the primitives tested
-/// (every bounded and unbounded one at most, and once more), in each the shape loops and, in a
-/// kernel with meshes, a mesh instance's walk of its mesh (its own loop over triangles and
-/// `walk_next`; run once with no lane in it when the primitive is no mesh), and the top-level
-/// walk.
+/// Chunk iterations of a mesh's walk (`intersect_mesh`, `mesh_occludes`) of a tree of `nodes`
+/// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned and
+/// once more, each turn with `walk_next`'s inner loop (`walk_next_group`'s, each iteration with
+/// `intersect_node`'s loop over 8 children). A lane's call runs at most every node visit, every
+/// stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes + triangles + 1
+/// iterations, the calls' ends included.
+fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
+    let calls = triangles + 1;
+    let per_call = calls * (2 * nodes + 2);
+    let per_lane = LANES * (2 * nodes + triangles + 1 + calls);
+    calls + (1 + 8) * per_call.min(per_lane)
+}
+
+/// Chunk iterations of one closest-hit or any-hit query: a walk of the tree and the unbounded
+/// primitives, each test running the shape loops and, in a kernel with meshes, a mesh
+/// instance's walk of its mesh (run once with no lane in it when the primitive is no mesh).
 fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let header = &buffers.header;
     let nodes = u64::from(header.node_count);
     let bounded = u64::from(header.bounded_count);
-    let tests = u64::from(header.primitive_count) + 1;
+    let unbounded = u64::from(header.primitive_count.saturating_sub(header.bounded_count));
     let triangles = buffers
         .primitives
         .iter()
@@ -60,11 +81,11 @@ fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
         .max()
         .unwrap_or(0);
     let mesh = if kernel.uses("USE_MESH") {
-        (triangles + 1) + walk_next(nodes, triangles, triangles + 1)
+        mesh_walk(nodes, triangles)
     } else {
         0
     };
-    tests * (1 + shape_loops(kernel) + mesh) + walk_next(nodes, bounded, tests)
+    walk(nodes, bounded, unbounded, shape_loops(kernel) + mesh)
 }
 
 /// Iterations of a segment's lookups with loops, in a kernel that compiles them: up to four
