@@ -9,9 +9,11 @@
 // (`gpu::shader::source`, `layout::bvh::stack_entries`), the CPU twin's number.
 const BVH_STACK_SIZE: u32 = 32u;
 
-// Whether the scene has mesh instances, and unbounded primitives (`layout::variant::FLAGS`).
+// Whether the scene has mesh instances, unbounded primitives, and transforms
+// (`layout::variant::FLAGS`).
 override USE_MESH: bool = true;
 override USE_UNBOUNDED: bool = true;
+override USE_TRANSFORM: bool = true;
 
 // Walks whose stack overflowed since render.wgsl last cleared it.
 var<private> bvh_overflows: u32;
@@ -193,8 +195,14 @@ struct ObjectRay {
     err: vec3<f32>,
 }
 
+// Whether `prim` has a transform: never in a kernel of a scene without any, which so compiles
+// none of the transforms' reads and arithmetic.
+fn has_transform(prim: PrimitiveRecord) -> bool {
+    return USE_TRANSFORM && prim.transform != NONE;
+}
+
 fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
-    if prim.transform == NONE {
+    if !has_transform(prim) {
         return ObjectRay(ray, vec3<f32>(0.0));
     }
     return object_ray_in(load_transform(prim.transform), ray);
@@ -202,7 +210,7 @@ fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
 
 // object_ray_of with the primitive's transform already read (`transform` unused without one).
 fn object_ray_with(prim: PrimitiveRecord, transform: TransformRecord, ray: Ray) -> ObjectRay {
-    if prim.transform == NONE {
+    if !has_transform(prim) {
         return ObjectRay(ray, vec3<f32>(0.0));
     }
     return object_ray_in(transform, ray);
@@ -335,7 +343,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     }
     let prim = load_primitive(q.primitive);
     var transform: TransformRecord;
-    if prim.transform != NONE {
+    if has_transform(prim) {
         transform = load_transform(prim.transform);
     }
     let h = primitive_surface(prim, transform, q, ray);
@@ -356,7 +364,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     var err = h.err;
     var n = h.n;
     var s = shading;
-    if prim.transform != NONE {
+    if has_transform(prim) {
         let w = point_to_world_at(transform, h.p, h.err, ray.time);
         p = w.p;
         err = w.err;

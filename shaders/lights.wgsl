@@ -24,7 +24,7 @@ fn on_face(index: u32, y: vec3<f32>) -> SurfacePoint {
     let light = load_light(index);
     let prim = load_primitive(light.primitive);
     var q = y;
-    if prim.transform != NONE {
+    if has_transform(prim) {
         q = transform_point(load_transform(prim.transform).object_from_world, y);
     }
     var axis = u32(prim.data[1].y);
@@ -44,7 +44,7 @@ fn on_face(index: u32, y: vec3<f32>) -> SurfacePoint {
     }
     q[axis] = position;
     let n = axis_vector(axis, s);
-    if prim.transform == NONE {
+    if !has_transform(prim) {
         return SurfacePoint(q, n, vec3<f32>(0.0));
     }
     let t = load_transform(prim.transform);
@@ -58,7 +58,7 @@ fn on_sphere(light: LightRecord, q: vec3<f32>) -> SurfacePoint {
     let prim = load_primitive(light.primitive);
     let center = prim.data[0].xyz;
     let radius = prim.data[0].w;
-    if prim.transform == NONE {
+    if !has_transform(prim) {
         return sphere_point(center, radius, q);
     }
     let t = load_transform(prim.transform);
@@ -94,7 +94,7 @@ fn area_emission(index: u32, light: LightRecord, p: vec3<f32>, still: vec3<f32>)
     var uv = vec2<f32>(0.0);
     if reads_uv(material) {
         var object_p = still;
-        if prim.transform != NONE {
+        if has_transform(prim) {
             object_p = transform_point(load_transform(prim.transform).object_from_world, still);
         }
         let hit = ShapeHit(true, 0.0, object_p, vec3<f32>(0.0), vec3<f32>(0.0), true, index - prim.light);
@@ -149,7 +149,7 @@ fn light_shift(light: LightRecord, time: f32) -> LightShift {
         return LightShift(false, vec3<f32>(0.0));
     }
     let prim = load_primitive(light.primitive);
-    if !USE_MOTION || prim.transform == NONE || load_transform(prim.transform).moving == 0u {
+    if !USE_MOTION || !has_transform(prim) || load_transform(prim.transform).moving == 0u {
         return LightShift(false, vec3<f32>(0.0));
     }
     return LightShift(true, load_transform(prim.transform).velocity * time);

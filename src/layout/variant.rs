@@ -34,6 +34,8 @@ pub struct Census {
     pub environment: bool,
     /// A transform that moves (`TransformRecord::moving`).
     pub motion: bool,
+    /// A transform record (a primitive's object space that is not world space).
+    pub transforms: bool,
 }
 
 /// Bit `kind` (kinds beyond 63 share the last bit, so that they are never missed).
@@ -63,6 +65,7 @@ impl Census {
         c.media = header.media != 0 || c.material(MATERIAL_MEDIUM);
         c.environment = header.env_width != 0 || c.light(LIGHT_ENVIRONMENT);
         c.motion = buffers.transforms.iter().any(|t| t.moving != 0);
+        c.transforms = !buffers.transforms.is_empty();
         c
     }
 
@@ -98,6 +101,7 @@ pub const FLAGS: &[Flag] = &[
     ("USE_MESH", |c| c.shape(SHAPE_MESH)),
     ("USE_UNBOUNDED", |c| c.unbounded),
     ("USE_MOTION", |c| c.motion),
+    ("USE_TRANSFORM", |c| c.transforms),
     ("USE_LAMBERTIAN", |c| c.material(MATERIAL_LAMBERTIAN)),
     ("USE_METAL", |c| c.material(MATERIAL_METAL)),
     ("USE_DIELECTRIC", |c| c.material(MATERIAL_DIELECTRIC)),
@@ -269,6 +273,7 @@ mod tests {
             !Variant::of(&buffers).uses("USE_MOTION"),
             "a still transform"
         );
+        assert!(Variant::of(&buffers).uses("USE_TRANSFORM"));
         buffers.transforms.push(TransformRecord {
             moving: 1,
             ..TransformRecord::default()
