@@ -142,6 +142,7 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 /// side"): lavapipe rendered 0.10 (example) and 0.10 (Cornell box) of the CPU renderer's
 /// samples per CPU-second; with the kernel specialised per scene (BENCHMARKS.md, "Kernel
 /// variants") 0.25 (example) and 0.23 (Cornell box); with several samples per invocation
-/// under the loop cap (BENCHMARKS.md, "Where lavapipe's time goes") 0.23 and 0.24, so this
-/// stays false until the benchmark says otherwise.
+/// under the loop cap (BENCHMARKS.md, "Where lavapipe's time goes") 0.23 and 0.24; with the
+/// walks testing primitives group by group (BENCHMARKS.md, "A walk's primitives tested group
+/// by group") 0.31 and 0.32, so this stays false until the benchmark says otherwise.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;
