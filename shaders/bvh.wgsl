@@ -279,14 +279,16 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
     return true;
 }
 
-// Walks the tree, then the unbounded primitives, for the nearest hit. One loop over both, so
-// that the intersection code is inlined once per query (a software adapter compiles every
-// inlined copy); of each test only its distance and face are kept.
+// Walks the tree, then the unbounded primitives, for the nearest hit. The scene's tree is at
+// node 0 when it has bounded primitives; without any, node 0 is a mesh's root (the meshes' trees
+// follow the scene's), so only `header.bounded_count` says whether there is a tree to walk. One
+// loop over both, so that the intersection code is inlined once per query (a software adapter
+// compiles every inlined copy); of each test only its distance and face are kept.
 fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
     var best = SceneQuery(0.0, NONE, 0u);
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
-    var walking = header.node_count > 0u;
+    var walking = header.bounded_count > 0u;
     var unbounded = header.bounded_count;
     loop {
         if !next_group(&walk, &walking, &unbounded, t_max) {
@@ -385,7 +387,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
 // no hit (the twin of the CPU's `occluded`).
 fn occluded(ray: Ray, t_max: f32) -> bool {
     var walk = start_walk(0u, ray);
-    var walking = header.node_count > 0u;
+    var walking = header.bounded_count > 0u;
     var unbounded = header.bounded_count;
     loop {
         if !next_group(&walk, &walking, &unbounded, t_max) {

@@ -948,6 +948,87 @@ fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
     }
 }
 
+/// A floor plane under a grey sky, beside a mesh that no instance places, which the buffers
+/// still hold: its tree is their only one. The mesh is a quad in front of the camera, its two
+/// triangles repeated 20,000 times, so that a walk of its tree from a camera ray tests 40,000
+/// triangles.
+fn plane_beside_an_unplaced_mesh(with_mesh: bool) -> SceneBuffers {
+    use raytracer::scene::{
+        Axis, Camera, CameraPath, Lights, Material, MaterialId, Mesh, Object, Scene, Shape, Texture,
+    };
+    let quad = Mesh {
+        name: "unplaced".to_string(),
+        positions: vec![
+            glam::Vec3::new(-1.0, -1.0, -2.0),
+            glam::Vec3::new(1.0, -1.0, -2.0),
+            glam::Vec3::new(1.0, 1.0, -2.0),
+            glam::Vec3::new(-1.0, 1.0, -2.0),
+        ],
+        triangles: [[0, 1, 2], [0, 2, 3]].repeat(20_000),
+        ..Mesh::default()
+    };
+    let scene = Scene {
+        camera: Camera {
+            width: 8,
+            height: 8,
+            samples: 4,
+            look_from: glam::Vec3::new(0.0, 0.5, 0.0),
+            look_at: glam::Vec3::new(0.0, 0.0, -1.0),
+            up: glam::Vec3::Y,
+            vfov_degrees: 60.0,
+            aspect_ratio: 1.0,
+            aperture: 0.0,
+            focus_distance: 1.0,
+            max_depth: 4,
+            seed: 3,
+            path: CameraPath::STILL,
+            shutter: [0.0, 1.0],
+        },
+        objects: vec![Object::new(
+            Shape::Plane {
+                axis: Axis::Y,
+                position: -0.5,
+            },
+            MaterialId(0),
+            &[],
+        )],
+        materials: vec![Material::Lambertian {
+            albedo: Texture::Solid(glam::Vec3::splat(0.6)),
+        }],
+        lights: Lights {
+            ambient: glam::Vec3::splat(0.5),
+            ..Lights::default()
+        },
+        meshes: if with_mesh { vec![quad] } else { Vec::new() },
+        instances: Vec::new(),
+        images: Vec::new(),
+    };
+    flatten(&scene).expect("the scene flattens")
+}
+
+#[test]
+fn a_scene_without_bounded_primitives_walks_no_tree_even_when_a_mesh_has_one() {
+    // The buffers hold the unplaced mesh's tree at node 0 and no scene tree (no bounded
+    // primitive). Walking node 0 as the scene's would take the triangles for primitives: the
+    // CPU would index past the one primitive, and the kernel would walk 40,000 of them a ray,
+    // past a software adapter's loop cap (a failed render), or read records out of range. Both
+    // twins render the plane alone.
+    let buffers = plane_beside_an_unplaced_mesh(true);
+    assert_eq!(buffers.header.bounded_count, 0);
+    assert!(buffers.header.node_count > 0);
+    let alone = plane_beside_an_unplaced_mesh(false);
+    let request = full(&buffers, 0..4);
+    let cpu = cpu_render(&buffers, &request);
+    let gpu = gpu_render(&buffers, &request, budget());
+    assert_eq!(
+        cpu.film,
+        cpu_render(&alone, &request).film,
+        "the mesh is not seen"
+    );
+    assert_twins("a plane beside an unplaced mesh", &cpu.film, &gpu.film);
+    assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
+}
+
 #[test]
 fn samples_of_long_loops_render_as_on_the_cpu_within_the_software_loop_cap() {
     // 2000 coincident spheres: a sample walks them twice (the camera ray and its bounce), each

@@ -11,7 +11,7 @@ use super::texture::reads_uv;
 use super::transform::{normal_to_world, point_to_world_at, ray_to_object};
 use super::uv::surface_uv;
 use crate::layout::{
-    PrimitiveRecord, SceneBuffers, TransformRecord, NONE, SHAPE_KIND_MASK, SHAPE_MESH,
+    CwBvhNode, PrimitiveRecord, SceneBuffers, TransformRecord, NONE, SHAPE_KIND_MASK, SHAPE_MESH,
 };
 use glam::{Vec2, Vec3};
 
@@ -85,6 +85,16 @@ pub struct SceneQuery {
     pub face: u32,
 }
 
+/// The nodes the scene's walk reads: none without bounded primitives, where node 0 is a mesh's
+/// root (the meshes' trees follow the scene's), as WGSL's `header.bounded_count > 0`.
+fn scene_nodes(buffers: &SceneBuffers) -> &[CwBvhNode] {
+    if buffers.header.bounded_count == 0 {
+        &[]
+    } else {
+        &buffers.bvh_nodes
+    }
+}
+
 /// The nearest primitive the ray meets within (0, t_max): the BVH's, then the unbounded
 /// ones'. Of each test only the distance and face are kept.
 pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<SceneQuery> {
@@ -95,7 +105,7 @@ pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Scen
     };
     let mut best: Option<SceneQuery> = None;
     traverse(
-        &buffers.bvh_nodes,
+        scene_nodes(buffers),
         stack_of(buffers),
         ray,
         t_max,
@@ -198,7 +208,7 @@ pub fn blocks(buffers: &SceneBuffers, index: u32, ray: &Ray, t_max: f32) -> bool
 pub fn occluded(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> bool {
     let mut blocked = false;
     traverse(
-        &buffers.bvh_nodes,
+        scene_nodes(buffers),
         stack_of(buffers),
         ray,
         t_max,

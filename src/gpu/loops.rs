@@ -67,7 +67,8 @@ fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
 
 /// Chunk iterations of one closest-hit or any-hit query: a walk of the tree and the unbounded
 /// primitives, each test running the shape loops and, in a kernel with meshes, a mesh
-/// instance's walk of its mesh (run once with no lane in it when the primitive is no mesh).
+/// instance's walk of its mesh (run once with no lane in it when the primitive is no mesh);
+/// and after a closest hit the shape loops once more, the surface's test (`primitive_surface`).
 fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let header = &buffers.header;
     let nodes = u64::from(header.node_count);
@@ -85,7 +86,7 @@ fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     } else {
         0
     };
-    walk(nodes, bounded, unbounded, shape_loops(kernel) + mesh)
+    walk(nodes, bounded, unbounded, shape_loops(kernel) + mesh) + shape_loops(kernel)
 }
 
 /// Iterations of a segment's lookups with loops, in a kernel that compiles them: up to four
