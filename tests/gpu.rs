@@ -953,9 +953,7 @@ fn a_bvh_stack_overflow_is_counted_on_both_twins_never_silent() {
 /// triangles repeated 20,000 times, so that a walk of its tree from a camera ray tests 40,000
 /// triangles.
 fn plane_beside_an_unplaced_mesh(with_mesh: bool) -> SceneBuffers {
-    use raytracer::scene::{
-        Axis, Camera, CameraPath, Lights, Material, MaterialId, Mesh, Object, Scene, Shape, Texture,
-    };
+    use raytracer::scene::{Axis, Camera, CameraPath, MaterialId, Mesh, Object, Shape};
     let quad = Mesh {
         name: "unplaced".to_string(),
         positions: vec![
@@ -967,43 +965,29 @@ fn plane_beside_an_unplaced_mesh(with_mesh: bool) -> SceneBuffers {
         triangles: [[0, 1, 2], [0, 2, 3]].repeat(20_000),
         ..Mesh::default()
     };
-    let scene = Scene {
-        camera: Camera {
-            width: 8,
-            height: 8,
-            samples: 4,
-            look_from: glam::Vec3::new(0.0, 0.5, 0.0),
-            look_at: glam::Vec3::new(0.0, 0.0, -1.0),
-            up: glam::Vec3::Y,
-            vfov_degrees: 60.0,
-            aspect_ratio: 1.0,
-            aperture: 0.0,
-            focus_distance: 1.0,
-            max_depth: 4,
-            seed: 3,
-            path: CameraPath::STILL,
-            shutter: [0.0, 1.0],
-        },
-        objects: vec![Object::new(
-            Shape::Plane {
-                axis: Axis::Y,
-                position: -0.5,
-            },
-            MaterialId(0),
-            &[],
-        )],
-        materials: vec![Material::Lambertian {
-            albedo: Texture::Solid(glam::Vec3::splat(0.6)),
-        }],
-        lights: Lights {
-            ambient: glam::Vec3::splat(0.5),
-            ..Lights::default()
-        },
-        meshes: if with_mesh { vec![quad] } else { Vec::new() },
-        instances: Vec::new(),
-        images: Vec::new(),
+    let camera = Camera {
+        width: 8,
+        height: 8,
+        samples: 4,
+        look_from: glam::Vec3::new(0.0, 0.5, 0.0),
+        look_at: glam::Vec3::new(0.0, 0.0, -1.0),
+        up: glam::Vec3::Y,
+        vfov_degrees: 60.0,
+        aspect_ratio: 1.0,
+        aperture: 0.0,
+        focus_distance: 1.0,
+        max_depth: 4,
+        seed: 3,
+        path: CameraPath::STILL,
+        shutter: [0.0, 1.0],
     };
-    flatten(&scene).expect("the scene flattens")
+    let floor = Shape::Plane {
+        axis: Axis::Y,
+        position: -0.5,
+    };
+    let meshes = if with_mesh { vec![quad] } else { Vec::new() };
+    let objects = vec![Object::new(floor, MaterialId(0), &[])];
+    stacked::grey_sky_with_meshes(camera, objects, meshes, "a plane beside an unplaced mesh")
 }
 
 #[test]

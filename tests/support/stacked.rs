@@ -7,7 +7,9 @@
 use glam::Vec3;
 use raytracer::layout::{flatten, SceneBuffers};
 use raytracer::scene::Texture;
-use raytracer::scene::{Camera, CameraPath, Lights, Material, MaterialId, Object, Scene, Shape};
+use raytracer::scene::{
+    Camera, CameraPath, Lights, Material, MaterialId, Mesh, Object, Scene, Shape,
+};
 
 /// The scene of `n` coincident spheres, `samples` samples per pixel.
 pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
@@ -41,6 +43,16 @@ pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
 /// `objects`, all of one grey Lambertian material, seen by `camera` under a uniform grey sky:
 /// the flattened scene (`what` names it in the panic if it does not flatten).
 pub fn grey_sky(camera: Camera, objects: Vec<Object>, what: &str) -> SceneBuffers {
+    grey_sky_with_meshes(camera, objects, Vec::new(), what)
+}
+
+/// `grey_sky` with `meshes` in the scene (placed by no instance unless an object does).
+pub fn grey_sky_with_meshes(
+    camera: Camera,
+    objects: Vec<Object>,
+    meshes: Vec<Mesh>,
+    what: &str,
+) -> SceneBuffers {
     let scene = Scene {
         camera,
         objects,
@@ -51,7 +63,7 @@ pub fn grey_sky(camera: Camera, objects: Vec<Object>, what: &str) -> SceneBuffer
             ambient: Vec3::splat(0.5),
             ..Lights::default()
         },
-        meshes: Vec::new(),
+        meshes,
         instances: Vec::new(),
         images: Vec::new(),
     };
