@@ -21,23 +21,23 @@ fn record_layer(i: u32, words: u32) -> u32 {
 fn load_primitive(i: u32) -> PrimitiveRecord {
     let c = record_texel(i);
     let l = record_layer(i, 4u);
-    let a = textureLoad(primitives, c, l + 0u, 0u);
-    let d0 = bitcast<vec4<f32>>(textureLoad(primitives, c, l + 1u, 0u));
-    let d1 = bitcast<vec4<f32>>(textureLoad(primitives, c, l + 2u, 0u));
-    let d2 = bitcast<vec4<f32>>(textureLoad(primitives, c, l + 3u, 0u));
+    let a = primitives_texel(c, l + 0u);
+    let d0 = bitcast<vec4<f32>>(primitives_texel(c, l + 1u));
+    let d1 = bitcast<vec4<f32>>(primitives_texel(c, l + 2u));
+    let d2 = bitcast<vec4<f32>>(primitives_texel(c, l + 3u));
     return PrimitiveRecord(a.x, a.y, a.z, a.w, array<vec4<f32>, 3>(d0, d1, d2));
 }
 
 fn load_transform(i: u32) -> TransformRecord {
     let c = record_texel(i);
     let l = record_layer(i, 7u);
-    let o0 = bitcast<vec4<f32>>(textureLoad(transforms, c, l + 0u, 0u));
-    let o1 = bitcast<vec4<f32>>(textureLoad(transforms, c, l + 1u, 0u));
-    let o2 = bitcast<vec4<f32>>(textureLoad(transforms, c, l + 2u, 0u));
-    let w0 = bitcast<vec4<f32>>(textureLoad(transforms, c, l + 3u, 0u));
-    let w1 = bitcast<vec4<f32>>(textureLoad(transforms, c, l + 4u, 0u));
-    let w2 = bitcast<vec4<f32>>(textureLoad(transforms, c, l + 5u, 0u));
-    let v = textureLoad(transforms, c, l + 6u, 0u);
+    let o0 = bitcast<vec4<f32>>(transforms_texel(c, l + 0u));
+    let o1 = bitcast<vec4<f32>>(transforms_texel(c, l + 1u));
+    let o2 = bitcast<vec4<f32>>(transforms_texel(c, l + 2u));
+    let w0 = bitcast<vec4<f32>>(transforms_texel(c, l + 3u));
+    let w1 = bitcast<vec4<f32>>(transforms_texel(c, l + 4u));
+    let w2 = bitcast<vec4<f32>>(transforms_texel(c, l + 5u));
+    let v = transforms_texel(c, l + 6u);
     return TransformRecord(
         array<vec4<f32>, 3>(o0, o1, o2),
         array<vec4<f32>, 3>(w0, w1, w2),
@@ -49,12 +49,12 @@ fn load_transform(i: u32) -> TransformRecord {
 fn load_material(i: u32) -> MaterialRecord {
     let c = record_texel(i);
     let l = record_layer(i, 6u);
-    let a = textureLoad(materials, c, l + 0u, 0u);
-    let b = textureLoad(materials, c, l + 1u, 0u);
-    let t = textureLoad(materials, c, l + 2u, 0u);
-    let uv = bitcast<vec4<f32>>(textureLoad(materials, c, l + 3u, 0u));
-    let image = textureLoad(materials, c, l + 4u, 0u);
-    let m = textureLoad(materials, c, l + 5u, 0u);
+    let a = materials_texel(c, l + 0u);
+    let b = materials_texel(c, l + 1u);
+    let t = materials_texel(c, l + 2u);
+    let uv = bitcast<vec4<f32>>(materials_texel(c, l + 3u));
+    let image = materials_texel(c, l + 4u);
+    let m = materials_texel(c, l + 5u);
     return MaterialRecord(
         bitcast<vec3<f32>>(a.xyz), a.w,
         bitcast<vec3<f32>>(b.xyz), bitcast<f32>(b.w),
@@ -68,25 +68,25 @@ fn load_material(i: u32) -> MaterialRecord {
 fn load_light(i: u32) -> LightRecord {
     let c = record_texel(i);
     let l = record_layer(i, 5u);
-    let a = textureLoad(lights, c, l + 0u, 0u);
-    let p = bitcast<vec4<f32>>(textureLoad(lights, c, l + 1u, 0u));
-    let e1 = bitcast<vec4<f32>>(textureLoad(lights, c, l + 2u, 0u));
-    let e2 = bitcast<vec4<f32>>(textureLoad(lights, c, l + 3u, 0u));
-    let emission = bitcast<vec4<f32>>(textureLoad(lights, c, l + 4u, 0u));
+    let a = lights_texel(c, l + 0u);
+    let p = bitcast<vec4<f32>>(lights_texel(c, l + 1u));
+    let e1 = bitcast<vec4<f32>>(lights_texel(c, l + 2u));
+    let e2 = bitcast<vec4<f32>>(lights_texel(c, l + 3u));
+    let emission = bitcast<vec4<f32>>(lights_texel(c, l + 4u));
     return LightRecord(a.x, a.y, a.z, bitcast<f32>(a.w), p.xyz, p.w, e1.xyz, e1.w, e2.xyz, e2.w, emission.xyz, emission.w);
 }
 
 fn load_node(i: u32) -> CwBvhNode {
     let c = record_texel(i);
     let l = record_layer(i, 5u);
-    let a = textureLoad(bvh_nodes, c, l + 0u, 0u);
-    let b = textureLoad(bvh_nodes, c, l + 1u, 0u);
-    let x = textureLoad(bvh_nodes, c, l + 2u, 0u);
-    let y = textureLoad(bvh_nodes, c, l + 3u, 0u);
-    let z = textureLoad(bvh_nodes, c, l + 4u, 0u);
+    let a = bvh_nodes_texel(c, l + 0u);
+    let b = bvh_nodes_texel(c, l + 1u);
+    let x = bvh_nodes_texel(c, l + 2u);
+    let y = bvh_nodes_texel(c, l + 3u);
+    let z = bvh_nodes_texel(c, l + 4u);
     return CwBvhNode(bitcast<vec3<f32>>(a.xyz), a.w, b.x, b.y, b.zw, x.xy, x.zw, y.xy, y.zw, z.xy, z.zw);
 }
 
 fn load_geometry(i: u32) -> vec4<f32> {
-    return bitcast<vec4<f32>>(textureLoad(geometry, record_texel(i), record_layer(i, 1u), 0u));
+    return bitcast<vec4<f32>>(geometry_texel(record_texel(i), record_layer(i, 1u)));
 }

@@ -208,6 +208,22 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
         image_of_generation(1),
     );
     assert_eq!(first.field("samples"), SPP.to_string());
+    // The page binds the record tables as storage textures where the adapter has six of them a
+    // stage, else sampled (both forms render the same film, tests/gpu.rs).
+    let storage_textures: u32 = first.field("storageTextures").parse().unwrap();
+    let expected = if storage_textures >= 6 {
+        "storage"
+    } else {
+        "sampled"
+    };
+    assert_eq!(
+        first.field("tables"),
+        expected,
+        "{storage_textures} storage textures"
+    );
+    eprintln!("Chromium's adapter: {storage_textures} storage textures a stage, tables {expected}");
+    // Whichever form it binds, Chromium's compiler takes the served one (the storage form).
+    assert_eq!(first.field("storageForm"), "compiles");
     let page = film_of(&first);
     let cpu = cpu_film(&scene, &overrides());
     twins::agree_within(

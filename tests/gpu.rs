@@ -1333,7 +1333,7 @@ fn a_row_too_wide_for_the_accumulation_limit_is_a_clear_error() {
 }
 
 #[test]
-fn the_device_binds_the_storage_buffers_and_texture_layers_the_kernel_needs() {
+fn the_device_binds_the_storage_buffers_textures_and_texture_layers_the_kernel_needs() {
     // An adapter that binds one storage buffer per stage; the kernel needs two.
     let few = wgpu::Limits {
         max_storage_buffers_per_shader_stage: 1,
@@ -1362,10 +1362,75 @@ fn the_device_binds_the_storage_buffers_and_texture_layers_the_kernel_needs() {
             .max_texture_array_layers,
         2048
     );
+    // Six storage textures (the record tables) where the adapter binds them, else WebGPU's four.
+    let tables = records::TableAccess::STORAGE_TEXTURES;
+    for (adapter_has, asked) in [(4, 4), (5, 4), (6, 6), (64, 6)] {
+        let limits = wgpu::Limits {
+            max_storage_textures_per_shader_stage: adapter_has,
+            ..wgpu::Limits::default()
+        };
+        let required = device::required_limits(&limits).unwrap();
+        assert_eq!(required.max_storage_textures_per_shader_stage, asked);
+        let access = records::TableAccess::of(&required);
+        assert_eq!(access == records::TableAccess::Storage, asked == tables);
+    }
     let cx = context();
     let adapter = cx.gpu.info.name.clone();
     let layers = cx.gpu.device.limits().max_texture_array_layers;
     assert!(layers >= 256, "{adapter}: {layers} layers");
+}
+
+#[test]
+fn a_device_with_webgpu_s_four_storage_textures_reads_the_tables_sampled_to_the_same_film() {
+    // The kernel binds its six record tables as read-only storage textures where the device
+    // binds six a stage (lavapipe does), and as sampled textures on a device held to WebGPU's
+    // default of four. The texels are the same, so the films must be bit-identical, on a scene
+    // that reads every table: meshes (nodes, geometry), transforms, emissive triangles (lights).
+    let cx = context();
+    let limits = cx.gpu.device.limits();
+    assert_eq!(
+        records::TableAccess::of(&limits),
+        records::TableAccess::Storage,
+        "{}: {} storage textures a stage",
+        adapter_name(),
+        limits.max_storage_textures_per_shader_stage
+    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/mesh_instances.cfg");
+    let loaded = raytracer::scene::load_file(std::path::Path::new(path))
+        .unwrap_or_else(|err| panic!("{err}"));
+    let mut buffers =
+        raytracer::layout::flatten(&loaded.scene).unwrap_or_else(|err| panic!("{err}"));
+    assert!(
+        !buffers.transforms.is_empty() && !buffers.geometry.is_empty() && buffers.lights.len() > 1,
+        "mesh_instances.cfg is meant to fill every table"
+    );
+    buffers.header.width = 24;
+    buffers.header.height = 16;
+    let request = full(&buffers, 0..4);
+    let sampled = pollster::block_on(async {
+        let instance = adapter::instance();
+        let adapter = adapter::choose(&instance, None)
+            .await
+            .unwrap_or_else(|err| panic!("{err}"));
+        let mut four = device::required_limits(&adapter.limits()).unwrap();
+        four.max_storage_textures_per_shader_stage = 4;
+        let gpu = device::open_with_limits(&adapter, four)
+            .await
+            .unwrap_or_else(|err| panic!("{err}"));
+        assert_eq!(
+            records::TableAccess::of(&gpu.device.limits()),
+            records::TableAccess::Sampled
+        );
+        let kernels = pipeline::Kernels::new();
+        let mut renderer = GpuRenderer::new(&gpu, &kernels, &buffers, budget())
+            .await
+            .unwrap_or_else(|err| panic!("{err}"));
+        renderer.render(&request, &Progress::new()).await.unwrap()
+    });
+    let storage = gpu_render(&buffers, &request, budget());
+    assert_eq!(sampled.film.counts(), storage.film.counts());
+    assert!(sampled.film.sums().iter().any(|s| s[0] > 0), "a lit film");
+    assert_eq!(sampled.film, storage.film);
 }
 
 #[test]

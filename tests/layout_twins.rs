@@ -8,10 +8,67 @@ use naga::proc::Layouter;
 use raytracer::film::features::FeaturePixel;
 use raytracer::gpu::dispatch::WORKGROUP_SIZE;
 use raytracer::gpu::frame::{AccumulationRecord, FrameParams};
+use raytracer::gpu::records::{self, TableAccess};
 use raytracer::gpu::shader;
 use raytracer::layout::*;
 use std::collections::HashMap;
 use std::mem::{offset_of, size_of};
+
+#[test]
+fn the_sampled_table_form_binds_all_six_tables_as_sampled_textures_line_for_line() {
+    // Where a device binds fewer than six storage textures, the kernel reads its record tables
+    // as sampled textures: each replacement occurs once a table, the lines stay where they
+    // were, and the result is a valid module whose six tables are sampled array textures.
+    let tables = TableAccess::STORAGE_TEXTURES as usize;
+    for (storage, _) in shader::SAMPLED_TABLES {
+        assert_eq!(
+            shader::SOURCE.matches(storage).count(),
+            tables,
+            "{storage:?}"
+        );
+    }
+    let source = shader::source(32, TableAccess::Sampled);
+    assert_eq!(source.lines().count(), shader::SOURCE.lines().count());
+    let module = naga::front::wgsl::parse_str(&source)
+        .unwrap_or_else(|err| panic!("{}", err.emit_to_string(&source)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|err| panic!("{}", err.emit_to_string(&source)));
+    let sampled = naga::ImageClass::Sampled {
+        kind: naga::ScalarKind::Uint,
+        multi: false,
+    };
+    assert_eq!(table_classes(&module), [sampled; 6]);
+    let storage = naga::ImageClass::Storage {
+        format: naga::StorageFormat::Rgba32Uint,
+        access: naga::StorageAccess::LOAD,
+    };
+    let stored = naga::front::wgsl::parse_str(shader::SOURCE).unwrap();
+    assert_eq!(table_classes(&stored), [storage; 6]);
+}
+
+/// The image class of each record table's binding in `module`, in `TABLE_NAMES` order.
+fn table_classes(module: &naga::Module) -> Vec<naga::ImageClass> {
+    let class_of = |name: &str| {
+        let (_, var) = module
+            .global_variables
+            .iter()
+            .find(|(_, v)| v.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("no binding {name}"));
+        match module.types[var.ty].inner {
+            naga::TypeInner::Image {
+                dim: naga::ImageDimension::D2,
+                arrayed: true,
+                class,
+            } => class,
+            ref other => panic!("{name}: {other:?}"),
+        }
+    };
+    records::TABLE_NAMES.into_iter().map(class_of).collect()
+}
 
 /// The assembled shader, parsed, with the layout of every type.
 struct Wgsl {
@@ -362,7 +419,7 @@ fn each_stack_size_gives_a_kernel_with_that_stack_line_for_line() {
     sizes.dedup();
     assert_eq!(sizes, [8, 16, 24, 32]);
     for stack in sizes {
-        let source = shader::source(stack);
+        let source = shader::source(stack, TableAccess::Storage);
         assert_eq!(source.lines().count(), shader::SOURCE.lines().count());
         let module = naga::front::wgsl::parse_str(&source)
             .unwrap_or_else(|err| panic!("{}", err.emit_to_string(&source)));

@@ -515,14 +515,15 @@ fn the_layout_the_page_gets_is_the_kernels() {
                         arrayed: false,
                         ..
                     } => "texture-2d",
-                    // A record table: a sampled 2D array texture of unsigned words.
+                    // A record table: a read-only storage 2D array texture of RGBA32Uint
+                    // (the page makes it a sampled one by `recordTables`, checked below).
                     naga::TypeInner::Image {
                         dim: naga::ImageDimension::D2,
                         arrayed: true,
                         class:
-                            naga::ImageClass::Sampled {
-                                kind: naga::ScalarKind::Uint,
-                                multi: false,
+                            naga::ImageClass::Storage {
+                                format: naga::StorageFormat::Rgba32Uint,
+                                access: naga::StorageAccess::LOAD,
                             },
                     } => "records",
                     _ => "unknown handle",
@@ -572,6 +573,15 @@ fn the_layout_the_page_gets_is_the_kernels() {
         layout["limits"]["maxSampledTexturesPerShaderStage"],
         textures
     );
+    let tables = kernel.iter().filter(|b| b.3 == "records").count();
+    assert_eq!(layout["recordTables"]["storageTextures"], tables);
+    let form: Vec<(String, String)> =
+        serde_json::from_value(layout["recordTables"]["sampledForm"].clone()).unwrap();
+    let expected: Vec<(String, String)> = raytracer::gpu::shader::SAMPLED_TABLES
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
+    assert_eq!(form, expected);
 
     let params = module
         .types

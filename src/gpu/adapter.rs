@@ -144,5 +144,7 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 /// variants") 0.25 (example) and 0.23 (Cornell box); with several samples per invocation
 /// under the loop cap (BENCHMARKS.md, "Where lavapipe's time goes") 0.23 and 0.24; with the
 /// walks testing primitives group by group (BENCHMARKS.md, "A walk's primitives tested group
-/// by group") 0.31 and 0.32, so this stays false until the benchmark says otherwise.
+/// by group") 0.31 and 0.32; with the record tables as storage textures (BENCHMARKS.md,
+/// "Record tables as storage textures") 0.31 / 0.27 and 0.41 / 0.42 in two runs, so this stays
+/// false until the benchmark says otherwise.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;

@@ -11,9 +11,10 @@ pub const STORAGE_BUFFERS: u32 = 2;
 
 /// The limits to ask for: WebGPU's defaults (or the downlevel ones on an adapter below them),
 /// raised to what the kernel needs, to as much of `plan::DEFAULT_ACCUMULATION_BYTES` as the
-/// adapter allows (so large images need few bands), and to the adapter's texture array layers
-/// (so large scenes fit their record tables, `gpu::records`). Fails with `Unsupported` when the
-/// adapter cannot bind `STORAGE_BUFFERS` storage buffers.
+/// adapter allows (so large images need few bands), to the adapter's texture array layers
+/// (so large scenes fit their record tables, `gpu::records`), and to the storage textures the
+/// tables need as storage textures where the adapter has them (`TableAccess`). Fails with
+/// `Unsupported` when the adapter cannot bind `STORAGE_BUFFERS` storage buffers.
 pub fn required_limits(adapter: &wgpu::Limits) -> Result<wgpu::Limits, GpuError> {
     let accumulation = super::plan::DEFAULT_ACCUMULATION_BYTES
         .min(adapter.max_storage_buffer_binding_size)
@@ -35,6 +36,11 @@ pub fn required_limits(adapter: &wgpu::Limits) -> Result<wgpu::Limits, GpuError>
     limits.max_storage_buffers_per_shader_stage = limits
         .max_storage_buffers_per_shader_stage
         .max(STORAGE_BUFFERS);
+    let tables = super::records::TableAccess::STORAGE_TEXTURES;
+    if adapter.max_storage_textures_per_shader_stage >= tables {
+        limits.max_storage_textures_per_shader_stage =
+            limits.max_storage_textures_per_shader_stage.max(tables);
+    }
     limits.max_texture_array_layers = limits
         .max_texture_array_layers
         .max(adapter.max_texture_array_layers);
@@ -97,8 +103,16 @@ pub struct Gpu {
 
 /// Opens a device on `adapter` with `required_limits`.
 pub async fn open(adapter: &wgpu::Adapter) -> Result<Gpu, GpuError> {
+    open_with_limits(adapter, required_limits(&adapter.limits())?).await
+}
+
+/// Opens a device on `adapter` with `required_limits` (within the adapter's), which decide
+/// how the kernel binds the record tables (`TableAccess::of`).
+pub async fn open_with_limits(
+    adapter: &wgpu::Adapter,
+    required_limits: wgpu::Limits,
+) -> Result<Gpu, GpuError> {
     let info = adapter.get_info();
-    let required_limits = required_limits(&adapter.limits())?;
     let (device, queue) = adapter
         .request_device(&wgpu::DeviceDescriptor {
             label: Some("raytracer"),

@@ -3,7 +3,7 @@
 //! pipeline, created inside error scopes so a shader the device rejects is a `GpuError` that
 //! names the original file. It knows nothing of the scene's contents.
 
-use super::{device::scoped, shader, upload::SceneOnDevice, GpuError};
+use super::{device::scoped, records::TableAccess, shader, upload::SceneOnDevice, GpuError};
 use crate::layout::variant::Variant;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -70,8 +70,8 @@ pub enum BindingKind {
     StorageReadWrite,
     /// A `texture_2d<f32>` of unfilterable floats (RGBA32F), read with `textureLoad`.
     Texture2d,
-    /// A record table (`gpu::records`): a `texture_2d_array<u32>` (RGBA32Uint), read with
-    /// `textureLoad`.
+    /// A record table (`gpu::records`): an RGBA32Uint array texture read with `textureLoad`,
+    /// a storage or a sampled one by the device's `TableAccess`.
     Records,
 }
 
@@ -92,8 +92,9 @@ impl BindingKind {
         matches!(self, BindingKind::Storage | BindingKind::StorageReadWrite)
     }
 
-    /// The binding's type; a buffer `dynamic_offset` is bound at an offset given with each bind.
-    fn ty(self, dynamic_offset: bool) -> wgpu::BindingType {
+    /// The binding's type; a buffer `dynamic_offset` is bound at an offset given with each bind,
+    /// a record table as `tables` says.
+    fn ty(self, dynamic_offset: bool, tables: TableAccess) -> wgpu::BindingType {
         let buffer = |ty| wgpu::BindingType::Buffer {
             ty,
             has_dynamic_offset: dynamic_offset,
@@ -110,11 +111,7 @@ impl BindingKind {
                 view_dimension: wgpu::TextureViewDimension::D2,
                 multisampled: false,
             },
-            BindingKind::Records => wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Uint,
-                view_dimension: wgpu::TextureViewDimension::D2Array,
-                multisampled: false,
-            },
+            BindingKind::Records => tables.binding_type(),
         }
     }
 }
@@ -169,29 +166,30 @@ pub const FRAME_BINDINGS: [Binding; 3] = [
     binding(1, 2, "feature_sums", BindingKind::StorageReadWrite),
 ];
 
-fn entry(b: &Binding) -> wgpu::BindGroupLayoutEntry {
+fn entry(b: &Binding, tables: TableAccess) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding: b.binding,
         visibility: wgpu::ShaderStages::COMPUTE,
-        ty: b.kind.ty(b.dynamic_offset),
+        ty: b.kind.ty(b.dynamic_offset, tables),
         count: None,
     }
 }
 
-/// Builds the pipeline of `variant`: the source with its stack size, its flags as
-/// pipeline-overridable constants (which naga folds before the backend sees the code, so the
-/// branches they close are not compiled). The backend's shader compilation happens here (a
-/// second or so on lavapipe).
+/// Builds the pipeline of `variant`: the source with its stack size and the device's table
+/// access, its flags as pipeline-overridable constants (which naga folds before the backend
+/// sees the code, so the branches they close are not compiled). The backend's shader
+/// compilation happens here (a second or so on lavapipe).
 pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPipeline, GpuError> {
-    let source = shader::source(variant.stack);
+    let tables = TableAccess::of(&device.limits());
+    let source = shader::source(variant.stack, tables);
     let constants = variant.constants();
     let created = scoped(device, || {
-        let scene_entries: Vec<_> = SCENE_BINDINGS.iter().map(entry).collect();
+        let scene_entries: Vec<_> = SCENE_BINDINGS.iter().map(|b| entry(b, tables)).collect();
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("scene"),
             entries: &scene_entries,
         });
-        let frame_entries: Vec<_> = FRAME_BINDINGS.iter().map(entry).collect();
+        let frame_entries: Vec<_> = FRAME_BINDINGS.iter().map(|b| entry(b, tables)).collect();
         let frame_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
             entries: &frame_entries,

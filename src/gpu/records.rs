@@ -1,8 +1,10 @@
 //! The scene's record tables on the device (group 0, bindings 2 to 7: primitives, transforms,
-//! materials, lights, BVH nodes, geometry) as sampled `rgba32uint` array textures read with
+//! materials, lights, BVH nodes, geometry) as `rgba32uint` array textures read with
 //! `textureLoad` (`shaders/records.wgsl`), not storage buffers: software adapters load a storage
 //! buffer lane by lane, a texel for all lanes at once (BENCHMARKS.md, "Record tables as
-//! textures").
+//! textures"). They are bound as read-only storage textures where the device binds six of
+//! them a stage, and as sampled textures elsewhere (`TableAccess`; BENCHMARKS.md, "Record
+//! tables as storage textures").
 //!
 //! A table of records of L × 16 bytes is cut into pages of `RECORDS_PER_PAGE` records, each
 //! page L layers of the texture: record i is texel (i % 4096, (i / 4096) % 256) of layers
@@ -35,6 +37,58 @@ pub const TABLE_NAMES: [&str; 6] = [
     "bvh_nodes",
     "geometry",
 ];
+
+/// How the kernel binds and reads the record tables: the same texels either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TableAccess {
+    /// `texture_storage_2d_array<rgba32uint, read>`: no mip level to look up; lavapipe renders
+    /// 1.3-1.45× as fast with it. Needs six storage textures a stage, above WebGPU's default
+    /// of four.
+    Storage,
+    /// `texture_2d_array<u32>` read at level 0: within every adapter's limits.
+    Sampled,
+}
+
+impl TableAccess {
+    /// Storage textures the kernel binds when the tables are storage textures.
+    pub const STORAGE_TEXTURES: u32 = TABLE_NAMES.len() as u32;
+
+    /// The access of a device with `limits` (`wgpu::Device::limits`, which `gpu::device`
+    /// raises to `STORAGE_TEXTURES` where the adapter allows).
+    pub fn of(limits: &wgpu::Limits) -> TableAccess {
+        if limits.max_storage_textures_per_shader_stage >= Self::STORAGE_TEXTURES {
+            TableAccess::Storage
+        } else {
+            TableAccess::Sampled
+        }
+    }
+
+    /// The bind group layout entry's type of a table.
+    pub fn binding_type(self) -> wgpu::BindingType {
+        let view_dimension = wgpu::TextureViewDimension::D2Array;
+        match self {
+            TableAccess::Storage => wgpu::BindingType::StorageTexture {
+                access: wgpu::StorageTextureAccess::ReadOnly,
+                format: wgpu::TextureFormat::Rgba32Uint,
+                view_dimension,
+            },
+            TableAccess::Sampled => wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Uint,
+                view_dimension,
+                multisampled: false,
+            },
+        }
+    }
+
+    /// The usage a table's texture needs.
+    pub fn usage(self) -> wgpu::TextureUsages {
+        let bound = match self {
+            TableAccess::Storage => wgpu::TextureUsages::STORAGE_BINDING,
+            TableAccess::Sampled => wgpu::TextureUsages::TEXTURE_BINDING,
+        };
+        bound | wgpu::TextureUsages::COPY_DST
+    }
+}
 
 /// One record table as its texture holds it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -154,7 +208,8 @@ pub fn tables(scene: &SceneBuffers) -> Vec<RecordTable> {
     (0..TABLE_NAMES.len()).map(|i| table(scene, i)).collect()
 }
 
-/// Creates and fills the texture of `table` (checked first with `check_table`).
+/// Creates and fills the texture of `table` (checked first with `check_table`), for the
+/// device's `TableAccess`.
 pub fn upload_table(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -172,7 +227,7 @@ pub fn upload_table(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba32Uint,
-        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        usage: TableAccess::of(&device.limits()).usage(),
         view_formats: &[],
     });
     queue.write_texture(

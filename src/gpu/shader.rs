@@ -2,6 +2,7 @@
 //! the map from its lines back to those files, so that an error the device reports at run time
 //! names the original file. It knows nothing of pipelines or devices.
 
+use super::records::TableAccess;
 pub use super::source_map::FileStart;
 
 /// Every `shaders/*.wgsl`, sorted by name and concatenated.
@@ -13,16 +14,34 @@ pub const FILES: &[FileStart<'static>] = include!(concat!(env!("OUT_DIR"), "/sha
 /// The line of `shaders/bvh.wgsl` that sizes the traversal stack in `SOURCE` (the largest).
 pub const STACK_LINE: &str = "const BVH_STACK_SIZE: u32 = 32u;";
 
-/// `SOURCE` with a traversal stack of `stack` entries (`layout::bvh::stack_entries`): the
-/// stack's length must be a constant in WGSL, not an `override`. Line for line `SOURCE`, so
+/// `SOURCE` with a traversal stack of `stack` entries (`layout::bvh::stack_entries`), its
+/// record tables read as `tables` says: the stack's length must be a constant in WGSL, not an
+/// `override`, and a binding's type cannot be overridden at all. Line for line `SOURCE`, so
 /// `locate` still holds.
-pub fn source(stack: u32) -> String {
+pub fn source(stack: u32, tables: TableAccess) -> String {
     assert!(
         SOURCE.contains(STACK_LINE),
         "bvh.wgsl sizes its stack by {STACK_LINE:?}"
     );
-    SOURCE.replacen(STACK_LINE, &stack_line(stack), 1)
+    let mut source = SOURCE.replacen(STACK_LINE, &stack_line(stack), 1);
+    if tables == TableAccess::Sampled {
+        for (storage, sampled) in SAMPLED_TABLES {
+            source = source.replace(storage, sampled);
+        }
+    }
+    source
 }
+
+/// What `source` replaces in `SOURCE` (`shaders/bindings.wgsl`) to read the record tables as
+/// sampled textures: each table's type, and its texel function's `textureLoad` (a sampled
+/// texture's takes a mip level). Each occurs once a table.
+pub const SAMPLED_TABLES: [(&str, &str); 2] = [
+    (
+        "texture_storage_2d_array<rgba32uint, read>;",
+        "texture_2d_array<u32>;",
+    ),
+    (", c, l); }", ", c, l, 0u); }"),
+];
 
 /// The line of `source(stack)` that stands for `STACK_LINE`.
 pub fn stack_line(stack: u32) -> String {

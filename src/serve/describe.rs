@@ -9,7 +9,8 @@ use crate::gpu::dispatch::WORKGROUP_SIZE;
 use crate::gpu::frame::{AccumulationRecord, FrameParams};
 use crate::gpu::pipeline::{BindingKind, FRAME_BINDINGS, SCENE_BINDINGS};
 use crate::gpu::plan::{Budget, MAX_SAMPLES_PER_DISPATCH};
-use crate::gpu::shader::{ENTRY_POINT, STACK_LINE};
+use crate::gpu::records::TableAccess;
+use crate::gpu::shader::{ENTRY_POINT, SAMPLED_TABLES, STACK_LINE};
 use crate::layout::variant::Variant;
 use crate::layout::{CameraRecord, SceneHeader};
 use serde_json::{json, Value};
@@ -45,8 +46,10 @@ pub fn frame_role(name: &str) -> &'static str {
 
 /// The limits the page asks for: WebGPU's defaults, which the kernel keeps within (8 storage
 /// buffers and 16 sampled textures per stage, 2 of the 4 bind groups, 64 invocations per
-/// workgroup), but for the sizes a large scene or image needs (the accumulation buffer, the
-/// record tables' layers), which the page raises to the adapter's, as `gpu::device` does.
+/// workgroup; the sampled textures counted with the record tables sampled), but for the sizes
+/// a large scene or image needs (the accumulation buffer, the record tables' layers), which the
+/// page raises to the adapter's, as `gpu::device` does, and the storage textures of
+/// `record_tables`.
 pub fn limits() -> Value {
     let storage = SCENE_BINDINGS
         .iter()
@@ -63,6 +66,16 @@ pub fn limits() -> Value {
         "maxBindGroups": 2,
         "maxComputeInvocationsPerWorkgroup": WORKGROUP_SIZE.0 * WORKGROUP_SIZE.1,
         "raisedToAdapter": ["maxStorageBufferBindingSize", "maxBufferSize", "maxTextureArrayLayers"],
+    })
+}
+
+/// How the page binds the record tables (`gpu::records::TableAccess`): as read-only storage
+/// textures where the adapter binds `storageTextures` of them a stage, else as sampled ones,
+/// with the served kernel's `sampledForm` replacements made (`gpu::shader::source`).
+pub fn record_tables() -> Value {
+    json!({
+        "storageTextures": TableAccess::STORAGE_TEXTURES,
+        "sampledForm": SAMPLED_TABLES,
     })
 }
 
@@ -121,6 +134,7 @@ pub fn layout() -> Value {
         // The software adapter's budget: a browser's watchdog is as short as a desktop's.
         "raysPerDispatch": Budget::SOFTWARE.rays_per_dispatch,
         "limits": limits(),
+        "recordTables": record_tables(),
     })
 }
 

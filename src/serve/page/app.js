@@ -23,6 +23,8 @@ const state = {
   layout: null, device: null, pipeline: null, groupLayouts: null, display: null,
   kernelSource: "", kernels: null, // the served WGSL; the pipelines made, by scene kernel
   name: "scene", adapterName: "",
+  tableAccess: "sampled", storageTextures: 0, // how the record tables are bound (openDevice)
+  storageForm: "", // a test's page: "compiles", or the compiler's errors in the storage form
   scene: null,      // {generation, width, height, samples, maxDepth, buffers, group, home}
   view: null,       // {from, at, up, fov}
   scale: 1,
@@ -83,6 +85,12 @@ async function openDevice(layout) {
   // WebGPU's default limits but for the two sizes, raised to the adapter's for large scenes.
   const requiredLimits = {};
   for (const name of layout.limits.raisedToAdapter) requiredLimits[name] = adapter.limits[name];
+  // The record tables are read-only storage textures where the adapter binds enough of them a
+  // stage (a software adapter reads them faster), else sampled ones, as the native renderer does.
+  const tables = layout.recordTables;
+  state.storageTextures = adapter.limits.maxStorageTexturesPerShaderStage;
+  state.tableAccess = state.storageTextures >= tables.storageTextures ? "storage" : "sampled";
+  if (state.tableAccess === "storage") requiredLimits.maxStorageTexturesPerShaderStage = tables.storageTextures;
   const device = await adapter.requestDevice({ requiredLimits });
   device.lost.then((info) => showDiagnostic(`the WebGPU device was lost: ${info.message}`));
   const info = adapter.info || {};
@@ -91,22 +99,28 @@ async function openDevice(layout) {
 }
 
 // The bind group layout entry of a binding the server describes: an RGBA32F texture, a record
-// table (an RGBA32Uint array texture), or a buffer.
+// table (an RGBA32Uint array texture, storage or sampled by `state.tableAccess`), or a buffer.
 function bindingEntry(b) {
   const entry = { binding: b.binding, visibility: GPUShaderStage.COMPUTE };
   if (b.type === "texture-2d") return { ...entry, texture: { sampleType: "unfilterable-float" } };
+  if (b.type === "records" && state.tableAccess === "storage") {
+    return { ...entry, storageTexture: { access: "read-only", format: "rgba32uint", viewDimension: "2d-array" } };
+  }
   if (b.type === "records") return { ...entry, texture: { sampleType: "uint", viewDimension: "2d-array" } };
   return { ...entry, buffer: { type: b.type, hasDynamicOffset: b.dynamicOffset } };
 }
 
-async function compile(device, layout, kernel) {
-  const module = device.createShaderModule({ code: kernel, label: "render.wgsl" });
+// The errors this browser's compiler finds in `code`, each as file:line:column: message.
+async function compileErrors(device, code) {
+  const module = device.createShaderModule({ code, label: "render.wgsl" });
   const info = await module.getCompilationInfo();
-  const errors = info.messages.filter((m) => m.type === "error");
-  if (errors.length) {
-    await fail("the kernel does not compile here:\n" +
-      errors.map((m) => `render.wgsl:${m.lineNum}:${m.linePos}: ${m.message}`).join("\n"));
-  }
+  return info.messages.filter((m) => m.type === "error")
+    .map((m) => `render.wgsl:${m.lineNum}:${m.linePos}: ${m.message}`);
+}
+
+async function compile(device, layout, kernel) {
+  const errors = await compileErrors(device, kernel);
+  if (errors.length) await fail("the kernel does not compile here:\n" + errors.join("\n"));
   const groups = [0, 1].map((group) => device.createBindGroupLayout({
     entries: layout.bindings.filter((b) => b.group === group).map(bindingEntry),
   }));
@@ -204,7 +218,7 @@ function sceneBuffers(device, meta, blob) {
       const size = { width: part.width, height: part.height, depthOrArrayLayers: part.layers };
       const texture = device.createTexture({
         size, format: "rgba32uint", label: part.name,
-        usage: GPUTextureUsage.TEXTURE_BINDING | GPUTextureUsage.COPY_DST,
+        usage: (state.tableAccess === "storage" ? GPUTextureUsage.STORAGE_BINDING : GPUTextureUsage.TEXTURE_BINDING) | GPUTextureUsage.COPY_DST,
       });
       device.queue.writeTexture({ texture }, blob, { offset: part.offset, bytesPerRow: 16 * part.width, rowsPerImage: part.height }, size);
       buffers.push({ binding: binding.binding, name: part.name, buffer: texture, view: texture.createView({ dimension: "2d-array" }) });
@@ -467,6 +481,8 @@ async function reportImage(status) {
   await report("image", {
     status, generation: String(state.scene.generation), width: String(state.acc.width),
     height: String(state.acc.height), samples: String(state.samples),
+    tables: state.tableAccess, storageTextures: String(state.storageTextures),
+    storageForm: state.storageForm,
   }, bytes);
 }
 
@@ -616,8 +632,16 @@ async function main() {
   const mismatch = checkLayout(layout);
   if (mismatch) await fail(mismatch);
   state.device = await openDevice(layout);
-  const { groups, kernels } = await compile(state.device, layout, kernel);
-  state.kernelSource = kernel;
+  // The served kernel reads the tables as storage textures; the sampled form is its rewrite.
+  let source = kernel;
+  if (state.tableAccess === "sampled") {
+    for (const [storage, sampled] of layout.recordTables.sampledForm) source = source.split(storage).join(sampled);
+  }
+  // A test's page also compiles the served (storage) form, which an adapter with fewer storage
+  // textures never runs, so that its report says whether this browser's compiler takes it.
+  if (REPORT) state.storageForm = (await compileErrors(state.device, kernel)).join("\n") || "compiles";
+  const { groups, kernels } = await compile(state.device, layout, source);
+  state.kernelSource = source;
   state.kernels = kernels;
   state.groupLayouts = groups;
   state.display = makeDisplay(state.device, layout);
