@@ -209,9 +209,11 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
     );
     assert_eq!(first.field("samples"), SPP.to_string());
     // The page binds the record tables as storage textures where the adapter has six of them a
-    // stage, else sampled (both forms render the same film, tests/gpu.rs).
+    // stage and the browser's WGSL read-only storage textures, else sampled (both forms render
+    // the same film, tests/gpu.rs).
     let storage_textures: u32 = first.field("storageTextures").parse().unwrap();
-    let expected = if storage_textures >= 6 {
+    let read_only: bool = first.field("readOnlyStorage").parse().unwrap();
+    let expected = if storage_textures >= 6 && read_only {
         "storage"
     } else {
         "sampled"
@@ -219,10 +221,14 @@ fn the_page_renders_the_cpu_image_in_chromium_and_follows_every_save() {
     assert_eq!(
         first.field("tables"),
         expected,
-        "{storage_textures} storage textures"
+        "{storage_textures} storage textures, read-only storage in WGSL: {read_only}"
     );
-    eprintln!("Chromium's adapter: {storage_textures} storage textures a stage, tables {expected}");
+    eprintln!(
+        "Chromium: {storage_textures} storage textures a stage, read-only storage textures in \
+         WGSL: {read_only}; tables {expected}"
+    );
     // Whichever form it binds, Chromium's compiler takes the served one (the storage form).
+    assert!(read_only, "Chromium's WGSL has read-only storage textures");
     assert_eq!(first.field("storageForm"), "compiles");
     let page = film_of(&first);
     let cpu = cpu_film(&scene, &overrides());

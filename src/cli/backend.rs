@@ -90,12 +90,15 @@ mod gpu {
             let limits = gpu.device.limits();
             eprintln!(
                 "gpu: {}; limits: max_storage_buffer_binding_size {}, max_buffer_size {}, \
-                 max_texture_array_layers {}, max_compute_workgroups_per_dimension {}",
+                 max_texture_array_layers {}, max_compute_workgroups_per_dimension {}, \
+                 max_storage_textures_per_shader_stage {} (record tables as {:?} textures)",
                 adapter::describe(&gpu.info),
                 limits.max_storage_buffer_binding_size,
                 limits.max_buffer_size,
                 limits.max_texture_array_layers,
-                limits.max_compute_workgroups_per_dimension
+                limits.max_compute_workgroups_per_dimension,
+                limits.max_storage_textures_per_shader_stage,
+                crate::gpu::records::TableAccess::of(&limits)
             );
         }
         Ok(Renderer::Gpu(Box::new(renderer)))

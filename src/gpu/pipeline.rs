@@ -16,6 +16,8 @@ pub struct RenderPipeline {
     pub frame_layout: wgpu::BindGroupLayout,
     /// The scenes it renders: those of this variant.
     pub variant: Variant,
+    /// How it reads the record tables: the scene's textures are made for it.
+    pub tables: TableAccess,
 }
 
 /// The pipelines made so far, by variant: a scene reloaded with the same features (`view`,
@@ -219,6 +221,7 @@ pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPi
             scene_layout,
             frame_layout,
             variant: *variant,
+            tables,
         }
     })
     .await;

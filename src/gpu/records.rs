@@ -208,12 +208,13 @@ pub fn tables(scene: &SceneBuffers) -> Vec<RecordTable> {
     (0..TABLE_NAMES.len()).map(|i| table(scene, i)).collect()
 }
 
-/// Creates and fills the texture of `table` (checked first with `check_table`), for the
-/// device's `TableAccess`.
+/// Creates and fills the texture of `table` (checked first with `check_table`), for a kernel
+/// that reads it as `access` says.
 pub fn upload_table(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     table: &RecordTable,
+    access: TableAccess,
 ) -> wgpu::TextureView {
     let size = wgpu::Extent3d {
         width: table.width,
@@ -227,7 +228,7 @@ pub fn upload_table(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba32Uint,
-        usage: TableAccess::of(&device.limits()).usage(),
+        usage: access.usage(),
         view_formats: &[],
     });
     queue.write_texture(

@@ -26,6 +26,11 @@ pub fn source(stack: u32, tables: TableAccess) -> String {
     let mut source = SOURCE.replacen(STACK_LINE, &stack_line(stack), 1);
     if tables == TableAccess::Sampled {
         for (storage, sampled) in SAMPLED_TABLES {
+            assert_eq!(
+                source.matches(storage).count(),
+                TableAccess::STORAGE_TEXTURES as usize,
+                "bindings.wgsl holds {storage:?} once a table"
+            );
             source = source.replace(storage, sampled);
         }
     }
@@ -43,7 +48,7 @@ pub const SAMPLED_TABLES: [(&str, &str); 2] = [
     (", c, l); }", ", c, l, 0u); }"),
 ];
 
-/// The line of `source(stack)` that stands for `STACK_LINE`.
+/// The line of `source` that stands for `STACK_LINE`.
 pub fn stack_line(stack: u32) -> String {
     format!("const BVH_STACK_SIZE: u32 = {stack}u;")
 }

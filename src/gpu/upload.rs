@@ -6,7 +6,7 @@
 //! first; the image textures' atlas (`texels`, binding 9) likewise. It knows nothing of what
 //! the records mean.
 
-use super::records::{check_tables, table, upload_table, TABLE_NAMES};
+use super::records::{check_tables, table, upload_table, TableAccess, TABLE_NAMES};
 use super::texels::{check_texels, upload_texels};
 pub use super::texels::{texel_bytes, texel_extent};
 use super::GpuError;
@@ -87,12 +87,14 @@ fn environment_texture(
     texture.create_view(&wgpu::TextureViewDescriptor::default())
 }
 
-/// Uploads `scene` to `device` (the texture through `queue`), after checking every buffer and
-/// the texture against the device's limits.
+/// Uploads `scene` to `device` (the texture through `queue`), its record tables for a kernel
+/// that reads them as `access` says, after checking every buffer and the texture against the
+/// device's limits.
 pub fn upload(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     scene: &SceneBuffers,
+    access: TableAccess,
 ) -> Result<SceneOnDevice, GpuError> {
     let limits = device.limits();
     check_tables(scene, &limits)?;
@@ -113,7 +115,7 @@ pub fn upload(
     let camera = uniform("camera", bytemuck::bytes_of(&scene.camera));
     // One table's texels at a time: the host holds one regrouped copy at most.
     let tables = (0..TABLE_NAMES.len())
-        .map(|i| upload_table(device, queue, &table(scene, i)))
+        .map(|i| upload_table(device, queue, &table(scene, i), access))
         .collect();
     Ok(SceneOnDevice {
         header,

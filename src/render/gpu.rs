@@ -62,8 +62,10 @@ impl GpuRenderer {
             )));
         }
         let device = &gpu.device;
-        let scene =
-            device::scoped(device, || upload::upload(device, &gpu.queue, buffers)).await??;
+        let scene = device::scoped(device, || {
+            upload::upload(device, &gpu.queue, buffers, pipeline.tables)
+        })
+        .await??;
         let scene_group = device::scoped(device, || {
             pipeline::scene_bind_group(device, pipeline, &scene)
         })

@@ -23,7 +23,9 @@ const state = {
   layout: null, device: null, pipeline: null, groupLayouts: null, display: null,
   kernelSource: "", kernels: null, // the served WGSL; the pipelines made, by scene kernel
   name: "scene", adapterName: "",
-  tableAccess: "sampled", storageTextures: 0, // how the record tables are bound (openDevice)
+  // How the record tables are bound (openDevice): the adapter's storage textures a stage, and
+  // whether the browser's WGSL has read-only storage textures.
+  tableAccess: "sampled", storageTextures: 0, readOnlyStorage: false,
   storageForm: "", // a test's page: "compiles", or the compiler's errors in the storage form
   scene: null,      // {generation, width, height, samples, maxDepth, buffers, group, home}
   view: null,       // {from, at, up, fov}
@@ -89,7 +91,8 @@ async function openDevice(layout) {
   // stage (a software adapter reads them faster), else sampled ones, as the native renderer does.
   const tables = layout.recordTables;
   state.storageTextures = adapter.limits.maxStorageTexturesPerShaderStage;
-  state.tableAccess = state.storageTextures >= tables.storageTextures ? "storage" : "sampled";
+  state.readOnlyStorage = Boolean(navigator.gpu.wgslLanguageFeatures?.has("readonly_and_readwrite_storage_textures"));
+  state.tableAccess = state.readOnlyStorage && state.storageTextures >= tables.storageTextures ? "storage" : "sampled";
   if (state.tableAccess === "storage") requiredLimits.maxStorageTexturesPerShaderStage = tables.storageTextures;
   const device = await adapter.requestDevice({ requiredLimits });
   device.lost.then((info) => showDiagnostic(`the WebGPU device was lost: ${info.message}`));
@@ -482,6 +485,7 @@ async function reportImage(status) {
     status, generation: String(state.scene.generation), width: String(state.acc.width),
     height: String(state.acc.height), samples: String(state.samples),
     tables: state.tableAccess, storageTextures: String(state.storageTextures),
+    readOnlyStorage: String(state.readOnlyStorage),
     storageForm: state.storageForm,
   }, bytes);
 }
