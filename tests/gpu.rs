@@ -52,11 +52,7 @@ fn context() -> &'static Context {
     static CONTEXT: OnceLock<Context> = OnceLock::new();
     CONTEXT.get_or_init(|| {
         pollster::block_on(async {
-            let instance = adapter::instance();
-            // A missing adapter is a failure whose message says how to install lavapipe.
-            let adapter = adapter::choose(&instance, None)
-                .await
-                .unwrap_or_else(|err| panic!("{err}"));
+            let adapter = test_adapter().await;
             let gpu = device::open(&adapter)
                 .await
                 .unwrap_or_else(|err| panic!("{err}"));
@@ -64,6 +60,14 @@ fn context() -> &'static Context {
             Context { gpu, pipeline }
         })
     })
+}
+
+/// The adapter the tests run on; a missing one is a failure whose message says how to install
+/// lavapipe.
+async fn test_adapter() -> wgpu::Adapter {
+    adapter::choose(&adapter::instance(), None)
+        .await
+        .unwrap_or_else(|err| panic!("{err}"))
 }
 
 fn adapter_name() -> &'static str {
@@ -1408,10 +1412,7 @@ fn a_device_with_webgpu_s_four_storage_textures_reads_the_tables_sampled_to_the_
     buffers.header.height = 16;
     let request = full(&buffers, 0..4);
     let sampled = pollster::block_on(async {
-        let instance = adapter::instance();
-        let adapter = adapter::choose(&instance, None)
-            .await
-            .unwrap_or_else(|err| panic!("{err}"));
+        let adapter = test_adapter().await;
         let mut four = device::required_limits(&adapter.limits()).unwrap();
         four.max_storage_textures_per_shader_stage = 4;
         let gpu = device::open_with_limits(&adapter, four)
