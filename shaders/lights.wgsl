@@ -156,22 +156,29 @@ fn light_shift(light: LightRecord, time: f32) -> LightShift {
 }
 
 // Light `index` sampled toward x at `time`: sampled where it is at time 0 from x moved back by
-// its translation, and the point moved forward by it.
+// its translation, and the point moved forward by it. An area light's emission is looked up
+// here, once, where the point is at `time` (area_emission is the largest part of light sampling:
+// one call, so that it is compiled once).
 fn sample_light(index: u32, x: vec3<f32>, time: f32, u: f32, v: f32) -> LightSample {
-    let sh = light_shift(load_light(index), time);
+    let light = load_light(index);
+    let sh = light_shift(light, time);
     // One call either way (x - 0 is x exactly).
     var ls = sample_still(index, x - sh.shift, u, v);
-    if !ls.valid || !sh.moving {
+    if !ls.valid || light.primitive == NONE {
         return ls;
     }
-    let moved = move_point(WorldPoint(ls.point, ls.point_err), sh.shift);
-    ls.radiance = area_emission(index, load_light(index), moved.p, ls.point);
+    var moved = WorldPoint(ls.point, ls.point_err);
+    if sh.moving {
+        moved = move_point(moved, sh.shift);
+    }
+    ls.radiance = area_emission(index, light, moved.p, ls.point);
     ls.point = moved.p;
     ls.point_err = moved.err;
     return ls;
 }
 
-// sample_light of a light where it is at time 0.
+// sample_light of a light where it is at time 0, an area light's radiance left zero (sample_light
+// looks it up).
 fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
     let light = load_light(index);
     let p = light.p;
@@ -203,7 +210,7 @@ fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
                 sp = on_face(index, y);
             }
             let to = sp.p - x;
-            return LightSample(true, to / vec_length(to), area_emission(index, light, sp.p, sp.p), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, to / vec_length(to), vec3<f32>(0.0), light.pmf * pdf, false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_SPHERE: {
             if !USE_LIGHT_SPHERE {
@@ -226,7 +233,7 @@ fn sample_still(index: u32, x: vec3<f32>, u: f32, v: f32) -> LightSample {
             let t = cone.dist * cos_t - sqrt(max(r * r - cone.dist * cone.dist * sin_t * sin_t, 0.0));
             // Projected onto the sphere, as its intersection's hits are.
             let sp = on_sphere(light, x + wi * t);
-            return LightSample(true, wi, area_emission(index, light, sp.p, sp.p), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
+            return LightSample(true, wi, vec3<f32>(0.0), light.pmf / (2.0 * PI * cone.one_minus_cos_max), false, sp.p, sp.err, sp.n, false);
         }
         case LIGHT_POINT: {
             if !USE_LIGHT_POINT {

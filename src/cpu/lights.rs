@@ -133,7 +133,8 @@ fn sphere_cone(light: &LightRecord, x: Vec3) -> Option<(Vec3, f32, f32)> {
 
 /// Samples light `index` toward the shading point `x` at time `time` with the uniform numbers
 /// `u`, `v`. None when the light cannot contribute (its back side faces `x`, or `x` is inside a
-/// sphere light).
+/// sphere light). An area light's emission is looked up here, once, where the point is at
+/// `time` (the twin has one call of `area_emission`, so that it is compiled once).
 pub fn sample_light(
     buffers: &SceneBuffers,
     index: u32,
@@ -146,10 +147,13 @@ pub fn sample_light(
     let shift = light_shift(buffers, light, time);
     // One call either way, as the twin makes it (x - 0 is x exactly).
     let ls = sample_still(buffers, index, x - shift.unwrap_or(Vec3::ZERO), u, v)?;
-    let Some(shift) = shift else {
+    if light.primitive == NONE {
         return Some(ls);
+    }
+    let (point, point_err) = match shift {
+        Some(shift) => move_point(ls.point, ls.point_err, shift),
+        None => (ls.point, ls.point_err),
     };
-    let (point, point_err) = move_point(ls.point, ls.point_err, shift);
     Some(LightSample {
         radiance: area_emission(buffers, index, light, point, ls.point),
         point,
@@ -171,7 +175,8 @@ fn light_shift(buffers: &SceneBuffers, light: &LightRecord, time: f32) -> Option
     motion_shift(&buffers.transforms[prim.transform as usize], time)
 }
 
-/// `sample_light` of a light where it is at time 0 (a still light at any time).
+/// `sample_light` of a light where it is at time 0 (a still light at any time), an area
+/// light's radiance left zero (`sample_light` looks it up).
 fn sample_still(
     buffers: &SceneBuffers,
     index: u32,
@@ -210,7 +215,7 @@ fn sample_still(
             let to = point - x;
             Some(LightSample {
                 wi: to / to.length(),
-                radiance: area_emission(buffers, index, light, point, point),
+                radiance: Vec3::ZERO,
                 pdf: light.pmf * pdf,
                 delta: false,
                 point,
@@ -239,7 +244,7 @@ fn sample_still(
             let (point, point_err, normal) = on_sphere(buffers, light, x + wi * t);
             Some(LightSample {
                 wi,
-                radiance: area_emission(buffers, index, light, point, point),
+                radiance: Vec3::ZERO,
                 pdf: light.pmf / (2.0 * PI * one_minus_cos_max),
                 delta: false,
                 point,
