@@ -208,14 +208,6 @@ fn object_ray_of(prim: PrimitiveRecord, ray: Ray) -> ObjectRay {
     return object_ray_in(load_transform(prim.transform), ray);
 }
 
-// object_ray_of with the primitive's transform already read (`transform` unused without one).
-fn object_ray_with(prim: PrimitiveRecord, transform: TransformRecord, ray: Ray) -> ObjectRay {
-    if !has_transform(prim) {
-        return ObjectRay(ray, vec3<f32>(0.0));
-    }
-    return object_ray_in(transform, ray);
-}
-
 // The world ray in the object space of `transform`: the twin of the CPU's `ray_to_object`.
 fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
     let m = transform.object_from_world;
@@ -231,12 +223,12 @@ fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
 }
 
 // One primitive against a world ray, in its object space (object_ray_of); a mesh instance
-// walks its mesh's own tree.
-fn intersect_primitive(index: u32, ray: Ray, t_max: f32) -> ShapeHit {
+// walks its mesh's own tree, or tests only its triangle `face` unless that is NONE.
+fn intersect_primitive(index: u32, ray: Ray, t_max: f32, face: u32) -> ShapeHit {
     let prim = load_primitive(index);
     let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return intersect_mesh(prim, o.ray, o.err, t_max);
+        return intersect_mesh(prim, o.ray, o.err, t_max, face);
     }
     return intersect_shape(prim, o.ray, o.err, t_max);
 }
@@ -252,13 +244,19 @@ fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
     return intersect_shape(prim, o.ray, o.err, t_max).valid;
 }
 
-// The result of a walk: the nearest primitive met, its distance, and its `face` (a mesh
-// instance's triangle). The walk keeps only these; the surface is computed once, after it
-// (primitive_surface).
+// What a walk keeps of the nearest primitive met: its distance, index, and `face` (a mesh
+// instance's triangle). The surface is computed once, after the walk (query_scene).
 struct SceneQuery {
     t: f32,
     primitive: u32,
     face: u32,
+}
+
+// The result of a closest-hit query: the nearest primitive met (NONE: none) and its
+// object-space surface there.
+struct SceneHit {
+    primitive: u32,
+    surface: ShapeHit,
 }
 
 // The next group of primitives a query tests (left in the walk's `prims`): the tree's next
@@ -279,47 +277,54 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
     return true;
 }
 
-// Walks the tree, then the unbounded primitives, for the nearest hit. The scene's tree is at
-// node 0 when it has bounded primitives; without any, node 0 is a mesh's root (the meshes' trees
-// follow the scene's), so only `header.bounded_count` says whether there is a tree to walk. One
-// loop over both, so that the intersection code is inlined once per query (a software adapter
-// compiles every inlined copy); of each test only its distance and face are kept.
-fn query_scene(ray: Ray, t_max_in: f32) -> SceneQuery {
+// Walks the tree, then the unbounded primitives, for the nearest hit, and tests that primitive
+// once more for its surface. The scene's tree is at node 0 when it has bounded primitives;
+// without any, node 0 is a mesh's root (the meshes' trees follow the scene's), so only
+// `header.bounded_count` says whether there is a tree to walk. One loop over all of it, with one
+// call of intersect_primitive, so that the intersection code is inlined once per query (a
+// software adapter compiles every inlined copy): the walk keeps of each test only its distance
+// and face; the surface's test comes last, the nearest primitive a group of its own, with no
+// bound on the distance, which meets the same root (the first the test finds within (0, t) is
+// its first within (0, infinity) when it lies below t), a mesh instance's one triangle `face`.
+// It returns from inside the loop, so that no surface is carried through the walk. The twin of
+// the CPU's `query_scene`.
+fn query_scene(ray: Ray, t_max_in: f32) -> SceneHit {
     var best = SceneQuery(0.0, NONE, 0u);
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
     var walking = header.bounded_count > 0u;
     var unbounded = header.bounded_count;
+    var surfacing = false;
     loop {
         if !next_group(&walk, &walking, &unbounded, t_max) {
-            break;
+            if surfacing || best.primitive == NONE {
+                break;
+            }
+            surfacing = true;
+            walk.prims = vec2<u32>(best.primitive, 1u);
         }
         loop {
             if walk.prims.y == 0u {
                 break;
             }
             let index = walk_take(&walk);
-            let h = intersect_primitive(index, ray, t_max);
+            var bound = t_max;
+            var face = NONE;
+            if surfacing {
+                bound = T_FAR;
+                face = best.face;
+            }
+            let h = intersect_primitive(index, ray, bound, face);
+            if surfacing {
+                return SceneHit(index, h);
+            }
             if h.valid {
                 best = SceneQuery(h.t, index, h.face);
                 t_max = h.t;
             }
         }
     }
-    return best;
-}
-
-// The object-space surface where the walk met primitive `q.primitive`: its test again, with no
-// bound on the distance, which meets the same root (the first the test finds within (0, t) is
-// its first within (0, infinity) when it lies below t); a mesh instance's one triangle
-// `q.face`. `transform` is the primitive's (read by the caller, which needs it too), unless it
-// has none. The twin of the CPU's `primitive_surface`.
-fn primitive_surface(prim: PrimitiveRecord, transform: TransformRecord, q: SceneQuery, ray: Ray) -> ShapeHit {
-    let o = object_ray_with(prim, transform, ray);
-    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return mesh_triangle(prim, o.ray, o.err, q.face, T_FAR);
-    }
-    return intersect_shape(prim, o.ray, o.err, T_FAR);
+    return SceneHit(NONE, no_hit());
 }
 
 // The closest hit of a world ray, in world space.
@@ -340,7 +345,8 @@ struct Hit {
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     let miss = Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
     let q = query_scene(ray, t_max);
-    if q.primitive == NONE {
+    // An invalid surface is not reached: the same test meets the same root again.
+    if q.primitive == NONE || !q.surface.valid {
         return miss;
     }
     let prim = load_primitive(q.primitive);
@@ -348,11 +354,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     if has_transform(prim) {
         transform = load_transform(prim.transform);
     }
-    let h = primitive_surface(prim, transform, q, ray);
-    if !h.valid {
-        // Not reached: the same test meets the same root again.
-        return miss;
-    }
+    let h = q.surface;
     var shading = h.n;
     var uv = vec2<f32>(0.0);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {

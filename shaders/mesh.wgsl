@@ -12,12 +12,18 @@ fn mesh_words(prim: PrimitiveRecord) -> vec4<u32> {
 // The nearest triangle of a mesh instance that the object-space ray (its origin within
 // origin_err) meets within (0, t_max), by the watertight test of the triangles list, with its
 // error bound: its `face` is the triangle's index (in BVH order), its normal (b - a) x (c - a)
-// and its side (both reversed under FLAG_FLIP_WINDING).
-fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32) -> ShapeHit {
+// and its side (both reversed under FLAG_FLIP_WINDING). Unless `face` is NONE, only triangle
+// `face` (the surface of a hit a walk found: query_scene): the walk then starts with that
+// triangle alone in its group and no node to visit.
+fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32, face: u32) -> ShapeHit {
     let words = mesh_words(prim);
     var best = no_hit();
     var t_max = t_max_in;
     var walk = start_walk(words.x, ray);
+    if face != NONE {
+        walk.current = vec2<u32>(0u, 0u);
+        walk.prims = vec2<u32>(face, 1u);
+    }
     loop {
         let index = walk_next(&walk, t_max);
         if index == NONE {

@@ -1073,7 +1073,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
         let mut brute: Option<(u32, f32)> = None;
         for i in 0..buffers.header.primitive_count {
             let t_max = brute.map_or(T_FAR, |b| b.1);
-            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
+            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE) {
                 brute = Some((i, h.t));
             }
         }
@@ -1089,7 +1089,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
             &ray,
             T_FAR,
             |i, t_max| {
-                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
+                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE) {
                     ours = Some((i, h.t));
                     return Some(h.t);
                 }
@@ -1101,7 +1101,8 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
             obvhs::ray::Ray::new_inf(origin.into(), d.into()),
             &mut hit,
             |r, i| {
-                intersect_primitive(&buffers, i as u32, &ray, r.tmax).map_or(f32::INFINITY, |h| h.t)
+                intersect_primitive(&buffers, i as u32, &ray, r.tmax, NONE)
+                    .map_or(f32::INFINITY, |h| h.t)
             },
         );
         let theirs = theirs.then_some((hit.primitive_id, hit.t));

@@ -4,7 +4,7 @@
 //! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
 use super::bvh::{stack_of, traverse};
-use super::mesh::{intersect_mesh, mesh_blocks, mesh_surface, mesh_triangle};
+use super::mesh::{intersect_mesh, mesh_blocks, mesh_surface};
 use super::ray::{Ray, T_FAR};
 use super::shapes::{intersect_shape, ShapeHit};
 use super::texture::reads_uv;
@@ -59,30 +59,39 @@ fn object_ray(transform: Option<&TransformRecord>, ray: &Ray) -> (Ray, Vec3) {
     transform.map_or((*ray, Vec3::ZERO), |t| ray_to_object(t, ray))
 }
 
-/// Tests one primitive in its object space.
+/// Tests one primitive in its object space; a mesh instance walks its mesh's own tree, or tests
+/// only its triangle `face` unless that is `NONE`.
 pub fn intersect_primitive(
     buffers: &SceneBuffers,
     index: u32,
     ray: &Ray,
     t_max: f32,
+    face: u32,
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[index as usize];
     let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
     if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
-        intersect_mesh(buffers, prim, &object_ray, origin_err, t_max)
+        intersect_mesh(buffers, prim, &object_ray, origin_err, t_max, face)
     } else {
         intersect_shape(prim, &object_ray, origin_err, t_max)
     }
 }
 
-/// The nearest primitive a walk meets: its index, distance, and `face` (a mesh instance's
-/// triangle). The walk keeps only these; the surface is computed once, after it
-/// (`primitive_surface`).
+/// What a walk keeps of the nearest primitive met: its index, distance, and `face` (a mesh
+/// instance's triangle). The surface is computed once, after the walk (`query_scene`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneQuery {
     pub primitive: u32,
     pub t: f32,
     pub face: u32,
+}
+
+/// The result of a closest-hit query: the nearest primitive met and its object-space surface
+/// there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneHit {
+    pub primitive: u32,
+    pub surface: ShapeHit,
 }
 
 /// The nodes the scene's walk reads: none without bounded primitives, where node 0 is a mesh's
@@ -96,8 +105,12 @@ fn scene_nodes(buffers: &SceneBuffers) -> &[CwBvhNode] {
 }
 
 /// The nearest primitive the ray meets within (0, t_max): the BVH's, then the unbounded
-/// ones'. Of each test only the distance and face are kept.
-pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<SceneQuery> {
+/// ones'. Of each test only the distance and face are kept; that primitive's surface is its
+/// test once more, last, with no bound on the distance, which meets the same root (the first a
+/// test finds within (0, t) is its first within (0, ∞) when it lies below t), a mesh instance's
+/// one triangle `face` (the twin makes it the last turn of the walk's loop, so that it compiles
+/// one copy of the tests).
+pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<SceneHit> {
     let kept = |primitive: u32, h: ShapeHit| SceneQuery {
         primitive,
         t: h.t,
@@ -110,7 +123,7 @@ pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Scen
         ray,
         t_max,
         |index, t| {
-            if let Some(h) = intersect_primitive(buffers, index, ray, t) {
+            if let Some(h) = intersect_primitive(buffers, index, ray, t, NONE) {
                 best = Some(kept(index, h));
                 return Some(h.t);
             }
@@ -119,41 +132,28 @@ pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Scen
     );
     let mut t_best = best.map_or(t_max, |q| q.t);
     for index in buffers.header.bounded_count..buffers.header.primitive_count {
-        if let Some(h) = intersect_primitive(buffers, index, ray, t_best) {
+        if let Some(h) = intersect_primitive(buffers, index, ray, t_best, NONE) {
             best = Some(kept(index, h));
             t_best = h.t;
         }
     }
-    best
-}
-
-/// The object-space surface where a walk met the primitive of `q`: its test again, with no
-/// bound on the distance, which meets the same root (the first a test finds within (0, t) is
-/// its first within (0, ∞) when it lies below t); a mesh instance's one triangle `q.face`.
-/// `transform` is the primitive's, `None` when it has none.
-pub fn primitive_surface(
-    buffers: &SceneBuffers,
-    q: &SceneQuery,
-    transform: Option<&TransformRecord>,
-    ray: &Ray,
-) -> Option<ShapeHit> {
-    let prim = &buffers.primitives[q.primitive as usize];
-    let (object_ray, origin_err) = object_ray(transform, ray);
-    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
-        mesh_triangle(buffers, prim, &object_ray, origin_err, q.face, T_FAR)
-    } else {
-        intersect_shape(prim, &object_ray, origin_err, T_FAR)
-    }
+    let q = best?;
+    let surface = intersect_primitive(buffers, q.primitive, ray, T_FAR, q.face)?;
+    Some(SceneHit {
+        primitive: q.primitive,
+        surface,
+    })
 }
 
 /// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
 /// bound and normal; a moving primitive where it is at the ray's time.
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
-    let q = query_scene(buffers, ray, t_max)?;
-    let index = q.primitive;
+    let SceneHit {
+        primitive: index,
+        surface: h,
+    } = query_scene(buffers, ray, t_max)?;
     let prim = &buffers.primitives[index as usize];
     let transform = transform_of(buffers, prim);
-    let h = primitive_surface(buffers, &q, transform, ray)?;
     let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_surface(buffers, prim, &h)
     } else if reads_uv(&buffers.materials[prim.material as usize]) {

@@ -7,7 +7,7 @@ use super::bvh::{stack_of, traverse_from};
 use super::ray::Ray;
 use super::shapes::{intersect_triangle, ShapeHit};
 use crate::layout::mesh::sign_not_zero;
-use crate::layout::{PrimitiveRecord, SceneBuffers, FLAG_FLIP_WINDING, FLAG_SMOOTH, FLAG_UV};
+use crate::layout::{PrimitiveRecord, SceneBuffers, FLAG_FLIP_WINDING, FLAG_SMOOTH, FLAG_UV, NONE};
 use glam::{Vec2, Vec3, Vec4};
 
 /// The four words of a mesh instance's `data[0]`: BVH root, first triangle record, first
@@ -31,13 +31,19 @@ fn triangle(buffers: &SceneBuffers, base: u32, triangle: u32) -> ([Vec3; 3], [u3
 /// error bound `origin_err`) meets within (0, t_max), by the watertight test of the
 /// `triangles` list, with its error bound: its `face` is the triangle's index (in BVH order),
 /// its normal `(b - a) × (c - a)` and its side (both reversed under `FLAG_FLIP_WINDING`).
+/// Unless `face` is `NONE`, only triangle `face` (the surface of a hit a walk found:
+/// `query_scene`; the twin's walk starts with that triangle alone and no node to visit).
 pub fn intersect_mesh(
     buffers: &SceneBuffers,
     prim: &PrimitiveRecord,
     ray: &Ray,
     origin_err: Vec3,
     t_max: f32,
+    face: u32,
 ) -> Option<ShapeHit> {
+    if face != NONE {
+        return mesh_triangle(buffers, prim, ray, origin_err, face, t_max);
+    }
     let [root, _, _, _] = mesh_words(prim);
     let mut best: Option<ShapeHit> = None;
     traverse_from(

@@ -65,15 +65,17 @@ fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
     calls + (1 + 8) * per_call.min(per_lane)
 }
 
-/// Chunk iterations of one closest-hit or any-hit query: a walk of the tree and the unbounded
-/// primitives, each test running the shape loops and, in a kernel with meshes, a mesh
-/// instance's walk of its mesh (run once with no lane in it when the primitive is no mesh);
-/// and after a closest hit the shape loops once more, the surface's test (`primitive_surface`).
-fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
+/// Chunk iterations of one closest-hit query (`closest`) or any-hit query: a walk of the tree
+/// and the unbounded primitives, each test running the shape loops and, in a kernel with
+/// meshes, a mesh instance's walk of its mesh (run once with no lane in it when the primitive
+/// is no mesh); a closest hit's surface is one more test in the walk's loop, a group of its own
+/// as an unbounded primitive's (`query_scene`).
+fn query(buffers: &SceneBuffers, kernel: &Variant, closest: bool) -> u64 {
     let header = &buffers.header;
     let nodes = u64::from(header.node_count);
     let bounded = u64::from(header.bounded_count);
-    let unbounded = u64::from(header.primitive_count.saturating_sub(header.bounded_count));
+    let unbounded =
+        u64::from(header.primitive_count.saturating_sub(header.bounded_count)) + u64::from(closest);
     let triangles = buffers
         .primitives
         .iter()
@@ -86,7 +88,7 @@ fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     } else {
         0
     };
-    walk(nodes, bounded, unbounded, shape_loops(kernel) + mesh) + shape_loops(kernel)
+    walk(nodes, bounded, unbounded, shape_loops(kernel) + mesh)
 }
 
 /// Iterations of a segment's lookups with loops, in a kernel that compiles them: up to four
@@ -111,12 +113,13 @@ fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
 /// each holding both the any-hit query and a closest-hit query through a boundary) and the
 /// lookups; and the sample loop's turn.
 pub fn per_sample(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
-    let (crossings, queries) = if kernel.uses("USE_MEDIA") {
+    let (crossings, closest, any) = if kernel.uses("USE_MEDIA") {
         let crossings = u64::from(MEDIUM_CROSSINGS);
-        (crossings, 1 + 2 * crossings)
+        (crossings, 1 + crossings, crossings)
     } else {
-        (1, 2)
+        (1, 1, 1)
     };
-    let segment = queries * query(buffers, kernel) + crossings + lookups(buffers, kernel) + 1;
+    let queries = closest * query(buffers, kernel, true) + any * query(buffers, kernel, false);
+    let segment = queries + crossings + lookups(buffers, kernel) + 1;
     u64::from(buffers.header.max_depth.max(1)) * segment + 1
 }
