@@ -177,7 +177,7 @@ fn walk_take(w: ptr<function, Walk>) -> u32 {
 }
 
 // The walk's next primitive, one at a time: its group's next, else the next group's first; NONE
-// when the walk is over. A mesh's walk takes its triangles so (intersect_mesh, mesh_occludes):
+// when the walk is over. A mesh's walk takes its triangles so (intersect_mesh):
 // measured, testing a mesh's groups in a loop of their own was slower there, the lanes' groups of
 // triangles being of unequal sizes.
 fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
@@ -223,25 +223,15 @@ fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
 }
 
 // One primitive against a world ray, in its object space (object_ray_of); a mesh instance
-// walks its mesh's own tree, or tests only its triangle `face` unless that is NONE.
-fn intersect_primitive(index: u32, ray: Ray, t_max: f32, face: u32) -> ShapeHit {
+// walks its mesh's own tree, or tests only its triangle `face` unless that is NONE, and with
+// `any` stops at the first triangle it meets.
+fn intersect_primitive(index: u32, ray: Ray, t_max: f32, face: u32, any: bool) -> ShapeHit {
     let prim = load_primitive(index);
     let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return intersect_mesh(prim, o.ray, o.err, t_max, face);
+        return intersect_mesh(prim, o.ray, o.err, t_max, face, any);
     }
     return intersect_shape(prim, o.ray, o.err, t_max);
-}
-
-// Whether primitive `index` meets the world ray within (0, t_max): intersect_primitive's test,
-// but a mesh instance stops at the first triangle it meets (the twin of the CPU's `blocks`).
-fn primitive_occludes(index: u32, ray: Ray, t_max: f32) -> bool {
-    let prim = load_primitive(index);
-    let o = object_ray_of(prim, ray);
-    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return mesh_occludes(prim, o.ray, o.err, t_max);
-    }
-    return intersect_shape(prim, o.ray, o.err, t_max).valid;
 }
 
 // What a walk keeps of the nearest primitive met: its distance, index, and `face` (a mesh
@@ -252,8 +242,8 @@ struct SceneQuery {
     face: u32,
 }
 
-// The result of a closest-hit query: the nearest primitive met (NONE: none) and its
-// object-space surface there.
+// The result of a query: the nearest primitive met (NONE: none) and its object-space surface
+// there; of an any-hit query, the first met and its test's hit.
 struct SceneHit {
     primitive: u32,
     surface: ShapeHit,
@@ -278,7 +268,8 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
 }
 
 // Walks the tree, then the unbounded primitives, for the nearest hit, and tests that primitive
-// once more for its surface. The scene's tree is at node 0 when it has bounded primitives;
+// once more for its surface; with `any`, an any-hit query, it stops at the first primitive met
+// (a shadow ray's: mesh instances stop at their first triangle), and keeps its test's hit. The scene's tree is at node 0 when it has bounded primitives;
 // without any, node 0 is a mesh's root (the meshes' trees follow the scene's), so only
 // `header.bounded_count` says whether there is a tree to walk. One loop over all of it, with one
 // call of intersect_primitive, so that the intersection code is inlined once per query (a
@@ -288,7 +279,7 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
 // its first within (0, infinity) when it lies below t), a mesh instance's one triangle `face`.
 // It returns from inside the loop, so that no surface is carried through the walk. The twin of
 // the CPU's `query_scene`.
-fn query_scene(ray: Ray, t_max_in: f32) -> SceneHit {
+fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneHit {
     var best = SceneQuery(0.0, NONE, 0u);
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
@@ -314,8 +305,8 @@ fn query_scene(ray: Ray, t_max_in: f32) -> SceneHit {
                 bound = T_FAR;
                 face = best.face;
             }
-            let h = intersect_primitive(index, ray, bound, face);
-            if surfacing {
+            let h = intersect_primitive(index, ray, bound, face, any);
+            if surfacing || (any && h.valid) {
                 return SceneHit(index, h);
             }
             if h.valid {
@@ -342,12 +333,34 @@ struct Hit {
     face: u32,                  // cuboid face or mesh triangle: the light is prim.light + face
 }
 
+fn miss_hit() -> Hit {
+    return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
+}
+
+// An object-space surface `h` of `prim` in world space at `time`: its point, the point's error
+// bound and the unit geometric normal. `transform` is the primitive's, unless it has none.
+struct WorldSurface {
+    p: vec3<f32>,
+    err: vec3<f32>,
+    n: vec3<f32>,
+}
+
+fn world_surface(prim: PrimitiveRecord, transform: TransformRecord, h: ShapeHit, time: f32) -> WorldSurface {
+    if has_transform(prim) {
+        let w = point_to_world_at(transform, h.p, h.err, time);
+        let n = normal_to_world(transform.object_from_world, h.n);
+        return WorldSurface(w.p, w.err, n / vec_length(n));
+    }
+    return WorldSurface(h.p, h.err, h.n / vec_length(h.n));
+}
+
+// The closest hit of a world ray within (0, t_max), its surface in world space with its
+// shading normal and texture coordinates.
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
-    let miss = Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
-    let q = query_scene(ray, t_max);
+    let q = query_scene(ray, t_max, false);
     // An invalid surface is not reached: the same test meets the same root again.
     if q.primitive == NONE || !q.surface.valid {
-        return miss;
+        return miss_hit();
     }
     let prim = load_primitive(q.primitive);
     var transform: TransformRecord;
@@ -364,46 +377,32 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     } else if reads_uv(load_material(prim.material)) {
         uv = surface_uv(prim, h);
     }
-    var p = h.p;
-    var err = h.err;
-    var n = h.n;
+    let w = world_surface(prim, transform, h, ray.time);
     var s = shading;
     if has_transform(prim) {
-        let w = point_to_world_at(transform, h.p, h.err, ray.time);
-        p = w.p;
-        err = w.err;
-        n = normal_to_world(transform.object_from_world, h.n);
         s = normal_to_world(transform.object_from_world, shading);
     }
-    n = n / vec_length(n);
     // The shading normal on the geometric normal's side.
     s = s / vec_length(s);
-    if dot(s, n) < 0.0 {
+    if dot(s, w.n) < 0.0 {
         s = -s;
     }
-    return Hit(true, q.primitive, h.t, p, err, n, h.front, s, uv, prim.material, h.face);
+    return Hit(true, q.primitive, h.t, w.p, w.err, w.n, h.front, s, uv, prim.material, h.face);
 }
 
-// Whether anything meets the ray within (0, t_max): an any-hit walk of the tree, then the
-// unbounded primitives, in one loop as query_scene's, that stops at the first occluder and keeps
-// no hit (the twin of the CPU's `occluded`).
-fn occluded(ray: Ray, t_max: f32) -> bool {
-    var walk = start_walk(0u, ray);
-    var walking = header.bounded_count > 0u;
-    var unbounded = header.bounded_count;
-    loop {
-        if !next_group(&walk, &walking, &unbounded, t_max) {
-            return false;
-        }
-        loop {
-            if walk.prims.y == 0u {
-                break;
-            }
-            if primitive_occludes(walk_take(&walk), ray, t_max) {
-                return true;
-            }
-        }
+// The hit of query `q` of a shadow ray as far as the ray needs it to cross a boundary (its
+// distance, material, side, and point, error bound and normal in world space): no shading
+// normal (the geometric one) or texture coordinates. The twin of the CPU's `boundary_hit`.
+fn boundary_hit(q: SceneHit, ray: Ray) -> Hit {
+    if q.primitive == NONE || !q.surface.valid {
+        return miss_hit();
     }
-    // Not reached: the loop ends only by returning.
-    return false;
+    let prim = load_primitive(q.primitive);
+    var transform: TransformRecord;
+    if has_transform(prim) {
+        transform = load_transform(prim.transform);
+    }
+    let h = q.surface;
+    let w = world_surface(prim, transform, h, ray.time);
+    return Hit(true, q.primitive, h.t, w.p, w.err, w.n, h.front, w.n, vec2<f32>(0.0), prim.material, h.face);
 }

@@ -83,9 +83,10 @@ fn sample_hg(g: f32, d: vec3<f32>, u: f32, v: f32) -> vec4<f32> {
 
 // The fraction of the light of `ls` reaching the start of `shadow_in`, which starts in
 // `medium_in`: 0 behind an opaque surface or glass, else exp(-density * length) over each
-// medium's segment, through index-matched boundaries. Without media it is one any-hit query
-// (`occluded`, which stops at the first occluder), as the CPU twin has it. Counts the rays it
-// traces.
+// medium's segment, through index-matched boundaries. One query a crossing, the same call
+// either way so that the kernel inlines one (a shadow ray's any-hit query without media, which
+// stops at the first occluder; else a closest hit, each boundary in turn), as the CPU twin has
+// it. Counts the rays it traces.
 fn shadow_transmittance(shadow_in: Ray, ls: LightSample, medium_in: u32) -> f32 {
     var t_max = 1.0 - SHADOW_EPSILON;
     var t_miss = 1.0;
@@ -98,13 +99,15 @@ fn shadow_transmittance(shadow_in: Ray, ls: LightSample, medium_in: u32) -> f32 
     var tr = 1.0;
     for (var crossing = 0u; crossing < MEDIUM_CROSSINGS; crossing++) {
         rays_traced += 1u;
-        if !USE_MEDIA || header.media == 0u {
-            if occluded(ray, t_max) {
+        let any = !USE_MEDIA || header.media == 0u;
+        let q = query_scene(ray, t_max, any);
+        if any {
+            if q.primitive != NONE {
                 return 0.0;
             }
             return 1.0;
         }
-        let hit = closest_hit(ray, t_max);
+        let hit = boundary_hit(q, ray);
         if medium != NONE {
             // Without a hit the segment runs to the light's point (t = 1) or to infinity.
             var t = t_miss;

@@ -14,8 +14,9 @@ fn mesh_words(prim: PrimitiveRecord) -> vec4<u32> {
 // error bound: its `face` is the triangle's index (in BVH order), its normal (b - a) x (c - a)
 // and its side (both reversed under FLAG_FLIP_WINDING). Unless `face` is NONE, only triangle
 // `face` (the surface of a hit a walk found: query_scene): the walk then starts with that
-// triangle alone in its group and no node to visit.
-fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32, face: u32) -> ShapeHit {
+// triangle alone in its group and no node to visit. With `any` (a shadow ray's), it stops at
+// the first triangle it meets.
+fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32, face: u32, any: bool) -> ShapeHit {
     let words = mesh_words(prim);
     var best = no_hit();
     var t_max = t_max_in;
@@ -33,6 +34,9 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_
         if h.valid {
             best = h;
             t_max = h.t;
+            if any {
+                break;
+            }
         }
     }
     return best;
@@ -50,25 +54,6 @@ fn mesh_triangle(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, index: 
         h.front = !h.front;
     }
     return h;
-}
-
-// Whether any triangle of a mesh instance meets the object-space ray within (0, t_max):
-// intersect_mesh's test, stopping at the first triangle it meets (the twin of mesh_blocks).
-fn mesh_occludes(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max: f32) -> bool {
-    let words = mesh_words(prim);
-    var walk = start_walk(words.x, ray);
-    loop {
-        let index = walk_next(&walk, t_max);
-        if index == NONE {
-            return false;
-        }
-        let r = words.y + 3u * index;
-        if intersect_triangle(load_geometry(r).xyz, load_geometry(r + 1u).xyz, load_geometry(r + 2u).xyz, ray, origin_err, t_max).valid {
-            return true;
-        }
-    }
-    // Not reached: the loop ends only by returning.
-    return false;
 }
 
 // The object-space shading normal (not unit) and texture coordinates at a mesh hit.

@@ -256,7 +256,7 @@ fn the_bvh_bounds_every_moving_primitive_where_it_is_at_any_time() {
             let mut brute: Option<(u32, f32)> = None;
             for i in 0..buffers.header.primitive_count {
                 let t_max = brute.map_or(T_FAR, |b| b.1);
-                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE) {
+                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE, false) {
                     brute = Some((i, h.t));
                 }
             }
@@ -268,7 +268,7 @@ fn the_bvh_bounds_every_moving_primitive_where_it_is_at_any_time() {
                 let prim = &buffers.primitives[i as usize];
                 let moves = prim.transform != NONE;
                 moved_hits += u32::from(
-                    moves && intersect_primitive(&buffers, i, &still, T_FAR, NONE).is_none(),
+                    moves && intersect_primitive(&buffers, i, &still, T_FAR, NONE, false).is_none(),
                 );
             }
         }

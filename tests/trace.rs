@@ -1073,7 +1073,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
         let mut brute: Option<(u32, f32)> = None;
         for i in 0..buffers.header.primitive_count {
             let t_max = brute.map_or(T_FAR, |b| b.1);
-            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE) {
+            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE, false) {
                 brute = Some((i, h.t));
             }
         }
@@ -1089,7 +1089,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
             &ray,
             T_FAR,
             |i, t_max| {
-                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE) {
+                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE, false) {
                     ours = Some((i, h.t));
                     return Some(h.t);
                 }
@@ -1101,7 +1101,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
             obvhs::ray::Ray::new_inf(origin.into(), d.into()),
             &mut hit,
             |r, i| {
-                intersect_primitive(&buffers, i as u32, &ray, r.tmax, NONE)
+                intersect_primitive(&buffers, i as u32, &ray, r.tmax, NONE, false)
                     .map_or(f32::INFINITY, |h| h.t)
             },
         );
@@ -1502,7 +1502,7 @@ fn a_shadow_ray_leaves_both_its_surfaces_however_short() {
     // the light point's rounding (its coordinates are in the thousands), so only moving the
     // ray's end off the light's surface by that point's error bound keeps the light from
     // shadowing itself. The ray's start leaves its own surface the same way.
-    use raytracer::cpu::intersect::occluded;
+    use raytracer::cpu::intersect::query_scene;
     use raytracer::cpu::lights::sample_light;
     use raytracer::cpu::ray::{spawn_ray_to, SHADOW_EPSILON};
     let ops = [
@@ -1553,7 +1553,7 @@ fn a_shadow_ray_leaves_both_its_surfaces_however_short() {
         )
         .expect("the light faces the point");
         let ray = spawn_ray_to(x, Vec3::ZERO, n, ls.point, ls.point_err, ls.normal, 0.0);
-        blocked += occluded(&buffers, &ray, 1.0 - SHADOW_EPSILON) as u32;
+        blocked += query_scene(&buffers, &ray, 1.0 - SHADOW_EPSILON, true).is_some() as u32;
     }
     assert_eq!(
         blocked, 0,

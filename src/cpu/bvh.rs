@@ -224,7 +224,7 @@ impl Walk {
 /// Walks the tree for `ray` with a stack of `stack` entries, calling `visit(primitive,
 /// t_max)` for every primitive of every leaf the ray's box test reaches, with the current
 /// `t_max`; `visit` returns the new `t_max` (a closest-hit search shrinks it) or None to stop
-/// the walk (an any-hit search). Group by group, as WGSL's `query_scene` and `occluded`.
+/// the walk (an any-hit search). Group by group, as WGSL's `query_scene`.
 pub fn traverse(
     nodes: &[CwBvhNode],
     stack: usize,

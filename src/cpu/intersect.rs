@@ -4,7 +4,7 @@
 //! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
 use super::bvh::{stack_of, traverse};
-use super::mesh::{intersect_mesh, mesh_blocks, mesh_surface};
+use super::mesh::{intersect_mesh, mesh_surface};
 use super::ray::{Ray, T_FAR};
 use super::shapes::{intersect_shape, ShapeHit};
 use super::texture::reads_uv;
@@ -60,18 +60,20 @@ fn object_ray(transform: Option<&TransformRecord>, ray: &Ray) -> (Ray, Vec3) {
 }
 
 /// Tests one primitive in its object space; a mesh instance walks its mesh's own tree, or tests
-/// only its triangle `face` unless that is `NONE`.
+/// only its triangle `face` unless that is `NONE`, and with `any` stops at the first triangle
+/// it meets.
 pub fn intersect_primitive(
     buffers: &SceneBuffers,
     index: u32,
     ray: &Ray,
     t_max: f32,
     face: u32,
+    any: bool,
 ) -> Option<ShapeHit> {
     let prim = &buffers.primitives[index as usize];
     let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
     if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
-        intersect_mesh(buffers, prim, &object_ray, origin_err, t_max, face)
+        intersect_mesh(buffers, prim, &object_ray, origin_err, t_max, face, any)
     } else {
         intersect_shape(prim, &object_ray, origin_err, t_max)
     }
@@ -86,8 +88,8 @@ pub struct SceneQuery {
     pub face: u32,
 }
 
-/// The result of a closest-hit query: the nearest primitive met and its object-space surface
-/// there.
+/// The result of a query: the nearest primitive met and its object-space surface there; of an
+/// any-hit query, the first met and its test's hit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneHit {
     pub primitive: u32,
@@ -109,49 +111,85 @@ fn scene_nodes(buffers: &SceneBuffers) -> &[CwBvhNode] {
 /// test once more, last, with no bound on the distance, which meets the same root (the first a
 /// test finds within (0, t) is its first within (0, ∞) when it lies below t), a mesh instance's
 /// one triangle `face` (the twin makes it the last turn of the walk's loop, so that it compiles
-/// one copy of the tests).
-pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<SceneHit> {
+/// one copy of the tests). With `any`, an any-hit query (a shadow ray's), it stops at the first
+/// primitive met, a mesh instance at its first triangle, and keeps its test's hit.
+pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32, any: bool) -> Option<SceneHit> {
     let kept = |primitive: u32, h: ShapeHit| SceneQuery {
         primitive,
         t: h.t,
         face: h.face,
     };
     let mut best: Option<SceneQuery> = None;
+    let mut first: Option<SceneHit> = None;
     traverse(
         scene_nodes(buffers),
         stack_of(buffers),
         ray,
         t_max,
         |index, t| {
-            if let Some(h) = intersect_primitive(buffers, index, ray, t, NONE) {
-                best = Some(kept(index, h));
-                return Some(h.t);
+            let Some(h) = intersect_primitive(buffers, index, ray, t, NONE, any) else {
+                return Some(t);
+            };
+            if any {
+                first = Some(SceneHit {
+                    primitive: index,
+                    surface: h,
+                });
+                return None;
             }
-            Some(t)
+            best = Some(kept(index, h));
+            Some(h.t)
         },
     );
+    if first.is_some() {
+        return first;
+    }
     let mut t_best = best.map_or(t_max, |q| q.t);
     for index in buffers.header.bounded_count..buffers.header.primitive_count {
-        if let Some(h) = intersect_primitive(buffers, index, ray, t_best, NONE) {
+        if let Some(h) = intersect_primitive(buffers, index, ray, t_best, NONE, any) {
+            if any {
+                return Some(SceneHit {
+                    primitive: index,
+                    surface: h,
+                });
+            }
             best = Some(kept(index, h));
             t_best = h.t;
         }
     }
     let q = best?;
-    let surface = intersect_primitive(buffers, q.primitive, ray, T_FAR, q.face)?;
+    let surface = intersect_primitive(buffers, q.primitive, ray, T_FAR, q.face, false)?;
     Some(SceneHit {
         primitive: q.primitive,
         surface,
     })
 }
 
+/// An object-space surface `h` of `prim` in world space at `time`: its point, the point's
+/// error bound and the unit geometric normal. `transform` is the primitive's.
+fn world_surface(
+    transform: Option<&TransformRecord>,
+    h: &ShapeHit,
+    time: f32,
+) -> (Vec3, Vec3, Vec3) {
+    let (p, err, n) = match transform {
+        None => (h.p, h.err, h.n),
+        Some(transform) => {
+            let (p, err) = point_to_world_at(transform, h.p, h.err, time);
+            (p, err, normal_to_world(transform, h.n))
+        }
+    };
+    (p, err, n / n.length())
+}
+
 /// The nearest primitive the ray meets within (0, t_max), with its world-space point, error
-/// bound and normal; a moving primitive where it is at the ray's time.
+/// bound and normal, shading normal and texture coordinates; a moving primitive where it is at
+/// the ray's time.
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
     let SceneHit {
         primitive: index,
         surface: h,
-    } = query_scene(buffers, ray, t_max)?;
+    } = query_scene(buffers, ray, t_max, false)?;
     let prim = &buffers.primitives[index as usize];
     let transform = transform_of(buffers, prim);
     let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
@@ -161,19 +199,8 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     } else {
         (h.n, Vec2::ZERO)
     };
-    let (p, err, n, s) = match transform {
-        None => (h.p, h.err, h.n, shading),
-        Some(transform) => {
-            let (p, err) = point_to_world_at(transform, h.p, h.err, ray.time);
-            (
-                p,
-                err,
-                normal_to_world(transform, h.n),
-                normal_to_world(transform, shading),
-            )
-        }
-    };
-    let n = n / n.length();
+    let (p, err, n) = world_surface(transform, &h, ray.time);
+    let s = transform.map_or(shading, |t| normal_to_world(t, shading));
     // The shading normal on the geometric normal's side (a file's vertex normals may disagree
     // with its winding).
     let s = s / s.length();
@@ -191,38 +218,26 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     })
 }
 
-/// Whether primitive `index` meets the world ray within (0, t_max): `intersect_primitive`'s
-/// test, but a mesh instance stops at the first triangle it meets (`mesh_blocks`).
-pub fn blocks(buffers: &SceneBuffers, index: u32, ray: &Ray, t_max: f32) -> bool {
+/// The hit of query `q` of a shadow ray as far as the ray needs it to cross a boundary (its
+/// distance, material, side, and point, error bound and normal in world space): the geometric
+/// normal for the shading one, no texture coordinates.
+pub fn boundary_hit(buffers: &SceneBuffers, q: Option<SceneHit>, ray: &Ray) -> Option<Hit> {
+    let SceneHit {
+        primitive: index,
+        surface: h,
+    } = q?;
     let prim = &buffers.primitives[index as usize];
-    let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
-    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
-        mesh_blocks(buffers, prim, &object_ray, origin_err, t_max)
-    } else {
-        intersect_shape(prim, &object_ray, origin_err, t_max).is_some()
-    }
-}
-
-/// Whether any primitive meets the ray within (0, t_max): an any-hit search that stops at the
-/// first occluder, keeping no hit (the shadow rays' query).
-pub fn occluded(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> bool {
-    let mut blocked = false;
-    traverse(
-        scene_nodes(buffers),
-        stack_of(buffers),
-        ray,
-        t_max,
-        |index, t| {
-            if blocks(buffers, index, ray, t) {
-                blocked = true;
-                return None;
-            }
-            Some(t)
-        },
-    );
-    if blocked {
-        return true;
-    }
-    (buffers.header.bounded_count..buffers.header.primitive_count)
-        .any(|index| blocks(buffers, index, ray, t_max))
+    let (p, err, n) = world_surface(transform_of(buffers, prim), &h, ray.time);
+    Some(Hit {
+        primitive: index,
+        t: h.t,
+        p,
+        err,
+        normal: n,
+        front: h.front,
+        shading_normal: n,
+        uv: Vec2::ZERO,
+        material: prim.material,
+        face: h.face,
+    })
 }

@@ -11,7 +11,7 @@
 //! and a medium may fill glass; media inside other media's boundaries do not nest (inside a
 //! boundary the medium is that boundary's alone).
 
-use super::intersect::{closest_hit, occluded};
+use super::intersect::{boundary_hit, query_scene};
 use super::lights::LightSample;
 use super::ray::{offset_ray_origin, spawn_ray_to, Ray, SHADOW_EPSILON, T_FAR};
 use super::sampling::to_world;
@@ -103,9 +103,10 @@ pub fn sample_hg(g: f32, d: Vec3, u: f32, v: f32) -> (Vec3, f32) {
 /// The fraction of the light of `ls` that reaches the start of the shadow ray `shadow`, which
 /// starts in `medium`: 0 when an opaque surface (or glass) is in the way, else the product of
 /// exp(-σ_t·length) over the segments it travels in each medium, crossing index-matched
-/// boundaries (each crossing traced as one more ray from the boundary's far side). Without
-/// media in the scene it is the any-hit query alone (one query in the loop, as the twin has
-/// it). Returns it and the rays traced.
+/// boundaries (each crossing traced as one more ray from the boundary's far side). One query a
+/// crossing, the same call either way, as the twin has it (so that the kernel inlines one): an
+/// any-hit query without media in the scene, which stops at the first occluder; else a closest
+/// hit, each boundary in turn. Returns it and the rays traced.
 pub fn shadow_transmittance(
     buffers: &SceneBuffers,
     shadow: Ray,
@@ -120,11 +121,12 @@ pub fn shadow_transmittance(
     let (mut ray, mut medium, mut tr) = (shadow, medium, 1.0f32);
     for crossing in 0..MEDIUM_CROSSINGS {
         let rays = crossing + 1;
-        if buffers.header.media == 0 {
-            let blocked = occluded(buffers, &ray, t_max);
-            return (if blocked { 0.0 } else { 1.0 }, rays);
+        let any = buffers.header.media == 0;
+        let q = query_scene(buffers, &ray, t_max, any);
+        if any {
+            return (if q.is_some() { 0.0 } else { 1.0 }, rays);
         }
-        let hit = closest_hit(buffers, &ray, t_max);
+        let hit = boundary_hit(buffers, q, &ray);
         if medium != NONE {
             // Without a hit the segment runs to the light's point (t = 1) or to infinity.
             let t = hit.map_or(t_miss, |h| h.t);

@@ -32,7 +32,8 @@ fn triangle(buffers: &SceneBuffers, base: u32, triangle: u32) -> ([Vec3; 3], [u3
 /// `triangles` list, with its error bound: its `face` is the triangle's index (in BVH order),
 /// its normal `(b - a) × (c - a)` and its side (both reversed under `FLAG_FLIP_WINDING`).
 /// Unless `face` is `NONE`, only triangle `face` (the surface of a hit a walk found:
-/// `query_scene`; the twin's walk starts with that triangle alone and no node to visit).
+/// `query_scene`; the twin's walk starts with that triangle alone and no node to visit). With
+/// `any` (a shadow ray's) it stops at the first triangle it meets.
 pub fn intersect_mesh(
     buffers: &SceneBuffers,
     prim: &PrimitiveRecord,
@@ -40,6 +41,7 @@ pub fn intersect_mesh(
     origin_err: Vec3,
     t_max: f32,
     face: u32,
+    any: bool,
 ) -> Option<ShapeHit> {
     if face != NONE {
         return mesh_triangle(buffers, prim, ray, origin_err, face, t_max);
@@ -55,7 +57,7 @@ pub fn intersect_mesh(
         |index, t| {
             if let Some(h) = mesh_triangle(buffers, prim, ray, origin_err, index, t) {
                 best = Some(h);
-                return Some(h.t);
+                return if any { None } else { Some(h.t) };
             }
             Some(t)
         },
@@ -83,36 +85,6 @@ pub fn mesh_triangle(
         h.front = !h.front;
     }
     Some(h)
-}
-
-/// Whether any triangle of a mesh instance meets the object-space `ray` within (0, t_max):
-/// `intersect_mesh`'s test, stopping at the first triangle it meets (the winding flag does not
-/// change whether a triangle is met).
-pub fn mesh_blocks(
-    buffers: &SceneBuffers,
-    prim: &PrimitiveRecord,
-    ray: &Ray,
-    origin_err: Vec3,
-    t_max: f32,
-) -> bool {
-    let [root, base, _, _] = mesh_words(prim);
-    let mut blocked = false;
-    traverse_from(
-        &buffers.bvh_nodes,
-        root,
-        stack_of(buffers),
-        ray,
-        t_max,
-        |index, t| {
-            let ([a, b, c], _) = triangle(buffers, base, index);
-            if intersect_triangle(a, b, c, ray, origin_err, t).is_some() {
-                blocked = true;
-                return None;
-            }
-            Some(t)
-        },
-    );
-    blocked
 }
 
 /// The surface of a mesh instance at the object-space hit `hit`: the object-space shading

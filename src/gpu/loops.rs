@@ -35,7 +35,7 @@ fn shape_loops(kernel: &Variant) -> u64 {
 /// primitives in unary.
 const GROUP_PRIMITIVES: u64 = 24;
 
-/// Chunk iterations of one walk of the scene (`query_scene`, `occluded`): of a tree of `nodes`
+/// Chunk iterations of one walk of the scene (`query_scene`): of a tree of `nodes`
 /// nodes over `leaves` leaf primitives, then of `unbounded` primitives a group each, each test
 /// running `test` more: the loop over groups (one per node visit at most, and once more), in
 /// each turn `walk_next_group`'s loop (each iteration with `intersect_node`'s loop over 8
@@ -52,7 +52,7 @@ fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
     turns + (1 + 8) * visits + tests * (1 + test)
 }
 
-/// Chunk iterations of a mesh's walk (`intersect_mesh`, `mesh_occludes`) of a tree of `nodes`
+/// Chunk iterations of a mesh's walk (`intersect_mesh`) of a tree of `nodes`
 /// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned and
 /// once more, each turn with `walk_next`'s inner loop (`walk_next_group`'s, each iteration with
 /// `intersect_node`'s loop over 8 children). A lane's call runs at most every node visit, every
@@ -110,12 +110,12 @@ fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
 /// At most the loop iterations an 8-lane chunk of `kernel` runs for one sample of `buffers`:
 /// `max_depth` turns of the path loop, each a closest-hit query, a shadow ray in its own loop
 /// (one turn with an any-hit query; in a kernel with media up to `MEDIUM_CROSSINGS` turns,
-/// each holding both the any-hit query and a closest-hit query through a boundary) and the
-/// lookups; and the sample loop's turn.
+/// each one query, counted as a closest hit through a boundary, the longer) and the lookups;
+/// and the sample loop's turn.
 pub fn per_sample(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let (crossings, closest, any) = if kernel.uses("USE_MEDIA") {
         let crossings = u64::from(MEDIUM_CROSSINGS);
-        (crossings, 1 + crossings, crossings)
+        (crossings, 1 + crossings, 0)
     } else {
         (1, 1, 1)
     };
