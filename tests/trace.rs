@@ -1113,6 +1113,74 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
 }
 
 #[test]
+fn an_any_hit_query_meets_something_exactly_where_the_nearest_hit_lies_below_its_bound() {
+    // The shadow rays' query (`query_scene` with `any`, which stops at the first primitive it
+    // meets, a mesh instance at its first triangle) against the closest hit, on scenes of
+    // meshes placed by instances, shapes under transforms, a medium's boundary and planes:
+    // from the camera into the scene, it meets something within (0, bound) exactly when the
+    // nearest hit is below the bound (unbounded, just above the nearest hit, just below it),
+    // and what it meets lies at or beyond the nearest hit and below the bound.
+    use raytracer::cpu::intersect::query_scene;
+    use raytracer::cpu::rng::{path_key, random_f32};
+    let key = path_key(7, 0, 0, 0);
+    let mut counter = 0u32;
+    let mut next = || {
+        counter += 1;
+        random_f32(key, counter / 32, counter % 32)
+    };
+    for name in [
+        "mesh_instances.cfg",
+        "next_week_final.cfg",
+        "cornell.cfg",
+        "plane.cfg",
+    ] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join(name);
+        let loaded = raytracer::scene::load_file(&path).unwrap_or_else(|e| panic!("{e}"));
+        let buffers = flatten(&loaded.scene).unwrap();
+        let cam = &loaded.scene.camera;
+        let ahead = (cam.look_at - cam.look_from).normalize();
+        let (mut hits, mut misses) = (0, 0);
+        for _ in 0..2000 {
+            let spread = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 0.8;
+            let ray = Ray {
+                origin: cam.look_from,
+                direction: (ahead + spread).normalize(),
+                time: next(),
+            };
+            let nearest = query_scene(&buffers, &ray, T_FAR, false).map(|q| q.surface.t);
+            let mut bounds = vec![T_FAR];
+            if let Some(t) = nearest {
+                bounds.extend([t * 1.001, t * 0.999]);
+            }
+            for bound in bounds {
+                let any = query_scene(&buffers, &ray, bound, true).map(|q| q.surface.t);
+                let expected = nearest.is_some_and(|t| t < bound);
+                assert_eq!(
+                    any.is_some(),
+                    expected,
+                    "{name}: bound {bound}, ray {ray:?}"
+                );
+                if let (Some(a), Some(t)) = (any, nearest) {
+                    assert!(
+                        t <= a && a < bound,
+                        "{name}: met at {a}, nearest {t}, bound {bound}"
+                    );
+                }
+            }
+            if nearest.is_some() {
+                hits += 1;
+            } else {
+                misses += 1;
+            }
+        }
+        assert!(hits > 200, "{name}: {hits} hits");
+        println!("{name}: {hits} hits, {misses} misses");
+    }
+}
+
+#[test]
 fn a_sample_is_a_pure_function_of_seed_pixel_and_sample_index() {
     // Looking down at the floor, so that every camera ray hits something.
     let cam = camera(
