@@ -333,6 +333,15 @@ struct Hit {
     face: u32,                  // cuboid face or mesh triangle: the light is prim.light + face
 }
 
+// The transform of `prim`, read when it has one (unused, and zero, when it has none).
+fn transform_of(prim: PrimitiveRecord) -> TransformRecord {
+    var transform: TransformRecord;
+    if has_transform(prim) {
+        transform = load_transform(prim.transform);
+    }
+    return transform;
+}
+
 fn miss_hit() -> Hit {
     return Hit(false, NONE, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, vec3<f32>(0.0), vec2<f32>(0.0), NONE, 0u);
 }
@@ -363,10 +372,7 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
         return miss_hit();
     }
     let prim = load_primitive(q.primitive);
-    var transform: TransformRecord;
-    if has_transform(prim) {
-        transform = load_transform(prim.transform);
-    }
+    let transform = transform_of(prim);
     let h = q.surface;
     var shading = h.n;
     var uv = vec2<f32>(0.0);
@@ -398,10 +404,7 @@ fn boundary_hit(q: SceneHit, ray: Ray) -> Hit {
         return miss_hit();
     }
     let prim = load_primitive(q.primitive);
-    var transform: TransformRecord;
-    if has_transform(prim) {
-        transform = load_transform(prim.transform);
-    }
+    let transform = transform_of(prim);
     let h = q.surface;
     let w = world_surface(prim, transform, h, ray.time);
     return Hit(true, q.primitive, h.t, w.p, w.err, w.n, h.front, w.n, vec2<f32>(0.0), prim.material, h.face);

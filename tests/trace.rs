@@ -993,19 +993,24 @@ fn triangles_are_hit_inside_and_degenerate_ones_never() {
     );
 }
 
+/// A stream of uniform numbers in [0, 1) from the renderer's own generator, seeded by `seed`.
+fn uniform_numbers(seed: u32) -> impl FnMut() -> f32 {
+    use raytracer::cpu::rng::{path_key, random_f32};
+    let key = path_key(seed, 0, 0, 0);
+    let mut counter = 0u32;
+    move || {
+        counter += 1;
+        random_f32(key, counter / 32, counter % 32)
+    }
+}
+
 #[test]
 fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
     // Hundreds of spheres, boxes and triangles (some transformed) plus an unbounded plane; on
     // random rays, the BVH walk and a test of every primitive must agree on the primitive and
     // the distance (whose object-space computation is the same, so exactly).
     use raytracer::cpu::bvh::traverse;
-    use raytracer::cpu::rng::{path_key, random_f32};
-    let key = path_key(42, 0, 0, 0);
-    let mut counter = 0u32;
-    let mut next = || {
-        counter += 1;
-        random_f32(key, counter / 32, counter % 32)
-    };
+    let mut next = uniform_numbers(42);
     let mut objects = Vec::new();
     for i in 0..600 {
         let c = Vec3::new(
@@ -1121,13 +1126,7 @@ fn an_any_hit_query_meets_something_exactly_where_the_nearest_hit_lies_below_its
     // nearest hit is below the bound (unbounded, just above the nearest hit, just below it),
     // and what it meets lies at or beyond the nearest hit and below the bound.
     use raytracer::cpu::intersect::query_scene;
-    use raytracer::cpu::rng::{path_key, random_f32};
-    let key = path_key(7, 0, 0, 0);
-    let mut counter = 0u32;
-    let mut next = || {
-        counter += 1;
-        random_f32(key, counter / 32, counter % 32)
-    };
+    let mut next = uniform_numbers(7);
     for name in [
         "mesh_instances.cfg",
         "next_week_final.cfg",

@@ -204,18 +204,32 @@ pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit>
     // The shading normal on the geometric normal's side (a file's vertex normals may disagree
     // with its winding).
     let s = s / s.length();
-    Some(Hit {
+    let shading_normal = if s.dot(n) < 0.0 { -s } else { s };
+    Some(world_hit(index, prim, &h, (p, err, n), shading_normal, uv))
+}
+
+/// The `Hit` of primitive `index` (`prim`) at its object-space surface `h`, whose point, error
+/// bound and normal in world space are `world` (`world_surface`).
+fn world_hit(
+    index: u32,
+    prim: &PrimitiveRecord,
+    h: &ShapeHit,
+    (p, err, normal): (Vec3, Vec3, Vec3),
+    shading_normal: Vec3,
+    uv: Vec2,
+) -> Hit {
+    Hit {
         primitive: index,
         t: h.t,
         p,
         err,
-        normal: n,
+        normal,
         front: h.front,
-        shading_normal: if s.dot(n) < 0.0 { -s } else { s },
+        shading_normal,
         uv,
         material: prim.material,
         face: h.face,
-    })
+    }
 }
 
 /// The hit of query `q` of a shadow ray as far as the ray needs it to cross a boundary (its
@@ -228,16 +242,5 @@ pub fn boundary_hit(buffers: &SceneBuffers, q: Option<SceneHit>, ray: &Ray) -> O
     } = q?;
     let prim = &buffers.primitives[index as usize];
     let (p, err, n) = world_surface(transform_of(buffers, prim), &h, ray.time);
-    Some(Hit {
-        primitive: index,
-        t: h.t,
-        p,
-        err,
-        normal: n,
-        front: h.front,
-        shading_normal: n,
-        uv: Vec2::ZERO,
-        material: prim.material,
-        face: h.face,
-    })
+    Some(world_hit(index, prim, &h, (p, err, n), n, Vec2::ZERO))
 }
