@@ -235,7 +235,7 @@ fn intersect_primitive(index: u32, ray: Ray, t_max: f32, face: u32, any: bool) -
 }
 
 // What a walk keeps of the nearest primitive met: its distance, index, and `face` (a mesh
-// instance's triangle). The surface is computed once, after the walk (query_scene).
+// instance's triangle). The surface is computed once, in the walk's last turn (query_scene).
 struct SceneQuery {
     t: f32,
     primitive: u32,
@@ -269,8 +269,9 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
 
 // Walks the tree, then the unbounded primitives, for the nearest hit, and tests that primitive
 // once more for its surface; with `any`, an any-hit query, it stops at the first primitive met
-// (a shadow ray's: mesh instances stop at their first triangle), and keeps its test's hit. The scene's tree is at node 0 when it has bounded primitives;
-// without any, node 0 is a mesh's root (the meshes' trees follow the scene's), so only
+// (a shadow ray's: mesh instances stop at their first triangle), and keeps its test's hit. The
+// scene's tree is at node 0 when it has bounded primitives; without any, node 0 is a mesh's
+// root (the meshes' trees follow the scene's), so only
 // `header.bounded_count` says whether there is a tree to walk. One loop over all of it, with one
 // call of intersect_primitive, so that the intersection code is inlined once per query (a
 // software adapter compiles every inlined copy): the walk keeps of each test only its distance

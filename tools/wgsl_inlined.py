@@ -12,6 +12,7 @@ a scene's variant compiles less, but its dead arms are still inlined before they
 import collections
 import pathlib
 import re
+import signal
 import sys
 
 SHADERS = pathlib.Path(__file__).resolve().parent.parent / "shaders"
@@ -63,4 +64,5 @@ def main(names):
 
 
 if __name__ == "__main__":
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # quiet under `| head`
     main(sys.argv[1:])
