@@ -289,6 +289,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneHit {
     var surfacing = false;
     loop {
         if !next_group(&walk, &walking, &unbounded, t_max) {
+            // Nothing met; or (never: the surface's turn returns) the surface's turn is done.
             if surfacing || best.primitive == NONE {
                 break;
             }
