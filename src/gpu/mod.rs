@@ -30,6 +30,7 @@ pub mod readback;
 pub mod records;
 pub mod shader;
 pub mod source_map;
+pub mod specialise;
 pub mod stream;
 pub mod texels;
 pub mod timer;

@@ -3,7 +3,9 @@
 //! pipeline, created inside error scopes so a shader the device rejects is a `GpuError` that
 //! names the original file. It knows nothing of the scene's contents.
 
-use super::{device::scoped, records::TableAccess, shader, upload::SceneOnDevice, GpuError};
+use super::{
+    device::scoped, records::TableAccess, shader, specialise, upload::SceneOnDevice, GpuError,
+};
 use crate::layout::variant::Variant;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
@@ -178,13 +180,14 @@ fn entry(b: &Binding, tables: TableAccess) -> wgpu::BindGroupLayoutEntry {
 }
 
 /// Builds the pipeline of `variant`: the source with its stack size and the device's table
-/// access, its flags as pipeline-overridable constants (which naga folds before the backend
-/// sees the code, so the branches they close are not compiled). The backend's shader
-/// compilation happens here (a second or so on lavapipe).
+/// access, its flags set and the branches they close removed before the backend sees the
+/// module (`specialise`). The backend's shader compilation happens here (0.2-0.5 s on
+/// lavapipe with its shader cache warm).
 pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPipeline, GpuError> {
     let tables = TableAccess::of(&device.limits());
     let source = shader::source(variant.stack, tables);
-    let constants = variant.constants();
+    let module = specialise::module(&source, shader::ENTRY_POINT, &variant.constants())
+        .map_err(|report| GpuError::Validation(shader::rewrite_diagnostic(&report)))?;
     let created = scoped(device, || {
         let scene_entries: Vec<_> = SCENE_BINDINGS.iter().map(|b| entry(b, tables)).collect();
         let scene_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -203,7 +206,7 @@ pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPi
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("render.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(source.as_str().into()),
+            source: wgpu::ShaderSource::Naga(std::borrow::Cow::Owned(module)),
         });
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("render"),
@@ -211,7 +214,7 @@ pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPi
             module: &module,
             entry_point: Some(shader::ENTRY_POINT),
             compilation_options: wgpu::PipelineCompilationOptions {
-                constants: &constants,
+                constants: &[],
                 ..Default::default()
             },
             cache: None,

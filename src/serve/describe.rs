@@ -80,8 +80,9 @@ pub fn record_tables() -> Value {
 }
 
 /// The kernel of one scene (in `/api/scene`): the line that sizes its traversal stack, to put
-/// in place of the served source's `stackLine`, and its pipeline-overridable constants, as
-/// `gpu::pipeline::create` builds it.
+/// in place of the served source's `stackLine`, and its pipeline-overridable constants, the
+/// flags `gpu::pipeline::create` sets (which also prunes the branches they close; the page
+/// leaves their folding to the browser's compiler).
 pub fn kernel(variant: &Variant) -> Value {
     let constants: serde_json::Map<String, Value> = variant
         .constants()
