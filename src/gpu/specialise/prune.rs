@@ -200,12 +200,13 @@ impl Pruner<'_> {
                     continuing,
                     break_if,
                 } => {
+                    // What the loop may store is unknown everywhere in it, and `continuing` is
+                    // also reached from each `continue`: both start from the state on entry.
                     let stored = self.stored(&[&body, &continuing]);
                     vars.retain(|v, _| !stored.contains(v));
-                    let mut inside = vars.clone();
                     Statement::Loop {
-                        body: self.block(body, &mut inside),
-                        continuing: self.block(continuing, &mut inside),
+                        body: self.block(body, &mut vars.clone()),
+                        continuing: self.block(continuing, &mut vars.clone()),
                         break_if,
                     }
                 }
@@ -241,15 +242,15 @@ impl Pruner<'_> {
     }
 
     /// The arms of a branch whose arm is not known, each pruned from what is known before
-    /// it; after them, what any arm may store is no longer known.
+    /// it, less what any arm may store (a switch's case may fall through into the next); after
+    /// them, that is still not known.
     fn arms(&mut self, arms: Vec<Block>, vars: &mut Vars) -> Vec<Block> {
         let stored = self.stored(&arms.iter().collect::<Vec<_>>());
+        vars.retain(|v, _| !stored.contains(v));
         let pruned = arms
             .into_iter()
             .map(|arm| self.block(arm, &mut vars.clone()));
-        let pruned = pruned.collect();
-        vars.retain(|v, _| !stored.contains(v));
-        pruned
+        pruned.collect()
     }
 
     /// Follows a straight-line statement: the loads it emits of variables with known values,

@@ -73,6 +73,18 @@ fn a_variable_set_again_in_a_loop_is_not_known_inside_it() {
 }
 
 #[test]
+fn a_continuing_block_does_not_take_the_value_a_variable_has_at_the_body_s_end() {
+    // `continue` reaches `continuing` with `ready` false, the body's end with it true.
+    let body = "var ready = false;
+        loop {
+            if x > 0.0 { ready = false; continue; }
+            ready = true;
+            continuing { if !ready { out[0] = a(); } break if x > 2.0; }
+        }";
+    assert_eq!(left(body, false), ["a"]);
+}
+
+#[test]
 fn a_variable_an_unknown_branch_or_a_call_may_set_is_not_known_after_it() {
     let branch = "var lit = false; if x > 0.0 { lit = true; } if lit { out[0] = a(); }";
     assert_eq!(left(branch, false), ["a"]);
