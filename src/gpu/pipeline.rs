@@ -213,10 +213,8 @@ pub async fn create(device: &wgpu::Device, variant: &Variant) -> Result<RenderPi
             layout: Some(&layout),
             module: &module,
             entry_point: Some(shader::ENTRY_POINT),
-            compilation_options: wgpu::PipelineCompilationOptions {
-                constants: &[],
-                ..Default::default()
-            },
+            // The flags are set already (`specialise`): no constants are left to override.
+            compilation_options: Default::default(),
             cache: None,
         });
         RenderPipeline {

@@ -36,11 +36,12 @@ pub fn module(
     Ok(module)
 }
 
-/// naga's validation of `module`, whose spans are in `source`.
+/// naga's validation of `module`, whose spans are in `source`, as `build.rs` validates the
+/// kernel (no capability beyond WebGPU's; the device's own validation follows in wgpu).
 pub fn validate(module: &naga::Module, source: &str) -> Result<naga::valid::ModuleInfo, String> {
     naga::valid::Validator::new(
         naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::all(),
+        naga::valid::Capabilities::empty(),
     )
     .validate(module)
     .map_err(|e| e.emit_to_string(source))

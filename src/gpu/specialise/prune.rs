@@ -71,25 +71,35 @@ fn orphans_to_zero(function: &mut naga::Function, returns: &[Option<Handle<naga:
 
 /// The result expressions of the calls in `block`.
 fn calls(block: &Block, out: &mut HashSet<Handle<Expression>>) {
+    each_statement(block, &mut |statement| {
+        if let Statement::Call {
+            result: Some(r), ..
+        } = *statement
+        {
+            out.insert(r);
+        }
+    });
+}
+
+/// Calls `f` on every statement of `block`, those of its nested blocks too, outer first.
+pub fn each_statement(block: &Block, f: &mut impl FnMut(&Statement)) {
     for statement in block.iter() {
+        f(statement);
         match statement {
-            Statement::Call {
-                result: Some(r), ..
-            } => {
-                out.insert(*r);
-            }
-            Statement::Block(b) => calls(b, out),
+            Statement::Block(b) => each_statement(b, f),
             Statement::If { accept, reject, .. } => {
-                calls(accept, out);
-                calls(reject, out);
+                each_statement(accept, f);
+                each_statement(reject, f);
             }
             Statement::Loop {
                 body, continuing, ..
             } => {
-                calls(body, out);
-                calls(continuing, out);
+                each_statement(body, f);
+                each_statement(continuing, f);
             }
-            Statement::Switch { cases, .. } => cases.iter().for_each(|c| calls(&c.body, out)),
+            Statement::Switch { cases, .. } => {
+                cases.iter().for_each(|c| each_statement(&c.body, f))
+            }
             _ => {}
         }
     }
@@ -300,42 +310,20 @@ impl Pruner<'_> {
     fn stored(&self, blocks: &[&Block]) -> HashSet<Handle<LocalVariable>> {
         let mut stored = HashSet::new();
         for block in blocks {
-            block.iter().for_each(|s| self.writes(s, &mut stored));
+            each_statement(block, &mut |s| self.writes(s, &mut stored));
         }
         stored
     }
 
-    /// Adds the local variables that `statement` may write to `stored`: those it stores, those
-    /// it hands a call or an atomic by pointer, within nested blocks too.
+    /// Adds the local variables that `statement` itself may write to `stored`: those it
+    /// stores, those it hands a call or an atomic by pointer.
     fn writes(&self, statement: &Statement, stored: &mut HashSet<Handle<LocalVariable>>) {
-        let nested =
-            |b: &Block, stored: &mut HashSet<_>| b.iter().for_each(|s| self.writes(s, stored));
         match *statement {
             Statement::Store { pointer, .. } | Statement::Atomic { pointer, .. } => {
                 stored.extend(self.root(pointer));
             }
             Statement::Call { ref arguments, .. } => {
                 stored.extend(arguments.iter().filter_map(|&a| self.root(a)));
-            }
-            Statement::Block(ref b) => nested(b, stored),
-            Statement::If {
-                ref accept,
-                ref reject,
-                ..
-            } => {
-                nested(accept, stored);
-                nested(reject, stored);
-            }
-            Statement::Loop {
-                ref body,
-                ref continuing,
-                ..
-            } => {
-                nested(body, stored);
-                nested(continuing, stored);
-            }
-            Statement::Switch { ref cases, .. } => {
-                cases.iter().for_each(|c| nested(&c.body, stored))
             }
             _ => {}
         }

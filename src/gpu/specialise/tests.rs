@@ -96,28 +96,12 @@ fn a_variable_an_unknown_branch_or_a_call_may_set_is_not_known_after_it() {
 
 /// The statements of every function of `m`, nested ones counted.
 fn statements(m: &naga::Module) -> usize {
-    fn count(block: &naga::Block) -> usize {
-        block
-            .iter()
-            .map(|s| {
-                1 + match s {
-                    naga::Statement::Block(b) => count(b),
-                    naga::Statement::If { accept, reject, .. } => count(accept) + count(reject),
-                    naga::Statement::Loop {
-                        body, continuing, ..
-                    } => count(body) + count(continuing),
-                    naga::Statement::Switch { cases, .. } => {
-                        cases.iter().map(|c| count(&c.body)).sum()
-                    }
-                    _ => 0,
-                }
-            })
-            .sum()
+    let mut n = 0;
+    let functions = m.functions.iter().map(|(_, f)| f);
+    for f in functions.chain(m.entry_points.iter().map(|e| &e.function)) {
+        super::prune::each_statement(&f.body, &mut |_| n += 1);
     }
-    let functions = m.functions.iter().map(|(_, f)| count(&f.body));
-    functions
-        .chain(m.entry_points.iter().map(|e| count(&e.function.body)))
-        .sum()
+    n
 }
 
 #[test]
