@@ -18,11 +18,6 @@ override USE_TRANSFORM: bool = true;
 // Walks whose stack overflowed since render.wgsl last cleared it.
 var<private> bvh_overflows: u32;
 
-// Byte `i` (0..8) of a vec2<u32> holding 8 bytes little-endian.
-fn node_byte(v: vec2<u32>, i: u32) -> u32 {
-    return (v[i >> 2u] >> ((i & 3u) * 8u)) & 0xffu;
-}
-
 fn octant_inv4(d: vec3<f32>) -> u32 {
     var oct = 0u;
     if !(d.x < 0.0) {
@@ -55,17 +50,12 @@ fn make_node_ray(ray: Ray) -> NodeRay {
     );
 }
 
-// A child's quantised slab bounds along one axis, swapped for a negative direction.
-fn ordered_slab(q_min: u32, q_max: u32, negative: bool) -> vec2<f32> {
-    if negative {
-        return vec2<f32>(f32(q_max), f32(q_min));
-    }
-    return vec2<f32>(f32(q_min), f32(q_max));
-}
-
 // The node's hit mask: inner children at bit 24 + (slot ^ octant), leaf primitives in unary
 // at their offsets in bits 0..24. Every slab is widened by its rounding, gamma_9 (255
-// |adjusted_inv| + |adjusted_origin|), so that no box the exact ray meets is missed.
+// |adjusted_inv| + |adjusted_origin|), so that no box the exact ray meets is missed. The
+// children are tested four at a time in vec4s (`quad_hits`), children 0..4 then 4..8: each
+// child's the CPU twin's formulas, with no loop (a software adapter runs a loop's iterations
+// one after another, with its bookkeeping, and counts them against its loop cap).
 fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     let extent = vec3<f32>(
         bitcast<f32>((node.e_imask & 0xffu) << 23u),
@@ -75,30 +65,55 @@ fn intersect_node(node: CwBvhNode, ray: NodeRay, t_max: f32) -> u32 {
     let adjusted_inv = extent * ray.inv_direction;
     let adjusted_origin = (node.p - ray.origin) * ray.inv_direction;
     let slack = gamma(9.0) * (255.0 * abs(adjusted_inv) + abs(adjusted_origin));
-    let oct = ray.oct_inv4 & 0xffu;
-    var hit_mask = 0u;
-    for (var child = 0u; child < 8u; child++) {
-        let child_meta = node_byte(node.child_meta, child);
-        // Inner children have meta 24..32, the only values with both bits 3 and 4 set.
-        let is_inner = ((child_meta & (child_meta << 1u)) & 0x10u) != 0u;
-        var flip = 0u;
-        if is_inner {
-            flip = oct;
-        }
-        let bit_index = (child_meta ^ flip) & 0x1fu;
-        let child_bits = (child_meta >> 5u) & 0x7u;
-        let x = ordered_slab(node_byte(node.child_min_x, child), node_byte(node.child_max_x, child), ray.negative.x);
-        let y = ordered_slab(node_byte(node.child_min_y, child), node_byte(node.child_max_y, child), ray.negative.y);
-        let z = ordered_slab(node_byte(node.child_min_z, child), node_byte(node.child_max_z, child), ray.negative.z);
-        let t_lo = vec3<f32>(x.x, y.x, z.x) * adjusted_inv + adjusted_origin - slack;
-        let t_hi = vec3<f32>(x.y, y.y, z.y) * adjusted_inv + adjusted_origin + slack;
-        let t_enter = max(max(max(t_lo.x, t_lo.y), t_lo.z), 0.0);
-        let t_exit = min(min(min(t_hi.x, t_hi.y), t_hi.z), t_max);
-        if t_enter <= t_exit {
-            hit_mask |= child_bits << bit_index;
-        }
+    let slabs = SlabTerms(adjusted_inv, adjusted_origin, slack);
+    return quad_hits(node, 0u, ray, slabs, t_max) | quad_hits(node, 1u, ray, slabs, t_max);
+}
+
+// A node's slab terms for a ray: its quantised grid's step and origin in ray distance, and the
+// rounding each slab is widened by.
+struct SlabTerms {
+    adjusted_inv: vec3<f32>,
+    adjusted_origin: vec3<f32>,
+    slack: vec3<f32>,
+}
+
+// The quantised slab bounds of four children along one axis (bytes of `q_min`, `q_max`),
+// swapped for a negative direction: where the ray enters, where it leaves.
+struct QuadSlab {
+    enter: vec4<f32>,
+    exit: vec4<f32>,
+}
+
+fn quad_slab(q_min: u32, q_max: u32, negative: bool) -> QuadSlab {
+    let lo = vec4<f32>(unpack4xU8(q_min));
+    let hi = vec4<f32>(unpack4xU8(q_max));
+    if negative {
+        return QuadSlab(hi, lo);
     }
-    return hit_mask;
+    return QuadSlab(lo, hi);
+}
+
+// The hit bits of children 4 half .. 4 half + 4 of `node` (intersect_node).
+fn quad_hits(node: CwBvhNode, half: u32, ray: NodeRay, s: SlabTerms, t_max: f32) -> u32 {
+    let child_meta = unpack4xU8(node.child_meta[half]);
+    // Inner children have meta 24..32, the only values with both bits 3 and 4 set.
+    let is_inner = ((child_meta & (child_meta << vec4<u32>(1u))) & vec4<u32>(0x10u)) != vec4<u32>(0u);
+    let flip = select(vec4<u32>(0u), vec4<u32>(ray.oct_inv4 & 0xffu), is_inner);
+    let bit_index = (child_meta ^ flip) & vec4<u32>(0x1fu);
+    let child_bits = (child_meta >> vec4<u32>(5u)) & vec4<u32>(0x7u);
+    let x = quad_slab(node.child_min_x[half], node.child_max_x[half], ray.negative.x);
+    let y = quad_slab(node.child_min_y[half], node.child_max_y[half], ray.negative.y);
+    let z = quad_slab(node.child_min_z[half], node.child_max_z[half], ray.negative.z);
+    let t_enter = max(max(max(
+        x.enter * s.adjusted_inv.x + s.adjusted_origin.x - s.slack.x,
+        y.enter * s.adjusted_inv.y + s.adjusted_origin.y - s.slack.y),
+        z.enter * s.adjusted_inv.z + s.adjusted_origin.z - s.slack.z), vec4<f32>(0.0));
+    let t_exit = min(min(min(
+        x.exit * s.adjusted_inv.x + s.adjusted_origin.x + s.slack.x,
+        y.exit * s.adjusted_inv.y + s.adjusted_origin.y + s.slack.y),
+        z.exit * s.adjusted_inv.z + s.adjusted_origin.z + s.slack.z), vec4<f32>(t_max));
+    let bits = select(vec4<u32>(0u), child_bits << bit_index, t_enter <= t_exit);
+    return bits.x | bits.y | bits.z | bits.w;
 }
 
 // A walk of one tree in progress (the twin of the CPU's `Walk`): the ray's slab terms, the

@@ -527,55 +527,74 @@ fn slab_gap(face: f32, o: f32, e: f32) -> f32 {
     return 0.0;
 }
 
-fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
-    var t_near = -T_FAR;
-    var t_far = T_FAR;
-    var face_near = 0u;
-    var face_far = 0u;
-    for (var axis = 0u; axis < 3u; axis++) {
-        let o = ray.origin[axis];
-        let d = ray.direction[axis];
-        if d == 0.0 {
-            if o < box_min[axis] || o > box_max[axis] {
-                return no_hit();
-            }
-            continue;
+// The slabs of a cuboid clipped so far (`clip_slab`): where the ray enters and leaves them and
+// through which faces, and whether it misses them (parallel to a slab, outside it).
+struct Slabs {
+    t_near: f32,
+    t_far: f32,
+    face_near: u32,
+    face_far: u32,
+    missed: bool,
+}
+
+// `s` clipped by the slab of one axis: the ray's origin o and direction d along it, the faces
+// lo and hi (faces 2 axis and 2 axis + 1), the origin's error e.
+fn clip_slab(s: Slabs, o: f32, d: f32, lo: f32, hi: f32, e: f32, axis: u32) -> Slabs {
+    var r = s;
+    if d == 0.0 {
+        if o < lo || o > hi {
+            r.missed = true;
         }
-        let inv = 1.0 / d;
-        var t0 = slab_gap(box_min[axis], o, e[axis]) * inv;
-        var t1 = slab_gap(box_max[axis], o, e[axis]) * inv;
-        var f0 = 2u * axis;
-        var f1 = 2u * axis + 1u;
-        if t0 > t1 {
-            let ts = t0;
-            t0 = t1;
-            t1 = ts;
-            let fs = f0;
-            f0 = f1;
-            f1 = fs;
-        }
-        if t0 > t_near {
-            t_near = t0;
-            face_near = f0;
-        }
-        if t1 < t_far {
-            t_far = t1;
-            face_far = f1;
-        }
+        return r;
     }
-    if t_near > t_far {
+    let inv = 1.0 / d;
+    var t0 = slab_gap(lo, o, e) * inv;
+    var t1 = slab_gap(hi, o, e) * inv;
+    var f0 = 2u * axis;
+    var f1 = 2u * axis + 1u;
+    if t0 > t1 {
+        let ts = t0;
+        t0 = t1;
+        t1 = ts;
+        let fs = f0;
+        f0 = f1;
+        f1 = fs;
+    }
+    if t0 > r.t_near {
+        r.t_near = t0;
+        r.face_near = f0;
+    }
+    if t1 < r.t_far {
+        r.t_far = t1;
+        r.face_far = f1;
+    }
+    return r;
+}
+
+// The three slabs clipped one axis after another, with no loop: each axis's components are
+// named, not indexed.
+fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let o = ray.origin;
+    let d = ray.direction;
+    var slabs = Slabs(-T_FAR, T_FAR, 0u, 0u, false);
+    slabs = clip_slab(slabs, o.x, d.x, box_min.x, box_max.x, e.x, 0u);
+    slabs = clip_slab(slabs, o.y, d.y, box_min.y, box_max.y, e.y, 1u);
+    slabs = clip_slab(slabs, o.z, d.z, box_min.z, box_max.z, e.z, 2u);
+    let t_near = slabs.t_near;
+    let t_far = slabs.t_far;
+    if slabs.missed || t_near > t_far {
         return no_hit();
     }
     // Entering (from outside, the front) or leaving (from inside).
     var t = t_near;
-    var face = face_near;
+    var face = slabs.face_near;
     var front = true;
     if !in_range(t_near, t_max) {
         if !in_range(t_far, t_max) {
             return no_hit();
         }
         t = t_far;
-        face = face_far;
+        face = slabs.face_far;
         front = false;
     }
     let axis = face / 2u;

@@ -1049,7 +1049,7 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
     // CPU's film with the CPU's rays (a cut would fail the render or lose rays).
     let software = Budget::SOFTWARE;
     let small = stacked::stacked_spheres(1, 16);
-    let some = stacked::stacked_spheres(60, 16);
+    let some = stacked::stacked_spheres(150, 16);
     let many = stacked::stacked_spheres(2000, 16);
     let k = |b: &SceneBuffers| software.samples_under_cap(b, &Variant::of(b));
     assert_eq!(k(&small), MAX_SAMPLES_PER_DISPATCH);
@@ -1067,7 +1067,7 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
     let request = full(&some, 0..16);
     let cpu = cpu_render(&some, &request);
     let gpu = gpu_render(&some, &request, budget());
-    assert_twins("60 stacked spheres", &cpu.film, &gpu.film);
+    assert_twins("150 stacked spheres", &cpu.film, &gpu.film);
     assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
     assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
 }

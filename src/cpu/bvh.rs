@@ -64,7 +64,9 @@ impl NodeRay {
 
 /// The hit mask of a node: for each child box the ray meets within (0, t_max), its bits. An
 /// inner child sets bit 24 + (slot ^ octant) (so the highest bit is the nearest child); a leaf
-/// sets its primitives' bits, in unary, at its primitive offset in bits 0..24.
+/// sets its primitives' bits, in unary, at its primitive offset in bits 0..24. The WGSL twin
+/// computes the same formulas four children at a time, in `vec4`s (`quad_hits`); a loop over
+/// the eight is faster here.
 ///
 /// Conservative: every slab is widened by its rounding (in the error model of `ray`): the
 /// reciprocal of the direction is 5 units, `adjusted_origin` 2 more, `adjusted_inv` exact (a

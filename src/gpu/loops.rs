@@ -20,12 +20,11 @@ use crate::layout::{SceneBuffers, SHAPE_KIND_MASK, SHAPE_MESH};
 /// Invocations a chunk runs in lockstep (256-bit gallivm, 32-bit lanes).
 const LANES: u64 = 8;
 
-/// Iterations of the loops inside one primitive test, whatever its kind, in `kernel`: the
-/// cuboid's 3 axes and the 2 roots of each quadric side test it compiles.
+/// Iterations of the loops inside one primitive test, whatever its kind, in `kernel`: the 2
+/// roots of each quadric side test it compiles (a cuboid's slabs are no loop).
 fn shape_loops(kernel: &Variant) -> u64 {
     let on = |name: &str, iterations: u64| if kernel.uses(name) { iterations } else { 0 };
-    on("USE_CUBOID", 3)
-        + on("USE_CYLINDER", 2)
+    on("USE_CYLINDER", 2)
         + on("USE_LIMITED_CYLINDER", 2)
         + on("USE_CONE", 2)
         + on("USE_LIMITED_CONE", 2)
@@ -49,7 +48,7 @@ fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
     let visits = (turns * (nodes + 1)).min(turns + LANES * (nodes + turns));
     let group = leaves.clamp(1, GROUP_PRIMITIVES);
     let tests = (turns * (group + 1)).min(turns + LANES * (leaves + unbounded));
-    turns + (1 + 8) * visits + tests * (1 + test)
+    turns + visits + tests * (1 + test)
 }
 
 /// Chunk iterations of a mesh's walk (`intersect_mesh`) of a tree of `nodes`
@@ -62,7 +61,7 @@ fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
     let calls = triangles + 1;
     let per_call = calls * (2 * nodes + 2);
     let per_lane = LANES * (2 * nodes + triangles + 1 + calls);
-    calls + (1 + 8) * per_call.min(per_lane)
+    calls + per_call.min(per_lane)
 }
 
 /// Chunk iterations of one closest-hit query (`closest`) or any-hit query: a walk of the tree

@@ -15,46 +15,25 @@ use glam::Vec3;
 /// is one interval over three slabs, so its own edges leave no gap whatever the rounding. The
 /// hit's face coordinate is set exactly: its error is zero.
 pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) -> Option<ShapeHit> {
-    let mut t_near = -T_FAR;
-    let mut t_far = T_FAR;
-    let mut face_near = 0u32;
-    let mut face_far = 0u32;
-    for axis in 0..3usize {
-        let o = ray.origin[axis];
-        let d = ray.direction[axis];
-        if d == 0.0 {
-            if o < min[axis] || o > max[axis] {
-                return None;
-            }
-            continue;
-        }
-        let inv = 1.0 / d;
-        let gap = |face: f32| {
-            let g = face - o;
-            if certain(g, e[axis]) {
-                g
-            } else {
-                0.0
-            }
-        };
-        let mut t0 = gap(min[axis]) * inv;
-        let mut t1 = gap(max[axis]) * inv;
-        let mut f0 = 2 * axis as u32;
-        let mut f1 = 2 * axis as u32 + 1;
-        if t0 > t1 {
-            std::mem::swap(&mut t0, &mut t1);
-            std::mem::swap(&mut f0, &mut f1);
-        }
-        if t0 > t_near {
-            t_near = t0;
-            face_near = f0;
-        }
-        if t1 < t_far {
-            t_far = t1;
-            face_far = f1;
-        }
-    }
-    if t_near > t_far {
+    let (o, d) = (ray.origin, ray.direction);
+    let mut slabs = Slabs {
+        t_near: -T_FAR,
+        t_far: T_FAR,
+        face_near: 0,
+        face_far: 0,
+        missed: false,
+    };
+    slabs.clip(o.x, d.x, min.x, max.x, e.x, 0);
+    slabs.clip(o.y, d.y, min.y, max.y, e.y, 1);
+    slabs.clip(o.z, d.z, min.z, max.z, e.z, 2);
+    let Slabs {
+        t_near,
+        t_far,
+        face_near,
+        face_far,
+        missed,
+    } = slabs;
+    if missed || t_near > t_far {
         return None;
     }
     // Entering (from outside, the front) or leaving (from inside).
@@ -81,4 +60,54 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) ->
         front,
         face,
     })
+}
+
+/// The slabs of a box clipped so far (WGSL's `Slabs`): where the ray enters and leaves them
+/// and through which faces, and whether it misses them (parallel to a slab, outside it).
+struct Slabs {
+    t_near: f32,
+    t_far: f32,
+    face_near: u32,
+    face_far: u32,
+    missed: bool,
+}
+
+impl Slabs {
+    /// Clips by the slab of one axis: the ray's origin `o` and direction `d` along it, the
+    /// faces `lo` and `hi` (faces 2·axis and 2·axis + 1), the origin's error `e` there. The
+    /// three axes are clipped one after another, as WGSL's `clip_slab`, with no loop: each
+    /// axis's components are named, not indexed.
+    fn clip(&mut self, o: f32, d: f32, lo: f32, hi: f32, e: f32, axis: u32) {
+        if d == 0.0 {
+            if o < lo || o > hi {
+                self.missed = true;
+            }
+            return;
+        }
+        let inv = 1.0 / d;
+        let gap = |face: f32| {
+            let g = face - o;
+            if certain(g, e) {
+                g
+            } else {
+                0.0
+            }
+        };
+        let mut t0 = gap(lo) * inv;
+        let mut t1 = gap(hi) * inv;
+        let mut f0 = 2 * axis;
+        let mut f1 = 2 * axis + 1;
+        if t0 > t1 {
+            std::mem::swap(&mut t0, &mut t1);
+            std::mem::swap(&mut f0, &mut f1);
+        }
+        if t0 > self.t_near {
+            self.t_near = t0;
+            self.face_near = f0;
+        }
+        if t1 < self.t_far {
+            self.t_far = t1;
+            self.face_far = f1;
+        }
+    }
 }
