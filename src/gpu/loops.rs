@@ -37,8 +37,8 @@ const GROUP_PRIMITIVES: u64 = 24;
 /// Chunk iterations of one walk of the scene (`query_scene`): of a tree of `nodes`
 /// nodes over `leaves` leaf primitives, then of `unbounded` primitives a group each, each test
 /// running `test` more: the loop over groups (one per node visit at most, and once more), in
-/// each turn `walk_next_group`'s loop (each iteration with `intersect_node`'s loop over 8
-/// children) and the loop over the group's primitives. A turn's loop runs its longest
+/// each turn `walk_next_group`'s loop (a node visit an iteration: `intersect_node` has no
+/// loop) and the loop over the group's primitives. A turn's loop runs its longest
 /// lane's iterations, once with no lane in it; a lane visits each node once and runs at most one
 /// turn of `walk_next_group` without a visit per call, and tests each primitive once. So each
 /// inner loop is bounded twice, by every turn at its longest and by the 8 lanes' whole walks
@@ -53,8 +53,8 @@ fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
 
 /// Chunk iterations of a mesh's walk (`intersect_mesh`) of a tree of `nodes`
 /// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned and
-/// once more, each turn with `walk_next`'s inner loop (`walk_next_group`'s, each iteration with
-/// `intersect_node`'s loop over 8 children). A lane's call runs at most every node visit, every
+/// once more, each turn with `walk_next`'s inner loop (`walk_next_group`'s, a node visit an
+/// iteration). A lane's call runs at most every node visit, every
 /// stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes + triangles + 1
 /// iterations, the calls' ends included.
 fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
