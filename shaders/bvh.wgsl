@@ -77,6 +77,12 @@ struct SlabTerms {
     slack: vec3<f32>,
 }
 
+// The four bytes of `v`, lowest first: WGSL's `unpack4xU8`, written out so that no language
+// extension is needed (a browser may lack packed_4x8_integer_dot_product).
+fn bytes4(v: u32) -> vec4<u32> {
+    return (vec4<u32>(v) >> vec4<u32>(0u, 8u, 16u, 24u)) & vec4<u32>(0xffu);
+}
+
 // The quantised slab bounds of four children along one axis (bytes of `q_min`, `q_max`),
 // swapped for a negative direction: where the ray enters, where it leaves.
 struct QuadSlab {
@@ -85,8 +91,8 @@ struct QuadSlab {
 }
 
 fn quad_slab(q_min: u32, q_max: u32, negative: bool) -> QuadSlab {
-    let lo = vec4<f32>(unpack4xU8(q_min));
-    let hi = vec4<f32>(unpack4xU8(q_max));
+    let lo = vec4<f32>(bytes4(q_min));
+    let hi = vec4<f32>(bytes4(q_max));
     if negative {
         return QuadSlab(hi, lo);
     }
@@ -95,7 +101,7 @@ fn quad_slab(q_min: u32, q_max: u32, negative: bool) -> QuadSlab {
 
 // The hit bits of children 4 half .. 4 half + 4 of `node` (intersect_node).
 fn quad_hits(node: CwBvhNode, half: u32, ray: NodeRay, s: SlabTerms, t_max: f32) -> u32 {
-    let child_meta = unpack4xU8(node.child_meta[half]);
+    let child_meta = bytes4(node.child_meta[half]);
     // Inner children have meta 24..32, the only values with both bits 3 and 4 set.
     let is_inner = ((child_meta & (child_meta << vec4<u32>(1u))) & vec4<u32>(0x10u)) != vec4<u32>(0u);
     let flip = select(vec4<u32>(0u), vec4<u32>(ray.oct_inv4 & 0xffu), is_inner);
