@@ -527,23 +527,24 @@ fn slab_gap(face: f32, o: f32, e: f32) -> f32 {
     return 0.0;
 }
 
-// The slabs of a cuboid clipped so far (`clip_slab`): where the ray enters and leaves them and
-// through which faces, and whether it misses them (parallel to a slab, outside it).
+// The slabs of a cuboid clipped so far (`clip_slab`): the interval where the ray is within them
+// all, and the faces through which it enters and leaves.
 struct Slabs {
     t_near: f32,
     t_far: f32,
     face_near: u32,
     face_far: u32,
-    missed: bool,
 }
 
 // `s` clipped by the slab of one axis: the ray's origin o and direction d along it, the faces
-// lo and hi (faces 2 axis and 2 axis + 1), the origin's error e.
+// lo and hi (faces 2 axis and 2 axis + 1), the origin's error e. A ray parallel to the slab
+// and outside it empties the interval for good: later slabs only raise t_near and lower t_far.
 fn clip_slab(s: Slabs, o: f32, d: f32, lo: f32, hi: f32, e: f32, axis: u32) -> Slabs {
     var r = s;
     if d == 0.0 {
         if o < lo || o > hi {
-            r.missed = true;
+            r.t_near = T_FAR;
+            r.t_far = -T_FAR;
         }
         return r;
     }
@@ -576,13 +577,13 @@ fn clip_slab(s: Slabs, o: f32, d: f32, lo: f32, hi: f32, e: f32, axis: u32) -> S
 fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
     let o = ray.origin;
     let d = ray.direction;
-    var slabs = Slabs(-T_FAR, T_FAR, 0u, 0u, false);
+    var slabs = Slabs(-T_FAR, T_FAR, 0u, 0u);
     slabs = clip_slab(slabs, o.x, d.x, box_min.x, box_max.x, e.x, 0u);
     slabs = clip_slab(slabs, o.y, d.y, box_min.y, box_max.y, e.y, 1u);
     slabs = clip_slab(slabs, o.z, d.z, box_min.z, box_max.z, e.z, 2u);
     let t_near = slabs.t_near;
     let t_far = slabs.t_far;
-    if slabs.missed || t_near > t_far {
+    if t_near > t_far {
         return no_hit();
     }
     // Entering (from outside, the front) or leaving (from inside).

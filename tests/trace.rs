@@ -912,6 +912,11 @@ fn cuboids_are_hit_on_the_entry_face_from_outside_and_the_exit_face_from_inside(
         "parallel outside",
         hit_one(cube.clone(), Vec3::new(2.0, -5.0, 0.0), Vec3::Y),
     );
+    // The same outside the Z slab, the last clipped, after the X and Y slabs have been.
+    check_miss(
+        "parallel outside, last slab",
+        hit_one(cube.clone(), Vec3::new(0.0, -5.0, 2.0), Vec3::Y),
+    );
     // Parallel to the X and Z slabs, inside them: the Y slab alone decides, hit at y = -1.
     check_hit(
         "parallel inside",

@@ -21,7 +21,6 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) ->
         t_far: T_FAR,
         face_near: 0,
         face_far: 0,
-        missed: false,
     };
     slabs.clip(o.x, d.x, min.x, max.x, e.x, 0);
     slabs.clip(o.y, d.y, min.y, max.y, e.y, 1);
@@ -31,9 +30,8 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) ->
         t_far,
         face_near,
         face_far,
-        missed,
     } = slabs;
-    if missed || t_near > t_far {
+    if t_near > t_far {
         return None;
     }
     // Entering (from outside, the front) or leaving (from inside).
@@ -62,39 +60,32 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) ->
     })
 }
 
-/// The slabs of a box clipped so far (WGSL's `Slabs`): where the ray enters and leaves them
-/// and through which faces, and whether it misses them (parallel to a slab, outside it).
+/// The slabs of a box clipped so far (WGSL's `Slabs`): the interval where the ray is within
+/// them all, and the faces through which it enters and leaves.
 struct Slabs {
     t_near: f32,
     t_far: f32,
     face_near: u32,
     face_far: u32,
-    missed: bool,
 }
 
 impl Slabs {
     /// Clips by the slab of one axis: the ray's origin `o` and direction `d` along it, the
     /// faces `lo` and `hi` (faces 2·axis and 2·axis + 1), the origin's error `e` there. The
     /// three axes are clipped one after another, as WGSL's `clip_slab`, with no loop: each
-    /// axis's components are named, not indexed.
+    /// axis's components are named, not indexed. A ray parallel to the slab and outside it
+    /// empties the interval for good: later slabs only raise `t_near` and lower `t_far`.
     fn clip(&mut self, o: f32, d: f32, lo: f32, hi: f32, e: f32, axis: u32) {
         if d == 0.0 {
             if o < lo || o > hi {
-                self.missed = true;
+                self.t_near = T_FAR;
+                self.t_far = -T_FAR;
             }
             return;
         }
         let inv = 1.0 / d;
-        let gap = |face: f32| {
-            let g = face - o;
-            if certain(g, e) {
-                g
-            } else {
-                0.0
-            }
-        };
-        let mut t0 = gap(lo) * inv;
-        let mut t1 = gap(hi) * inv;
+        let mut t0 = slab_gap(lo, o, e) * inv;
+        let mut t1 = slab_gap(hi, o, e) * inv;
         let mut f0 = 2 * axis;
         let mut f1 = 2 * axis + 1;
         if t0 > t1 {
@@ -109,5 +100,16 @@ impl Slabs {
             self.t_far = t1;
             self.face_far = f1;
         }
+    }
+}
+
+/// One slab's root numerator: `face - o`, or 0 when the origin lies on that face within its
+/// error `e` (WGSL's `slab_gap`).
+fn slab_gap(face: f32, o: f32, e: f32) -> f32 {
+    let g = face - o;
+    if certain(g, e) {
+        g
+    } else {
+        0.0
     }
 }
