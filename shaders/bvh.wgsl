@@ -198,7 +198,7 @@ fn walk_take(w: ptr<function, Walk>) -> u32 {
 }
 
 // The walk's next primitive, one at a time: its group's next, else the next group's first; NONE
-// when the walk is over. A mesh's walk takes its triangles so (intersect_mesh):
+// when the walk is over. A mesh's walk takes its triangles so (mesh_root):
 // measured, testing a mesh's groups in a loop of their own was slower there, the lanes' groups of
 // triangles being of unequal sizes.
 fn walk_next(w: ptr<function, Walk>, t_max: f32) -> u32 {
@@ -243,31 +243,35 @@ fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
     return ObjectRay(object, object_origin_error(m, ray.origin));
 }
 
-// One primitive against a world ray, in its object space (object_ray_of); a mesh instance
-// walks its mesh's own tree, or tests only its triangle `face` unless that is NONE, and with
-// `any` stops at the first triangle it meets.
-fn intersect_primitive(index: u32, ray: Ray, t_max: f32, face: u32, any: bool) -> ShapeHit {
+// The root of one primitive for a world ray, in its object space (object_ray_of), nearest
+// within (0, t_max): a mesh instance walks its mesh's own tree, and with `any` stops at the
+// first triangle it meets.
+fn intersect_primitive(index: u32, ray: Ray, t_max: f32, any: bool) -> ShapeRoot {
     let prim = load_primitive(index);
     let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
-        return intersect_mesh(prim, o.ray, o.err, t_max, face, any);
+        return mesh_root(prim, o.ray, o.err, t_max, any);
     }
-    return intersect_shape(prim, o.ray, o.err, t_max);
+    return shape_root(prim, o.ray, o.err, t_max);
 }
 
-// What a walk keeps of the nearest primitive met: its distance, index, and `face` (a mesh
-// instance's triangle). The surface is computed once, in the walk's last turn (query_scene).
+// The object-space surface of primitive `prim` at the root intersect_primitive found for the
+// same world ray: a mesh instance's the test of its triangle once more, with no bound on the
+// distance, which meets the same root (an invalid surface is not reached).
+fn primitive_surface(prim: PrimitiveRecord, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    let o = object_ray_of(prim, ray);
+    if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
+        return mesh_triangle(prim, o.ray, o.err, root.part, T_FAR);
+    }
+    return shape_surface(prim, o.ray, o.err, root);
+}
+
+// What a query keeps of the nearest primitive met (of an any-hit query, the first): its index
+// (NONE: none) and its root. The surface is computed from it once, after the walk
+// (primitive_surface).
 struct SceneQuery {
-    t: f32,
     primitive: u32,
-    face: u32,
-}
-
-// The result of a query: the nearest primitive met (NONE: none) and its object-space surface
-// there; of an any-hit query, the first met and its test's hit.
-struct SceneHit {
-    primitive: u32,
-    surface: ShapeHit,
+    root: ShapeRoot,
 }
 
 // The next group of primitives a query tests (left in the walk's `prims`): the tree's next
@@ -288,57 +292,42 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
     return true;
 }
 
-// Walks the tree, then the unbounded primitives, for the nearest hit, and tests that primitive
-// once more for its surface; with `any`, an any-hit query, it stops at the first primitive met
-// (a shadow ray's: mesh instances stop at their first triangle), and keeps its test's hit. The
-// scene's tree is at node 0 when it has bounded primitives; without any, node 0 is a mesh's
-// root (the meshes' trees follow the scene's), so only
+// Walks the tree, then the unbounded primitives, for the nearest root; with `any`, an any-hit
+// query (a shadow ray's: mesh instances stop at their first triangle), it stops at the first
+// primitive met. The scene's tree is at node 0 when it has bounded primitives; without any,
+// node 0 is a mesh's root (the meshes' trees follow the scene's), so only
 // `header.bounded_count` says whether there is a tree to walk. One loop over all of it, with one
 // call of intersect_primitive, so that the intersection code is inlined once per query (a
-// software adapter compiles every inlined copy): the walk keeps of each test only its distance
-// and face; the surface's test comes last, the nearest primitive a group of its own, with no
-// bound on the distance, which meets the same root (the first the test finds within (0, t) is
-// its first within (0, infinity) when it lies below t), a mesh instance's one triangle `face`.
-// It returns from inside the loop, so that no surface is carried through the walk. The twin of
+// software adapter compiles every inlined copy): the walk keeps of each test only its root,
+// and no surface is computed in it (a software adapter runs every inlined line for every lane
+// and test): the caller computes the nearest's, once (closest_hit, boundary_hit). The twin of
 // the CPU's `query_scene`.
-fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneHit {
-    var best = SceneQuery(0.0, NONE, 0u);
+fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneQuery {
+    var best = SceneQuery(NONE, no_root());
     var t_max = t_max_in;
     var walk = start_walk(0u, ray);
     var walking = header.bounded_count > 0u;
     var unbounded = header.bounded_count;
-    var surfacing = false;
     loop {
         if !next_group(&walk, &walking, &unbounded, t_max) {
-            // Nothing met; or (never: the surface's turn returns) the surface's turn is done.
-            if surfacing || best.primitive == NONE {
-                break;
-            }
-            surfacing = true;
-            walk.prims = vec2<u32>(best.primitive, 1u);
+            break;
         }
         loop {
             if walk.prims.y == 0u {
                 break;
             }
             let index = walk_take(&walk);
-            var bound = t_max;
-            var face = NONE;
-            if surfacing {
-                bound = T_FAR;
-                face = best.face;
-            }
-            let h = intersect_primitive(index, ray, bound, face, any);
-            if surfacing || (any && h.valid) {
-                return SceneHit(index, h);
-            }
+            let h = intersect_primitive(index, ray, t_max, any);
             if h.valid {
-                best = SceneQuery(h.t, index, h.face);
+                best = SceneQuery(index, h);
                 t_max = h.t;
+                if any {
+                    return best;
+                }
             }
         }
     }
-    return SceneHit(NONE, no_hit());
+    return best;
 }
 
 // The closest hit of a world ray, in world space.
@@ -390,13 +379,16 @@ fn world_surface(prim: PrimitiveRecord, transform: TransformRecord, h: ShapeHit,
 // shading normal and texture coordinates.
 fn closest_hit(ray: Ray, t_max: f32) -> Hit {
     let q = query_scene(ray, t_max, false);
-    // An invalid surface is not reached: the same test meets the same root again.
-    if q.primitive == NONE || !q.surface.valid {
+    if q.primitive == NONE {
         return miss_hit();
     }
     let prim = load_primitive(q.primitive);
+    let h = primitive_surface(prim, ray, q.root);
+    // Not reached: the same test meets the same root again.
+    if !h.valid {
+        return miss_hit();
+    }
     let transform = transform_of(prim);
-    let h = q.surface;
     var shading = h.n;
     var uv = vec2<f32>(0.0);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
@@ -422,13 +414,16 @@ fn closest_hit(ray: Ray, t_max: f32) -> Hit {
 // The hit of query `q` of a shadow ray as far as the ray needs it to cross a boundary (its
 // distance, material, side, and point, error bound and normal in world space): no shading
 // normal (the geometric one) or texture coordinates. The twin of the CPU's `boundary_hit`.
-fn boundary_hit(q: SceneHit, ray: Ray) -> Hit {
-    if q.primitive == NONE || !q.surface.valid {
+fn boundary_hit(q: SceneQuery, ray: Ray) -> Hit {
+    if q.primitive == NONE {
         return miss_hit();
     }
     let prim = load_primitive(q.primitive);
+    let h = primitive_surface(prim, ray, q.root);
+    if !h.valid {
+        return miss_hit();
+    }
     let transform = transform_of(prim);
-    let h = q.surface;
     let w = world_surface(prim, transform, h, ray.time);
     return Hit(true, q.primitive, h.t, w.p, w.err, w.n, h.front, w.n, vec2<f32>(0.0), prim.material, h.face);
 }

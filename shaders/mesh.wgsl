@@ -10,27 +10,21 @@ fn mesh_words(prim: PrimitiveRecord) -> vec4<u32> {
 }
 
 // The nearest triangle of a mesh instance that the object-space ray (its origin within
-// origin_err) meets within (0, t_max), by the watertight test of the triangles list, with its
-// error bound: its `face` is the triangle's index (in BVH order), its normal (b - a) x (c - a)
-// and its side (both reversed under FLAG_FLIP_WINDING). Unless `face` is NONE, only triangle
-// `face` (the surface of a hit a walk found: query_scene): the walk then starts with that
-// triangle alone in its group and no node to visit. With `any` (a shadow ray's), it stops at
-// the first triangle it meets.
-fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32, face: u32, any: bool) -> ShapeHit {
+// origin_err) meets within (0, t_max), by the watertight test of the triangles list: its root,
+// the triangle's index (in BVH order) its `part`, its side reversed under FLAG_FLIP_WINDING.
+// Its surface is mesh_triangle of that triangle. With `any` (a shadow ray's), it stops at the
+// first triangle it meets.
+fn mesh_root(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f32, any: bool) -> ShapeRoot {
     let words = mesh_words(prim);
-    var best = no_hit();
+    var best = no_root();
     var t_max = t_max_in;
     var walk = start_walk(words.x, ray);
-    if face != NONE {
-        walk.current = vec2<u32>(0u, 0u);
-        walk.prims = vec2<u32>(face, 1u);
-    }
     loop {
         let index = walk_next(&walk, t_max);
         if index == NONE {
             break;
         }
-        let h = mesh_triangle(prim, ray, origin_err, index, t_max);
+        let h = mesh_triangle_root(prim, ray, origin_err, index, t_max);
         if h.valid {
             best = h;
             t_max = h.t;
@@ -42,12 +36,37 @@ fn intersect_mesh(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_
     return best;
 }
 
-// Triangle `index` of a mesh instance against the object-space ray within (0, t_max), as
-// intersect_mesh tests each: its `face` the index, its normal and side reversed under
-// FLAG_FLIP_WINDING.
-fn mesh_triangle(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, index: u32, t_max: f32) -> ShapeHit {
+// The vertices of triangle `index` of a mesh instance.
+struct Triangle {
+    a: vec3<f32>,
+    b: vec3<f32>,
+    c: vec3<f32>,
+}
+
+fn mesh_triangle_vertices(prim: PrimitiveRecord, index: u32) -> Triangle {
     let r = mesh_words(prim).y + 3u * index;
-    var h = intersect_triangle(load_geometry(r).xyz, load_geometry(r + 1u).xyz, load_geometry(r + 2u).xyz, ray, origin_err, t_max);
+    return Triangle(load_geometry(r).xyz, load_geometry(r + 1u).xyz, load_geometry(r + 2u).xyz);
+}
+
+// The root of triangle `index` of a mesh instance within (0, t_max), as mesh_root tests each:
+// its `part` the index, its side reversed under FLAG_FLIP_WINDING.
+fn mesh_triangle_root(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, index: u32, t_max: f32) -> ShapeRoot {
+    let v = mesh_triangle_vertices(prim, index);
+    var h = triangle_root(v.a, v.b, v.c, ray, origin_err, t_max);
+    h.part = index;
+    if (prim.kind & FLAG_FLIP_WINDING) != 0u {
+        h.front = !h.front;
+    }
+    return h;
+}
+
+// Triangle `index` of a mesh instance against the object-space ray within (0, t_max), its
+// surface: its `face` the index, its normal and side reversed under FLAG_FLIP_WINDING. The
+// surface of a root mesh_root found is this test of its triangle with no bound on the
+// distance, which meets the same root.
+fn mesh_triangle(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, index: u32, t_max: f32) -> ShapeHit {
+    let v = mesh_triangle_vertices(prim, index);
+    var h = intersect_triangle(v.a, v.b, v.c, ray, origin_err, t_max);
     h.face = index;
     if (prim.kind & FLAG_FLIP_WINDING) != 0u {
         h.n = -h.n;

@@ -163,6 +163,25 @@ fn no_hit() -> ShapeHit {
     return ShapeHit(false, 0.0, vec3<f32>(0.0), vec3<f32>(0.0), vec3<f32>(0.0), false, 0u);
 }
 
+// What a shape's test keeps of the root it found (the CPU's ShapeRoot): enough to compute the
+// surface there (shape_surface) without testing again; `valid` false is a miss. `part` is a
+// cuboid's face, a mesh's triangle, a closed cylinder's or cone's PART_SIDE, PART_BASE or
+// PART_TOP; 0 otherwise.
+struct ShapeRoot {
+    valid: bool,
+    t: f32,
+    front: bool,
+    part: u32,
+}
+
+const PART_SIDE: u32 = 0u;
+const PART_BASE: u32 = 1u;
+const PART_TOP: u32 = 2u;
+
+fn no_root() -> ShapeRoot {
+    return ShapeRoot(false, 0.0, false, 0u);
+}
+
 fn in_range(t: f32, t_max: f32) -> bool {
     return t > 0.0 && t < t_max;
 }
@@ -239,7 +258,7 @@ fn sphere_point(center: vec3<f32>, radius: f32, q: vec3<f32>) -> SurfacePoint {
     return SurfacePoint(p, n, err);
 }
 
-fn intersect_sphere(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+fn sphere_root(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let oc = ray.origin - center;
     let d = ray.direction;
     let a = dot(d, d);
@@ -253,35 +272,46 @@ fn intersect_sphere(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_ma
     let signs = Signs(certain(c, c_err), certain(half_b, b_err));
     let roots = quadratic_roots(a, half_b, c, disc, signs);
     if roots.z == 0.0 {
-        return no_hit();
+        return no_root();
     }
     var t = roots.x;
     var i = 0u;
     if !in_range(roots.x, t_max) {
         if !in_range(roots.y, t_max) {
-            return no_hit();
+            return no_root();
         }
         t = roots.y;
         i = 1u;
     }
-    let s = sphere_point(center, radius, ray_at(ray, t));
-    return ShapeHit(true, t, s.p, s.n, s.err, quadric_front(signs, c, half_b, i, roots.x), 0u);
+    return ShapeRoot(true, t, quadric_front(signs, c, half_b, i, roots.x), 0u);
+}
+
+// The surface of the sphere at its root: the ray's point moved onto the sphere.
+fn sphere_surface(center: vec3<f32>, radius: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    let s = sphere_point(center, radius, ray_at(ray, root.t));
+    return ShapeHit(true, root.t, s.p, s.n, s.err, root.front, 0u);
 }
 
 // The root and side of a plane of coordinate k along axis a: kept only when the origin is
 // certainly off the plane.
-fn intersect_plane(axis: u32, position: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+fn plane_root(axis: u32, position: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let gap = position - ray.origin[axis];
     if ray.direction[axis] == 0.0 || !certain(gap, e[axis]) {
-        return no_hit();
+        return no_root();
     }
     let t = gap / ray.direction[axis];
     if !in_range(t, t_max) {
-        return no_hit();
+        return no_root();
     }
-    var p = ray_at(ray, t);
+    return ShapeRoot(true, t, gap < 0.0, 0u);
+}
+
+// The surface of a plane (or of a rectangle in it) at its root: the ray's point, put on the
+// plane exactly.
+fn plane_surface(axis: u32, position: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    var p = ray_at(ray, root.t);
     p[axis] = position;
-    return ShapeHit(true, t, p, axis_vector(axis, 1.0), vec3<f32>(0.0), gap < 0.0, 0u);
+    return ShapeHit(true, root.t, p, axis_vector(axis, 1.0), vec3<f32>(0.0), root.front, 0u);
 }
 
 // The in-plane axes (u, v) of a rectangle of normal `axis`: YZ, XZ, XY.
@@ -322,27 +352,25 @@ fn rect_side(ray: Ray, a: u32, k: f32, other: u32, edge: f32, s: f32) -> f32 {
 }
 
 // The rectangle, with its bounds tested watertight by edge functions.
-fn intersect_rect(bounds: vec4<f32>, k: f32, axis: u32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+fn rect_root(bounds: vec4<f32>, k: f32, axis: u32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let gap = k - ray.origin[axis];
     if ray.direction[axis] == 0.0 || !certain(gap, e[axis]) {
-        return no_hit();
+        return no_root();
     }
     let t = gap / ray.direction[axis];
     if !in_range(t, t_max) {
-        return no_hit();
+        return no_root();
     }
     let uv = rect_axes(axis);
     let s = sign(ray.direction[axis]);
     if rect_side(ray, axis, k, uv.x, bounds.x, s) < 0.0 || rect_side(ray, axis, k, uv.x, bounds.y, s) > 0.0 || rect_side(ray, axis, k, uv.y, bounds.z, s) < 0.0 || rect_side(ray, axis, k, uv.y, bounds.w, s) > 0.0 {
-        return no_hit();
+        return no_root();
     }
-    var p = ray_at(ray, t);
-    p[axis] = k;
-    return ShapeHit(true, t, p, axis_vector(axis, 1.0), vec3<f32>(0.0), gap < 0.0, 0u);
+    return ShapeRoot(true, t, gap < 0.0, 0u);
 }
 
 // The side of the vertical cylinder through `center`, roots kept with y in y_range.
-fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32, y_range: vec2<f32>) -> ShapeHit {
+fn cylinder_side_root(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32, y_range: vec2<f32>) -> ShapeRoot {
     let ox = ray.origin.x - center.x;
     let oz = ray.origin.z - center.z;
     let dx = ray.direction.x;
@@ -351,7 +379,7 @@ fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32
     let half_b = ox * dx + oz * dz;
     let c = ox * ox + oz * oz - radius * radius;
     if a == 0.0 {
-        return no_hit();
+        return no_root();
     }
     let lx = ox - dx * (half_b / a);
     let lz = oz - dz * (half_b / a);
@@ -361,7 +389,7 @@ fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32
     let signs = Signs(certain(c, c_err), certain(half_b, b_err));
     let roots = quadratic_roots(a, half_b, c, disc, signs);
     if roots.z == 0.0 {
-        return no_hit();
+        return no_root();
     }
     for (var i = 0u; i < 2u; i++) {
         let t = roots[i];
@@ -372,37 +400,55 @@ fn intersect_cylinder_side(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32
         if p.y < y_range.x || p.y > y_range.y {
             continue;
         }
-        let rx = p.x - center.x;
-        let rz = p.z - center.z;
-        let len = sqrt(rx * rx + rz * rz);
-        let n = vec3<f32>(rx / len, 0.0, rz / len);
-        let err = vec3<f32>(gamma(2.0) * abs(center.x) + gamma(20.0) * radius * abs(n.x), 0.0, gamma(2.0) * abs(center.z) + gamma(20.0) * radius * abs(n.z));
-        let q = vec3<f32>(center.x + n.x * radius, p.y, center.z + n.z * radius);
-        return ShapeHit(true, t, q, n, err, quadric_front(signs, c, half_b, i, roots.x), 0u);
+        return ShapeRoot(true, t, quadric_front(signs, c, half_b, i, roots.x), PART_SIDE);
     }
-    return no_hit();
+    return no_root();
 }
 
-// The horizontal disc of `radius` at `center`, facing s * Y.
-fn intersect_cap(center: vec3<f32>, radius: f32, s: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+// The surface of the cylinder's side at its root: the ray's point moved radially onto it.
+fn cylinder_side_surface(center: vec3<f32>, radius: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    let p = ray_at(ray, root.t);
+    let rx = p.x - center.x;
+    let rz = p.z - center.z;
+    let len = sqrt(rx * rx + rz * rz);
+    let n = vec3<f32>(rx / len, 0.0, rz / len);
+    let err = vec3<f32>(gamma(2.0) * abs(center.x) + gamma(20.0) * radius * abs(n.x), 0.0, gamma(2.0) * abs(center.z) + gamma(20.0) * radius * abs(n.z));
+    let q = vec3<f32>(center.x + n.x * radius, p.y, center.z + n.z * radius);
+    return ShapeHit(true, root.t, q, n, err, root.front, 0u);
+}
+
+// The root on the horizontal disc of `radius` at `center`, facing s * Y: its part PART_BASE
+// facing down, else PART_TOP.
+fn cap_root(center: vec3<f32>, radius: f32, s: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let gap = center.y - ray.origin.y;
     if ray.direction.y == 0.0 || !certain(gap, e.y) {
-        return no_hit();
+        return no_root();
     }
     let t = gap / ray.direction.y;
     if !in_range(t, t_max) {
-        return no_hit();
+        return no_root();
     }
     let p = ray_at(ray, t);
     let dx = p.x - center.x;
     let dz = p.z - center.z;
     if dx * dx + dz * dz > radius * radius {
-        return no_hit();
+        return no_root();
     }
-    return ShapeHit(true, t, vec3<f32>(p.x, center.y, p.z), vec3<f32>(0.0, s, 0.0), vec3<f32>(0.0), gap * s < 0.0, 0u);
+    var part = PART_TOP;
+    if s < 0.0 {
+        part = PART_BASE;
+    }
+    return ShapeRoot(true, t, gap * s < 0.0, part);
 }
 
-fn nearer(a: ShapeHit, b: ShapeHit) -> ShapeHit {
+// The surface of a disc at its root, the disc's plane at height y, facing s * Y: the ray's
+// point put on the plane exactly.
+fn cap_surface(y: f32, s: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    let p = ray_at(ray, root.t);
+    return ShapeHit(true, root.t, vec3<f32>(p.x, y, p.z), vec3<f32>(0.0, s, 0.0), vec3<f32>(0.0), root.front, 0u);
+}
+
+fn nearer(a: ShapeRoot, b: ShapeRoot) -> ShapeRoot {
     if a.valid && b.valid {
         if b.t < a.t {
             return b;
@@ -415,25 +461,36 @@ fn nearer(a: ShapeHit, b: ShapeHit) -> ShapeHit {
     return b;
 }
 
-fn hit_t_or(h: ShapeHit, t_max: f32) -> f32 {
+fn root_t_or(h: ShapeRoot, t_max: f32) -> f32 {
     if h.valid {
         return h.t;
     }
     return t_max;
 }
 
-fn intersect_cylinder(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
-    return intersect_cylinder_side(center, radius, ray, e, t_max, vec2<f32>(-T_FAR, T_FAR));
+fn cylinder_root(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
+    return cylinder_side_root(center, radius, ray, e, t_max, vec2<f32>(-T_FAR, T_FAR));
 }
 
-fn intersect_limited_cylinder(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+fn limited_cylinder_root(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let top = center.y + height;
-    let side = intersect_cylinder_side(center, radius, ray, e, t_max, vec2<f32>(center.y, top));
-    let t_side = hit_t_or(side, t_max);
-    let base = intersect_cap(center, radius, -1.0, ray, e, t_side);
-    let t_base = hit_t_or(base, t_side);
-    let top_cap = intersect_cap(vec3<f32>(center.x, top, center.z), radius, 1.0, ray, e, t_base);
+    let side = cylinder_side_root(center, radius, ray, e, t_max, vec2<f32>(center.y, top));
+    let t_side = root_t_or(side, t_max);
+    let base = cap_root(center, radius, -1.0, ray, e, t_side);
+    let t_base = root_t_or(base, t_side);
+    let top_cap = cap_root(vec3<f32>(center.x, top, center.z), radius, 1.0, ray, e, t_base);
     return nearer(nearer(side, base), top_cap);
+}
+
+// The surface of the closed cylinder at its root, on the part it met.
+fn limited_cylinder_surface(center: vec3<f32>, radius: f32, height: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    if root.part == PART_BASE {
+        return cap_surface(center.y, -1.0, ray, root);
+    }
+    if root.part == PART_TOP {
+        return cap_surface(center.y + height, 1.0, ray, root);
+    }
+    return cylinder_side_surface(center, radius, ray, root);
 }
 
 // The cone's point at the height of p in its direction from the axis, with its error bound;
@@ -456,7 +513,7 @@ fn cone_project(center: vec3<f32>, k: f32, apex_y: f32, p: vec3<f32>) -> Surface
 // The side of the double cone x^2 + z^2 = k^2 y^2 about the apex `height` above `center`,
 // with the cancellation-free discriminant k^2 ((ox dy - oy dx)^2 + (oy dz - oz dy)^2) -
 // (ox dz - oz dx)^2.
-fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32, y_range: vec2<f32>) -> ShapeHit {
+fn cone_side_root(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32, y_range: vec2<f32>) -> ShapeRoot {
     let k = radius / height;
     let k2 = k * k;
     let apex_y = center.y + height;
@@ -472,7 +529,7 @@ fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e:
     if a == 0.0 {
         // Parallel to a generating line: one crossing, where the equation is linear.
         if half_b == 0.0 || !signs.c {
-            return no_hit();
+            return no_root();
         }
         let t = -c / (2.0 * half_b);
         roots = vec2<f32>(t, t);
@@ -483,7 +540,7 @@ fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e:
         let disc = k2 * (xy * xy + yz * yz) - xz * xz;
         let q = quadratic_roots(a, half_b, c, disc, signs);
         if q.z == 0.0 {
-            return no_hit();
+            return no_root();
         }
         roots = q.xy;
     }
@@ -496,25 +553,46 @@ fn intersect_cone_side(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e:
         if p.y < y_range.x || p.y > y_range.y {
             continue;
         }
-        let s = cone_project(center, k, apex_y, p);
-        if s.n.x == 0.0 {
+        if cone_project(center, k, apex_y, p).n.x == 0.0 {
             continue;
         }
-        let n = vec3<f32>(s.p.x - center.x, -k2 * (s.p.y - apex_y), s.p.z - center.z);
-        return ShapeHit(true, t, s.p, n / vec_length(n), s.err, quadric_front(signs, c, half_b, i, roots.x), 0u);
+        return ShapeRoot(true, t, quadric_front(signs, c, half_b, i, roots.x), PART_SIDE);
     }
-    return no_hit();
+    return no_root();
 }
 
-fn intersect_cone(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
-    return intersect_cone_side(center, radius, height, ray, e, t_max, vec2<f32>(-T_FAR, T_FAR));
+// The surface of the cone's side at its root: the ray's point projected onto it
+// (cone_project), with the normal there. The projection exists: the root's point was off the
+// axis.
+fn cone_side_surface(center: vec3<f32>, radius: f32, height: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    let k = radius / height;
+    let k2 = k * k;
+    let apex_y = center.y + height;
+    let s = cone_project(center, k, apex_y, ray_at(ray, root.t));
+    if s.n.x == 0.0 {
+        return no_hit();
+    }
+    let n = vec3<f32>(s.p.x - center.x, -k2 * (s.p.y - apex_y), s.p.z - center.z);
+    return ShapeHit(true, root.t, s.p, n / vec_length(n), s.err, root.front, 0u);
 }
 
-fn intersect_limited_cone(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
-    let side = intersect_cone_side(center, radius, height, ray, e, t_max, vec2<f32>(center.y, center.y + height));
-    let t_side = hit_t_or(side, t_max);
-    let base = intersect_cap(center, radius, -1.0, ray, e, t_side);
+fn cone_root(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
+    return cone_side_root(center, radius, height, ray, e, t_max, vec2<f32>(-T_FAR, T_FAR));
+}
+
+fn limited_cone_root(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
+    let side = cone_side_root(center, radius, height, ray, e, t_max, vec2<f32>(center.y, center.y + height));
+    let t_side = root_t_or(side, t_max);
+    let base = cap_root(center, radius, -1.0, ray, e, t_side);
     return nearer(side, base);
+}
+
+// The surface of the closed cone at its root, on the part it met.
+fn limited_cone_surface(center: vec3<f32>, radius: f32, height: f32, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    if root.part == PART_BASE {
+        return cap_surface(center.y, -1.0, ray, root);
+    }
+    return cone_side_surface(center, radius, height, ray, root);
 }
 
 // One slab's root numerator: face - o, or 0 when the origin lies on that face within its
@@ -574,7 +652,7 @@ fn clip_slab(s: Slabs, o: f32, d: f32, lo: f32, hi: f32, e: f32, axis: u32) -> S
 
 // The three slabs clipped one axis after another, with no loop: each axis's components are
 // named, not indexed.
-fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+fn cuboid_root(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let o = ray.origin;
     let d = ray.direction;
     var slabs = Slabs(-T_FAR, T_FAR, 0u, 0u);
@@ -584,7 +662,7 @@ fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f3
     let t_near = slabs.t_near;
     let t_far = slabs.t_far;
     if t_near > t_far {
-        return no_hit();
+        return no_root();
     }
     // Entering (from outside, the front) or leaving (from inside).
     var t = t_near;
@@ -592,15 +670,22 @@ fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f3
     var front = true;
     if !in_range(t_near, t_max) {
         if !in_range(t_far, t_max) {
-            return no_hit();
+            return no_root();
         }
         t = t_far;
         face = slabs.face_far;
         front = false;
     }
+    return ShapeRoot(true, t, front, face);
+}
+
+// The surface of the cuboid at its root: the ray's point, put on its face (the root's part)
+// exactly.
+fn cuboid_surface(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, root: ShapeRoot) -> ShapeHit {
+    let face = root.part;
     let axis = face / 2u;
     let is_max = face % 2u == 1u;
-    var p = ray_at(ray, t);
+    var p = ray_at(ray, root.t);
     var s = -1.0;
     if is_max {
         p[axis] = box_max[axis];
@@ -608,7 +693,7 @@ fn intersect_cuboid(box_min: vec3<f32>, box_max: vec3<f32>, ray: Ray, e: vec3<f3
     } else {
         p[axis] = box_min[axis];
     }
-    return ShapeHit(true, t, p, axis_vector(axis, s), vec3<f32>(0.0), front, face);
+    return ShapeHit(true, root.t, p, axis_vector(axis, s), vec3<f32>(0.0), root.front, face);
 }
 
 // The ray-space axes (kx, ky, kz) of a direction: kz that of its largest |component|, the
@@ -651,12 +736,23 @@ fn shear_vertex(v: vec3<f32>, ray: Ray, k: vec3<u32>, sx: f32, sy: f32) -> vec3<
     return vec3<f32>(r[k.x] + sx * r[k.z], r[k.y] + sy * r[k.z], r[k.z]);
 }
 
-// The watertight test of Woop, Benthin and Wald (2013); degenerate triangles and rays in the
-// triangle's plane never hit.
-fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+// What the watertight test (triangle_test) found: the root, the edge functions and their sum,
+// and the unnormalised normal (b - a) x (c - a); `valid` false is a miss.
+struct TriangleTest {
+    valid: bool,
+    t: f32,
+    det: f32,
+    e: vec3<f32>,
+    n: vec3<f32>,
+}
+
+// The watertight test of Woop, Benthin and Wald (2013), up to its root; degenerate triangles
+// and rays in the triangle's plane never hit.
+fn triangle_test(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> TriangleTest {
+    let no_triangle = TriangleTest(false, 0.0, 0.0, vec3<f32>(0.0), vec3<f32>(0.0));
     let n = cross(b - a, c - a);
     if dot(n, n) == 0.0 {
-        return no_hit();
+        return no_triangle;
     }
     let d = ray.direction;
     let k = ray_axes(d);
@@ -671,11 +767,11 @@ fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec
     let e1 = triangle_edge(c, pc, a, pa);
     let e2 = triangle_edge(a, pa, b, pb);
     if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
-        return no_hit();
+        return no_triangle;
     }
     let det = e0 + e1 + e2;
     if det == 0.0 {
-        return no_hit();
+        return no_triangle;
     }
     let t = sz * (e0 * pa.z + e1 * pb.z + e2 * pc.z) / det;
     let max_x = max(max(abs(pa.x), abs(pb.x)), abs(pc.x));
@@ -690,14 +786,33 @@ fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec
     let dt_num = 3.0 * (gamma(3.0) * max_e * max_z + de * max_z + max_e * dz_err);
     let dt = abs(dt_num * sz / det) + abs(t) * (gamma(13.0) + 3.0 * de / abs(det));
     if !(t > dt && in_range(t, t_max)) {
+        return no_triangle;
+    }
+    return TriangleTest(true, t, det, vec3<f32>(e0, e1, e2), n);
+}
+
+// The root of the triangle and its side; its surface is the whole test once more
+// (intersect_triangle: the barycentrics are not kept).
+fn triangle_root(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
+    let test = triangle_test(a, b, c, ray, e, t_max);
+    if !test.valid {
+        return no_root();
+    }
+    return ShapeRoot(true, test.t, test.det < 0.0, 0u);
+}
+
+// The triangle's test and its surface: the point from the barycentrics, with its error bound.
+fn intersect_triangle(a: vec3<f32>, b: vec3<f32>, c: vec3<f32>, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+    let test = triangle_test(a, b, c, ray, e, t_max);
+    if !test.valid {
         return no_hit();
     }
-    let b0 = e0 / det;
-    let b1 = e1 / det;
-    let b2 = e2 / det;
+    let b0 = test.e.x / test.det;
+    let b1 = test.e.y / test.det;
+    let b2 = test.e.z / test.det;
     let p = a * b0 + b * b1 + c * b2;
     let err = gamma(11.0) * (abs(a * b0) + abs(b * b1) + abs(c * b2));
-    return ShapeHit(true, t, p, n / vec_length(n), err, det < 0.0, 0u);
+    return ShapeHit(true, test.t, p, test.n / vec_length(test.n), err, test.det < 0.0, 0u);
 }
 
 // Whether the scene holds each shape kind: pipeline-overridable constants set from
@@ -713,55 +828,114 @@ override USE_CUBOID: bool = true;
 override USE_RECT: bool = true;
 override USE_TRIANGLE: bool = true;
 
-// One primitive's shape against an object-space ray whose origin has the error bound e.
-fn intersect_shape(prim: PrimitiveRecord, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeHit {
+// The root of one primitive's shape for an object-space ray whose origin has the error bound
+// e, nearest within (0, t_max): the CPU's shape_root.
+fn shape_root(prim: PrimitiveRecord, ray: Ray, e: vec3<f32>, t_max: f32) -> ShapeRoot {
     let d0 = prim.data[0];
     let d1 = prim.data[1];
     let d2 = prim.data[2];
     switch prim.kind & SHAPE_KIND_MASK {
         case SHAPE_SPHERE: {
             if USE_SPHERE {
-                return intersect_sphere(d0.xyz, d0.w, ray, e, t_max);
+                return sphere_root(d0.xyz, d0.w, ray, e, t_max);
             }
         }
         case SHAPE_PLANE: {
             if USE_PLANE {
-                return intersect_plane(u32(d0.x), d0.y, ray, e, t_max);
+                return plane_root(u32(d0.x), d0.y, ray, e, t_max);
             }
         }
         case SHAPE_CYLINDER: {
             if USE_CYLINDER {
-                return intersect_cylinder(d0.xyz, d0.w, ray, e, t_max);
+                return cylinder_root(d0.xyz, d0.w, ray, e, t_max);
             }
         }
         case SHAPE_LIMITED_CYLINDER: {
             if USE_LIMITED_CYLINDER {
-                return intersect_limited_cylinder(d0.xyz, d0.w, d1.x, ray, e, t_max);
+                return limited_cylinder_root(d0.xyz, d0.w, d1.x, ray, e, t_max);
             }
         }
         case SHAPE_CONE: {
             if USE_CONE {
-                return intersect_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
+                return cone_root(d0.xyz, d0.w, d1.x, ray, e, t_max);
             }
         }
         case SHAPE_LIMITED_CONE: {
             if USE_LIMITED_CONE {
-                return intersect_limited_cone(d0.xyz, d0.w, d1.x, ray, e, t_max);
+                return limited_cone_root(d0.xyz, d0.w, d1.x, ray, e, t_max);
             }
         }
         case SHAPE_CUBOID: {
             if USE_CUBOID {
-                return intersect_cuboid(d0.xyz, d1.xyz, ray, e, t_max);
+                return cuboid_root(d0.xyz, d1.xyz, ray, e, t_max);
             }
         }
         case SHAPE_RECT: {
             if USE_RECT {
-                return intersect_rect(d0, d1.x, u32(d1.y), ray, e, t_max);
+                return rect_root(d0, d1.x, u32(d1.y), ray, e, t_max);
             }
         }
         case SHAPE_TRIANGLE: {
             if USE_TRIANGLE {
-                return intersect_triangle(d0.xyz, d1.xyz, d2.xyz, ray, e, t_max);
+                return triangle_root(d0.xyz, d1.xyz, d2.xyz, ray, e, t_max);
+            }
+        }
+        default: {}
+    }
+    return no_root();
+}
+
+// The surface of one primitive's shape at the root shape_root found for the same ray and
+// origin error (the CPU's shape_surface); a triangle's is its test once more, with no bound on
+// the distance, which meets the same root.
+fn shape_surface(prim: PrimitiveRecord, ray: Ray, e: vec3<f32>, root: ShapeRoot) -> ShapeHit {
+    let d0 = prim.data[0];
+    let d1 = prim.data[1];
+    let d2 = prim.data[2];
+    switch prim.kind & SHAPE_KIND_MASK {
+        case SHAPE_SPHERE: {
+            if USE_SPHERE {
+                return sphere_surface(d0.xyz, d0.w, ray, root);
+            }
+        }
+        case SHAPE_PLANE: {
+            if USE_PLANE {
+                return plane_surface(u32(d0.x), d0.y, ray, root);
+            }
+        }
+        case SHAPE_CYLINDER: {
+            if USE_CYLINDER {
+                return cylinder_side_surface(d0.xyz, d0.w, ray, root);
+            }
+        }
+        case SHAPE_LIMITED_CYLINDER: {
+            if USE_LIMITED_CYLINDER {
+                return limited_cylinder_surface(d0.xyz, d0.w, d1.x, ray, root);
+            }
+        }
+        case SHAPE_CONE: {
+            if USE_CONE {
+                return cone_side_surface(d0.xyz, d0.w, d1.x, ray, root);
+            }
+        }
+        case SHAPE_LIMITED_CONE: {
+            if USE_LIMITED_CONE {
+                return limited_cone_surface(d0.xyz, d0.w, d1.x, ray, root);
+            }
+        }
+        case SHAPE_CUBOID: {
+            if USE_CUBOID {
+                return cuboid_surface(d0.xyz, d1.xyz, ray, root);
+            }
+        }
+        case SHAPE_RECT: {
+            if USE_RECT {
+                return plane_surface(u32(d1.y), d1.x, ray, root);
+            }
+        }
+        case SHAPE_TRIANGLE: {
+            if USE_TRIANGLE {
+                return intersect_triangle(d0.xyz, d1.xyz, d2.xyz, ray, e, T_FAR);
             }
         }
         default: {}

@@ -256,7 +256,7 @@ fn the_bvh_bounds_every_moving_primitive_where_it_is_at_any_time() {
             let mut brute: Option<(u32, f32)> = None;
             for i in 0..buffers.header.primitive_count {
                 let t_max = brute.map_or(T_FAR, |b| b.1);
-                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE, false) {
+                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
                     brute = Some((i, h.t));
                 }
             }
@@ -267,9 +267,8 @@ fn the_bvh_bounds_every_moving_primitive_where_it_is_at_any_time() {
                 let still = Ray { time: 0.0, ..ray };
                 let prim = &buffers.primitives[i as usize];
                 let moves = prim.transform != NONE;
-                moved_hits += u32::from(
-                    moves && intersect_primitive(&buffers, i, &still, T_FAR, NONE, false).is_none(),
-                );
+                moved_hits +=
+                    u32::from(moves && intersect_primitive(&buffers, i, &still, T_FAR).is_none());
             }
         }
         eprintln!("scale {scale:e}, far {far}: {hits} hits, {moved_hits} only when moved");

@@ -1083,7 +1083,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
         let mut brute: Option<(u32, f32)> = None;
         for i in 0..buffers.header.primitive_count {
             let t_max = brute.map_or(T_FAR, |b| b.1);
-            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE, false) {
+            if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
                 brute = Some((i, h.t));
             }
         }
@@ -1099,7 +1099,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
             &ray,
             T_FAR,
             |i, t_max| {
-                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max, NONE, false) {
+                if let Some(h) = intersect_primitive(&buffers, i, &ray, t_max) {
                     ours = Some((i, h.t));
                     return Some(h.t);
                 }
@@ -1111,8 +1111,7 @@ fn bvh_traversal_finds_the_same_closest_hit_as_brute_force() {
             obvhs::ray::Ray::new_inf(origin.into(), d.into()),
             &mut hit,
             |r, i| {
-                intersect_primitive(&buffers, i as u32, &ray, r.tmax, NONE, false)
-                    .map_or(f32::INFINITY, |h| h.t)
+                intersect_primitive(&buffers, i as u32, &ray, r.tmax).map_or(f32::INFINITY, |h| h.t)
             },
         );
         let theirs = theirs.then_some((hit.primitive_id, hit.t));
@@ -1153,13 +1152,13 @@ fn an_any_hit_query_meets_something_exactly_where_the_nearest_hit_lies_below_its
                 direction: (ahead + spread).normalize(),
                 time: next(),
             };
-            let nearest = query_scene(&buffers, &ray, T_FAR, false).map(|q| q.surface.t);
+            let nearest = query_scene(&buffers, &ray, T_FAR, false).map(|q| q.root.t);
             let mut bounds = vec![T_FAR];
             if let Some(t) = nearest {
                 bounds.extend([t * 1.001, t * 0.999]);
             }
             for bound in bounds {
-                let any = query_scene(&buffers, &ray, bound, true).map(|q| q.surface.t);
+                let any = query_scene(&buffers, &ray, bound, true).map(|q| q.root.t);
                 let expected = nearest.is_some_and(|t| t < bound);
                 assert_eq!(
                     any.is_some(),

@@ -4,9 +4,9 @@
 //! level whose test walks its mesh's own BVH (`mesh`): two levels.
 
 use super::bvh::{stack_of, traverse};
-use super::mesh::{intersect_mesh, mesh_surface};
+use super::mesh::{mesh_root, mesh_surface, mesh_triangle};
 use super::ray::{Ray, T_FAR};
-use super::shapes::{intersect_shape, ShapeHit};
+use super::shapes::{shape_root, shape_surface, ShapeHit, ShapeRoot};
 use super::texture::reads_uv;
 use super::transform::{normal_to_world, point_to_world_at, ray_to_object};
 use super::uv::surface_uv;
@@ -59,41 +59,59 @@ fn object_ray(transform: Option<&TransformRecord>, ray: &Ray) -> (Ray, Vec3) {
     transform.map_or((*ray, Vec3::ZERO), |t| ray_to_object(t, ray))
 }
 
-/// Tests one primitive in its object space; a mesh instance walks its mesh's own tree, or tests
-/// only its triangle `face` unless that is `NONE`, and with `any` stops at the first triangle
-/// it meets.
+/// The root of one primitive in its object space, nearest within (0, t_max): a mesh instance
+/// walks its mesh's own tree, and with `any` stops at the first triangle it meets.
+pub fn primitive_root(
+    buffers: &SceneBuffers,
+    index: u32,
+    ray: &Ray,
+    t_max: f32,
+    any: bool,
+) -> Option<ShapeRoot> {
+    let prim = &buffers.primitives[index as usize];
+    let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
+    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+        mesh_root(buffers, prim, &object_ray, origin_err, t_max, any)
+    } else {
+        shape_root(prim, &object_ray, origin_err, t_max)
+    }
+}
+
+/// The object-space surface of primitive `prim` at the root `primitive_root` found for the
+/// same ray: a mesh instance's the test of its triangle once more, with no bound on the
+/// distance (which meets the same root: None is not reached).
+pub fn primitive_surface(
+    buffers: &SceneBuffers,
+    prim: &PrimitiveRecord,
+    ray: &Ray,
+    root: ShapeRoot,
+) -> Option<ShapeHit> {
+    let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
+    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
+        mesh_triangle(buffers, prim, &object_ray, origin_err, root.part, T_FAR)
+    } else {
+        shape_surface(prim, &object_ray, origin_err, root)
+    }
+}
+
+/// Tests one primitive in its object space: its nearest root within (0, t_max), and the
+/// surface there.
 pub fn intersect_primitive(
     buffers: &SceneBuffers,
     index: u32,
     ray: &Ray,
     t_max: f32,
-    face: u32,
-    any: bool,
 ) -> Option<ShapeHit> {
-    let prim = &buffers.primitives[index as usize];
-    let (object_ray, origin_err) = object_ray(transform_of(buffers, prim), ray);
-    if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
-        intersect_mesh(buffers, prim, &object_ray, origin_err, t_max, face, any)
-    } else {
-        intersect_shape(prim, &object_ray, origin_err, t_max)
-    }
+    let root = primitive_root(buffers, index, ray, t_max, false)?;
+    primitive_surface(buffers, &buffers.primitives[index as usize], ray, root)
 }
 
-/// What a walk keeps of the nearest primitive met: its index, distance, and `face` (a mesh
-/// instance's triangle). The surface is computed once, after the walk (`query_scene`).
+/// What a query keeps of the nearest primitive met (of an any-hit query, the first): its index
+/// and its root. The surface is computed from it once, after the walk (`primitive_surface`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneQuery {
     pub primitive: u32,
-    pub t: f32,
-    pub face: u32,
-}
-
-/// The result of a query: the nearest primitive met and its object-space surface there; of an
-/// any-hit query, the first met and its test's hit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SceneHit {
-    pub primitive: u32,
-    pub surface: ShapeHit,
+    pub root: ShapeRoot,
 }
 
 /// The nodes the scene's walk reads: none without bounded primitives, where node 0 is a mesh's
@@ -107,62 +125,49 @@ fn scene_nodes(buffers: &SceneBuffers) -> &[CwBvhNode] {
 }
 
 /// The nearest primitive the ray meets within (0, t_max): the BVH's, then the unbounded
-/// ones'. Of each test only the distance and face are kept; that primitive's surface is its
-/// test once more, last, with no bound on the distance, which meets the same root (the first a
-/// test finds within (0, t) is its first within (0, ∞) when it lies below t), a mesh instance's
-/// one triangle `face` (the twin makes it the last turn of the walk's loop, so that it compiles
-/// one copy of the tests). With `any`, an any-hit query (a shadow ray's), it stops at the first
-/// primitive met, a mesh instance at its first triangle, and keeps its test's hit.
-pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32, any: bool) -> Option<SceneHit> {
-    let kept = |primitive: u32, h: ShapeHit| SceneQuery {
-        primitive,
-        t: h.t,
-        face: h.face,
-    };
+/// ones'. Of each test only the root is kept, and of the walk only the nearest; its surface is
+/// the caller's (`closest_hit`, `boundary_hit`), computed once. With `any`, an any-hit query
+/// (a shadow ray's), it stops at the first primitive met, a mesh instance at its first
+/// triangle.
+pub fn query_scene(buffers: &SceneBuffers, ray: &Ray, t_max: f32, any: bool) -> Option<SceneQuery> {
     let mut best: Option<SceneQuery> = None;
-    let mut first: Option<SceneHit> = None;
     traverse(
         scene_nodes(buffers),
         stack_of(buffers),
         ray,
         t_max,
         |index, t| {
-            let Some(h) = intersect_primitive(buffers, index, ray, t, NONE, any) else {
+            let Some(root) = primitive_root(buffers, index, ray, t, any) else {
                 return Some(t);
             };
+            best = Some(SceneQuery {
+                primitive: index,
+                root,
+            });
             if any {
-                first = Some(SceneHit {
-                    primitive: index,
-                    surface: h,
-                });
-                return None;
+                None
+            } else {
+                Some(root.t)
             }
-            best = Some(kept(index, h));
-            Some(h.t)
         },
     );
-    if first.is_some() {
-        return first;
+    if any && best.is_some() {
+        return best;
     }
-    let mut t_best = best.map_or(t_max, |q| q.t);
+    let mut t_best = best.map_or(t_max, |q| q.root.t);
     for index in buffers.header.bounded_count..buffers.header.primitive_count {
-        if let Some(h) = intersect_primitive(buffers, index, ray, t_best, NONE, any) {
+        if let Some(root) = primitive_root(buffers, index, ray, t_best, any) {
+            best = Some(SceneQuery {
+                primitive: index,
+                root,
+            });
             if any {
-                return Some(SceneHit {
-                    primitive: index,
-                    surface: h,
-                });
+                return best;
             }
-            best = Some(kept(index, h));
-            t_best = h.t;
+            t_best = root.t;
         }
     }
-    let q = best?;
-    let surface = intersect_primitive(buffers, q.primitive, ray, T_FAR, q.face, false)?;
-    Some(SceneHit {
-        primitive: q.primitive,
-        surface,
-    })
+    best
 }
 
 /// An object-space surface `h` of `prim` in world space at `time`: its point, the point's
@@ -186,11 +191,12 @@ fn world_surface(
 /// bound and normal, shading normal and texture coordinates; a moving primitive where it is at
 /// the ray's time.
 pub fn closest_hit(buffers: &SceneBuffers, ray: &Ray, t_max: f32) -> Option<Hit> {
-    let SceneHit {
+    let SceneQuery {
         primitive: index,
-        surface: h,
+        root,
     } = query_scene(buffers, ray, t_max, false)?;
     let prim = &buffers.primitives[index as usize];
+    let h = primitive_surface(buffers, prim, ray, root)?;
     let transform = transform_of(buffers, prim);
     let (shading, uv) = if prim.kind & SHAPE_KIND_MASK == SHAPE_MESH {
         mesh_surface(buffers, prim, &h)
@@ -235,12 +241,13 @@ fn world_hit(
 /// The hit of query `q` of a shadow ray as far as the ray needs it to cross a boundary (its
 /// distance, material, side, and point, error bound and normal in world space): the geometric
 /// normal for the shading one, no texture coordinates.
-pub fn boundary_hit(buffers: &SceneBuffers, q: Option<SceneHit>, ray: &Ray) -> Option<Hit> {
-    let SceneHit {
+pub fn boundary_hit(buffers: &SceneBuffers, q: Option<SceneQuery>, ray: &Ray) -> Option<Hit> {
+    let SceneQuery {
         primitive: index,
-        surface: h,
+        root,
     } = q?;
     let prim = &buffers.primitives[index as usize];
+    let h = primitive_surface(buffers, prim, ray, root)?;
     let (p, err, n) = world_surface(transform_of(buffers, prim), &h, ray.time);
     Some(world_hit(index, prim, &h, (p, err, n), n, Vec2::ZERO))
 }

@@ -5,9 +5,9 @@
 
 use super::bvh::{stack_of, traverse_from};
 use super::ray::Ray;
-use super::shapes::{intersect_triangle, ShapeHit};
+use super::shapes::{intersect_triangle, triangle_root, ShapeHit, ShapeRoot};
 use crate::layout::mesh::sign_not_zero;
-use crate::layout::{PrimitiveRecord, SceneBuffers, FLAG_FLIP_WINDING, FLAG_SMOOTH, FLAG_UV, NONE};
+use crate::layout::{PrimitiveRecord, SceneBuffers, FLAG_FLIP_WINDING, FLAG_SMOOTH, FLAG_UV};
 use glam::{Vec2, Vec3, Vec4};
 
 /// The four words of a mesh instance's `data[0]`: BVH root, first triangle record, first
@@ -29,25 +29,19 @@ fn triangle(buffers: &SceneBuffers, base: u32, triangle: u32) -> ([Vec3; 3], [u3
 
 /// The nearest triangle of a mesh instance that the object-space `ray` (whose origin has the
 /// error bound `origin_err`) meets within (0, t_max), by the watertight test of the
-/// `triangles` list, with its error bound: its `face` is the triangle's index (in BVH order),
-/// its normal `(b - a) × (c - a)` and its side (both reversed under `FLAG_FLIP_WINDING`).
-/// Unless `face` is `NONE`, only triangle `face` (the surface of a hit a walk found:
-/// `query_scene`; the twin's walk starts with that triangle alone and no node to visit). With
+/// `triangles` list: its root, the triangle's index (in BVH order) its `part`, its side
+/// reversed under `FLAG_FLIP_WINDING`. Its surface is `mesh_triangle` of that triangle. With
 /// `any` (a shadow ray's) it stops at the first triangle it meets.
-pub fn intersect_mesh(
+pub fn mesh_root(
     buffers: &SceneBuffers,
     prim: &PrimitiveRecord,
     ray: &Ray,
     origin_err: Vec3,
     t_max: f32,
-    face: u32,
     any: bool,
-) -> Option<ShapeHit> {
-    if face != NONE {
-        return mesh_triangle(buffers, prim, ray, origin_err, face, t_max);
-    }
+) -> Option<ShapeRoot> {
     let [root, _, _, _] = mesh_words(prim);
-    let mut best: Option<ShapeHit> = None;
+    let mut best: Option<ShapeRoot> = None;
     traverse_from(
         &buffers.bvh_nodes,
         root,
@@ -55,7 +49,7 @@ pub fn intersect_mesh(
         ray,
         t_max,
         |index, t| {
-            if let Some(h) = mesh_triangle(buffers, prim, ray, origin_err, index, t) {
+            if let Some(h) = mesh_triangle_root(buffers, prim, ray, origin_err, index, t) {
                 best = Some(h);
                 return if any { None } else { Some(h.t) };
             }
@@ -65,9 +59,30 @@ pub fn intersect_mesh(
     best
 }
 
-/// Triangle `index` of a mesh instance against the object-space `ray` within (0, t_max), as
-/// `intersect_mesh` tests each: its `face` the index, its normal and side reversed under
-/// `FLAG_FLIP_WINDING`.
+/// The root of triangle `index` of a mesh instance within (0, t_max), as `mesh_root` tests
+/// each: its `part` the index, its side reversed under `FLAG_FLIP_WINDING`.
+fn mesh_triangle_root(
+    buffers: &SceneBuffers,
+    prim: &PrimitiveRecord,
+    ray: &Ray,
+    origin_err: Vec3,
+    index: u32,
+    t_max: f32,
+) -> Option<ShapeRoot> {
+    let [_, base, _, _] = mesh_words(prim);
+    let ([a, b, c], _) = triangle(buffers, base, index);
+    let mut root = triangle_root(a, b, c, ray, origin_err, t_max)?;
+    root.part = index;
+    if prim.kind & FLAG_FLIP_WINDING != 0 {
+        root.front = !root.front;
+    }
+    Some(root)
+}
+
+/// Triangle `index` of a mesh instance against the object-space `ray` within (0, t_max), its
+/// surface: its `face` the index, its normal and side reversed under `FLAG_FLIP_WINDING`. The
+/// surface of a root `mesh_root` found is this test of its triangle with no bound on the
+/// distance, which meets the same root.
 pub fn mesh_triangle(
     buffers: &SceneBuffers,
     prim: &PrimitiveRecord,

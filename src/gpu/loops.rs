@@ -51,7 +51,7 @@ fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
     turns + visits + tests * (1 + test)
 }
 
-/// Chunk iterations of a mesh's walk (`intersect_mesh`) of a tree of `nodes`
+/// Chunk iterations of a mesh's walk (`mesh_root`) of a tree of `nodes`
 /// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned and
 /// once more, each turn with `walk_next`'s inner loop (`walk_next_group`'s, a node visit an
 /// iteration). A lane's call runs at most every node visit, every
@@ -64,17 +64,15 @@ fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
     calls + per_call.min(per_lane)
 }
 
-/// Chunk iterations of one closest-hit query (`closest`) or any-hit query: a walk of the tree
-/// and the unbounded primitives, each test running the shape loops and, in a kernel with
-/// meshes, a mesh instance's walk of its mesh (run once with no lane in it when the primitive
-/// is no mesh); a closest hit's surface is one more test in the walk's loop, a group of its own
-/// as an unbounded primitive's (`query_scene`).
-fn query(buffers: &SceneBuffers, kernel: &Variant, closest: bool) -> u64 {
+/// Chunk iterations of one query, closest-hit or any-hit: a walk of the tree and the unbounded
+/// primitives, each test running the shape loops and, in a kernel with meshes, a mesh
+/// instance's walk of its mesh (run once with no lane in it when the primitive is no mesh).
+/// The nearest's surface, after the walk (`primitive_surface`), has no loop.
+fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let header = &buffers.header;
     let nodes = u64::from(header.node_count);
     let bounded = u64::from(header.bounded_count);
-    let unbounded =
-        u64::from(header.primitive_count.saturating_sub(header.bounded_count)) + u64::from(closest);
+    let unbounded = u64::from(header.primitive_count.saturating_sub(header.bounded_count));
     let triangles = buffers
         .primitives
         .iter()
@@ -109,16 +107,14 @@ fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
 /// At most the loop iterations an 8-lane chunk of `kernel` runs for one sample of `buffers`:
 /// `max_depth` turns of the path loop, each a closest-hit query, a shadow ray in its own loop
 /// (one turn with an any-hit query; in a kernel with media up to `MEDIUM_CROSSINGS` turns,
-/// each one query, counted as a closest hit through a boundary, the longer) and the lookups;
-/// and the sample loop's turn.
+/// each one query) and the lookups; and the sample loop's turn.
 pub fn per_sample(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
-    let (crossings, closest, any) = if kernel.uses("USE_MEDIA") {
-        let crossings = u64::from(MEDIUM_CROSSINGS);
-        (crossings, 1 + crossings, 0)
+    let crossings = if kernel.uses("USE_MEDIA") {
+        u64::from(MEDIUM_CROSSINGS)
     } else {
-        (1, 1, 1)
+        1
     };
-    let queries = closest * query(buffers, kernel, true) + any * query(buffers, kernel, false);
+    let queries = (1 + crossings) * query(buffers, kernel);
     let segment = queries + crossings + lookups(buffers, kernel) + 1;
     u64::from(buffers.header.max_depth.max(1)) * segment + 1
 }

@@ -2,12 +2,13 @@
 //! its base disc.
 //! In object space; knows nothing of transforms, materials or the BVH.
 
-use super::cylinder::{intersect_cap, nearer};
-use super::{certain, in_range, quadratic_roots, quadric_front, ShapeHit, Signs};
+use super::cylinder::{cap_root, cap_surface, nearer};
+use super::{certain, in_range, quadratic_roots, quadric_front, ShapeHit, ShapeRoot, Signs};
+use super::{PART_BASE, PART_SIDE};
 use crate::cpu::ray::{gamma, Ray, T_FAR};
 use glam::Vec3;
 
-/// The side of the double cone whose circle of `radius` at `center` has its apex `height`
+/// The root on the side of the double cone whose circle of `radius` at `center` has its apex `height`
 /// above, each root kept only when its y lies in [y_min, y_max]. The front side is outward
 /// (away from the axis); the apex itself, where the surface has no normal, is never a hit.
 ///
@@ -30,7 +31,7 @@ use glam::Vec3;
 ///
 /// The hit is moved onto the surface radially at its own height: its distance from the axis
 /// set to k·|oy| (`project`).
-fn intersect_side(
+fn side_root(
     center: Vec3,
     radius: f32,
     height: f32,
@@ -38,7 +39,7 @@ fn intersect_side(
     e: Vec3,
     t_max: f32,
     (y_min, y_max): (f32, f32),
-) -> Option<ShapeHit> {
+) -> Option<ShapeRoot> {
     let k = radius / height;
     let k2 = k * k;
     let apex_y = center.y + height;
@@ -83,21 +84,41 @@ fn intersect_side(
         if p.y < y_min || p.y > y_max {
             continue;
         }
-        let Some((p, err)) = project(center, k, apex_y, p) else {
+        if project(center, k, apex_y, p).is_none() {
             continue;
-        };
-        // The gradient of x² + z² - k²y²: outward on both nappes.
-        let n = Vec3::new(p.x - center.x, -k2 * (p.y - apex_y), p.z - center.z);
-        return Some(ShapeHit {
+        }
+        return Some(ShapeRoot {
             t,
-            p,
-            n: n / n.length(),
-            err,
             front: quadric_front(signs, c, half_b, i, t0),
-            face: 0,
+            part: PART_SIDE,
         });
     }
     None
+}
+
+/// The surface of the side at its root (`side_root`): the ray's point projected onto it
+/// (`project`), with the normal there. None is not reached: the root's point was off the axis.
+fn side_surface(
+    center: Vec3,
+    radius: f32,
+    height: f32,
+    ray: &Ray,
+    root: ShapeRoot,
+) -> Option<ShapeHit> {
+    let k = radius / height;
+    let k2 = k * k;
+    let apex_y = center.y + height;
+    let (p, err) = project(center, k, apex_y, ray.at(root.t))?;
+    // The gradient of x² + z² - k²y²: outward on both nappes.
+    let n = Vec3::new(p.x - center.x, -k2 * (p.y - apex_y), p.z - center.z);
+    Some(ShapeHit {
+        t: root.t,
+        p,
+        n: n / n.length(),
+        err,
+        front: root.front,
+        face: 0,
+    })
 }
 
 /// The point of the cone (axis through `center`, slope `k`, apex at `apex_y`) at the height of
@@ -137,7 +158,31 @@ pub fn intersect_cone(
     e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    intersect_side(center, radius, height, ray, e, t_max, (-T_FAR, T_FAR))
+    let root = cone_root(center, radius, height, ray, e, t_max)?;
+    cone_surface(center, radius, height, ray, root)
+}
+
+/// The root of `intersect_cone`.
+pub fn cone_root(
+    center: Vec3,
+    radius: f32,
+    height: f32,
+    ray: &Ray,
+    e: Vec3,
+    t_max: f32,
+) -> Option<ShapeRoot> {
+    side_root(center, radius, height, ray, e, t_max, (-T_FAR, T_FAR))
+}
+
+/// The surface of `intersect_cone` at its root.
+pub fn cone_surface(
+    center: Vec3,
+    radius: f32,
+    height: f32,
+    ray: &Ray,
+    root: ShapeRoot,
+) -> Option<ShapeHit> {
+    side_surface(center, radius, height, ray, root)
 }
 
 /// The closed cone: base disc of `radius` at `center`, apex `height` above. Front side outward.
@@ -149,7 +194,21 @@ pub fn intersect_limited_cone(
     e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    let side = intersect_side(
+    let root = limited_cone_root(center, radius, height, ray, e, t_max)?;
+    limited_cone_surface(center, radius, height, ray, root)
+}
+
+/// The root of `intersect_limited_cone`: the nearer of its side's and base's, the part met its
+/// `part`.
+pub fn limited_cone_root(
+    center: Vec3,
+    radius: f32,
+    height: f32,
+    ray: &Ray,
+    e: Vec3,
+    t_max: f32,
+) -> Option<ShapeRoot> {
+    let side = side_root(
         center,
         radius,
         height,
@@ -159,6 +218,20 @@ pub fn intersect_limited_cone(
         (center.y, center.y + height),
     );
     let t_side = side.map_or(t_max, |h| h.t);
-    let base = intersect_cap(center, radius, -1.0, ray, e, t_side);
+    let base = cap_root(center, radius, -1.0, ray, e, t_side);
     nearer(side, base)
+}
+
+/// The surface of `intersect_limited_cone` at its root, on the part it met.
+pub fn limited_cone_surface(
+    center: Vec3,
+    radius: f32,
+    height: f32,
+    ray: &Ray,
+    root: ShapeRoot,
+) -> Option<ShapeHit> {
+    if root.part == PART_BASE {
+        return Some(cap_surface(center.y, -1.0, ray, root));
+    }
+    side_surface(center, radius, height, ray, root)
 }

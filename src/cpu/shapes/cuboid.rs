@@ -1,7 +1,7 @@
 //! The axis-aligned box, in its object space; knows nothing of transforms, materials or the
 //! BVH.
 
-use super::{axis_vector, certain, in_range, ShapeHit};
+use super::{axis_vector, certain, in_range, ShapeHit, ShapeRoot};
 use crate::cpu::ray::{Ray, T_FAR};
 use glam::Vec3;
 
@@ -15,6 +15,12 @@ use glam::Vec3;
 /// is one interval over three slabs, so its own edges leave no gap whatever the rounding. The
 /// hit's face coordinate is set exactly: its error is zero.
 pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) -> Option<ShapeHit> {
+    let root = cuboid_root(min, max, ray, e, t_max)?;
+    Some(cuboid_surface(min, max, ray, root))
+}
+
+/// The root of `intersect_cuboid`: its side, and the face met as its part.
+pub fn cuboid_root(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) -> Option<ShapeRoot> {
     let (o, d) = (ray.origin, ray.direction);
     let mut slabs = Slabs {
         t_near: -T_FAR,
@@ -42,22 +48,32 @@ pub fn intersect_cuboid(min: Vec3, max: Vec3, ray: &Ray, e: Vec3, t_max: f32) ->
     } else {
         return None;
     };
+    Some(ShapeRoot {
+        t,
+        front,
+        part: face,
+    })
+}
+
+/// The surface of `intersect_cuboid` at its root: the ray's point, put on its face exactly.
+pub fn cuboid_surface(min: Vec3, max: Vec3, ray: &Ray, root: ShapeRoot) -> ShapeHit {
+    let face = root.part;
     let axis = face / 2;
     let is_max = face % 2 == 1;
-    let mut p = ray.at(t);
+    let mut p = ray.at(root.t);
     p[axis as usize] = if is_max {
         max[axis as usize]
     } else {
         min[axis as usize]
     };
-    Some(ShapeHit {
-        t,
+    ShapeHit {
+        t: root.t,
         p,
         n: axis_vector(axis, if is_max { 1.0 } else { -1.0 }),
         err: Vec3::ZERO,
-        front,
+        front: root.front,
         face,
-    })
+    }
 }
 
 /// The slabs of a box clipped so far (WGSL's `Slabs`): the interval where the ray is within

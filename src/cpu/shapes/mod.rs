@@ -1,7 +1,9 @@
 //! Ray-shape intersection, one analytic routine per shape kind, each in the shape's own object
 //! space (`PrimitiveRecord::data` as `records.rs` packs it). A routine returns the nearest hit
 //! with `t` in the open interval (0, `t_max`), or None; it knows nothing of transforms,
-//! materials or the BVH.
+//! materials or the BVH. Each is two steps: the root (`ShapeRoot`: the distance, the side, the
+//! part of the shape met), all a walk keeps of a test, and the surface there (`ShapeHit`),
+//! computed from the root alone once the walk has found the nearest (`shape_surface`).
 //!
 //! Each routine takes the error bound of the ray's origin (zero unless a transform brought it)
 //! and accepts a root only when its sign is certain under that error and its own rounding; it
@@ -16,15 +18,17 @@ mod rect;
 mod sphere;
 mod triangle;
 
-pub use cone::{intersect_cone, intersect_limited_cone};
-pub use cuboid::intersect_cuboid;
-pub use cylinder::{intersect_cylinder, intersect_limited_cylinder};
-pub use plane::intersect_plane;
-pub use rect::{intersect_rect, rect_axes};
-pub use sphere::{intersect_sphere, sphere_point};
-pub use triangle::intersect_triangle;
+pub use cone::{cone_root, cone_surface, intersect_cone, intersect_limited_cone};
+pub use cone::{limited_cone_root, limited_cone_surface};
+pub use cuboid::{cuboid_root, cuboid_surface, intersect_cuboid};
+pub use cylinder::{cylinder_root, cylinder_surface, intersect_cylinder};
+pub use cylinder::{intersect_limited_cylinder, limited_cylinder_root, limited_cylinder_surface};
+pub use plane::{intersect_plane, plane_root, plane_surface};
+pub use rect::{intersect_rect, rect_axes, rect_root};
+pub use sphere::{intersect_sphere, sphere_point, sphere_root, sphere_surface};
+pub use triangle::{intersect_triangle, triangle_root};
 
-use super::ray::Ray;
+use super::ray::{Ray, T_FAR};
 use crate::layout::*;
 use glam::{Vec3, Vec4};
 
@@ -49,31 +53,94 @@ pub struct ShapeHit {
     pub face: u32,
 }
 
+/// What a test keeps of the root it found: enough to compute the surface there
+/// (`shape_surface`) without testing again. `t` is in (0, t_max).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShapeRoot {
+    pub t: f32,
+    /// The ray meets the surface from its front (outer) side, as `ShapeHit::front`.
+    pub front: bool,
+    /// The part of the shape met: a cuboid's face (as `ShapeHit::face`), a mesh's triangle, a
+    /// closed cylinder's or cone's `PART_SIDE`, `PART_BASE` or `PART_TOP`; 0 otherwise.
+    pub part: u32,
+}
+
+/// The parts of a closed cylinder or cone (`ShapeRoot::part`).
+pub const PART_SIDE: u32 = 0;
+pub const PART_BASE: u32 = 1;
+pub const PART_TOP: u32 = 2;
+
+/// The shape's three data words (`PrimitiveRecord::data`).
+fn shape_data(prim: &PrimitiveRecord) -> (Vec4, Vec4, Vec4) {
+    (
+        Vec4::from(prim.data[0]),
+        Vec4::from(prim.data[1]),
+        Vec4::from(prim.data[2]),
+    )
+}
+
+/// The root of an object-space ray, whose origin has the error bound `origin_err`, on the
+/// primitive's shape, nearest within (0, t_max).
+pub fn shape_root(
+    prim: &PrimitiveRecord,
+    ray: &Ray,
+    origin_err: Vec3,
+    t_max: f32,
+) -> Option<ShapeRoot> {
+    let (d0, d1, d2) = shape_data(prim);
+    let (c, r, h) = (d0.truncate(), d0.w, d1.x);
+    let e = origin_err;
+    match prim.kind & SHAPE_KIND_MASK {
+        SHAPE_SPHERE => sphere_root(c, r, ray, e, t_max),
+        SHAPE_PLANE => plane_root(d0.x as u32, d0.y, ray, e, t_max),
+        SHAPE_CYLINDER => cylinder_root(c, r, ray, e, t_max),
+        SHAPE_LIMITED_CYLINDER => limited_cylinder_root(c, r, h, ray, e, t_max),
+        SHAPE_CONE => cone_root(c, r, h, ray, e, t_max),
+        SHAPE_LIMITED_CONE => limited_cone_root(c, r, h, ray, e, t_max),
+        SHAPE_CUBOID => cuboid_root(c, d1.truncate(), ray, e, t_max),
+        SHAPE_RECT => rect_root(d0, d1.x, d1.y as u32, ray, e, t_max),
+        SHAPE_TRIANGLE => triangle_root(c, d1.truncate(), d2.truncate(), ray, e, t_max),
+        _ => unreachable!("layout writes only the SHAPE_* kinds"),
+    }
+}
+
+/// The surface of the primitive's shape at `root`, which `shape_root` found for the same ray
+/// and origin error. A triangle's is its test once more, with no bound on the distance, which
+/// meets the same root (its barycentrics are not kept): None is not reached.
+pub fn shape_surface(
+    prim: &PrimitiveRecord,
+    ray: &Ray,
+    origin_err: Vec3,
+    root: ShapeRoot,
+) -> Option<ShapeHit> {
+    let (d0, d1, d2) = shape_data(prim);
+    let (c, r, h) = (d0.truncate(), d0.w, d1.x);
+    Some(match prim.kind & SHAPE_KIND_MASK {
+        SHAPE_SPHERE => sphere_surface(c, r, ray, root),
+        SHAPE_PLANE => plane_surface(d0.x as u32, d0.y, ray, root),
+        SHAPE_CYLINDER => cylinder_surface(c, r, ray, root),
+        SHAPE_LIMITED_CYLINDER => limited_cylinder_surface(c, r, h, ray, root),
+        SHAPE_CONE => cone_surface(c, r, h, ray, root)?,
+        SHAPE_LIMITED_CONE => limited_cone_surface(c, r, h, ray, root)?,
+        SHAPE_CUBOID => cuboid_surface(c, d1.truncate(), ray, root),
+        SHAPE_RECT => plane_surface(d1.y as u32, d1.x, ray, root),
+        SHAPE_TRIANGLE => {
+            intersect_triangle(c, d1.truncate(), d2.truncate(), ray, origin_err, T_FAR)?
+        }
+        _ => unreachable!("layout writes only the SHAPE_* kinds"),
+    })
+}
+
 /// Intersects an object-space ray, whose origin has the error bound `origin_err`, with the
-/// primitive's shape.
+/// primitive's shape: its root, and the surface there.
 pub fn intersect_shape(
     prim: &PrimitiveRecord,
     ray: &Ray,
     origin_err: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
-    let d0 = Vec4::from(prim.data[0]);
-    let d1 = Vec4::from(prim.data[1]);
-    let d2 = Vec4::from(prim.data[2]);
-    let (c, r, h) = (d0.truncate(), d0.w, d1.x);
-    let e = origin_err;
-    match prim.kind & SHAPE_KIND_MASK {
-        SHAPE_SPHERE => intersect_sphere(c, r, ray, e, t_max),
-        SHAPE_PLANE => intersect_plane(d0.x as u32, d0.y, ray, e, t_max),
-        SHAPE_CYLINDER => intersect_cylinder(c, r, ray, e, t_max),
-        SHAPE_LIMITED_CYLINDER => intersect_limited_cylinder(c, r, h, ray, e, t_max),
-        SHAPE_CONE => intersect_cone(c, r, h, ray, e, t_max),
-        SHAPE_LIMITED_CONE => intersect_limited_cone(c, r, h, ray, e, t_max),
-        SHAPE_CUBOID => intersect_cuboid(c, d1.truncate(), ray, e, t_max),
-        SHAPE_RECT => intersect_rect(d0, d1.x, d1.y as u32, ray, e, t_max),
-        SHAPE_TRIANGLE => intersect_triangle(c, d1.truncate(), d2.truncate(), ray, e, t_max),
-        _ => unreachable!("layout writes only the SHAPE_* kinds"),
-    }
+    let root = shape_root(prim, ray, origin_err, t_max)?;
+    shape_surface(prim, ray, origin_err, root)
 }
 
 /// Whether `x`, computed within `bound` of its exact value, is certainly not zero, so that

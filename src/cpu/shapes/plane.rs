@@ -1,7 +1,7 @@
 //! The infinite axis-aligned plane, in its object space; knows nothing of transforms,
 //! materials or the BVH.
 
-use super::{axis_vector, certain, in_range, ShapeHit};
+use super::{axis_vector, certain, in_range, ShapeHit, ShapeRoot};
 use crate::cpu::ray::Ray;
 use glam::Vec3;
 
@@ -21,6 +21,12 @@ pub fn intersect_plane(
     e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
+    let root = plane_root(axis, position, ray, e, t_max)?;
+    Some(plane_surface(axis, position, ray, root))
+}
+
+/// The root of `intersect_plane` and its side.
+pub fn plane_root(axis: u32, position: f32, ray: &Ray, e: Vec3, t_max: f32) -> Option<ShapeRoot> {
     let a = axis as usize;
     let gap = position - ray.origin[a];
     if ray.direction[a] == 0.0 || !certain(gap, e[a]) {
@@ -30,14 +36,24 @@ pub fn intersect_plane(
     if !in_range(t, t_max) {
         return None;
     }
-    let mut p = ray.at(t);
-    p[a] = position;
-    Some(ShapeHit {
+    Some(ShapeRoot {
         t,
+        front: gap < 0.0,
+        part: 0,
+    })
+}
+
+/// The surface of `intersect_plane` (or `intersect_rect`, in its plane) at its root: the ray's
+/// point, put on the plane exactly.
+pub fn plane_surface(axis: u32, position: f32, ray: &Ray, root: ShapeRoot) -> ShapeHit {
+    let mut p = ray.at(root.t);
+    p[axis as usize] = position;
+    ShapeHit {
+        t: root.t,
         p,
         n: axis_vector(axis, 1.0),
         err: Vec3::ZERO,
-        front: gap < 0.0,
+        front: root.front,
         face: 0,
-    })
+    }
 }

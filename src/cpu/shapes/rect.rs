@@ -1,7 +1,7 @@
 //! The axis-aligned rectangle, in its object space; knows nothing of transforms, materials or
 //! the BVH.
 
-use super::{axis_vector, certain, in_range, ShapeHit};
+use super::{certain, in_range, plane_surface, ShapeHit, ShapeRoot};
 use crate::cpu::ray::Ray;
 use glam::{Vec3, Vec4};
 
@@ -36,6 +36,19 @@ pub fn intersect_rect(
     e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
+    let root = rect_root(bounds, k, axis, ray, e, t_max)?;
+    Some(plane_surface(axis, k, ray, root))
+}
+
+/// The root of `intersect_rect` and its side.
+pub fn rect_root(
+    bounds: Vec4,
+    k: f32,
+    axis: u32,
+    ray: &Ray,
+    e: Vec3,
+    t_max: f32,
+) -> Option<ShapeRoot> {
     let a = axis as usize;
     let gap = k - ray.origin[a];
     if ray.direction[a] == 0.0 || !certain(gap, e[a]) {
@@ -63,15 +76,10 @@ pub fn intersect_rect(
     {
         return None;
     }
-    let mut p = ray.at(t);
-    p[a] = k;
-    Some(ShapeHit {
+    Some(ShapeRoot {
         t,
-        p,
-        n: axis_vector(axis, 1.0),
-        err: Vec3::ZERO,
         front: gap < 0.0,
-        face: 0,
+        part: 0,
     })
 }
 

@@ -1,7 +1,7 @@
 //! The sphere, intersected in its object space. Like every shape file it knows nothing of
 //! transforms, materials or the BVH (see `shapes`).
 
-use super::{certain, in_range, quadratic_roots, quadric_front, ShapeHit, Signs};
+use super::{certain, in_range, quadratic_roots, quadric_front, ShapeHit, ShapeRoot, Signs};
 use crate::cpu::ray::{gamma, Ray};
 use glam::Vec3;
 
@@ -28,6 +28,18 @@ pub fn intersect_sphere(
     origin_err: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
+    let root = sphere_root(center, radius, ray, origin_err, t_max)?;
+    Some(sphere_surface(center, radius, ray, root))
+}
+
+/// The root of `intersect_sphere`: the nearest in range and its side.
+pub fn sphere_root(
+    center: Vec3,
+    radius: f32,
+    ray: &Ray,
+    origin_err: Vec3,
+    t_max: f32,
+) -> Option<ShapeRoot> {
     let oc = ray.origin - center;
     let d = ray.direction;
     let a = d.dot(d);
@@ -49,15 +61,24 @@ pub fn intersect_sphere(
     } else {
         return None;
     };
-    let (p, n, err) = sphere_point(center, radius, ray.at(t));
-    Some(ShapeHit {
+    Some(ShapeRoot {
         t,
+        front: quadric_front(signs, c, half_b, i, t0),
+        part: 0,
+    })
+}
+
+/// The surface of `intersect_sphere` at its root: the ray's point moved onto the sphere.
+pub fn sphere_surface(center: Vec3, radius: f32, ray: &Ray, root: ShapeRoot) -> ShapeHit {
+    let (p, n, err) = sphere_point(center, radius, ray.at(root.t));
+    ShapeHit {
+        t: root.t,
         p,
         n,
         err,
-        front: quadric_front(signs, c, half_b, i, t0),
+        front: root.front,
         face: 0,
-    })
+    }
 }
 
 /// The point of the sphere (`center`, `radius`) in the direction of `q` from its centre, the

@@ -1,7 +1,7 @@
 //! The triangle, in world space (`layout` bakes its transform into the vertices); knows
 //! nothing of materials or the BVH.
 
-use super::{in_range, ShapeHit};
+use super::{in_range, ShapeHit, ShapeRoot};
 use crate::cpu::ray::{gamma, Ray};
 use glam::Vec3;
 
@@ -48,6 +48,54 @@ pub fn intersect_triangle(
     e: Vec3,
     t_max: f32,
 ) -> Option<ShapeHit> {
+    let TriangleTest {
+        t,
+        det,
+        e0,
+        e1,
+        e2,
+        n,
+    } = triangle_test(a, b, c, ray, e, t_max)?;
+    let (b0, b1, b2) = (e0 / det, e1 / det, e2 / det);
+    let p = a * b0 + b * b1 + c * b2;
+    let err = gamma(11.0) * ((a * b0).abs() + (b * b1).abs() + (c * b2).abs());
+    Some(ShapeHit {
+        t,
+        p,
+        n: n / n.length(),
+        err,
+        front: det < 0.0,
+        face: 0,
+    })
+}
+
+/// The root of `intersect_triangle` and its side; its surface is the whole test once more
+/// (the barycentrics are not kept).
+pub fn triangle_root(
+    a: Vec3,
+    b: Vec3,
+    c: Vec3,
+    ray: &Ray,
+    e: Vec3,
+    t_max: f32,
+) -> Option<ShapeRoot> {
+    let test = triangle_test(a, b, c, ray, e, t_max)?;
+    Some(ShapeRoot {
+        t: test.t,
+        front: test.det < 0.0,
+        part: 0,
+    })
+}
+
+/// The test of `intersect_triangle`, up to its root.
+fn triangle_test(
+    a: Vec3,
+    b: Vec3,
+    c: Vec3,
+    ray: &Ray,
+    e: Vec3,
+    t_max: f32,
+) -> Option<TriangleTest> {
     let n = (b - a).cross(c - a);
     if n.dot(n) == 0.0 {
         return None;
@@ -88,17 +136,25 @@ pub fn intersect_triangle(
     if !(t > dt && in_range(t, t_max)) {
         return None;
     }
-    let (b0, b1, b2) = (e0 / det, e1 / det, e2 / det);
-    let p = a * b0 + b * b1 + c * b2;
-    let err = gamma(11.0) * ((a * b0).abs() + (b * b1).abs() + (c * b2).abs());
-    Some(ShapeHit {
+    Some(TriangleTest {
         t,
-        p,
-        n: n / n.length(),
-        err,
-        front: det < 0.0,
-        face: 0,
+        det,
+        e0,
+        e1,
+        e2,
+        n,
     })
+}
+
+/// What the watertight test (`triangle_test`) found: the root, the edge functions and their
+/// sum, and the unnormalised normal (b - a) × (c - a).
+struct TriangleTest {
+    t: f32,
+    det: f32,
+    e0: f32,
+    e1: f32,
+    e2: f32,
+    n: Vec3,
 }
 
 /// The ray-space axes of a direction: kz that of its largest |component|, kx and ky the next
