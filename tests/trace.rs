@@ -1693,3 +1693,108 @@ fn a_closed_white_room_ends_its_paths() {
     );
     assert!(longest < 400, "a path of {longest} rays");
 }
+
+#[test]
+fn a_root_found_under_a_bound_has_the_surface_of_the_unbounded_test_for_every_shape() {
+    // A walk keeps of each test only its root under the bound reached so far, and computes the
+    // nearest's surface from that root alone (`primitive_surface`). That surface must be the
+    // one the test without a bound computes, bit for bit, for every shape kind, placed or not,
+    // at several scales and distances from the origin; and a bound at or below the nearest
+    // root must leave no root.
+    use raytracer::cpu::intersect::{primitive_root, primitive_surface};
+    let mut state = 0x2545_f491_u32;
+    let mut next = move || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (state >> 8) as f32 / (1u32 << 24) as f32
+    };
+    for (scale, offset) in [(0.01, 0.0), (1.0, 0.0), (1.0, 3.0e3), (500.0, 4.0e4)] {
+        let c = Vec3::new(offset, 0.5 * offset, -offset);
+        let v = |x: f32, y: f32, z: f32| c + scale * Vec3::new(x, y, z);
+        let shapes = [
+            Shape::Sphere {
+                center: c,
+                radius: scale,
+            },
+            Shape::Plane {
+                axis: Axis::Y,
+                position: c.y,
+            },
+            Shape::Cylinder {
+                center: c,
+                radius: scale,
+            },
+            Shape::LimitedCylinder {
+                center: c,
+                radius: scale,
+                height: 2.0 * scale,
+            },
+            Shape::Cone {
+                center: c,
+                radius: scale,
+                height: 1.5 * scale,
+            },
+            Shape::LimitedCone {
+                center: c,
+                radius: scale,
+                height: 1.5 * scale,
+            },
+            Shape::Cuboid {
+                min: v(-1.0, -0.5, -0.7),
+                max: v(1.0, 0.5, 0.7),
+            },
+            Shape::Rect {
+                normal: Axis::Z,
+                u0: c.x - scale,
+                u1: c.x + scale,
+                v0: c.y - scale,
+                v1: c.y + scale,
+                k: c.z,
+            },
+            Shape::Triangle {
+                a: v(-1.0, -1.0, 0.2),
+                b: v(1.0, -0.5, -0.3),
+                c: v(0.0, 1.0, 0.1),
+            },
+        ];
+        let turn = [
+            Transform::Translate(-c),
+            Transform::Rotate(Vec3::new(30.0, 50.0, 10.0)),
+            Transform::Translate(c),
+        ];
+        let mut objects: Vec<Object> = shapes.iter().map(|s| object(s.clone(), 0)).collect();
+        objects.extend(shapes.iter().map(|s| placed(s.clone(), 0, &turn)));
+        let cam = camera(c + Vec3::Z * scale * 10.0, c, Vec3::Y, 40.0, 1, 1);
+        let buffers = flatten(&scene(cam, objects, vec![lambertian(0.5)], no_lights(0.0))).unwrap();
+        let mut hits = vec![0u32; buffers.header.primitive_count as usize];
+        for _ in 0..500 {
+            let origin = v(next() * 8.0 - 4.0, next() * 8.0 - 4.0, next() * 8.0 - 4.0);
+            // Toward a point among the shapes, so that most rays meet most of them.
+            let aim = v(next() * 2.0 - 1.0, next() * 2.0 - 1.0, next() * 2.0 - 1.0);
+            let ray = Ray {
+                origin,
+                direction: (aim - origin).normalize(),
+                time: 0.0,
+            };
+            for i in 0..buffers.header.primitive_count {
+                let unbounded = intersect_primitive(&buffers, i, &ray, T_FAR);
+                let prim = &buffers.primitives[i as usize];
+                let near = unbounded.map_or(T_FAR, |h| h.t);
+                for bound in [T_FAR, near * 1.5, near.next_up(), near, near * 0.5] {
+                    let root = primitive_root(&buffers, i, &ray, bound, false);
+                    match unbounded {
+                        Some(h) if h.t < bound => {
+                            let root = root.unwrap_or_else(|| panic!("{i} {bound} {ray:?}"));
+                            assert_eq!(root.t, h.t, "primitive {i}, bound {bound}, {ray:?}");
+                            let surface = primitive_surface(&buffers, prim, &ray, root);
+                            assert_eq!(surface, Some(h), "primitive {i}, bound {bound}, {ray:?}");
+                        }
+                        _ => assert_eq!(root, None, "primitive {i}, bound {bound}, {ray:?}"),
+                    }
+                }
+                hits[i as usize] += unbounded.is_some() as u32;
+            }
+        }
+        // Every shape, placed or not, is met by a good share of the rays.
+        assert!(hits.iter().all(|&n| n >= 100), "scale {scale}: {hits:?}");
+    }
+}
