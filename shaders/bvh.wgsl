@@ -175,19 +175,29 @@ fn walk_next_group(w: ptr<function, Walk>, t_max: f32) -> bool {
         } else {
             (*w).current = vec2<u32>(0u, 0u);
         }
+        // The next node group, popped now rather than at the next call: each turn then visits
+        // a node (a software adapter runs a turn's visit masked wherever a lane has none).
+        if ((*w).current.y & 0xff000000u) == 0u && (*w).stack_len > 0u {
+            (*w).stack_len -= 1u;
+            (*w).current = (*w).stack[(*w).stack_len];
+        }
         if (*w).prims.y != 0u {
             return true;
         }
         if ((*w).current.y & 0xff000000u) == 0u {
-            if (*w).stack_len == 0u {
-                return false;
-            }
-            (*w).stack_len -= 1u;
-            (*w).current = (*w).stack[(*w).stack_len];
+            return false;
         }
     }
     // Not reached: the loop ends only by returning.
     return false;
+}
+
+// Whether the walk has no node left to visit, so that it hands out no group after its
+// current one (walk_next_group would return false at once): its caller stops there rather than
+// run one more turn of its loop to learn it (a software adapter runs a turn no lane needs,
+// with walk_next_group's node visit, masked).
+fn walk_is_over(w: ptr<function, Walk>) -> bool {
+    return ((*w).current.y & 0xff000000u) == 0u && (*w).stack_len == 0u;
 }
 
 // The next primitive of the walk's group (its bits in `prims` not all clear), taken from it.
@@ -325,6 +335,10 @@ fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneQuery {
                     return best;
                 }
             }
+        }
+        // Nothing left: no turn more to find it out (walk_is_over).
+        if (!walking || walk_is_over(&walk)) && (!USE_UNBOUNDED || unbounded >= header.primitive_count) {
+            break;
         }
     }
     return best;

@@ -190,17 +190,32 @@ impl Walk {
             } else {
                 self.current = UVec2::ZERO;
             }
+            // The next node group, popped now rather than at the next call, as WGSL's (each
+            // turn there then visits a node).
+            if self.current.y & 0xff00_0000 == 0 && self.stack_len > 0 {
+                self.stack_len -= 1;
+                self.current = self.stack[self.stack_len];
+            }
             if self.primitives.y != 0 {
                 return true;
             }
             if self.current.y & 0xff00_0000 == 0 {
-                if self.stack_len == 0 {
-                    return false;
-                }
-                self.stack_len -= 1;
-                self.current = self.stack[self.stack_len];
+                return false;
             }
         }
+    }
+
+    /// Whether the walk has no node left to visit, so that it hands out no group after its
+    /// current one (`next_group` would return false at once), as WGSL's `walk_is_over`: its
+    /// caller stops there rather than ask (in lockstep lanes, one more turn of the caller's
+    /// loop that no lane needs).
+    pub fn is_over(&self) -> bool {
+        self.current.y & 0xff00_0000 == 0 && self.stack_len == 0
+    }
+
+    /// Whether the walk has handed out its last primitive (`next` would return None).
+    pub fn is_done(&self) -> bool {
+        self.primitives.y == 0 && self.is_over()
     }
 
     /// The next primitive of the current group, taken from it; None once the group is done.
@@ -246,6 +261,9 @@ pub fn traverse(
                 None => return,
             }
         }
+        if walk.is_over() {
+            return;
+        }
     }
 }
 
@@ -268,6 +286,9 @@ pub fn traverse_from(
         match visit(primitive, t_max) {
             Some(t) => t_max = t,
             None => return,
+        }
+        if walk.is_done() {
+            return;
         }
     }
 }

@@ -36,24 +36,26 @@ const GROUP_PRIMITIVES: u64 = 24;
 
 /// Chunk iterations of one walk of the scene (`query_scene`): of a tree of `nodes`
 /// nodes over `leaves` leaf primitives, then of `unbounded` primitives a group each, each test
-/// running `test` more: the loop over groups (one per node visit at most, and once more), in
+/// running `test` more: the loop over groups (a lane's turns are its groups, one per node visit
+/// at most, or one turn when it has none: the walk stops at its last group, `walk_is_over`), in
 /// each turn `walk_next_group`'s loop (a node visit an iteration: `intersect_node` has no
-/// loop) and the loop over the group's primitives. A turn's loop runs its longest
-/// lane's iterations, once with no lane in it; a lane visits each node once and runs at most one
-/// turn of `walk_next_group` without a visit per call, and tests each primitive once. So each
-/// inner loop is bounded twice, by every turn at its longest and by the 8 lanes' whole walks
-/// one after another (and one turn per entry with no lane), and the smaller is taken.
+/// loop, and the next node group is popped in the turn that visits, so that no iteration goes
+/// without a visit) and the loop over the group's primitives. A turn's loop runs its longest
+/// lane's iterations, once with no lane in it; a lane visits each node once and tests each
+/// primitive once. So each inner loop is bounded twice, by every turn at its longest and by the
+/// 8 lanes' whole walks one after another (and one turn per entry with no lane), and the
+/// smaller is taken.
 fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
-    let turns = nodes.min(leaves) + unbounded + 1;
-    let visits = (turns * (nodes + 1)).min(turns + LANES * (nodes + turns));
+    let turns = (nodes.min(leaves) + unbounded).max(1);
+    let visits = (turns * nodes.max(1)).min(turns + LANES * nodes);
     let group = leaves.clamp(1, GROUP_PRIMITIVES);
     let tests = (turns * (group + 1)).min(turns + LANES * (leaves + unbounded));
     turns + visits + tests * (1 + test)
 }
 
 /// Chunk iterations of a mesh's walk (`mesh_root`) of a tree of `nodes`
-/// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned and
-/// once more, each turn with `walk_next`'s inner loop (`walk_next_group`'s, a node visit an
+/// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned (and
+/// once more, kept though the walk now stops at its last triangle), each turn with `walk_next`'s inner loop (`walk_next_group`'s, a node visit an
 /// iteration). A lane's call runs at most every node visit, every
 /// stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes + triangles + 1
 /// iterations, the calls' ends included.
