@@ -37,7 +37,9 @@ const GROUP_PRIMITIVES: u64 = 24;
 /// Chunk iterations of one walk of the scene (`query_scene`): of a tree of `nodes`
 /// nodes over `leaves` leaf primitives, then of `unbounded` primitives a group each, each test
 /// running `test` more: the loop over groups (a lane's turns are its groups, one per node visit
-/// at most, or one turn when it has none: the walk stops at its last group, `walk_is_over`), in
+/// at most and one per leaf primitive, or one turn when it has none: the walk stops at its last
+/// group, `walk_is_over`, unless nodes that give no group are left, one more turn that visits
+/// them, so at most leaves + 1 turns), in
 /// each turn `walk_next_group`'s loop (a node visit an iteration: `intersect_node` has no
 /// loop, and the next node group is popped in the turn that visits, so that no iteration goes
 /// without a visit) and the loop over the group's primitives. A turn's loop runs its longest
@@ -46,7 +48,7 @@ const GROUP_PRIMITIVES: u64 = 24;
 /// 8 lanes' whole walks one after another (and one turn per entry with no lane), and the
 /// smaller is taken.
 fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
-    let turns = (nodes.min(leaves) + unbounded).max(1);
+    let turns = (nodes.min(leaves + 1) + unbounded).max(1);
     let visits = (turns * nodes.max(1)).min(turns + LANES * nodes);
     let group = leaves.clamp(1, GROUP_PRIMITIVES);
     let tests = (turns * (group + 1)).min(turns + LANES * (leaves + unbounded));
