@@ -256,7 +256,7 @@ fn object_ray_in(transform: TransformRecord, ray: Ray) -> ObjectRay {
 // The root of one primitive for a world ray, in its object space (object_ray_of), nearest
 // within (0, t_max): a mesh instance walks its mesh's own tree, and with `any` stops at the
 // first triangle it meets.
-fn intersect_primitive(index: u32, ray: Ray, t_max: f32, any: bool) -> ShapeRoot {
+fn primitive_root(index: u32, ray: Ray, t_max: f32, any: bool) -> ShapeRoot {
     let prim = load_primitive(index);
     let o = object_ray_of(prim, ray);
     if USE_MESH && (prim.kind & SHAPE_KIND_MASK) == SHAPE_MESH {
@@ -265,7 +265,7 @@ fn intersect_primitive(index: u32, ray: Ray, t_max: f32, any: bool) -> ShapeRoot
     return shape_root(prim, o.ray, o.err, t_max);
 }
 
-// The object-space surface of primitive `prim` at the root intersect_primitive found for the
+// The object-space surface of primitive `prim` at the root primitive_root found for the
 // same world ray: a mesh instance's the test of its triangle once more, with no bound on the
 // distance, which meets the same root (an invalid surface is not reached).
 fn primitive_surface(prim: PrimitiveRecord, ray: Ray, root: ShapeRoot) -> ShapeHit {
@@ -284,6 +284,11 @@ struct SceneQuery {
     root: ShapeRoot,
 }
 
+// Whether a query has tested every unbounded primitive, the next being `unbounded`.
+fn unbounded_done(unbounded: u32) -> bool {
+    return !USE_UNBOUNDED || unbounded >= header.primitive_count;
+}
+
 // The next group of primitives a query tests (left in the walk's `prims`): the tree's next
 // (walk_next_group) while `*walking`, then each unbounded primitive alone, from `*unbounded`
 // on; false when none is left.
@@ -294,7 +299,7 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
     if *walking {
         return true;
     }
-    if !USE_UNBOUNDED || *unbounded >= header.primitive_count {
+    if unbounded_done(*unbounded) {
         return false;
     }
     (*walk).prims = vec2<u32>(*unbounded, 1u);
@@ -307,7 +312,7 @@ fn next_group(walk: ptr<function, Walk>, walking: ptr<function, bool>, unbounded
 // primitive met. The scene's tree is at node 0 when it has bounded primitives; without any,
 // node 0 is a mesh's root (the meshes' trees follow the scene's), so only
 // `header.bounded_count` says whether there is a tree to walk. One loop over all of it, with one
-// call of intersect_primitive, so that the intersection code is inlined once per query (a
+// call of primitive_root, so that the intersection code is inlined once per query (a
 // software adapter compiles every inlined copy): the walk keeps of each test only its root,
 // and no surface is computed in it (a software adapter runs every inlined line for every lane
 // and test): the caller computes the nearest's, once (closest_hit, boundary_hit). The twin of
@@ -327,7 +332,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneQuery {
                 break;
             }
             let index = walk_take(&walk);
-            let h = intersect_primitive(index, ray, t_max, any);
+            let h = primitive_root(index, ray, t_max, any);
             if h.valid {
                 best = SceneQuery(index, h);
                 t_max = h.t;
@@ -337,7 +342,7 @@ fn query_scene(ray: Ray, t_max_in: f32, any: bool) -> SceneQuery {
             }
         }
         // Nothing left: no turn more to find it out (walk_is_over).
-        if (!walking || walk_is_over(&walk)) && (!USE_UNBOUNDED || unbounded >= header.primitive_count) {
+        if (!walking || walk_is_over(&walk)) && unbounded_done(unbounded) {
             break;
         }
     }
