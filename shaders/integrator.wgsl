@@ -1,16 +1,16 @@
-// The path tracer: one pixel sample's path, with next-event estimation at every Lambertian
-// vertex and every interaction in a medium, MIS by the power heuristic for area lights and the
-// environment, Russian roulette after three bounces and a cut at header.max_depth: the twin of
-// src/cpu/integrator.rs and src/cpu/sample.rs, function for function (trace_sample,
-// bounce_colour, surface_vertex, medium_vertex, scatter_medium, emitted, direct_light, roulette,
-// spawn_ray).
+// The path tracer: one pixel sample's path, segment by segment, with next-event estimation at
+// every Lambertian vertex and every interaction in a medium, MIS by the power heuristic for
+// area lights and the environment, Russian roulette after three bounces and a cut at
+// header.max_depth segments: the twin of src/cpu/integrator.rs and src/cpu/sample.rs, function
+// for function (start_path, path_segment, next_segment, bounce_colour, surface_vertex,
+// medium_vertex, scatter_medium, emitted, direct_light, roulette, spawn_ray).
 
 const ROULETTE_DEPTH: u32 = 3u;
 // The highest probability with which Russian roulette lets a path go on (as Mitsuba does).
 const ROULETTE_MAX_SURVIVAL: f32 = 0.95;
 
-// The rays the last call of trace_sample cast (camera, bounce and shadow rays), as the CPU's
-// Sample::rays: an invocation's own counter, for a caller that reports rays per second.
+// The rays the path started last (start_path) has cast: camera, bounce and shadow rays, as the
+// CPU's Sample::rays; an invocation's own counter, for a caller that reports rays per second.
 var<private> rays_traced: u32;
 
 // What the path has gathered so far, and what MIS needs of its previous vertex.
@@ -35,118 +35,142 @@ struct Vertex {
     d: vec3<f32>,           // and the direction of travel
 }
 
-// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index. The
-// radiance is returned as traced: render.wgsl drops and counts an invalid one. The sample's
-// feature values are left in `features` (features.wgsl).
-fn trace_sample(px: u32, py: u32, sample_index: u32) -> vec3<f32> {
+// A path under way: the ray of its next segment, what it has gathered, the key of its random
+// numbers and the depth of its next segment (the twin of the CPU's PathState).
+struct PathState {
+    ray: Ray,
+    path: Path,
+    key: u32,
+    depth: u32,
+}
+
+// Starts the path of sample `sample_index` (absolute) of pixel (px, py) (row 0 at the top): its
+// camera ray. The sample's rays are counted in `rays_traced` and its feature values gathered in
+// `features` (features.wgsl) as the path goes.
+fn start_path(px: u32, py: u32, sample_index: u32) -> PathState {
     rays_traced = 0u;
     features_begin();
     let key = path_key(header.seed, px, py, sample_index);
-    var ray = camera_ray(px, py, key);
-    var path = Path(vec3<f32>(0.0), vec3<f32>(1.0), true, ray.origin, 0.0, start_medium());
-    for (var depth = 0u; depth < header.max_depth; depth++) {
-        // Counted here, when traced: the ray spawned at the last bounce never is.
-        rays_traced += 1u;
-        let hit = closest_hit(ray, T_FAR);
-        let bounce = depth + 1u;
-        // In a medium, a free-flight distance short of the surface ahead is an interaction.
-        var interaction = -1.0;
-        if USE_MEDIA && path.medium != NONE {
-            var t_end = T_FAR;
-            if hit.valid {
-                t_end = hit.t;
-            }
-            interaction = free_flight(load_material(path.medium).param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
+    let ray = camera_ray(px, py, key);
+    let path = Path(vec3<f32>(0.0), vec3<f32>(1.0), true, ray.origin, 0.0, start_medium());
+    return PathState(ray, path, key, 0u);
+}
+
+// Moves the path on to its next segment, along `ray`: whether it may trace it (a path has at
+// most header.max_depth segments).
+fn next_segment(state: ptr<function, PathState>, ray: Ray) -> bool {
+    (*state).ray = ray;
+    (*state).depth += 1u;
+    return (*state).depth < header.max_depth;
+}
+
+// Traces the next segment of the path `state`, and returns whether the path goes on. Its
+// radiance, when it ends, is (*state).path.radiance as traced: render.wgsl drops and counts an
+// invalid one. The entry point runs a lane's samples one segment at a time, starting the next
+// path in a lane whose path ended (render.wgsl).
+fn path_segment(state: ptr<function, PathState>) -> bool {
+    let path = &(*state).path;
+    let ray = (*state).ray;
+    let key = (*state).key;
+    let depth = (*state).depth;
+    // Counted here, when traced: the ray spawned at the last bounce never is.
+    rays_traced += 1u;
+    let hit = closest_hit(ray, T_FAR);
+    let bounce = depth + 1u;
+    // In a medium, a free-flight distance short of the surface ahead is an interaction.
+    var interaction = -1.0;
+    if USE_MEDIA && (*path).medium != NONE {
+        var t_end = T_FAR;
+        if hit.valid {
+            t_end = hit.t;
         }
-        let in_medium = USE_MEDIA && interaction >= 0.0;
-        let colour = bounce_colour(in_medium, path.medium, ray, interaction, hit);
-        var vertex: Vertex;
-        var material: MaterialRecord;
-        if in_medium {
-            vertex = medium_vertex(path.medium, ray, interaction, colour);
-        } else {
-            if !hit.valid {
-                let e = escaped(ray.direction, path.specular, path.prev_pdf);
-                path.radiance += path.throughput * e.weighted;
-                features_miss(e.seen);
-                if depth == 0u {
-                    features_emitted(e.seen);
-                }
-                break;
-            }
-            material = load_material(hit.material);
-            if USE_INTERFACE && material.kind == MATERIAL_INTERFACE {
-                // Straight through, into the medium on the other side; nothing else changes.
-                path.medium = crossed_medium(material, hit.front);
-                ray = spawn_ray(hit, ray.direction, ray.time);
-                continue;
-            }
+        interaction = free_flight(load_material((*path).medium).param, t_end, random_f32(key, bounce, DIM_MEDIUM_DISTANCE));
+    }
+    let in_medium = USE_MEDIA && interaction >= 0.0;
+    let colour = bounce_colour(in_medium, (*path).medium, ray, interaction, hit);
+    var vertex: Vertex;
+    var material: MaterialRecord;
+    if in_medium {
+        vertex = medium_vertex((*path).medium, ray, interaction, colour);
+    } else {
+        if !hit.valid {
+            let e = escaped(ray.direction, (*path).specular, (*path).prev_pdf);
+            (*path).radiance += (*path).throughput * e.weighted;
+            features_miss(e.seen);
             if depth == 0u {
-                features_first_hit(ray.direction, hit.t);
+                features_emitted(e.seen);
             }
-            if USE_DIFFUSE_LIGHT && material.kind == MATERIAL_DIFFUSE_LIGHT {
-                // Emitters do not scatter; seen from behind, one is black.
-                let e = emitted(path, hit, ray.time, colour);
-                path.radiance += path.throughput * e.xyz * e.w;
-                features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
-                if depth == 0u {
-                    features_emitted(e.xyz);
-                }
-                break;
-            }
-            let albedo = colour;
-            if !is_specular(material) {
-                features_surface(albedo, hit.normal, hit.shading_normal, ray.direction);
-            }
-            vertex = surface_vertex(hit, albedo);
+            return false;
         }
-        // Light sampling, only where the path may still continue.
-        let lit = in_medium || (USE_LAMBERTIAN && material.kind == MATERIAL_LAMBERTIAN);
-        if lit && header.light_count > 0u && bounce < header.max_depth {
-            path.radiance += path.throughput * direct_light(vertex, path.medium, ray.time, key, bounce);
+        material = load_material(hit.material);
+        if USE_INTERFACE && material.kind == MATERIAL_INTERFACE {
+            // Straight through, into the medium on the other side; nothing else changes.
+            (*path).medium = crossed_medium(material, hit.front);
+            return next_segment(state, spawn_ray(hit, ray.direction, ray.time));
         }
-        var s: Scatter;
-        if in_medium {
-            s = scatter_medium(vertex, key, bounce);
-        } else {
-            s = scatter(material, vertex.albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);
+        if depth == 0u {
+            features_first_hit(ray.direction, hit.t);
         }
-        if !s.valid {
-            break;
-        }
-        path.throughput *= s.attenuation;
-        if in_medium {
-            // An absorbing medium (albedo 0) ends the path.
-            if max_component(path.throughput) <= 0.0 {
-                break;
+        if USE_DIFFUSE_LIGHT && material.kind == MATERIAL_DIFFUSE_LIGHT {
+            // Emitters do not scatter; seen from behind, one is black.
+            let e = emitted(*path, hit, ray.time, colour);
+            (*path).radiance += (*path).throughput * e.xyz * e.w;
+            features_surface(e.xyz, hit.normal, hit.shading_normal, ray.direction);
+            if depth == 0u {
+                features_emitted(e.xyz);
             }
-        } else {
-            // A refraction (leaving on the other side) crosses into the medium there.
-            if USE_MEDIA && header.media != 0u && material.kind == MATERIAL_DIELECTRIC && (dot(s.direction, hit.normal) < 0.0) == hit.front {
-                path.medium = crossed_medium(material, hit.front);
-            }
-            if is_specular(material) {
-                features_through(s.attenuation);
-            }
+            return false;
         }
-        path.specular = s.specular;
-        path.prev_point = vertex.p;
-        path.prev_pdf = s.pdf;
-        if depth >= ROULETTE_DEPTH {
-            let survival = roulette(path.throughput, key, bounce);
-            if survival == 0.0 {
-                break;
-            }
-            path.throughput /= survival;
+        let albedo = colour;
+        if !is_specular(material) {
+            features_surface(albedo, hit.normal, hit.shading_normal, ray.direction);
         }
-        if in_medium {
-            // From the point in the medium itself: there is no surface to leave.
-            ray = Ray(vertex.p, s.direction, ray.time);
-        } else {
-            ray = spawn_ray(hit, s.direction, ray.time);
+        vertex = surface_vertex(hit, albedo);
+    }
+    // Light sampling, only where the path may still continue.
+    let lit = in_medium || (USE_LAMBERTIAN && material.kind == MATERIAL_LAMBERTIAN);
+    if lit && header.light_count > 0u && bounce < header.max_depth {
+        (*path).radiance += (*path).throughput * direct_light(vertex, (*path).medium, ray.time, key, bounce);
+    }
+    var s: Scatter;
+    if in_medium {
+        s = scatter_medium(vertex, key, bounce);
+    } else {
+        s = scatter(material, vertex.albedo, ray.direction, hit.normal, hit.shading_normal, hit.front, key, bounce);
+    }
+    if !s.valid {
+        return false;
+    }
+    (*path).throughput *= s.attenuation;
+    if in_medium {
+        // An absorbing medium (albedo 0) ends the path.
+        if max_component((*path).throughput) <= 0.0 {
+            return false;
+        }
+    } else {
+        // A refraction (leaving on the other side) crosses into the medium there.
+        if USE_MEDIA && header.media != 0u && material.kind == MATERIAL_DIELECTRIC && (dot(s.direction, hit.normal) < 0.0) == hit.front {
+            (*path).medium = crossed_medium(material, hit.front);
+        }
+        if is_specular(material) {
+            features_through(s.attenuation);
         }
     }
-    return path.radiance;
+    (*path).specular = s.specular;
+    (*path).prev_point = vertex.p;
+    (*path).prev_pdf = s.pdf;
+    if depth >= ROULETTE_DEPTH {
+        let survival = roulette((*path).throughput, key, bounce);
+        if survival == 0.0 {
+            return false;
+        }
+        (*path).throughput /= survival;
+    }
+    if in_medium {
+        // From the point in the medium itself: there is no surface to leave.
+        return next_segment(state, Ray(vertex.p, s.direction, ray.time));
+    }
+    return next_segment(state, spawn_ray(hit, s.direction, ray.time));
 }
 
 // The vertex of a surface hit with `albedo`: its normals on the side the path arrived on.

@@ -1,10 +1,10 @@
 // The megakernel's entry point and the frame bindings (group 1): the twin of the CPU's tile
 // driver (src/cpu/render.rs) and of the film's fixed-point samples (src/film/fixed.rs). One
-// invocation traces the samples of one pixel of the dispatched rectangle and adds them to that
-// pixel's record: radiance in fixed point (u64 sums held as two u32 words, added with carry and
-// saturation), the sample count, the rays, the invalid samples and the BVH overflows. The host
-// keeps each dispatch small (a few samples over a strip of a band of rows) so that no dispatch
-// approaches an operating system's GPU watchdog.
+// invocation traces the samples of one pixel of the dispatched rectangle, one path after
+// another (`render`), and adds them to that pixel's record: radiance in fixed point (u64 sums
+// held as two u32 words, added with carry and saturation), the sample count, the rays, the
+// invalid samples and the BVH overflows. The host keeps each dispatch small (a few samples over
+// a strip of a band of rows) so that no dispatch approaches an operating system's GPU watchdog.
 
 // The workgroup is 8 x 8 invocations; the host rounds the grid up and the kernel drops the
 // invocations that fall outside the rectangle.
@@ -116,9 +116,34 @@ fn loops_were_cut() -> bool {
     return runs != frame.loop_check;
 }
 
+// Adds the sample of the path that ended in `state` to the pixel's `record` (and its feature
+// values to `feature_sum` when `gather`), as the CPU's tile driver and film do.
+fn add_sample(record: ptr<function, AccumulationRecord>, feature_sum: ptr<function, FeaturePixel>, gather: bool, state: PathState) {
+    let l = state.path.radiance;
+    (*record).rays = add_saturating((*record).rays, vec2<u32>(rays_traced, 0u));
+    (*record).overflows += bvh_overflows;
+    if is_invalid_radiance(l) {
+        (*record).invalid += 1u;
+    } else {
+        (*record).sum[0] = add_saturating((*record).sum[0], fixed_from_radiance(l.x));
+        (*record).sum[1] = add_saturating((*record).sum[1], fixed_from_radiance(l.y));
+        (*record).sum[2] = add_saturating((*record).sum[2], fixed_from_radiance(l.z));
+    }
+    (*record).samples += 1u;
+    if gather {
+        add_features(feature_sum);
+    }
+}
+
+// Path regeneration: the invocation runs its samples' paths one segment a turn of one loop, and
+// a lane whose path ended adds its sample and starts the next path in the same turn, so that
+// the lanes of a chunk (a warp, a wave) trace segments while one's path is longer than the
+// others', instead of waiting for it (where the dispatch gives an invocation several samples).
+// A lane's samples are traced in order with the same segments as the CPU's trace_sample, so
+// every result is the CPU's. A dispatch of no samples (the host makes none) changes nothing.
 @compute @workgroup_size(WORKGROUP_SIZE_X, WORKGROUP_SIZE_Y, 1)
 fn render(@builtin(global_invocation_id) id: vec3<u32>) {
-    if id.x >= frame.rect_width || id.y >= frame.rect_height {
+    if id.x >= frame.rect_width || id.y >= frame.rect_height || frame.sample_count == 0u {
         return;
     }
     let px = frame.rect_x + id.x;
@@ -130,22 +155,21 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     if gather {
         feature_sum = feature_sums[index];
     }
-    for (var i = 0u; i < frame.sample_count; i += 1u) {
+    bvh_overflows = 0u;
+    var state = start_path(px, py, frame.first_sample);
+    var ended = 0u;
+    loop {
+        // A path of max_depth 0 (which no scene file makes) traces nothing.
+        if header.max_depth > 0u && path_segment(&state) {
+            continue;
+        }
+        add_sample(&record, &feature_sum, gather, state);
+        ended += 1u;
+        if ended == frame.sample_count {
+            break;
+        }
         bvh_overflows = 0u;
-        let l = trace_sample(px, py, frame.first_sample + i);
-        record.rays = add_saturating(record.rays, vec2<u32>(rays_traced, 0u));
-        record.overflows += bvh_overflows;
-        if is_invalid_radiance(l) {
-            record.invalid += 1u;
-        } else {
-            record.sum[0] = add_saturating(record.sum[0], fixed_from_radiance(l.x));
-            record.sum[1] = add_saturating(record.sum[1], fixed_from_radiance(l.y));
-            record.sum[2] = add_saturating(record.sum[2], fixed_from_radiance(l.z));
-        }
-        record.samples += 1u;
-        if gather {
-            add_features(&feature_sum);
-        }
+        state = start_path(px, py, frame.first_sample + ended);
     }
     if loops_were_cut() {
         record.loops_cut += 1u;

@@ -246,6 +246,33 @@ fn cpu_and_gpu_agree_on_the_plane_scene_with_the_same_seed() {
     assert_twins("planes", &cpu, &gpu);
 }
 
+#[test]
+fn paths_cut_at_max_depth_zero_one_and_two_render_on_the_gpu_as_on_the_cpu() {
+    // Each segment's end is where the kernel's lanes start their next paths: paths of one and
+    // two segments at most, and of none (maxDepth 0, which no scene file makes), 8 samples an
+    // invocation.
+    for depth in [0, 1, 2] {
+        let mut buffers = plane_scene(16, 16, 8, 7, true);
+        buffers.header.max_depth = depth;
+        let request = full(&buffers, 0..8);
+        let cpu = cpu_render(&buffers, &request);
+        let gpu = gpu_render(&buffers, &request, budget());
+        assert_eq!(
+            cpu.rays,
+            gpu.rays,
+            "maxDepth {depth}, adapter {}",
+            adapter_name()
+        );
+        assert_eq!(
+            cpu.rays == 0,
+            depth == 0,
+            "maxDepth {depth}: {} rays",
+            cpu.rays
+        );
+        assert_twins(&format!("maxDepth {depth}"), &cpu.film, &gpu.film);
+    }
+}
+
 /// Every scene of `scenes/`, by file name, flattened at 16 pixels wide (the scene's own aspect,
 /// 4 to 32 rows) and 4 samples.
 fn canonical_scenes() -> Vec<(String, SceneBuffers)> {

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 /// The path tracer's WGSL files, with the records and bindings they read: everything a shader
-/// calling `trace_sample` needs besides its entry point.
+/// calling `start_path` and `path_segment` needs besides its entry point.
 const TRACER_SHADERS: &[&str] = &[
     "types",
     "bindings",
@@ -51,29 +51,55 @@ fn tracer_wgsl_files_parse_and_validate_with_naga() {
         .join("\n");
     let module = naga::front::wgsl::parse_str(&source).map_err(|e| e.emit_to_string(&source));
     let module = module.unwrap_or_else(|e| panic!("{e}"));
-    // The entry point's contract: trace_sample(px: u32, py: u32, sample: u32) -> vec3<f32>.
-    let f = module
-        .functions
-        .iter()
-        .map(|(_, f)| f)
-        .find(|f| f.name.as_deref() == Some("trace_sample"))
-        .expect("shaders define trace_sample");
-    assert_eq!(f.arguments.len(), 3);
-    for a in &f.arguments {
+    // The entry point's contract: start_path(px: u32, py: u32, sample: u32) -> PathState and
+    // path_segment(state: ptr<function, PathState>) -> bool.
+    let function = |name: &str| {
+        module
+            .functions
+            .iter()
+            .map(|(_, f)| f)
+            .find(|f| f.name.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("shaders define {name}"))
+    };
+    let start = function("start_path");
+    assert_eq!(start.arguments.len(), 3);
+    for a in &start.arguments {
         assert!(matches!(
             module.types[a.ty].inner,
             naga::TypeInner::Scalar(naga::Scalar::U32)
         ));
     }
-    let result = module.types[f.result.as_ref().expect("trace_sample returns").ty]
-        .inner
-        .clone();
+    let state = start.result.as_ref().expect("start_path returns").ty;
+    assert_eq!(module.types[state].name.as_deref(), Some("PathState"));
+    // The entry point reads the ended path's radiance as state.path.radiance: vec3<f32>.
+    let member = |ty: naga::Handle<naga::Type>, name: &str| match &module.types[ty].inner {
+        naga::TypeInner::Struct { members, .. } => {
+            members
+                .iter()
+                .find(|m| m.name.as_deref() == Some(name))
+                .unwrap_or_else(|| panic!("no member {name}"))
+                .ty
+        }
+        other => panic!("not a struct: {other:?}"),
+    };
+    let radiance = member(member(state, "path"), "radiance");
     assert!(matches!(
-        result,
+        module.types[radiance].inner,
         naga::TypeInner::Vector {
             size: naga::VectorSize::Tri,
             scalar: naga::Scalar::F32
         }
+    ));
+    let segment = function("path_segment");
+    assert_eq!(segment.arguments.len(), 1);
+    assert!(matches!(
+        module.types[segment.arguments[0].ty].inner,
+        naga::TypeInner::Pointer { base, space: naga::AddressSpace::Function } if base == state
+    ));
+    let result = segment.result.as_ref().expect("path_segment returns").ty;
+    assert!(matches!(
+        module.types[result].inner,
+        naga::TypeInner::Scalar(naga::Scalar::BOOL)
     ));
     if let Err(e) = parse_and_validate(&source) {
         panic!("{e}");
@@ -456,6 +482,30 @@ fn every_lit_floor_meets_its_closed_form_on_a_plane_and_on_the_ground_sphere() {
                 }
             } else if !case.name.starts_with("directional") {
                 assert!(buffers.header.light_count > 0, "{}", case.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_path_traces_at_most_max_depth_segments_and_none_at_depth_zero() {
+    // Under the point light: the camera ray, then at the floor the shadow ray (where a second
+    // segment may follow) and the bounce that escapes. maxDepth 0 (which no scene file makes)
+    // traces nothing.
+    let case = lit_floor::closed_forms(lit_floor::GROUNDS[0], 256)
+        .into_iter()
+        .find(|c| c.name.starts_with("point"))
+        .expect("a point-light floor");
+    let mut buffers = flatten(&case.scene).unwrap();
+    for (depth, rays) in [(0, 0), (1, 1), (2, 3), (3, 3)] {
+        buffers.header.max_depth = depth;
+        for i in 0..4 {
+            let sample = trace_sample(&buffers, 1, 2, i);
+            assert_eq!(sample.rays, rays, "maxDepth {depth}, sample {i}");
+            if depth < 2 {
+                assert_eq!(sample.radiance, Vec3::ZERO, "maxDepth {depth}, sample {i}");
+            } else {
+                assert!(sample.radiance.x > 0.0, "maxDepth {depth}, sample {i}");
             }
         }
     }

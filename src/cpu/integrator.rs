@@ -2,7 +2,8 @@
 //! every Lambertian vertex and multiple importance sampling (power heuristic) against BSDF
 //! sampling for area lights and the environment, Russian roulette after three bounces, and a cut at
 //! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`, function for function:
-//! `trace_sample` walks the path, `bounce_colour` looks a bounce's texture up once, `emitted`
+//! `trace_sample` starts the path (`start_path`) and traces it segment by segment
+//! (`path_segment`, `next_segment`), `bounce_colour` looks a bounce's texture up once, `emitted`
 //! weighs the light a path finds by itself,
 //! `direct_light` samples a light, `roulette` decides whether the path goes on, and
 //! `spawn_ray` starts the next segment off the surface. In a medium (`medium`), each segment
@@ -69,14 +70,38 @@ struct Vertex {
 }
 
 /// Traces one sample of pixel (px, py) (row 0 at the top) with the absolute sample index
-/// `sample`. Deterministic in its arguments and `header.seed`. The radiance is returned as
-/// traced: a NaN, infinite or negative one is dropped and counted by the caller (`film::fixed`).
-/// The sample's feature values (`features`) are gathered on the way.
+/// `sample`: its path started, then traced segment by segment until it ends. Deterministic in
+/// its arguments and `header.seed`. The radiance is returned as traced: a NaN, infinite or
+/// negative one is dropped and counted by the caller (`film::fixed`). The sample's feature
+/// values (`features`) are gathered on the way. The kernel's entry point runs the same
+/// segments, a lane starting its next path as soon as one ends (`shaders/render.wgsl`).
 pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sample {
+    let mut state = start_path(buffers, px, py, sample);
+    // A path of `maxDepth` 0 (which no scene file makes) traces nothing.
+    while buffers.header.max_depth > 0 && path_segment(buffers, &mut state) {}
+    Sample {
+        radiance: state.path.radiance,
+        rays: state.path.rays,
+        features: state.features.features,
+    }
+}
+
+/// A path under way: the ray of its next segment, what it has gathered, the key of its random
+/// numbers, the depth of its next segment and its feature values so far.
+struct PathState {
+    ray: Ray,
+    path: Path,
+    key: u32,
+    depth: u32,
+    features: FeatureTrack,
+}
+
+/// Starts the path of sample `sample` of pixel (px, py): its camera ray.
+fn start_path(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> PathState {
     let header = &buffers.header;
     let key = path_key(header.seed, px, py, sample);
-    let mut ray = camera_ray(&buffers.camera, header, px, py, key);
-    let mut path = Path {
+    let ray = camera_ray(&buffers.camera, header, px, py, key);
+    let path = Path {
         radiance: Vec3::ZERO,
         throughput: Vec3::ONE,
         specular: true,
@@ -85,128 +110,145 @@ pub fn trace_sample(buffers: &SceneBuffers, px: u32, py: u32, sample: u32) -> Sa
         rays: 0,
         medium: start_medium(buffers),
     };
-    let mut features = FeatureTrack::new();
-    for depth in 0..header.max_depth {
-        // Counted here, when traced: the ray spawned at the last bounce never is.
-        path.rays += 1;
-        let found = closest_hit(buffers, &ray, T_FAR);
-        let bounce = depth + 1;
-        // In a medium, a free-flight distance short of the surface ahead is an interaction.
-        let mut interaction = None;
-        if path.medium != NONE {
-            let medium = &buffers.materials[path.medium as usize];
-            let t_end = found.map_or(T_FAR, |h| h.t);
-            let u = random_f32(key, bounce, DIM_MEDIUM_DISTANCE);
-            interaction = free_flight(medium.param, t_end, u);
-        }
-        let colour = bounce_colour(buffers, interaction, path.medium, &ray, found.as_ref());
-        let (vertex, surface) = match interaction {
-            Some(s) => (medium_vertex(buffers, path.medium, &ray, s, colour), None),
-            None => {
-                let Some(hit) = found else {
-                    let (seen, weighted) =
-                        escaped(buffers, ray.direction, path.specular, path.prev_pdf);
-                    path.radiance += path.throughput * weighted;
-                    features.miss(seen);
-                    if depth == 0 {
-                        features.emitted(seen);
-                    }
-                    break;
-                };
-                let material = &buffers.materials[hit.material as usize];
-                if material.kind == MATERIAL_INTERFACE {
-                    // Straight through, into the medium on the other side; nothing else
-                    // changes.
-                    path.medium = crossed_medium(buffers, material, hit.front);
-                    ray = spawn_ray(&hit, ray.direction, ray.time);
-                    continue;
-                }
+    PathState {
+        ray,
+        path,
+        key,
+        depth: 0,
+        features: FeatureTrack::new(),
+    }
+}
+
+/// Moves the path on to its next segment, along `ray`: whether it may trace it (a path has at
+/// most `max_depth` segments).
+fn next_segment(state: &mut PathState, ray: Ray, max_depth: u32) -> bool {
+    state.ray = ray;
+    state.depth += 1;
+    state.depth < max_depth
+}
+
+/// Traces the next segment of the path `state`, and returns whether the path goes on.
+fn path_segment(buffers: &SceneBuffers, state: &mut PathState) -> bool {
+    let header = &buffers.header;
+    let path = &mut state.path;
+    let features = &mut state.features;
+    let ray = state.ray;
+    let key = state.key;
+    let depth = state.depth;
+    // Counted here, when traced: the ray spawned at the last bounce never is.
+    path.rays += 1;
+    let found = closest_hit(buffers, &ray, T_FAR);
+    let bounce = depth + 1;
+    // In a medium, a free-flight distance short of the surface ahead is an interaction.
+    let mut interaction = None;
+    if path.medium != NONE {
+        let medium = &buffers.materials[path.medium as usize];
+        let t_end = found.map_or(T_FAR, |h| h.t);
+        let u = random_f32(key, bounce, DIM_MEDIUM_DISTANCE);
+        interaction = free_flight(medium.param, t_end, u);
+    }
+    let colour = bounce_colour(buffers, interaction, path.medium, &ray, found.as_ref());
+    let (vertex, surface) = match interaction {
+        Some(s) => (medium_vertex(buffers, path.medium, &ray, s, colour), None),
+        None => {
+            let Some(hit) = found else {
+                let (seen, weighted) =
+                    escaped(buffers, ray.direction, path.specular, path.prev_pdf);
+                path.radiance += path.throughput * weighted;
+                features.miss(seen);
                 if depth == 0 {
-                    features.first_hit(&buffers.camera, ray.direction, hit.t);
+                    features.emitted(seen);
                 }
-                if material.kind == MATERIAL_DIFFUSE_LIGHT {
-                    // Emitters do not scatter; seen from behind, one is black.
-                    let (emission, weight) = emitted(buffers, &path, &hit, ray.time, colour);
-                    path.radiance += path.throughput * emission * weight;
-                    features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
-                    if depth == 0 {
-                        features.emitted(emission);
-                    }
-                    break;
-                }
-                let albedo = colour;
-                if !is_specular(material) {
-                    features.surface(albedo, (hit.normal, hit.shading_normal), ray.direction);
-                }
-                (surface_vertex(&hit, albedo), Some((hit, material)))
+                return false;
+            };
+            let material = &buffers.materials[hit.material as usize];
+            if material.kind == MATERIAL_INTERFACE {
+                // Straight through, into the medium on the other side; nothing else changes.
+                path.medium = crossed_medium(buffers, material, hit.front);
+                let next = spawn_ray(&hit, ray.direction, ray.time);
+                return next_segment(state, next, header.max_depth);
             }
-        };
-        // Light sampling, only where the path may still continue, so that both strategies
-        // cover the same path lengths.
-        let lit = surface.is_none_or(|(_, m)| m.kind == MATERIAL_LAMBERTIAN);
-        if lit && header.light_count > 0 && bounce < header.max_depth {
-            let (light, rays) = direct_light(buffers, &vertex, path.medium, ray.time, key, bounce);
-            path.radiance += path.throughput * light;
-            path.rays += rays;
-        }
-        let sampled = match surface {
-            None => Some(scatter_medium(&vertex, key, bounce)),
-            Some((hit, material)) => scatter(
-                material,
-                vertex.albedo,
-                ray.direction,
-                (hit.normal, hit.shading_normal),
-                hit.front,
-                key,
-                bounce,
-            ),
-        };
-        let Some(s) = sampled else {
-            break;
-        };
-        path.throughput *= s.attenuation;
-        match surface {
-            // An absorbing medium (albedo 0) ends the path.
-            None if path.throughput.max_element() <= 0.0 => break,
-            None => {}
-            Some((hit, material)) => {
-                // A refraction (leaving on the other side) crosses into the medium there.
-                if header.media != 0
-                    && material.kind == MATERIAL_DIELECTRIC
-                    && (s.direction.dot(hit.normal) < 0.0) == hit.front
-                {
-                    path.medium = crossed_medium(buffers, material, hit.front);
-                }
-                if is_specular(material) {
-                    features.through(s.attenuation);
-                }
+            if depth == 0 {
+                features.first_hit(&buffers.camera, ray.direction, hit.t);
             }
-        }
-        path.specular = s.specular;
-        path.prev_point = vertex.p;
-        path.prev_pdf = s.pdf;
-        if depth >= ROULETTE_DEPTH {
-            let survival = roulette(path.throughput, key, bounce);
-            if survival == 0.0 {
-                break;
+            if material.kind == MATERIAL_DIFFUSE_LIGHT {
+                // Emitters do not scatter; seen from behind, one is black.
+                let (emission, weight) = emitted(buffers, path, &hit, ray.time, colour);
+                path.radiance += path.throughput * emission * weight;
+                features.surface(emission, (hit.normal, hit.shading_normal), ray.direction);
+                if depth == 0 {
+                    features.emitted(emission);
+                }
+                return false;
             }
-            path.throughput /= survival;
+            let albedo = colour;
+            if !is_specular(material) {
+                features.surface(albedo, (hit.normal, hit.shading_normal), ray.direction);
+            }
+            (surface_vertex(&hit, albedo), Some((hit, material)))
         }
-        ray = match surface {
-            // From the point in the medium itself: there is no surface to leave.
-            None => Ray {
-                origin: vertex.p,
-                direction: s.direction,
-                time: ray.time,
-            },
-            Some((hit, _)) => spawn_ray(&hit, s.direction, ray.time),
-        };
+    };
+    // Light sampling, only where the path may still continue, so that both strategies cover
+    // the same path lengths.
+    let lit = surface.is_none_or(|(_, m)| m.kind == MATERIAL_LAMBERTIAN);
+    if lit && header.light_count > 0 && bounce < header.max_depth {
+        let (light, rays) = direct_light(buffers, &vertex, path.medium, ray.time, key, bounce);
+        path.radiance += path.throughput * light;
+        path.rays += rays;
     }
-    Sample {
-        radiance: path.radiance,
-        rays: path.rays,
-        features: features.features,
+    let sampled = match surface {
+        None => Some(scatter_medium(&vertex, key, bounce)),
+        Some((hit, material)) => scatter(
+            material,
+            vertex.albedo,
+            ray.direction,
+            (hit.normal, hit.shading_normal),
+            hit.front,
+            key,
+            bounce,
+        ),
+    };
+    let Some(s) = sampled else {
+        return false;
+    };
+    path.throughput *= s.attenuation;
+    match surface {
+        // An absorbing medium (albedo 0) ends the path.
+        None if path.throughput.max_element() <= 0.0 => return false,
+        None => {}
+        Some((hit, material)) => {
+            // A refraction (leaving on the other side) crosses into the medium there.
+            if header.media != 0
+                && material.kind == MATERIAL_DIELECTRIC
+                && (s.direction.dot(hit.normal) < 0.0) == hit.front
+            {
+                path.medium = crossed_medium(buffers, material, hit.front);
+            }
+            if is_specular(material) {
+                features.through(s.attenuation);
+            }
+        }
     }
+    path.specular = s.specular;
+    path.prev_point = vertex.p;
+    path.prev_pdf = s.pdf;
+    if depth >= ROULETTE_DEPTH {
+        let survival = roulette(path.throughput, key, bounce);
+        if survival == 0.0 {
+            return false;
+        }
+        path.throughput /= survival;
+    }
+    let next = match surface {
+        // From the point in the medium itself: there is no surface to leave.
+        None => Ray {
+            origin: vertex.p,
+            direction: s.direction,
+            time: ray.time,
+        },
+        Some((hit, _)) => spawn_ray(&hit, s.direction, ray.time),
+    };
+    next_segment(state, next, header.max_depth)
 }
 
 /// The vertex of a surface hit with `albedo`: its normals on the side the path arrived on.

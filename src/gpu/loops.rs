@@ -34,18 +34,17 @@ fn shape_loops(kernel: &Variant) -> u64 {
 /// primitives in unary.
 const GROUP_PRIMITIVES: u64 = 24;
 
-/// Chunk iterations of one walk of the scene (`query_scene`): of a tree of `nodes`
-/// nodes over `leaves` leaf primitives, then of `unbounded` primitives a group each, each test
-/// running `test` more: the loop over groups (a lane's turns are its groups, one per node visit
-/// at most and one per leaf primitive, or one turn when it has none: the walk stops at its last
-/// group, `walk_is_over`, unless nodes that give no group are left, one more turn that visits
-/// them, so at most leaves + 1 turns), in
-/// each turn `walk_next_group`'s loop (a node visit an iteration: `intersect_node` has no
-/// loop, and the next node group is popped in the turn that visits, so that no iteration goes
-/// without a visit) and the loop over the group's primitives. A turn's loop runs its longest
-/// lane's iterations, once with no lane in it; a lane visits each node once and tests each
-/// primitive once. So each inner loop is bounded twice, by every turn at its longest and by the
-/// 8 lanes' whole walks one after another (and one turn per entry with no lane), and the
+/// Chunk iterations of one walk of the scene (`query_scene`): of a tree of `nodes` nodes over
+/// `leaves` leaf primitives, then of `unbounded` primitives a group each, each test running `test`
+/// more: the loop over groups (a lane's turns are its groups, one per node visit at most and one
+/// per leaf primitive, or one turn when it has none: the walk stops at its last group,
+/// `walk_is_over`, unless nodes that give no group are left, one more turn that visits them, so at
+/// most leaves + 1 turns), in each turn `walk_next_group`'s loop (a node visit an iteration:
+/// `intersect_node` has no loop, and the next node group is popped in the turn that visits, so that
+/// no iteration goes without a visit) and the loop over the group's primitives. A turn's loop runs
+/// its longest lane's iterations, once with no lane in it; a lane visits each node once and tests
+/// each primitive once. So each inner loop is bounded twice, by every turn at its longest and by
+/// the 8 lanes' whole walks one after another (and one turn per entry with no lane), and the
 /// smaller is taken.
 fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
     let turns = (nodes.min(leaves + 1) + unbounded).max(1);
@@ -55,12 +54,12 @@ fn walk(nodes: u64, leaves: u64, unbounded: u64, test: u64) -> u64 {
     turns + visits + tests * (1 + test)
 }
 
-/// Chunk iterations of a mesh's walk (`mesh_root`) of a tree of `nodes`
-/// nodes over `triangles` triangles, one at a time: its loop, once per triangle returned (and
-/// once more, kept though the walk now stops at its last triangle), each turn with `walk_next`'s inner loop (`walk_next_group`'s, a node visit an
-/// iteration). A lane's call runs at most every node visit, every
-/// stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes + triangles + 1
-/// iterations, the calls' ends included.
+/// Chunk iterations of a mesh's walk (`mesh_root`) of a tree of `nodes` nodes over `triangles`
+/// triangles, one at a time: its loop, once per triangle returned (and once more, kept though
+/// the walk stops at its last triangle, `walk_is_done`), each turn with `walk_next`'s inner loop
+/// (`walk_next_group`'s, a node visit an iteration). A lane's call runs at most every node
+/// visit, every stack pop and one return (2 nodes + 2); a lane's whole walk at most 2 nodes +
+/// triangles + 1 iterations, the calls' ends included.
 fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
     let calls = triangles + 1;
     let per_call = calls * (2 * nodes + 2);
@@ -109,9 +108,14 @@ fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
 }
 
 /// At most the loop iterations an 8-lane chunk of `kernel` runs for one sample of `buffers`:
-/// `max_depth` turns of the path loop, each a closest-hit query, a shadow ray in its own loop
-/// (one turn with an any-hit query; in a kernel with media up to `MEDIUM_CROSSINGS` turns,
-/// each one query) and the lookups; and the sample loop's turn.
+/// `max_depth` segments, each a turn of the entry point's loop with a closest-hit query, a
+/// shadow ray in its own loop (one turn with an any-hit query; in a kernel with media up to
+/// `MEDIUM_CROSSINGS` turns, each one query) and the lookups; and one iteration more, for the
+/// one turn the loop runs in a chunk whose lanes all returned before it. The entry point runs
+/// a lane's samples as one loop of segments, a lane starting its next path in the turn its
+/// last one ended (`render.wgsl`): the chunk runs that loop as long as its busiest lane, at
+/// most `max_depth` turns per sample, each turn running at most one segment's inner loops, so
+/// `samples` times this bounds a dispatch's chunk.
 pub fn per_sample(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let crossings = if kernel.uses("USE_MEDIA") {
         u64::from(MEDIUM_CROSSINGS)
