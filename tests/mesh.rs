@@ -229,7 +229,10 @@ fn gltf_nodes_place_their_meshes_under_the_composed_transforms() {
     let files = [("m.gltf", json.into_bytes())];
     let entry =
         format!("{{ file = \"m.gltf\"; {GREY} transform = {{ translate = {{ y = 1.0; }}; }}; }}");
-    let s = load(&with_meshes(&entry), &files).scene;
+    let loaded = load(&with_meshes(&entry), &files);
+    // The mesh is reached, through the children: no warning of a mesh left out.
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let s = loaded.scene;
     assert_eq!((s.meshes.len(), s.instances.len()), (1, 2));
     let mut placed: Vec<Vec3> = s
         .instances
@@ -246,6 +249,61 @@ fn gltf_nodes_place_their_meshes_under_the_composed_transforms() {
         (placed[1] - Vec3::new(7.0, 1.0, 0.0)).length() < 1e-5,
         "{placed:?}"
     );
+}
+
+#[test]
+fn gltf_meshes_that_no_node_of_the_scene_reaches_are_left_out_with_a_warning() {
+    // The scene's one node holds no mesh; mesh 0 hangs under a root node outside the scene.
+    let g = icosphere(0);
+    let one = to_gltf(&g, None);
+    let json = one.replace(
+        "\"scenes\": [{ \"nodes\": [0] }], \"nodes\": [{ \"mesh\": 0 }]",
+        "\"scenes\": [{ \"nodes\": [0] }], \"nodes\": [{ }, { \"mesh\": 0 }]",
+    );
+    assert_ne!(json, one, "the node table was replaced");
+    let files = [("m.gltf", json.into_bytes())];
+    let loaded = load(
+        &with_meshes(&format!("{{ file = \"m.gltf\"; {GREY} }}")),
+        &files,
+    );
+    assert!(loaded.scene.instances.is_empty());
+    let messages: Vec<&str> = loaded.warnings.iter().map(|w| w.message.as_str()).collect();
+    assert_eq!(
+        messages,
+        ["`dir/m.gltf`: mesh 0 is in no node of the scene the file renders: it is left out"]
+    );
+    // Placed, it draws and nothing is said; so too in a file without scenes, whose root nodes
+    // are all rendered.
+    let no_scene = one.replace(
+        "\"scene\": 0, \"scenes\": [{ \"nodes\": [0] }], \"nodes\": [{ \"mesh\": 0 }]",
+        "\"nodes\": [{ }, { \"mesh\": 0 }]",
+    );
+    assert_ne!(no_scene, one, "the scene table was replaced");
+    let entry = format!("{{ file = \"m.gltf\"; {GREY} }}");
+    for file in [one.clone(), no_scene] {
+        let loaded = load(&with_meshes(&entry), &[("m.gltf", file.into_bytes())]);
+        assert_eq!(loaded.scene.instances.len(), 1);
+        assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    }
+    // A mesh of points only that no node holds gets the note of its points, not this one.
+    let messages: Vec<String> = match load_with(&with_meshes(&entry), &[("m.gltf", points(&one))]) {
+        Ok(loaded) => loaded.warnings.iter().map(|w| w.message.clone()).collect(),
+        Err(err) => vec![err.to_string()],
+    };
+    assert_eq!(
+        messages,
+        ["`dir/m.gltf`: mesh 1 primitive 0 draws Points, not triangles: it is left out"]
+    );
+}
+
+/// The model `one` with a second mesh, its primitive drawn as points, that no node holds.
+fn points(one: &str) -> Vec<u8> {
+    let start = one.find("\"meshes\": [").expect("a mesh table") + "\"meshes\": [".len();
+    let end = one.find("], \"buffers\"").expect("the mesh table's end");
+    let mesh = &one[start..end];
+    let dots = mesh.replacen("\"primitives\": [{ ", "\"primitives\": [{ \"mode\": 0, ", 1);
+    assert_ne!(dots, mesh, "the primitive draws points");
+    format!("{}{mesh}, {dots}{}", &one[..start], &one[end..]).into_bytes()
 }
 
 #[test]

@@ -443,8 +443,9 @@ fn assemble(mode: Mode, order: &[u32]) -> Vec<u32> {
 }
 
 /// Places every triangle primitive of every mesh reached from the scene's nodes, under the
-/// nodes' composed transforms. A node reached twice (a child of two nodes, or of itself) is an
-/// error: the hierarchy must be a forest.
+/// nodes' composed transforms, and notes the meshes with triangle primitives that no node
+/// reaches (left out). A node reached twice (a child of two nodes, or of itself) is an error:
+/// the hierarchy must be a forest.
 fn place_nodes(
     name: &str,
     gltf: &Gltf,
@@ -469,6 +470,7 @@ fn place_nodes(
         }
     };
     let mut seen = vec![false; gltf.nodes().len()];
+    let mut placed = vec![false; primitives_of.len()];
     let mut stack: Vec<(::gltf::Node, Affine3A)> =
         roots.into_iter().map(|n| (n, Affine3A::IDENTITY)).collect();
     while let Some((node, parent)) = stack.pop() {
@@ -488,13 +490,52 @@ fn place_nodes(
         }
         let world = parent * Affine3A::from_mat4(local);
         if let Some(mesh) = node.mesh() {
+            placed[mesh.index()] = true;
             for &m in &primitives_of[mesh.index()] {
                 out.placements.push((m, world));
             }
         }
         stack.extend(node.children().map(|c| (c, world)));
     }
+    let unplaced: Vec<(usize, Option<&str>)> = gltf
+        .meshes()
+        .filter(|m| !placed[m.index()] && !primitives_of[m.index()].is_empty())
+        .map(|m| (m.index(), m.name()))
+        .collect();
+    if !unplaced.is_empty() {
+        out.notes.push(unplaced_note(&unplaced));
+    }
     Ok(())
+}
+
+/// Meshes shown by name in the note of the meshes no node reaches; the rest are counted.
+const UNPLACED_NAMED: usize = 5;
+
+/// The note of the meshes with triangle primitives that no node of the rendered scene
+/// reaches, given as (index, name).
+fn unplaced_note(unplaced: &[(usize, Option<&str>)]) -> String {
+    let mut names: Vec<String> = unplaced
+        .iter()
+        .take(UNPLACED_NAMED)
+        .map(|&(index, name)| match name {
+            Some(name) => format!("mesh {index} `{name}`"),
+            None => format!("mesh {index}"),
+        })
+        .collect();
+    if unplaced.len() == 1 {
+        return format!(
+            "{} is in no node of the scene the file renders: it is left out",
+            names[0]
+        );
+    }
+    if unplaced.len() > UNPLACED_NAMED {
+        names.push(format!("{} more", unplaced.len() - UNPLACED_NAMED));
+    }
+    format!(
+        "{} meshes ({}) are in no node of the scene the file renders: they are left out",
+        unplaced.len(),
+        names.join(", ")
+    )
 }
 
 #[cfg(test)]
@@ -513,6 +554,25 @@ mod tests {
         );
         assert_eq!(assemble(Mode::Triangles, &[0, 1, 2, 3]), vec![0, 1, 2]);
         assert!(assemble(Mode::TriangleStrip, &[0, 1]).is_empty());
+    }
+
+    #[test]
+    fn the_note_of_unplaced_meshes_names_five_and_counts_the_rest() {
+        assert_eq!(
+            unplaced_note(&[(3, Some("Cube"))]),
+            "mesh 3 `Cube` is in no node of the scene the file renders: it is left out"
+        );
+        assert_eq!(
+            unplaced_note(&[(0, None), (2, Some("Lid"))]),
+            "2 meshes (mesh 0, mesh 2 `Lid`) are in no node of the scene the file renders: \
+             they are left out"
+        );
+        let many: Vec<(usize, Option<&str>)> = (0..7).map(|i| (i, None)).collect();
+        assert_eq!(
+            unplaced_note(&many),
+            "7 meshes (mesh 0, mesh 1, mesh 2, mesh 3, mesh 4, 2 more) are in no node of the \
+             scene the file renders: they are left out"
+        );
     }
 
     #[test]
