@@ -200,6 +200,12 @@ fn walk_is_over(w: ptr<function, Walk>) -> bool {
     return ((*w).current.y & 0xff000000u) == 0u && (*w).stack_len == 0u;
 }
 
+// Whether the walk has handed out its last primitive (walk_next would return NONE): the twin
+// of the CPU's Walk::is_done.
+fn walk_is_done(w: ptr<function, Walk>) -> bool {
+    return (*w).prims.y == 0u && walk_is_over(w);
+}
+
 // The next primitive of the walk's group (its bits in `prims` not all clear), taken from it.
 fn walk_take(w: ptr<function, Walk>) -> u32 {
     let offset = firstLeadingBit((*w).prims.y);

@@ -32,8 +32,8 @@ fn mesh_root(prim: PrimitiveRecord, ray: Ray, origin_err: vec3<f32>, t_max_in: f
                 break;
             }
         }
-        // The last triangle: no turn more to find it out (walk_is_over).
-        if walk.prims.y == 0u && walk_is_over(&walk) {
+        // The last triangle: no turn more to find it out.
+        if walk_is_done(&walk) {
             break;
         }
     }
