@@ -145,6 +145,11 @@ pub fn auto_uses_gpu(info: &wgpu::AdapterInfo) -> bool {
 /// under the loop cap (BENCHMARKS.md, "Where lavapipe's time goes") 0.23 and 0.24; with the
 /// walks testing primitives group by group (BENCHMARKS.md, "A walk's primitives tested group
 /// by group") 0.31 and 0.32; with the record tables as storage textures (BENCHMARKS.md,
-/// "Record tables as storage textures") 0.31 / 0.27 and 0.41 / 0.42 in two runs, so this stays
-/// false until the benchmark says otherwise.
+/// "Record tables as storage textures") 0.31 / 0.27 and 0.41 / 0.42 in two runs; with the
+/// walks' tests computing roots and no turn of a walk wasted (BENCHMARKS.md, "No turn of a walk
+/// runs only to learn it is over") 0.51 / 0.42 and 0.70 / 0.58. On a quieter machine, where
+/// that build made 0.56 to 0.60 and 0.63 to 0.88 in three runs, with paths regenerated in the
+/// kernel (BENCHMARKS.md, "Paths regenerated in the kernel") 0.68 to 0.99 and 0.80 to 0.91, and
+/// 0.25 on the second book's final scene: close to the CPU renderer on the small scenes, not
+/// faster, so this stays false until the benchmark says otherwise.
 pub const SOFTWARE_GPU_BEATS_CPU: bool = false;
