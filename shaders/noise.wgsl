@@ -27,23 +27,34 @@ fn perlin(base: u32, p: vec3<f32>) -> f32 {
     let px = vec2<u32>(perm(base, 0u, 3u, f.x), perm(base, 0u, 3u, f.x + 1.0));
     let py = vec2<u32>(perm(base, NOISE_POINTS, 0u, f.y), perm(base, NOISE_POINTS, 0u, f.y + 1.0));
     let pz = vec2<u32>(perm(base, NOISE_POINTS, 1u, f.z), perm(base, NOISE_POINTS, 1u, f.z + 1.0));
+    let uvw = vec3<f32>(u, v, w);
+    let fade = vec3<f32>(uu, vv, ww);
+    // The corners in the order (di, dj, dk) = (0, 0, 0), (0, 0, 1), (0, 1, 0), ... (1, 1, 1),
+    // written out: no loop for a software adapter to count.
     var accum = 0.0;
-    // The corners in the order (di, dj, dk) = (0, 0, 0), (0, 0, 1), (0, 1, 0), ... (1, 1, 1).
-    for (var corner = 0u; corner < 8u; corner++) {
-        let di = corner >> 2u;
-        let dj = (corner >> 1u) & 1u;
-        let dk = corner & 1u;
-        let c = load_geometry(base + (px[di] ^ py[dj] ^ pz[dk])).xyz;
-        let i = f32(di);
-        let j = f32(dj);
-        let k = f32(dk);
-        let weight = vec3<f32>(u - i, v - j, w - k);
-        accum += (i * uu + (1.0 - i) * (1.0 - uu))
-            * (j * vv + (1.0 - j) * (1.0 - vv))
-            * (k * ww + (1.0 - k) * (1.0 - ww))
-            * dot(c, weight);
-    }
+    accum += perlin_corner(base, px.x ^ py.x ^ pz.x, vec3<f32>(0.0, 0.0, 0.0), uvw, fade);
+    accum += perlin_corner(base, px.x ^ py.x ^ pz.y, vec3<f32>(0.0, 0.0, 1.0), uvw, fade);
+    accum += perlin_corner(base, px.x ^ py.y ^ pz.x, vec3<f32>(0.0, 1.0, 0.0), uvw, fade);
+    accum += perlin_corner(base, px.x ^ py.y ^ pz.y, vec3<f32>(0.0, 1.0, 1.0), uvw, fade);
+    accum += perlin_corner(base, px.y ^ py.x ^ pz.x, vec3<f32>(1.0, 0.0, 0.0), uvw, fade);
+    accum += perlin_corner(base, px.y ^ py.x ^ pz.y, vec3<f32>(1.0, 0.0, 1.0), uvw, fade);
+    accum += perlin_corner(base, px.y ^ py.y ^ pz.x, vec3<f32>(1.0, 1.0, 0.0), uvw, fade);
+    accum += perlin_corner(base, px.y ^ py.y ^ pz.y, vec3<f32>(1.0, 1.0, 1.0), uvw, fade);
     return accum;
+}
+
+// The term of the cell's corner `ijk` (each 0 or 1), whose vector is record `base + entry`:
+// the vector's dot with the offset from the corner, weighted by the faded distances `fade`.
+fn perlin_corner(base: u32, entry: u32, ijk: vec3<f32>, uvw: vec3<f32>, fade: vec3<f32>) -> f32 {
+    let c = load_geometry(base + entry).xyz;
+    let i = ijk.x;
+    let j = ijk.y;
+    let k = ijk.z;
+    let weight = vec3<f32>(uvw.x - i, uvw.y - j, uvw.z - k);
+    return (i * fade.x + (1.0 - i) * (1.0 - fade.x))
+        * (j * fade.y + (1.0 - j) * (1.0 - fade.y))
+        * (k * fade.z + (1.0 - k) * (1.0 - fade.z))
+        * dot(c, weight);
 }
 
 // The permutation entry of lattice plane `at`: word `word` of record `base + offset +

@@ -391,18 +391,23 @@ fn cylinder_side_root(center: vec3<f32>, radius: f32, ray: Ray, e: vec3<f32>, t_
     if roots.z == 0.0 {
         return no_root();
     }
-    for (var i = 0u; i < 2u; i++) {
-        let t = roots[i];
-        if !in_range(t, t_max) {
-            continue;
-        }
-        let p = ray_at(ray, t);
-        if p.y < y_range.x || p.y > y_range.y {
-            continue;
-        }
-        return ShapeRoot(true, t, quadric_front(signs, c, half_b, i, roots.x), PART_SIDE);
+    // The two roots, nearer first, written out: no loop for a software adapter to count.
+    if side_keeps(ray, roots.x, t_max, y_range) {
+        return ShapeRoot(true, roots.x, quadric_front(signs, c, half_b, 0u, roots.x), PART_SIDE);
+    }
+    if side_keeps(ray, roots.y, t_max, y_range) {
+        return ShapeRoot(true, roots.y, quadric_front(signs, c, half_b, 1u, roots.x), PART_SIDE);
     }
     return no_root();
+}
+
+// Whether a quadric side keeps its root t: within the ray's range, its point's y in y_range.
+fn side_keeps(ray: Ray, t: f32, t_max: f32, y_range: vec2<f32>) -> bool {
+    if !in_range(t, t_max) {
+        return false;
+    }
+    let y = ray_at(ray, t).y;
+    return !(y < y_range.x || y > y_range.y);
 }
 
 // The surface of the cylinder's side at its root: the ray's point moved radially onto it.
@@ -544,21 +549,20 @@ fn cone_side_root(center: vec3<f32>, radius: f32, height: f32, ray: Ray, e: vec3
         }
         roots = q.xy;
     }
-    for (var i = 0u; i < 2u; i++) {
-        let t = roots[i];
-        if !in_range(t, t_max) {
-            continue;
-        }
-        let p = ray_at(ray, t);
-        if p.y < y_range.x || p.y > y_range.y {
-            continue;
-        }
-        if cone_project(center, k, apex_y, p).n.x == 0.0 {
-            continue;
-        }
-        return ShapeRoot(true, t, quadric_front(signs, c, half_b, i, roots.x), PART_SIDE);
+    // The two roots, nearer first, written out (as the cylinder's).
+    if cone_keeps(center, k, apex_y, ray, roots.x, t_max, y_range) {
+        return ShapeRoot(true, roots.x, quadric_front(signs, c, half_b, 0u, roots.x), PART_SIDE);
+    }
+    if cone_keeps(center, k, apex_y, ray, roots.y, t_max, y_range) {
+        return ShapeRoot(true, roots.y, quadric_front(signs, c, half_b, 1u, roots.x), PART_SIDE);
     }
     return no_root();
+}
+
+// Whether the cone's side keeps its root t: as a cylinder's side (side_keeps), and its point
+// off the axis, where the projection has a normal.
+fn cone_keeps(center: vec3<f32>, k: f32, apex_y: f32, ray: Ray, t: f32, t_max: f32, y_range: vec2<f32>) -> bool {
+    return side_keeps(ray, t, t_max, y_range) && cone_project(center, k, apex_y, ray_at(ray, t)).n.x != 0.0;
 }
 
 // The surface of the cone's side at its root: the ray's point projected onto it

@@ -1072,31 +1072,42 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
     // Under gallivm's cap a dispatch traces as many samples per invocation as
     // `loops::per_sample` proves fit for the kernel it runs: 16 for a small scene, fewer as a
     // scene's walks grow, one for a sample near the cap, and never more for the universal
-    // kernel (which compiles every loop) than for the scene's own. Tracing them so renders the
-    // CPU's film with the CPU's rays (a cut would fail the render or lose rays).
+    // kernel (which compiles every loop) than for the scene's own. No shape test has a loop of
+    // its own (a quadric's two roots are written out), so coincident cylinders and cones fit
+    // as many as spheres. Tracing them so renders the CPU's film with the CPU's rays (a cut
+    // would fail the render or lose rays).
     let software = Budget::SOFTWARE;
-    let small = stacked::stacked_spheres(1, 16);
-    let some = stacked::stacked_spheres(150, 16);
-    let many = stacked::stacked_spheres(2000, 16);
     let k = |b: &SceneBuffers| software.samples_under_cap(b, &Variant::of(b));
-    assert_eq!(k(&small), MAX_SAMPLES_PER_DISPATCH);
-    assert!(
-        (2..MAX_SAMPLES_PER_DISPATCH).contains(&k(&some)),
-        "{}",
-        k(&some)
-    );
-    assert_eq!(k(&many), 1);
-    for b in [&small, &some, &many] {
-        assert!(software.samples_under_cap(b, &Variant::ALL) <= k(b));
-        let hardware = Budget::HARDWARE.samples_under_cap(b, &Variant::ALL);
-        assert_eq!(hardware, MAX_SAMPLES_PER_DISPATCH);
+    let quadrics = stacked::stacked_quadrics();
+    for shape in std::iter::once(stacked::stacked_sphere()).chain(quadrics) {
+        let small = stacked::stacked_shapes(shape.clone(), 1, 16);
+        let some = stacked::stacked_shapes(shape.clone(), 150, 16);
+        let many = stacked::stacked_shapes(shape.clone(), 2000, 16);
+        assert_eq!(k(&small), MAX_SAMPLES_PER_DISPATCH, "{shape:?}");
+        let fit = k(&some);
+        assert!(
+            (2..MAX_SAMPLES_PER_DISPATCH).contains(&fit),
+            "{shape:?}: {fit}"
+        );
+        assert_eq!(fit, k(&stacked::stacked_spheres(150, 16)), "{shape:?}");
+        assert_eq!(k(&many), 1, "{shape:?}");
+        for b in [&small, &some, &many] {
+            assert!(software.samples_under_cap(b, &Variant::ALL) <= k(b));
+            let hardware = Budget::HARDWARE.samples_under_cap(b, &Variant::ALL);
+            assert_eq!(hardware, MAX_SAMPLES_PER_DISPATCH);
+        }
+        let request = full(&some, 0..16);
+        let cpu = cpu_render(&some, &request);
+        let gpu = gpu_render(&some, &request, budget());
+        let what = format!("150 stacked {shape:?}");
+        assert_twins(&what, &cpu.film, &gpu.film);
+        assert_eq!(
+            cpu.film.counts(),
+            gpu.film.counts(),
+            "{what}: samples per pixel"
+        );
+        assert_eq!(cpu.rays, gpu.rays, "{what}: adapter {}", adapter_name());
     }
-    let request = full(&some, 0..16);
-    let cpu = cpu_render(&some, &request);
-    let gpu = gpu_render(&some, &request, budget());
-    assert_twins("150 stacked spheres", &cpu.film, &gpu.film);
-    assert_eq!(cpu.film.counts(), gpu.film.counts(), "samples per pixel");
-    assert_eq!(cpu.rays, gpu.rays, "adapter {}", adapter_name());
 }
 
 #[test]

@@ -36,19 +36,31 @@ pub fn perlin(geometry: &[[f32; 4]], base: u32, p: Vec3) -> f32 {
     let px = [perm(0, 3, f.x), perm(0, 3, f.x + 1.0)];
     let py = [perm(NOISE_POINTS, 0, f.y), perm(NOISE_POINTS, 0, f.y + 1.0)];
     let pz = [perm(NOISE_POINTS, 1, f.z), perm(NOISE_POINTS, 1, f.z + 1.0)];
+    let (uvw, fade) = (Vec3::new(u, v, w), Vec3::new(uu, vv, ww));
+    let corner = |entry: u32, ijk: Vec3| perlin_corner(record(entry).truncate(), ijk, uvw, fade);
+    // The corners in the order (di, dj, dk) = (0, 0, 0), (0, 0, 1), (0, 1, 0), ... (1, 1, 1),
+    // written out as the kernel's.
     let mut accum = 0.0;
-    // The corners in the order (di, dj, dk) = (0, 0, 0), (0, 0, 1), (0, 1, 0), ... (1, 1, 1).
-    for corner in 0..8u32 {
-        let (di, dj, dk) = (corner >> 2, (corner >> 1) & 1, corner & 1);
-        let c = record(px[di as usize] ^ py[dj as usize] ^ pz[dk as usize]).truncate();
-        let (i, j, k) = (di as f32, dj as f32, dk as f32);
-        let weight = Vec3::new(u - i, v - j, w - k);
-        accum += (i * uu + (1.0 - i) * (1.0 - uu))
-            * (j * vv + (1.0 - j) * (1.0 - vv))
-            * (k * ww + (1.0 - k) * (1.0 - ww))
-            * c.dot(weight);
-    }
+    accum += corner(px[0] ^ py[0] ^ pz[0], Vec3::new(0.0, 0.0, 0.0));
+    accum += corner(px[0] ^ py[0] ^ pz[1], Vec3::new(0.0, 0.0, 1.0));
+    accum += corner(px[0] ^ py[1] ^ pz[0], Vec3::new(0.0, 1.0, 0.0));
+    accum += corner(px[0] ^ py[1] ^ pz[1], Vec3::new(0.0, 1.0, 1.0));
+    accum += corner(px[1] ^ py[0] ^ pz[0], Vec3::new(1.0, 0.0, 0.0));
+    accum += corner(px[1] ^ py[0] ^ pz[1], Vec3::new(1.0, 0.0, 1.0));
+    accum += corner(px[1] ^ py[1] ^ pz[0], Vec3::new(1.0, 1.0, 0.0));
+    accum += corner(px[1] ^ py[1] ^ pz[1], Vec3::new(1.0, 1.0, 1.0));
     accum
+}
+
+/// The term of the cell's corner `ijk` (each 0 or 1) whose vector is `c`: its dot with the
+/// offset from the corner, weighted by the faded distances `fade`.
+fn perlin_corner(c: Vec3, ijk: Vec3, uvw: Vec3, fade: Vec3) -> f32 {
+    let (i, j, k) = (ijk.x, ijk.y, ijk.z);
+    let weight = Vec3::new(uvw.x - i, uvw.y - j, uvw.z - k);
+    (i * fade.x + (1.0 - i) * (1.0 - fade.x))
+        * (j * fade.y + (1.0 - j) * (1.0 - fade.y))
+        * (k * fade.z + (1.0 - k) * (1.0 - fade.z))
+        * c.dot(weight)
 }
 
 /// The octaves of turbulence, as the book's default.

@@ -20,16 +20,6 @@ use crate::layout::{SceneBuffers, SHAPE_KIND_MASK, SHAPE_MESH};
 /// Invocations a chunk runs in lockstep (256-bit gallivm, 32-bit lanes).
 const LANES: u64 = 8;
 
-/// Iterations of the loops inside one primitive test, whatever its kind, in `kernel`: the 2
-/// roots of each quadric side test it compiles (a cuboid's slabs are no loop).
-fn shape_loops(kernel: &Variant) -> u64 {
-    let on = |name: &str, iterations: u64| if kernel.uses(name) { iterations } else { 0 };
-    on("USE_CYLINDER", 2)
-        + on("USE_LIMITED_CYLINDER", 2)
-        + on("USE_CONE", 2)
-        + on("USE_LIMITED_CONE", 2)
-}
-
 /// The most primitives of one group (`walk_next_group`): a node's 8 children, up to 24 leaf
 /// primitives in unary.
 const GROUP_PRIMITIVES: u64 = 24;
@@ -68,8 +58,9 @@ fn mesh_walk(nodes: u64, triangles: u64) -> u64 {
 }
 
 /// Chunk iterations of one query, closest-hit or any-hit: a walk of the tree and the unbounded
-/// primitives, each test running the shape loops and, in a kernel with meshes, a mesh
-/// instance's walk of its mesh (run once with no lane in it when the primitive is no mesh).
+/// primitives, each test running, in a kernel with meshes, a mesh instance's walk of its mesh
+/// (run once with no lane in it when the primitive is no mesh). The shape tests have no loop
+/// (a quadric's two roots and a cuboid's slabs are written out).
 /// The nearest's surface, after the walk (`primitive_surface`), has no loop.
 fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let header = &buffers.header;
@@ -88,17 +79,17 @@ fn query(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     } else {
         0
     };
-    walk(nodes, bounded, unbounded, shape_loops(kernel) + mesh)
+    walk(nodes, bounded, unbounded, mesh)
 }
 
 /// Iterations of a segment's lookups with loops, in a kernel that compiles them: up to four
-/// evaluations of a noise texture (its loop of up to `TURBULENCE_DEPTH` octaves, each with its
-/// loop over the 8 lattice corners), and the environment's four binary searches over its rows
+/// evaluations of a noise texture (its loop of up to `TURBULENCE_DEPTH` octaves; a cell's 8
+/// lattice corners are written out), and the environment's four binary searches over its rows
 /// and columns (once each without a map).
 fn lookups(buffers: &SceneBuffers, kernel: &Variant) -> u64 {
     let mut n = 0;
     if kernel.uses("USE_NOISE") {
-        n += 4 * u64::from(TURBULENCE_DEPTH) * (1 + 8);
+        n += 4 * u64::from(TURBULENCE_DEPTH);
     }
     if kernel.uses("USE_ENVIRONMENT") {
         let size = buffers.header.env_width.max(buffers.header.env_height);

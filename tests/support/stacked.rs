@@ -1,8 +1,9 @@
 //! A scene whose samples run long loops in the kernel: `n` coincident Lambertian spheres of
-//! radius 1 at (0, 0, -3) under a grey sky, filling the middle of an 8 × 8 image. Their boxes
-//! are one box, so every ray that meets them (the camera ray, and the bounce that leaves them)
-//! walks the whole BVH and tests every sphere: a sample costs about `n` loop iterations, the
-//! work a software adapter's loop cap (`plan::SOFTWARE_LOOP_CAP`) counts.
+//! radius 1 at (0, 0, -3) (or cylinders or cones there) under a grey sky, filling the middle
+//! of an 8 × 8 image. Their boxes are one box, so every ray that meets them (the camera ray,
+//! and the bounce that leaves them) walks the whole BVH and tests every shape: a sample costs
+//! about `n` loop iterations, the work a software adapter's loop cap
+//! (`plan::SOFTWARE_LOOP_CAP`) counts.
 
 use glam::Vec3;
 use raytracer::layout::{flatten, SceneBuffers};
@@ -13,14 +14,38 @@ use raytracer::scene::{
 
 /// The scene of `n` coincident spheres, `samples` samples per pixel.
 pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
-    let sphere = Object::new(
-        Shape::Sphere {
-            center: Vec3::new(0.0, 0.0, -3.0),
+    stacked_shapes(stacked_sphere(), n, samples)
+}
+
+/// The sphere of radius 1 at (0, 0, -3).
+pub fn stacked_sphere() -> Shape {
+    Shape::Sphere {
+        center: Vec3::new(0.0, 0.0, -3.0),
+        radius: 1.0,
+    }
+}
+
+/// The quadrics of the same size and place as the sphere: a limited cylinder and a limited
+/// cone of radius 1 and height 2 about the sphere's vertical axis.
+pub fn stacked_quadrics() -> [Shape; 2] {
+    let center = Vec3::new(0.0, -1.0, -3.0);
+    [
+        Shape::LimitedCylinder {
+            center,
             radius: 1.0,
+            height: 2.0,
         },
-        MaterialId(0),
-        &[],
-    );
+        Shape::LimitedCone {
+            center,
+            radius: 1.0,
+            height: 2.0,
+        },
+    ]
+}
+
+/// The scene of `n` coincident copies of `shape`, `samples` samples per pixel.
+pub fn stacked_shapes(shape: Shape, n: u32, samples: u32) -> SceneBuffers {
+    let object = Object::new(shape, MaterialId(0), &[]);
     let camera = Camera {
         width: 8,
         height: 8,
@@ -37,7 +62,7 @@ pub fn stacked_spheres(n: u32, samples: u32) -> SceneBuffers {
         path: CameraPath::STILL,
         shutter: [0.0, 1.0],
     };
-    grey_sky(camera, vec![sphere; n as usize], "the stacked spheres")
+    grey_sky(camera, vec![object; n as usize], "the stacked shapes")
 }
 
 /// `objects`, all of one grey Lambertian material, seen by `camera` under a uniform grey sky:

@@ -2,8 +2,8 @@
 //! its base disc.
 //! In object space; knows nothing of transforms, materials or the BVH.
 
-use super::cylinder::{cap_root, cap_surface, nearer};
-use super::{certain, in_range, quadratic_roots, quadric_front, ShapeHit, ShapeRoot, Signs};
+use super::cylinder::{cap_root, cap_surface, nearer, side_keeps};
+use super::{certain, quadratic_roots, quadric_front, ShapeHit, ShapeRoot, Signs};
 use super::{PART_BASE, PART_SIDE};
 use crate::cpu::ray::{gamma, Ray, T_FAR};
 use glam::Vec3;
@@ -76,24 +76,20 @@ fn side_root(
         let disc = k2 * (xy * xy + yz * yz) - xz * xz;
         quadratic_roots(a, half_b, c, disc, signs)?
     };
-    for (i, t) in [t0, t1].into_iter().enumerate() {
-        if !in_range(t, t_max) {
-            continue;
-        }
-        let p = ray.at(t);
-        if p.y < y_min || p.y > y_max {
-            continue;
-        }
-        if project(center, k, apex_y, p).is_none() {
-            continue;
-        }
-        return Some(ShapeRoot {
-            t,
-            front: quadric_front(signs, c, half_b, i, t0),
-            part: PART_SIDE,
-        });
+    // The two roots, nearer first, written out (as the cylinder's).
+    let root = |i, t| ShapeRoot {
+        t,
+        front: quadric_front(signs, c, half_b, i, t0),
+        part: PART_SIDE,
+    };
+    // As a cylinder's side, and the point off the axis, where the projection has a normal.
+    let keeps = |t| {
+        side_keeps(ray, t, t_max, (y_min, y_max)) && project(center, k, apex_y, ray.at(t)).is_some()
+    };
+    if keeps(t0) {
+        return Some(root(0, t0));
     }
-    None
+    keeps(t1).then(|| root(1, t1))
 }
 
 /// The surface of the side at its root (`side_root`): the ray's point projected onto it

@@ -46,21 +46,27 @@ fn side_root(
         half_b: certain(half_b, b_err),
     };
     let (t0, t1) = quadratic_roots(a, half_b, c, disc, signs)?;
-    for (i, t) in [t0, t1].into_iter().enumerate() {
-        if !in_range(t, t_max) {
-            continue;
-        }
-        let p = ray.at(t);
-        if p.y < y_min || p.y > y_max {
-            continue;
-        }
-        return Some(ShapeRoot {
-            t,
-            front: quadric_front(signs, c, half_b, i, t0),
-            part: PART_SIDE,
-        });
+    // The two roots, nearer first, written out as the kernel's (no loop for a software
+    // adapter to count).
+    let root = |i, t| ShapeRoot {
+        t,
+        front: quadric_front(signs, c, half_b, i, t0),
+        part: PART_SIDE,
+    };
+    if side_keeps(ray, t0, t_max, (y_min, y_max)) {
+        return Some(root(0, t0));
     }
-    None
+    side_keeps(ray, t1, t_max, (y_min, y_max)).then(|| root(1, t1))
+}
+
+/// Whether a quadric side keeps its root `t`: within the ray's range, its point's y in
+/// [y_min, y_max].
+pub(super) fn side_keeps(ray: &Ray, t: f32, t_max: f32, (y_min, y_max): (f32, f32)) -> bool {
+    if !in_range(t, t_max) {
+        return false;
+    }
+    let y = ray.at(t).y;
+    !(y < y_min || y > y_max)
 }
 
 /// The surface of the side at its root (`side_root`): the ray's point moved radially onto it,
