@@ -1,5 +1,5 @@
-//! `raytracer serve` as a client sees it: over raw TCP, it serves its page, its script and the
-//! current scene's buffers and nothing else (no path from a request names a file), answers only
+//! `raytracer serve` as a client sees it: over raw TCP, it serves its page, its script, the
+//! current scene's kernel and buffers and nothing else (no path from a request names a file), answers only
 //! requests that name it by its loopback address and port, refuses malformed and oversized
 //! requests with their status and keeps serving, and binds beyond loopback only when told, with
 //! a warning. The browser's side (the page rendering in headless Chromium) is `tests/browser.rs`.
@@ -8,6 +8,7 @@
 mod live;
 
 use live::{binary, wait_for, Running};
+use raytracer::gpu::records::TableAccess;
 use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{SocketAddr, TcpStream};
 use std::path::PathBuf;
@@ -186,6 +187,122 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     );
     let stale = served.get(&format!("/api/buffers?generation={}", generation + 1));
     assert_eq!(stale.status, 409);
+}
+
+/// The names of `module`'s functions and entry points.
+fn function_names(module: &naga::Module) -> Vec<String> {
+    let mut names: Vec<String> = module
+        .functions
+        .iter()
+        .filter_map(|(_, f)| f.name.clone())
+        .chain(module.entry_points.iter().map(|e| e.name.clone()))
+        .collect();
+    names.sort();
+    names
+}
+
+/// The record tables `module` binds as storage textures and as sampled ones.
+fn table_forms(module: &naga::Module) -> (usize, usize) {
+    let arrayed = |class: fn(&naga::ImageClass) -> bool| {
+        module
+            .global_variables
+            .iter()
+            .filter(|(_, g)| match &module.types[g.ty].inner {
+                naga::TypeInner::Image {
+                    arrayed: true,
+                    class: c,
+                    ..
+                } => class(c),
+                _ => false,
+            })
+            .count()
+    };
+    (
+        arrayed(|c| matches!(c, naga::ImageClass::Storage { .. })),
+        arrayed(|c| matches!(c, naga::ImageClass::Sampled { .. })),
+    )
+}
+
+#[test]
+fn the_page_gets_the_scenes_kernel_pruned_as_the_native_renderer_builds_it() {
+    // `/api/kernel` writes the scene's kernel as WGSL: its flags set, the code they close
+    // pruned, as `gpu::pipeline::create` gives the device. The text parses and validates, holds
+    // no override, binds the tables as asked, and has the native module's functions, far fewer
+    // than the universal kernel's; a stale generation or no access given is refused.
+    use raytracer::gpu::{shader, specialise};
+    use raytracer::layout::variant::Variant;
+    let served = serve(&[]);
+    let scene: serde_json::Value = serde_json::from_slice(&served.get("/api/scene").body).unwrap();
+    let image = &scene["image"];
+    let generation = image["generation"].as_u64().unwrap();
+    let native = raytracer::live::load(
+        &served.scene,
+        &raytracer::live::Overrides {
+            width: Some(16),
+            ..Default::default()
+        },
+    )
+    .outcome
+    .unwrap();
+    let variant = Variant::of(&native.buffers);
+    assert_eq!(
+        image["kernel"]["stack"].as_u64(),
+        Some(variant.stack.into())
+    );
+    let universal = naga::front::wgsl::parse_str(shader::SOURCE).unwrap();
+    for (tables, access, stored) in [
+        ("storage", TableAccess::Storage, true),
+        ("sampled", TableAccess::Sampled, false),
+    ] {
+        let answer = served.get(&format!(
+            "/api/kernel?generation={generation}&tables={tables}"
+        ));
+        assert_eq!(answer.status, 200, "{}", answer.text());
+        let code = answer.text();
+        let module = naga::front::wgsl::parse_str(&code)
+            .unwrap_or_else(|e| panic!("{tables}: {}", e.emit_to_string(&code)));
+        naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{tables}: {}", e.emit_to_string(&code)));
+        assert!(module.overrides.is_empty(), "{tables}: an override is left");
+        let source = shader::source(variant.stack, access);
+        let built = specialise::module(&source, shader::ENTRY_POINT, &variant.constants()).unwrap();
+        // The tables the kernel reads (compaction drops a table no code left reads), each in
+        // the form asked for.
+        let (storage, sampled) = table_forms(&module);
+        assert_eq!((storage, sampled), table_forms(&built), "{tables}");
+        assert!(
+            storage.min(sampled) == 0 && storage.max(sampled) > 0,
+            "{tables}: {storage}, {sampled}"
+        );
+        assert_eq!(storage > 0, stored, "{tables}");
+        // The same functions (naga's writer renames a few where names collide: `disc_1`).
+        let names = function_names(&module);
+        assert_eq!(names.len(), function_names(&built).len(), "{tables}");
+        // The example has no cylinder, cone, noise, mesh or medium: none of their code.
+        let universal = function_names(&universal);
+        for prefix in ["cylinder_", "cone_", "perlin", "mesh_", "medium"] {
+            let has = |names: &[String]| names.iter().any(|n| n.starts_with(prefix));
+            assert!(has(&universal) && !has(&names), "{tables}: {prefix}");
+        }
+        assert!(names.len() < universal.len(), "{tables}");
+    }
+    let stale = served.get(&format!(
+        "/api/kernel?generation={}&tables=storage",
+        generation + 1
+    ));
+    assert_eq!(stale.status, 409);
+    let unsaid = served.get(&format!("/api/kernel?generation={generation}"));
+    assert_eq!(
+        (unsaid.status, unsaid.text()),
+        (
+            400,
+            "give the tables' access: storage or sampled\n".to_string()
+        )
+    );
 }
 
 #[test]

@@ -10,7 +10,7 @@ use crate::gpu::frame::{AccumulationRecord, FrameParams};
 use crate::gpu::pipeline::{BindingKind, FRAME_BINDINGS, SCENE_BINDINGS};
 use crate::gpu::plan::{Budget, MAX_SAMPLES_PER_DISPATCH};
 use crate::gpu::records::TableAccess;
-use crate::gpu::shader::{ENTRY_POINT, SAMPLED_TABLES, STACK_LINE};
+use crate::gpu::shader::{ENTRY_POINT, SAMPLED_TABLES};
 use crate::layout::variant::Variant;
 use crate::layout::{CameraRecord, SceneHeader};
 use serde_json::{json, Value};
@@ -79,10 +79,9 @@ pub fn record_tables() -> Value {
     })
 }
 
-/// The kernel of one scene (in `/api/scene`): the line that sizes its traversal stack, to put
-/// in place of the served source's `stackLine`, and its pipeline-overridable constants, the
-/// flags `gpu::pipeline::create` sets (which also prunes the branches they close; the page
-/// leaves their folding to the browser's compiler).
+/// The kernel of one scene (in `/api/scene`): its traversal stack's entries and the values of
+/// its pipeline-overridable constants, the flags `gpu::pipeline::create` sets. The page keys its
+/// pipelines by it and fetches the kernel itself, pruned on those flags, from `/api/kernel`.
 pub fn kernel(variant: &Variant) -> Value {
     let constants: serde_json::Map<String, Value> = variant
         .constants()
@@ -90,7 +89,7 @@ pub fn kernel(variant: &Variant) -> Value {
         .map(|(name, value)| (name.to_string(), json!(value)))
         .collect();
     json!({
-        "stackLine": crate::gpu::shader::stack_line(variant.stack),
+        "stack": variant.stack,
         "constants": constants,
     })
 }
@@ -118,7 +117,6 @@ pub fn layout() -> Value {
         .collect();
     json!({
         "entryPoint": ENTRY_POINT,
-        "stackLine": STACK_LINE,
         "workgroupSize": [WORKGROUP_SIZE.0, WORKGROUP_SIZE.1],
         "bindings": bindings,
         "frameParams": { "size": size_of::<FrameParams>(), "fields": fields },

@@ -1,5 +1,5 @@
 //! The routes: the page, its script, the kernel's WGSL and its description, the current
-//! scene's description, buffers and views, the event stream, and the page's reports. Nothing
+//! scene's description, kernel, buffers and views, the event stream, and the page's reports. Nothing
 //! else is served, and no path from a request ever names a file: the table is matched whole.
 
 use super::describe;
@@ -7,6 +7,8 @@ use super::guard::Guard;
 use super::http::{Method, Request, Response};
 use super::report::Reports;
 use super::state::{Live, View};
+use crate::gpu::records::TableAccess;
+use crate::gpu::{shader, specialise};
 use crate::scene::MAX_RESOLUTION;
 use std::sync::Arc;
 
@@ -40,8 +42,8 @@ pub enum Reply {
 fn methods(path: &str) -> Option<&'static [Method]> {
     const GET: &[Method] = &[Method::Get, Method::Head];
     Some(match path {
-        "/" | "/app.js" | "/kernel.wgsl" | "/api/layout" | "/api/scene" | "/api/buffers"
-        | "/api/view" | "/api/events" => GET,
+        "/" | "/app.js" | "/kernel.wgsl" | "/api/layout" | "/api/scene" | "/api/kernel"
+        | "/api/buffers" | "/api/view" | "/api/events" => GET,
         "/api/report" => &[Method::Post],
         _ => return None,
     })
@@ -74,6 +76,7 @@ pub fn handle(app: &App, request: &Request) -> Reply {
         }
         "/api/layout" => json(&describe::layout()),
         "/api/scene" => json(&app.live.lock().describe(&app.name)),
+        "/api/kernel" => kernel(app, request),
         "/api/buffers" => buffers(app, request),
         "/api/view" => view(app, request),
         "/api/events" => return Reply::Events,
@@ -125,6 +128,30 @@ fn buffers(app: &App, request: &Request) -> Response {
             Response::new(200, "application/octet-stream", good.blob.clone())
         }
         _ => Response::text(409, "that scene is no longer served; fetch /api/scene"),
+    }
+}
+
+/// `/api/kernel?generation=G&tables=storage|sampled`: the kernel of the scene of generation G
+/// as the native renderer builds it (its stack, its flags set and the code they close pruned,
+/// `gpu::specialise`), written as WGSL with the record tables read as `tables` says.
+fn kernel(app: &App, request: &Request) -> Response {
+    let wanted = match generation(request) {
+        Ok(g) => g,
+        Err(refusal) => return refusal,
+    };
+    let tables = match request.param("tables") {
+        Some("storage") => TableAccess::Storage,
+        Some("sampled") => TableAccess::Sampled,
+        _ => return Response::text(400, "give the tables' access: storage or sampled"),
+    };
+    let variant = match app.live.lock().good.as_ref() {
+        Some(good) if good.generation == wanted => good.variant,
+        _ => return Response::text(409, "that scene is no longer served; fetch /api/scene"),
+    };
+    let source = shader::source(variant.stack, tables);
+    match specialise::wgsl(&source, shader::ENTRY_POINT, &variant.constants()) {
+        Ok(code) => Response::new(200, "text/plain; charset=utf-8", code),
+        Err(report) => Response::text(500, &shader::rewrite_diagnostic(&report)),
     }
 }
 

@@ -36,6 +36,24 @@ pub fn module(
     Ok(module)
 }
 
+/// The same module written back as WGSL, for a compiler that takes only text (the page of
+/// `serve`): no override left, no code the flags close.
+pub fn wgsl(source: &str, entry_point: &str, constants: &[(&str, f64)]) -> Result<String, String> {
+    let module = module(source, entry_point, constants)?;
+    let info = validate(&module, source)?;
+    naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
+        .map(|code| largest_f32_exact(&code))
+        .map_err(|e| format!("the pruned kernel as WGSL: {e}"))
+}
+
+/// naga writes an f32 literal in the shortest digits that read back as the same f32, so the
+/// largest one (`T_FAR`) as `340282350000000000000000000000000000000f`: above that f32's value,
+/// which Tint refuses ("value cannot be represented as 'f32'"). Written exactly instead, as the
+/// source does. No other finite f32's digits exceed the largest.
+fn largest_f32_exact(code: &str) -> String {
+    code.replace(&format!("{}f", f32::MAX), "0x1.fffffep+127f")
+}
+
 /// naga's validation of `module`, whose spans are in `source`, as `build.rs` validates the
 /// kernel (no capability beyond WebGPU's; the device's own validation follows in wgpu).
 pub fn validate(module: &naga::Module, source: &str) -> Result<naga::valid::ModuleInfo, String> {

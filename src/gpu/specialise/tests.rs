@@ -132,3 +132,24 @@ fn every_flag_of_the_megakernel_removes_code_where_it_is_off() {
         "{none} statements with every flag off, {all} with all on"
     );
 }
+
+#[test]
+fn the_kernel_written_as_wgsl_holds_the_largest_f32_exactly_and_reads_back_the_same() {
+    // What `serve` gives the page: naga's WGSL of the pruned module, its largest f32
+    // (`T_FAR`) in exact hex, not in digits above that value (which Tint refuses), and every
+    // function there when it is parsed again.
+    let source = shader::source(Variant::ALL.stack, TableAccess::Sampled);
+    let constants = Variant::ALL.constants();
+    let code = super::wgsl(&source, shader::ENTRY_POINT, &constants)
+        .unwrap_or_else(|report| panic!("{report}"));
+    assert!(
+        !code.contains(&f32::MAX.to_string()),
+        "f32::MAX in decimal digits"
+    );
+    assert!(code.contains("0x1.fffffep+127f"), "T_FAR exact");
+    let again = naga::front::wgsl::parse_str(&code).unwrap_or_else(|e| panic!("{e}"));
+    super::validate(&again, &code).expect("the written kernel is valid");
+    let built = module(&source, shader::ENTRY_POINT, &constants).unwrap();
+    assert_eq!(again.functions.len(), built.functions.len());
+    assert_eq!(again.entry_points.len(), 1);
+}

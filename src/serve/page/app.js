@@ -21,7 +21,8 @@ const $ = (id) => document.getElementById(id);
 
 const state = {
   layout: null, device: null, pipeline: null, groupLayouts: null, display: null,
-  kernelSource: "", kernels: null, // the served WGSL; the pipelines made, by scene kernel
+  kernels: null, // the pipelines made, by scene kernel
+  kernelMs: 0,   // how long the last one took: its fetch and its pipeline
   name: "scene", adapterName: "",
   // How the record tables are bound (openDevice): the adapter's storage textures a stage, and
   // whether the browser's WGSL has read-only storage textures.
@@ -130,24 +131,31 @@ async function compile(device, layout, kernel) {
   return { groups, kernels: new Map() };
 }
 
-// The pipeline of one scene's kernel (`image.kernel`: the line that sizes its traversal stack
-// and its pipeline-overridable constants, as the native renderer builds it), made once per
-// distinct kernel: a reload with the same features reuses it.
-async function kernelFor(kernel) {
-  const key = JSON.stringify(kernel);
+// The pipeline of one scene's kernel (`image.kernel`: its traversal stack and its flags), made
+// once per distinct kernel: a reload with the same features reuses it. The server writes the
+// kernel as the native renderer builds it, the code its flags close pruned (`/api/kernel`), so
+// the browser's compiler never translates what the scene cannot reach.
+async function kernelFor(image) {
+  const key = JSON.stringify(image.kernel);
   const made = state.kernels.get(key);
   if (made) return made;
   const { device, layout } = state;
-  if (!state.kernelSource.includes(layout.stackLine)) await fail("the kernel does not size its stack as described");
-  const code = state.kernelSource.replace(layout.stackLine, kernel.stackLine);
-  const module = device.createShaderModule({ code, label: "render.wgsl" });
+  const start = performance.now();
+  const url = `/api/kernel?generation=${image.generation}&tables=${state.tableAccess}`;
+  const code = await (await fetchOk(url)).text();
+  const module = device.createShaderModule({ code, label: "the scene's kernel" });
+  const errors = (await module.getCompilationInfo()).messages.filter((m) => m.type === "error")
+    .map((m) => `${url}:${m.lineNum}:${m.linePos}: ${m.message}`);
+  if (errors.length) await fail("the scene's kernel does not compile here:\n" + errors.join("\n"));
   device.pushErrorScope("validation");
-  const pipeline = await device.createComputePipelineAsync({
+  const created = await device.createComputePipelineAsync({
     layout: device.createPipelineLayout({ bindGroupLayouts: state.groupLayouts }),
-    compute: { module, entryPoint: layout.entryPoint, constants: kernel.constants },
-  });
+    compute: { module, entryPoint: layout.entryPoint },
+  }).catch((err) => err);
   const error = await device.popErrorScope();
-  if (error) await fail(`the kernel's pipeline: ${error.message}`);
+  if (error || created instanceof Error) await fail(`the kernel's pipeline: ${(error || created).message}`);
+  const pipeline = created;
+  state.kernelMs = performance.now() - start;
   state.kernels.set(key, pipeline);
   return pipeline;
 }
@@ -264,7 +272,7 @@ async function reload() {
   const home = homeView(image);
   const keepView = state.scene && state.view && same(state.scene.home, home);
   enqueue(async () => {
-    state.pipeline = await kernelFor(image.kernel);
+    state.pipeline = await kernelFor(image);
     const { buffers, group } = sceneBuffers(state.device, image, blob);
     if (state.scene) for (const b of state.scene.buffers) b.buffer.destroy();
     state.scene = {
@@ -486,7 +494,7 @@ async function reportImage(status) {
     height: String(state.acc.height), samples: String(state.samples),
     tables: state.tableAccess, storageTextures: String(state.storageTextures),
     readOnlyStorage: String(state.readOnlyStorage),
-    storageForm: state.storageForm,
+    storageForm: state.storageForm, kernelMs: state.kernelMs.toFixed(0),
   }, bytes);
 }
 
@@ -645,7 +653,6 @@ async function main() {
   // textures never runs, so that its report says whether this browser's compiler takes it.
   if (REPORT) state.storageForm = (await compileErrors(state.device, kernel)).join("\n") || "compiles";
   const { groups, kernels } = await compile(state.device, layout, source);
-  state.kernelSource = source;
   state.kernels = kernels;
   state.groupLayouts = groups;
   state.display = makeDisplay(state.device, layout);
