@@ -269,6 +269,12 @@ fn the_page_gets_the_scenes_kernel_pruned_as_the_native_renderer_builds_it() {
         .unwrap_or_else(|e| panic!("{tables}: {}", e.emit_to_string(&code)));
         assert!(module.overrides.is_empty(), "{tables}: an override is left");
         let source = shader::source(variant.stack, access);
+        let written = specialise::wgsl(&source, shader::ENTRY_POINT, &variant.constants());
+        assert_eq!(
+            code,
+            written.unwrap(),
+            "{tables}: the scene's stack, flags and tables"
+        );
         let built = specialise::module(&source, shader::ENTRY_POINT, &variant.constants()).unwrap();
         // The tables the kernel reads (compaction drops a table no code left reads), each in
         // the form asked for.

@@ -32,8 +32,8 @@ pub struct Good {
     pub texels: (u32, u32),
     /// Each record table's texture (bindings 2 to 7): texels a row, rows, layers.
     pub tables: Vec<(u32, u32, u32)>,
-    /// The kernel the scene needs: the page builds its pipeline with the same stack and
-    /// constants as the native renderer.
+    /// The kernel the scene needs: `/api/kernel` writes it for the page as the native renderer
+    /// builds it.
     pub variant: Variant,
 }
 

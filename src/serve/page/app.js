@@ -22,7 +22,7 @@ const $ = (id) => document.getElementById(id);
 const state = {
   layout: null, device: null, pipeline: null, groupLayouts: null, display: null,
   kernels: null, // the pipelines made, by scene kernel
-  kernelMs: 0,   // how long the last one took: its fetch and its pipeline
+  kernelMs: 0,   // how long the last one took: its module and pipeline
   name: "scene", adapterName: "",
   // How the record tables are bound (openDevice): the adapter's storage textures a stage, and
   // whether the browser's WGSL has read-only storage textures.
@@ -131,19 +131,26 @@ async function compile(device, layout, kernel) {
   return { groups, kernels: new Map() };
 }
 
-// The pipeline of one scene's kernel (`image.kernel`: its traversal stack and its flags), made
-// once per distinct kernel: a reload with the same features reuses it. The server writes the
-// kernel as the native renderer builds it, the code its flags close pruned (`/api/kernel`), so
-// the browser's compiler never translates what the scene cannot reach.
-async function kernelFor(image) {
+// The WGSL of a scene's kernel (`image.kernel`: its traversal stack and its flags) when the page
+// has not made its pipeline yet, else null. The server writes the kernel as the native renderer
+// builds it, the code its flags close pruned, so the browser's compiler never translates what
+// the scene cannot reach.
+async function kernelCode(image) {
+  if (state.kernels.has(JSON.stringify(image.kernel))) return null;
+  const url = `/api/kernel?generation=${image.generation}&tables=${state.tableAccess}`;
+  return { url, text: await (await fetchOk(url)).text() };
+}
+
+// The pipeline of one scene's kernel, made once per distinct kernel from its `code`
+// (`kernelCode`): a reload with the same features reuses it.
+async function kernelFor(image, code) {
   const key = JSON.stringify(image.kernel);
   const made = state.kernels.get(key);
   if (made) return made;
   const { device, layout } = state;
   const start = performance.now();
-  const url = `/api/kernel?generation=${image.generation}&tables=${state.tableAccess}`;
-  const code = await (await fetchOk(url)).text();
-  const module = device.createShaderModule({ code, label: "the scene's kernel" });
+  const url = code.url;
+  const module = device.createShaderModule({ code: code.text, label: "the scene's kernel" });
   const errors = (await module.getCompilationInfo()).messages.filter((m) => m.type === "error")
     .map((m) => `${url}:${m.lineNum}:${m.linePos}: ${m.message}`);
   if (errors.length) await fail("the scene's kernel does not compile here:\n" + errors.join("\n"));
@@ -269,10 +276,11 @@ async function reload() {
   const image = meta.image;
   if (state.scene && state.scene.generation === image.generation) return;
   const blob = await (await fetchOk(`/api/buffers?generation=${image.generation}`)).arrayBuffer();
+  const code = await kernelCode(image);
   const home = homeView(image);
   const keepView = state.scene && state.view && same(state.scene.home, home);
   enqueue(async () => {
-    state.pipeline = await kernelFor(image);
+    state.pipeline = await kernelFor(image, code);
     const { buffers, group } = sceneBuffers(state.device, image, blob);
     if (state.scene) for (const b of state.scene.buffers) b.buffer.destroy();
     state.scene = {
@@ -664,7 +672,8 @@ async function main() {
     state.seen = generation;
     state.reloading = state.reloading.then(reload).catch((err) => showDiagnostic(String(err)));
   });
-  loop();
+  // The loop runs the queued work too: what fails there stops the page as a failure of main.
+  await loop();
 }
 
 main().catch(async (err) => {
