@@ -67,6 +67,19 @@ struct Answer {
     body: Vec<u8>,
 }
 
+impl Served {
+    /// The scene as the native renderer loads it at the size served (16 wide).
+    fn native(&self) -> raytracer::live::Ready {
+        let overrides = raytracer::live::Overrides {
+            width: Some(16),
+            ..Default::default()
+        };
+        raytracer::live::load(&self.scene, &overrides)
+            .outcome
+            .unwrap()
+    }
+}
+
 impl Answer {
     fn text(&self) -> String {
         String::from_utf8_lossy(&self.body).into_owned()
@@ -165,15 +178,7 @@ fn it_serves_its_page_script_kernel_and_the_scene_buffers() {
     assert_eq!(buffers.status, 200);
     // The bytes are the native renderer's: header, camera, each record table's texels in order,
     // and the textures (here the 1x1 dummies).
-    let native = raytracer::live::load(
-        &served.scene,
-        &raytracer::live::Overrides {
-            width: Some(16),
-            ..Default::default()
-        },
-    )
-    .outcome
-    .unwrap();
+    let native = served.native();
     let mut expected = bytemuck::bytes_of(&native.buffers.header).to_vec();
     expected.extend_from_slice(bytemuck::bytes_of(&native.buffers.camera));
     for table in raytracer::gpu::records::tables(&native.buffers) {
@@ -235,15 +240,7 @@ fn the_page_gets_the_scenes_kernel_pruned_as_the_native_renderer_builds_it() {
     let scene: serde_json::Value = serde_json::from_slice(&served.get("/api/scene").body).unwrap();
     let image = &scene["image"];
     let generation = image["generation"].as_u64().unwrap();
-    let native = raytracer::live::load(
-        &served.scene,
-        &raytracer::live::Overrides {
-            width: Some(16),
-            ..Default::default()
-        },
-    )
-    .outcome
-    .unwrap();
+    let native = served.native();
     let variant = Variant::of(&native.buffers);
     assert_eq!(
         image["kernel"]["stack"].as_u64(),
