@@ -36,7 +36,8 @@ struct Vertex {
 }
 
 // A path under way: the ray of its next segment, what it has gathered, the key of its random
-// numbers and the depth of its next segment (the twin of the CPU's PathState).
+// numbers and the depth of its next segment (the twin of the CPU's PathState, whose rays and
+// features this kernel keeps in `rays_traced` and `features`).
 struct PathState {
     ray: Ray,
     path: Path,
@@ -45,10 +46,12 @@ struct PathState {
 }
 
 // Starts the path of sample `sample_index` (absolute) of pixel (px, py) (row 0 at the top): its
-// camera ray. The sample's rays are counted in `rays_traced` and its feature values gathered in
-// `features` (features.wgsl) as the path goes.
+// camera ray. The sample's rays are counted in `rays_traced`, its traversal stack's overflows
+// in `bvh_overflows` and its feature values gathered in `features` (features.wgsl) as the path
+// goes.
 fn start_path(px: u32, py: u32, sample_index: u32) -> PathState {
     rays_traced = 0u;
+    bvh_overflows = 0u;
     features_begin();
     let key = path_key(header.seed, px, py, sample_index);
     let ray = camera_ray(px, py, key);

@@ -116,10 +116,9 @@ fn loops_were_cut() -> bool {
     return runs != frame.loop_check;
 }
 
-// Adds the sample of the path that ended in `state` to the pixel's `record` (and its feature
-// values to `feature_sum` when `gather`), as the CPU's tile driver and film do.
-fn add_sample(record: ptr<function, AccumulationRecord>, feature_sum: ptr<function, FeaturePixel>, gather: bool, state: PathState) {
-    let l = state.path.radiance;
+// Adds the sample of a path that ended with radiance `l` to the pixel's `record` (and its
+// feature values to `feature_sum` when `gather`), as the CPU's tile driver and film do.
+fn add_sample(record: ptr<function, AccumulationRecord>, feature_sum: ptr<function, FeaturePixel>, gather: bool, l: vec3<f32>) {
     (*record).rays = add_saturating((*record).rays, vec2<u32>(rays_traced, 0u));
     (*record).overflows += bvh_overflows;
     if is_invalid_radiance(l) {
@@ -155,7 +154,6 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
     if gather {
         feature_sum = feature_sums[index];
     }
-    bvh_overflows = 0u;
     var state = start_path(px, py, frame.first_sample);
     var ended = 0u;
     loop {
@@ -163,12 +161,11 @@ fn render(@builtin(global_invocation_id) id: vec3<u32>) {
         if header.max_depth > 0u && path_segment(&state) {
             continue;
         }
-        add_sample(&record, &feature_sum, gather, state);
+        add_sample(&record, &feature_sum, gather, state.path.radiance);
         ended += 1u;
         if ended == frame.sample_count {
             break;
         }
-        bvh_overflows = 0u;
         state = start_path(px, py, frame.first_sample + ended);
     }
     if loops_were_cut() {

@@ -1079,6 +1079,7 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
     let software = Budget::SOFTWARE;
     let k = |b: &SceneBuffers| software.samples_under_cap(b, &Variant::of(b));
     let quadrics = stacked::stacked_quadrics();
+    let spheres_fit = k(&stacked::stacked_spheres(150, 16));
     for shape in std::iter::once(stacked::stacked_sphere()).chain(quadrics) {
         let small = stacked::stacked_shapes(shape.clone(), 1, 16);
         let some = stacked::stacked_shapes(shape.clone(), 150, 16);
@@ -1089,7 +1090,7 @@ fn a_dispatch_traces_the_samples_its_loop_bound_fits_under_the_cap_as_the_cpu_do
             (2..MAX_SAMPLES_PER_DISPATCH).contains(&fit),
             "{shape:?}: {fit}"
         );
-        assert_eq!(fit, k(&stacked::stacked_spheres(150, 16)), "{shape:?}");
+        assert_eq!(fit, spheres_fit, "{shape:?}");
         assert_eq!(k(&many), 1, "{shape:?}");
         for b in [&small, &some, &many] {
             assert!(software.samples_under_cap(b, &Variant::ALL) <= k(b));

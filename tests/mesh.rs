@@ -267,6 +267,12 @@ fn gltf_meshes_that_no_node_of_the_scene_reaches_are_left_out_with_a_warning() {
         &files,
     );
     assert!(loaded.scene.instances.is_empty());
+    // Left out whole: neither flattened nor uploaded.
+    assert!(
+        loaded.scene.meshes.is_empty(),
+        "{} meshes",
+        loaded.scene.meshes.len()
+    );
     let messages: Vec<&str> = loaded.warnings.iter().map(|w| w.message.as_str()).collect();
     assert_eq!(
         messages,

@@ -258,12 +258,7 @@ fn the_page_gets_the_scenes_kernel_pruned_as_the_native_renderer_builds_it() {
         let code = answer.text();
         let module = naga::front::wgsl::parse_str(&code)
             .unwrap_or_else(|e| panic!("{tables}: {}", e.emit_to_string(&code)));
-        naga::valid::Validator::new(
-            naga::valid::ValidationFlags::all(),
-            naga::valid::Capabilities::empty(),
-        )
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{tables}: {}", e.emit_to_string(&code)));
+        specialise::validate(&module, &code).unwrap_or_else(|e| panic!("{tables}: {e}"));
         assert!(module.overrides.is_empty(), "{tables}: an override is left");
         let source = shader::source(variant.stack, access);
         let written = specialise::wgsl(&source, shader::ENTRY_POINT, &variant.constants());

@@ -1,7 +1,7 @@
 //! The path tracer: one pixel sample's path from the camera, with next-event estimation at
 //! every Lambertian vertex and multiple importance sampling (power heuristic) against BSDF
 //! sampling for area lights and the environment, Russian roulette after three bounces, and a cut at
-//! `header.max_depth` bounces. The twin of `shaders/integrator.wgsl`, function for function:
+//! `header.max_depth` segments. The twin of `shaders/integrator.wgsl`, function for function:
 //! `trace_sample` starts the path (`start_path`) and traces it segment by segment
 //! (`path_segment`, `next_segment`), `bounce_colour` looks a bounce's texture up once, `emitted`
 //! weighs the light a path finds by itself,

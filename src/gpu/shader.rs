@@ -49,7 +49,7 @@ pub const SAMPLED_TABLES: [(&str, &str); 2] = [
 ];
 
 /// The line of `source` that stands for `STACK_LINE`.
-pub fn stack_line(stack: u32) -> String {
+fn stack_line(stack: u32) -> String {
     format!("const BVH_STACK_SIZE: u32 = {stack}u;")
 }
 

@@ -95,15 +95,28 @@ pub fn mesh_from_arrays(
     (mesh, degenerate)
 }
 
-/// Drops the meshes left with no triangle, and the placements of them.
+/// Drops the meshes left with no triangle, and the placements of them, and the meshes no
+/// placement draws (a glTF mesh no node of the rendered scene uses), so that neither is
+/// checked, flattened nor uploaded.
 pub fn drop_empty_meshes(model: &mut Model) {
+    let mut placed = vec![false; model.meshes.len()];
+    for &(mesh, _) in &model.placements {
+        placed[mesh] = true;
+    }
+    let keep: Vec<bool> = (model.meshes.iter().zip(&placed))
+        .map(|(mesh, &placed)| placed && !mesh.triangles.is_empty())
+        .collect();
     let mut new_index = Vec::with_capacity(model.meshes.len());
     let mut kept = 0;
-    for mesh in &model.meshes {
-        new_index.push((!mesh.triangles.is_empty()).then_some(kept));
-        kept += usize::from(!mesh.triangles.is_empty());
+    for &k in &keep {
+        new_index.push(k.then_some(kept));
+        kept += usize::from(k);
     }
-    model.meshes.retain(|m| !m.triangles.is_empty());
+    let mut index = 0;
+    model.meshes.retain(|_| {
+        index += 1;
+        keep[index - 1]
+    });
     model.placements = model
         .placements
         .iter()
