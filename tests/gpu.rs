@@ -200,18 +200,7 @@ fn a_lambertian_floor_under_a_uniform_sky_is_albedo_times_sky() {
     // albedo x sky = 0.5 x 0.8 = 0.4 whatever the sample, and the sky's is 0.8. The camera's
     // horizon is the middle row: rows 0..8 see sky, rows 8..16 floor.
     let film = gpu_film(&plane_scene(8, 16, 4, 1, false), 0..4);
-    let mean = film.mean();
-    for y in 0..16 {
-        let expected = if y < 8 { 0.8 } else { 0.4 };
-        for x in 0..8 {
-            let p = mean[film.index(x, y)];
-            assert!(
-                p.iter().all(|&c| (c - expected).abs() <= 1e-5),
-                "pixel ({x}, {y}) is {p:?}, want {expected} (adapter {})",
-                adapter_name()
-            );
-        }
-    }
+    assert_rows("floor under sky", &film, Some(0.8), Some(0.4));
 }
 
 /// Asserts near-identity of the two films of `name`, stating the measures and the adapter.
@@ -250,26 +239,48 @@ fn cpu_and_gpu_agree_on_the_plane_scene_with_the_same_seed() {
 fn paths_cut_at_max_depth_zero_one_and_two_render_on_the_gpu_as_on_the_cpu() {
     // Each segment's end is where the kernel's lanes start their next paths: paths of one and
     // two segments at most, and of none (maxDepth 0, which no scene file makes), 8 samples an
-    // invocation.
-    for depth in [0, 1, 2] {
-        let mut buffers = plane_scene(16, 16, 8, 7, true);
-        buffers.header.max_depth = depth;
-        let request = full(&buffers, 0..8);
-        let cpu = cpu_render(&buffers, &request);
-        let gpu = gpu_render(&buffers, &request, budget());
-        assert_eq!(
-            cpu.rays,
-            gpu.rays,
-            "maxDepth {depth}, adapter {}",
-            adapter_name()
-        );
-        assert_eq!(
-            cpu.rays == 0,
-            depth == 0,
-            "maxDepth {depth}: {} rays",
-            cpu.rays
-        );
-        assert_twins(&format!("maxDepth {depth}"), &cpu.film, &gpu.film);
+    // invocation. With the wall, its point light lights the first hit (depth 1 on); without
+    // it, the sky is seen: 0.8 at a camera ray's miss, and albedo x sky = 0.4 on the floor, for
+    // whose bounce into the sky a path needs a second segment.
+    for wall in [true, false] {
+        for depth in [0, 1, 2] {
+            let mut buffers = plane_scene(16, 16, 8, 7, wall);
+            buffers.header.max_depth = depth;
+            let request = full(&buffers, 0..8);
+            let cpu = cpu_render(&buffers, &request);
+            let gpu = gpu_render(&buffers, &request, budget());
+            let name = format!("maxDepth {depth}, wall {wall}");
+            assert_eq!(cpu.rays, gpu.rays, "{name}, adapter {}", adapter_name());
+            assert_eq!(cpu.rays == 0, depth == 0, "{name}: {} rays", cpu.rays);
+            assert_twins(&name, &cpu.film, &gpu.film);
+            let (sky, floor) = match (depth, wall) {
+                (0, _) => (Some(0.0), Some(0.0)),
+                (_, true) => (None, None),
+                (1, false) => (Some(0.8), Some(0.0)),
+                (_, false) => (Some(0.8), Some(0.4)),
+            };
+            assert_rows(&name, &gpu.film, sky, floor);
+        }
+    }
+}
+
+/// Asserts that every pixel of `film` (of `plane_scene`: the horizon in the middle) has the
+/// radiance given for its half, where one is given: the top half `sky`, the bottom `floor`, to
+/// 1e-5.
+fn assert_rows(name: &str, film: &Film, sky: Option<f32>, floor: Option<f32>) {
+    let mean = film.mean();
+    for y in 0..film.height() {
+        let Some(expected) = (if y < film.height() / 2 { sky } else { floor }) else {
+            continue;
+        };
+        for x in 0..film.width() {
+            let p = mean[film.index(x, y)];
+            assert!(
+                p.iter().all(|&c| (c - expected).abs() <= 1e-5),
+                "{name}: pixel ({x}, {y}) is {p:?}, want {expected} (adapter {})",
+                adapter_name()
+            );
+        }
     }
 }
 
