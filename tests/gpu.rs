@@ -217,14 +217,27 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
         cpu,
         gpu,
         &format!("GPU on {}", adapter_name()),
-        software_adapter(),
+        exact_adapter(),
     )
 }
 
-/// Whether the adapter is a software one (lavapipe, llvmpipe, WARP): it runs the kernel on the
-/// CPU, with the CPU's rounding, so the twins must agree to the last few bits.
+/// Whether the adapter is a software one (lavapipe, SwiftShader, WARP), which caps its loops
+/// (`Budget::SOFTWARE`).
 fn software_adapter() -> bool {
     context().gpu.info.device_type == wgpu::DeviceType::Cpu
+}
+
+/// Whether the adapter computes as the CPU does: lavapipe (llvmpipe), whose f32 rounding the
+/// twins' tight tolerances were measured on (`twins::agree`). Any other adapter is held to a
+/// GPU's tolerances (`twins::agree_on_a_gpu`), a software one too: SwiftShader's square root,
+/// division and transcendental functions round otherwise. The whole suite passes on it, run
+/// with `VK_DRIVER_FILES` naming its driver manifest (Chromium's `vk_swiftshader_icd.json`):
+/// at least 99.31% of the pixels of every image within 1e-3 but on the noise scenes (see
+/// `cpu_and_gpu_agree_on_every_scene_with_the_same_seed`), a mean absolute difference of at
+/// most 0.28% of the image's mean (the final scene), and ray counts within 0.15%.
+fn exact_adapter() -> bool {
+    let info = &context().gpu.info;
+    software_adapter() && (info.driver == "llvmpipe" || info.name.starts_with("llvmpipe"))
 }
 
 #[test]
@@ -321,7 +334,8 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             gpu_render(&buffers, &request, budget()),
         );
         let noise = buffers.materials.iter().any(|m| m.texture == TEXTURE_NOISE);
-        let agreement = if noise && software_adapter() {
+        let other = format!("GPU on {}", adapter_name());
+        let agreement = match (noise, exact_adapter()) {
             // Perlin marble magnifies the last-bit differences of a hit point (which every
             // other scene shows as ≤ 1.8e-7 in a pixel) by its gradient: 10·turb over 7 octaves,
             // the finest 64 times the base frequency. Measured on llvmpipe: 8.6e-7 in a pixel of
@@ -330,21 +344,22 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             // where a coordinate's last bit is 16 to 32 times larger than in the book's Perlin
             // scenes (radius 2 around the origin): measured 5.6e-6 in a pixel, mean 3.9e-8;
             // held to 1e-5.
-            let pixel = if name == "next_week_final.cfg" {
-                1e-5
-            } else {
-                2e-6
-            };
-            twins::agree_within(
-                &name,
-                &cpu.film,
-                &gpu.film,
-                &format!("GPU on {}", adapter_name()),
-                pixel,
-                twins::SOFTWARE_MEAN_TOLERANCE,
-            )
-        } else {
-            twins(&name, &cpu.film, &gpu.film)
+            (true, true) => {
+                let pixel = if name == "next_week_final.cfg" {
+                    1e-5
+                } else {
+                    2e-6
+                };
+                let mean = twins::SOFTWARE_MEAN_TOLERANCE;
+                twins::agree_within(&name, &cpu.film, &gpu.film, &other, pixel, mean)
+            }
+            // Elsewhere the hit points differ by more than a last bit, and WGSL's sin, which
+            // the marble's stripes are, need only be within 2^-11 on [-π, π]: on SwiftShader
+            // 3 pixels of perlin_spheres.cfg's 144 (1.3e-2 at most) and 6 of
+            // next_week_final.cfg's 256 (with its grazing paths) are over 1e-3, 1 and 3 over
+            // 1e-2. So 98% of the pixels within 1e-2, the mean as for a GPU's colour otherwise.
+            (true, false) => twins::agree_on_a_gpu(&name, &cpu.film, &gpu.film, &other, 1e-2),
+            (false, _) => twins(&name, &cpu.film, &gpu.film),
         };
         failures.extend(agreement.err());
         // Neither twin may drop a sample as invalid or miss geometry on a stack overflow.
@@ -357,11 +372,11 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
             }
         }
         let (cpu_rays, gpu_rays) = (cpu.rays, gpu.rays);
-        // The twins trace the same paths, so they cast the same rays: exactly on a software
-        // adapter (as observed on every scene); on a GPU, where a path that f32 rounding sends
-        // another way may change the count by a few rays, within 0.5%.
+        // The twins trace the same paths, so they cast the same rays: exactly on lavapipe (as
+        // observed on every scene); elsewhere, where a path that f32 rounding sends another
+        // way may change the count by a few rays, within 0.5% (SwiftShader: 0.15% at most).
         eprintln!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}");
-        let slack = if software_adapter() { 0.0 } else { 0.005 };
+        let slack = if exact_adapter() { 0.0 } else { 0.005 };
         if cpu_rays.abs_diff(gpu_rays) as f64 > slack * cpu_rays as f64 {
             failures.push(format!("{name}: rays CPU {cpu_rays}, GPU {gpu_rays}"));
         }
@@ -369,11 +384,16 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Near-identity of the feature sums of `name` on both twins: every value of every pixel's
-/// sums (albedo, normal, depth, hit count, emission) within `1e-6 + 1e-6·|cpu|`, but for the
-/// pixels where a sample grazing an edge went another way (at most 2%, as for the colour). On
-/// lavapipe the sums agree bit for bit on every scene; a hardware GPU's compiler may fuse the
-/// depth's multiply-add, a few ulps.
+/// Near-identity of the feature sums of `name` on both twins (albedo, normal, depth, hit count,
+/// emission): at least 98% of the pixels with every value within `1e-6 + 1e-6·|cpu|` (a few
+/// ulps) on lavapipe (`exact_adapter`), within `1e-3 + 1e-3·|cpu|` (the colour's tolerance on a
+/// GPU, `twins::agree`) elsewhere; the other 2% are for a sample that f32 rounding sends another
+/// way, which changes its pixel's sums by a whole sample's worth. Measured on lavapipe: every
+/// pixel within 1e-6 but on the first book's cover (99.38%, worst 1.02e-6) and the second
+/// book's final scene (99.22%: one pixel, 6.6e-4), every pixel within 1e-3. On SwiftShader, whose
+/// square root and division round otherwise, the depth of a hit on the covers' ground (a sphere
+/// of radius 1000, whose roots cancel) moves by up to 3.7e-4 relative: 52.5% of the cover's
+/// pixels within 1e-6, all within 1e-3.
 fn feature_twins(name: &str, cpu: &FeatureFilm, gpu: &FeatureFilm) -> Result<(), String> {
     let values = |p: &FeaturePixel| {
         let mut v = p.albedo.to_vec();
@@ -382,32 +402,39 @@ fn feature_twins(name: &str, cpu: &FeatureFilm, gpu: &FeatureFilm) -> Result<(),
         v.extend([p.depth, p.hits as f32]);
         v
     };
-    let (mut within, mut worst) = (0usize, 0f32);
+    let (mut ulps, mut loose, mut worst) = (0usize, 0usize, 0f32);
     for (c, g) in cpu.pixels.iter().zip(&gpu.pixels) {
-        let mut ok = true;
+        let (mut near, mut close) = (true, true);
         for (a, b) in values(c).into_iter().zip(values(g)) {
             let d = (a - b).abs();
             worst = worst.max(d / (1.0 + a.abs()));
-            ok &= d <= 1e-6 + 1e-6 * a.abs();
+            near &= d <= 1e-6 + 1e-6 * a.abs();
+            close &= d <= 1e-3 + 1e-3 * a.abs();
         }
-        within += usize::from(ok);
+        ulps += usize::from(near);
+        loose += usize::from(close);
     }
-    let share = within as f64 / cpu.pixels.len() as f64;
+    let share = |n: usize| n as f64 / cpu.pixels.len() as f64;
     // Printed on success too (--nocapture): the measures are the report.
     eprintln!(
-        "{name} features: {:.2}% of pixels within tolerance, worst relative difference \
-         {worst:.3e}, adapter {}",
-        100.0 * share,
+        "{name} features: {:.2}% of pixels within 1e-6, {:.2}% within 1e-3, worst relative \
+         difference {worst:.3e}, adapter {}",
+        100.0 * share(ulps),
+        100.0 * share(loose),
         adapter_name()
     );
-    if share >= 0.98 {
+    let (within, tolerance) = if exact_adapter() {
+        (share(ulps), "1e-6 + 1e-6·|cpu|")
+    } else {
+        (share(loose), "1e-3 + 1e-3·|cpu|")
+    };
+    if within >= 0.98 {
         return Ok(());
     }
     Err(format!(
-        "{name}: GPU features on {} vs CPU: {:.2}% of pixels within 1e-6 + 1e-6·|cpu| (want \
-         ≥ 98%)",
+        "{name}: GPU features on {} vs CPU: {:.2}% of pixels within {tolerance} (want ≥ 98%)",
         adapter_name(),
-        100.0 * share
+        100.0 * within
     ))
 }
 
@@ -2020,8 +2047,8 @@ fn cpu_and_gpu_agree_on_an_environment_light_with_the_same_seed() {
     );
     assert_twins("sky.cfg", &cpu.film, &gpu.film);
     assert_eq!((cpu.invalid_samples, gpu.invalid_samples), (0, 0));
-    // The same paths, the same rays: exactly on a software adapter, within 0.5% on a GPU.
-    let slack = if software_adapter() { 0.0 } else { 0.005 };
+    // The same paths, the same rays: exactly on lavapipe, within 0.5% elsewhere.
+    let slack = if exact_adapter() { 0.0 } else { 0.005 };
     assert!(
         cpu.rays.abs_diff(gpu.rays) as f64 <= slack * cpu.rays as f64,
         "rays CPU {}, GPU {}",
