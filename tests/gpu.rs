@@ -389,11 +389,11 @@ fn cpu_and_gpu_agree_on_every_scene_with_the_same_seed() {
 /// ulps) on lavapipe (`exact_adapter`), within `1e-3 + 1e-3·|cpu|` (the colour's tolerance on a
 /// GPU, `twins::agree`) elsewhere; the other 2% are for a sample that f32 rounding sends another
 /// way, which changes its pixel's sums by a whole sample's worth. Measured on lavapipe: every
-/// pixel within 1e-6 but on the first book's cover (99.38%, worst 1.02e-6) and the second
-/// book's final scene (99.22%: one pixel, 6.6e-4), every pixel within 1e-3. On SwiftShader, whose
-/// square root and division round otherwise, the depth of a hit on the covers' ground (a sphere
-/// of radius 1000, whose roots cancel) moves by up to 3.7e-4 relative: 52.5% of the cover's
-/// pixels within 1e-6, all within 1e-3.
+/// pixel within 1e-6 but on the first book's cover (99.38%: one pixel of 160, 1.02e-6) and the
+/// second book's final scene (99.22%: two pixels of 256, 6.6e-4 at worst), every pixel within
+/// 1e-3. On SwiftShader, whose square root and division round otherwise, the depth of a hit on
+/// the covers' ground (a sphere of radius 1000, whose roots cancel) moves by up to 3.7e-4
+/// relative: 52.5% of the cover's pixels within 1e-6, all within 1e-3.
 fn feature_twins(name: &str, cpu: &FeatureFilm, gpu: &FeatureFilm) -> Result<(), String> {
     let values = |p: &FeaturePixel| {
         let mut v = p.albedo.to_vec();

@@ -1,6 +1,6 @@
 //! The CPU-vs-GPU image comparison every twin test uses (the native kernel in `tests/gpu.rs`,
 //! the browser's in `tests/browser.rs`): two films of the same samples, near-identical up to f32
-//! rounding, the closer on a software adapter that rounds as the CPU does.
+//! rounding, the closer on lavapipe, which rounds as the CPU does.
 #![allow(dead_code)]
 
 use raytracer::film::Film;
@@ -45,12 +45,12 @@ pub fn diff(cpu: &Film, gpu: &Film, pixel: f64) -> Diff {
     }
 }
 
-/// The largest difference a software adapter may show in a pixel of the same samples, relative
-/// to the CPU's value (at least 1 absolute); see `agree`.
+/// The largest difference lavapipe may show in a pixel of the same samples, relative to the
+/// CPU's value (at least 1 absolute); see `agree`.
 pub const SOFTWARE_TOLERANCE: f64 = 5e-7;
 
-/// The largest mean absolute difference a software adapter may show over an image of the same
-/// samples, relative to the CPU image's mean (at least 1 absolute); see `agree`.
+/// The largest mean absolute difference lavapipe may show over an image of the same samples,
+/// relative to the CPU image's mean (at least 1 absolute); see `agree`.
 pub const SOFTWARE_MEAN_TOLERANCE: f64 = 5e-8;
 
 /// The measures `d` of `name` against `other` within `pixel` (the largest difference of a
@@ -79,7 +79,7 @@ pub fn agree_within(
     mean: f64,
 ) -> Result<(), String> {
     assert_eq!(cpu.region(), gpu.region(), "{name}: films of one region");
-    let d = diff(cpu, gpu, GPU_PIXEL_TOLERANCE);
+    let d = diff(cpu, gpu, pixel);
     eprintln!(
         "{name}: mean absolute difference {:.3e}, largest {:.3e}, image mean {:.3e}, {other}",
         d.mean_abs, d.max_rel, d.cpu_mean
