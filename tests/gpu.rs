@@ -224,7 +224,7 @@ fn twins(name: &str, cpu: &Film, gpu: &Film) -> Result<(), String> {
 /// Whether the adapter is a software one (lavapipe, SwiftShader, WARP), which caps its loops
 /// (`Budget::SOFTWARE`).
 fn software_adapter() -> bool {
-    context().gpu.info.device_type == wgpu::DeviceType::Cpu
+    raytracer::gpu::adapter::is_software(&context().gpu.info)
 }
 
 /// Whether the adapter computes as the CPU does: lavapipe (llvmpipe), whose f32 rounding the

@@ -6,7 +6,7 @@ use super::describe;
 use super::guard::Guard;
 use super::http::{Method, Request, Response};
 use super::report::Reports;
-use super::state::{Live, View};
+use super::state::{Good, Live, View};
 use crate::gpu::records::TableAccess;
 use crate::gpu::{shader, specialise};
 use crate::scene::MAX_RESOLUTION;
@@ -119,24 +119,27 @@ fn generation(request: &Request) -> Result<u64, Response> {
 
 /// `/api/buffers?generation=G`: the group-0 buffers of the scene of generation G.
 fn buffers(app: &App, request: &Request) -> Response {
-    let wanted = match generation(request) {
-        Ok(g) => g,
-        Err(refusal) => return refusal,
-    };
-    match app.live.lock().good.clone() {
-        Some(good) if good.generation == wanted => {
-            Response::new(200, "application/octet-stream", good.blob.clone())
-        }
-        _ => Response::text(409, "that scene is no longer served; fetch /api/scene"),
+    match served(app, request) {
+        Ok(good) => Response::new(200, "application/octet-stream", good.blob.clone()),
+        Err(refusal) => refusal,
     }
+}
+
+/// The scene of the generation `request` names while it is the one served, or the refusal: 400
+/// without a generation, 409 for one no longer served.
+fn served(app: &App, request: &Request) -> Result<Arc<Good>, Response> {
+    let wanted = generation(request)?;
+    let good = app.live.lock().good.clone();
+    good.filter(|g| g.generation == wanted)
+        .ok_or_else(|| Response::text(409, "that scene is no longer served; fetch /api/scene"))
 }
 
 /// `/api/kernel?generation=G&tables=storage|sampled`: the kernel of the scene of generation G
 /// as the native renderer builds it (its stack, its flags set and the code they close pruned,
 /// `gpu::specialise`), written as WGSL with the record tables read as `tables` says.
 fn kernel(app: &App, request: &Request) -> Response {
-    let wanted = match generation(request) {
-        Ok(g) => g,
+    let good = match served(app, request) {
+        Ok(good) => good,
         Err(refusal) => return refusal,
     };
     let tables = match request.param("tables") {
@@ -144,10 +147,7 @@ fn kernel(app: &App, request: &Request) -> Response {
         Some("sampled") => TableAccess::Sampled,
         _ => return Response::text(400, "give the tables' access: storage or sampled"),
     };
-    let variant = match app.live.lock().good.as_ref() {
-        Some(good) if good.generation == wanted => good.variant,
-        _ => return Response::text(409, "that scene is no longer served; fetch /api/scene"),
-    };
+    let variant = good.variant;
     let source = shader::source(variant.stack, tables);
     match specialise::wgsl(&source, shader::ENTRY_POINT, &variant.constants()) {
         Ok(code) => Response::new(200, "text/plain; charset=utf-8", code),
@@ -158,22 +158,13 @@ fn kernel(app: &App, request: &Request) -> Response {
 /// `/api/view?generation=G&from=x,y,z&at=x,y,z&up=x,y,z&fov=F&width=W&height=H`: the header
 /// and camera records of the scene of generation G from that camera at that size.
 fn view(app: &App, request: &Request) -> Response {
-    let wanted = match generation(request) {
-        Ok(g) => g,
+    let good = match served(app, request) {
+        Ok(good) => good,
         Err(refusal) => return refusal,
     };
     let view = match parse_view(request) {
         Some(view) => view,
         None => return Response::text(400, "give from, at, up (x,y,z), fov and width, height"),
-    };
-    let Some(good) = app
-        .live
-        .lock()
-        .good
-        .clone()
-        .filter(|g| g.generation == wanted)
-    else {
-        return Response::text(409, "that scene is no longer served; fetch /api/scene");
     };
     if request.param("format") == Some("snippet") {
         let text = crate::live::camera_snippet(&good.camera(&view));

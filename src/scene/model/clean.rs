@@ -95,28 +95,27 @@ pub fn mesh_from_arrays(
     (mesh, degenerate)
 }
 
-/// Drops the meshes left with no triangle, and the placements of them, and the meshes no
-/// placement draws (a glTF mesh no node of the rendered scene uses), so that neither is
+/// Drops the meshes nothing draws: those left with no triangle (and their placements), and
+/// those no placement draws (a glTF mesh no node of the rendered scene uses), so that neither is
 /// checked, flattened nor uploaded.
-pub fn drop_empty_meshes(model: &mut Model) {
+pub fn drop_undrawn_meshes(model: &mut Model) {
     let mut placed = vec![false; model.meshes.len()];
     for &(mesh, _) in &model.placements {
         placed[mesh] = true;
     }
-    let keep: Vec<bool> = (model.meshes.iter().zip(&placed))
-        .map(|(mesh, &placed)| placed && !mesh.triangles.is_empty())
-        .collect();
-    let mut new_index = Vec::with_capacity(model.meshes.len());
+    // Each mesh's index among those kept, if kept.
     let mut kept = 0;
-    for &k in &keep {
-        new_index.push(k.then_some(kept));
-        kept += usize::from(k);
-    }
-    let mut index = 0;
-    model.meshes.retain(|_| {
-        index += 1;
-        keep[index - 1]
-    });
+    let new_index: Vec<Option<usize>> = (model.meshes.iter().zip(placed))
+        .map(|(mesh, placed)| {
+            let keep = placed && !mesh.triangles.is_empty();
+            kept += usize::from(keep);
+            keep.then_some(kept - 1)
+        })
+        .collect();
+    let meshes = std::mem::take(&mut model.meshes);
+    model.meshes = (meshes.into_iter().zip(&new_index))
+        .filter_map(|(mesh, index)| index.map(|_| mesh))
+        .collect();
     model.placements = model
         .placements
         .iter()

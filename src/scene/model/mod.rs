@@ -145,7 +145,7 @@ pub fn load(
             why,
         });
     }
-    clean::drop_empty_meshes(&mut model);
+    clean::drop_undrawn_meshes(&mut model);
     progress(name, total, total);
     Ok(model)
 }
