@@ -114,12 +114,19 @@ function bindingEntry(b) {
   return { ...entry, buffer: { type: b.type, hasDynamicOffset: b.dynamicOffset } };
 }
 
-// The errors this browser's compiler finds in `code`, each as file:line:column: message.
-async function compileErrors(device, code) {
-  const module = device.createShaderModule({ code, label: "render.wgsl" });
+// The module this browser's compiler makes of `code`, read from `file`, and the errors it
+// finds, each as file:line:column: message.
+async function compileModule(device, code, file) {
+  const module = device.createShaderModule({ code, label: file });
   const info = await module.getCompilationInfo();
-  return info.messages.filter((m) => m.type === "error")
-    .map((m) => `render.wgsl:${m.lineNum}:${m.linePos}: ${m.message}`);
+  const errors = info.messages.filter((m) => m.type === "error")
+    .map((m) => `${file}:${m.lineNum}:${m.linePos}: ${m.message}`);
+  return { module, errors };
+}
+
+// The errors this browser's compiler finds in the served source `code` (`render.wgsl`).
+async function compileErrors(device, code) {
+  return (await compileModule(device, code, "render.wgsl")).errors;
 }
 
 async function compile(device, layout, kernel) {
@@ -149,10 +156,7 @@ async function kernelFor(image, code) {
   if (made) return made;
   const { device, layout } = state;
   const start = performance.now();
-  const url = code.url;
-  const module = device.createShaderModule({ code: code.text, label: "the scene's kernel" });
-  const errors = (await module.getCompilationInfo()).messages.filter((m) => m.type === "error")
-    .map((m) => `${url}:${m.lineNum}:${m.linePos}: ${m.message}`);
+  const { module, errors } = await compileModule(device, code.text, code.url);
   if (errors.length) await fail("the scene's kernel does not compile here:\n" + errors.join("\n"));
   device.pushErrorScope("validation");
   const created = await device.createComputePipelineAsync({
