@@ -108,8 +108,9 @@ pub fn drop_undrawn_meshes(model: &mut Model) {
     let new_index: Vec<Option<usize>> = (model.meshes.iter().zip(placed))
         .map(|(mesh, placed)| {
             let keep = placed && !mesh.triangles.is_empty();
+            let index = keep.then_some(kept);
             kept += usize::from(keep);
-            keep.then_some(kept - 1)
+            index
         })
         .collect();
     let meshes = std::mem::take(&mut model.meshes);
